@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(tvsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(TVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TVSIM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(TVSIM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+
+# Warnings for the project's own targets only (never for dependencies' headers).
+add_library(tvsim_warnings INTERFACE)
+target_compile_options(tvsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(TVSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies: all Debian packages, all imported targets ----
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(tinyxml2 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(fmt REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+# Bullet's headers must see BT_USE_DOUBLE_PRECISION everywhere they are included;
+# the pkg-config target carries it as a compile definition.
+add_library(tvsim::bullet INTERFACE IMPORTED)
+target_link_libraries(tvsim::bullet INTERFACE PkgConfig::BULLET)
+target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+
+add_subdirectory(engine)
+add_subdirectory(controllers)
+add_subdirectory(engine/app)
+
+if(TVSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED CONFIG)
+  add_subdirectory(tests)
+endif()
+if(TVSIM_BUILD_BENCH)
+  find_package(benchmark REQUIRED CONFIG)
+  add_subdirectory(tests/bench)
+endif()

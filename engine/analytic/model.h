@@ -1,0 +1,44 @@
+// Analytic plants: the papers' equations as ODEs x' = f(t, x, u), with a Plant face so
+// controllers run on them unchanged. AnalyticWorld integrates one of them with RK4.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "engine/core/types.h"
+#include "tvsim/controller.h"
+#include "tvsim/plant.h"
+
+namespace tvsim {
+
+struct AnalyticSpec;
+struct SceneSpec;
+
+class AnalyticModel : public Plant {
+ public:
+  // State vector layout is the model's own; inputs are the held Plant commands.
+  virtual int state_size() const = 0;
+  virtual VecX state() const = 0;
+  virtual void set_state(double t, const VecX& x) = 0;
+  // dx = f(t, x, held inputs). Must not change the model's visible state.
+  virtual void derivative(double t, const VecX& x, VecX& dx) const = 0;
+  // Project the state back onto its manifold after a step (unit quaternions).
+  virtual void normalize(VecX& x) const { (void)x; }
+  virtual void declare_channels(Channels& channels) = 0;
+  // "" when the state is finite, else what is not.
+  virtual std::string check_finite() const;
+};
+
+using AnalyticFactory =
+    std::function<std::unique_ptr<AnalyticModel>(const AnalyticSpec&, const SceneSpec&)>;
+
+// Every analytic model by name ("two_link", "rigid_body", ...). Built explicitly in
+// registry.cc (no static-initialisation tricks, which static libraries drop).
+const std::map<std::string, AnalyticFactory>& analytic_models();
+
+// Classical RK4 step of an AnalyticModel by h [s] from its current state.
+void rk4_step(AnalyticModel& model, double t, double h);
+
+}  // namespace tvsim

@@ -1,0 +1,159 @@
+#include "tvsim/params.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace tvsim {
+
+std::optional<double> parse_number(const std::string& text) {
+  size_t b = text.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return std::nullopt;
+  size_t e = text.find_last_not_of(" \t\r\n");
+  std::string s = text.substr(b, e - b + 1);
+  char* end = nullptr;
+  errno = 0;
+  double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<std::vector<double>> parse_numbers(const std::string& text) {
+  std::vector<double> out;
+  std::string tok;
+  std::string t = text;
+  for (char& c : t) if (c == ',') c = ' ';
+  std::istringstream is(t);
+  while (is >> tok) {
+    auto v = parse_number(tok);
+    if (!v) return std::nullopt;
+    out.push_back(*v);
+  }
+  return out;
+}
+
+SourceLoc ParamMap::loc_of(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? loc_ : it->second.loc;
+}
+
+const ParamValue* ParamMap::find(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return nullptr;
+  read_[name] = true;
+  return &it->second;
+}
+
+void ParamMap::fail(const std::string& name, const std::string& what) const {
+  throw InputError(loc_of(name), element_, fmt::format("parameter '{}': {}", name, what));
+}
+
+double ParamMap::number(const std::string& name) const {
+  const ParamValue* v = find(name);
+  if (!v) fail(name, "missing; expected a number");
+  auto d = parse_number(v->raw);
+  if (!d) fail(name, fmt::format("expected a finite number, got '{}'", v->raw));
+  return *d;
+}
+
+long ParamMap::integer(const std::string& name) const {
+  double d = number(name);
+  if (d != std::floor(d) || std::fabs(d) > 9.0e15)
+    fail(name, fmt::format("expected an integer, got '{}'", values_.at(name).raw));
+  return static_cast<long>(d);
+}
+
+bool ParamMap::boolean(const std::string& name) const {
+  const ParamValue* v = find(name);
+  if (!v) fail(name, "missing; expected true or false");
+  if (v->raw == "true" || v->raw == "1" || v->raw == "yes" || v->raw == "on") return true;
+  if (v->raw == "false" || v->raw == "0" || v->raw == "no" || v->raw == "off") return false;
+  fail(name, fmt::format("expected true or false, got '{}'", v->raw));
+}
+
+std::string ParamMap::string(const std::string& name) const {
+  const ParamValue* v = find(name);
+  if (!v) fail(name, "missing; expected a string");
+  return v->raw;
+}
+
+Eigen::VectorXd ParamMap::vector(const std::string& name, int expected_size) const {
+  const ParamValue* v = find(name);
+  if (!v) fail(name, expected_size > 0 ? fmt::format("missing; expected {} numbers", expected_size)
+                                       : std::string("missing; expected numbers"));
+  auto nums = parse_numbers(v->raw);
+  if (!nums || nums->empty()) fail(name, fmt::format("expected finite numbers, got '{}'", v->raw));
+  if (expected_size > 0 && int(nums->size()) != expected_size)
+    fail(name, fmt::format("expected {} numbers, got {}", expected_size, nums->size()));
+  return Eigen::Map<const Eigen::VectorXd>(nums->data(), Eigen::Index(nums->size()));
+}
+
+Eigen::Matrix3d ParamMap::mat3(const std::string& name) const {
+  const ParamValue* v = find(name);
+  if (!v) fail(name, "missing; expected 9 numbers (row-major) or 6 (xx xy xz yy yz zz)");
+  auto n = parse_numbers(v->raw);
+  Eigen::Matrix3d m;
+  if (n && n->size() == 9) {
+    m << (*n)[0], (*n)[1], (*n)[2], (*n)[3], (*n)[4], (*n)[5], (*n)[6], (*n)[7], (*n)[8];
+  } else if (n && n->size() == 6) {
+    m << (*n)[0], (*n)[1], (*n)[2], (*n)[1], (*n)[3], (*n)[4], (*n)[2], (*n)[4], (*n)[5];
+  } else {
+    fail(name, fmt::format("expected 9 numbers (row-major) or 6 (xx xy xz yy yz zz), got '{}'", v->raw));
+  }
+  return m;
+}
+
+double ParamMap::number(const std::string& name, double fallback) const {
+  return has(name) ? number(name) : fallback;
+}
+long ParamMap::integer(const std::string& name, long fallback) const {
+  return has(name) ? integer(name) : fallback;
+}
+bool ParamMap::boolean(const std::string& name, bool fallback) const {
+  return has(name) ? boolean(name) : fallback;
+}
+std::string ParamMap::string(const std::string& name, const std::string& fallback) const {
+  return has(name) ? string(name) : fallback;
+}
+Eigen::VectorXd ParamMap::vector(const std::string& name, const Eigen::VectorXd& fallback) const {
+  return has(name) ? vector(name, int(fallback.size())) : fallback;
+}
+Eigen::Vector3d ParamMap::vec3(const std::string& name, const Eigen::Vector3d& fallback) const {
+  return has(name) ? vec3(name) : fallback;
+}
+
+double ParamMap::positive(const std::string& name) const {
+  double v = number(name);
+  if (!(v > 0.0)) fail(name, fmt::format("expected a positive number, got {}", v));
+  return v;
+}
+double ParamMap::positive(const std::string& name, double fallback) const {
+  return has(name) ? positive(name) : fallback;
+}
+double ParamMap::non_negative(const std::string& name, double fallback) const {
+  if (!has(name)) return fallback;
+  double v = number(name);
+  if (v < 0.0) fail(name, fmt::format("expected a number >= 0, got {}", v));
+  return v;
+}
+
+std::vector<std::string> ParamMap::unread() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : values_) if (!read_.count(k)) out.push_back(k);
+  return out;
+}
+
+void ParamMap::reject_unread() const {
+  auto u = unread();
+  if (u.empty()) return;
+  std::string known;
+  for (const auto& [k, v] : read_) known += (known.empty() ? "" : ", ") + k;
+  throw InputError(loc_of(u.front()), element_,
+                   fmt::format("unknown parameter '{}'{}", u.front(),
+                               known.empty() ? std::string() : " (known here: " + known + ")"));
+}
+
+}  // namespace tvsim

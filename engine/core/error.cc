@@ -1,0 +1,20 @@
+#include "engine/core/error.h"
+
+#include <fmt/format.h>
+
+namespace tvsim {
+
+std::string format_input_error(const SourceLoc& where, const std::string& element,
+                               const std::string& what) {
+  std::string head = where.known() ? fmt::format("{}:{}: ", where.file, where.line) : "";
+  if (element.empty()) return fmt::format("{}error: {}", head, what);
+  return fmt::format("{}error: <{}>: {}", head, element, what);
+}
+
+InputError::InputError(SourceLoc where, std::string element, std::string what)
+    : std::runtime_error(format_input_error(where, element, what)),
+      where_(std::move(where)),
+      element_(std::move(element)),
+      detail_(std::move(what)) {}
+
+}  // namespace tvsim

@@ -1,0 +1,28 @@
+include(GoogleTest)
+set(TVSIM_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(tvsim_test_suite name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE tvsim_app GTest::gtest_main GTest::gmock tvsim_warnings ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    TVSIM_BINARY="$<TARGET_FILE:tvsim>"
+    TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+endfunction()
+
+# An external controller plugin, built as a shared library the way a user would.
+add_library(tvsim_example_plugin MODULE plugin/example_plugin.cc)
+target_include_directories(tvsim_example_plugin PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
+target_link_libraries(tvsim_example_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
+
+tvsim_test_suite(tvsim_unit_tests unit)
+tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
+tvsim_test_suite(tvsim_e2e_tests e2e)
+add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin)
+add_subdirectory(fuzz)

@@ -1,0 +1,1 @@
+# libFuzzer targets (clang only); see tests/fuzz/README.md
