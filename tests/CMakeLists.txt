@@ -12,7 +12,8 @@ function(tvsim_test_suite name dir)
     TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     TVSIM_BINARY="$<TARGET_FILE:tvsim>"
-    TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>")
+    TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>"
+    TVSIM_WRONG_VERSION_PLUGIN="$<TARGET_FILE:tvsim_wrong_version_plugin>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
 endfunction()
 
@@ -20,9 +21,14 @@ endfunction()
 add_library(tvsim_example_plugin MODULE plugin/example_plugin.cc)
 target_include_directories(tvsim_example_plugin PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
 target_link_libraries(tvsim_example_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
+add_library(tvsim_wrong_version_plugin MODULE plugin/wrong_version_plugin.cc)
+target_include_directories(tvsim_wrong_version_plugin PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
+target_link_libraries(tvsim_wrong_version_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
 
 tvsim_test_suite(tvsim_unit_tests unit)
 tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
 tvsim_test_suite(tvsim_e2e_tests e2e)
-add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin)
+if(TARGET tvsim_e2e_tests)
+  add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin)
+endif()
 add_subdirectory(fuzz)

@@ -6,7 +6,10 @@ namespace tvsim {
 
 const std::map<std::string, AnalyticFactory>& analytic_models() {
   static const std::map<std::string, AnalyticFactory> models = {
-      // {"two_link", make_two_link_model},
+      {"two_link", make_two_link_model},
+      {"single_link", make_single_link_model},
+      {"rigid_body", make_rigid_body_model},
+      {"spacecraft_paper", make_spacecraft_paper_model},
   };
   return models;
 }

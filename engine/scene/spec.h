@@ -212,6 +212,7 @@ struct AnalyticSpec {
 
 struct SceneParam {
   std::string name, value;
+  std::string unit, doc;       // as declared (documentation only)
   SourceLoc loc;               // where it was declared
   bool overridden = false;     // set by --set on the command line
 };
@@ -219,6 +220,7 @@ struct SceneParam {
 struct SceneSpec {
   std::string file;                          // the top-level scene file
   std::vector<std::string> files;            // it and every included file, in load order
+  std::vector<std::string> file_hashes;      // hex SHA-256 of each file's bytes, same order
   std::string title, description;
   std::map<std::string, SceneParam> params;  // resolved ${name} values
   PhysicsSpec physics;

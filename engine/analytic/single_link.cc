@@ -1,0 +1,104 @@
+#include "engine/analytic/single_link.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/scene/spec.h"
+
+namespace tvsim {
+
+namespace {
+double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+
+double poly(const VecX& c, double t) {  // sum c_k t^k (Horner)
+  double s = 0.0;
+  for (Eigen::Index k = c.size() - 1; k >= 0; --k) s = s * t + c[k];
+  return s;
+}
+double poly_rate(const VecX& c, double t) {
+  double s = 0.0;
+  for (Eigen::Index k = c.size() - 1; k >= 1; --k) s = s * t + double(k) * c[k];
+  return s;
+}
+}  // namespace
+
+double SingleLinkParams::inertia(double t) const { return I0 + I1 * std::sin(w_I * t + I_phase) + poly(I_poly, t); }
+double SingleLinkParams::inertia_rate(double t) const {
+  return I1 * w_I * std::cos(w_I * t + I_phase) + poly_rate(I_poly, t);
+}
+double SingleLinkParams::disturbance(double t) const { return d0 * std::sin(w_d * t + d_phase) + poly(d_poly, t); }
+
+SingleLinkModel::SingleLinkModel(std::string name, SingleLinkParams p)
+    : name_(std::move(name)), p_(std::move(p)), x_(2) {
+  x_ << p_.q0, p_.qd0;
+}
+
+void SingleLinkModel::set_joint_torques(const VecX& tau) {
+  if (tau.size() != 1)
+    throw std::invalid_argument("plant '" + name_ + "': set_joint_torques expects 1 value, got " +
+                                std::to_string(tau.size()));
+  tau_ = tau[0];
+}
+
+// Seed 001, eq. (21) solved for qdd.
+void SingleLinkModel::derivative(double t, const VecX& x, VecX& dx) const {
+  const double I = p_.inertia(t), Id = p_.inertia_rate(t), d = p_.disturbance(t);
+  const double qd = x[1];
+  dx.resize(2);
+  dx[0] = qd;
+  dx[1] = (tau_ + d - Id * qd - p_.fc * sgn(qd) - p_.fv * qd) / I;
+}
+
+MassProperties SingleLinkModel::composite() const {
+  MassProperties m;  // the model knows the inertia about the joint axis only
+  m.inertia(2, 2) = p_.inertia(t_);
+  return m;
+}
+
+Vec3 SingleLinkModel::angular_momentum() const { return {0.0, 0.0, p_.inertia(t_) * x_[1]}; }
+
+bool SingleLinkModel::truth(std::string_view key, VecX& value) const {
+  const double qd = x_[1];
+  if (key == "I") value = VecX::Constant(1, p_.inertia(t_));
+  else if (key == "Idot") value = VecX::Constant(1, p_.inertia_rate(t_));
+  else if (key == "d") value = VecX::Constant(1, p_.disturbance(t_));
+  else if (key == "M") value = VecX::Constant(1, p_.inertia(t_));
+  else if (key == "bias")
+    value = VecX::Constant(1, p_.inertia_rate(t_) * qd + p_.fc * sgn(qd) + p_.fv * qd - p_.disturbance(t_));
+  else return false;
+  return true;
+}
+
+void SingleLinkModel::declare_channels(Channels& c) {
+  c.add(name_ + ".q1", "rad", [this] { return x_[0]; });
+  c.add(name_ + ".qd1", "rad/s", [this] { return x_[1]; });
+  c.add(name_ + ".tau1", "N m", [this] { return tau_; });
+  c.add(name_ + ".I", "kg m^2", [this] { return p_.inertia(t_); });
+  c.add(name_ + ".Idot", "kg m^2/s", [this] { return p_.inertia_rate(t_); });
+  c.add(name_ + ".d", "N m", [this] { return p_.disturbance(t_); });
+}
+
+std::unique_ptr<AnalyticModel> make_single_link_model(const AnalyticSpec& spec, const SceneSpec& scene) {
+  (void)scene;
+  const ParamMap& pm = spec.params;
+  SingleLinkParams p;
+  p.I0 = pm.positive("I0", p.I0);
+  p.I1 = pm.number("I1", p.I1);
+  p.w_I = pm.number("w_I", p.w_I);
+  p.I_phase = pm.number("I_phase", p.I_phase);
+  if (pm.has("I_poly")) p.I_poly = pm.vector("I_poly");
+  p.d0 = pm.number("d0", p.d0);
+  p.w_d = pm.number("w_d", p.w_d);
+  p.d_phase = pm.number("d_phase", p.d_phase);
+  if (pm.has("d_poly")) p.d_poly = pm.vector("d_poly");
+  p.fv = pm.non_negative("fv", p.fv);
+  p.fc = pm.non_negative("fc", p.fc);
+  p.q0 = pm.number("q0", p.q0);
+  p.qd0 = pm.number("qd0", p.qd0);
+  if (p.I_poly.size() == 0 && std::fabs(p.I1) >= p.I0)
+    pm.fail("I1", "|I1| must be below I0 so that I(t) = I0 + I1 sin(w_I t) stays positive");
+  pm.reject_unread();
+  return std::make_unique<SingleLinkModel>(spec.name, std::move(p));
+}
+
+}  // namespace tvsim

@@ -1,0 +1,172 @@
+// BulletPlant: one multibody tree of a scene on Bullet's btMultiBody (Featherstone), with
+// the Plant face controllers see. No Bullet header here: engine/sim includes this file.
+//
+// Frames. The scene describes every link in its own frame L (joint at L's origin, COM and
+// a full inertia tensor in L). Bullet wants each link's frame at its COM with principal
+// axes; the plant keeps for each link the rotation P (columns: principal axes in L, a
+// proper rotation) and translates: Bullet frame B = L * (com, P). Everything public here
+// speaks in the scene's frames.
+//
+// State vector y of the plant (what tvsim's integrators advance), in Bullet's frames:
+//   positions:  [base COM position (3, world), base attitude world_R_B as w,x,y,z (4)]
+//               when floating, then per link: revolute/prismatic q (1), spherical
+//               joint quaternion w,x,y,z (4, B_parent-zero to B), fixed none;
+//   rates:      [base COM velocity (3, world), base angular velocity (3, world)] when
+//               floating, then per link the joint rates (spherical: 3, relative angular
+//               velocity in the link's B axes);
+//   effectors:  each effector's own states, in the order they were added.
+// derivative(t, y, dy) is Bullet's articulated-body forward dynamics at (t, y) with the
+// held commands, the scene's loads at t, joint friction at the stage rates, gravity and
+// the effectors' loads applied freshly; quaternion rates are 1/2 w (x) q (world w, base)
+// and 1/2 q (x) w (local w, spherical joints).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.h"
+#include "engine/physics/effector.h"
+#include "engine/scene/spec.h"
+#include "tvsim/controller.h"
+#include "tvsim/plant.h"
+
+class btMultiBody;
+
+namespace tvsim {
+
+class BulletPlant final : public Plant, public EffectorHost {
+ public:
+  // Builds the btMultiBody (not yet in any dynamics world). Throws InputError at the
+  // offending element's line.
+  BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics);
+  ~BulletPlant() override;
+  BulletPlant(const BulletPlant&) = delete;
+  BulletPlant& operator=(const BulletPlant&) = delete;
+
+  // ------------------------------------------------------------------ Plant
+  const std::string& name() const override { return name_; }
+  double time() const override { return time_; }
+  int dof() const override { return int(actuated_.size()); }
+  VecX q() const override;
+  VecX qd() const override;
+  std::vector<std::string> joint_names() const override;
+  bool floating_base() const override { return floating_; }
+  Pose base_pose() const override;
+  Vec3 base_linear_velocity() const override;   // world [m/s], of the scene base origin
+  Vec3 base_angular_velocity() const override;  // body axes [rad/s]
+  void set_joint_torques(const VecX& tau) override;
+  void set_base_torque(const Vec3& torque_body) override;
+  // Applied at the base's centre of mass (a force through the COM: no moment).
+  void set_base_force(const Vec3& force_world) override;
+  Vec3 applied_base_torque() const override;
+  MassProperties composite() const override;
+  // Analytic rate of the kinematic part (links moving relative to the base, at the
+  // current rates) plus the effectors' mass changes of the last step divided by dt.
+  Mat3 composite_inertia_rate() const override;
+  Vec3 angular_momentum() const override;
+  // Keys: "energy" (kinetic + potential in gravity) [J], "kinetic", "potential",
+  // "linear_momentum" (3) [kg m/s], "mass_matrix" not provided.
+  bool truth(std::string_view key, VecX& value) const override;
+
+  // ------------------------------------------------------------------ EffectorHost
+  void set_link_mass_properties(int link, const MassProperties& mp) override;
+  MassProperties link_mass_properties(int link) const override;
+  void event(const std::string& message) override { events_.push_back(message); }
+
+  // ------------------------------------------------------------------ for the world
+  const MultibodySpec& spec() const { return spec_; }
+  int num_links() const { return int(links_.size()); }
+  int link_index(const std::string& link) const { return spec_.link_index(link); }
+  btMultiBody* multibody() { return mb_.get(); }
+
+  // Effectors add loads per stage; loads from the scene are added once at build.
+  void add_effector(std::unique_ptr<Effector> e);
+  const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
+  struct Load {
+    LoadSpec::Kind kind;
+    LoadSpec::Frame frame;
+    int link;          // -1 base
+    Vec3 point;        // scene link frame
+    TimeFunction f;
+  };
+  void add_load(const Load& load) { loads_.push_back(load); }
+
+  // State vector (see the header comment).
+  int state_size() const { return nq_ + nv_ + ne_; }
+  int position_size() const { return nq_; }
+  int velocity_size() const { return nv_; }
+  void get_state(double* y) const;
+  // Writes y into the btMultiBody (quaternions normalised), and the effectors' states.
+  void set_state(double t, const double* y);
+  void derivative(double t, const double* y, double* dy);
+  // Renormalise the quaternions of y in place (after an accepted step).
+  void normalize(double* y) const;
+
+  // Bullet's own stepping: loads and held commands for the step starting at time t.
+  void add_loads_for_bullet_step(double t);
+  // After a step of either kind: effectors' after_step, caches, time.
+  void finish_step(double t, double dt);
+
+  // Accelerations of the current state with the held commands (6 base + dofs when
+  // floating: base angular then linear, world axes; then joint accelerations), for tests.
+  VecX accelerations(double t);
+  // Joint accelerations of the actuated joints only.
+  VecX joint_accelerations(double t);
+  // Sets actuated joint positions and rates (others unchanged), for tests and resets.
+  void set_joint_state(const VecX& q, const VecX& qd);
+  void set_base_state(const Pose& world_T_base, const Vec3& v_origin_world, const Vec3& w_body);
+
+  void declare_channels(Channels& channels);
+  std::string check_finite() const;
+  void link_poses(std::vector<struct LinkPose>& out) const;
+  std::vector<std::string> take_events() { return std::move(events_); }
+
+  // Scene link frame of link (-1 base) in the world, at the current state.
+  Pose link_pose(int link) const;
+
+ private:
+  struct LinkData;
+  struct Kin;
+  class Stage;
+  void configure_link(int i);
+  void configure_base();
+  void update_kinematics(Kin& k) const;   // from the btMultiBody's current state
+  const Kin& kin() const;                 // cached kinematics of the current state
+  void apply_loads(double t, Kin* k);     // to the btMultiBody, world axes
+  MassProperties composite_of(const Kin& k) const;
+  Mat3 composite_rate_kinematic(const Kin& k) const;
+  void read_bullet_state(double* y) const;
+  void write_bullet_state(const double* y);
+
+  std::string name_;
+  MultibodySpec spec_;
+  Vec3 gravity_;
+  bool floating_ = false;
+  double time_ = 0.0;
+  std::unique_ptr<btMultiBody> mb_;
+  std::vector<LinkData> links_;
+  std::unique_ptr<LinkData> base_;
+  std::vector<int> actuated_;            // link index of each actuated 1-dof joint
+  int nq_ = 0, nv_ = 0, ne_ = 0;
+  std::vector<int> effector_offset_;     // into the effector part of y
+  std::vector<double> effector_state_;   // current effector states
+  VecX tau_cmd_;                          // held joint torques, per actuated joint
+  Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded
+  Vec3 base_torque_applied_ = Vec3::Zero();
+  Vec3 base_force_cmd_ = Vec3::Zero();   // world
+  std::vector<Load> loads_;
+  std::vector<std::unique_ptr<Effector>> effectors_;
+  std::vector<std::string> events_;
+  bool need_stage_kin_ = false;
+  std::unique_ptr<Kin> stage_kin_;       // scratch for stages
+  mutable std::unique_ptr<Kin> kin_;     // cache of the current state
+  mutable bool kin_valid_ = false;
+  Mat3 inertia_rate_effectors_ = Mat3::Zero();
+  // Scratch buffers of Bullet's forward dynamics (kept to avoid allocation per stage).
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
+};
+
+}  // namespace tvsim

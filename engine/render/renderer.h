@@ -1,0 +1,74 @@
+// A shaded OpenGL renderer for an OSMesa context: Blinn-Phong with one directional light
+// plus hemispheric ambient, shadow map with 3x3 PCF, multisample anti-aliasing, a checker
+// pattern on ground planes, unlit lines for trails and arrows; optional depth and
+// segmentation passes. Meshes are uploaded once; a frame is a list of (mesh, pose, colour).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/render/mesh.h"
+
+namespace tvsim {
+
+struct DrawItem {
+  int mesh = -1;                                      // id from Renderer::upload
+  Eigen::Matrix4f model = Eigen::Matrix4f::Identity();  // world_T_mesh
+  Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.0f};
+  bool vertex_colors = false;                         // use the mesh's own colours
+  bool checker = false;                               // ground plane pattern
+  bool casts_shadow = true;
+  bool lit = true;                                    // false: flat colour (overlay arrows)
+  Eigen::Vector3f seg_color = Eigen::Vector3f::Zero();  // segmentation colour [0, 1]
+};
+
+struct DrawLine {
+  std::vector<Eigen::Vector3f> points;  // world, drawn as a strip
+  Eigen::Vector4f color{1, 1, 0, 1};
+  float width = 2.0f;                   // [px]
+};
+
+struct ViewSpec {
+  Eigen::Vector3d eye{3, -3, 2}, target{0, 0, 0}, up{0, 0, 1};
+  double fovy = 0.785398163397448;  // [rad] vertical
+  int width = 640, height = 480;
+  Eigen::Vector4f background{0.12f, 0.13f, 0.16f, 1.0f};
+  int samples = 4;                  // MSAA samples (1 = off)
+  bool shadows = true;
+};
+
+struct FrameImages {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;        // top row first, 3 bytes a pixel
+  std::vector<std::uint16_t> depth_mm;  // distance along the view axis [mm], 0 = nothing; empty unless asked
+  std::vector<std::uint8_t> seg_rgb;    // segmentation colours, black = nothing; empty unless asked
+  bool all_background = false;          // every pixel has the background colour
+};
+
+// Pinhole camera matrices (OpenGL conventions): view = camera_T_world, proj with the
+// vertical field of view; pixel (u, v) from the top-left is u = w/2 + f x/(-z),
+// v = h/2 - f y/(-z) with f = (h/2)/tan(fovy/2).
+Eigen::Matrix4f look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
+Eigen::Matrix4f perspective(double fovy, double aspect, double near, double far);
+
+class Renderer {
+ public:
+  Renderer();  // needs a current GL context
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  int upload(const TriMesh& mesh);  // returns the mesh id
+  Eigen::AlignedBox3f mesh_bounds(int id) const;
+
+  void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawLine>& lines,
+              bool want_depth, bool want_segmentation, FrameImages& out);
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+}  // namespace tvsim

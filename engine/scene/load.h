@@ -1,0 +1,35 @@
+// The scene reader: XML scene files -> SceneSpec (plain data, every value with its file and
+// line). The format is documented in scenes/README.md. Every error is an InputError that
+// reads "file:line: error: <element>: what was expected", naming the included file when the
+// mistake is in one.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/scene/spec.h"
+
+namespace tvsim {
+
+struct LoadOptions {
+  std::map<std::string, std::string> overrides;  // --set name=value; each must name a declared <param>
+  // Include, mesh and plugin paths must resolve (after realpath) under one of these
+  // directories; empty = no restriction. The CLI passes the scene's directory, the
+  // repository's assets/ and every --allow-root.
+  std::vector<std::string> allowed_roots;
+};
+
+// Reads and validates a scene file and everything it includes.
+SceneSpec load_scene(const std::string& path, const LoadOptions& opt = {});
+
+// The same from text; includes are resolved relative to virtual_path's directory and
+// errors in the text name virtual_path. Never crashes on any input (used by the fuzzer).
+SceneSpec parse_scene_string(const std::string& xml, const std::string& virtual_path,
+                             const LoadOptions& opt = {});
+
+// Hex SHA-256 over the bytes of every file in load order and the --set overrides
+// (manifest.json's scene hash): equal hashes mean the same scene text and settings.
+std::string scene_hash(const SceneSpec& spec);
+
+}  // namespace tvsim

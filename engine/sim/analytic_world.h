@@ -1,0 +1,31 @@
+// A World around one analytic model, integrated with classical RK4 at the physics step.
+#pragma once
+
+#include <memory>
+
+#include "engine/analytic/model.h"
+#include "engine/sim/world.h"
+
+namespace tvsim {
+
+class AnalyticWorld : public World {
+ public:
+  explicit AnalyticWorld(std::unique_ptr<AnalyticModel> model) : model_(std::move(model)) {}
+  void step(double dt) override;
+  double time() const override { return t_; }
+  std::vector<Plant*> plants() override { return {model_.get()}; }
+  void declare_channels(Channels& channels) override { model_->declare_channels(channels); }
+  std::string check_finite() const override { return model_->check_finite(); }
+  void link_poses(std::vector<LinkPose>& out) const override;
+  std::string stepper_description() const override { return "rk4 on the analytic model '" + model_->name() + "'"; }
+  AnalyticModel& model() { return *model_; }
+
+ private:
+  std::unique_ptr<AnalyticModel> model_;
+  double t_ = 0.0;
+  long steps_ = 0;
+  double dt_ = 0.0;
+  double t0_ = 0.0;
+};
+
+}  // namespace tvsim

@@ -1,0 +1,30 @@
+// External controller plugins: shared libraries with one C entry point
+// (TVSIM_PLUGIN_ENTRY_SYMBOL) that registers controller factories.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/source.h"
+#include "tvsim/controller.h"
+
+namespace tvsim {
+
+// Keeps the libraries loaded for as long as it lives (controllers made from them must die first).
+class PluginLibraries {
+ public:
+  PluginLibraries() = default;
+  ~PluginLibraries();
+  PluginLibraries(const PluginLibraries&) = delete;
+  PluginLibraries& operator=(const PluginLibraries&) = delete;
+
+  // dlopen, find the entry point, check the API version, register. InputError at `where`
+  // for a missing file, a library without the entry point, or another API version.
+  void load(const std::string& path, const SourceLoc& where, ControllerRegistry& registry);
+
+ private:
+  std::vector<void*> handles_;
+};
+
+}  // namespace tvsim

@@ -1,0 +1,49 @@
+// The step-callback bus of one simulation. Subscribers run at a phase of the step, each at
+// its own period (a whole number of physics steps), in the order they subscribed; what
+// they write to the plant is held until their next call (zero-order hold). Nothing here is
+// global: two simulations in one process have two buses.
+//
+// One step k (time t_k = k dt):  PreStep subscribers due at k (controllers: read sensors,
+// write commands; then the log samples t_k) -> the world advances to t_{k+1} ->
+// PostStep subscribers due at k+1 (monitors, frames).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tvsim {
+
+enum class Phase { PreStep, PostStep };
+
+struct StepInfo {
+  long step = 0;   // k, the number of physics steps taken so far
+  double t = 0.0;  // [s] simulated time k * dt
+};
+
+class StepBus {
+ public:
+  using Callback = std::function<void(const StepInfo&)>;
+
+  explicit StepBus(double dt) : dt_(dt) {}
+
+  // period [s] must be a positive whole multiple of dt (0 means every step); else throws
+  // std::invalid_argument naming the subscriber.
+  void subscribe(const std::string& name, Phase phase, double period, Callback cb);
+  void run(Phase phase, long step, double t) const;
+
+  static long period_steps(double period, double dt);  // -1 when not a whole multiple
+  double dt() const { return dt_; }
+
+ private:
+  struct Sub {
+    std::string name;
+    Phase phase;
+    long every;
+    Callback cb;
+  };
+  double dt_;
+  std::vector<Sub> subs_;
+};
+
+}  // namespace tvsim

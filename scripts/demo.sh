@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The main job: set up, build tvsim, run the default scene (frames, log, plots, summary).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup-debian.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target tvsim
+scene=${1:-scenes/spacecraft_slosh.xml}
+out=${2:-runs/$(basename "$scene" .xml)}
+./build/tvsim run "$scene" --out "$out"
+echo "outputs in $out: log.csv summary.json manifest.json frames/ plots/"

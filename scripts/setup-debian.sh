@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs everything tvsim needs on Debian 12 (run as root, or with sudo available).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libbullet-dev libbullet-extras-dev libeigen3-dev libtinyxml2-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
+  ffmpeg clang libclang-rt-14-dev
+  libmujoco-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
