@@ -38,8 +38,8 @@ struct SineTrajectory {
 // (parameter `transient` [s], default 0.5): RMS and peak |e|, peak and RMS |tau|, and the
 // chattering index = total variation of tau per second, sum_k |tau_k - tau_{k-1}| / (t_N - t_0)
 // over the samples after the transient. Metric names: <ctl>.e<j>_rms [rad], <ctl>.e<j>_peak,
-// <ctl>.tau<j>_peak [N m], <ctl>.tau<j>_rms, <ctl>.tau<j>_chatter [N m/s] (j from 1, over
-// the selected joints).
+// <ctl>.tau<j>_peak [N m], <ctl>.tau<j>_rms, <ctl>.tau<j>_chatter [N m/s] (j = the plant's
+// joint number, for each selected joint).
 class TrackingStats {
  public:
   void configure(std::string ctl, const JointSelection& sel, double transient);

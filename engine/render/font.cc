@@ -1,5 +1,6 @@
 #include "engine/render/font.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <map>

@@ -1,0 +1,64 @@
+// Joint PD with feedforward ("pd"):
+//   tau = -Kp (q - q_d) - Kd (qd - qd_d) + inertia .* qdd_d + feedforward
+// per selected joint. Parameters: Kp [N m/rad], Kd [N m s/rad], inertia [kg m^2]
+// (acceleration feedforward, default 0), feedforward [N m] (constant, default 0), the
+// trajectory (offset, amplitude, frequency [Hz], phase), joints, transient [s].
+// Channels: <ctl>.e<j> [rad], <ctl>.tau<j> [N m]; metrics as in tracking.h.
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "controllers/basic/basic.h"
+#include "controllers/basic/tracking.h"
+
+namespace tvsim {
+
+namespace {
+
+class PdController : public Controller {
+ public:
+  void init(ControllerContext& ctx) override {
+    const ParamMap& pm = *ctx.params;
+    name_ = ctx.name;
+    sel_ = JointSelection::from_params(pm, ctx.plant->dof());
+    const int n = sel_.size();
+    kp_ = param_vector(pm, "Kp", n);
+    kd_ = param_vector(pm, "Kd", n, 0.0);
+    inertia_ = param_vector(pm, "inertia", n, 0.0);
+    ff_ = param_vector(pm, "feedforward", n, 0.0);
+    traj_ = SineTrajectory::from_params(pm, n);
+    stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
+    pm.reject_unread();
+    e_ = VecX::Zero(n), tau_ = VecX::Zero(n);
+    for (int j = 0; j < n; ++j) {
+      const int k = sel_.index[size_t(j)] + 1;
+      ctx.channels->add(fmt::format("{}.e{}", name_, k), "rad", [this, j] { return e_[j]; });
+      ctx.channels->add(fmt::format("{}.tau{}", name_, k), "N m", [this, j] { return tau_[j]; });
+    }
+  }
+
+  void update(double t, Plant& plant) override {
+    VecX qdes, qddes, qdddes;
+    traj_.eval(t, qdes, qddes, qdddes);
+    const VecX q = sel_.gather(plant.q()), qd = sel_.gather(plant.qd());
+    e_ = q - qdes;
+    tau_ = -kp_.cwiseProduct(e_) - kd_.cwiseProduct(qd - qddes) + inertia_.cwiseProduct(qdddes) + ff_;
+    plant.set_joint_torques(sel_.scatter(tau_));
+    stats_.add(t, e_, tau_);
+  }
+
+  void finish(Metrics& m) override { stats_.publish(m); }
+
+ private:
+  std::string name_;
+  JointSelection sel_;
+  VecX kp_, kd_, inertia_, ff_, e_, tau_;
+  SineTrajectory traj_;
+  TrackingStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_pd_controller() { return std::make_unique<PdController>(); }
+
+}  // namespace tvsim

@@ -1,0 +1,57 @@
+// Frames of a run: loads the scene's meshes, renders every camera offscreen (OSMesa) at
+// its period with overlays, writes PNG frames (plus depth and segmentation images when
+// asked) on a worker thread, and encodes video.mp4 with ffmpeg at the end.
+//
+// Layout of a run directory:
+//   frames/<camera>/000000.png        RGB, 8 bit
+//   frames/<camera>/depth_000000.png  16-bit grey: distance along the view axis [mm], 0 = nothing
+//   frames/<camera>/seg_000000.png    RGB segmentation colours (black = nothing), map in the summary
+//   video.mp4 (one camera asks) or video_<camera>.mp4 (several)
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/render/plot.h"
+#include "engine/scene/spec.h"
+#include "engine/sim/world.h"
+
+namespace tvsim {
+
+using ChannelLookup = std::function<bool(const std::string& name, double& value)>;  // current value of a log channel
+
+class FrameRecorder {
+ public:
+  // Loads every mesh of every visual now (errors: InputError at the visual's file:line),
+  // checks every camera's overlays (InputError at their lines), and creates the OSMesa
+  // context only if the scene has cameras. Creates out_dir/frames/<camera>/.
+  static std::unique_ptr<FrameRecorder> create(const SceneSpec& spec, const std::string& out_dir);
+  ~FrameRecorder();
+
+  bool active() const;             // any camera
+  double next_frame_time() const;  // [s] earliest time a camera wants a frame (infinity without cameras)
+  // Called after a physics step at simulated time t; renders every camera whose period is
+  // due (a camera's first frame is at t = 0 or the first call). An overlay channel that is
+  // not in the log: InputError at the overlay's line.
+  void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup);
+  // Waits for pending PNG writes, encodes videos where asked, returns
+  // {"gl": ..., "cameras": {name: {frames, fps, width, height, dir, video, blank_frames,
+  //  render_ms}}, "segmentation": {body: [r, g, b]}, "warnings": [...]}.
+  nlohmann::json finish();
+
+  const std::string& gl_description() const;  // GL version and renderer ("" without cameras)
+
+ private:
+  FrameRecorder();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The colour a body has in segmentation images (index in SceneSpec::bodies; statics use -1).
+void segmentation_color(int body_index, unsigned char rgb[3]);
+
+}  // namespace tvsim
