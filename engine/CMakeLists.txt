@@ -27,11 +27,13 @@ tvsim_module(tvsim_physics DIRS physics physics/effectors PUBLIC tvsim_core tvsi
 tvsim_module(tvsim_io DIRS io PUBLIC tvsim_core nlohmann_json::nlohmann_json)
 # sim: the run loop, the step-callback bus, plugin loading
 tvsim_module(tvsim_sim DIRS sim PUBLIC tvsim_core tvsim_io tvsim_physics tvsim_analytic tvsim_render ${CMAKE_DL_LIBS})
+# campaign: sweep files, worker processes, results tables, Slurm job arrays
+tvsim_module(tvsim_campaign DIRS campaign PUBLIC tvsim_core tvsim_scene tvsim_sim nlohmann_json::nlohmann_json PRIVATE tinyxml2::tinyxml2)
 
 add_subdirectory(render)
 
 add_library(tvsim_engine INTERFACE)
-target_link_libraries(tvsim_engine INTERFACE tvsim_scene tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic tvsim_core)
+target_link_libraries(tvsim_engine INTERFACE tvsim_campaign tvsim_scene tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic tvsim_core)
 add_library(tvsim::engine ALIAS tvsim_engine)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -28,6 +28,7 @@ target_link_libraries(tvsim_wrong_version_plugin PRIVATE Eigen3::Eigen tvsim_war
 tvsim_test_suite(tvsim_unit_tests unit)
 tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
 tvsim_test_suite(tvsim_e2e_tests e2e)
+tvsim_test_suite(tvsim_soak_tests soak)
 if(TARGET tvsim_e2e_tests)
   add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin)
 endif()

@@ -42,8 +42,10 @@ class AttitudeController : public Controller {
   struct Tracking {
     double t = 0.0;
     attitude::KinematicState k;
-    Vec3 xd, xd_dot, xd_ddot, xt, xt_dot, s, xr_dot, xr_ddot;
-    attitude::Mat36 Y;
+    Vec3 xd = Vec3::Zero(), xd_dot = Vec3::Zero(), xd_ddot = Vec3::Zero();
+    Vec3 xt = Vec3::Zero(), xt_dot = Vec3::Zero(), s = Vec3::Zero();
+    Vec3 xr_dot = Vec3::Zero(), xr_ddot = Vec3::Zero();
+    attitude::Mat36 Y = attitude::Mat36::Zero();
   };
   const Tracking& tracking() const { return tr_; }
   const attitude::Vec6& ahat() const { return ahat_; }

@@ -101,6 +101,8 @@ bool TwoLinkModel::truth(std::string_view key, VecX& value) const {
   } else if (key == "M") {
     const Eigen::Matrix2d M = two_link_mass(p_, q);
     value = Eigen::Map<const VecX>(M.data(), 4);
+  } else if (key == "friction") {
+    value = f;
   } else if (key == "Cqd") {
     value = two_link_coriolis(p_, q, qd) * qd;
   } else if (key == "bias") {

@@ -12,7 +12,7 @@
 // [N m] (0 0), u2 [N m] (0), q0 "q1 q2" [rad], qd0 [rad/s], resolver_counts (0 = exact
 // positions; N > 0 quantises q() to 2 pi / N, rates stay exact).
 // State x = (q1, q2, qd1, qd2). Truth keys: "link1.I" [kg m^2], "link1.d" [N m], "M"
-// (2x2, column-major), "Cqd" (C qd), "bias" (C qd + f - (0, u2)), so M qdd + bias = tau.
+// (2x2, column-major), "Cqd" (C qd), "friction" (f), "bias" (C qd + f - (0, u2)), so M qdd + bias = tau.
 // Energy E = 1/2 qd^T M qd [J]; dE/dt = qd^T (tau + (0, u2)) - qd^T f (M_dot - 2C skew).
 #pragma once
 

@@ -74,10 +74,12 @@ class BulletPlant final : public Plant, public EffectorHost {
   void set_link_mass_properties(int link, const MassProperties& mp) override;
   MassProperties link_mass_properties(int link) const override;
   void event(const std::string& message) override { events_.push_back(message); }
+  Momentum momentum() const override;
+  void restore_momentum(const Momentum& m) override;
 
   // ------------------------------------------------------------------ for the world
   const MultibodySpec& spec() const { return spec_; }
-  int num_links() const { return int(links_.size()); }
+  int num_links() const;
   int link_index(const std::string& link) const { return spec_.link_index(link); }
   btMultiBody* multibody() { return mb_.get(); }
 
@@ -106,8 +108,13 @@ class BulletPlant final : public Plant, public EffectorHost {
 
   // Bullet's own stepping: loads and held commands for the step starting at time t.
   void add_loads_for_bullet_step(double t);
+  // Bullet stepping: advance the effectors' states by explicit Euler with the rates of
+  // the loads added at the start of the step.
+  void euler_effector_states(double dt);
   // After a step of either kind: effectors' after_step, caches, time.
   void finish_step(double t, double dt);
+  // Bullet's frame of link (-1 base) in the scene link frame: (com, principal axes).
+  Pose bullet_frame_in_link(int link) const;
 
   // Accelerations of the current state with the held commands (6 base + dofs when
   // floating: base angular then linear, world axes; then joint accelerations), for tests.

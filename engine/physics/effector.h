@@ -21,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/types.h"
@@ -65,6 +66,14 @@ class EffectorHost {
   virtual void set_link_mass_properties(int link, const MassProperties& mp) = 0;
   virtual MassProperties link_mass_properties(int link) const = 0;
   virtual void event(const std::string& message) = 0;  // lands in the run's event log
+
+  // Momentum of the whole plant: system COM [m] world, linear momentum [kg m/s] and
+  // angular momentum about the COM [kg m^2/s], world axes. For mass moved inside the
+  // system (a pump between tanks): read it, change the mass properties, restore it
+  // (restore_momentum moves the base and changes its twist, joint rates kept).
+  struct Momentum { Vec3 com = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
+  virtual Momentum momentum() const { return {}; }
+  virtual void restore_momentum(const Momentum& m) { (void)m; }
 };
 
 class Effector {
@@ -95,6 +104,11 @@ class Effector {
     (void)channels; (void)state;
   }
   virtual std::string check_finite(const double* x) const { (void)x; return {}; }
+
+  // Ground truth a controller may ask for through Plant::truth (e.g. "sensor.imu.q").
+  virtual bool truth(std::string_view key, VecX& value) const { (void)key; (void)value; return false; }
+  // Summary metrics at the end of the run (also after a failure).
+  virtual void finish(Metrics& metrics) { (void)metrics; }
 };
 
 // Builds an effector for one <element>; `plant` is the body named by element.body.

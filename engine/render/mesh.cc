@@ -117,7 +117,8 @@ constexpr float kPi = std::numbers::pi_v<float>;
 void quad(TriMesh& m, const Eigen::Vector3f& c, const Eigen::Vector3f& u, const Eigen::Vector3f& v) {
   const auto b = static_cast<std::uint32_t>(m.positions.size());
   const Eigen::Vector3f n = u.cross(v).normalized();
-  for (const auto& p : {c - u - v, c + u - v, c + u + v, c - u + v}) {
+  const Eigen::Vector3f corners[4] = {c - u - v, c + u - v, c + u + v, c - u + v};
+  for (const auto& p : corners) {
     m.positions.push_back(p);
     m.normals.push_back(n);
   }

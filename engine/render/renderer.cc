@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -78,11 +79,13 @@ float shadow(float ndl) {
   vec3 p = vL.xyz / vL.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0 || p.z >= 1.0) return 1.0;
   float bias = uTexel * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
-  float s = 0.0;
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j)
-      s += texture(uShadowMap, vec3(p.xy + vec2(i, j) * uTexel, p.z - bias));
-  return s / 9.0;
+  // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
+  float z = p.z - bias;
+  float s = texture(uShadowMap, vec3(p.xy + vec2(-0.5, -0.5) * uTexel, z)) +
+            texture(uShadowMap, vec3(p.xy + vec2(0.5, -0.5) * uTexel, z)) +
+            texture(uShadowMap, vec3(p.xy + vec2(-0.5, 0.5) * uTexel, z)) +
+            texture(uShadowMap, vec3(p.xy + vec2(0.5, 0.5) * uTexel, z));
+  return 0.25 * s;
 }
 void main() {
   vec3 base = vC.rgb;
@@ -161,7 +164,8 @@ struct Target {
 struct Renderer::Impl {
   GLuint main_prog = 0, flat_prog = 0, depth_prog = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
-  int shadow_size = 2048;
+  int shadow_size = 1024;  // [px] the casters' bounding sphere fills it
+  std::vector<std::uint8_t> flip_buf;
   GLuint line_vao = 0, line_vbo = 0;
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
@@ -316,6 +320,18 @@ int Renderer::upload(const TriMesh& m) {
 
 Eigen::AlignedBox3f Renderer::mesh_bounds(int id) const { return impl_->meshes.at(std::size_t(id)).bounds; }
 
+namespace {
+// One read of the bound framebuffer, rows reordered top first (GL's rows start at the bottom).
+void read_rgb(Renderer::Impl& I, int w, int h, std::vector<std::uint8_t>& out) {
+  const std::size_t stride = std::size_t(w) * 3;
+  I.flip_buf.resize(stride * std::size_t(h));
+  out.resize(stride * std::size_t(h));
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, I.flip_buf.data());
+  for (int y = 0; y < h; ++y)
+    std::memcpy(out.data() + std::size_t(y) * stride, I.flip_buf.data() + std::size_t(h - 1 - y) * stride, stride);
+}
+}  // namespace
+
 void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawLine>& lines,
                       bool want_depth, bool want_seg, FrameImages& out) {
   Impl& I = *impl_;
@@ -414,8 +430,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   out.height = h;
   out.rgb.resize(std::size_t(w) * std::size_t(h) * 3);
   // GL's rows start at the bottom; read them straight into top-first order.
-  for (int y = 0; y < h; ++y)
-    glReadPixels(0, h - 1 - y, w, 1, GL_RGB, GL_UNSIGNED_BYTE, out.rgb.data() + std::size_t(y) * std::size_t(w) * 3);
+  read_rgb(I, w, h, out.rgb);
   {
     const std::uint8_t br = std::uint8_t(std::lround(std::clamp(view.background.x(), 0.0f, 1.0f) * 255));
     const std::uint8_t bg = std::uint8_t(std::lround(std::clamp(view.background.y(), 0.0f, 1.0f) * 255));
@@ -447,9 +462,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
     }
     if (want_seg) {
-      out.seg_rgb.resize(std::size_t(w) * std::size_t(h) * 3);
-      for (int y = 0; y < h; ++y)
-        glReadPixels(0, h - 1 - y, w, 1, GL_RGB, GL_UNSIGNED_BYTE, out.seg_rgb.data() + std::size_t(y) * std::size_t(w) * 3);
+      read_rgb(I, w, h, out.seg_rgb);
     }
     if (want_depth) {
       I.depth_buf.resize(std::size_t(w) * std::size_t(h));

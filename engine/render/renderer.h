@@ -1,5 +1,5 @@
 // A shaded OpenGL renderer for an OSMesa context: Blinn-Phong with one directional light
-// plus hemispheric ambient, shadow map with 3x3 PCF, multisample anti-aliasing, a checker
+// plus hemispheric ambient, shadow map with 4-tap bilinear PCF, multisample anti-aliasing, a checker
 // pattern on ground planes, unlit lines for trails and arrows; optional depth and
 // segmentation passes. Meshes are uploaded once; a frame is a list of (mesh, pose, colour).
 #pragma once
@@ -66,8 +66,9 @@ class Renderer {
   void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawLine>& lines,
               bool want_depth, bool want_segmentation, FrameImages& out);
 
+ struct Impl;
+
  private:
-  struct Impl;
   Impl* impl_;
 };
 

@@ -123,17 +123,11 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
                    [log](const StepInfo& s) { log->sample(s.t); });
     if (opt_.frames && !spec.cameras.empty()) {
       recorder_ = FrameRecorder::create(spec, opt_.out_dir);
-      FrameRecorder* rec = recorder_.get();
-      bus_.subscribe("frames", Phase::PostStep, 0.0, [this, rec](const StepInfo& s) {
-        if (s.t + 1e-9 * spec_.physics.dt < rec->next_frame_time()) return;
-        world_->link_poses(poses_);
-        rec->capture(s.t, poses_, [this](const std::string& name, double& v) {
-          const Channel* c = channels_.find(name);
-          if (!c) return false;
-          v = c->get();
-          return true;
-        });
+      // Frames at t = 0 (after the controllers' first call) and after every step that is due.
+      bus_.subscribe("frames", Phase::PreStep, 0.0, [this](const StepInfo& s) {
+        if (s.step == 0) capture_frames(s.t);
       });
+      bus_.subscribe("frames", Phase::PostStep, 0.0, [this](const StepInfo& s) { capture_frames(s.t); });
     }
     write_manifest();
   }
@@ -141,6 +135,17 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::capture_frames(double t) {
+  if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
+  world_->link_poses(poses_);
+  recorder_->capture(t, poses_, [this](const std::string& name, double& v) {
+    const Channel* c = channels_.find(name);
+    if (!c) return false;
+    v = c->get();
+    return true;
+  });
+}
 
 Controller* Simulation::controller(const std::string& name) {
   for (auto& s : controllers_) if (s.name == name) return s.ctl.get();
@@ -235,6 +240,11 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
     } catch (const std::exception& e) {
       events_.push_back(fmt::format("controller '{}' failed to finish: {}", s.name, e.what()));
     }
+  }
+  try {
+    world_->finish(m);
+  } catch (const std::exception& e) {
+    events_.push_back(fmt::format("world failed to finish: {}", e.what()));
   }
   nlohmann::json j;
   j["status"] = status_name(r.status);

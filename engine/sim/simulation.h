@@ -65,6 +65,7 @@ class Simulation {
 
  private:
   void write_manifest() const;
+  void capture_frames(double t);
   nlohmann::json make_summary(const RunResult& r);
   void progress(long k, long n, bool final);
 

@@ -49,6 +49,9 @@ class World {
   // Messages the world wants in the log of events (a tank ran dry at t = ...).
   virtual std::vector<std::string> take_events() { return {}; }
 
+  // Summary metrics of the physics (effectors' fits and totals), at the end of the run.
+  virtual void finish(Metrics& metrics) { (void)metrics; }
+
   // One-line description of the stepping used, for the manifest ("rk4 over Bullet ...").
   virtual std::string stepper_description() const = 0;
 };

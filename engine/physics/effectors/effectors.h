@@ -2,7 +2,21 @@
 #pragma once
 
 #include "engine/physics/effector.h"
+#include "engine/scene/spec.h"
 
 namespace tvsim {
+
+// Spacecraft (fuel_tank.cc, thruster.cc, pump.cc, sensor.cc).
+std::unique_ptr<Effector> make_fuel_tank(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_thruster(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_thruster_couples(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_torque_actuator(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+
+// The scene with the links that effectors declare (each <slosh> child of a <tank> becomes
+// a link "<tank>_<slosh>" of the tank's body). Called by the Bullet world before it builds
+// the plants.
+SceneSpec expand_slosh_links(const SceneSpec& spec);
 
 }  // namespace tvsim

@@ -7,7 +7,12 @@ namespace tvsim {
 
 const std::map<std::string, EffectorFactory>& effector_registry() {
   static const std::map<std::string, EffectorFactory> kinds = {
-      // {"tank", make_fuel_tank},
+      {"tank", make_fuel_tank},
+      {"thruster", make_thruster},
+      {"thruster_couples", make_thruster_couples},
+      {"torque_actuator", make_torque_actuator},
+      {"pump", make_pump},
+      {"sensor", make_sensor},
   };
   return kinds;
 }

@@ -1,0 +1,287 @@
+#include "controllers/attitude/attitude_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "engine/core/attitude.h"
+
+namespace tvsim {
+
+namespace att = tvsim::attitude;
+
+namespace {
+
+// n x n gain: 1 number (scalar times I), n numbers (diagonal) or n^2 (row-major, symmetric).
+// Must be positive definite (or semi-definite when allow_zero).
+MatX read_gain(const ParamMap& p, const std::string& name, int n, double fallback, bool allow_zero) {
+  MatX G = fallback * MatX::Identity(n, n);
+  if (p.has(name)) {
+    const VecX v = p.vector(name);
+    if (v.size() == 1) {
+      G = v[0] * MatX::Identity(n, n);
+    } else if (v.size() == n) {
+      G = v.asDiagonal();
+    } else if (v.size() == n * n) {
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) G(r, c) = v[n * r + c];
+      if ((G - G.transpose()).cwiseAbs().maxCoeff() > 1e-12 * G.cwiseAbs().maxCoeff())
+        p.fail(name, "a full gain matrix must be symmetric");
+    } else {
+      p.fail(name, fmt::format("expected 1 (scalar), {} (diagonal) or {} (row-major) numbers, got {}", n, n * n,
+                               v.size()));
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<MatX> es(G);
+  const double lo = es.eigenvalues().minCoeff();
+  if (allow_zero ? lo < 0.0 : !(lo > 0.0))
+    p.fail(name, allow_zero ? "the gain must be positive semi-definite" : "the gain must be positive definite");
+  return G;
+}
+
+Mat3 truth_mat3(const VecX& v) {
+  Mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = v[3 * r + c];
+  return m;
+}
+
+// Final inertia H if the plant knows it, else the current composite inertia.
+Mat3 reference_inertia(const Plant& plant) {
+  VecX v;
+  if (plant.truth("H", v) && v.size() == 9) return truth_mat3(v);
+  return plant.composite().inertia;
+}
+
+const char* kAxis[3] = {"x", "y", "z"};
+const char* kParam[6] = {"H11", "H12", "H13", "H22", "H23", "H33"};
+
+}  // namespace
+
+double sac_kappa(double sigma, double s_squared, double phi) {
+  if (!(s_squared > 0.0)) return 0.0;
+  if (phi <= 0.0) return sigma > 0.0 ? sigma / s_squared : 0.0;  // sigma (1 + sign sigma) / (2 s^T s)
+  const double sat = std::clamp(sigma / phi, -1.0, 1.0);
+  return sigma * (1.0 + sat) / (2.0 * s_squared);
+}
+
+void AttitudeController::init(ControllerContext& ctx) {
+  name_ = ctx.name;
+  const ParamMap& p = *ctx.params;
+  Lambda_ = read_gain(p, "Lambda", 3, 1.0, false);
+  P_ = read_gain(p, "P", 3, 10.0, false);
+  Gamma_ = read_gain(p, "Gamma", 6, 1.0, false);
+  ahat0_ = p.vector("ahat0", VecX(VecX::Zero(6)));
+  const std::string law = p.string("law", "sign");
+  if (law == "sign") law_ = Law::Sign;
+  else if (law == "sat") law_ = Law::Sat;
+  else p.fail("law", fmt::format("expected sign or sat, got '{}'", law));
+  phi_ = p.positive("phi", 1e-2);
+  const std::string rep = p.string("representation", "gibbs");
+  if (rep == "gibbs") rep_ = att::Representation::Gibbs;
+  else if (rep == "mrp") rep_ = att::Representation::Mrp;
+  else p.fail("representation", fmt::format("expected gibbs or mrp, got '{}'", rep));
+  transient_ = p.non_negative("transient", 10.0);
+  const std::string hd = p.string("hdot", "auto");
+  if (hd == "auto") hdot_ = HdotMode::Auto;
+  else if (hd == "true") hdot_ = HdotMode::On;
+  else if (hd == "false") hdot_ = HdotMode::Off;
+  else p.fail("hdot", fmt::format("expected auto, true or false, got '{}'", hd));
+  xd_ = DesiredAttitude::from_params(p);
+  p.reject_unread();
+
+  if (ctx.plant) a_true_ = att::inertia_to_params(reference_inertia(*ctx.plant));
+
+  if (ctx.channels) {
+    Channels& ch = *ctx.channels;
+    const std::string& n = name_;
+    for (int i = 0; i < 3; ++i) {
+      ch.add(n + ".err." + kAxis[i], "rad", [this, i] { return err_[i]; });
+      ch.add(n + ".xt." + kAxis[i], "1", [this, i] { return tr_.xt[i]; });
+      ch.add(n + ".rate_err." + kAxis[i], "rad/s", [this, i] { return rate_err_[i]; });
+      ch.add(n + ".s." + kAxis[i], "1/s", [this, i] { return tr_.s[i]; });
+      ch.add(n + ".tau." + kAxis[i], "N m", [this, i] { return tau_[i]; });
+    }
+    ch.add(n + ".err", "rad", [this] { return err_.norm(); });
+    ch.add(n + ".V", "J", [this] { return V_; });
+    if (adaptive()) {
+      for (int j = 0; j < 6; ++j) {
+        ch.add(n + ".ahat." + kParam[j], "kg m^2", [this, j] { return ahat_[j]; });
+        ch.add(n + ".aerr." + kParam[j], "kg m^2", [this, j] { return ahat_[j] - a_true_[j]; });
+      }
+    }
+    declare_law_channels(ch);
+  }
+  reset();
+}
+
+void AttitudeController::reset() {
+  ahat_ = ahat0_;
+  ahat_rate_.setZero();
+  have_prev_ = false;
+  t_prev_ = 0.0;
+  tr_ = Tracking{};
+  err_ = rate_err_ = tau_ = tau_prev_ = Vec3::Zero();
+  V_ = kappa_ = sigma_ = 0.0;
+  err_sq_sum_ = err_peak_ = tau_sq_sum_ = tau_peak_ = tau_tv_ = 0.0;
+  n_after_ = n_all_ = 0;
+  t_first_ = t_last_ = t_last_above_ = 0.0;
+  kappa_peak_ = 0.0;
+}
+
+void AttitudeController::update(double t, Plant& plant) {
+  const Quat q = plant.base_pose().q.normalized();
+  const Vec3 w = plant.base_angular_velocity();
+
+  Tracking& tr = tr_;
+  tr.t = t;
+  tr.xd = xd_.value(t);
+  tr.xd_dot = xd_.rate(t);
+  tr.xd_ddot = xd_.accel(t);
+  tr.k = att::kinematic_state(rep_, att::params_from_quat(rep_, q, tr.xd), w);
+  tr.xt = tr.k.x - tr.xd;
+  tr.xt_dot = tr.k.xdot - tr.xd_dot;
+  tr.s = tr.xt_dot + Lambda_ * tr.xt;
+  tr.xr_dot = tr.xd_dot - Lambda_ * tr.xt;
+  tr.xr_ddot = tr.xd_ddot - Lambda_ * tr.xt_dot;
+  tr.Y = att::attitude_regressor(tr.k, tr.xr_dot, tr.xr_ddot);
+
+  // Adaptation, seed 000 eq. (15): explicit Euler over the held interval with the rate
+  // computed at the previous update.
+  if (adaptive() && have_prev_) ahat_ += (t - t_prev_) * ahat_rate_;
+  const Mat3 H_ref = reference_inertia(plant);
+  a_true_ = att::inertia_to_params(H_ref);
+
+  tau_ = control(tr, plant);
+  plant.set_base_torque(tau_);
+  if (adaptive()) ahat_rate_ = -Gamma_ * tr.Y.transpose() * tr.s;
+
+  // Errors for logs and metrics: rotation vector of body relative to desired [rad], and
+  // the angular velocity error in body axes [rad/s].
+  const Quat qd = att::quat_from_params(rep_, tr.xd);
+  const Quat dq = qd.conjugate() * q;
+  err_ = att::rotvec_from_quat(dq);
+  const Vec3 wd = att::kinematics_inverse(rep_, tr.xd) * tr.xd_dot;
+  rate_err_ = w - dq.conjugate() * wd;
+
+  // Lyapunov function, seed 000 eq. (10): V = 1/2 s^T H* s + 1/2 at^T Gamma^-1 at.
+  V_ = 0.5 * tr.s.dot(att::h_star(tr.k, H_ref) * tr.s);
+  if (adaptive()) {
+    const att::Vec6 at = ahat_ - a_true_;
+    V_ += 0.5 * at.dot(Gamma_.llt().solve(at));
+  }
+
+  // Metrics.
+  const double e = err_.norm();
+  if (n_all_ == 0) t_first_ = t;
+  t_last_ = t;
+  if (e > 1e-4) t_last_above_ = t;
+  if (t >= transient_) {
+    err_sq_sum_ += e * e;
+    err_peak_ = std::max(err_peak_, e);
+    ++n_after_;
+  }
+  tau_sq_sum_ += tau_.squaredNorm();
+  tau_peak_ = std::max(tau_peak_, tau_.cwiseAbs().maxCoeff());
+  if (n_all_ > 0) tau_tv_ += (tau_ - tau_prev_).cwiseAbs().sum();
+  tau_prev_ = tau_;
+  kappa_peak_ = std::max(kappa_peak_, kappa_);
+  ++n_all_;
+  have_prev_ = true;
+  t_prev_ = t;
+}
+
+void AttitudeController::finish(Metrics& m) {
+  const std::string n = name_ + ".";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.set(n + "transient", transient_, "s");
+  m.set(n + "err_rms", n_after_ ? std::sqrt(err_sq_sum_ / double(n_after_)) : nan, "rad");
+  m.set(n + "err_peak", n_after_ ? err_peak_ : nan, "rad");
+  m.set(n + "err_final", err_.norm(), "rad");
+  m.set(n + "t_err_below_1e-4", t_last_above_, "s");
+  m.set(n + "tau_rms", n_all_ ? std::sqrt(tau_sq_sum_ / double(n_all_)) : nan, "N m");
+  m.set(n + "tau_peak", tau_peak_, "N m");
+  const double span = t_last_ - t_first_;
+  m.set(n + "tau_tv_rate", span > 0.0 ? tau_tv_ / span : nan, "N m/s");
+  if (adaptive()) {
+    const double aerr = (ahat_ - a_true_).norm();
+    m.set(n + "aerr_final", aerr, "kg m^2");
+    m.set(n + "aerr_final_rel", aerr / a_true_.norm(), "1");
+  }
+  m.set(n + "V_final", V_, "J");
+  m.set(n + "kappa_peak", kappa_peak_, "N m s");
+}
+
+// ---------------------------------------------------------------- the laws
+
+namespace {
+
+// SAC (switching gain) and Slotine-Li (constant gain): same regressor and adaptation.
+class AdaptiveAttitude : public AttitudeController {
+ public:
+  explicit AdaptiveAttitude(bool switching) : switching_(switching) {}
+
+ protected:
+  bool adaptive() const override { return true; }
+
+  void declare_law_channels(Channels& ch) override {
+    ch.add(name_ + ".sigma", "W", [this] { return sigma_; });
+    if (switching_) ch.add(name_ + ".kappa", "N m s", [this] { return kappa_; });
+  }
+
+  Vec3 control(const Tracking& tr, Plant& plant) override {
+    (void)plant;
+    const Vec3 Ya = tr.Y * ahat_;
+    sigma_ = tr.s.dot(Ya);
+    Vec3 F1 = Ya - P_ * tr.s;
+    if (switching_) {
+      // seed 000 eqs. (29)-(30): kD = P + kappa I
+      kappa_ = sac_kappa(sigma_, tr.s.squaredNorm(), law_ == Law::Sat ? phi_ : 0.0);
+      F1 -= kappa_ * tr.s;
+    }
+    return tr.k.J.transpose() * F1;
+  }
+
+ private:
+  bool switching_;
+};
+
+class PdAttitude : public AttitudeController {
+ protected:
+  Vec3 control(const Tracking& tr, Plant& plant) override {
+    (void)plant;
+    return tr.k.J.transpose() * (-P_ * tr.s);
+  }
+};
+
+// Oracle: the true H1(t) (plant.truth("H1"), else the composite inertia) in the regressor.
+class ComputedTorqueAttitude : public AttitudeController {
+ protected:
+  Vec3 control(const Tracking& tr, Plant& plant) override {
+    VecX v;
+    const Mat3 H1 = plant.truth("H1", v) && v.size() == 9 ? truth_mat3(v) : plant.composite().inertia;
+    const Mat3 H1dot = plant.truth("H1dot", v) && v.size() == 9 ? truth_mat3(v) : plant.composite_inertia_rate();
+    bool with_hdot = true;  // a physical plant has d(H w)/dt = tau
+    if (hdot_ == HdotMode::Off) with_hdot = false;
+    else if (hdot_ == HdotMode::Auto && plant.truth("hdot_term", v) && v.size() == 1) with_hdot = v[0] != 0.0;
+    const Vec3 F1 = tr.Y * att::inertia_to_params(H1) - P_ * tr.s;
+    Vec3 tau = tr.k.J.transpose() * F1;
+    if (with_hdot) tau += H1dot * tr.k.w;
+    return tau;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_sac_controller() { return std::make_unique<AdaptiveAttitude>(true); }
+std::unique_ptr<Controller> make_adaptive_slotine_li_controller() { return std::make_unique<AdaptiveAttitude>(false); }
+std::unique_ptr<Controller> make_pd_attitude_controller() { return std::make_unique<PdAttitude>(); }
+std::unique_ptr<Controller> make_computed_torque_attitude_controller() {
+  return std::make_unique<ComputedTorqueAttitude>();
+}
+
+}  // namespace tvsim

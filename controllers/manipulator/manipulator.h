@@ -1,0 +1,14 @@
+// Factories of the manipulator controllers (registered in controllers/manipulator/register.cc).
+#pragma once
+
+#include <memory>
+
+#include "tvsim/controller.h"
+
+namespace tvsim {
+
+std::unique_ptr<Controller> make_taylor_adaptive_controller();   // "taylor_adaptive", taylor_adaptive.cc
+std::unique_ptr<Controller> make_robust_switching_controller();  // "robust_switching", robust_switching.cc
+std::unique_ptr<Controller> make_computed_torque_controller();   // "computed_torque", computed_torque.cc
+
+}  // namespace tvsim

@@ -1,0 +1,192 @@
+#include "controllers/manipulator/taylor_adaptive.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "controllers/manipulator/manipulator.h"
+
+namespace tvsim {
+
+namespace {
+
+double factorial(int k) {
+  double f = 1.0;
+  for (int i = 2; i <= k; ++i) f *= double(i);
+  return f;
+}
+
+// A projection box from <prefix>_rho / <prefix>_sigma, or none when sigma is absent.
+SmoothProjection read_box(const ParamMap& pm, const std::string& prefix, int size, double q, double eps) {
+  if (!pm.has(prefix + "_sigma")) {
+    if (pm.has(prefix + "_rho")) pm.fail(prefix + "_rho", "needs " + prefix + "_sigma as well");
+    return {};
+  }
+  VecX sigma = param_vector(pm, prefix + "_sigma", size);
+  for (Eigen::Index k = 0; k < sigma.size(); ++k)
+    if (!(sigma[k] > 0.0)) pm.fail(prefix + "_sigma", "expected half-widths > 0");
+  return SmoothProjection(param_vector(pm, prefix + "_rho", size, 0.0), sigma, q, eps);
+}
+
+}  // namespace
+
+void TaylorAdaptiveController::init(ControllerContext& ctx) {
+  const ParamMap& pm = *ctx.params;
+  name_ = ctx.name;
+  std::shared_ptr<const RegressorModel> model = make_regressor_model(pm);
+  sel_ = JointSelection::from_params(pm, ctx.plant->dof());
+  const int n = sel_.size(), m = model->num_params();
+  if (n != model->dof())
+    pm.fail(pm.has("joints") ? "joints" : "model",
+            fmt::format("model '{}' describes {} joint(s) but the controller drives {}", pm.string("model"),
+                        model->dof(), n));
+  traj_ = SineTrajectory::from_params(pm, n);
+
+  TaylorSettings s;
+  s.p = int(pm.integer("p", 2));
+  s.r = int(pm.integer("r", 2));
+  if (s.p < 1 || s.p > 8) pm.fail("p", "expected 1 to 8 polynomial terms");
+  if (s.r < 0 || s.r > 8) pm.fail("r", "expected 0 to 8 polynomial terms");
+  s.T = pm.positive("T", 0.002);
+  s.Kv = param_vector(pm, "Kv", n);
+  s.Lambda = param_vector(pm, "Lambda", n);
+  for (Eigen::Index a = 0; a < n; ++a) {
+    if (!(s.Kv[a] > 0.0)) pm.fail("Kv", "expected gains > 0");
+    if (!(s.Lambda[a] > 0.0)) pm.fail("Lambda", "expected gains > 0");
+  }
+  VecX gamma = pm.has("gamma") ? param_vector(pm, "gamma", s.p) : VecX::Ones(s.p);
+  VecX gamma_d = s.r == 0 ? VecX() : (pm.has("gamma_d") ? param_vector(pm, "gamma_d", s.r) : VecX::Ones(s.r));
+  const double pq = pm.number("proj_q", 4.0), peps = pm.number("proj_eps", 0.1);
+  if (!(pq >= 2.0)) pm.fail("proj_q", "expected q >= 2");
+  if (!(peps > 0.0 && peps < 1.0)) pm.fail("proj_eps", "expected 0 < eps < 1");
+
+  theta0_ = VecX::Zero(s.p * m + s.r * n);
+  for (int i = 0; i < s.p; ++i) {
+    const std::string key = fmt::format("khat{}", i);
+    s.gamma_k.push_back(param_vector(pm, key + "_gamma", m, gamma[i]));
+    s.proj_k.push_back(read_box(pm, key, m, pq, peps));
+    theta0_.segment(Eigen::Index(i) * m, m) =
+        param_vector(pm, key, m, 0.0) + (pm.has(key) || !s.proj_k.back().bounded() ? VecX::Zero(m) : s.proj_k.back().rho());
+  }
+  for (int j = 0; j < s.r; ++j) {
+    const std::string key = fmt::format("lhat{}", j);
+    s.gamma_l.push_back(param_vector(pm, key + "_gamma", n, gamma_d[j]));
+    s.proj_l.push_back(read_box(pm, key, n, pq, peps));
+    theta0_.segment(Eigen::Index(s.p) * m + Eigen::Index(j) * n, n) =
+        param_vector(pm, key, n, 0.0) + (pm.has(key) || !s.proj_l.back().bounded() ? VecX::Zero(n) : s.proj_l.back().rho());
+  }
+  for (const auto& g : s.gamma_k)
+    if ((g.array() <= 0.0).any()) pm.fail("gamma", "expected adaptation gains > 0");
+  for (const auto& g : s.gamma_l)
+    if ((g.array() <= 0.0).any()) pm.fail("gamma_d", "expected adaptation gains > 0");
+
+  const bool from_bounds = pm.has("cp") || pm.has("cd");
+  if (from_bounds && (pm.has("K1") || pm.has("K2") || pm.has("K3")))
+    pm.fail(pm.has("cp") ? "cp" : "cd", "give either cp/cd or K1/K2/K3, not both");
+  if (from_bounds) {
+    const double cp = pm.non_negative("cp", 0.0), cd = pm.non_negative("cd", 0.0);
+    s.K1 = cp * std::pow(s.T, s.p) / factorial(s.p);
+    s.K2 = cp * std::pow(s.T, s.p - 1) / factorial(s.p - 1);
+    s.K3 = VecX::Constant(n, cd * std::pow(s.T, s.r) / factorial(s.r));
+  } else {
+    s.K1 = pm.non_negative("K1", 0.0);
+    s.K2 = pm.non_negative("K2", 0.0);
+    s.K3 = param_vector(pm, "K3", n, 0.0);
+    if ((s.K3.array() < 0.0).any()) pm.fail("K3", "expected bounds >= 0");
+  }
+  const std::string sw = pm.string("switch", "sgn");
+  if (sw == "sgn") {
+    s.sw = SwitchKind::Sgn;
+  } else if (sw == "sat") {
+    s.sw = SwitchKind::Sat;
+    s.boundary = pm.positive("boundary");
+  } else {
+    pm.fail("switch", fmt::format("expected 'sgn' or 'sat', got '{}'", sw));
+  }
+  stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
+  pm.reject_unread();
+
+  h_ = ctx.period > 0.0 ? ctx.period : ctx.dt;
+  law_ = std::make_unique<TaylorAdaptiveLaw>(model, std::move(s));
+  reset();
+
+  // Channels
+  Channels& c = *ctx.channels;
+  for (int a = 0; a < n; ++a) {
+    const int k = sel_.index[size_t(a)] + 1;
+    c.add(fmt::format("{}.e{}", name_, k), "rad", [this, a] { return last_.e.size() ? last_.e[a] : 0.0; });
+    c.add(fmt::format("{}.ev{}", name_, k), "rad/s", [this, a] { return last_.ev.size() ? last_.ev[a] : 0.0; });
+    c.add(fmt::format("{}.tau{}", name_, k), "N m", [this, a] { return last_.tau.size() ? last_.tau[a] : 0.0; });
+    const std::string suffix = n > 1 ? std::to_string(k) : std::string();
+    c.add(fmt::format("{}.U{}", name_, suffix), "N m", [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
+    c.add(fmt::format("{}.dhat{}", name_, suffix), "N m", [this, a] { return d_now_[a]; });
+  }
+  const auto names = law_->model().param_names();
+  for (int k = 0; k < m; ++k) {
+    c.add(fmt::format("{}.{}", name_, names[size_t(k)]), "", [this, k] { return phi_now_[k]; });
+    c.add(fmt::format("{}.{}_rate", name_, names[size_t(k)]), "1/s", [this, k] { return phi_rate_now_[k]; });
+  }
+  for (int i = 0; i < law_->settings().p; ++i)
+    for (int k = 0; k < m; ++k)
+      c.add(fmt::format("{}.khat{}_{}", name_, i, k), "", [this, i, k] { return theta_[law_->k_offset(i) + k]; });
+  for (int j = 0; j < law_->settings().r; ++j)
+    for (int a = 0; a < n; ++a)
+      c.add(fmt::format("{}.lhat{}_{}", name_, j, a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
+}
+
+void TaylorAdaptiveController::reset() {
+  theta_ = theta0_;
+  law_->contain(theta_);
+  started_ = false;
+  resets_ = 0;
+  reset_jump_max_ = 0.0;
+  U_peak_ = 0.0;
+  phi_now_ = law_->phi_hat(0.0, theta_);
+  phi_rate_now_ = law_->phi_rate_hat(0.0, theta_);
+  d_now_ = law_->d_hat(0.0, theta_);
+}
+
+void TaylorAdaptiveController::update(double t, Plant& plant) {
+  const double T = law_->settings().T;
+  if (!started_) {
+    started_ = true;
+    t0_ = t;
+  }
+  // Re-base when t has reached the end of the interval (1e-9 T absorbs round-off in t).
+  const long shifts = long(std::floor((t - t0_) / T + 1e-9));
+  if (shifts >= 1) {
+    const double shift = double(shifts) * T;
+    const VecX phi_before = law_->phi_hat(t - t0_, theta_), d_before = law_->d_hat(t - t0_, theta_);
+    law_->rebase(theta_, shift);
+    t0_ += shift;
+    const VecX phi_after = law_->phi_hat(t - t0_, theta_), d_after = law_->d_hat(t - t0_, theta_);
+    double jump = (phi_after - phi_before).cwiseAbs().maxCoeff();
+    if (d_after.size()) jump = std::max(jump, (d_after - d_before).cwiseAbs().maxCoeff());
+    reset_jump_max_ = std::max(reset_jump_max_, jump);
+    resets_ += shifts;
+  }
+  const double s = t - t0_;
+  VecX q_des, qd_des, qdd_des;
+  traj_.eval(t, q_des, qd_des, qdd_des);
+  law_->eval(s, sel_.gather(plant.q()), sel_.gather(plant.qd()), q_des, qd_des, qdd_des, theta_, last_);
+  plant.set_joint_torques(sel_.scatter(last_.tau));
+  phi_now_ = law_->phi_hat(s, theta_);
+  phi_rate_now_ = law_->phi_rate_hat(s, theta_);
+  d_now_ = law_->d_hat(s, theta_);
+  U_peak_ = std::max(U_peak_, last_.U.maxCoeff());
+  stats_.add(t, last_.e, last_.tau);
+  // Estimates for the next call: one Euler step of the adaptation laws.
+  theta_ += h_ * last_.theta_dot;
+  law_->contain(theta_);
+}
+
+void TaylorAdaptiveController::finish(Metrics& m) {
+  stats_.publish(m);
+  m.set(name_ + ".U_peak", U_peak_, "N m");
+  m.set(name_ + ".resets", double(resets_), "");
+  m.set(name_ + ".reset_jump_max", reset_jump_max_, "");
+}
+
+std::unique_ptr<Controller> make_taylor_adaptive_controller() { return std::make_unique<TaylorAdaptiveController>(); }
+
+}  // namespace tvsim

@@ -1,0 +1,75 @@
+// "taylor_adaptive": the sampled controller around TaylorAdaptiveLaw (taylor_law.h).
+//
+// At each call (period h, zero-order hold): when t has passed the end of the current
+// interval the estimates are re-based (taylor_law.h: exact Taylor shift, so the estimated
+// functions are continuous); the torque is computed from the estimates at t; the estimates
+// then advance by one explicit Euler step of length h and are kept inside their projection
+// sets (SmoothProjection::contain). The first interval starts at the first call.
+//
+// Parameters (vectors take one number for all entries, or one per entry):
+//   model            regressor model name (regressor.h), plus that model's own parameters
+//                    (single_link: fv, fc, friction_sign; two_link_payload: fv, fc)
+//   joints           plant joints driven (1-based), default all; must match the model's dof
+//   offset, amplitude, frequency [Hz], phase   desired trajectory per joint (tracking.h)
+//   p, r             polynomial terms of phi and d (defaults 2, 2)
+//   T [s]            interval (0.002)
+//   Kv [N m s/rad], Lambda [1/s]                 (n)
+//   gamma            p numbers: adaptation gain of each khat_i (all m entries), or
+//   khat<i>_gamma    m numbers for one order
+//   gamma_d          r numbers, or lhat<j>_gamma n numbers
+//   khat<i>, lhat<j> initial estimates (default 0; khat<i>_rho when a box is given)
+//   khat<i>_rho, khat<i>_sigma, lhat<j>_rho, lhat<j>_sigma   projection boxes (none = free)
+//   proj_q (4), proj_eps (0.1)                    smooth projection shape
+//   K1, K2, K3       robustness U = K1 |Y1| + K2/2 |Y2| + K3 (defaults 0); or give
+//   cp, cd           bounds of the p-th derivative of phi and the r-th of d: then
+//                    K1 = cp T^p / p!, K2 = cp T^(p-1) / (p-1)!, K3 = cd T^r / r! (section 3)
+//   switch           "sgn" (default) or "sat" with boundary [rad/s] (width on ev)
+//   transient [s]    metrics start here (0.5)
+// Channels: <ctl>.e<j> [rad], .ev<j> [rad/s], .tau<j> [N m], .U (.U<j> for n > 1) [N m],
+//   estimated functions .<name> (model's names, e.g. Ihat [kg m^2]) and .<name>_rate,
+//   .dhat (.dhat<j>) [N m], estimates .khat<i>_<k>, .lhat<j>_<a> (k, a from 0).
+// Metrics: tracking.h's, and <ctl>.U_peak [N m], <ctl>.resets, <ctl>.reset_jump_max (the
+//   largest change of an estimated function across a reset; round-off by construction).
+#pragma once
+
+#include <memory>
+
+#include "controllers/basic/tracking.h"
+#include "controllers/manipulator/taylor_law.h"
+#include "tvsim/controller.h"
+
+namespace tvsim {
+
+class TaylorAdaptiveController : public Controller {
+ public:
+  void init(ControllerContext& ctx) override;
+  void reset() override;
+  void update(double t, Plant& plant) override;
+  void finish(Metrics& m) override;
+
+  // For tests and logs.
+  const TaylorAdaptiveLaw& law() const { return *law_; }
+  const VecX& theta() const { return theta_; }
+  double interval_start() const { return t0_; }
+  double reset_jump_max() const { return reset_jump_max_; }
+  long resets() const { return resets_; }
+  const TrackingStats& stats() const { return stats_; }
+
+ private:
+  std::string name_;
+  JointSelection sel_;
+  SineTrajectory traj_;
+  std::unique_ptr<TaylorAdaptiveLaw> law_;
+  VecX theta0_, theta_;
+  double h_ = 0.0;        // [s] update period
+  bool started_ = false;
+  double t0_ = 0.0;       // current interval start [s]
+  long resets_ = 0;
+  double reset_jump_max_ = 0.0;
+  double U_peak_ = 0.0;
+  TaylorEval last_;
+  VecX phi_now_, phi_rate_now_, d_now_;
+  TrackingStats stats_;
+};
+
+}  // namespace tvsim

@@ -1,0 +1,189 @@
+#include "engine/app/sweep_cmd.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "controllers/builtin.h"
+#include "engine/campaign/campaign.h"
+#include "engine/core/error.h"
+#include "engine/sim/simulation.h"
+
+namespace fs = std::filesystem;
+
+namespace tvsim {
+namespace {
+
+struct SweepArgs {
+  std::string file;
+  std::string out;
+  int jobs = 0;
+  long case_index = -1;
+  bool retry_failed = false;
+  std::string keep = "none";
+  std::string emit;
+  bool collect = false;
+  bool list = false;
+  bool quiet = false;
+  std::vector<std::string> allow_roots;
+  long chunk = 1;
+  std::string time = "00:30:00";
+  int cpus = 1;
+  std::string mem = "1G";
+  std::string partition;
+};
+
+SweepArgs& args() {
+  static SweepArgs a;
+  return a;
+}
+
+CLI::App* g_cmd = nullptr;
+
+extern "C" void on_sweep_signal(int sig) { interrupt_signal().store(sig); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sweep_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string absolute(const std::string& p) {
+  std::error_code ec;
+  return fs::weakly_canonical(fs::absolute(p), ec).string();
+}
+
+LoadOptions load_options(const SweepSpec& s, const SweepArgs& a) {
+  LoadOptions o;
+  o.allowed_roots.push_back(fs::path(absolute(s.file)).parent_path().string());
+  o.allowed_roots.push_back(fs::path(absolute(s.scene)).parent_path().string());
+#ifdef TVSIM_SOURCE_DIR
+  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
+  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
+#endif
+  for (const auto& r : a.allow_roots) o.allowed_roots.push_back(absolute(r));
+  return o;
+}
+
+std::string self_executable() {
+  std::error_code ec;
+  auto p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("tvsim") : p.string();
+}
+
+void print_report(const std::string& out, const CampaignReport& r) {
+  std::fprintf(stderr, "%s: %ld cases: %ld done, %ld failed, %ld crashed, %ld interrupted, %ld pending", out.c_str(),
+               r.total, r.done, r.failed, r.crashed, r.interrupted, r.pending);
+  if (r.ran || r.skipped)
+    std::fprintf(stderr, " (ran %ld, skipped %ld finished in %.1f s)", r.ran, r.skipped, r.wall_time);
+  std::fprintf(stderr, "\n%s: results in %s/results.csv and results.json\n", out.c_str(), out.c_str());
+}
+
+int exit_code(const CampaignReport& r) { return r.done == r.total ? 0 : 1; }
+
+}  // namespace
+
+CLI::App* add_sweep_command(CLI::App& app) {
+  SweepArgs& a = args();
+  CLI::App* c = app.add_subcommand("sweep", "run a campaign from a sweep file: grids, dispersions, seeds; one results table");
+  c->add_option("sweep", a.file, "sweep file (XML, see scenes/sweeps/README.md)")->required();
+  c->add_option("--out,-o", a.out, "campaign directory (default runs/<sweep name>)");
+  c->add_option("--jobs,-j", a.jobs, "worker processes (default: the number of cores)");
+  c->add_option("--case", a.case_index, "run case i alone (whatever its recorded state); writes no table");
+  c->add_flag("--retry-failed", a.retry_failed, "rerun the cases recorded as failed or crashed");
+  c->add_option("--keep", a.keep, "what each case keeps besides summary.json: none, logs, frames (and logs)")
+      ->check(CLI::IsMember({"none", "logs", "frames"}));
+  c->add_option("--emit", a.emit, "write a cluster job script instead of running: slurm")
+      ->check(CLI::IsMember({"slurm"}));
+  c->add_flag("--collect", a.collect, "gather the cases' results (e.g. after a Slurm job) into the table");
+  c->add_flag("--list", a.list, "print the cases (case, seed, parameters) and exit");
+  c->add_flag("--quiet,-q", a.quiet, "no progress bar");
+  c->add_option("--allow-root", a.allow_roots, "a directory the base scene's meshes, includes and plugins may come from");
+  c->add_option("--chunk", a.chunk, "(--emit slurm) cases per array task")->check(CLI::PositiveNumber);
+  c->add_option("--time", a.time, "(--emit slurm) time limit per array task, HH:MM:SS");
+  c->add_option("--cpus", a.cpus, "(--emit slurm) cpus per task")->check(CLI::PositiveNumber);
+  c->add_option("--mem", a.mem, "(--emit slurm) memory per task, e.g. 1G");
+  c->add_option("--partition", a.partition, "(--emit slurm) partition");
+  g_cmd = c;
+  return c;
+}
+
+int run_sweep_command(const std::vector<std::string>& argv) {
+  const SweepArgs& a = args();
+  SweepSpec s = load_sweep(a.file);
+  CampaignOptions opt;
+  opt.out_dir = a.out.empty() ? "runs/" + s.name : a.out;
+  opt.jobs = a.jobs > 0 ? a.jobs : std::max(1, int(std::thread::hardware_concurrency()));
+  opt.retry_failed = a.retry_failed;
+  opt.keep = a.keep == "logs" ? Keep::Logs : a.keep == "frames" ? Keep::Frames : Keep::None;
+  opt.quiet = a.quiet;
+  opt.load = load_options(s, a);
+  opt.command_line = argv;
+  const int modes = int(a.case_index >= 0) + int(!a.emit.empty()) + int(a.collect) + int(a.list);
+  if (modes > 1) throw InputError({}, "sweep", "give at most one of --case, --emit, --collect, --list");
+
+  if (a.list) {
+    check_sweep_against_scene(s, opt.load);
+    const long n = case_count(s);
+    std::string head = "case,seed";
+    for (const auto& p : parameter_columns(s)) head += "," + p;
+    std::printf("%s\n", head.c_str());
+    for (long i = 0; i < n; ++i) {
+      SweepCase c = expand_case(s, i);
+      std::string line = fmt::format("{},{}", i, c.seed ? std::to_string(*c.seed) : std::string("scene"));
+      for (const auto& [k, v] : c.params) line += "," + v;
+      std::printf("%s\n", line.c_str());
+    }
+    return 0;
+  }
+  if (a.collect) {
+    CampaignReport r = collect_results(s, opt.out_dir);
+    print_report(opt.out_dir, r);
+    return exit_code(r);
+  }
+  if (!a.emit.empty()) {
+    SlurmOptions so;
+    so.chunk = a.chunk;
+    so.time = a.time;
+    so.cpus = a.cpus;
+    so.mem = a.mem;
+    so.partition = a.partition;
+    so.tvsim_binary = self_executable();
+    so.sweep_file = absolute(a.file);
+    for (const auto& r : a.allow_roots) {
+      so.extra_args.push_back("--allow-root");
+      so.extra_args.push_back(absolute(r));
+    }
+    if (opt.keep != Keep::None) so.extra_args.push_back("--keep=" + a.keep);
+    std::string path = emit_slurm(s, opt, so);
+    std::printf("%s\n", path.c_str());
+    if (!a.quiet)
+      std::fprintf(stderr, "%ld cases; submit with: sbatch %s; then: tvsim sweep %s --out %s --collect\n",
+                   case_count(s), path.c_str(), a.file.c_str(), opt.out_dir.c_str());
+    return 0;
+  }
+  ControllerRegistry builtins;
+  register_builtin_controllers(builtins);
+  install_signal_handlers();
+  if (a.case_index >= 0) {
+    nlohmann::json r = run_single_case(s, a.case_index, opt, &builtins);
+    const std::string st = r.value("status", "");
+    if (!a.quiet)
+      std::fprintf(stderr, "case %ld: %s%s%s\n", a.case_index, st.c_str(), r.value("reason", "").empty() ? "" : ": ",
+                   r.value("reason", "").c_str());
+    return st == "done" ? 0 : 1;
+  }
+  CampaignReport r = run_campaign(s, opt, &builtins);
+  if (!a.quiet || exit_code(r) != 0) print_report(opt.out_dir, r);
+  return exit_code(r);
+}
+
+}  // namespace tvsim

@@ -1,0 +1,570 @@
+#include "engine/campaign/campaign.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "engine/core/error.h"
+#include "engine/io/channel_table.h"
+#include "engine/io/json_file.h"
+#include "engine/sim/simulation.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace tvsim {
+
+std::string case_dir(const std::string& out_dir, long i, long total) {
+  int width = std::max<int>(6, int(std::to_string(std::max(0L, total - 1)).size()));
+  return fmt::format("{}/cases/{:0{}d}", out_dir, i, width);
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+LoadOptions case_load_options(const SweepSpec& s, const LoadOptions& base, const SweepCase* c) {
+  LoadOptions lo = base;
+  for (const auto& [k, v] : s.sets) lo.overrides[k] = v;
+  if (c)
+    for (const auto& [k, v] : c->params) lo.overrides[k] = v;
+  return lo;
+}
+
+struct Prepared {
+  json identity;
+  std::uint64_t scene_seed = 0;
+  std::vector<SweepCase> cases;
+};
+
+SourceLoc loc_of_param(const SweepSpec& s, const std::string& p) {
+  for (const auto& g : s.grids) if (g.param == p) return g.loc;
+  for (const auto& d : s.dispersions) if (d.param == p) return d.loc;
+  return s.scene_loc;
+}
+
+std::string element_of_param(const SweepSpec& s, const std::string& p) {
+  for (const auto& g : s.grids) if (g.param == p) return "grid";
+  for (const auto& d : s.dispersions) {
+    if (d.param != p) continue;
+    switch (d.kind) {
+      case DispersionKind::Uniform: return "uniform";
+      case DispersionKind::Normal: return "normal";
+      case DispersionKind::LogUniform: return "loguniform";
+      case DispersionKind::Inertia: return "inertia";
+    }
+  }
+  return "set";
+}
+
+SceneSpec load_base_scene(const SweepSpec& s, const LoadOptions& load) {
+  if (!fs::is_regular_file(s.scene))
+    throw InputError(s.scene_loc, "sweep", fmt::format("scene: no such file '{}'", s.scene));
+  SceneSpec plain = load_scene(s.scene, load);
+  for (size_t k = 0; k < s.sets.size(); ++k)
+    if (!plain.params.count(s.sets[k].first))
+      throw InputError(k < s.set_locs.size() ? s.set_locs[k] : s.scene_loc, "set",
+                       fmt::format("the scene '{}' declares no parameter '{}'", s.scene, s.sets[k].first));
+  if (s.sets.empty()) return plain;
+  // The swept parameters are checked by name (prepare), their values case by case: a case
+  // whose values the scene rejects is a failed case, not a failed campaign.
+  LoadOptions lo = load;
+  for (const auto& [k, v] : s.sets) lo.overrides[k] = v;
+  return load_scene(s.scene, lo);
+}
+
+Prepared prepare(const SweepSpec& s, const CampaignOptions& opt) {
+  SceneSpec base = load_base_scene(s, opt.load);
+  for (const auto& p : parameter_columns(s))
+    if (!base.params.count(p)) {
+      std::string known;
+      for (const auto& [k, v] : base.params) known += (known.empty() ? "" : ", ") + k;
+      throw InputError(loc_of_param(s, p), element_of_param(s, p),
+                       fmt::format("the scene '{}' declares no parameter '{}' (it declares: {})", s.scene, p,
+                                   known.empty() ? "none" : known));
+    }
+  Prepared pr;
+  pr.scene_seed = base.physics.seed;
+  const long n = case_count(s);
+  pr.cases.reserve(size_t(n));
+  for (long i = 0; i < n; ++i) pr.cases.push_back(expand_case(s, i));
+  pr.identity = {{"sweep", s.name},
+                 {"sweep_file", s.file},
+                 {"sweep_hash", s.text_hash},
+                 {"scene", s.scene},
+                 {"scene_hash", scene_hash(base)},
+                 {"cases", n},
+                 {"scene_seed", pr.scene_seed},
+                 {"parameters", parameter_columns(s)}};
+  return pr;
+}
+
+// Writes DIR/sweep.json, or checks that the one there describes the same campaign.
+void claim_directory(const std::string& out_dir, const json& identity) {
+  fs::create_directories(fs::path(out_dir) / "cases");
+  const std::string path = out_dir + "/sweep.json";
+  if (fs::exists(path)) {
+    json old;
+    try {
+      old = read_json_file(path);
+    } catch (const std::exception&) {
+      old = json();
+    }
+    for (const char* k : {"sweep_hash", "scene_hash", "cases"})
+      if (!old.is_object() || !old.contains(k) || old[k] != identity[k])
+        throw InputError({}, "sweep",
+                         fmt::format("'{}' holds results of a different campaign ({} differs: the sweep file or "
+                                     "its scene changed); use another --out directory",
+                                     out_dir, k));
+    return;
+  }
+  write_json_file(path, identity);
+}
+
+std::optional<json> read_result(const std::string& dir) {
+  const std::string p = dir + "/result.json";
+  if (!fs::exists(p)) return std::nullopt;
+  try {
+    json j = read_json_file(p);
+    if (j.is_object() && j.contains("status") && j["status"].is_string()) return j;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+json params_json(const SweepCase& c) {
+  json p = json::object();
+  for (const auto& [k, v] : c.params) p[k] = v;
+  return p;
+}
+
+// The body of a worker process: run one case and write its result.json. Never returns.
+[[noreturn]] void case_worker(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt,
+                              const ControllerRegistry* builtins, const std::string& dir) {
+  int fd = ::open((dir + "/stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDERR_FILENO);
+    ::dup2(fd, STDOUT_FILENO);
+    ::close(fd);
+  }
+  json r;
+  r["case"] = c.index;
+  r["seed"] = c.seed ? *c.seed : pr.scene_seed;
+  r["params"] = params_json(c);
+  r["host"] = host_name();
+  const auto t0 = Clock::now();
+  int code = 1;
+  try {
+    SceneSpec spec = load_scene(s.scene, case_load_options(s, opt.load, &c));
+    if (c.seed) spec.physics.seed = *c.seed;
+    if (opt.keep == Keep::None)  // the log is not kept: sample only the first and the last state
+      spec.log.decimation = std::lround(spec.physics.duration / spec.physics.dt) + 1;
+    RunOptions ro;
+    ro.out_dir = dir;
+    ro.quiet = true;
+    ro.frames = opt.keep == Keep::Frames;
+    ro.command_line = opt.command_line;
+    ro.command_line.push_back("--case");
+    ro.command_line.push_back(std::to_string(c.index));
+    ro.scene_hash = scene_hash(spec);
+    RunResult res;
+    {
+      Simulation sim(spec, ro, builtins);
+      res = sim.run();
+    }
+    r["status"] = status_name(res.status);
+    r["reason"] = res.reason;
+    r["steps"] = res.steps;
+    r["simulated_time"] = res.time;
+    r["metrics"] = res.summary.value("metrics", json::object());
+    code = res.status == RunStatus::Done ? 0 : 1;
+  } catch (const InputError& e) {
+    r["status"] = "failed";
+    r["reason"] = e.what();
+  } catch (const std::exception& e) {
+    r["status"] = "failed";
+    r["reason"] = fmt::format("error: {}", e.what());
+  }
+  if (!r.contains("steps")) r["steps"] = nullptr, r["simulated_time"] = nullptr, r["metrics"] = json::object();
+  r["wall_time"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::error_code ec;
+  if (opt.keep == Keep::None) fs::remove(dir + "/log.csv", ec);
+  try {
+    write_json_file(dir + "/result.json", r);
+  } catch (const std::exception&) {
+    code = 3;
+  }
+  std::fflush(nullptr);
+  ::_exit(code);
+}
+
+json crash_result(const SweepCase& c, const Prepared& pr, int status, double wall) {
+  json r;
+  r["case"] = c.index;
+  r["seed"] = c.seed ? *c.seed : pr.scene_seed;
+  r["params"] = params_json(c);
+  r["status"] = "crashed";
+  if (WIFSIGNALED(status))
+    r["reason"] = fmt::format("the worker was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  else
+    r["reason"] = fmt::format("the worker exited with code {} without a result", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  r["steps"] = nullptr;
+  r["simulated_time"] = nullptr;
+  r["metrics"] = json::object();
+  r["wall_time"] = wall;
+  r["host"] = host_name();
+  return r;
+}
+
+pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt,
+             const ControllerRegistry* builtins) {
+  const std::string dir = case_dir(opt.out_dir, c.index, long(pr.cases.size()));
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // no stale frames, logs or result from an earlier attempt
+  fs::create_directories(dir);
+  std::fflush(nullptr);
+  pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  if (pid == 0) case_worker(s, c, pr, opt, builtins, dir);
+  return pid;
+}
+
+// Waits for the worker and makes sure its case has a result.json; returns it.
+json finish(pid_t pid, int status, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt, double wall) {
+  (void)pid;
+  const std::string dir = case_dir(opt.out_dir, c.index, long(pr.cases.size()));
+  auto r = read_result(dir);
+  if (r && WIFEXITED(status) && WEXITSTATUS(status) <= 1) return *r;
+  json cr = crash_result(c, pr, status, wall);
+  write_json_file(dir + "/result.json", cr);
+  return cr;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::string json_number_text(const json& v) {
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number_unsigned()) return std::to_string(v.get<unsigned long long>());
+  if (v.is_number_float()) return format_number(v.get<double>());
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  return "";
+}
+
+class Progress {
+ public:
+  Progress(long total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), t0_(Clock::now()) {}
+  void update(long finished, long failed, bool final) {
+    if (quiet_ || total_ == 0) return;
+    auto now = Clock::now();
+    double wall = std::chrono::duration<double>(now - t0_).count();
+    double rate = wall > 0 ? double(finished) / wall * 60.0 : 0.0;  // cases per minute
+    double frac = double(finished) / double(total_);
+    double eta = rate > 0 ? double(total_ - finished) / rate * 60.0 : NAN;
+    if (tty_) {
+      if (!final && std::chrono::duration<double>(now - last_).count() < 0.1) return;
+      last_ = now;
+      int width = 30, fill = int(frac * width + 0.5);
+      std::fprintf(stderr, "\r[%s%s] %ld/%ld cases  %ld failed  %.1f cases/min  %s left   ",
+                   std::string(size_t(fill), '#').c_str(), std::string(size_t(width - fill), '-').c_str(), finished,
+                   total_, failed, rate, std::isfinite(eta) ? fmt::format("{:.0f} s", eta).c_str() : "?");
+      if (final) std::fputc('\n', stderr);
+    } else {
+      int decile = int(frac * 10 + 1e-9);
+      if (decile == last_decile_ && !final) return;
+      if (final && decile == last_decile_) return;
+      last_decile_ = decile;
+      std::fprintf(stderr, "sweep %3d%%  %ld/%ld cases  %ld failed  %.1f cases/min\n", decile * 10, finished, total_,
+                   failed, rate);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  long total_;
+  bool quiet_, tty_;
+  Clock::time_point t0_, last_{};
+  int last_decile_ = -1;
+};
+
+CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const Prepared& pr) {
+  const long n = long(pr.cases.size());
+  std::vector<json> rows(size_t(n));
+  CampaignReport rep;
+  rep.total = n;
+  for (long i = 0; i < n; ++i) {
+    auto r = read_result(case_dir(out_dir, i, n));
+    const SweepCase& c = pr.cases[size_t(i)];
+    if (!r) {
+      r = json{{"case", i}, {"seed", c.seed ? *c.seed : pr.scene_seed}, {"params", params_json(c)},
+               {"status", "pending"}, {"reason", ""}, {"steps", nullptr}, {"simulated_time", nullptr},
+               {"metrics", json::object()}};
+    }
+    const std::string st = (*r)["status"].get<std::string>();
+    if (st == "done") ++rep.done;
+    else if (st == "failed") ++rep.failed;
+    else if (st == "crashed") ++rep.crashed;
+    else if (st == "interrupted") ++rep.interrupted;
+    else ++rep.pending;
+    rows[size_t(i)] = std::move(*r);
+  }
+  // Metric columns: every metric matching the sweep's patterns (default all), in pattern
+  // order, alphabetical within a pattern.
+  std::vector<std::string> patterns = s.metrics.empty() ? std::vector<std::string>{"*"} : s.metrics;
+  std::set<std::string> all;
+  std::map<std::string, std::string> units;
+  for (const auto& r : rows)
+    if (r.contains("metrics") && r["metrics"].is_object())
+      for (const auto& [k, v] : r["metrics"].items()) {
+        all.insert(k);
+        if (!units.count(k) && v.is_object() && v.contains("unit") && v["unit"].is_string())
+          units[k] = v["unit"].get<std::string>();
+      }
+  std::vector<std::string> metrics;
+  std::set<std::string> seen;
+  for (const auto& p : patterns)
+    for (const auto& m : all)
+      if (glob_match(p, m) && seen.insert(m).second) metrics.push_back(m);
+  const auto params = parameter_columns(s);
+
+  std::string csv = "case,seed";
+  for (const auto& p : params) csv += "," + csv_field(p);
+  csv += ",status,reason,steps,simulated_time[s]";
+  for (const auto& m : metrics) csv += "," + csv_field(units[m].empty() ? m : m + "[" + units[m] + "]");
+  csv += "\n";
+  std::string timing = "case,wall_time[s],host\n";
+  json jrows = json::array();
+  for (const auto& r : rows) {
+    csv += json_number_text(r["case"]) + "," + json_number_text(r["seed"]);
+    json jp = json::object();
+    for (const auto& p : params) {
+      std::string v = r["params"].is_object() && r["params"].contains(p) ? r["params"][p].get<std::string>() : "";
+      csv += "," + csv_field(v);
+      jp[p] = v;
+    }
+    csv += "," + r["status"].get<std::string>() + "," + csv_field(r.value("reason", "")) + "," +
+           json_number_text(r.value("steps", json())) + "," + json_number_text(r.value("simulated_time", json()));
+    json jm = json::object();
+    for (const auto& m : metrics) {
+      json v = json();
+      if (r["metrics"].is_object() && r["metrics"].contains(m) && r["metrics"][m].is_object())
+        v = r["metrics"][m].value("value", json());
+      csv += "," + json_number_text(v);
+      jm[m] = v;
+    }
+    csv += "\n";
+    if (r.contains("wall_time"))
+      timing += json_number_text(r["case"]) + "," + json_number_text(r["wall_time"]) + "," +
+                csv_field(r.value("host", "")) + "\n";
+    jrows.push_back({{"case", r["case"]}, {"seed", r["seed"]}, {"params", jp}, {"status", r["status"]},
+                     {"reason", r.value("reason", "")}, {"steps", r.value("steps", json())},
+                     {"simulated_time", r.value("simulated_time", json())}, {"metrics", jm}});
+  }
+  json jmetrics = json::array();
+  for (const auto& m : metrics) jmetrics.push_back({{"name", m}, {"unit", units[m]}});
+  json table = {{"sweep", s.name}, {"scene", s.scene}, {"cases", n}, {"parameters", params},
+                {"metrics", jmetrics}, {"rows", jrows}};
+  write_text_file(out_dir + "/results.csv", csv);
+  write_json_file(out_dir + "/results.json", table);
+  write_text_file(out_dir + "/timing.csv", timing);
+  return rep;
+}
+
+void forward_interrupt(const std::map<pid_t, long>& running) {
+  for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);
+}
+
+}  // namespace
+
+void check_sweep_against_scene(const SweepSpec& s, const LoadOptions& load) {
+  CampaignOptions o;
+  o.load = load;
+  (void)prepare(s, o);
+}
+
+CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, const ControllerRegistry* builtins) {
+  const auto t0 = Clock::now();
+  Prepared pr = prepare(s, opt);
+  claim_directory(opt.out_dir, pr.identity);
+  const long n = long(pr.cases.size());
+  std::vector<long> todo;
+  long skipped = 0;
+  for (long i = 0; i < n; ++i) {
+    auto r = read_result(case_dir(opt.out_dir, i, n));
+    std::string st = r ? (*r)["status"].get<std::string>() : "pending";
+    if (st == "done" || ((st == "failed" || st == "crashed") && !opt.retry_failed)) {
+      ++skipped;
+      continue;
+    }
+    todo.push_back(i);
+  }
+  const int jobs = std::max(1, opt.jobs);
+  Progress bar(long(todo.size()), opt.quiet);
+  std::map<pid_t, long> running;
+  std::map<pid_t, Clock::time_point> started;
+  size_t next = 0;
+  long finished = 0, failed = 0;
+  bool forwarded = false;
+  auto last_table = Clock::now();
+  bar.update(0, 0, false);
+  while (next < todo.size() || !running.empty()) {
+    const bool stop = interrupt_signal().load() != 0;
+    if (stop && !forwarded) {
+      forward_interrupt(running);
+      forwarded = true;
+    }
+    while (!stop && next < todo.size() && int(running.size()) < jobs) {
+      const SweepCase& c = pr.cases[size_t(todo[next++])];
+      pid_t pid = launch(s, c, pr, opt, builtins);
+      running[pid] = c.index;
+      started[pid] = Clock::now();
+    }
+    if (stop && running.empty()) break;
+    bool reaped = false;
+    for (;;) {
+      int status = 0;
+      pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) break;
+      auto it = running.find(pid);
+      if (it == running.end()) continue;
+      reaped = true;
+      double wall = std::chrono::duration<double>(Clock::now() - started[pid]).count();
+      json r = finish(pid, status, pr.cases[size_t(it->second)], pr, opt, wall);
+      running.erase(it);
+      started.erase(pid);
+      ++finished;
+      if (r["status"] != "done") ++failed;
+      bar.update(finished, failed, false);
+    }
+    if (reaped && std::chrono::duration<double>(Clock::now() - last_table).count() > 2.0) {
+      write_table(s, opt.out_dir, pr);
+      last_table = Clock::now();
+    }
+    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  bar.update(finished, failed, true);
+  CampaignReport rep = write_table(s, opt.out_dir, pr);
+  rep.ran = finished;
+  rep.skipped = skipped;
+  rep.stopped_by_signal = interrupt_signal().load() != 0;
+  rep.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
+  return rep;
+}
+
+json run_single_case(const SweepSpec& s, long i, const CampaignOptions& opt, const ControllerRegistry* builtins) {
+  Prepared pr = prepare(s, opt);
+  if (i < 0 || i >= long(pr.cases.size()))
+    throw InputError({}, "sweep", fmt::format("--case {}: the sweep has {} cases (0 to {})", i, pr.cases.size(),
+                                              long(pr.cases.size()) - 1));
+  claim_directory(opt.out_dir, pr.identity);
+  const SweepCase& c = pr.cases[size_t(i)];
+  const auto t0 = Clock::now();
+  pid_t pid = launch(s, c, pr, opt, builtins);
+  int status = 0;
+  bool forwarded = false;
+  for (;;) {
+    pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) break;
+    if (interrupt_signal().load() && !forwarded) {
+      ::kill(pid, SIGTERM);
+      forwarded = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return finish(pid, status, c, pr, opt, std::chrono::duration<double>(Clock::now() - t0).count());
+}
+
+CampaignReport collect_results(const SweepSpec& s, const std::string& out_dir) {
+  Prepared pr;
+  // The collected table must describe the campaign the directory holds.
+  if (!fs::exists(out_dir + "/sweep.json"))
+    throw InputError({}, "sweep", fmt::format("'{}' holds no campaign (no sweep.json)", out_dir));
+  json id = read_json_file(out_dir + "/sweep.json");
+  if (id.value("sweep_hash", "") != s.text_hash)
+    throw InputError({}, "sweep", fmt::format("'{}' holds results of a different sweep file", out_dir));
+  const long n = case_count(s);
+  pr.cases.reserve(size_t(n));
+  for (long i = 0; i < n; ++i) pr.cases.push_back(expand_case(s, i));
+  pr.scene_seed = id.value("scene_seed", std::uint64_t(0));
+  return write_table(s, out_dir, pr);
+}
+
+std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const SlurmOptions& so) {
+  const std::string& out_dir = o.out_dir;
+  Prepared pr = prepare(s, o);
+  claim_directory(out_dir, pr.identity);
+  const long n = long(pr.cases.size());
+  const long chunk = std::max(1L, so.chunk);
+  const long tasks = (n + chunk - 1) / chunk;
+  auto q = [](const std::string& a) {
+    std::string out = "'";
+    for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  fs::create_directories(fs::path(out_dir) / "slurm");
+  std::string abs_out = fs::absolute(out_dir).lexically_normal().string();
+  std::string job = s.name;
+  for (char& c : job)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) c = '_';
+  std::string sc;
+  sc += "#!/bin/bash\n";
+  sc += fmt::format("# tvsim campaign '{}': {} cases in {} array tasks of up to {} cases.\n", s.name, n, tasks, chunk);
+  sc += "# Submit with: sbatch " + abs_out + "/sweep.sbatch\n";
+  sc += "# then gather the table with: tvsim sweep " + so.sweep_file + " --out " + abs_out + " --collect\n";
+  sc += fmt::format("#SBATCH --job-name=tvsim-{}\n", job);
+  sc += fmt::format("#SBATCH --array=0-{}\n", tasks - 1);
+  sc += fmt::format("#SBATCH --time={}\n", so.time);
+  sc += fmt::format("#SBATCH --cpus-per-task={}\n", so.cpus);
+  sc += fmt::format("#SBATCH --mem={}\n", so.mem);
+  if (!so.partition.empty()) sc += fmt::format("#SBATCH --partition={}\n", so.partition);
+  sc += fmt::format("#SBATCH --output={}/slurm/%A_%a.out\n", abs_out);
+  sc += "set -u\n";
+  sc += fmt::format("chunk={}\ncases={}\n", chunk, n);
+  sc += "first=$(( SLURM_ARRAY_TASK_ID * chunk ))\n";
+  sc += "last=$(( first + chunk - 1 )); if [ $last -ge $cases ]; then last=$(( cases - 1 )); fi\n";
+  sc += "rc=0\n";
+  std::string extra;
+  for (const auto& a : so.extra_args) extra += " " + q(a);
+  sc += "for i in $(seq $first $last); do\n";
+  sc += fmt::format("  {} sweep {} --out {} --case \"$i\" --quiet{}\n", q(so.tvsim_binary), q(so.sweep_file), q(abs_out),
+                    extra);
+  sc += "  r=$?\n";
+  sc += "  # 0 done, 1 the case failed (recorded in its result.json); anything else is an error of the task.\n";
+  sc += "  if [ $r -gt 1 ]; then rc=$r; fi\n";
+  sc += "done\n";
+  sc += "exit $rc\n";
+  const std::string path = out_dir + "/sweep.sbatch";
+  write_text_file(path, sc);
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+  return path;
+}
+
+}  // namespace tvsim

@@ -1,0 +1,863 @@
+#include "engine/physics/bullet_plant.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLink.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/physics/bt_convert.h"
+#include "engine/physics/mass_properties.h"
+#include "engine/sim/world.h"
+
+namespace tvsim {
+
+struct BulletPlant::LinkData {
+  std::string name, joint;
+  int parent = -1;
+  JointType type = JointType::Fixed;
+  Pose origin;                 // parent scene frame -> this scene frame at q = 0
+  Vec3 axis = Vec3::UnitZ();   // scene link frame
+  double viscous = 0.0, coulomb = 0.0;
+  MassProperties mp;           // scene link frame
+  Mat3 P = Mat3::Identity();   // principal axes (columns) in the scene link frame
+  Vec3 Id = Vec3::Ones();      // principal moments
+  int qi = 0, vi = 0;          // offsets into the position / rate parts of y
+  int nqv = 0, ndof = 0;
+  int actuated = -1;           // index in q(), or -1
+  SourceLoc loc;
+};
+
+// Kinematics of every Bullet frame (index 0 = base, i + 1 = link i): COM position and
+// velocity, attitude and angular velocity, all world.
+struct BulletPlant::Kin {
+  std::vector<Mat3> R;
+  std::vector<Vec3> p, v, w;
+  void resize(int n) { R.resize(n); p.resize(n); v.resize(n); w.resize(n); }
+};
+
+struct BulletPlant::Scratch {
+  btAlignedObjectArray<btScalar> r;
+  btAlignedObjectArray<btVector3> v;
+  btAlignedObjectArray<btMatrix3x3> m;
+  std::vector<double> effector_dx;
+};
+
+namespace {
+
+double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+
+// TimeFunction evaluated into out[0..n) without allocating.
+void eval_into(const TimeFunction& f, double t, double* out, int n) {
+  switch (f.kind) {
+    case TimeFunction::Kind::Constant:
+      for (int k = 0; k < n; ++k) out[k] = f.offset[k];
+      return;
+    case TimeFunction::Kind::Sine: {
+      const double s = std::sin(2.0 * M_PI * f.frequency * t + f.phase);
+      for (int k = 0; k < n; ++k)
+        out[k] = (f.offset.size() ? f.offset[k] : 0.0) + (f.amplitude.size() ? f.amplitude[k] : 0.0) * s;
+      return;
+    }
+    case TimeFunction::Kind::Table: {
+      if (t <= f.times.front()) { for (int k = 0; k < n; ++k) out[k] = f.values.front()[k]; return; }
+      if (t >= f.times.back()) { for (int k = 0; k < n; ++k) out[k] = f.values.back()[k]; return; }
+      auto it = std::upper_bound(f.times.begin(), f.times.end(), t);
+      const size_t i = size_t(it - f.times.begin());
+      const double a = (t - f.times[i - 1]) / (f.times[i] - f.times[i - 1]);
+      for (int k = 0; k < n; ++k) out[k] = (1.0 - a) * f.values[i - 1][k] + a * f.values[i][k];
+      return;
+    }
+  }
+}
+
+Mat3 skew(const Vec3& a) {
+  Mat3 m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ the stage face
+class BulletPlant::Stage final : public StageState {
+ public:
+  Stage(BulletPlant& p, const Kin& k, double t) : p_(p), k_(k), t_(t) {}
+  double time() const override { return t_; }
+  Pose link_pose(int link) const override {
+    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
+    const Mat3 RL = k_.R[size_t(link + 1)] * L.P.transpose();
+    Pose out;
+    out.q = Quat(RL).normalized();
+    out.p = k_.p[size_t(link + 1)] - RL * L.mp.com;
+    return out;
+  }
+  Vec3 link_point_velocity(int link, const Vec3& point) const override {
+    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
+    const size_t b = size_t(link + 1);
+    const Mat3 RL = k_.R[b] * L.P.transpose();
+    return k_.v[b] + k_.w[b].cross(RL * (point - L.mp.com));
+  }
+  Vec3 link_angular_velocity(int link) const override { return k_.w[size_t(link + 1)]; }
+  double joint_position(int link) const override { return p_.mb_->getJointPosMultiDof(link)[0]; }
+  double joint_rate(int link) const override { return p_.mb_->getJointVelMultiDof(link)[0]; }
+  void add_force(int link, const Vec3& f, const Vec3& point) override {
+    const Vec3 tq = (point - k_.p[size_t(link + 1)]).cross(f);
+    if (link < 0) { p_.mb_->addBaseForce(to_bt(f)); p_.mb_->addBaseTorque(to_bt(tq)); }
+    else { p_.mb_->addLinkForce(link, to_bt(f)); p_.mb_->addLinkTorque(link, to_bt(tq)); }
+  }
+  void add_torque(int link, const Vec3& tq) override {
+    if (link < 0) p_.mb_->addBaseTorque(to_bt(tq));
+    else p_.mb_->addLinkTorque(link, to_bt(tq));
+  }
+  void add_joint_torque(int link, double tau) override { p_.mb_->addJointTorque(link, tau); }
+
+ private:
+  BulletPlant& p_;
+  const Kin& k_;
+  double t_;
+};
+
+// ------------------------------------------------------------------ construction
+BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
+    : name_(spec.name), spec_(spec), gravity_(physics.gravity), floating_(!spec.fixed_base),
+      stage_kin_(std::make_unique<Kin>()), kin_(std::make_unique<Kin>()),
+      scratch_(std::make_unique<Scratch>()) {
+  const int n = int(spec.links.size());
+  base_ = std::make_unique<LinkData>();
+  base_->name = "base";
+  base_->mp = {spec.base_inertial.mass, spec.base_inertial.com, spec.base_inertial.inertia};
+  base_->loc = spec.base_inertial.loc.known() ? spec.base_inertial.loc : spec.loc;
+  if (floating_) { nq_ = 7; nv_ = 6; }
+  links_.resize(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const LinkSpec& ls = spec.links[size_t(i)];
+    LinkData& L = links_[size_t(i)];
+    L.name = ls.name;
+    L.joint = ls.joint.name.empty() ? ls.name : ls.joint.name;
+    L.parent = ls.parent;
+    L.type = ls.joint.type;
+    L.origin = ls.joint.origin;
+    L.viscous = ls.joint.viscous;
+    L.coulomb = ls.joint.coulomb;
+    L.mp = {ls.inertial.mass, ls.inertial.com, ls.inertial.inertia};
+    L.loc = ls.loc;
+    if (ls.parent < -1 || ls.parent >= i)
+      throw InputError(ls.loc, "link", "parent of link '" + ls.name + "' must come before it");
+    if (L.type == JointType::Revolute || L.type == JointType::Prismatic) {
+      const double an = ls.joint.axis.norm();
+      if (!(an > 1e-12)) throw InputError(ls.joint.loc, "joint", "axis of joint '" + L.joint + "' must not be zero");
+      L.axis = ls.joint.axis / an;
+      L.nqv = 1; L.ndof = 1;
+      if (ls.joint.actuated) { L.actuated = int(actuated_.size()); actuated_.push_back(i); }
+    } else if (L.type == JointType::Spherical) {
+      L.nqv = 4; L.ndof = 3;
+    }
+    if (ls.joint.viscous < 0 || ls.joint.coulomb < 0)
+      throw InputError(ls.joint.loc, "joint", "friction of joint '" + L.joint + "' must be >= 0");
+    if (ls.joint.limited)
+      throw InputError(ls.joint.loc, "joint",
+                       "joint limits are not supported yet by tvsim's Bullet world (joint '" + L.joint + "')");
+    L.qi = nq_; L.vi = nv_ - (floating_ ? 6 : 0);
+    nq_ += L.nqv; nv_ += L.ndof;
+  }
+  auto principal = [](LinkData& L, const std::string& what) {
+    if (!(L.mp.mass > 0.0)) throw InputError(L.loc, "inertial", "mass of " + what + " must be > 0");
+    PrincipalAxes pa;
+    std::string why;
+    if (!principal_axes(L.mp.inertia, pa, &why))
+      throw InputError(L.loc, "inertial", "inertia of " + what + ": " + why);
+    L.P = pa.R; L.Id = pa.moments;
+  };
+  principal(*base_, "the base of '" + name_ + "'");
+  for (auto& L : links_) principal(L, "link '" + L.name + "'");
+
+  mb_ = std::make_unique<btMultiBody>(n, base_->mp.mass, to_bt(base_->Id), !floating_, false);
+  for (int i = 0; i < n; ++i) {
+    const LinkData& L = links_[size_t(i)];
+    const btQuaternion qi(0, 0, 0, 1);
+    const btVector3 z(0, 0, 0), ax(0, 0, 1);
+    switch (L.type) {
+      case JointType::Revolute: mb_->setupRevolute(i, L.mp.mass, to_bt(L.Id), L.parent, qi, ax, z, z, true); break;
+      case JointType::Prismatic: mb_->setupPrismatic(i, L.mp.mass, to_bt(L.Id), L.parent, qi, ax, z, z, true); break;
+      case JointType::Spherical: mb_->setupSpherical(i, L.mp.mass, to_bt(L.Id), L.parent, qi, z, z, true); break;
+      case JointType::Fixed: mb_->setupFixed(i, L.mp.mass, to_bt(L.Id), L.parent, qi, z, z); break;
+    }
+  }
+  mb_->finalizeMultiDof();
+  // Bullet's defaults that break agreement with the equations of motion.
+  mb_->setLinearDamping(0.0);
+  mb_->setAngularDamping(0.0);
+  mb_->setCanSleep(false);
+  mb_->setMaxCoordinateVelocity(physics.max_coordinate_velocity);
+  mb_->setMaxAppliedImpulse(1e30);
+  // The gyroscopic term w x I w is part of the equations of motion (Euler's equations):
+  // it stays on. (With Bullet's explicit stepping it gains energy on tumbling bodies; the
+  // accurate integrators do not have that problem.)
+  mb_->setUseGyroTerm(true);
+  mb_->setHasSelfCollision(false);
+  configure_base();
+  for (int i = 0; i < n; ++i) configure_link(i);
+  tau_cmd_ = VecX::Zero(int(actuated_.size()));
+  kin_->resize(n + 1);
+  stage_kin_->resize(n + 1);
+
+  // Initial state from the scene.
+  std::vector<double> y(size_t(state_size()), 0.0);
+  if (floating_) {
+    const Pose& X = spec.base_pose;
+    const Mat3 Rs = X.q.normalized().toRotationMatrix();
+    const Vec3 wW = Rs * spec.base_angular_velocity;
+    const Vec3 p = X.p + Rs * base_->mp.com;
+    const Quat Q(Mat3(Rs * base_->P));
+    const Vec3 v = spec.base_linear_velocity + wW.cross(Rs * base_->mp.com);
+    y[0] = p.x(); y[1] = p.y(); y[2] = p.z();
+    y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
+    for (int k = 0; k < 3; ++k) { y[size_t(nq_ + k)] = v[k]; y[size_t(nq_ + 3 + k)] = wW[k]; }
+  } else {
+    const Pose& X = spec.base_pose;
+    const Mat3 Rs = X.q.normalized().toRotationMatrix();
+    mb_->setBasePos(to_bt(Vec3(X.p + Rs * base_->mp.com)));
+    mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+  }
+  for (int i = 0; i < n; ++i) {
+    const LinkData& L = links_[size_t(i)];
+    const JointSpec& js = spec.links[size_t(i)].joint;
+    double* yq = y.data() + L.qi;
+    double* yv = y.data() + nq_ + (floating_ ? 6 : 0) + L.vi;
+    if (L.nqv == 1) { yq[0] = js.q0; yv[0] = js.qd0; }
+    if (L.type == JointType::Spherical) {
+      const Quat qb(Mat3(L.P.transpose() * js.q0_spherical.normalized().toRotationMatrix() * L.P));
+      yq[0] = qb.w(); yq[1] = qb.x(); yq[2] = qb.y(); yq[3] = qb.z();
+      const Vec3 wb = L.P.transpose() * js.w0_spherical;
+      for (int k = 0; k < 3; ++k) yv[k] = wb[k];
+    }
+  }
+  write_bullet_state(y.data());
+}
+
+BulletPlant::~BulletPlant() = default;
+
+int BulletPlant::num_links() const { return int(links_.size()); }
+
+void BulletPlant::configure_base() {
+  mb_->setBaseMass(base_->mp.mass);
+  mb_->setBaseInertia(to_bt(base_->Id));
+}
+
+// Bullet's geometry of link i from the scene (see the header: B = L * (com, P)).
+void BulletPlant::configure_link(int i) {
+  LinkData& L = links_[size_t(i)];
+  const LinkData& Pa = L.parent < 0 ? *base_ : links_[size_t(L.parent)];
+  btMultibodyLink& bl = mb_->getLink(i);
+  const Mat3 Rj = L.origin.q.normalized().toRotationMatrix();
+  const Mat3 zero_R = L.P.transpose() * Rj.transpose() * Pa.P;  // this_R_parent at q = 0 (B frames)
+  bl.m_mass = L.mp.mass;
+  bl.m_inertiaLocal = to_bt(L.Id);
+  bl.m_zeroRotParentToThis = to_bt(Quat(zero_R).normalized());
+  bl.m_eVector = to_bt(Vec3(Pa.P.transpose() * (L.origin.p - Pa.mp.com)));  // parent COM -> pivot, parent B
+  const Vec3 d = L.P.transpose() * L.mp.com;                                // pivot -> COM, this B
+  bl.m_dVector = to_bt(d);
+  const Vec3 a = L.P.transpose() * L.axis;
+  switch (L.type) {
+    case JointType::Revolute:
+      bl.setAxisTop(0, to_bt(a));
+      bl.setAxisBottom(0, to_bt(a.cross(d)));
+      break;
+    case JointType::Prismatic:
+      bl.setAxisTop(0, btVector3(0, 0, 0));
+      bl.setAxisBottom(0, to_bt(a));
+      bl.m_cachedRotParentToThis = bl.m_zeroRotParentToThis;
+      break;
+    case JointType::Spherical:
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 e = Vec3::Unit(k);
+        bl.setAxisTop(k, to_bt(e));
+        bl.setAxisBottom(k, to_bt(e.cross(d)));
+      }
+      break;
+    case JointType::Fixed:
+      bl.m_cachedRotParentToThis = bl.m_zeroRotParentToThis;
+      break;
+  }
+  bl.updateCacheMultiDof();
+}
+
+void BulletPlant::add_effector(std::unique_ptr<Effector> e) {
+  const int m = e->state_size();
+  std::vector<double> x0(size_t(std::max(m, 0)), 0.0);
+  if (m > 0) e->initial_state(x0.data());
+  effector_offset_.push_back(ne_);
+  effector_state_.insert(effector_state_.end(), x0.begin(), x0.end());
+  ne_ += m;
+  effectors_.push_back(std::move(e));
+  scratch_->effector_dx.assign(size_t(ne_), 0.0);
+}
+
+// ------------------------------------------------------------------ state
+void BulletPlant::read_bullet_state(double* y) const {
+  if (floating_) {
+    const btVector3& p = mb_->getBasePos();
+    const btQuaternion& qwb = mb_->getWorldToBaseRot();  // world -> base: conjugate of world_R_base
+    y[0] = p.x(); y[1] = p.y(); y[2] = p.z();
+    y[3] = qwb.w(); y[4] = -qwb.x(); y[5] = -qwb.y(); y[6] = -qwb.z();
+  }
+  const int v0 = nq_;
+  if (floating_) {
+    const btVector3 v = mb_->getBaseVel(), w = mb_->getBaseOmega();
+    for (int k = 0; k < 3; ++k) { y[v0 + k] = v[k]; y[v0 + 3 + k] = w[k]; }
+  }
+  const int vj = v0 + (floating_ ? 6 : 0);
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    const btScalar* q = mb_->getJointPosMultiDof(int(i));
+    const btScalar* qd = mb_->getJointVelMultiDof(int(i));
+    if (L.nqv == 1) y[L.qi] = q[0];
+    else if (L.nqv == 4) { y[L.qi] = q[3]; y[L.qi + 1] = q[0]; y[L.qi + 2] = q[1]; y[L.qi + 3] = q[2]; }
+    for (int k = 0; k < L.ndof; ++k) y[vj + L.vi + k] = qd[k];
+  }
+}
+
+void BulletPlant::write_bullet_state(const double* y) {
+  if (floating_) {
+    mb_->setBasePos(btVector3(y[0], y[1], y[2]));
+    const double n = std::sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]);
+    mb_->setWorldToBaseRot(btQuaternion(-y[4] / n, -y[5] / n, -y[6] / n, y[3] / n));
+    mb_->setBaseVel(btVector3(y[nq_], y[nq_ + 1], y[nq_ + 2]));
+    mb_->setBaseOmega(btVector3(y[nq_ + 3], y[nq_ + 4], y[nq_ + 5]));
+  }
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (L.nqv == 1) {
+      mb_->setJointPosMultiDof(int(i), y + L.qi);
+    } else if (L.nqv == 4) {
+      const double* q = y + L.qi;
+      const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      const double xyzw[4] = {q[1] / n, q[2] / n, q[3] / n, q[0] / n};
+      mb_->setJointPosMultiDof(int(i), xyzw);
+    }
+    if (L.ndof > 0) mb_->setJointVelMultiDof(int(i), y + vj + L.vi);
+  }
+  kin_valid_ = false;
+}
+
+void BulletPlant::get_state(double* y) const {
+  read_bullet_state(y);
+  std::copy(effector_state_.begin(), effector_state_.end(), y + nq_ + nv_);
+}
+
+void BulletPlant::set_state(double t, const double* y) {
+  write_bullet_state(y);
+  std::copy(y + nq_ + nv_, y + nq_ + nv_ + ne_, effector_state_.begin());
+  time_ = t;
+}
+
+void BulletPlant::normalize(double* y) const {
+  auto norm4 = [](double* q) {
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int k = 0; k < 4; ++k) q[k] /= n;
+  };
+  if (floating_) norm4(y + 3);
+  for (const auto& L : links_) if (L.nqv == 4) norm4(y + L.qi);
+}
+
+// ------------------------------------------------------------------ kinematics
+void BulletPlant::update_kinematics(Kin& k) const {
+  const btQuaternion& qwb = mb_->getWorldToBaseRot();
+  k.R[0] = from_bt(qwb).conjugate().toRotationMatrix();
+  k.p[0] = from_bt(mb_->getBasePos());
+  k.v[0] = from_bt(mb_->getBaseVel());
+  k.w[0] = from_bt(mb_->getBaseOmega());
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const btMultibodyLink& bl = mb_->getLink(int(i));
+    const size_t b = i + 1, pb = size_t(links_[i].parent + 1);
+    const Mat3 C = from_bt(bl.m_cachedRotParentToThis).toRotationMatrix();  // this_R_parent
+    k.R[b] = k.R[pb] * C.transpose();
+    k.p[b] = k.p[pb] + k.R[b] * from_bt(bl.m_cachedRVector);
+    Vec3 top = Vec3::Zero(), bottom = Vec3::Zero();
+    const btScalar* qd = mb_->getJointVelMultiDof(int(i));
+    for (int d = 0; d < bl.m_dofCount; ++d) {
+      top += from_bt(bl.getAxisTop(d)) * qd[d];
+      bottom += from_bt(bl.getAxisBottom(d)) * qd[d];
+    }
+    k.w[b] = k.w[pb] + k.R[b] * top;
+    k.v[b] = k.v[pb] + k.w[pb].cross(k.p[b] - k.p[pb]) + k.R[b] * bottom;
+  }
+}
+
+const BulletPlant::Kin& BulletPlant::kin() const {
+  if (!kin_valid_) { update_kinematics(*kin_); kin_valid_ = true; }
+  return *kin_;
+}
+
+Pose BulletPlant::link_pose(int link) const {
+  const Kin& k = kin();
+  Stage s(const_cast<BulletPlant&>(*this), k, time_);
+  return s.link_pose(link);
+}
+
+// ------------------------------------------------------------------ loads and dynamics
+void BulletPlant::apply_loads(double t, Kin* k) {
+  btMultiBody& mb = *mb_;
+  mb.clearForcesAndTorques();
+  for (size_t j = 0; j < actuated_.size(); ++j) mb.addJointTorque(actuated_[j], tau_cmd_[Eigen::Index(j)]);
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (L.ndof == 0 || (L.viscous == 0.0 && L.coulomb == 0.0)) continue;
+    const btScalar* qd = mb.getJointVelMultiDof(int(i));
+    if (L.ndof == 1) {
+      mb.addJointTorque(int(i), -L.viscous * qd[0] - L.coulomb * sgn(qd[0]));
+    } else {
+      const double wn = std::sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2]);
+      for (int d = 0; d < 3; ++d)
+        mb.addJointTorqueMultiDof(int(i), d, -L.viscous * qd[d] - (wn > 0 ? L.coulomb * qd[d] / wn : 0.0));
+    }
+  }
+  if (floating_) {
+    const Mat3 Rs = from_bt(mb.getWorldToBaseRot()).conjugate().toRotationMatrix() * base_->P.transpose();
+    mb.addBaseTorque(to_bt(Vec3(Rs * base_torque_applied_)));
+    mb.addBaseForce(to_bt(base_force_cmd_));
+  }
+  if (!loads_.empty() || !effectors_.empty()) {
+    if (k == nullptr) { update_kinematics(*stage_kin_); k = stage_kin_.get(); }
+    Stage s(*this, *k, t);
+    for (const Load& ld : loads_) {
+      double f[3] = {0, 0, 0};
+      eval_into(ld.f, t, f, ld.kind == LoadSpec::Kind::JointTorque ? 1 : 3);
+      if (ld.kind == LoadSpec::Kind::JointTorque) { mb.addJointTorque(ld.link, f[0]); continue; }
+      Vec3 F(f[0], f[1], f[2]);
+      if (ld.frame == LoadSpec::Frame::Body) F = s.link_pose(ld.link).q * F;
+      if (ld.kind == LoadSpec::Kind::Torque) s.add_torque(ld.link, F);
+      else s.add_force(ld.link, F, s.link_pose(ld.link).apply(ld.point));
+    }
+    for (size_t e = 0; e < effectors_.size(); ++e) {
+      s.x = effector_state_.data() + effector_offset_[e];
+      s.dx = scratch_->effector_dx.data() + effector_offset_[e];
+      effectors_[e]->apply(s);
+    }
+  }
+}
+
+void BulletPlant::derivative(double t, const double* y, double* dy) {
+  write_bullet_state(y);
+  // Effectors read their stage states from effector_state_: point it at y's copy.
+  if (ne_ > 0) std::copy(y + nq_ + nv_, y + nq_ + nv_ + ne_, effector_state_.begin());
+  apply_loads(t, nullptr);
+  btMultiBody& mb = *mb_;
+  mb.addBaseForce(to_bt(Vec3(base_->mp.mass * gravity_)));
+  for (size_t i = 0; i < links_.size(); ++i) mb.addLinkForce(int(i), to_bt(Vec3(links_[i].mp.mass * gravity_)));
+  mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_->r, scratch_->v, scratch_->m, false, false, false);
+  const btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
+  if (floating_) {
+    const double* q = y + 3;
+    const double* w = y + nq_ + 3;
+    dy[0] = y[nq_]; dy[1] = y[nq_ + 1]; dy[2] = y[nq_ + 2];
+    // qdot = 1/2 (0, w_world) (x) q
+    dy[3] = -0.5 * (w[0] * q[1] + w[1] * q[2] + w[2] * q[3]);
+    dy[4] = 0.5 * (q[0] * w[0] + w[1] * q[3] - w[2] * q[2]);
+    dy[5] = 0.5 * (q[0] * w[1] + w[2] * q[1] - w[0] * q[3]);
+    dy[6] = 0.5 * (q[0] * w[2] + w[0] * q[2] - w[1] * q[1]);
+    for (int k = 0; k < 3; ++k) { dy[nq_ + k] = acc[3 + k]; dy[nq_ + 3 + k] = acc[k]; }
+  }
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (const LinkData& L : links_) {
+    const double* v = y + vj + L.vi;
+    if (L.nqv == 1) {
+      dy[L.qi] = v[0];
+    } else if (L.nqv == 4) {
+      // qdot = 1/2 q (x) (0, w_local)
+      const double* q = y + L.qi;
+      dy[L.qi] = -0.5 * (q[1] * v[0] + q[2] * v[1] + q[3] * v[2]);
+      dy[L.qi + 1] = 0.5 * (q[0] * v[0] + q[2] * v[2] - q[3] * v[1]);
+      dy[L.qi + 2] = 0.5 * (q[0] * v[1] + q[3] * v[0] - q[1] * v[2]);
+      dy[L.qi + 3] = 0.5 * (q[0] * v[2] + q[1] * v[1] - q[2] * v[0]);
+    }
+    for (int d = 0; d < L.ndof; ++d) dy[vj + L.vi + d] = acc[6 + L.vi + d];
+  }
+  if (ne_ > 0) std::copy(scratch_->effector_dx.begin(), scratch_->effector_dx.end(), dy + nq_ + nv_);
+}
+
+void BulletPlant::add_loads_for_bullet_step(double t) {
+  apply_loads(t, nullptr);  // gravity comes from the dynamics world
+}
+
+void BulletPlant::euler_effector_states(double dt) {
+  for (int k = 0; k < ne_; ++k) effector_state_[size_t(k)] += dt * scratch_->effector_dx[size_t(k)];
+}
+
+Pose BulletPlant::bullet_frame_in_link(int link) const {
+  const LinkData& L = link < 0 ? *base_ : links_.at(size_t(link));
+  return {L.mp.com, Quat(L.P).normalized()};
+}
+
+void BulletPlant::finish_step(double t, double dt) {
+  kin_valid_ = false;
+  time_ = t;
+  inertia_rate_effectors_.setZero();
+  if (effectors_.empty()) return;
+  const Mat3 before = composite().inertia;
+  for (size_t e = 0; e < effectors_.size(); ++e)
+    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], *this);
+  kin_valid_ = false;
+  if (dt > 0) inertia_rate_effectors_ = (composite().inertia - before) / dt;
+}
+
+VecX BulletPlant::accelerations(double t) {
+  std::vector<double> y(static_cast<size_t>(state_size())), dy(static_cast<size_t>(state_size()));
+  get_state(y.data());
+  derivative(t, y.data(), dy.data());
+  write_bullet_state(y.data());
+  VecX a(nv_);
+  for (int k = 0; k < nv_; ++k) a[k] = dy[size_t(nq_ + k)];
+  if (floating_) { VecX b = a; a.head<3>() = b.segment<3>(3); a.segment<3>(3) = b.head<3>(); }
+  return a;
+}
+
+VecX BulletPlant::joint_accelerations(double t) {
+  VecX a = accelerations(t);
+  VecX out(dof());
+  const int off = floating_ ? 6 : 0;
+  for (int j = 0; j < dof(); ++j) out[j] = a[off + links_[size_t(actuated_[size_t(j)])].vi];
+  return out;
+}
+
+void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
+  for (int j = 0; j < dof() && j < q.size(); ++j) {
+    double v = q[j];
+    mb_->setJointPosMultiDof(actuated_[size_t(j)], &v);
+  }
+  for (int j = 0; j < dof() && j < qd.size(); ++j) {
+    double v = qd[j];
+    mb_->setJointVelMultiDof(actuated_[size_t(j)], &v);
+  }
+  kin_valid_ = false;
+}
+
+void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3& w_body) {
+  const Mat3 Rs = X.q.normalized().toRotationMatrix();
+  const Vec3 wW = Rs * w_body;
+  mb_->setBasePos(to_bt(Vec3(X.p + Rs * base_->mp.com)));
+  mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+  if (floating_) {
+    mb_->setBaseVel(to_bt(Vec3(v_origin + wW.cross(Rs * base_->mp.com))));
+    mb_->setBaseOmega(to_bt(wW));
+  }
+  kin_valid_ = false;
+}
+
+// ------------------------------------------------------------------ mass properties
+MassProperties BulletPlant::link_mass_properties(int link) const {
+  return link < 0 ? base_->mp : links_.at(size_t(link)).mp;
+}
+
+void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
+  LinkData& L = link < 0 ? *base_ : links_.at(size_t(link));
+  PrincipalAxes pa;
+  std::string why;
+  if (!(mp.mass > 0.0) || !principal_axes(mp.inertia, pa, &why))
+    throw RunError("body '" + name_ + "' link '" + L.name + "': invalid mass properties " + why);
+  std::vector<double> y(static_cast<size_t>(state_size()));
+  get_state(y.data());
+  const Mat3 P_old = L.P;
+  const Vec3 c_old = L.mp.com;
+  L.mp = mp; L.P = pa.R; L.Id = pa.moments;
+  if (link < 0) {
+    configure_base();
+    const Mat3 Rs = from_bt(mb_->getWorldToBaseRot()).conjugate().toRotationMatrix() * P_old.transpose();
+    const Vec3 shift = Rs * (mp.com - c_old);
+    if (floating_) {
+      const Vec3 w(y[size_t(nq_ + 3)], y[size_t(nq_ + 4)], y[size_t(nq_ + 5)]);
+      for (int k = 0; k < 3; ++k) y[size_t(k)] += shift[k];
+      const Quat Q(Mat3(Rs * L.P));
+      y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
+      const Vec3 dv = w.cross(shift);
+      for (int k = 0; k < 3; ++k) y[size_t(nq_ + k)] += dv[k];
+    } else {
+      mb_->setBasePos(mb_->getBasePos() + to_bt(shift));
+      mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * L.P)).conjugate()));
+    }
+  } else {
+    configure_link(link);
+    if (L.type == JointType::Spherical) {
+      // Keep the scene-frame joint rotation Qs = P qb P^T and the rate w_L = P w_B.
+      double* q = y.data() + L.qi;
+      const Mat3 Qs = P_old * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P_old.transpose();
+      const Quat qb(Mat3(L.P.transpose() * Qs * L.P));
+      q[0] = qb.w(); q[1] = qb.x(); q[2] = qb.y(); q[3] = qb.z();
+      double* v = y.data() + nq_ + (floating_ ? 6 : 0) + L.vi;
+      const Vec3 wb = L.P.transpose() * (P_old * Vec3(v[0], v[1], v[2]));
+      for (int k = 0; k < 3; ++k) v[k] = wb[k];
+    }
+  }
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].parent == link) configure_link(int(i));
+  set_state(time_, y.data());
+}
+
+// ------------------------------------------------------------------ Plant
+VecX BulletPlant::q() const {
+  VecX out(dof());
+  for (int j = 0; j < dof(); ++j) out[j] = mb_->getJointPosMultiDof(actuated_[size_t(j)])[0];
+  return out;
+}
+
+VecX BulletPlant::qd() const {
+  VecX out(dof());
+  for (int j = 0; j < dof(); ++j) out[j] = mb_->getJointVelMultiDof(actuated_[size_t(j)])[0];
+  return out;
+}
+
+std::vector<std::string> BulletPlant::joint_names() const {
+  std::vector<std::string> out;
+  for (int i : actuated_) out.push_back(links_[size_t(i)].joint);
+  return out;
+}
+
+Pose BulletPlant::base_pose() const { return link_pose(-1); }
+
+Vec3 BulletPlant::base_linear_velocity() const {
+  const Kin& k = kin();
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  return k.v[0] - k.w[0].cross(Rs * base_->mp.com);
+}
+
+Vec3 BulletPlant::base_angular_velocity() const {
+  const Kin& k = kin();
+  return base_->P * (k.R[0].transpose() * k.w[0]);
+}
+
+void BulletPlant::set_joint_torques(const VecX& tau) {
+  if (tau.size() != tau_cmd_.size())
+    throw RunError("body '" + name_ + "': set_joint_torques got " + std::to_string(tau.size()) +
+                   " torques, the plant has " + std::to_string(tau_cmd_.size()) + " actuated joints");
+  tau_cmd_ = tau;
+}
+
+void BulletPlant::set_base_torque(const Vec3& torque_body) {
+  base_torque_cmd_ = torque_body;
+  base_torque_applied_ = torque_body;
+  for (const auto& e : effectors_) {
+    Vec3 out;
+    if (e->map_base_torque(torque_body, out)) { base_torque_applied_ = out; break; }
+  }
+}
+
+void BulletPlant::set_base_force(const Vec3& force_world) { base_force_cmd_ = force_world; }
+
+Vec3 BulletPlant::applied_base_torque() const { return base_torque_applied_; }
+
+MassProperties BulletPlant::composite_of(const Kin& k) const {
+  MassProperties out;
+  Vec3 mc = Vec3::Zero();
+  const size_t n = links_.size() + 1;
+  for (size_t b = 0; b < n; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    out.mass += L.mp.mass;
+    mc += L.mp.mass * k.p[b];
+  }
+  out.com = mc / out.mass;
+  Mat3 Iw = Mat3::Zero();
+  for (size_t b = 0; b < n; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    const Vec3 d = k.p[b] - out.com;
+    Iw += k.R[b] * L.Id.asDiagonal() * k.R[b].transpose() +
+          L.mp.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  }
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  out.inertia = Rs.transpose() * Iw * Rs;
+  return out;
+}
+
+MassProperties BulletPlant::composite() const { return composite_of(kin()); }
+
+Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
+  const size_t n = links_.size() + 1;
+  double M = 0.0;
+  Vec3 mc = Vec3::Zero(), mv = Vec3::Zero();
+  for (size_t b = 0; b < n; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    M += L.mp.mass; mc += L.mp.mass * k.p[b]; mv += L.mp.mass * k.v[b];
+  }
+  const Vec3 c = mc / M, vc = mv / M;
+  Mat3 Iw = Mat3::Zero(), dIw = Mat3::Zero();
+  for (size_t b = 0; b < n; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    const Mat3 J = k.R[b] * L.Id.asDiagonal() * k.R[b].transpose();
+    const Vec3 d = k.p[b] - c, dd = k.v[b] - vc;
+    const double m = L.mp.mass;
+    Iw += J + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+    dIw += skew(k.w[b]) * J - J * skew(k.w[b]) +
+           m * (2.0 * d.dot(dd) * Mat3::Identity() - dd * d.transpose() - d * dd.transpose());
+  }
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 W = skew(k.w[0]);
+  return Rs.transpose() * (dIw - W * Iw + Iw * W) * Rs;
+}
+
+Mat3 BulletPlant::composite_inertia_rate() const {
+  return composite_rate_kinematic(kin()) + inertia_rate_effectors_;
+}
+
+Vec3 BulletPlant::angular_momentum() const {
+  const Kin& k = kin();
+  const Vec3 c = composite_of(k).com;
+  Vec3 H = Vec3::Zero();
+  for (size_t b = 0; b < links_.size() + 1; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    H += L.mp.mass * (k.p[b] - c).cross(k.v[b]) +
+         k.R[b] * (L.Id.asDiagonal() * (k.R[b].transpose() * k.w[b]));
+  }
+  return H;
+}
+
+bool BulletPlant::truth(std::string_view key, VecX& value) const {
+  const Kin& k = kin();
+  double T = 0.0, U = 0.0;
+  Vec3 P = Vec3::Zero();
+  for (size_t b = 0; b < links_.size() + 1; ++b) {
+    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+    const Vec3 wb = k.R[b].transpose() * k.w[b];
+    T += 0.5 * L.mp.mass * k.v[b].squaredNorm() + 0.5 * wb.dot(L.Id.asDiagonal() * wb);
+    U -= L.mp.mass * gravity_.dot(k.p[b]);
+    P += L.mp.mass * k.v[b];
+  }
+  if (key == "energy") { value = VecX::Constant(1, T + U); return true; }
+  if (key == "kinetic") { value = VecX::Constant(1, T); return true; }
+  if (key == "potential") { value = VecX::Constant(1, U); return true; }
+  if (key == "linear_momentum") { value = P; return true; }
+  if (key == "angular_momentum") { value = angular_momentum(); return true; }
+  for (const auto& e : effectors_) if (e->truth(key, value)) return true;
+  return false;
+}
+
+EffectorHost::Momentum BulletPlant::momentum() const {
+  Momentum m;
+  VecX P;
+  truth("linear_momentum", P);
+  m.linear = P;
+  m.angular = angular_momentum();
+  m.com = composite().com;
+  return m;
+}
+
+// A change (dv, dw) of the base COM velocity and angular velocity (joint rates kept)
+// changes every body's velocity by dv + dw x (p - p_base): the momentum by
+// dP = M (dv + dw x (c - p_base)) and, about the COM c, dL = I_c dw.
+void BulletPlant::restore_momentum(const Momentum& target) {
+  if (!floating_) return;
+  const Momentum now = momentum();
+  mb_->setBasePos(mb_->getBasePos() + to_bt(Vec3(target.com - now.com)));
+  kin_valid_ = false;
+  const Kin& k = kin();
+  const MassProperties c = composite_of(k);
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 Iw = Rs * c.inertia * Rs.transpose();
+  const Vec3 dw = Iw.ldlt().solve(Vec3(target.angular - now.angular));
+  const Vec3 dv = (target.linear - now.linear) / c.mass - dw.cross(c.com - k.p[0]);
+  mb_->setBaseVel(mb_->getBaseVel() + to_bt(dv));
+  mb_->setBaseOmega(mb_->getBaseOmega() + to_bt(dw));
+  kin_valid_ = false;
+}
+
+// ------------------------------------------------------------------ logs, checks, poses
+void BulletPlant::declare_channels(Channels& ch) {
+  const std::string b = name_ + ".";
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    const int li = int(i);
+    const std::string j = b + L.joint + ".";
+    btMultiBody* mb = mb_.get();
+    if (L.nqv == 1) {
+      const bool lin = L.type == JointType::Prismatic;
+      ch.add(j + "q", lin ? "m" : "rad", [mb, li] { return mb->getJointPosMultiDof(li)[0]; });
+      ch.add(j + "qd", lin ? "m/s" : "rad/s", [mb, li] { return mb->getJointVelMultiDof(li)[0]; });
+      if (L.actuated >= 0) {
+        const int a = L.actuated;
+        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_cmd_[a]; });
+      }
+    } else if (L.nqv == 4) {
+      // Joint rotation and rate in the scene's link frame.
+      const char* qn[4] = {"qw", "qx", "qy", "qz"};
+      for (int c = 0; c < 4; ++c)
+        ch.add(j + qn[c], "", [this, li, c] {
+          const LinkData& L = links_[size_t(li)];
+          const btScalar* q = mb_->getJointPosMultiDof(li);
+          const Quat qs(Mat3(L.P * Quat(q[3], q[0], q[1], q[2]).toRotationMatrix() * L.P.transpose()));
+          return c == 0 ? qs.w() : qs.vec()[c - 1];
+        });
+      const char* wn[3] = {"wx", "wy", "wz"};
+      for (int c = 0; c < 3; ++c)
+        ch.add(j + wn[c], "rad/s", [this, li, c] {
+          const btScalar* v = mb_->getJointVelMultiDof(li);
+          return (links_[size_t(li)].P * Vec3(v[0], v[1], v[2]))[c];
+        });
+    }
+  }
+  if (floating_) {
+    const char* xyz[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose().p[c]; });
+    const char* qn[4] = {"qw", "qx", "qy", "qz"};
+    for (int c = 0; c < 4; ++c)
+      ch.add(b + "base." + qn[c], "", [this, c] { const Quat q = base_pose().q; return c == 0 ? q.w() : q.vec()[c - 1]; });
+    const char* vn[3] = {"vx", "vy", "vz"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + vn[c], "m/s", [this, c] { return base_linear_velocity()[c]; });
+    const char* wn[3] = {"wx", "wy", "wz"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { return base_angular_velocity()[c]; });
+    const char* tn[3] = {"tau_x", "tau_y", "tau_z"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_applied_[c]; });
+  }
+  ch.add(b + "mass", "kg", [this] { return composite().mass; });
+  const char* xyz[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) ch.add(b + "com." + xyz[c], "m", [this, c] { return composite().com[c]; });
+  const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  const char* in[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (int c = 0; c < 6; ++c) {
+    const int r = ij[c][0], s = ij[c][1];
+    ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite().inertia(r, s); });
+  }
+  for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum()[c]; });
+  ch.add(b + "energy", "J", [this] { VecX e; truth("energy", e); return e[0]; });
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    const size_t off = size_t(effector_offset_[e]);
+    effectors_[e]->declare_channels(ch, [this, off] { return effector_state_.data() + off; });
+  }
+}
+
+std::string BulletPlant::check_finite() const {
+  std::vector<double> y(static_cast<size_t>(state_size()));
+  get_state(y.data());
+  auto bad = [&](const std::string& where, const std::string& what) {
+    return "body '" + name_ + "' " + where + ": " + what + " is not finite";
+  };
+  auto fin = [&](int off, int n) {
+    for (int k = 0; k < n; ++k) if (!std::isfinite(y[size_t(off + k)])) return false;
+    return true;
+  };
+  if (floating_) {
+    if (!fin(0, 3)) return bad("base", "position");
+    if (!fin(3, 4)) return bad("base", "attitude quaternion");
+    if (!fin(nq_, 3)) return bad("base", "linear velocity");
+    if (!fin(nq_ + 3, 3)) return bad("base", "angular velocity");
+  }
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (const auto& L : links_) {
+    if (!fin(L.qi, L.nqv)) return bad("link '" + L.name + "'", "joint position q");
+    if (!fin(vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
+  }
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    std::string s = effectors_[e]->check_finite(effector_state_.data() + effector_offset_[e]);
+    if (!s.empty()) return "body '" + name_ + "' effector '" + effectors_[e]->name() + "': " + s;
+  }
+  return {};
+}
+
+void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
+  out.push_back({name_, -1, link_pose(-1)});
+  for (int i = 0; i < num_links(); ++i) out.push_back({name_, i, link_pose(i)});
+}
+
+}  // namespace tvsim

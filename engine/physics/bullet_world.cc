@@ -1,0 +1,290 @@
+#include "engine/physics/bullet_world.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <LinearMath/btScalar.h>
+
+#include <fmt/format.h>
+
+#include "engine/core/error.h"
+#include "engine/physics/bt_convert.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/effector.h"
+#include "engine/physics/effectors/effectors.h"
+#include "engine/physics/integrators.h"
+
+namespace tvsim {
+
+Integrator resolve_integrator(const SceneSpec& spec) {
+  if (spec.physics.integrator != Integrator::Auto) return spec.physics.integrator;
+  bool contact = !spec.statics.empty();
+  for (const auto& b : spec.bodies) {
+    if (!b.base_collisions.empty()) contact = true;
+    for (const auto& l : b.links) if (!l.collisions.empty()) contact = true;
+  }
+  for (const auto& e : spec.elements) if (e.kind == "particles") contact = true;
+  return contact ? Integrator::Bullet : Integrator::Rk4;
+}
+
+namespace {
+
+std::string bullet_version() { return fmt::format("{}.{:02d}", BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100); }
+
+btTransform to_bt(const Pose& p) { return btTransform(tvsim::to_bt(p.q.normalized()), tvsim::to_bt(p.p)); }
+
+std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
+  switch (g.kind) {
+    case GeometrySpec::Kind::Box: return std::make_unique<btBoxShape>(tvsim::to_bt(Vec3(0.5 * g.size)));
+    case GeometrySpec::Kind::Sphere: return std::make_unique<btSphereShape>(g.radius);
+    case GeometrySpec::Kind::Cylinder:
+      return std::make_unique<btCylinderShapeZ>(btVector3(g.radius, g.radius, 0.5 * g.length));
+    case GeometrySpec::Kind::Capsule: return std::make_unique<btCapsuleShapeZ>(g.radius, g.length);
+    case GeometrySpec::Kind::Plane: return std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+    case GeometrySpec::Kind::Mesh:
+      throw InputError(g.loc, "collision", "mesh collision geometry is not supported yet (use primitives)");
+  }
+  return nullptr;
+}
+
+class BulletWorld final : public World, private OdeSystem {
+ public:
+  explicit BulletWorld(const SceneSpec& scene)
+      : spec_(expand_slosh_links(scene)), integrator_(resolve_integrator(spec_)) {
+    const SceneSpec& spec = spec_;  // with the links that effectors declare (slosh modes)
+    config_ = std::make_unique<btDefaultCollisionConfiguration>();
+    dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+    broadphase_ = std::make_unique<btDbvtBroadphase>();
+    solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+    world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                        config_.get());
+    world_->setGravity(tvsim::to_bt(spec.physics.gravity));
+
+    for (const auto& b : spec.bodies) {
+      for (const auto& o : plants_)
+        if (o->name() == b.name) throw InputError(b.loc, "multibody", "duplicate body name '" + b.name + "'");
+      plants_.push_back(std::make_unique<BulletPlant>(b, spec.physics));
+      world_->addMultiBody(plants_.back()->multibody());
+    }
+    if (integrator_ == Integrator::Bullet) build_colliders();
+    else check_no_contact();
+    for (const auto& ld : spec.loads) add_load(ld);
+    for (const auto& el : spec.elements) add_element(el);
+
+    n_ = 0;
+    for (auto& p : plants_) { offsets_.push_back(n_); n_ += p->state_size(); }
+    y_.assign(size_t(n_), 0.0);
+    if (integrator_ == Integrator::Rk4) rk4_ = std::make_unique<Rk4>(n_);
+    if (integrator_ == Integrator::Dopri5) dopri_ = std::make_unique<Dopri5>(n_, spec.physics.rtol, spec.physics.atol);
+    for (auto& p : plants_) p->finish_step(0.0, 0.0);
+  }
+
+  ~BulletWorld() override {
+    for (auto& c : colliders_) world_->removeCollisionObject(c.get());
+    for (auto& o : statics_) world_->removeCollisionObject(o.get());
+    for (auto& p : plants_) world_->removeMultiBody(p->multibody());
+  }
+
+  void step(double dt) override {
+    switch (integrator_) {
+      case Integrator::Bullet:
+        for (auto& p : plants_) p->add_loads_for_bullet_step(t_);
+        world_->stepSimulation(dt, 0, dt);
+        for (auto& p : plants_) p->euler_effector_states(dt);
+        break;
+      case Integrator::Dopri5:
+        pack();
+        dopri_->advance(*this, t_, dt, y_.data());
+        unpack(t_ + dt);
+        break;
+      default:
+        pack();
+        rk4_->step(*this, t_, dt, y_.data());
+        unpack(t_ + dt);
+        break;
+    }
+    t_ += dt;
+    ++steps_;
+    for (auto& p : plants_) p->finish_step(t_, dt);
+  }
+
+  double time() const override { return t_; }
+
+  std::vector<Plant*> plants() override {
+    std::vector<Plant*> out;
+    for (auto& p : plants_) out.push_back(p.get());
+    return out;
+  }
+
+  void declare_channels(Channels& channels) override {
+    for (auto& p : plants_) p->declare_channels(channels);
+  }
+
+  std::string check_finite() const override {
+    for (auto& p : plants_) {
+      std::string s = p->check_finite();
+      if (!s.empty()) return s;
+    }
+    return {};
+  }
+
+  void link_poses(std::vector<LinkPose>& out) const override {
+    for (auto& p : plants_) p->link_poses(out);
+  }
+
+  std::vector<std::string> take_events() override {
+    std::vector<std::string> out;
+    for (auto& p : plants_) for (auto& e : p->take_events()) out.push_back(std::move(e));
+    return out;
+  }
+
+  void finish(Metrics& metrics) override {
+    for (auto& p : plants_) for (const auto& e : p->effectors()) e->finish(metrics);
+  }
+
+  std::string stepper_description() const override {
+    const std::string v = bullet_version();
+    switch (integrator_) {
+      case Integrator::Bullet:
+        return fmt::format("bullet {} stepSimulation (semi-implicit Euler), dt={}", v, spec_.physics.dt);
+      case Integrator::Dopri5:
+        return fmt::format("dopri5 (rtol={}, atol={}) over Bullet {} forward dynamics, output every dt={}",
+                           spec_.physics.rtol, spec_.physics.atol, v, spec_.physics.dt);
+      default: return fmt::format("rk4 over Bullet {} forward dynamics, dt={}", v, spec_.physics.dt);
+    }
+  }
+
+ private:
+  int size() const override { return n_; }
+  void derivative(double t, const double* y, double* dy) override {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->derivative(t, y + offsets_[i], dy + offsets_[i]);
+  }
+  void normalize(double* y) override {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->normalize(y + offsets_[i]);
+  }
+  void pack() {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->get_state(y_.data() + offsets_[i]);
+  }
+  void unpack(double t) {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(t, y_.data() + offsets_[i]);
+  }
+
+  BulletPlant& plant_for(const std::string& body, const SourceLoc& loc, const std::string& element) {
+    if (body.empty() && plants_.size() == 1) return *plants_.front();
+    for (auto& p : plants_) if (p->name() == body) return *p;
+    throw InputError(loc, element, body.empty() ? "must name a body (the scene has several)"
+                                                : "no body named '" + body + "'");
+  }
+
+  void add_load(const LoadSpec& ld) {
+    BulletPlant& p = plant_for(ld.body, ld.loc, "load");
+    BulletPlant::Load L{ld.kind, ld.frame, -1, ld.point, ld.f};
+    L.link = p.link_index(ld.link);
+    if (L.link == -2) throw InputError(ld.loc, "load", "body '" + p.name() + "' has no link '" + ld.link + "'");
+    const int want = ld.kind == LoadSpec::Kind::JointTorque ? 1 : 3;
+    if (ld.f.size() != want)
+      throw InputError(ld.f.loc.known() ? ld.f.loc : ld.loc, "load",
+                       fmt::format("expected {} components, got {}", want, ld.f.size()));
+    if (ld.f.kind == TimeFunction::Kind::Table && ld.f.values.empty())
+      throw InputError(ld.loc, "load", "table must have at least one row");
+    if (ld.kind == LoadSpec::Kind::JointTorque) {
+      if (L.link < 0) throw InputError(ld.loc, "load", "a joint torque needs the joint's link");
+      const JointType jt = p.spec().links[size_t(L.link)].joint.type;
+      if (jt != JointType::Revolute && jt != JointType::Prismatic)
+        throw InputError(ld.loc, "load", "a joint torque needs a revolute or prismatic joint");
+    }
+    p.add_load(L);
+  }
+
+  void add_element(const ElementSpec& el) {
+    const auto& reg = effector_registry();
+    auto it = reg.find(el.kind);
+    if (it == reg.end()) {
+      if (el.kind == "particles") return;  // handled by the particle system (Bullet stepping)
+      throw InputError(el.loc, el.kind, "unknown element kind '" + el.kind + "'");
+    }
+    BulletPlant& p = plant_for(el.body, el.loc, el.kind);
+    p.add_effector(it->second(el, spec_, p));
+  }
+
+  void check_no_contact() {
+    // Explicitly asked for rk4/dopri5 while the scene has collision geometry: say so.
+    for (const auto& g : spec_.statics)
+      throw InputError(g.loc, "collision",
+                       "static collision geometry needs integrator=\"bullet\" (tvsim's accurate integrators have no contact)");
+    for (const auto& b : spec_.bodies) {
+      if (!b.base_collisions.empty())
+        throw InputError(b.base_collisions.front().loc, "collision", "collision geometry needs integrator=\"bullet\"");
+      for (const auto& l : b.links)
+        if (!l.collisions.empty())
+          throw InputError(l.collisions.front().loc, "collision", "collision geometry needs integrator=\"bullet\"");
+    }
+  }
+
+  void build_colliders() {
+    for (auto& p : plants_) {
+      btMultiBody* mb = p->multibody();
+      const MultibodySpec& s = p->spec();
+      for (int link = -1; link < p->num_links(); ++link) {
+        const auto& geoms = link < 0 ? s.base_collisions : s.links[size_t(link)].collisions;
+        if (geoms.empty()) continue;
+        auto compound = std::make_unique<btCompoundShape>();
+        const Pose B_T_L = p->bullet_frame_in_link(link).inverse();
+        for (const auto& g : geoms) {
+          shapes_.push_back(make_shape(g));
+          compound->addChildShape(to_bt(B_T_L * g.origin), shapes_.back().get());
+        }
+        auto col = std::make_unique<btMultiBodyLinkCollider>(mb, link);
+        col->setCollisionShape(compound.get());
+        const Pose X = p->link_pose(link) * p->bullet_frame_in_link(link);
+        col->setWorldTransform(to_bt(X));
+        col->setFriction(0.5);
+        const bool fixed = link < 0 && !p->floating_base();
+        world_->addCollisionObject(col.get(), fixed ? int(btBroadphaseProxy::StaticFilter) : int(btBroadphaseProxy::DefaultFilter),
+                                   fixed ? int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter)
+                                         : int(btBroadphaseProxy::AllFilter));
+        if (link < 0) mb->setBaseCollider(col.get());
+        else mb->getLink(link).m_collider = col.get();
+        shapes_.push_back(std::move(compound));
+        colliders_.push_back(std::move(col));
+      }
+    }
+    for (const auto& g : spec_.statics) {
+      shapes_.push_back(make_shape(g));
+      auto obj = std::make_unique<btCollisionObject>();
+      obj->setCollisionShape(shapes_.back().get());
+      obj->setWorldTransform(to_bt(g.origin));
+      obj->setFriction(0.5);
+      world_->addCollisionObject(obj.get(), int(btBroadphaseProxy::StaticFilter),
+                                 int(btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter));
+      statics_.push_back(std::move(obj));
+    }
+  }
+
+  const SceneSpec spec_;  // a copy: the world may outlive the parsed scene
+  Integrator integrator_;
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::vector<std::unique_ptr<btCollisionObject>> statics_;
+  std::vector<std::unique_ptr<BulletPlant>> plants_;
+  std::vector<int> offsets_;
+  int n_ = 0;
+  std::vector<double> y_;
+  std::unique_ptr<Rk4> rk4_;
+  std::unique_ptr<Dopri5> dopri_;
+  double t_ = 0.0;
+  long steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<World> make_bullet_world(const SceneSpec& spec) { return std::make_unique<BulletWorld>(spec); }
+
+}  // namespace tvsim

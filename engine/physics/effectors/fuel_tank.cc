@@ -1,0 +1,383 @@
+#include "engine/physics/effectors/fuel_tank.h"
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "engine/core/error.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/effectors/effectors.h"
+#include "engine/scene/spec.h"
+
+namespace tvsim {
+
+namespace {
+
+constexpr double kXi = 1.8412;          // first zero of J1': first antisymmetric cylinder mode
+constexpr double kMinLinkMass = 1e-6;   // [kg] a drained slosh link keeps this (Bullet needs m > 0)
+
+// Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element.
+Quat read_orientation(const ParamMap& p) {
+  if (p.has("quat") && p.has("rpy")) p.fail("rpy", "give quat or rpy, not both");
+  if (p.has("quat")) {
+    const VecX q = p.vector("quat", 4);
+    if (std::fabs(q.norm() - 1.0) > 1e-3) p.fail("quat", "must be a unit quaternion (w x y z)");
+    return Quat(q[0], q[1], q[2], q[3]).normalized();
+  }
+  if (p.has("rpy")) {
+    const Vec3 r = p.vec3("rpy");
+    return Quat(Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(r.x(), Vec3::UnitX()));
+  }
+  return Quat::Identity();
+}
+
+struct TankGeometry {
+  bool cylinder = false;
+  double radius = 0, length = 0, density = 0, capacity = 0, m0 = 0;
+};
+
+TankGeometry read_geometry(const ElementSpec& el) {
+  const ParamMap& p = el.params;
+  TankGeometry g;
+  const std::string shape = p.string("shape", "sphere");
+  if (shape != "sphere" && shape != "cylinder") p.fail("shape", "expected sphere or cylinder, got '" + shape + "'");
+  g.cylinder = shape == "cylinder";
+  g.radius = p.positive("radius");
+  if (g.cylinder) g.length = p.positive("length");
+  else if (p.has("length")) p.fail("length", "only a cylinder tank has a length");
+  g.density = p.positive("density");
+  const double volume = g.cylinder ? M_PI * g.radius * g.radius * g.length : 4.0 / 3.0 * M_PI * std::pow(g.radius, 3);
+  g.capacity = g.density * volume;
+  if (p.has("fill_mass") == p.has("fill_fraction"))
+    p.fail(p.has("fill_mass") ? "fill_fraction" : "fill_mass", "give exactly one of fill_mass [kg] and fill_fraction");
+  if (p.has("fill_mass")) g.m0 = p.non_negative("fill_mass", 0.0);
+  else {
+    const double f = p.non_negative("fill_fraction", 0.0);
+    if (f > 1.0) p.fail("fill_fraction", "must be in [0, 1]");
+    g.m0 = f * g.capacity;
+  }
+  if (g.m0 > g.capacity * (1 + 1e-12))
+    p.fail(p.has("fill_mass") ? "fill_mass" : "fill_fraction",
+           fmt::format("{} kg does not fit: the tank holds {} kg", g.m0, g.capacity));
+  return g;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ MassBook
+MassProperties MassBook::total() const {
+  MassProperties out;
+  out.mass = dry_.mass;
+  Vec3 mc = dry_.mass * dry_.com;
+  for (const auto& p : parts_) { out.mass += p.mass; mc += p.mass * p.com; }
+  out.com = mc / out.mass;
+  auto shifted = [&](const MassProperties& p) {
+    const Vec3 d = p.com - out.com;
+    return Mat3(p.inertia + p.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
+  };
+  out.inertia = shifted(dry_);
+  for (const auto& p : parts_) out.inertia += shifted(p);
+  out.inertia = 0.5 * (out.inertia + out.inertia.transpose());
+  return out;
+}
+
+CylinderSlosh cylinder_first_mode(double R, double h) {
+  CylinderSlosh c{};
+  const double th = std::tanh(kXi * h / R);
+  c.omega2_per_accel = kXi * th / R;
+  c.mass_fraction = h > 0 ? std::min(0.9, 2.0 * th / (kXi * (kXi * kXi - 1.0) * h / R)) : 0.0;
+  c.pendulum_length = R / (kXi * std::max(th, 1e-12));
+  return c;
+}
+
+// ------------------------------------------------------------------ links for slosh modes
+// Each <slosh> child of a <tank> becomes a link "<tank>_<slosh>" on the tank's link:
+// a spherical joint at the pivot (pendulum, bob at length L along the settle axis) or a
+// prismatic joint along `axis` (spring-mass-damper). Masses are placeholders here; the
+// tank writes the real ones before the first step.
+SceneSpec expand_slosh_links(const SceneSpec& in) {
+  SceneSpec spec = in;
+  for (const ElementSpec& el : in.elements) {
+    if (el.kind != "tank") continue;
+    MultibodySpec* mb = nullptr;
+    for (auto& b : spec.bodies) if (b.name == el.body || (el.body.empty() && spec.bodies.size() == 1)) mb = &b;
+    if (!mb) continue;  // the tank's factory reports it
+    const ParamMap& p = el.params;
+    const int parent = mb->link_index(el.link);
+    if (parent == -2) throw InputError(el.loc, "tank", "body '" + mb->name + "' has no link '" + el.link + "'");
+    Pose T;
+    T.p = p.vec3("pos", Vec3::Zero());
+    T.q = read_orientation(p);
+    const TankGeometry g = read_geometry(el);
+    Vec3 settle = p.vec3("settle_axis", Vec3(0, 0, -1));
+    if (!(settle.norm() > 1e-12)) p.fail("settle_axis", "must not be zero");
+    settle.normalize();
+    for (const ElementSpec& c : el.children) {
+      if (c.kind != "slosh") throw InputError(c.loc, c.kind, "a <tank> takes only <slosh> children");
+      const ParamMap& q = c.params;
+      const std::string type = q.string("type");
+      if (type != "pendulum" && type != "spring") q.fail("type", "expected pendulum or spring, got '" + type + "'");
+      if (c.name.empty()) throw InputError(c.loc, "slosh", "needs a name");
+      LinkSpec L;
+      L.name = el.name + "_" + c.name;
+      if (mb->link_index(L.name) != -2) throw InputError(c.loc, "slosh", "link '" + L.name + "' already exists");
+      L.parent = parent;
+      L.loc = c.loc;
+      L.joint.name = L.name;
+      L.joint.loc = c.loc;
+      L.joint.actuated = false;
+      L.joint.origin.p = T.apply(q.vec3("pos", Vec3::Zero()));
+      L.joint.origin.q = T.q;
+      L.inertial.loc = c.loc;
+      L.inertial.mass = 1.0;
+      double len = 0.1;
+      if (type == "pendulum") {
+        L.joint.type = JointType::Spherical;
+        if (q.has("length")) len = q.positive("length");
+        else if (g.cylinder) len = cylinder_first_mode(g.radius, g.m0 / (g.density * M_PI * g.radius * g.radius)).pendulum_length;
+        L.inertial.com = len * settle;
+        if (q.has("angle0")) {
+          const Vec3 a = q.vec3("angle0");
+          if (a.norm() > 0) L.joint.q0_spherical = Quat(Eigen::AngleAxisd(a.norm(), a.normalized()));
+        }
+        L.joint.w0_spherical = q.vec3("w0", Vec3::Zero());
+      } else {
+        L.joint.type = JointType::Prismatic;
+        Vec3 ax = q.vec3("axis", Vec3(1, 0, 0));
+        if (!(ax.norm() > 1e-12)) q.fail("axis", "must not be zero");
+        L.joint.axis = ax.normalized();
+        L.joint.q0 = q.number("q0", 0.0);
+        L.joint.qd0 = q.number("qd0", 0.0);
+        len = g.radius;
+      }
+      const double rb = 0.1 * len;  // the bob: a small sphere (keeps Bullet's inertia positive)
+      L.inertial.inertia = Mat3::Identity() * (0.4 * rb * rb);
+      mb->links.push_back(L);
+    }
+  }
+  return spec;
+}
+
+// ------------------------------------------------------------------ FuelTank
+FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, const PhysicsSpec& physics)
+    : name_(std::move(name)), plant_(plant), gravity_(physics.gravity), dt_(physics.dt) {
+  const ParamMap& p = el.params;
+  if (!plant.floating_base()) throw InputError(el.loc, "tank", "needs a floating-base multibody");
+  link_ = plant.link_index(el.link);
+  if (link_ == -2) throw InputError(el.loc, "tank", "body '" + plant.name() + "' has no link '" + el.link + "'");
+  T_.p = p.vec3("pos", Vec3::Zero());
+  T_.q = read_orientation(p);
+  const TankGeometry g = read_geometry(el);
+  cylinder_ = g.cylinder; radius_ = g.radius; length_ = g.length; density_ = g.density;
+  capacity_ = g.capacity; m0_ = g.m0;
+  const std::string model = p.string("model", cylinder_ ? "uniform_burn_cylinder" : "constant_density_sphere");
+  if (model == "constant_volume_sphere") model_ = TankModel::ConstantVolumeSphere;
+  else if (model == "constant_density_sphere") model_ = TankModel::ConstantDensitySphere;
+  else if (model == "uniform_burn_cylinder") model_ = TankModel::UniformBurnCylinder;
+  else p.fail("model", "expected constant_volume_sphere, constant_density_sphere or uniform_burn_cylinder, got '" + model + "'");
+  if ((model_ == TankModel::UniformBurnCylinder) != cylinder_)
+    p.fail("model", "model '" + model + "' does not match the tank's shape");
+  settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
+  min_accel_ = p.positive("min_accel", 1e-4);
+  accel_ = p.non_negative("accel0", 0.0);
+
+  for (const ElementSpec& c : el.children) {
+    const ParamMap& q = c.params;
+    SloshMode m;
+    m.name = c.name;
+    m.type = q.string("type") == "pendulum" ? SloshMode::Type::Pendulum : SloshMode::Type::Spring;
+    m.link = plant.link_index(name_ + "_" + c.name);
+    if (m.link < 0) throw InputError(c.loc, "slosh", "its link was not created (is the tank inside a multibody?)");
+    m.derived = q.boolean("derived", false);
+    if (m.derived && !cylinder_) q.fail("derived", "derived slosh parameters need a cylinder tank (closed form of SP-106)");
+    m.damping = q.non_negative("damping", 0.0);
+    if (!m.derived) {
+      m.fraction = q.number("mass_fraction");
+      if (!(m.fraction > 0.0 && m.fraction < 1.0)) q.fail("mass_fraction", "must be in (0, 1)");
+      if (m.type == SloshMode::Type::Pendulum) {
+        m.length = q.positive("length");
+      } else {
+        if (q.has("stiffness") == q.has("frequency"))
+          q.fail("stiffness", "give exactly one of stiffness [N/m] (at the initial slosh mass) and frequency [rad/s]");
+        if (q.has("frequency")) m.omega2_given = std::pow(q.positive("frequency"), 2);
+        else {
+          const double m0 = m.fraction * m0_;
+          if (!(m0 > 0)) q.fail("stiffness", "the tank starts empty: give frequency instead");
+          m.omega2_given = q.positive("stiffness") / m0;
+        }
+      }
+    } else if (m.type == SloshMode::Type::Pendulum) {
+      (void)q.has("length");
+      if (q.has("length")) q.fail("length", "a derived pendulum takes its length from the fill");
+    }
+    // read by expand_slosh_links
+    (void)q.string("type");
+    q.vec3("pos", Vec3::Zero());
+    if (m.type == SloshMode::Type::Pendulum) { q.vec3("angle0", Vec3::Zero()); q.vec3("w0", Vec3::Zero()); }
+    else { q.vec3("axis", Vec3::UnitX()); q.number("q0", 0.0); q.number("qd0", 0.0); }
+    q.reject_unread();
+    modes_.push_back(m);
+  }
+  p.reject_unread();
+
+  // Share the link's book with the tanks declared before on the same link.
+  for (const auto& e : plant.effectors()) {
+    auto* t = dynamic_cast<FuelTank*>(e.get());
+    if (t && t->link_ == link_) { book_ = t->book_; break; }
+  }
+  if (!book_) book_ = std::make_shared<MassBook>(link_, plant.link_mass_properties(link_));
+  part_ = book_->add_contributor();
+  m_applied_ = x_last_ = m0_;
+  update_slosh_parameters(m0_, std::max(accel_, min_accel_));
+}
+
+MassProperties FuelTank::rigid_fuel(double m) const {
+  MassProperties mp;
+  mp.mass = std::max(m, 0.0);
+  mp.com = T_.p;
+  Mat3 I = Mat3::Zero();
+  switch (model_) {
+    case TankModel::ConstantVolumeSphere: I = Mat3::Identity() * (0.4 * mp.mass * radius_ * radius_); break;
+    case TankModel::ConstantDensitySphere: {
+      const double r = std::cbrt(3.0 * mp.mass / (4.0 * M_PI * density_));
+      I = Mat3::Identity() * (0.4 * mp.mass * r * r);
+      break;
+    }
+    case TankModel::UniformBurnCylinder: {
+      const double t = mp.mass * (radius_ * radius_ / 4.0 + length_ * length_ / 12.0);
+      I = Vec3(t, t, 0.5 * mp.mass * radius_ * radius_).asDiagonal();
+      break;
+    }
+  }
+  const Mat3 R = T_.q.toRotationMatrix();
+  mp.inertia = R * I * R.transpose();
+  return mp;
+}
+
+void FuelTank::update_slosh_parameters(double m, double accel) {
+  for (SloshMode& s : modes_) {
+    if (s.derived) {
+      const double h = m / (density_ * M_PI * radius_ * radius_);
+      const CylinderSlosh c = cylinder_first_mode(radius_, h);
+      s.mass = c.mass_fraction * m;
+      s.omega2 = c.omega2_per_accel * accel;
+      s.length = c.pendulum_length;
+    } else {
+      s.mass = s.fraction * m;
+      s.omega2 = s.type == SloshMode::Type::Spring ? s.omega2_given : 0.0;
+    }
+    // k = m w^2: the frequency stays what the fill says while the mass drains.
+    s.stiffness = s.type == SloshMode::Type::Spring ? s.mass * s.omega2 : 0.0;
+  }
+}
+
+void FuelTank::write_mass(double m, EffectorHost& host) {
+  double slosh = 0.0;
+  for (SloshMode& s : modes_) {
+    const double ms = std::max(s.mass, kMinLinkMass);
+    slosh += s.mass;
+    MassProperties mp = host.link_mass_properties(s.link);
+    const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? s.length : radius_);
+    mp.mass = ms;
+    if (s.type == SloshMode::Type::Pendulum) mp.com = s.length * settle_;
+    mp.inertia = Mat3::Identity() * (0.4 * ms * rb * rb);
+    host.set_link_mass_properties(s.link, mp);
+  }
+  book_->set(part_, rigid_fuel(m - slosh));
+  book_->apply(host);
+  m_applied_ = m;
+}
+
+void FuelTank::apply(StageState& s) {
+  stage_x_ = s.x;
+  stage_dx_ = s.dx;
+  s.dx[0] = 0.0;
+  s.dx[1] = 0.0;
+  for (const SloshMode& m : modes_) {
+    if (m.type == SloshMode::Type::Spring) {
+      s.add_joint_torque(m.link, -m.stiffness * s.joint_position(m.link) - m.damping * s.joint_rate(m.link));
+    } else if (m.damping > 0.0) {
+      // Damp the swing only (relative rate across the rod), as an internal torque pair.
+      const Pose X = s.link_pose(m.link);
+      const Vec3 rod = (X.q * settle_).normalized();
+      Vec3 wr = s.link_angular_velocity(m.link) - s.link_angular_velocity(link_);
+      wr -= rod * rod.dot(wr);
+      const Vec3 tq = -m.damping * wr;
+      s.add_torque(m.link, tq);
+      s.add_torque(link_, -tq);
+    }
+  }
+}
+
+void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& host) {
+  // Acceleration that is not gravity, of the system's centre of mass (for derived modes).
+  VecX P;
+  plant_.truth("linear_momentum", P);
+  const Vec3 v = Vec3(P) / plant_.composite().mass;
+  if (have_v_prev_ && dt > 0) accel_ = ((v - v_prev_) / dt - gravity_).norm();
+  v_prev_ = v;
+  have_v_prev_ = true;
+  x_last_ = x[0];
+  const double burnt = x[1] - burnt_applied_;
+  burnt_applied_ = x[1];
+  // Burnt mass leaves now (velocities kept); transfers are written by the pump's sync().
+  const double m = has_transfer_ ? m_applied_ - burnt : x[0];
+  update_slosh_parameters(std::max(m, 0.0), std::max(accel_, min_accel_));
+  write_mass(std::max(m, 0.0), host);
+  if (!dry_reported_ && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
+    dry_reported_ = true;
+    host.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
+  }
+}
+
+double FuelTank::slosh_potential() const {
+  double e = 0.0;
+  for (const SloshMode& s : modes_)
+    if (s.type == SloshMode::Type::Spring) {
+      const double q = plant_.multibody()->getJointPos(s.link);
+      e += 0.5 * s.stiffness * q * q;
+    }
+  return e;
+}
+
+void FuelTank::declare_channels(Channels& ch, const std::function<const double*()>& state) {
+  const std::string b = plant_.name() + "." + name_ + ".";
+  ch.add(b + "mass", "kg", [state] { return state()[0]; });
+  ch.add(b + "burnt", "kg", [state] { return state()[1]; });
+  for (const SloshMode& s : modes_) {
+    const SloshMode* sp = &s;
+    ch.add(b + s.name + ".mass", "kg", [sp] { return sp->mass; });
+    if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [sp] { return sp->stiffness; });
+    else ch.add(b + s.name + ".length", "m", [sp] { return sp->length; });
+    ch.add(b + s.name + ".omega", "rad/s", [this, sp] {
+      return sp->type == SloshMode::Type::Spring ? std::sqrt(sp->omega2) : std::sqrt(std::max(accel_, min_accel_) / sp->length);
+    });
+  }
+}
+
+std::string FuelTank::check_finite(const double* x) const {
+  if (!std::isfinite(x[0])) return "fuel mass is not finite";
+  if (x[0] < -1e-9 * std::max(capacity_, 1.0)) return fmt::format("fuel mass {} kg is negative", x[0]);
+  return {};
+}
+
+FuelTank& find_tank(BulletPlant& plant, const std::string& name, const SourceLoc& loc, const std::string& element) {
+  for (const auto& e : plant.effectors()) {
+    auto* t = dynamic_cast<FuelTank*>(e.get());
+    if (t && t->name() == name) return *t;
+  }
+  throw InputError(loc, element, "no tank named '" + name + "' on body '" + plant.name() +
+                                     "' declared before this element");
+}
+
+std::unique_ptr<Effector> make_fuel_tank(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+  if (el.name.empty()) throw InputError(el.loc, "tank", "needs a name");
+  auto t = std::make_unique<FuelTank>(el.name, el, plant, spec.physics);
+  return t;
+}
+
+}  // namespace tvsim

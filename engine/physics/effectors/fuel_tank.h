@@ -1,0 +1,151 @@
+// FuelTank: a propellant tank on a link of a floating multibody (usually the hub), with a
+// rigid fuel model and slosh modes that are genuine multibody links.
+//
+// State (2 numbers): x[0] = fuel mass m [kg] (rigid part + slosh masses), x[1] = mass
+// burnt so far [kg] (what left the craft through thrusters). dm/dt is the net flow that
+// consumers (thrusters, thruster couples, pumps) add at every integrator stage through
+// add_outflow / add_inflow; consumers must be declared after the tank so that the tank's
+// apply() (which zeroes the stage derivative) runs first.
+//
+// Mass properties (between steps, through EffectorHost): the rigid fuel's mass, COM and
+// inertia are added to the owning link's dry mass properties (a MassBook shared by every
+// tank on that link); each slosh mode's mass is written into its own link.
+//
+// Momentum bookkeeping:
+//   * burnt mass leaves with the local velocity of the fuel it was part of, so the
+//     remaining craft's velocities do not jump (BulletPlant keeps scene-frame velocities
+//     when a link's mass changes; the momentum that leaves is the leaving mass's own);
+//   * transferred mass stays in the craft: the pump restores the total linear momentum,
+//     the angular momentum about the system COM and the COM itself after the tanks have
+//     taken their new masses (EffectorHost::restore_momentum), so the rates change as
+//     H_before w_before = H_after w_after.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/types.h"
+#include "engine/physics/effector.h"
+
+namespace tvsim {
+
+struct PhysicsSpec;
+
+// Dry mass properties of one link plus the rigid fuel of each tank on it.
+class MassBook {
+ public:
+  MassBook(int link, const MassProperties& dry) : link_(link), dry_(dry) {}
+  int link() const { return link_; }
+  int add_contributor() { parts_.push_back({}); return int(parts_.size()) - 1; }
+  void set(int i, const MassProperties& mp) { parts_[size_t(i)] = mp; }
+  MassProperties total() const;       // link frame, inertia about the total COM
+  void apply(EffectorHost& host) const { host.set_link_mass_properties(link_, total()); }
+
+ private:
+  int link_;
+  MassProperties dry_;
+  std::vector<MassProperties> parts_;  // link frame, inertia about each part's COM
+};
+
+// The rigid-fuel laws (Basilisk's names). For mass m in a tank frame T:
+enum class TankModel {
+  ConstantVolumeSphere,    // fuel fills the sphere of radius R, density falls: I = 2/5 m R^2
+  ConstantDensitySphere,   // fuel is a sphere of radius r(m) = (3 m / (4 pi rho))^(1/3): I = 2/5 m r^2
+  UniformBurnCylinder,     // fuel fills the cylinder (R, L along T's z), density falls:
+                           //   Ixx = Iyy = m (R^2/4 + L^2/12), Izz = m R^2 / 2
+};
+
+struct SloshMode {
+  enum class Type { Pendulum, Spring };
+  std::string name;
+  Type type = Type::Spring;
+  int link = -1;            // the mode's link in the plant (created from the scene)
+  bool derived = false;     // parameters from the fill and the current acceleration
+  double fraction = 0.0;    // given: slosh mass / fuel mass
+  double omega2_given = 0.0;  // given spring: k0 / m0 [1/s^2] (kept while the mass drains)
+  double length = 0.0;      // given pendulum length [m]
+  double damping = 0.0;     // spring [N s/m]; pendulum [N m s/rad] (joint viscous)
+  // current values
+  double mass = 0.0, stiffness = 0.0, omega2 = 0.0;
+};
+
+class FuelTank final : public Effector {
+ public:
+  FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, const PhysicsSpec& physics);
+  const std::string& name() const override { return name_; }
+  int state_size() const override { return 2; }
+  void initial_state(double* x) const override { x[0] = m0_; x[1] = 0.0; }
+  void apply(StageState& s) override;
+  void after_step(double t, double dt, const double* x, EffectorHost& host) override;
+  void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
+  std::string check_finite(const double* x) const override;
+
+  // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
+  double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
+  void add_outflow_burn(double mdot) { stage_dx_[0] -= mdot; stage_dx_[1] += mdot; }
+  void add_transfer(double mdot_in) { stage_dx_[0] += mdot_in; }
+  // Mass at the start of the current step (consumers decide their flow per step).
+  double mass() const { return m_applied_; }
+  // Fuel mass of the state at the end of the last accepted step [kg].
+  double state_mass() const { return x_last_; }
+  double capacity() const { return capacity_; }
+  int link() const { return link_; }
+  const Pose& pose_in_link() const { return T_; }
+
+  // Mass properties of the rigid fuel of mass m in the link frame (COM, inertia about it).
+  MassProperties rigid_fuel(double m) const;
+  // Writes the mass properties for fuel mass m (rigid part and slosh links).
+  void write_mass(double m, EffectorHost& host);
+  // Pumps: the tank then defers the transferred part of its mass change to sync().
+  void set_has_transfer() { has_transfer_ = true; }
+  void sync(EffectorHost& host) { write_mass(x_last_, host); }
+  // Spring potential energy of the slosh modes at the current joint positions [J].
+  double slosh_potential() const;
+  const std::vector<SloshMode>& slosh() const { return modes_; }
+  TankModel model() const { return model_; }
+
+ private:
+  void update_slosh_parameters(double m, double accel);
+
+  std::string name_;
+  BulletPlant& plant_;
+  int link_ = -1;
+  Pose T_;                  // tank frame in the link frame
+  bool cylinder_ = false;
+  double radius_ = 0.0, length_ = 0.0, density_ = 0.0;
+  double capacity_ = 0.0;   // [kg] density * volume
+  TankModel model_ = TankModel::ConstantDensitySphere;
+  double m0_ = 0.0;
+  std::shared_ptr<MassBook> book_;
+  int part_ = 0;
+  std::vector<SloshMode> modes_;
+  Vec3 settle_ = Vec3(0, 0, -1);  // tank frame: where the fuel settles (against the thrust)
+  double min_accel_ = 1e-4;       // [m/s^2] floor of the acceleration for derived parameters
+  double accel_ = 0.0;            // current non-gravitational acceleration estimate
+  Vec3 v_prev_ = Vec3::Zero();
+  bool have_v_prev_ = false;
+  bool has_transfer_ = false;
+  bool dry_reported_ = false;
+  double m_applied_ = 0.0, burnt_applied_ = 0.0, x_last_ = 0.0;
+  const double* stage_x_ = nullptr;
+  double* stage_dx_ = nullptr;
+  double dummy_dx_[2] = {0, 0};
+  Vec3 gravity_ = Vec3::Zero();
+  double dt_ = 0.0;
+};
+
+// The tank named `name` on `plant`, or an InputError at loc (declared after, or missing).
+FuelTank& find_tank(BulletPlant& plant, const std::string& name, const SourceLoc& loc, const std::string& element);
+
+// First-mode slosh of an upright cylindrical tank (radius R, fill height h), potential
+// flow (Abramson, NASA SP-106, 1966, ch. 6; Dodge, SwRI 2000, ch. 3), xi = 1.8412:
+//   omega^2 = a xi tanh(xi h / R) / R
+//   m1 / m_fuel = 2 tanh(xi h / R) / (xi (xi^2 - 1) h / R)
+//   pendulum analog length L1 = a / omega^2 = R / (xi tanh(xi h / R))
+struct CylinderSlosh {
+  double omega2_per_accel, mass_fraction, pendulum_length;
+};
+CylinderSlosh cylinder_first_mode(double radius, double fill_height);
+
+}  // namespace tvsim

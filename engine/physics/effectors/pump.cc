@@ -1,0 +1,155 @@
+// <pump from="A" to="B">: moves fuel between two tanks of one craft.
+//
+// Rate laws (mdot [kg/s] from A to B, never negative, zero once A is empty):
+//   law="constant"     mdot = rate
+//   law="first_order"  mdot = eta (target - m_B)      (time constant 1/eta [s]; `target`
+//                      defaults to m_B + m_A at the start: everything moves)
+// The flow is part of the ODE (the tanks' masses are integrated with the multibody).
+// After each step the two tanks take their new masses and the pump restores the system's
+// COM, linear momentum and angular momentum about the COM (EffectorHost::restore_momentum):
+// moving mass changes the rates, H_before w_before = H_after w_after.
+//
+// fit="true": the pump records the composite inertia about the COM (body axes) after
+// every step and, at the end of the run, fits H(t) = Hinf (1 - m exp(-eta t)) by least
+// squares to its trace and to each diagonal entry, publishing "<pump>.fit.<which>.m",
+// ".eta", ".Hinf" and ".rel_rms" (RMS residual over the mean of H).
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "engine/core/error.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/effectors/effectors.h"
+#include "engine/physics/effectors/fuel_tank.h"
+
+namespace tvsim {
+
+namespace {
+
+struct ExpFit { double Hinf = 0, m = 0, eta = 0, rel_rms = 0; };
+
+// For fixed eta the model a + b exp(-eta t) is linear: solve it, and search eta
+// (coarse grid on log eta, then golden section) for the least residual.
+ExpFit fit_exponential(const std::vector<double>& t, const std::vector<double>& y) {
+  auto solve = [&](double eta, double& a, double& b) {
+    double S1 = 0, Se = 0, See = 0, Sy = 0, Sey = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      const double e = std::exp(-eta * t[i]);
+      S1 += 1; Se += e; See += e * e; Sy += y[i]; Sey += e * y[i];
+    }
+    const double det = S1 * See - Se * Se;
+    if (std::fabs(det) < 1e-300) { a = Sy / S1; b = 0; }
+    else { a = (See * Sy - Se * Sey) / det; b = (S1 * Sey - Se * Sy) / det; }
+    double r = 0;
+    for (size_t i = 0; i < t.size(); ++i) { const double d = y[i] - a - b * std::exp(-eta * t[i]); r += d * d; }
+    return r;
+  };
+  double a, b, best = 1e300, le = 0;
+  for (double l = std::log(1e-4); l <= std::log(1e3); l += 0.05) {
+    const double r = solve(std::exp(l), a, b);
+    if (r < best) { best = r; le = l; }
+  }
+  double lo = le - 0.05, hi = le + 0.05;
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 100; ++it) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    if (solve(std::exp(x1), a, b) < solve(std::exp(x2), a, b)) hi = x2; else lo = x1;
+  }
+  ExpFit f;
+  f.eta = std::exp(0.5 * (lo + hi));
+  const double r = solve(f.eta, a, b);
+  f.Hinf = a;
+  f.m = -b / a;
+  double mean = 0;
+  for (double v : y) mean += v;
+  mean /= double(y.size());
+  f.rel_rms = std::sqrt(r / double(y.size())) / std::fabs(mean);
+  return f;
+}
+
+class Pump final : public Effector {
+ public:
+  Pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant), dt_(spec.physics.dt) {
+    const ParamMap& p = el.params;
+    name_ = el.name;
+    if (name_.empty()) throw InputError(el.loc, "pump", "needs a name");
+    a_ = &find_tank(plant, p.string("from"), p.loc_of("from"), "pump");
+    b_ = &find_tank(plant, p.string("to"), p.loc_of("to"), "pump");
+    if (a_ == b_) p.fail("to", "must differ from 'from'");
+    const std::string law = p.string("law", "first_order");
+    if (law == "constant") { constant_ = true; rate_ = p.positive("rate"); }
+    else if (law == "first_order") {
+      eta_ = p.positive("eta");
+      target_ = p.positive("target", a_->state_mass() + b_->state_mass());
+      if (target_ > b_->capacity() * (1 + 1e-12))
+        p.fail("target", fmt::format("{} kg does not fit in tank '{}' ({} kg)", target_, b_->name(), b_->capacity()));
+    } else p.fail("law", "expected constant or first_order, got '" + law + "'");
+    start_ = p.non_negative("start", 0.0);
+    fit_ = p.boolean("fit", false);
+    p.reject_unread();
+    a_->set_has_transfer();
+    b_->set_has_transfer();
+  }
+
+  const std::string& name() const override { return name_; }
+
+  void apply(StageState& s) override {
+    double mdot = 0.0;
+    if (s.time() >= start_ && a_->state_mass() > 0) {
+      mdot = constant_ ? rate_ : std::max(0.0, eta_ * (target_ - b_->stage_mass()));
+      mdot = std::min(mdot, a_->state_mass() / dt_);
+      if (!constant_ && b_->stage_mass() >= b_->capacity()) mdot = 0.0;
+    }
+    a_->add_transfer(-mdot);
+    b_->add_transfer(mdot);
+    mdot_ = mdot;
+  }
+
+  void after_step(double t, double, const double*, EffectorHost& host) override {
+    const EffectorHost::Momentum before = host.momentum();
+    a_->sync(host);
+    b_->sync(host);
+    host.restore_momentum(before);
+    if (fit_) {
+      const Mat3 I = plant_.composite().inertia;
+      t_.push_back(t);
+      for (int k = 0; k < 3; ++k) h_[k].push_back(I(k, k));
+      h_[3].push_back(I.trace());
+    }
+  }
+
+  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+    ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+  }
+
+  void finish(Metrics& m) override {
+    if (!fit_ || t_.size() < 4) return;
+    const char* names[4] = {"xx", "yy", "zz", "trace"};
+    for (int k = 0; k < 4; ++k) {
+      const ExpFit f = fit_exponential(t_, h_[k]);
+      const std::string b = name_ + ".fit." + names[k] + ".";
+      m.set(b + "m", f.m, "");
+      m.set(b + "eta", f.eta, "1/s");
+      m.set(b + "Hinf", f.Hinf, "kg m^2");
+      m.set(b + "rel_rms", f.rel_rms, "");
+    }
+  }
+
+ private:
+  BulletPlant& plant_;
+  std::string name_;
+  FuelTank* a_ = nullptr;
+  FuelTank* b_ = nullptr;
+  bool constant_ = false, fit_ = false;
+  double rate_ = 0, eta_ = 0, target_ = 0, start_ = 0, dt_ = 0, mdot_ = 0;
+  std::vector<double> t_, h_[4];
+};
+
+}  // namespace
+
+std::unique_ptr<Effector> make_pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+  return std::make_unique<Pump>(el, spec, plant);
+}
+
+}  // namespace tvsim

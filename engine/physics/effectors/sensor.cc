@@ -1,0 +1,95 @@
+// <sensor type="attitude|rate" noise="" bias="" period="">: a measurement of the base's
+// attitude or body rate, for logs and for controllers that ask for it through
+// Plant::truth("sensor.<name>.q") (w x y z) or Plant::truth("sensor.<name>.w") [rad/s].
+// The plant's base_pose() / base_angular_velocity() stay the truth.
+//
+//   rate:      w_meas = w_B + bias + n,                 n ~ N(0, noise^2) per axis [rad/s]
+//   attitude:  q_meas = q (x) exp((bias + n) / 2),      a small rotation in body axes [rad]
+// Samples are taken every `period` [s] (default: every step) and held in between. The
+// noise comes from tvsim::Rng seeded with stream_seed(scene seed, "sensor.<body>.<name>"),
+// so adding a sensor does not change what another one sees.
+#include <cmath>
+
+#include "engine/core/error.h"
+#include "engine/core/rng.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/effectors/effectors.h"
+
+namespace tvsim {
+
+namespace {
+
+class Sensor final : public Effector {
+ public:
+  Sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant)
+      : plant_(plant), rng_(stream_seed(spec.physics.seed, "sensor." + plant.name() + "." + el.name)) {
+    const ParamMap& p = el.params;
+    name_ = el.name;
+    if (name_.empty()) throw InputError(el.loc, "sensor", "needs a name");
+    if (!el.link.empty() && el.link != "base")
+      throw InputError(el.loc, "sensor", "attitude and rate sensors measure the base (link '" + el.link + "' given)");
+    const std::string type = p.string("type");
+    if (type == "attitude") attitude_ = true;
+    else if (type != "rate") p.fail("type", "expected attitude or rate, got '" + type + "'");
+    noise_ = p.non_negative("noise", 0.0);
+    bias_ = p.vec3("bias", Vec3::Zero());
+    period_ = p.positive("period", spec.physics.dt);
+    p.reject_unread();
+    key_q_ = "sensor." + name_ + ".q";
+    key_w_ = "sensor." + name_ + ".w";
+  }
+
+  const std::string& name() const override { return name_; }
+  void apply(StageState&) override {}
+
+  void after_step(double t, double, const double*, EffectorHost&) override {
+    if (t + 1e-9 * period_ < next_) return;
+    next_ += period_;
+    while (next_ <= t) next_ += period_;
+    Vec3 n(rng_.normal(), rng_.normal(), rng_.normal());
+    n = bias_ + noise_ * n;
+    if (attitude_) {
+      const Quat q = plant_.base_pose().q;
+      const double a = n.norm();
+      const Quat dq = a > 0 ? Quat(Eigen::AngleAxisd(a, n / a)) : Quat::Identity();
+      q_ = (q * dq).normalized();
+      if (q_.w() < 0) q_.coeffs() = -q_.coeffs();
+    } else {
+      w_ = plant_.base_angular_velocity() + n;
+    }
+  }
+
+  bool truth(std::string_view key, VecX& v) const override {
+    if (attitude_ && key == key_q_) { v = Vec4(q_.w(), q_.x(), q_.y(), q_.z()); return true; }
+    if (!attitude_ && key == key_w_) { v = w_; return true; }
+    return false;
+  }
+
+  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+    const std::string b = plant_.name() + "." + name_ + ".";
+    if (attitude_) {
+      const char* qn[4] = {"qw", "qx", "qy", "qz"};
+      for (int c = 0; c < 4; ++c) ch.add(b + qn[c], "", [this, c] { return c == 0 ? q_.w() : q_.vec()[c - 1]; });
+    } else {
+      const char* wn[3] = {"wx", "wy", "wz"};
+      for (int c = 0; c < 3; ++c) ch.add(b + wn[c], "rad/s", [this, c] { return w_[c]; });
+    }
+  }
+
+ private:
+  BulletPlant& plant_;
+  Rng rng_;
+  std::string name_, key_q_, key_w_;
+  bool attitude_ = false;
+  double noise_ = 0, period_ = 0, next_ = 0;
+  Vec3 bias_ = Vec3::Zero(), w_ = Vec3::Zero();
+  Quat q_ = Quat::Identity();
+};
+
+}  // namespace
+
+std::unique_ptr<Effector> make_sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+  return std::make_unique<Sensor>(el, spec, plant);
+}
+
+}  // namespace tvsim

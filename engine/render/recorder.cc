@@ -1,0 +1,626 @@
+#include "engine/render/recorder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "engine/core/error.h"
+#include "engine/render/font.h"
+#include "engine/render/gl_context.h"
+#include "engine/render/mesh.h"
+#include "engine/render/png_io.h"
+#include "engine/render/renderer.h"
+
+namespace tvsim {
+
+namespace fs = std::filesystem;
+
+void segmentation_color(int body_index, unsigned char rgb[3]) {
+  if (body_index < 0) { rgb[0] = rgb[1] = rgb[2] = 128; return; }
+  // Hues spaced by the golden angle, full saturation, so neighbouring ids differ clearly.
+  const double h = std::fmod(0.13 + 0.618033988749895 * body_index, 1.0) * 6.0;
+  const double v = body_index % 2 ? 0.75 : 1.0;
+  const int i = int(h);
+  const double f = h - i;
+  double r = 0, g = 0, b = 0;
+  switch (i % 6) {
+    case 0: r = 1; g = f; break;
+    case 1: r = 1 - f; g = 1; break;
+    case 2: g = 1; b = f; break;
+    case 3: g = 1 - f; b = 1; break;
+    case 4: r = f; b = 1; break;
+    default: r = 1; b = 1 - f; break;
+  }
+  rgb[0] = (unsigned char)std::lround(r * v * 255);
+  rgb[1] = (unsigned char)std::lround(g * v * 255);
+  rgb[2] = (unsigned char)std::lround(b * v * 255);
+}
+
+namespace {
+
+Eigen::Matrix4f to_matrix(const Pose& p) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<3, 3>(0, 0) = p.q.normalized().toRotationMatrix();
+  m.block<3, 1>(0, 3) = p.p;
+  return m.cast<float>();
+}
+
+// A link of a body named in an overlay or camera: "body" or "body/link".
+struct LinkRef {
+  std::string body;
+  int link = -1;
+};
+
+LinkRef parse_link(const SceneSpec& spec, const std::string& text, const SourceLoc& loc, const std::string& element) {
+  LinkRef r;
+  const auto slash = text.find('/');
+  r.body = text.substr(0, slash);
+  const std::string link = slash == std::string::npos ? "" : text.substr(slash + 1);
+  const MultibodySpec* b = spec.body(r.body);
+  if (!b) throw InputError(loc, element, "no body named '" + r.body + "'");
+  r.link = b->link_index(link);
+  if (r.link == -2) throw InputError(loc, element, "body '" + r.body + "' has no link named '" + link + "'");
+  return r;
+}
+
+std::vector<std::string> split_words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+Eigen::Vector4f rgba_param(const ParamMap& p, const std::string& key, const Eigen::Vector4f& fallback) {
+  if (!p.has(key)) return fallback;
+  const Eigen::VectorXd v = p.vector(key);
+  if (v.size() != 3 && v.size() != 4) p.fail(key, "expected 3 or 4 numbers (r g b [a]) in [0, 1]");
+  for (int i = 0; i < v.size(); ++i)
+    if (v[i] < 0 || v[i] > 1) p.fail(key, "expected colour components in [0, 1]");
+  return {float(v[0]), float(v[1]), float(v[2]), v.size() == 4 ? float(v[3]) : 1.0f};
+}
+
+struct Trail {
+  std::string name;
+  bool from_channels = false;
+  LinkRef link;
+  Vec3 point = Vec3::Zero();         // in the link frame
+  std::vector<std::string> channels;  // world x, y, z
+  Eigen::Vector4f color;
+  std::size_t length = 400;
+  std::vector<Eigen::Vector3f> points;
+  SourceLoc loc;
+};
+
+struct Arrow {
+  std::string name;
+  std::vector<std::string> channels;  // vector components
+  bool has_at = false;
+  LinkRef at;
+  Vec3 offset = Vec3::Zero();         // origin in the link frame
+  Vec3 origin = Vec3::Zero();         // world origin when no link is given
+  bool body_frame = false;            // components in the link's axes
+  double scale = 1.0;                 // [m per unit]
+  Eigen::Vector4f color;
+  SourceLoc loc;
+};
+
+struct AxesOverlay {
+  LinkRef link;
+  double length = 0.3;  // [m]
+};
+
+struct VisualItem {
+  std::string body;
+  int body_index = -1;
+  int link = -1;
+  bool is_static = false;
+  int mesh = -1;        // index into the recorder's meshes
+  Eigen::Matrix4f local = Eigen::Matrix4f::Identity();  // link_T_geometry
+  DrawItem draw;
+  SourceLoc loc;
+};
+
+struct Camera {
+  CameraSpec spec;
+  LinkRef target;
+  bool has_target = false;
+  std::string dir;
+  double next_t = 0.0;
+  bool started = false;
+  long frames = 0;
+  long blank = 0, empty = 0;
+  double render_s = 0.0;
+  int samples = 4;
+  bool shadows = true;
+  bool show_time = true;
+  int text_scale = 2;
+  std::string text;
+  std::vector<Trail> trails;
+  std::vector<Arrow> arrows;
+  std::vector<AxesOverlay> axes;
+  std::string video;
+};
+
+bool on_path(const std::string& exe) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  for (std::string dir; std::getline(ss, dir, ':');) {
+    if (dir.empty()) continue;
+    const fs::path p = fs::path(dir) / exe;
+    if (::access(p.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+}  // namespace
+
+struct FrameRecorder::Impl {
+  const SceneSpec* spec = nullptr;  // only during create()
+  std::vector<std::string> body_names;
+  std::string out_dir;
+  std::vector<TriMesh> cpu_meshes;
+  std::map<std::string, int> mesh_cache;  // path|scale -> mesh index
+  std::vector<VisualItem> visuals;
+  std::vector<Camera> cameras;
+  std::unique_ptr<GlContext> gl;
+  std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<PngWriterQueue> writer;
+  std::vector<int> gpu_mesh;  // cpu mesh -> renderer id
+  int arrow_shaft = -1, arrow_head = -1;
+  std::string gl_desc;
+  std::vector<std::string> warnings;
+  std::map<std::pair<std::string, int>, Pose> pose_map;
+  FrameImages images;
+
+  int mesh_for(const GeometrySpec& g) {
+    std::string key;
+    if (g.kind == GeometrySpec::Kind::Mesh) {
+      key = fmt::format("mesh|{}|{}|{}|{}", g.mesh, g.scale.x(), g.scale.y(), g.scale.z());
+    } else {
+      key = fmt::format("prim|{}|{}|{}|{}|{}|{}", int(g.kind), g.size.x(), g.size.y(), g.size.z(), g.radius, g.length);
+    }
+    auto it = mesh_cache.find(key);
+    if (it != mesh_cache.end()) return it->second;
+    cpu_meshes.push_back(geometry_mesh(g));
+    const int id = int(cpu_meshes.size()) - 1;
+    mesh_cache[key] = id;
+    return id;
+  }
+
+  void add_visual(const GeometrySpec& g, const std::string& body, int body_index, int link, bool is_static) {
+    VisualItem v;
+    v.body = body;
+    v.body_index = body_index;
+    v.link = link;
+    v.is_static = is_static;
+    v.loc = g.loc;
+    v.mesh = mesh_for(g);
+    v.local = to_matrix(g.origin);
+    const TriMesh& m = cpu_meshes[std::size_t(v.mesh)];
+    v.draw.vertex_colors = g.kind == GeometrySpec::Kind::Mesh && !g.rgba_set && !m.colors.empty();
+    v.draw.color = g.rgba.cast<float>();
+    v.draw.checker = g.kind == GeometrySpec::Kind::Plane;
+    unsigned char c[3];
+    segmentation_color(is_static ? -1 : body_index, c);
+    v.draw.seg_color = Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f;
+    visuals.push_back(v);
+  }
+
+  void parse_overlays(Camera& cam) {
+    const ParamMap& p = cam.spec.overlays;
+    cam.show_time = p.boolean("time", true);
+    cam.text = p.string("text", "");
+    cam.text_scale = int(p.integer("text_scale", cam.spec.height >= 700 ? 3 : 2));
+    if (cam.text_scale < 1 || cam.text_scale > 8) p.fail("text_scale", "expected an integer in [1, 8]");
+    cam.samples = int(p.integer("msaa", 4));
+    if (cam.samples != 1 && cam.samples != 2 && cam.samples != 4) p.fail("msaa", "expected 1, 2 or 4 samples");
+    cam.shadows = p.boolean("shadows", true);
+    if (p.has("axes")) {
+      const double len = p.positive("axes_length", 0.3);
+      for (const auto& w : split_words(p.string("axes"))) cam.axes.push_back({parse_link(*spec, w, p.loc_of("axes"), "camera"), len});
+    } else if (p.has("axes_length")) {
+      p.positive("axes_length");
+    }
+    // Named trails and arrows: keys "trail.<name>.<field>", "arrow.<name>.<field>".
+    std::map<std::string, bool> trail_names, arrow_names;
+    for (const auto& [key, value] : p.values()) {
+      const auto d1 = key.find('.');
+      const auto d2 = d1 == std::string::npos ? std::string::npos : key.rfind('.');
+      if (d1 == std::string::npos || d2 == d1) continue;
+      const std::string kind = key.substr(0, d1), name = key.substr(d1 + 1, d2 - d1 - 1);
+      if (kind == "trail") trail_names[name] = true;
+      if (kind == "arrow") arrow_names[name] = true;
+    }
+    static const Eigen::Vector4f palette[] = {{1.0f, 0.85f, 0.2f, 1}, {0.2f, 0.9f, 1.0f, 1}, {1.0f, 0.4f, 0.8f, 1}, {0.5f, 1.0f, 0.4f, 1}};
+    int k = 0;
+    for (const auto& [name, unused] : trail_names) {
+      const std::string pre = "trail." + name + ".";
+      Trail t;
+      t.name = name;
+      t.loc = p.loc_of(pre + "link");
+      t.color = rgba_param(p, pre + "rgba", palette[k++ % 4]);
+      t.length = std::size_t(p.integer(pre + "length", 400));
+      if (p.has(pre + "channels")) {
+        t.from_channels = true;
+        t.channels = split_words(p.string(pre + "channels"));
+        t.loc = p.loc_of(pre + "channels");
+        if (t.channels.size() != 3) p.fail(pre + "channels", "expected three channel names (world x y z)");
+      } else if (p.has(pre + "link")) {
+        t.link = parse_link(*spec, p.string(pre + "link"), p.loc_of(pre + "link"), "camera");
+        t.point = p.vec3(pre + "point", Vec3::Zero());
+      } else {
+        p.fail(pre + "link", "a trail needs 'link' (body or body/link, with 'point') or 'channels'");
+      }
+      cam.trails.push_back(std::move(t));
+    }
+    for (const auto& [name, unused] : arrow_names) {
+      const std::string pre = "arrow." + name + ".";
+      Arrow a;
+      a.name = name;
+      a.loc = p.loc_of(pre + "channels");
+      a.channels = split_words(p.string(pre + "channels"));
+      if (a.channels.size() != 3) p.fail(pre + "channels", "expected three channel names (x y z)");
+      if (p.has(pre + "at")) {
+        a.has_at = true;
+        a.at = parse_link(*spec, p.string(pre + "at"), p.loc_of(pre + "at"), "camera");
+        a.offset = p.vec3(pre + "offset", Vec3::Zero());
+      } else {
+        a.origin = p.vec3(pre + "origin", Vec3::Zero());
+      }
+      const std::string frame = p.string(pre + "frame", "world");
+      if (frame != "world" && frame != "body") p.fail(pre + "frame", "expected 'world' or 'body'");
+      a.body_frame = frame == "body";
+      if (a.body_frame && !a.has_at) p.fail(pre + "frame", "'body' needs 'at' (the link whose axes the components use)");
+      a.scale = p.number(pre + "scale", 1.0);
+      a.color = rgba_param(p, pre + "rgba", palette[(k++ + 1) % 4]);
+      cam.arrows.push_back(std::move(a));
+    }
+    p.reject_unread();
+  }
+
+  Pose pose_of(const std::string& body, int link, bool& found) const {
+    auto it = pose_map.find({body, link});
+    found = it != pose_map.end();
+    if (found) return it->second;
+    return Pose{};
+  }
+
+  void arrow_items(const Vec3& from, const Vec3& vec, const Eigen::Vector4f& color, double shaft_radius,
+                   std::vector<DrawItem>& items) const {
+    const double len = vec.norm();
+    if (!(len > 1e-9) || !std::isfinite(len)) return;
+    const Vec3 dir = vec / len;
+    const double head = std::min(0.3 * len, 6.0 * shaft_radius);
+    const Quat q = Quat::FromTwoVectors(Vec3::UnitZ(), dir);
+    Eigen::Affine3d T = Eigen::Translation3d(from) * q;
+    DrawItem shaft;
+    shaft.mesh = arrow_shaft;
+    // Unit shaft: cylinder of radius 1 and length 1 centred on z = 0.5.
+    shaft.model = (T * Eigen::Translation3d(0, 0, (len - head) / 2) *
+                   Eigen::Scaling(shaft_radius, shaft_radius, std::max(len - head, 1e-6))).matrix().cast<float>();
+    shaft.color = color;
+    shaft.lit = false;  // flat colour; unlit items stay out of the depth and segmentation images
+    shaft.casts_shadow = false;
+    DrawItem tip = shaft;
+    tip.mesh = arrow_head;
+    tip.model = (T * Eigen::Translation3d(0, 0, len - head) * Eigen::Scaling(2.5 * shaft_radius, 2.5 * shaft_radius, head))
+                    .matrix().cast<float>();
+    items.push_back(shaft);
+    items.push_back(tip);
+  }
+
+  double channel(const ChannelLookup& lookup, const std::string& name, const SourceLoc& loc, const std::string& what) const {
+    double v = 0.0;
+    if (!lookup || !lookup(name, v))
+      throw InputError(loc, "camera", what + ": channel '" + name + "' is not in the log");
+    return v;
+  }
+
+  void render_camera(Camera& cam, double t, const ChannelLookup& lookup) {
+    const CameraSpec& cs = cam.spec;
+    ViewSpec view;
+    view.width = cs.width;
+    view.height = cs.height;
+    view.fovy = cs.fovy;
+    view.up = cs.up;
+    view.background = cs.background.cast<float>();
+    view.samples = cam.samples;
+    view.shadows = cam.shadows;
+    view.eye = cs.eye;
+    view.target = cs.target;
+    if (cam.has_target) {
+      bool found = false;
+      const Pose p = pose_of(cam.target.body, cam.target.link, found);
+      if (!found) throw RunError(fmt::format("camera '{}': no pose for body '{}'", cs.name, cam.target.body));
+      view.target = p.p + cs.target;
+      if (cs.mode == CameraSpec::Mode::Follow) view.eye = p.p + cs.eye;
+    }
+    std::vector<DrawItem> items;
+    items.reserve(visuals.size() + 16);
+    for (const auto& v : visuals) {
+      DrawItem d = v.draw;
+      d.mesh = gpu_mesh[std::size_t(v.mesh)];
+      if (v.is_static) {
+        d.model = v.local;
+      } else {
+        bool found = false;
+        const Pose p = pose_of(v.body, v.link, found);
+        if (!found) continue;
+        d.model = to_matrix(p) * v.local;
+      }
+      items.push_back(d);
+    }
+    const std::size_t scene_items = items.size();
+    std::vector<DrawLine> lines;
+    // Trails: append this frame's point, draw the history.
+    for (auto& tr : cam.trails) {
+      Vec3 w;
+      if (tr.from_channels) {
+        for (int i = 0; i < 3; ++i) w[i] = channel(lookup, tr.channels[std::size_t(i)], tr.loc, "trail '" + tr.name + "'");
+      } else {
+        bool found = false;
+        const Pose p = pose_of(tr.link.body, tr.link.link, found);
+        if (!found) continue;
+        w = p.apply(tr.point);
+      }
+      if (w.allFinite()) tr.points.push_back(w.cast<float>());
+      if (tr.points.size() > tr.length) tr.points.erase(tr.points.begin(), tr.points.begin() + long(tr.points.size() - tr.length));
+      lines.push_back({tr.points, tr.color, 2.0f});
+    }
+    // Scale of the scene, for arrow thickness.
+    double extent = 0.1;
+    for (std::size_t i = 0; i < scene_items; ++i) {
+      if (items[i].checker) continue;
+      const auto b = renderer->mesh_bounds(items[i].mesh);
+      extent = std::max(extent, double(b.diagonal().norm()));
+    }
+    const double shaft_r = 0.008 * extent;
+    for (const auto& a : cam.arrows) {
+      Vec3 v;
+      for (int i = 0; i < 3; ++i) v[i] = channel(lookup, a.channels[std::size_t(i)], a.loc, "arrow '" + a.name + "'");
+      Vec3 from = a.origin;
+      if (a.has_at) {
+        bool found = false;
+        const Pose p = pose_of(a.at.body, a.at.link, found);
+        if (!found) continue;
+        from = p.apply(a.offset);
+        if (a.body_frame) v = p.q * v;
+      }
+      arrow_items(from, v * a.scale, a.color, shaft_r, items);
+    }
+    for (const auto& ax : cam.axes) {
+      bool found = false;
+      const Pose p = pose_of(ax.link.body, ax.link.link, found);
+      if (!found) continue;
+      const Mat3 R = p.q.toRotationMatrix();
+      const Eigen::Vector4f col[3] = {{0.95f, 0.2f, 0.2f, 1}, {0.2f, 0.9f, 0.2f, 1}, {0.25f, 0.45f, 1.0f, 1}};
+      for (int i = 0; i < 3; ++i) arrow_items(p.p, R.col(i) * ax.length, col[i], shaft_r * 0.7, items);
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer->render(view, items, lines, cs.depth, cs.segmentation, images);
+    // Should anything be in view? Any scene item whose centre projects inside the image.
+    bool expect_visible = false;
+    {
+      const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
+      const double f = (cs.height / 2.0) / std::tan(cs.fovy / 2);
+      for (std::size_t i = 0; i < scene_items && !expect_visible; ++i) {
+        const auto b = renderer->mesh_bounds(items[i].mesh);
+        const Eigen::Vector4f c = V * items[i].model * b.center().homogeneous();
+        if (c.z() >= 0) continue;
+        const double u = cs.width / 2.0 + f * c.x() / -c.z(), vv = cs.height / 2.0 - f * c.y() / -c.z();
+        expect_visible = u >= 0 && u < cs.width && vv >= 0 && vv < cs.height;
+      }
+    }
+    if (images.all_background) {
+      if (expect_visible) {
+        if (cam.blank == 0)
+          warnings.push_back(fmt::format("camera '{}': frame {} at t = {:.3f} s is all background although objects should be in view", cs.name, cam.frames, t));
+        ++cam.blank;
+      } else {
+        if (cam.empty == 0)
+          warnings.push_back(fmt::format("camera '{}': frame {} at t = {:.3f} s shows nothing (no object in view)", cs.name, cam.frames, t));
+        ++cam.empty;
+      }
+    }
+    // Text overlays on the pixels.
+    const std::uint8_t white[3] = {240, 240, 240};
+    const int margin = 4 * cam.text_scale;
+    int y = margin;
+    if (cam.show_time) {
+      draw_text(images.rgb, images.width, images.height, margin, y, fmt::format("t = {:.2f} s", t), cam.text_scale, white);
+      y += (kGlyphHeight + 3) * cam.text_scale;
+    }
+    if (!cam.text.empty()) draw_text(images.rgb, images.width, images.height, margin, y, cam.text, cam.text_scale, white);
+    cam.render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    const std::string stem = fmt::format("{:06d}", cam.frames);
+    PngImage img{images.width, images.height, 3, 8, std::move(images.rgb)};
+    writer->submit(cam.dir + "/" + stem + ".png", std::move(img));
+    if (cs.depth) {
+      PngImage d{images.width, images.height, 1, 16, {}};
+      d.data.resize(images.depth_mm.size() * 2);
+      std::memcpy(d.data.data(), images.depth_mm.data(), d.data.size());
+      writer->submit(cam.dir + "/depth_" + stem + ".png", std::move(d));
+    }
+    if (cs.segmentation) {
+      PngImage s{images.width, images.height, 3, 8, std::move(images.seg_rgb)};
+      writer->submit(cam.dir + "/seg_" + stem + ".png", std::move(s));
+    }
+    images.rgb.clear();
+    images.seg_rgb.clear();
+    ++cam.frames;
+  }
+
+  std::string encode_video(const Camera& cam, const std::string& file) {
+    if (!on_path("ffmpeg"))
+      return "camera '" + cam.spec.name + "': video asked for but ffmpeg is not on PATH (install the Debian package ffmpeg); frames are in " + cam.dir;
+    if (cam.frames == 0) return "camera '" + cam.spec.name + "': no frames, no video";
+    const double fps = 1.0 / cam.spec.period;
+    const std::string cmd = fmt::format(
+        "ffmpeg -hide_banner -loglevel error -nostdin -y -framerate {} -i {} -c:v libx264 -preset veryfast -crf 20 "
+        "-pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 {} 2>&1",
+        fps, shell_quote(cam.dir + "/%06d.png"), shell_quote(file));
+    std::FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) return "camera '" + cam.spec.name + "': cannot start ffmpeg";
+    std::string output;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, pipe)) output += buf;
+    const int rc = ::pclose(pipe);
+    if (rc != 0) return "camera '" + cam.spec.name + "': ffmpeg failed: " + output;
+    return "";
+  }
+};
+
+FrameRecorder::FrameRecorder() : impl_(new Impl) {}
+FrameRecorder::~FrameRecorder() = default;
+
+std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, const std::string& out_dir) {
+  std::unique_ptr<FrameRecorder> r(new FrameRecorder());
+  Impl& I = *r->impl_;
+  I.spec = &spec;
+  I.out_dir = out_dir;
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
+    const MultibodySpec& body = spec.bodies[b];
+    I.body_names.push_back(body.name);
+    for (const auto& g : body.base_visuals) I.add_visual(g, body.name, int(b), -1, false);
+    for (std::size_t l = 0; l < body.links.size(); ++l)
+      for (const auto& g : body.links[l].visuals) I.add_visual(g, body.name, int(b), int(l), false);
+  }
+  for (const auto& g : spec.statics) I.add_visual(g, "", -1, -1, true);
+
+  std::map<std::string, bool> names;
+  for (const auto& cs : spec.cameras) {
+    Camera cam;
+    cam.spec = cs;
+    if (cs.name.empty()) throw InputError(cs.loc, "camera", "a camera needs a name (its frames go to frames/<name>/)");
+    if (names[cs.name]) throw InputError(cs.loc, "camera", "two cameras named '" + cs.name + "'");
+    names[cs.name] = true;
+    if (cs.width < 16 || cs.height < 16 || cs.width > 8192 || cs.height > 8192)
+      throw InputError(cs.loc, "camera", fmt::format("size {}x{}: expected 16 to 8192 px a side", cs.width, cs.height));
+    if (!(cs.period > 0)) throw InputError(cs.loc, "camera", "period must be > 0 s");
+    if (!(cs.fovy > 0 && cs.fovy < 3.1)) throw InputError(cs.loc, "camera", "fovy must be in (0, 3.1) rad");
+    if (cs.mode != CameraSpec::Mode::Fixed) {
+      if (cs.body.empty()) throw InputError(cs.loc, "camera", "look_at and follow cameras need a body");
+      cam.target = parse_link(spec, cs.link.empty() ? cs.body : cs.body + "/" + cs.link, cs.loc, "camera");
+      cam.has_target = true;
+    }
+    I.parse_overlays(cam);
+    I.cameras.push_back(std::move(cam));
+  }
+  I.spec = nullptr;
+  if (I.cameras.empty()) return r;
+
+  int videos = 0;
+  for (const auto& c : I.cameras) videos += c.spec.video ? 1 : 0;
+  for (auto& c : I.cameras) {
+    c.dir = (fs::path(out_dir) / "frames" / c.spec.name).string();
+    std::error_code ec;
+    fs::create_directories(c.dir, ec);
+    if (ec) throw std::runtime_error("cannot create '" + c.dir + "': " + ec.message());
+    if (c.spec.video) c.video = videos > 1 ? "video_" + c.spec.name + ".mp4" : "video.mp4";
+  }
+  I.gl = GlContext::create();
+  I.gl_desc = I.gl->description();
+  I.renderer = std::make_unique<Renderer>();
+  for (const auto& m : I.cpu_meshes) I.gpu_mesh.push_back(I.renderer->upload(m));
+  {
+    TriMesh shaft = make_cylinder(1.0f, 1.0f, 12);
+    I.arrow_shaft = I.renderer->upload(shaft);
+    I.arrow_head = I.renderer->upload(make_cone(1.0f, 1.0f, 16));
+  }
+  I.writer = std::make_unique<PngWriterQueue>(6, 1);
+  return r;
+}
+
+bool FrameRecorder::active() const { return !impl_->cameras.empty(); }
+
+const std::string& FrameRecorder::gl_description() const { return impl_->gl_desc; }
+
+double FrameRecorder::next_frame_time() const {
+  double t = std::numeric_limits<double>::infinity();
+  for (const auto& c : impl_->cameras) t = std::min(t, c.started ? c.next_t : 0.0);
+  return t;
+}
+
+void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) {
+  Impl& I = *impl_;
+  if (I.cameras.empty()) return;
+  bool any = false;
+  for (const auto& c : I.cameras) any = any || !c.started || t >= c.next_t - 1e-9 * std::max(1.0, std::abs(t));
+  if (!any) return;
+  I.pose_map.clear();
+  for (const auto& p : poses) I.pose_map[{p.body, p.link}] = p.world_T_link;
+  I.gl->make_current();
+  for (auto& c : I.cameras) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(t));
+    if (c.started && t < c.next_t - tol) continue;
+    if (!c.started) { c.started = true; c.next_t = t; }
+    I.render_camera(c, t, lookup);
+    while (c.next_t <= t + tol) c.next_t += c.spec.period;
+  }
+}
+
+nlohmann::json FrameRecorder::finish() {
+  Impl& I = *impl_;
+  nlohmann::json out;
+  out["gl"] = I.gl_desc;
+  out["cameras"] = nlohmann::json::object();
+  if (I.writer) {
+    I.writer->wait_idle();
+    for (auto& e : I.writer->take_errors()) I.warnings.push_back(e);
+  }
+  for (const auto& c : I.cameras) {
+    nlohmann::json j;
+    j["frames"] = c.frames;
+    j["fps"] = 1.0 / c.spec.period;
+    j["width"] = c.spec.width;
+    j["height"] = c.spec.height;
+    j["dir"] = (fs::path("frames") / c.spec.name).string();
+    j["blank_frames"] = c.blank;
+    j["empty_frames"] = c.empty;
+    j["render_ms"] = c.frames ? 1e3 * c.render_s / double(c.frames) : 0.0;
+    j["video"] = nullptr;
+    if (c.spec.video) {
+      const std::string file = (fs::path(I.out_dir) / c.video).string();
+      const std::string err = I.encode_video(c, file);
+      if (err.empty()) j["video"] = c.video;
+      else I.warnings.push_back(err);
+    }
+    if (c.blank > 0)
+      I.warnings.push_back(fmt::format("camera '{}': {} of {} frames are all background although objects should be in view",
+                                       c.spec.name, c.blank, c.frames));
+    out["cameras"][c.spec.name] = j;
+  }
+  nlohmann::json seg = nlohmann::json::object();
+  for (std::size_t b = 0; b < I.body_names.size(); ++b) {
+    unsigned char c[3];
+    segmentation_color(int(b), c);
+    seg[I.body_names[b]] = {c[0], c[1], c[2]};
+  }
+  out["segmentation"] = seg;
+  out["warnings"] = I.warnings;
+  return out;
+}
+
+}  // namespace tvsim

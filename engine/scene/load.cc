@@ -1,0 +1,1355 @@
+// The scene reader. One pass over the XML in document order (includes spliced in place),
+// then the checks that need the whole scene (references, control periods against dt,
+// --set names). Format: scenes/README.md.
+#include "engine/scene/load.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <tinyxml2.h>
+
+#include "engine/core/error.h"
+#include "engine/scene/element_kinds.h"
+#include "engine/scene/sha256.h"
+
+namespace tvsim {
+namespace {
+
+namespace fs = std::filesystem;
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
+
+constexpr int kMaxIncludes = 256;         // total included files per scene
+constexpr int kMaxElementDepth = 16;      // nesting of effector elements
+constexpr double kQuatNormTolerance = 1e-3;
+constexpr double kPeriodTolerance = 1e-9;   // relative, controller period / dt
+constexpr double kTriangleTolerance = 1e-9; // relative, I1 + I2 >= I3
+constexpr double kMaxSteps = 1e12;          // duration / dt
+
+struct File {
+  std::string path;  // as shown in messages
+  std::string dir;   // directory that relative paths in this file start from
+};
+
+// An attribute value after ${name} substitution, with where it was written.
+struct Val {
+  std::string attr;  // attribute name
+  std::string text;  // after substitution
+  std::string raw;   // as written
+  SourceLoc loc;
+};
+
+std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+bool blank(const char* s) {
+  if (!s) return true;
+  for (; *s; ++s) if (!std::isspace(static_cast<unsigned char>(*s))) return false;
+  return true;
+}
+
+std::string trim(const std::string& s) {
+  size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string note(const Val& v) {
+  return v.raw == v.text ? std::string() : fmt::format(" (from '{}')", v.raw);
+}
+
+// Strict, whole-string, finite decimal numbers (no hex, nan, inf, overflow, trailing text).
+std::optional<double> strict_number(const std::string& text) {
+  std::string s = trim(text);
+  if (s.empty()) return std::nullopt;
+  for (char c : s)
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' ||
+          c == 'e' || c == 'E'))
+      return std::nullopt;
+  return parse_number(s);
+}
+
+// Numbers separated by whitespace or single commas ("1 2 3", "1,2,3", "1, 2, 3").
+std::optional<std::vector<double>> strict_numbers(const std::string& text) {
+  std::vector<double> out;
+  std::string tok;
+  bool comma = false;   // a comma seen since the last token
+  bool any = false;     // a token seen
+  auto flush = [&]() -> bool {
+    if (tok.empty()) return true;
+    auto v = strict_number(tok);
+    if (!v) return false;
+    out.push_back(*v);
+    tok.clear();
+    comma = false;
+    any = true;
+    return true;
+  };
+  for (char c : text) {
+    if (c == ',') {
+      if (!flush()) return std::nullopt;
+      if (comma || !any) return std::nullopt;  // ",," or a leading comma
+      comma = true;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      if (!flush()) return std::nullopt;
+    } else {
+      tok += c;
+    }
+  }
+  if (!flush()) return std::nullopt;
+  if (comma) return std::nullopt;  // trailing comma
+  return out;
+}
+
+std::vector<std::string> split_words(const std::string& text) {
+  std::vector<std::string> out;
+  std::string t = text;
+  for (char& c : t) if (c == ',') c = ' ';
+  std::istringstream is(t);
+  std::string w;
+  while (is >> w) out.push_back(w);
+  return out;
+}
+
+bool valid_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (std::isspace(static_cast<unsigned char>(c))) return false;
+    if (std::string_view(".*?,${}[]/\\").find(c) != std::string_view::npos) return false;
+  }
+  return true;
+}
+
+bool valid_param_name(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.')) return false;
+  return true;
+}
+
+class Reader;
+
+// One XML element being read: which attributes were asked for (known) so that any other
+// attribute is reported as unknown.
+class Elem {
+ public:
+  Elem(Reader& r, const XMLElement* e, const File* f) : r_(r), e_(e), f_(f), tag_(e->Name() ? e->Name() : "") {}
+
+  const std::string& tag() const { return tag_; }
+  const XMLElement* xml() const { return e_; }
+  const File* file() const { return f_; }
+  SourceLoc loc() const { return {f_->path, e_->GetLineNum()}; }
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(loc(), tag_, what); }
+  [[noreturn]] void fail(const Val& v, const std::string& what) const {
+    throw InputError(v.loc, tag_, fmt::format("attribute '{}': {}{}", v.attr, what, note(v)));
+  }
+
+  bool has(const std::string& name) {
+    know(name);
+    return e_->FindAttribute(name.c_str()) != nullptr;
+  }
+  std::optional<Val> get(const std::string& name);
+  Val req(const std::string& name) {
+    auto v = get(name);
+    if (!v) fail(fmt::format("missing attribute '{}'", name));
+    return *v;
+  }
+  void forbid(const std::string& name, const std::string& why) {
+    if (auto v = get(name)) fail(*v, why);
+  }
+
+  // Typed readers: a missing optional attribute gives the fallback.
+  std::string str(const std::string& name, const std::string& fallback) {
+    auto v = get(name);
+    return v ? v->text : fallback;
+  }
+  std::string name_of(const std::string& attr, const std::optional<std::string>& fallback);
+  double number(const Val& v) {
+    auto d = strict_number(v.text);
+    if (!d) fail(v, fmt::format("expected a finite number, got '{}'", v.text));
+    return *d;
+  }
+  double number(const std::string& name, double fallback) {
+    auto v = get(name);
+    return v ? number(*v) : fallback;
+  }
+  double number_req(const std::string& name) { return number(req(name)); }
+  double positive(const std::string& name, double fallback) {
+    auto v = get(name);
+    if (!v) return fallback;
+    double d = number(*v);
+    if (!(d > 0.0)) fail(*v, fmt::format("expected a number > 0, got {}", v->text));
+    return d;
+  }
+  double non_negative(const std::string& name, double fallback) {
+    auto v = get(name);
+    if (!v) return fallback;
+    double d = number(*v);
+    if (d < 0.0) fail(*v, fmt::format("expected a number >= 0, got {}", v->text));
+    return d;
+  }
+  long integer(const Val& v) {
+    double d = number(v);
+    if (d != std::floor(d) || std::fabs(d) > 9.0e15)
+      fail(v, fmt::format("expected an integer, got '{}'", v.text));
+    return static_cast<long>(d);
+  }
+  long positive_integer(const std::string& name, long fallback) {
+    auto v = get(name);
+    if (!v) return fallback;
+    long n = integer(*v);
+    if (n <= 0) fail(*v, fmt::format("expected a positive integer, got '{}'", v->text));
+    return n;
+  }
+  std::vector<double> numbers(const Val& v, int count) {
+    auto n = strict_numbers(v.text);
+    if (!n || n->empty())
+      fail(v, count > 0 ? fmt::format("expected {} finite numbers, got '{}'", count, v.text)
+                        : fmt::format("expected finite numbers, got '{}'", v.text));
+    if (count > 0 && int(n->size()) != count)
+      fail(v, fmt::format("expected {} numbers, got {} ('{}')", count, n->size(), v.text));
+    return *n;
+  }
+  VecX vecx(const Val& v, int count = -1) {
+    auto n = numbers(v, count);
+    return Eigen::Map<const VecX>(n.data(), Eigen::Index(n.size()));
+  }
+  Vec3 vec3(const std::string& name, const Vec3& fallback) {
+    auto v = get(name);
+    if (!v) return fallback;
+    auto n = numbers(*v, 3);
+    return {n[0], n[1], n[2]};
+  }
+  Vec4 rgba(const std::string& name, const Vec4& fallback, bool* set = nullptr) {
+    auto v = get(name);
+    if (!v) return fallback;
+    auto n = numbers(*v, 4);
+    for (double x : n)
+      if (x < 0.0 || x > 1.0) fail(*v, fmt::format("expected r g b a each in [0, 1], got '{}'", v->text));
+    if (set) *set = true;
+    return {n[0], n[1], n[2], n[3]};
+  }
+  bool boolean(const std::string& name, bool fallback) {
+    auto v = get(name);
+    if (!v) return fallback;
+    const std::string& s = v->text;
+    if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "0" || s == "no" || s == "off") return false;
+    fail(*v, fmt::format("expected true or false, got '{}'", s));
+  }
+  // Index of the value among options; fallback when absent (-1 = required).
+  int choice(const std::string& name, const std::vector<std::string>& options, int fallback) {
+    auto v = get(name);
+    if (!v) {
+      if (fallback < 0) fail(fmt::format("missing attribute '{}' (one of: {})", name, join(options, ", ")));
+      return fallback;
+    }
+    for (size_t i = 0; i < options.size(); ++i) if (v->text == options[i]) return int(i);
+    fail(*v, fmt::format("unknown value '{}' (expected one of: {})", v->text, join(options, ", ")));
+  }
+  Quat quat(const Val& v) {
+    auto n = numbers(v, 4);
+    Quat q(n[0], n[1], n[2], n[3]);
+    double norm = q.norm();
+    if (std::fabs(norm - 1.0) > kQuatNormTolerance)
+      fail(v, fmt::format("expected a unit quaternion w x y z, its norm is {:.6g}", norm));
+    return q.normalized();
+  }
+  // pos + quat|rpy
+  Pose pose() {
+    Pose p;
+    p.p = vec3("pos", Vec3::Zero());
+    auto q = get("quat");
+    auto rpy = get("rpy");
+    if (q && rpy) fail(*rpy, "give either quat or rpy, not both");
+    if (q) p.q = quat(*q);
+    if (rpy) {
+      auto a = numbers(*rpy, 3);
+      p.q = (Eigen::AngleAxisd(a[2], Vec3::UnitZ()) * Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
+             Eigen::AngleAxisd(a[0], Vec3::UnitX())).normalized();
+    }
+    return p;
+  }
+  // Every attribute not asked for so far, substituted (parameters of controllers etc.).
+  std::vector<Val> rest();
+  // Throws on the first attribute nobody asked for.
+  void finish() const {
+    for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next()) {
+      std::string n = a->Name() ? a->Name() : "";
+      if (std::find(known_.begin(), known_.end(), n) == known_.end())
+        throw InputError({f_->path, a->GetLineNum()}, tag_,
+                         fmt::format("unknown attribute '{}'{}", n,
+                                     known_.empty() ? std::string(" (this element takes none)")
+                                                    : " (expected: " + join(known_) + ")"));
+    }
+  }
+
+ private:
+  void know(const std::string& name) {
+    if (std::find(known_.begin(), known_.end(), name) == known_.end()) known_.push_back(name);
+  }
+  Reader& r_;
+  const XMLElement* e_;
+  const File* f_;
+  std::string tag_;
+  std::vector<std::string> known_;
+};
+
+struct Reference {  // a body/link reference checked once the whole scene is read
+  std::string tag, body, link;
+  SourceLoc loc;
+  bool joint_torque = false;
+};
+
+class Reader {
+ public:
+  explicit Reader(const LoadOptions& opt) : opt_(opt) {
+    for (const auto& r : opt.allowed_roots) {
+      std::error_code ec;
+      fs::path c = fs::weakly_canonical(fs::absolute(r, ec), ec);
+      if (!ec) roots_.push_back(c.string());
+    }
+    allowed_set_ = !opt.allowed_roots.empty();
+  }
+
+  SceneSpec read_file(const std::string& path) {
+    std::string bytes;
+    if (!read_bytes(path, bytes))
+      throw InputError({}, "tvsim", fmt::format("cannot read scene file '{}'", path));
+    return read_text(bytes, path);
+  }
+
+  SceneSpec read_text(const std::string& xml, const std::string& path) {
+    spec_.file = path;
+    File f{path, dir_of(path)};
+    std::error_code ec;
+    stack_.push_back(fs::weakly_canonical(fs::absolute(path, ec), ec).string());
+    add_file(path, xml);
+    tinyxml2::XMLDocument doc;
+    const XMLElement* root = parse(doc, xml, f);
+    Elem el(*this, root, &f);
+    spec_.title = el.str("title", fs::path(path).stem().string());
+    el.finish();
+    for_children(el, [&](const XMLElement* c, const File* cf) { top_child(c, cf); });
+    finalize();
+    return std::move(spec_);
+  }
+
+  std::string subst(const std::string& raw, const SourceLoc& loc, const std::string& tag,
+                    const std::string& attr) const {
+    std::string out;
+    size_t i = 0;
+    for (;;) {
+      size_t j = raw.find("${", i);
+      if (j == std::string::npos) break;
+      out.append(raw, i, j - i);
+      size_t k = raw.find('}', j + 2);
+      if (k == std::string::npos)
+        throw InputError(loc, tag, fmt::format("attribute '{}': '${{' without a closing '}}' in '{}'", attr, raw));
+      std::string name = raw.substr(j + 2, k - j - 2);
+      auto it = spec_.params.find(name);
+      if (it == spec_.params.end())
+        throw InputError(loc, tag,
+                         fmt::format("attribute '{}': unresolved ${{{}}}: no <param name=\"{}\"> is "
+                                     "declared before this line", attr, name, name));
+      out += it->second.value;
+      i = k + 1;
+    }
+    out.append(raw, i, std::string::npos);
+    return out;
+  }
+
+ private:
+  // ------------------------------------------------------------ files and documents
+  static bool read_bytes(const std::string& path, std::string& out) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    out = ss.str();
+    return bool(in) || in.eof();
+  }
+
+  static std::string dir_of(const std::string& path) {
+    fs::path d = fs::path(path).parent_path();
+    return d.empty() ? std::string(".") : d.string();
+  }
+
+  void add_file(const std::string& path, const std::string& bytes) {
+    spec_.files.push_back(path);
+    spec_.file_hashes.push_back(sha256_hex(bytes));
+  }
+
+  // Parses a document and returns its <tvsim> root.
+  const XMLElement* parse(tinyxml2::XMLDocument& doc, const std::string& xml, const File& f) {
+    if (xml.find('\0') != std::string::npos)
+      throw InputError({f.path, 1}, "xml", "the file contains a NUL byte; expected XML text");
+    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
+      std::string detail = doc.ErrorStr() ? doc.ErrorStr() : "";
+      // tinyxml2's text repeats the error id and line; keep what follows "Line number=N: "
+      size_t p = detail.find(": ");
+      if (p != std::string::npos && detail.rfind("Error=", 0) == 0) detail = detail.substr(p + 2);
+      std::string name = tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID());
+      throw InputError({f.path, std::max(1, doc.ErrorLineNum())}, "xml",
+                       fmt::format("malformed XML ({}){}", name, detail.empty() ? "" : ": " + detail));
+    }
+    const XMLElement* root = doc.RootElement();
+    if (!root) throw InputError({f.path, 1}, "xml", "no root element; expected <tvsim>");
+    for (const XMLNode* n = doc.FirstChild(); n; n = n->NextSibling()) {
+      if (n->ToElement() && n != root)
+        throw InputError({f.path, n->GetLineNum()}, n->Value() ? n->Value() : "xml",
+                         "a second root element; everything must be inside one <tvsim>");
+      if (n->ToText() && !blank(n->Value()))
+        throw InputError({f.path, n->GetLineNum()}, "xml", "text outside the <tvsim> root element");
+    }
+    if (std::string(root->Name()) != "tvsim")
+      throw InputError({f.path, root->GetLineNum()}, root->Name(),
+                       "the root element must be <tvsim>");
+    return root;
+  }
+
+  using ChildFn = std::function<void(const XMLElement*, const File*)>;
+
+  // Calls fn for each child element; text and other markup inside are errors.
+  void for_children(Elem& el, const ChildFn& fn) {
+    for (const XMLNode* n = el.xml()->FirstChild(); n; n = n->NextSibling()) {
+      if (const XMLElement* c = n->ToElement()) {
+        fn(c, el.file());
+      } else if (n->ToText()) {
+        if (!blank(n->Value()))
+          throw InputError({el.file()->path, n->GetLineNum()}, el.tag(),
+                           fmt::format("unexpected text '{}'", trim(n->Value()).substr(0, 40)));
+      } else if (n->ToComment()) {
+        continue;
+      } else {
+        throw InputError({el.file()->path, n->GetLineNum()}, el.tag(), "unexpected markup");
+      }
+    }
+  }
+
+  void no_children(Elem& el) {
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      throw InputError({f->path, c->GetLineNum()}, c->Name(),
+                       fmt::format("unexpected element inside <{}> (it takes no children)", el.tag()));
+    });
+  }
+
+  [[noreturn]] static void unknown_child(const XMLElement* c, const File* f, const std::string& parent,
+                                         const std::vector<std::string>& expected) {
+    throw InputError({f->path, c->GetLineNum()}, c->Name(),
+                     fmt::format("unknown element inside <{}> (expected: {})", parent, join(expected)));
+  }
+
+  struct Resolved {
+    std::string shown, real;
+  };
+
+  // A path attribute: relative to the file's directory, must exist, must lie under the
+  // allowed roots after symbolic links are resolved.
+  Resolved resolve(Elem& el, const Val& v) {
+    if (trim(v.text).empty()) el.fail(v, "expected a path, got an empty string");
+    fs::path p(v.text);
+    if (p.is_relative()) p = fs::path(el.file()->dir) / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!fs::exists(p, ec)) el.fail(v, fmt::format("file '{}' does not exist", p.string()));
+    if (!fs::is_regular_file(p, ec)) el.fail(v, fmt::format("'{}' is not a regular file", p.string()));
+    fs::path real = fs::canonical(p, ec);
+    if (ec) el.fail(v, fmt::format("cannot resolve '{}': {}", p.string(), ec.message()));
+    if (allowed_set_) {
+      bool ok = false;
+      std::string r = real.string();
+      for (const auto& root : roots_) {
+        if (root == "/" || r == root || r.rfind(root + "/", 0) == 0) { ok = true; break; }
+      }
+      if (!ok)
+        el.fail(v, fmt::format("'{}' resolves to '{}', outside the allowed roots ({}); "
+                               "pass --allow-root to allow it", v.text, r,
+                               roots_.empty() ? std::string("none") : join(roots_)));
+    }
+    return {p.string(), real.string()};
+  }
+
+  void include(Elem& el, const ChildFn& fn) {
+    Val v = el.req("file");
+    el.finish();
+    no_children(el);
+    Resolved r = resolve(el, v);
+    if (std::find(stack_.begin(), stack_.end(), r.real) != stack_.end())
+      el.fail(v, fmt::format("'{}' includes itself (include cycle)", r.shown));
+    if (++includes_ > kMaxIncludes) el.fail(v, fmt::format("more than {} included files", kMaxIncludes));
+    std::string bytes;
+    if (!read_bytes(r.shown, bytes)) el.fail(v, fmt::format("cannot read '{}'", r.shown));
+    add_file(r.shown, bytes);
+    File f{r.shown, dir_of(r.shown)};
+    tinyxml2::XMLDocument doc;
+    const XMLElement* root = parse(doc, bytes, f);
+    Elem rel(*this, root, &f);
+    rel.finish();  // an included <tvsim> takes no attributes
+    stack_.push_back(r.real);
+    for_children(rel, fn);
+    stack_.pop_back();
+  }
+
+  // ------------------------------------------------------------ top level
+  void top_child(const XMLElement* c, const File* f) {
+    Elem el(*this, c, f);
+    const std::string& t = el.tag();
+    if (t == "description") return description(el);
+    if (t == "param") return param(el);
+    if (t == "include") return include(el, [&](const XMLElement* cc, const File* ff) { top_child(cc, ff); });
+    if (t == "physics") return physics(el);
+    if (t == "multibody") return multibody(el);
+    if (t == "ground") return ground(el);
+    if (t == "analytic") return analytic(el);
+    if (t == "load") return load(el);
+    if (t == "plugin") return plugin(el);
+    if (t == "controller") return controller(el);
+    if (t == "log") return log(el);
+    if (t == "camera") return camera(el);
+    if (t == "plot") return plot(el);
+    if (is_element_kind(t)) {
+      spec_.elements.push_back(element(el, "", "", false, 0));
+      return;
+    }
+    std::vector<std::string> expected{"description", "param", "include", "physics", "multibody",
+                                      "ground", "analytic", "load", "plugin", "controller",
+                                      "log", "camera", "plot"};
+    for (const auto& k : element_kinds()) expected.push_back(k);
+    unknown_child(c, f, "tvsim", expected);
+  }
+
+  void description(Elem& el) {
+    el.finish();
+    if (have_description_) el.fail("a second <description>");
+    have_description_ = true;
+    std::string text;
+    for (const XMLNode* n = el.xml()->FirstChild(); n; n = n->NextSibling()) {
+      if (n->ToText()) text += n->Value() ? n->Value() : "";
+      else if (n->ToComment()) continue;
+      else throw InputError({el.file()->path, n->GetLineNum()}, "description", "expected plain text only");
+    }
+    // collapse whitespace runs
+    std::string out;
+    bool space = false;
+    for (char ch : trim(text)) {
+      if (std::isspace(static_cast<unsigned char>(ch))) { space = true; continue; }
+      if (space && !out.empty()) out += ' ';
+      space = false;
+      out += ch;
+    }
+    spec_.description = out;
+  }
+
+  void param(Elem& el) {
+    Val n = el.req("name");
+    if (!valid_param_name(n.text))
+      el.fail(n, fmt::format("'{}' is not a parameter name (letters, digits, '_' and '.', "
+                             "starting with a letter or '_')", n.text));
+    auto existing = spec_.params.find(n.text);
+    if (existing != spec_.params.end())
+      el.fail(n, fmt::format("parameter '{}' is declared twice (first at {}:{})", n.text,
+                             existing->second.loc.file, existing->second.loc.line));
+    SceneParam p;
+    p.name = n.text;
+    Val v = el.req("value");
+    p.value = v.text;
+    p.unit = el.str("unit", "");
+    p.doc = el.str("doc", "");
+    p.loc = el.loc();
+    el.finish();
+    no_children(el);
+    auto o = opt_.overrides.find(p.name);
+    if (o != opt_.overrides.end()) {
+      p.value = subst(o->second, p.loc, "param", "value");
+      p.overridden = true;
+    }
+    spec_.params[p.name] = p;
+  }
+
+  void physics(Elem& el) {
+    if (have_physics_) el.fail("a second <physics>; give the settings in one");
+    have_physics_ = true;
+    PhysicsSpec& ph = spec_.physics;
+    ph.loc = el.loc();
+    ph.dt = el.positive("dt", ph.dt);
+    ph.duration = el.positive("duration", ph.duration);
+    ph.gravity = el.vec3("gravity", ph.gravity);
+    if (auto s = el.get("seed")) {
+      std::string t = trim(s->text);
+      bool digits = !t.empty() && t.size() <= 20 &&
+                    std::all_of(t.begin(), t.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); });
+      errno = 0;
+      unsigned long long v = digits ? std::strtoull(t.c_str(), nullptr, 10) : 0;
+      if (!digits || errno == ERANGE) el.fail(*s, fmt::format("expected a non-negative integer, got '{}'", s->text));
+      ph.seed = std::uint64_t(v);
+    }
+    ph.integrator = Integrator(el.choice("integrator", {"auto", "rk4", "dopri5", "bullet"}, 0));
+    ph.rtol = el.positive("rtol", ph.rtol);
+    ph.atol = el.positive("atol", ph.atol);
+    ph.max_coordinate_velocity = el.positive("max_coordinate_velocity", ph.max_coordinate_velocity);
+    if (el.has("plant")) {
+      plant_given_ = true;
+      plant_loc_ = el.get("plant")->loc;
+      ph.plant = el.choice("plant", {"bullet", "analytic"}, 0) == 0 ? PlantKind::Bullet : PlantKind::Analytic;
+    }
+    el.finish();
+    no_children(el);
+  }
+
+  // ------------------------------------------------------------ multibody trees
+  InertialSpec inertial(Elem& el) {
+    InertialSpec in;
+    in.loc = el.loc();
+    Val m = el.req("mass");
+    in.mass = el.number(m);
+    if (!(in.mass > 0.0)) el.fail(m, fmt::format("mass must be > 0 kg, got {}", m.text));
+    in.com = el.vec3("com", Vec3::Zero());
+    auto full = el.get("inertia");
+    auto diag = el.get("diag");
+    if (full && diag) el.fail(*diag, "give either inertia or diag, not both");
+    if (!full && !diag) el.fail("missing attribute 'inertia' (ixx ixy ixz iyy iyz izz) or 'diag' (ixx iyy izz)");
+    Val src = full ? *full : *diag;
+    if (diag) {
+      auto d = el.numbers(*diag, 3);
+      in.inertia = Vec3(d[0], d[1], d[2]).asDiagonal();
+    } else {
+      auto n = el.numbers(*full, -1);
+      if (n.size() == 6) {
+        in.inertia << n[0], n[1], n[2], n[1], n[3], n[4], n[2], n[4], n[5];
+      } else if (n.size() == 9) {
+        in.inertia << n[0], n[1], n[2], n[3], n[4], n[5], n[6], n[7], n[8];
+        double scale = in.inertia.cwiseAbs().maxCoeff();
+        if ((in.inertia - in.inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
+          el.fail(src, "the inertia tensor is not symmetric");
+      } else {
+        el.fail(src, fmt::format("expected 6 numbers (ixx ixy ixz iyy iyz izz) or 9 (row-major), got {}", n.size()));
+      }
+    }
+    Eigen::SelfAdjointEigenSolver<Mat3> es(in.inertia, Eigen::EigenvaluesOnly);
+    Vec3 l = es.eigenvalues();  // ascending
+    if (es.info() != Eigen::Success || !(l[0] > 0.0))
+      el.fail(src, fmt::format("the inertia tensor is not positive definite (principal moments "
+                               "{:.6g} {:.6g} {:.6g})", l[0], l[1], l[2]));
+    if (l[0] + l[1] < l[2] * (1.0 - kTriangleTolerance))
+      el.fail(src, fmt::format("the principal moments {:.6g} {:.6g} {:.6g} violate the triangle "
+                               "inequality (I1 + I2 >= I3); no rigid body has this inertia",
+                               l[0], l[1], l[2]));
+    el.finish();
+    no_children(el);
+    return in;
+  }
+
+  GeometrySpec geometry(Elem& el, bool collision) {
+    GeometrySpec g;
+    g.loc = el.loc();
+    static const std::vector<std::string> types{"box", "sphere", "cylinder", "capsule", "mesh"};
+    int t = el.choice("type", types, -1);
+    g.kind = GeometrySpec::Kind(t);
+    const std::string& tn = types[size_t(t)];
+    auto only = [&](const std::string& attr, bool applies) {
+      if (!applies) el.forbid(attr, fmt::format("does not apply to type '{}'", tn));
+    };
+    using K = GeometrySpec::Kind;
+    only("size", g.kind == K::Box);
+    only("radius", g.kind == K::Sphere || g.kind == K::Cylinder || g.kind == K::Capsule);
+    only("length", g.kind == K::Cylinder || g.kind == K::Capsule);
+    only("file", g.kind == K::Mesh);
+    only("scale", g.kind == K::Mesh);
+    if (collision) only("convex_hull", g.kind == K::Mesh);
+    if (g.kind == K::Box) {
+      if (auto v = el.get("size")) {
+        auto n = el.numbers(*v, 3);
+        for (double x : n) if (!(x > 0.0)) el.fail(*v, fmt::format("expected 3 numbers > 0, got '{}'", v->text));
+        g.size = Vec3(n[0], n[1], n[2]);
+      }
+    }
+    if (el.has("radius")) g.radius = el.positive("radius", g.radius);
+    if (el.has("length")) g.length = el.positive("length", g.length);
+    if (g.kind == K::Mesh) {
+      Val f = el.req("file");
+      g.mesh = resolve(el, f).real;
+      if (auto v = el.get("scale")) {
+        auto n = el.numbers(*v, 3);
+        for (double x : n) if (!(x > 0.0)) el.fail(*v, fmt::format("expected 3 numbers > 0, got '{}'", v->text));
+        g.scale = Vec3(n[0], n[1], n[2]);
+      }
+      if (collision) g.convex_hull = el.boolean("convex_hull", false);
+    }
+    g.origin = el.pose();
+    g.rgba = el.rgba("rgba", g.rgba, &g.rgba_set);
+    el.finish();
+    no_children(el);
+    return g;
+  }
+
+  JointSpec joint(Elem& el, const std::string& link_name) {
+    JointSpec j;
+    j.loc = el.loc();
+    static const std::vector<std::string> types{"revolute", "prismatic", "spherical", "fixed"};
+    int t = el.choice("type", types, -1);
+    j.type = JointType(t);
+    const std::string& tn = types[size_t(t)];
+    j.name = el.name_of("name", link_name);
+    auto only = [&](const std::string& attr, bool applies) {
+      if (!applies) el.forbid(attr, fmt::format("does not apply to a {} joint", tn));
+    };
+    bool one_dof = j.type == JointType::Revolute || j.type == JointType::Prismatic;
+    bool moving = j.type != JointType::Fixed;
+    for (const char* a : {"axis", "lower", "upper", "q0", "qd0"}) only(a, one_dof);
+    for (const char* a : {"quat0", "w0"}) only(a, j.type == JointType::Spherical);
+    for (const char* a : {"viscous", "coulomb", "actuated"}) only(a, moving);
+    j.origin = el.pose();
+    if (auto v = el.get("axis")) {
+      auto n = el.numbers(*v, 3);
+      Vec3 a(n[0], n[1], n[2]);
+      if (!(a.norm() > 1e-12)) el.fail(*v, "the joint axis has zero length");
+      j.axis = a.normalized();
+    }
+    auto lo = el.get("lower");
+    auto hi = el.get("upper");
+    if (lo.has_value() != hi.has_value())
+      el.fail(lo ? *lo : *hi, "give both lower and upper, or neither");
+    if (lo) {
+      j.limited = true;
+      j.lower = el.number(*lo);
+      j.upper = el.number(*hi);
+      if (j.lower > j.upper) el.fail(*hi, fmt::format("upper ({}) is below lower ({})", hi->text, lo->text));
+    }
+    j.viscous = el.non_negative("viscous", 0.0);
+    j.coulomb = el.non_negative("coulomb", 0.0);
+    j.q0 = el.number("q0", 0.0);
+    j.qd0 = el.number("qd0", 0.0);
+    if (auto v = el.get("quat0")) j.q0_spherical = el.quat(*v);
+    j.w0_spherical = el.vec3("w0", Vec3::Zero());
+    if (j.limited && (j.q0 < j.lower || j.q0 > j.upper))
+      el.fail(*el.get("q0"), fmt::format("q0 = {} is outside [lower, upper] = [{}, {}]", j.q0, j.lower, j.upper));
+    j.actuated = moving && el.boolean("actuated", true);
+    el.finish();
+    no_children(el);
+    return j;
+  }
+
+  struct PendingParent {
+    size_t link;
+    std::string parent;
+    SourceLoc loc;
+  };
+
+  struct BodyCtx {
+    MultibodySpec mb;
+    bool have_base = false, base_inertial = false;
+    std::vector<PendingParent> pending;
+    std::map<std::string, SourceLoc> joint_names;
+  };
+
+  void base(Elem& el, BodyCtx& b) {
+    if (b.have_base) el.fail("a second <base> in this multibody");
+    b.have_base = true;
+    MultibodySpec& mb = b.mb;
+    mb.base_pose = el.pose();
+    if (mb.fixed_base) {
+      el.forbid("velocity", "a fixed base does not move (use base=\"floating\")");
+      el.forbid("angular_velocity", "a fixed base does not move (use base=\"floating\")");
+    }
+    mb.base_linear_velocity = el.vec3("velocity", Vec3::Zero());
+    mb.base_angular_velocity = el.vec3("angular_velocity", Vec3::Zero());
+    el.finish();
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() == "inertial") {
+        if (b.base_inertial) ce.fail("a second <inertial> in <base>");
+        b.base_inertial = true;
+        mb.base_inertial = inertial(ce);
+      } else if (ce.tag() == "visual") {
+        mb.base_visuals.push_back(geometry(ce, false));
+      } else if (ce.tag() == "collision") {
+        mb.base_collisions.push_back(geometry(ce, true));
+      } else if (is_element_kind(ce.tag())) {
+        spec_.elements.push_back(element(ce, mb.name, "base", true, 0));
+      } else {
+        std::vector<std::string> exp{"inertial", "visual", "collision"};
+        for (const auto& k : element_kinds()) exp.push_back(k);
+        unknown_child(c, f, "base", exp);
+      }
+    });
+  }
+
+  void link(Elem& el, BodyCtx& b) {
+    LinkSpec l;
+    l.loc = el.loc();
+    l.name = el.name_of("name", std::nullopt);
+    Val nameval = *el.get("name");
+    if (l.name == "base") el.fail(nameval, "'base' is reserved for the multibody's base");
+    if (b.mb.link_index(l.name) != -2)
+      el.fail(nameval, fmt::format("a second link named '{}' in multibody '{}' (first at line {})", l.name,
+                                   b.mb.name, b.mb.links[size_t(b.mb.link_index(l.name))].loc.line));
+    auto parent = el.get("parent");
+    std::string pname = parent ? parent->text : "base";
+    int pi = b.mb.link_index(pname);
+    l.parent = pi;
+    el.finish();
+    bool have_joint = false, have_inertial = false;
+    std::vector<ElementSpec> nested;
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() == "joint") {
+        if (have_joint) ce.fail(fmt::format("a second <joint> in link '{}' (one joint per link)", l.name));
+        have_joint = true;
+        l.joint = joint(ce, l.name);
+        auto it = b.joint_names.find(l.joint.name);
+        if (it != b.joint_names.end())
+          ce.fail(fmt::format("a second joint named '{}' in multibody '{}' (first at {}:{})", l.joint.name,
+                              b.mb.name, it->second.file, it->second.line));
+        b.joint_names[l.joint.name] = l.joint.loc;
+      } else if (ce.tag() == "inertial") {
+        if (have_inertial) ce.fail(fmt::format("a second <inertial> in link '{}'", l.name));
+        have_inertial = true;
+        l.inertial = inertial(ce);
+      } else if (ce.tag() == "visual") {
+        l.visuals.push_back(geometry(ce, false));
+      } else if (ce.tag() == "collision") {
+        l.collisions.push_back(geometry(ce, true));
+      } else if (is_element_kind(ce.tag())) {
+        nested.push_back(element(ce, b.mb.name, l.name, true, 0));
+      } else {
+        std::vector<std::string> exp{"joint", "inertial", "visual", "collision"};
+        for (const auto& k : element_kinds()) exp.push_back(k);
+        unknown_child(c, f, "link", exp);
+      }
+    });
+    if (!have_joint) el.fail(fmt::format("link '{}' has no <joint>", l.name));
+    if (!have_inertial) el.fail(fmt::format("link '{}' has no <inertial> (mass, inertia)", l.name));
+    if (pi == -2) b.pending.push_back({b.mb.links.size(), pname, parent->loc});
+    b.mb.links.push_back(std::move(l));
+    for (auto& e : nested) spec_.elements.push_back(std::move(e));
+  }
+
+  void multibody(Elem& el) {
+    BodyCtx b;
+    b.mb.loc = el.loc();
+    b.mb.name = el.name_of("name", std::nullopt);
+    check_body_name(el, *el.get("name"));
+    b.mb.fixed_base = el.choice("base", {"fixed", "floating"}, 0) == 0;
+    el.finish();
+    std::function<void(const XMLElement*, const File*)> child = [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() == "base") return base(ce, b);
+      if (ce.tag() == "link") return link(ce, b);
+      if (ce.tag() == "include") return include(ce, child);
+      if (is_element_kind(ce.tag())) {
+        spec_.elements.push_back(element(ce, b.mb.name, "", true, 0));
+        return;
+      }
+      std::vector<std::string> exp{"base", "link", "include"};
+      for (const auto& k : element_kinds()) exp.push_back(k);
+      unknown_child(c, f, "multibody", exp);
+    };
+    for_children(el, child);
+    for (const auto& p : b.pending) {
+      int later = b.mb.link_index(p.parent);
+      const LinkSpec& l = b.mb.links[p.link];
+      if (later >= 0)
+        throw InputError(p.loc, "link",
+                         fmt::format("attribute 'parent': link '{}' names parent '{}', which is declared "
+                                     "later (line {}); declare parents before their children",
+                                     l.name, p.parent, b.mb.links[size_t(later)].loc.line));
+      throw InputError(p.loc, "link",
+                       fmt::format("attribute 'parent': link '{}' names parent '{}', which is not a link "
+                                   "of multibody '{}' (nor 'base')", l.name, p.parent, b.mb.name));
+    }
+    if (!b.mb.fixed_base && !b.base_inertial)
+      el.fail(fmt::format("multibody '{}' has a floating base but no <base><inertial .../></base>", b.mb.name));
+    spec_.bodies.push_back(std::move(b.mb));
+  }
+
+  void check_body_name(Elem& el, const Val& v) {
+    auto it = body_names_.find(v.text);
+    if (it != body_names_.end())
+      el.fail(v, fmt::format("a second body named '{}' (first at {}:{})", v.text, it->second.file, it->second.line));
+    body_names_[v.text] = el.loc();
+  }
+
+  void ground(Elem& el) {
+    GeometrySpec g;
+    g.kind = GeometrySpec::Kind::Plane;
+    g.loc = el.loc();
+    g.origin.p.z() = el.number("height", 0.0);
+    g.rgba = el.rgba("rgba", g.rgba, &g.rgba_set);
+    el.finish();
+    no_children(el);
+    spec_.statics.push_back(g);
+  }
+
+  // ------------------------------------------------------------ parameters of elements
+  // <param name value/> children and extra attributes into a ParamMap.
+  void add_param(Elem& el, ParamMap& pm, const Val& name_or_attr, const std::string& name, ParamValue v) {
+    if (pm.has(name))
+      el.fail(name_or_attr, fmt::format("parameter '{}' is given twice (first at line {})", name, pm.loc_of(name).line));
+    pm.set(name, std::move(v));
+  }
+
+  void rest_to_params(Elem& el, ParamMap& pm) {
+    for (const Val& v : el.rest()) add_param(el, pm, v, v.attr, ParamValue{v.text, v.loc});
+  }
+
+  void param_child(Elem& ce, ParamMap& pm) {
+    Val n = ce.req("name");
+    if (!valid_param_name(n.text)) ce.fail(n, fmt::format("'{}' is not a parameter name", n.text));
+    Val v = ce.req("value");
+    ce.finish();
+    no_children(ce);
+    add_param(ce, pm, n, n.text, ParamValue{v.text, v.loc});
+  }
+
+  void analytic(Elem& el) {
+    if (spec_.analytic) el.fail("a second <analytic> plant (one per scene)");
+    AnalyticSpec a;
+    a.loc = el.loc();
+    a.model = el.req("model").text;
+    if (el.has("name")) {
+      a.name = el.name_of("name", std::nullopt);
+      check_body_name(el, *el.get("name"));
+    } else {
+      Val v{"name", a.name, a.name, el.loc()};
+      check_body_name(el, v);
+    }
+    a.params = ParamMap("analytic", el.loc());
+    rest_to_params(el, a.params);
+    el.finish();
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() != "param") unknown_child(c, f, "analytic", {"param"});
+      param_child(ce, a.params);
+    });
+    spec_.analytic = std::move(a);
+  }
+
+  // ------------------------------------------------------------ loads
+  TimeFunction time_function(Elem& el, int size) {
+    TimeFunction tf;
+    tf.loc = el.loc();
+    auto check_size = [&](const Val& v, const VecX& x) {
+      if (int(x.size()) != size)
+        el.fail(v, fmt::format("expected {} number{} for this load, got {}", size, size == 1 ? "" : "s", x.size()));
+    };
+    if (el.tag() == "constant") {
+      tf.kind = TimeFunction::Kind::Constant;
+      Val v = el.req("value");
+      tf.offset = el.vecx(v);
+      check_size(v, tf.offset);
+      el.finish();
+      no_children(el);
+    } else if (el.tag() == "sine") {
+      tf.kind = TimeFunction::Kind::Sine;
+      Val a = el.req("amplitude");
+      tf.amplitude = el.vecx(a);
+      check_size(a, tf.amplitude);
+      if (auto o = el.get("offset")) {
+        tf.offset = el.vecx(*o);
+        check_size(*o, tf.offset);
+      } else {
+        tf.offset = VecX::Zero(size);
+      }
+      tf.frequency = el.non_negative("frequency", 0.0);
+      tf.phase = el.number("phase", 0.0);
+      el.finish();
+      no_children(el);
+    } else {  // table
+      tf.kind = TimeFunction::Kind::Table;
+      el.finish();
+      for_children(el, [&](const XMLElement* c, const File* f) {
+        Elem re(*this, c, f);
+        if (re.tag() != "row") unknown_child(c, f, "table", {"row"});
+        Val t = re.req("t");
+        double time = re.number(t);
+        if (!tf.times.empty() && !(time > tf.times.back()))
+          re.fail(t, fmt::format("times must be strictly increasing ({} after {})", t.text, tf.times.back()));
+        Val v = re.req("value");
+        VecX x = re.vecx(v);
+        if (int(x.size()) != size)
+          re.fail(v, fmt::format("expected {} number{} for this load, got {}", size, size == 1 ? "" : "s", x.size()));
+        re.finish();
+        no_children(re);
+        tf.times.push_back(time);
+        tf.values.push_back(x);
+      });
+      if (tf.times.empty()) el.fail("a <table> needs at least one <row t=\"...\" value=\"...\"/>");
+    }
+    return tf;
+  }
+
+  void load(Elem& el) {
+    LoadSpec l;
+    l.loc = el.loc();
+    l.name = el.name_of("name", fmt::format("load{}", spec_.loads.size()));
+    static const std::vector<std::string> types{"joint_torque", "torque", "force"};
+    int t = el.choice("type", types, -1);
+    l.kind = t == 0 ? LoadSpec::Kind::JointTorque : t == 1 ? LoadSpec::Kind::Torque : LoadSpec::Kind::Force;
+    bool jt = l.kind == LoadSpec::Kind::JointTorque;
+    if (jt) {
+      el.forbid("frame", "does not apply to a joint_torque load");
+      el.forbid("point", "does not apply to a joint_torque load");
+    }
+    if (l.kind == LoadSpec::Kind::Torque) el.forbid("point", "a torque has no application point");
+    l.body = el.str("body", "");
+    l.link = el.str("link", "");
+    if (jt && (l.link.empty() || l.link == "base")) {
+      auto v = el.get("link");
+      if (v) el.fail(*v, "a joint_torque load needs the link whose joint it drives");
+      el.fail("missing attribute 'link' (the link whose joint the torque drives)");
+    }
+    if (!jt) l.frame = el.choice("frame", {"world", "body"}, 0) == 0 ? LoadSpec::Frame::World : LoadSpec::Frame::Body;
+    l.point = el.vec3("point", Vec3::Zero());
+    el.finish();
+    bool have = false;
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() != "constant" && ce.tag() != "sine" && ce.tag() != "table")
+        unknown_child(c, f, "load", {"constant", "sine", "table"});
+      if (have) ce.fail("a load takes exactly one of <constant>, <sine>, <table>");
+      have = true;
+      l.f = time_function(ce, jt ? 1 : 3);
+    });
+    if (!have) el.fail("missing the load's function of time: <constant>, <sine> or <table>");
+    refs_.push_back({"load", l.body, l.link, l.loc, jt});
+    spec_.loads.push_back(std::move(l));
+  }
+
+  void plugin(Elem& el) {
+    PluginSpec p;
+    p.loc = el.loc();
+    Val v = el.req("library");
+    p.path = resolve(el, v).real;
+    el.finish();
+    no_children(el);
+    spec_.plugins.push_back(p);
+  }
+
+  void controller(Elem& el) {
+    ControllerSpec c;
+    c.loc = el.loc();
+    Val n = el.req("name");
+    c.name = el.name_of("name", std::nullopt);
+    for (const auto& o : spec_.controllers)
+      if (o.name == c.name)
+        el.fail(n, fmt::format("a second controller named '{}' (first at {}:{})", c.name, o.loc.file, o.loc.line));
+    c.type = el.req("type").text;
+    c.body = el.str("body", "");
+    if (auto p = el.get("period")) {
+      c.period = el.number(*p);
+      if (c.period < 0.0) el.fail(*p, fmt::format("expected a period >= 0 s, got {}", p->text));
+      period_loc_.push_back(p->loc);
+    } else {
+      period_loc_.push_back(c.loc);
+    }
+    c.params = ParamMap("controller", c.loc);
+    rest_to_params(el, c.params);
+    el.finish();
+    for_children(el, [&](const XMLElement* ch, const File* f) {
+      Elem ce(*this, ch, f);
+      if (ce.tag() != "param") unknown_child(ch, f, "controller", {"param"});
+      param_child(ce, c.params);
+    });
+    if (!c.body.empty()) refs_.push_back({"controller", c.body, "", c.loc});
+    spec_.controllers.push_back(std::move(c));
+  }
+
+  void log(Elem& el) {
+    if (have_log_) el.fail("a second <log>; give the settings in one");
+    have_log_ = true;
+    spec_.log.loc = el.loc();
+    spec_.log.decimation = el.positive_integer("decimation", 1);
+    if (auto v = el.get("channels")) {
+      spec_.log.channels = split_words(v->text);
+      if (spec_.log.channels.empty()) el.fail(*v, "expected channel patterns, e.g. \"arm.* ctl.*\"");
+    }
+    el.finish();
+    no_children(el);
+  }
+
+  void camera(Elem& el) {
+    CameraSpec c;
+    c.loc = el.loc();
+    c.name = el.name_of("name", fmt::format("camera{}", spec_.cameras.size()));
+    for (const auto& o : spec_.cameras)
+      if (o.name == c.name) el.fail(fmt::format("a second camera named '{}' (first at line {})", c.name, o.loc.line));
+    c.mode = CameraSpec::Mode(el.choice("mode", {"fixed", "look_at", "follow"}, 0));
+    c.width = int(el.positive_integer("width", c.width));
+    c.height = int(el.positive_integer("height", c.height));
+    if (c.width > 16384 || c.height > 16384) el.fail("width and height must be at most 16384 px");
+    c.period = el.positive("period", c.period);
+    if (auto v = el.get("fovy")) {
+      c.fovy = el.number(*v);
+      if (!(c.fovy > 0.0 && c.fovy < M_PI)) el.fail(*v, fmt::format("expected a field of view in (0, pi) rad, got {}", v->text));
+    }
+    c.eye = el.vec3("eye", c.eye);
+    c.target = el.vec3("target", c.target);
+    if (auto v = el.get("up")) {
+      c.up = el.vec3("up", c.up);
+      if (!(c.up.norm() > 1e-12)) el.fail(*v, "the up vector has zero length");
+      c.up.normalize();
+    }
+    c.body = el.str("body", "");
+    c.link = el.str("link", "");
+    if (c.mode != CameraSpec::Mode::Fixed && c.body.empty())
+      el.fail("missing attribute 'body' (the body a look_at or follow camera tracks)");
+    if (c.mode == CameraSpec::Mode::Fixed && !c.body.empty())
+      el.fail(*el.get("body"), "a fixed camera looks at 'target'; use mode=\"look_at\" or \"follow\" to track a body");
+    c.background = el.rgba("background", c.background);
+    c.depth = el.boolean("depth", false);
+    c.segmentation = el.boolean("segmentation", false);
+    c.video = el.boolean("video", false);
+    el.finish();
+    c.overlays = ParamMap("camera", c.loc);
+    for_children(el, [&](const XMLElement* ch, const File* f) {
+      Elem ce(*this, ch, f);
+      if (ce.tag() != "overlay") unknown_child(ch, f, "camera", {"overlay"});
+      Val n = ce.req("name");
+      Val v = ce.req("value");
+      ce.finish();
+      no_children(ce);
+      add_param(ce, c.overlays, n, n.text, ParamValue{v.text, v.loc});
+    });
+    if (!c.body.empty()) refs_.push_back({"camera", c.body, c.link, c.loc});
+    spec_.cameras.push_back(std::move(c));
+  }
+
+  void plot(Elem& el) {
+    PlotSpec p;
+    p.loc = el.loc();
+    p.name = el.name_of("name", std::nullopt);
+    for (const auto& o : spec_.plots)
+      if (o.name == p.name) el.fail(fmt::format("a second plot named '{}' (first at line {})", p.name, o.loc.line));
+    p.title = el.str("title", p.name);
+    Val ch = el.req("channels");
+    p.channels = split_words(ch.text);
+    if (p.channels.empty()) el.fail(ch, "expected channel names or patterns");
+    p.x = el.str("x", "time");
+    if (trim(p.x).empty()) el.fail(*el.get("x"), "expected a channel name");
+    p.ylabel = el.str("ylabel", "");
+    p.width = int(el.positive_integer("width", p.width));
+    p.height = int(el.positive_integer("height", p.height));
+    if (p.width > 16384 || p.height > 16384) el.fail("width and height must be at most 16384 px");
+    el.finish();
+    no_children(el);
+    spec_.plots.push_back(std::move(p));
+  }
+
+  // ------------------------------------------------------------ effectors, sensors, ...
+  ElementSpec element(Elem& el, const std::string& body, const std::string& link, bool implied, int depth) {
+    if (depth > kMaxElementDepth) el.fail(fmt::format("elements nested deeper than {}", kMaxElementDepth));
+    ElementSpec e;
+    e.kind = el.tag();
+    e.loc = el.loc();
+    e.name = el.has("name") ? el.name_of("name", std::nullopt) : "";
+    e.body = body;
+    e.link = link == "base" ? "" : link;
+    if (auto v = el.get("body")) {
+      if (implied && v->text != body)
+        el.fail(*v, fmt::format("this element sits inside body '{}' and cannot name body '{}'", body, v->text));
+      e.body = v->text;
+    }
+    if (auto v = el.get("link")) {
+      if (implied && !link.empty() && v->text != link)
+        el.fail(*v, fmt::format("this element sits inside link '{}' and cannot name link '{}'", link, v->text));
+      e.link = v->text == "base" ? "" : v->text;
+    }
+    e.params = ParamMap(e.kind, e.loc);
+    rest_to_params(el, e.params);
+    el.finish();
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (ce.tag() == "param") return param_child(ce, e.params);
+      if (is_element_kind(ce.tag())) {
+        e.children.push_back(element(ce, e.body, e.link, true, depth + 1));
+        return;
+      }
+      std::vector<std::string> exp{"param"};
+      for (const auto& k : element_kinds()) exp.push_back(k);
+      unknown_child(c, f, e.kind, exp);
+    });
+    if (!e.body.empty()) refs_.push_back({e.kind, e.body, e.link, e.loc});
+    return e;
+  }
+
+  // ------------------------------------------------------------ whole-scene checks
+  void finalize() {
+    for (const auto& [name, value] : opt_.overrides) {
+      if (spec_.params.count(name)) continue;
+      std::vector<std::string> declared;
+      for (const auto& [n, p] : spec_.params) declared.push_back(n);
+      throw InputError({}, "param",
+                       fmt::format("--set {}={}: the scene declares no parameter '{}' ({})", name, value, name,
+                                   declared.empty() ? std::string("it declares none")
+                                                    : "declared: " + join(declared)));
+    }
+    PhysicsSpec& ph = spec_.physics;
+    if (!(ph.duration / ph.dt <= kMaxSteps))
+      throw InputError(ph.loc, "physics", fmt::format("duration / dt = {:.3g} steps; at most {:.0e} are allowed",
+                                                      ph.duration / ph.dt, kMaxSteps));
+    if (spec_.analytic) {
+      if (plant_given_ && ph.plant == PlantKind::Bullet)
+        throw InputError(plant_loc_, "physics", "attribute 'plant': 'bullet', but the scene has an <analytic> plant");
+      ph.plant = PlantKind::Analytic;
+    } else if (ph.plant == PlantKind::Analytic) {
+      throw InputError(plant_loc_, "physics", "attribute 'plant': 'analytic' needs an <analytic model=\"...\"> element");
+    }
+    for (size_t i = 0; i < spec_.controllers.size(); ++i) {
+      const ControllerSpec& c = spec_.controllers[i];
+      if (c.period == 0.0) continue;
+      double n = c.period / ph.dt;
+      double k = std::round(n);
+      if (!std::isfinite(n) || n > 1e15 || k < 1.0 || std::fabs(n - k) > kPeriodTolerance * n)
+        throw InputError(period_loc_[i], "controller",
+                         fmt::format("attribute 'period': {} s is not a positive integer multiple of the "
+                                     "time step dt = {} s ({} steps)", c.period, ph.dt, n));
+    }
+    // loads without a body act on the only multibody
+    for (size_t i = 0; i < spec_.loads.size(); ++i) {
+      LoadSpec& l = spec_.loads[i];
+      if (!l.body.empty()) continue;
+      if (spec_.bodies.size() == 1 && !spec_.analytic) {
+        l.body = spec_.bodies.front().name;
+        for (auto& r : refs_) if (r.tag == "load" && r.loc.line == l.loc.line && r.loc.file == l.loc.file) r.body = l.body;
+      } else if (!(spec_.bodies.empty() && spec_.analytic)) {
+        throw InputError(l.loc, "load", "missing attribute 'body' (the scene has several bodies)");
+      } else {
+        l.body = spec_.analytic->name;
+      }
+    }
+    for (const auto& r : refs_) check_reference(r);
+  }
+
+  void check_reference(const Reference& r) {
+    if (r.body.empty()) return;
+    const MultibodySpec* mb = spec_.body(r.body);
+    if (!mb) {
+      // an analytic model names its own links and joints; its builder checks them
+      if (spec_.analytic && spec_.analytic->name == r.body) return;
+      std::vector<std::string> names;
+      for (const auto& b : spec_.bodies) names.push_back(b.name);
+      if (spec_.analytic) names.push_back(spec_.analytic->name);
+      throw InputError(r.loc, r.tag, fmt::format("attribute 'body': no body named '{}' ({})", r.body,
+                                                 names.empty() ? std::string("the scene has none")
+                                                               : "bodies: " + join(names)));
+    }
+    int li = mb->link_index(r.link);
+    if (li == -2) {
+      std::vector<std::string> names{"base"};
+      for (const auto& l : mb->links) names.push_back(l.name);
+      throw InputError(r.loc, r.tag, fmt::format("attribute 'link': body '{}' has no link named '{}' (links: {})",
+                                                 r.body, r.link, join(names)));
+    }
+    if (r.joint_torque) {
+      const JointSpec& j = mb->links[size_t(li)].joint;
+      if (j.type != JointType::Revolute && j.type != JointType::Prismatic)
+        throw InputError(r.loc, r.tag, fmt::format("attribute 'link': the joint of link '{}' is not revolute or "
+                                                   "prismatic; a joint_torque needs one", r.link));
+    }
+  }
+
+  const LoadOptions& opt_;
+  SceneSpec spec_;
+  std::vector<std::string> roots_;
+  bool allowed_set_ = false;
+  std::vector<std::string> stack_;  // real paths of the files being read (include cycles)
+  int includes_ = 0;
+  bool have_physics_ = false, have_log_ = false, have_description_ = false;
+  bool plant_given_ = false;
+  SourceLoc plant_loc_;
+  std::map<std::string, SourceLoc> body_names_;
+  std::vector<SourceLoc> period_loc_;
+  std::vector<Reference> refs_;
+};
+
+std::optional<Val> Elem::get(const std::string& name) {
+  know(name);
+  const XMLAttribute* a = e_->FindAttribute(name.c_str());
+  if (!a) return std::nullopt;
+  Val v;
+  v.attr = name;
+  v.raw = a->Value() ? a->Value() : "";
+  v.loc = {f_->path, a->GetLineNum()};
+  v.text = r_.subst(v.raw, v.loc, tag_, name);
+  return v;
+}
+
+std::vector<Val> Elem::rest() {
+  std::vector<std::string> names;
+  for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next()) {
+    std::string n = a->Name() ? a->Name() : "";
+    if (std::find(known_.begin(), known_.end(), n) == known_.end()) names.push_back(n);
+  }
+  std::vector<Val> out;
+  for (const auto& n : names) out.push_back(*get(n));
+  return out;
+}
+
+std::string Elem::name_of(const std::string& attr, const std::optional<std::string>& fallback) {
+  auto v = get(attr);
+  if (!v) {
+    if (!fallback) fail(fmt::format("missing attribute '{}'", attr));
+    return *fallback;
+  }
+  if (!valid_name(v->text))
+    fail(*v, fmt::format("'{}' is not a valid name (non-empty, no spaces, none of . * ? , $ {{ }} [ ] / \\)", v->text));
+  return v->text;
+}
+
+}  // namespace
+
+SceneSpec load_scene(const std::string& path, const LoadOptions& opt) {
+  Reader r(opt);
+  return r.read_file(path);
+}
+
+SceneSpec parse_scene_string(const std::string& xml, const std::string& virtual_path, const LoadOptions& opt) {
+  Reader r(opt);
+  try {
+    return r.read_text(xml, virtual_path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Anything else (a filesystem error, an allocation failure) is still bad input here.
+    throw InputError({virtual_path, 1}, "tvsim", fmt::format("cannot read the scene: {}", e.what()));
+  }
+}
+
+std::string scene_hash(const SceneSpec& spec) {
+  Sha256 h;
+  h.update("tvsim-scene-v1\n");
+  for (const auto& d : spec.file_hashes) {
+    h.update(d);
+    h.update("\n");
+  }
+  for (const auto& [name, p] : spec.params) {
+    if (!p.overridden) continue;
+    h.update("set ");
+    h.update(name);
+    h.update("=");
+    h.update(p.value);
+    h.update("\n");
+  }
+  return h.hex_digest();
+}
+
+}  // namespace tvsim
