@@ -108,6 +108,8 @@ void AttitudeController::init(ControllerContext& ctx) {
     }
     ch.add(n + ".err", "rad", [this] { return err_.norm(); });
     ch.add(n + ".V", "J", [this] { return V_; });
+    ch.add(n + ".sigma", "W", [this] { return sigma_; });        // s^T Y ahat (0 without adaptation)
+    ch.add(n + ".kappa", "N m s", [this] { return kappa_; });    // switching gain (0 without switching)
     if (adaptive()) {
       for (int j = 0; j < 6; ++j) {
         ch.add(n + ".ahat." + kParam[j], "kg m^2", [this, j] { return ahat_[j]; });
@@ -227,11 +229,6 @@ class AdaptiveAttitude : public AttitudeController {
 
  protected:
   bool adaptive() const override { return true; }
-
-  void declare_law_channels(Channels& ch) override {
-    ch.add(name_ + ".sigma", "W", [this] { return sigma_; });
-    if (switching_) ch.add(name_ + ".kappa", "N m s", [this] { return kappa_; });
-  }
 
   Vec3 control(const Tracking& tr, Plant& plant) override {
     (void)plant;

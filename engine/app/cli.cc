@@ -173,7 +173,8 @@ int tvsim_main(int argc, char** argv) {
     }
     if (*list) {
       std::printf("controllers:\n");
-      for (const auto& [name, f] : builtin_registry().all()) std::printf("  %s\n", name.c_str());
+      ControllerRegistry reg = builtin_registry();
+      for (const auto& [name, f] : reg.all()) std::printf("  %s\n", name.c_str());
       std::printf("analytic models:\n");
       for (const auto& [name, f] : analytic_models()) std::printf("  %s\n", name.c_str());
       return kExitOk;

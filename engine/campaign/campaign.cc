@@ -316,7 +316,7 @@ class Progress {
 
 CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const Prepared& pr) {
   const long n = long(pr.cases.size());
-  std::vector<json> rows(size_t(n));
+  std::vector<json> rows(static_cast<size_t>(n));
   CampaignReport rep;
   rep.total = n;
   for (long i = 0; i < n; ++i) {

@@ -12,6 +12,7 @@
 #include "engine/core/error.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/bullet_plant.h"
+#include "engine/physics/bullet_version.h"
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/integrators.h"
@@ -30,8 +31,6 @@ Integrator resolve_integrator(const SceneSpec& spec) {
 }
 
 namespace {
-
-std::string bullet_version() { return fmt::format("{}.{:02d}", BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100); }
 
 btTransform to_bt(const Pose& p) { return btTransform(tvsim::to_bt(p.q.normalized()), tvsim::to_bt(p.p)); }
 

@@ -153,11 +153,15 @@ std::vector<Figure> default_figures(const Log& log) {
       Figure f;
       std::string stem = key.first;
       std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'); }, '_');
+      if (chans.size() == 1) {
+        stem = chans[0];
+        std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'); }, '_');
+      }
       if (start > 0) stem += "_" + std::to_string(start / kMaxCurves + 1);
       while (used.count(stem)) stem += "_";
       used.insert(stem);
       f.name = stem;
-      f.title = key.first + (key.second.empty() ? "" : " [" + key.second + "]");
+      f.title = (chans.size() == 1 ? chans[0] : key.first) + (key.second.empty() ? "" : " [" + key.second + "]");
       f.channels.assign(chans.begin() + long(start), chans.begin() + long(std::min(chans.size(), start + kMaxCurves)));
       out.push_back(f);
     }
@@ -230,7 +234,7 @@ void draw_figure(const std::string& path, const Figure& f, const std::vector<Cur
   plinit();
   pladv(0);
   const bool legend = !curves.empty();
-  plvpor(0.08, legend ? 0.76 : 0.95, 0.10, 0.90);
+  plvpor(0.11, legend ? 0.74 : 0.95, 0.11, 0.90);
   plwind(x0, x1, y0, y1);
   plcol0(2);
   plwidth(0.5);
@@ -267,8 +271,8 @@ void draw_figure(const std::string& path, const Figure& f, const std::vector<Cur
       texts[k] = labels[k].c_str();
     }
     PLFLT lw = 0, lh = 0;
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_OUTSIDE,
-             0.01, 0.0, 0.05, 0, 1, 1, 0, 0, PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(),
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT,
+             1.02, 0.0, 0.05, 0, 1, 1, 0, 0, PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(),
              nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(), nullptr, nullptr, nullptr, nullptr);
   }
   plend1();

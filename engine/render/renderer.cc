@@ -321,14 +321,22 @@ int Renderer::upload(const TriMesh& m) {
 Eigen::AlignedBox3f Renderer::mesh_bounds(int id) const { return impl_->meshes.at(std::size_t(id)).bounds; }
 
 namespace {
-// One read of the bound framebuffer, rows reordered top first (GL's rows start at the bottom).
+// One read of the bound framebuffer as RGBA (llvmpipe's fast path: a copy), rows reordered
+// top first (GL's rows start at the bottom) and alpha dropped.
 void read_rgb(Renderer::Impl& I, int w, int h, std::vector<std::uint8_t>& out) {
-  const std::size_t stride = std::size_t(w) * 3;
-  I.flip_buf.resize(stride * std::size_t(h));
-  out.resize(stride * std::size_t(h));
-  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, I.flip_buf.data());
-  for (int y = 0; y < h; ++y)
-    std::memcpy(out.data() + std::size_t(y) * stride, I.flip_buf.data() + std::size_t(h - 1 - y) * stride, stride);
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  I.flip_buf.resize(n * 4);
+  out.resize(n * 3);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, I.flip_buf.data());
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* src = I.flip_buf.data() + std::size_t(h - 1 - y) * std::size_t(w) * 4;
+    std::uint8_t* dst = out.data() + std::size_t(y) * std::size_t(w) * 3;
+    for (int x = 0; x < w; ++x, src += 4, dst += 3) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+    }
+  }
 }
 }  // namespace
 

@@ -17,7 +17,7 @@ namespace tvsim {
 namespace {
 
 constexpr double kXi = 1.8412;          // first zero of J1': first antisymmetric cylinder mode
-constexpr double kMinLinkMass = 1e-6;   // [kg] a drained slosh link keeps this (Bullet needs m > 0)
+constexpr double kMinLinkMass = 1e-9;   // [kg] a drained slosh link keeps this (Bullet needs m > 0)
 
 // Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element.
 Quat read_orientation(const ParamMap& p) {
@@ -194,7 +194,12 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     if (m.link < 0) throw InputError(c.loc, "slosh", "its link was not created (is the tank inside a multibody?)");
     m.derived = q.boolean("derived", false);
     if (m.derived && !cylinder_) q.fail("derived", "derived slosh parameters need a cylinder tank (closed form of SP-106)");
-    m.damping = q.non_negative("damping", 0.0);
+    if (q.has("damping") && q.has("damping_ratio")) q.fail("damping_ratio", "give damping or damping_ratio, not both");
+    if (q.has("damping_ratio")) {
+      if (m.type != SloshMode::Type::Spring) q.fail("damping_ratio", "only for spring modes (pendulum: damping)");
+      m.zeta = q.non_negative("damping_ratio", 0.0);
+    }
+    const double c0 = q.non_negative("damping", 0.0);
     if (!m.derived) {
       m.fraction = q.number("mass_fraction");
       if (!(m.fraction > 0.0 && m.fraction < 1.0)) q.fail("mass_fraction", "must be in (0, 1)");
@@ -221,6 +226,11 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     else { q.vec3("axis", Vec3::UnitX()); q.number("q0", 0.0); q.number("qd0", 0.0); }
     q.reject_unread();
     modes_.push_back(m);
+    update_slosh_parameters(m0_, std::max(accel_, min_accel_));
+    if (c0 > 0) {
+      if (!(modes_.back().mass > 0)) q.fail("damping", "the tank starts empty: give damping_ratio instead");
+      modes_.back().c_per_mass = c0 / modes_.back().mass;
+    }
   }
   p.reject_unread();
 
@@ -272,6 +282,7 @@ void FuelTank::update_slosh_parameters(double m, double accel) {
     }
     // k = m w^2: the frequency stays what the fill says while the mass drains.
     s.stiffness = s.type == SloshMode::Type::Spring ? s.mass * s.omega2 : 0.0;
+    s.damping = s.zeta >= 0 ? 2.0 * s.zeta * s.mass * std::sqrt(s.omega2) : s.c_per_mass * s.mass;
   }
 }
 
@@ -279,7 +290,7 @@ void FuelTank::write_mass(double m, EffectorHost& host) {
   double slosh = 0.0;
   for (SloshMode& s : modes_) {
     const double ms = std::max(s.mass, kMinLinkMass);
-    slosh += s.mass;
+    slosh += ms;
     MassProperties mp = host.link_mass_properties(s.link);
     const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? s.length : radius_);
     mp.mass = ms;

@@ -65,7 +65,12 @@ struct SloshMode {
   double fraction = 0.0;    // given: slosh mass / fuel mass
   double omega2_given = 0.0;  // given spring: k0 / m0 [1/s^2] (kept while the mass drains)
   double length = 0.0;      // given pendulum length [m]
-  double damping = 0.0;     // spring [N s/m]; pendulum [N m s/rad] (joint viscous)
+  // Damping follows the mass: c = c_per_mass m [N s/m or N m s/rad] (the decay rate of
+  // the mode stays what the scene gave at the initial fill), or for springs with a
+  // damping ratio zeta: c = 2 zeta m omega.
+  double c_per_mass = 0.0;
+  double zeta = -1.0;
+  double damping = 0.0;     // current value
   // current values
   double mass = 0.0, stiffness = 0.0, omega2 = 0.0;
 };

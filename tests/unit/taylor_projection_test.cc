@@ -34,7 +34,9 @@ TEST(SmoothProjection, NeverHelpsTheErrorGrowAndNeverPointsOutward) {
     const VecX pr = P.apply(k, y, G);
     if ((pr - y).norm() > 0.0) ++active;
     EXPECT_LE((k - kt).dot((pr - y).cwiseQuotient(G)), 1e-12);
-    if (P.P(k) >= 1.0) EXPECT_LE(P.gradient(k).dot(pr), 1e-12);
+    if (P.P(k) >= 1.0) {
+      EXPECT_LE(P.gradient(k).dot(pr), 1e-12);
+    }
   }
   EXPECT_GT(active, 100);  // the projection did act in many trials
 }

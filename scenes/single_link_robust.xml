@@ -1,0 +1,37 @@
+<tvsim title="Seed 001, section 5: single link with time-varying inertia, robust switching law">
+  <description>
+    The seed's single link, eq. (21): I(t) qdd + Idot qd + fc sgn(qd) + fv qd = tau + d(t),
+    I(t) = 3 + 1.5 sin(4 pi t) kg m^2, d(t) = 120 sin(3 pi t) N m, fv = 0.01 N m s, fc = 3 N m,
+    tracking q_d = 0.5 sin(pi t) rad with the robust law of eqs. (22)-(23):
+    tau = Ihat qr_ddot + fv qd + fc sgn(qd) - Kv ev - Us sgn(ev), Us = 1.5 |qr_ddot| + 18.8 |qd| + 120.
+    The seed reports heavy chattering (control effort swinging over about +-200 N m).
+    Compare with scenes/single_link_taylor.xml (same plant, same Kv and Lambda).
+  </description>
+  <param name="Kv" value="100" unit="N m s/rad" doc="velocity-error gain, shared with single_link_taylor.xml"/>
+  <param name="Lambda" value="20" unit="1/s" doc="ev = e_dot + Lambda e"/>
+  <param name="period" value="0.001" unit="s" doc="control period (zero-order hold)"/>
+
+  <!-- The plant is analytic (RK4 at 0.1 ms, 10 steps per control period); the Bullet twin
+       with a sliding mass follows once engine/physics has prescribed motion. -->
+  <physics dt="0.0001" duration="5" plant="analytic"/>
+  <analytic model="single_link" name="link" I0="3" I1="1.5" w_I="12.566370614359172"
+            d0="120" w_d="9.42477796076938" fv="0.01" fc="3"/>
+
+  <!-- Gains: the seed prints none. Lambda = 20 1/s puts the sliding-surface pole well above
+       the 0.5 Hz trajectory; Kv = 100 N m s/rad gives an error time constant I/Kv = 30 ms,
+       i.e. 30 control periods, far from the sampling limit. Ihat = 3 and the bound Us are
+       the seed's eq. (23): |Itilde| <= 1.5, |Idot| <= 18.85, |d| <= 120. -->
+  <controller name="ctl" type="robust_switching" period="${period}"
+              Ihat="3" fv="0.01" fc="3" Kv="${Kv}" Lambda="${Lambda}"
+              Us_qrdd="1.5" Us_qd="18.8" Us_const="120"
+              amplitude="0.5" frequency="0.5" transient="0.5"/>
+
+  <log decimation="10" channels="link.* ctl.*"/>
+
+  <!-- The seed's figures 1-3. -->
+  <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link.q1 link.qd1"/>
+  <plot name="fig1_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
+  <plot name="fig2_inertia" title="Time-varying moment of inertia" channels="link.I" ylabel="kg m^2"/>
+  <plot name="fig2_disturbance" title="Time-varying disturbance" channels="link.d" ylabel="N m"/>
+  <plot name="fig3_control_effort" title="Control effort (robust law)" channels="ctl.tau1" ylabel="N m"/>
+</tvsim>

@@ -1,0 +1,47 @@
+<tvsim title="Seed 001, section 5: single link with time-varying inertia, Taylor-series adaptive law">
+  <description>
+    The seed's single link, eq. (21) (see single_link_robust.xml), tracking q_d = 0.5 sin(pi t)
+    rad with the Taylor-series adaptive law of eqs. (25)-(28): p = r = 2 (I(t) and d(t) each
+    estimated as a line on every T = 2 ms interval), estimates re-based at each interval so
+    the estimated I(t), d(t) stay continuous, smooth projection onto boxes, and the seed's
+    robustness term U = 0.002 |qr_ddot| + 0.95 |qd + qr_dot| + 0.085 (eq. 28).
+    The seed reports a smooth control effort (no chattering) with this much smaller U.
+  </description>
+  <param name="Kv" value="100" unit="N m s/rad" doc="velocity-error gain, shared with single_link_robust.xml"/>
+  <param name="Lambda" value="20" unit="1/s" doc="ev = e_dot + Lambda e"/>
+  <param name="period" value="0.001" unit="s" doc="control period (zero-order hold)"/>
+
+  <physics dt="0.0001" duration="5" plant="analytic"/>
+  <analytic model="single_link" name="link" I0="3" I1="1.5" w_I="12.566370614359172"
+            d0="120" w_d="9.42477796076938" fv="0.01" fc="3"/>
+
+  <!-- Gains (the seed prints none):
+       Kv, Lambda: as in the robust scene, so that only the law differs.
+       gamma = 100 (khat0 = I), 1e4 (khat1 = Idot): I's regressor qr_ddot is at most ~5 rad/s^2,
+         so these move Ihat by a few kg m^2 per second at errors of 0.01 rad/s.
+       gamma_d = 3e4 (lhat0 = d), 3e6 (lhat1 = d rate): d changes by up to 1131 N m/s; with
+         Kv = 100 and I = 3 the loop lhat0 -> ev is a second-order system with natural
+         frequency sqrt(3e4 / 3) = 100 rad/s and damping Kv / (2 sqrt(3e4 * 3)) = 0.17, fast
+         enough for the 1.5 Hz disturbance and stable under 1-2 ms sampling (1e5 / 1e7 were
+         measured to lose smoothness at 2 ms). lhat1 enters only through (t - t0) <= T and
+         the re-basing lhat0' = lhat0 + lhat1 T, hence its 100x larger gain.
+       Boxes (rho +- sigma): I in 3 +- 2 (true 1.5..4.5), Idot within +-30 (true +-18.9),
+         d within +-200 (true +-120), d rate within +-2000 (true +-1131); q = 4, eps = 0.1.
+       K1, K2, K3: the seed's eq. (28), K2 = 2 x 0.95 since U = K1 |Y1| + K2/2 |Y2| + K3. -->
+  <controller name="ctl" type="taylor_adaptive" period="${period}"
+              model="single_link" fv="0.01" fc="3" Kv="${Kv}" Lambda="${Lambda}"
+              p="2" r="2" T="0.002" gamma="100 1e4" gamma_d="3e4 3e6"
+              khat0_rho="3" khat0_sigma="2" khat1_sigma="30" lhat0_sigma="200" lhat1_sigma="2000"
+              proj_q="4" proj_eps="0.1" K1="0.002" K2="1.9" K3="0.085"
+              amplitude="0.5" frequency="0.5" transient="0.5"/>
+
+  <log decimation="10" channels="link.* ctl.*"/>
+
+  <!-- The seed's figures 4-5, and the estimates beside the truth. -->
+  <plot name="fig4_position_velocity" title="Angular position and velocity" channels="link.q1 link.qd1"/>
+  <plot name="fig4_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
+  <plot name="fig5_control_effort" title="Control effort (adaptive law)" channels="ctl.tau1" ylabel="N m"/>
+  <plot name="inertia_estimate" title="I(t) and its estimate" channels="link.I ctl.Ihat" ylabel="kg m^2"/>
+  <plot name="disturbance_estimate" title="d(t) and its estimate" channels="link.d ctl.dhat" ylabel="N m"/>
+  <plot name="robustness_term" title="Robustness gain U" channels="ctl.U" ylabel="N m"/>
+</tvsim>

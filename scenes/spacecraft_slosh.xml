@@ -1,0 +1,62 @@
+<tvsim title="Small spacecraft: slew and burn with sloshing hydrazine">
+  <description>
+    A 150 kg hub (I about diag(30, 35, 25) kg m^2 with small products) carries 30 kg of
+    hydrazine in two tanks: a spherical tank whose first slosh mode is a spherical pendulum,
+    and a cylindrical tank along the thrust axis whose first mode is a spring-mass-damper
+    with parameters derived from the fill and the current acceleration (Abramson, NASA
+    SP-106; see scenes/README.md, "Spacecraft elements"). The craft slews to a new attitude
+    (0..60 s), then fires its 22 N, Isp 220 s main engine for 40 s (60..100 s) while the
+    attitude controller holds the attitude through three thruster couples (5 N m per axis,
+    minimum impulse bit 0.01 N m s) that also burn fuel. The slosh masses and the fuel's
+    inertia drain with the burn; the spring stiffness follows the drained mass and the
+    acceleration (k = m1 w1^2) so the slosh frequency stays physical.
+      tvsim run scenes/spacecraft_slosh.xml --set controller=sac
+  </description>
+
+  <param name="controller" value="pd_attitude" doc="pd_attitude | sac | adaptive_slotine_li | computed_torque_attitude"/>
+  <param name="burn_start" value="60" unit="s"/>
+  <param name="burn_end" value="100" unit="s"/>
+
+  <physics dt="0.01" duration="150" gravity="0 0 0" integrator="rk4" seed="1"/>
+
+  <multibody name="sc" base="floating">
+    <base pos="0 0 0" angular_velocity="0 0 0">
+      <inertial mass="150" com="0 0 0" inertia="30 0.4 -0.3 35 0.5 25"/>
+      <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj"/>
+      <visual type="sphere" radius="0.2" pos="0 0.45 0" rgba="0.8 0.6 0.2 1"/>
+      <visual type="cylinder" radius="0.15" length="0.45" pos="0 -0.45 0" rpy="0 1.5707963 0" rgba="0.8 0.6 0.2 1"/>
+    </base>
+    <!-- Hydrazine 1021 kg/m^3. Sphere R = 0.2 m holds 34.2 kg; cylinder R = 0.15 m, L = 0.45 m holds 32.5 kg. -->
+    <tank name="t1" shape="sphere" radius="0.2" density="1021" fill_mass="15" pos="0 0.45 0"
+          model="constant_density_sphere" settle_axis="-1 0 0">
+      <!-- Pendulum analog of a half-full sphere: about 30 % of the liquid slosh, pendulum
+           length ~ 0.5 R (given, SP-106 fig. 6.x gives these for spheres graphically). -->
+      <slosh name="p" type="pendulum" mass_fraction="0.3" length="0.1" damping="0.004"/>
+    </tank>
+    <tank name="t2" shape="cylinder" radius="0.15" length="0.45" density="1021" fill_mass="15"
+          pos="0 -0.45 0" rpy="0 1.5707963267948966 0" model="uniform_burn_cylinder" min_accel="0.001">
+      <slosh name="s" type="spring" derived="true" axis="1 0 0" damping="0.2"/>
+    </tank>
+    <thruster name="main" pos="-0.6 0 0" direction="1 0 0" thrust="22" isp="220" tanks="t1 t2"
+              schedule="${burn_start} ${burn_end}"/>
+    <thruster_couples name="rcs" torque_limit="5" min_impulse="0.01" period="0.01" arm="1.0" isp="220" tanks="t1 t2"/>
+    <sensor name="gyro" type="rate" noise="1e-4" bias="1e-5 -2e-5 0" period="0.05"/>
+    <sensor name="star" type="attitude" noise="2e-5" period="0.1"/>
+  </multibody>
+
+  <!-- Slew to the Gibbs vector (0.2, -0.1, 0.15) (0.51 rad) and hold. Gains as in
+       scenes/paper_sac.xml; ahat0 is half the dry hub's inertia parameters. -->
+  <controller name="ctl" type="${controller}" body="sc" period="0.01"
+              Lambda="0.5" P="40" Gamma="100" ahat0="15 0.2 -0.15 17.5 0.25 12.5"
+              law="sat" phi="0.01" representation="gibbs" transient="20"
+              xd_offset="0.2 -0.1 0.15" xd_amp="0 0 0" xd_omega="0 0 0"/>
+
+  <log decimation="10" channels="sc.* ctl.*"/>
+  <camera name="main" mode="look_at" body="sc" eye="3 -3 2" width="320" height="240" period="0.5"/>
+  <plot name="tracking" title="Attitude error" channels="ctl.err.*"/>
+  <plot name="torque" title="Delivered torque (thruster couples)" channels="sc.base.tau_*"/>
+  <plot name="fuel" title="Fuel" channels="sc.t1.mass sc.t2.mass"/>
+  <plot name="slosh" title="Slosh modes" channels="sc.t1_p.q* sc.t2_s.q"/>
+  <plot name="inertia" title="Composite inertia about the COM (body axes)" channels="sc.I.xx sc.I.yy sc.I.zz"/>
+  <plot name="momentum" title="Angular momentum about the COM (world)" channels="sc.L.*"/>
+</tvsim>

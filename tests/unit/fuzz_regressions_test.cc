@@ -1,0 +1,84 @@
+// Inputs the parser fuzzers (tests/fuzz) found crashing or hanging, fed to the parsers
+// again: each must now parse or fail with an InputError naming a file and line. Files in
+// tests/fuzz/regressions/ named scene-* go to the scene reader, sweep-* to the sweep reader
+// (scripts/fuzz.sh names its artifacts this way).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/campaign/sweep.h"
+#include "engine/core/error.h"
+#include "engine/scene/load.h"
+
+namespace fs = std::filesystem;
+using namespace tvsim;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+// "" when the input parsed or was rejected with an InputError; else what went wrong.
+std::string feed_scene(const std::string& text) {
+  LoadOptions opt;
+  opt.allowed_roots.push_back("/nonexistent-tvsim-fuzz-root");
+  try {
+    SceneSpec s = parse_scene_string(text, "/nonexistent-tvsim-fuzz-root/fuzz.xml", opt);
+    (void)scene_hash(s);
+  } catch (const InputError& e) {
+    if (!e.where().known()) return std::string("an InputError without file:line: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "";
+}
+
+std::string feed_sweep(const std::string& text) {
+  try {
+    SweepSpec s = parse_sweep_string(text, "/nonexistent-tvsim-fuzz-root/sweep.xml");
+    const long n = case_count(s);
+    for (long i : {0L, n / 2, n - 1})
+      if (i >= 0 && i < n) (void)expand_case(s, i);
+  } catch (const InputError& e) {
+    if (!e.where().known()) return std::string("an InputError without file:line: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "";
+}
+
+TEST(FuzzRegressions, EveryStoredInputParsesOrFailsWithFileLine) {
+  const fs::path dir = fs::path(TVSIM_TEST_DIR) / "fuzz" / "regressions";
+  int n = 0;
+  if (fs::exists(dir))
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      const std::string text = slurp(e.path());
+      if (name.rfind("scene-", 0) == 0) {
+        EXPECT_EQ(feed_scene(text), "") << name;
+        ++n;
+      } else if (name.rfind("sweep-", 0) == 0) {
+        EXPECT_EQ(feed_sweep(text), "") << name;
+        ++n;
+      }
+    }
+  RecordProperty("inputs", n);
+}
+
+// The fuzzers' seed corpus itself must go through without surprises.
+TEST(FuzzRegressions, TheSeedCorpusParsesOrFailsWithFileLine) {
+  const fs::path root = fs::path(TVSIM_TEST_DIR) / "fuzz" / "corpus";
+  for (const char* t : {"scene", "sweep"})
+    for (const auto& e : fs::directory_iterator(root / t)) {
+      const std::string text = slurp(e.path());
+      EXPECT_EQ(std::string(t) == "scene" ? feed_scene(text) : feed_sweep(text), "") << e.path();
+    }
+}
+
+}  // namespace
