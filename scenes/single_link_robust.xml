@@ -10,12 +10,35 @@
   <param name="Kv" value="100" unit="N m s/rad" doc="velocity-error gain, shared with single_link_taylor.xml"/>
   <param name="Lambda" value="20" unit="1/s" doc="ev = e_dot + Lambda e"/>
   <param name="period" value="0.001" unit="s" doc="control period (zero-order hold)"/>
-
-  <!-- The plant is analytic (RK4 at 0.1 ms, 10 steps per control period); the Bullet twin
-       with a sliding mass follows once engine/physics has prescribed motion. -->
-  <physics dt="0.0001" duration="5" plant="analytic"/>
+  <param name="plant" value="analytic" doc="analytic (eq. 21, RK4) | bullet (sliding mass on Bullet, RK4)"/>
+  <!-- Both plants step at 0.1 ms (10 steps per control period). -->
+  <physics dt="0.0001" duration="5" plant="${plant}" integrator="rk4"/>
   <analytic model="single_link" name="link" I0="3" I1="1.5" w_I="12.566370614359172"
             d0="120" w_d="9.42477796076938" fv="0.01" fc="3"/>
+  <!-- The Bullet twin (plant=bullet): a link turning about z (gravity along the axis, so no
+       gravity torque) with a 2 kg slider on a radial prismatic joint that is not actuated;
+       <prescribed_motion> drives it along r(t) = sqrt((I(t) - I_rest) / m), so that the
+       inertia about the axis is I_rest + m r^2 = 3 + 1.5 sin(4 pi t) kg m^2 for real
+       (r from 0.5 to 1.32 m). I_rest = 0.999 (link) + 0.001 (slider about its COM) = 1.0.
+       A point mass moving radially gives exactly d(I qd)/dt = tau: eq. (21). Joint 1 has
+       the seed's friction, and d(t) is a joint torque load. -->
+  <multibody name="link_bt" base="fixed">
+    <link name="arm" parent="base">
+      <joint name="joint1" type="revolute" axis="0 0 1" viscous="0.01" coulomb="3"/>
+      <inertial mass="1" com="0 0 0" diag="0.6 0.6 0.999"/>
+      <visual type="box" size="1.5 0.05 0.05" pos="0.75 0 0"/>
+    </link>
+    <link name="slider" parent="arm">
+      <joint name="r" type="prismatic" axis="1 0 0" actuated="false"/>
+      <inertial mass="2" com="0 0 0" diag="0.001 0.001 0.001"/>
+      <visual type="sphere" radius="0.06" rgba="0.9 0.5 0.2 1"/>
+      <prescribed_motion name="slide" path="inertia" I0="3" I1="1.5" w_I="12.566370614359172" I_rest="1.0"/>
+    </link>
+    <joint_dynamics/>
+  </multibody>
+  <load name="d" type="joint_torque" body="link_bt" link="arm">
+    <sine offset="0" amplitude="120" frequency="1.5" phase="0"/>
+  </load>
 
   <!-- Gains: the seed prints none. Lambda = 20 1/s puts the sliding-surface pole well above
        the 0.5 Hz trajectory; Kv = 100 N m s/rad gives an error time constant I/Kv = 30 ms,
@@ -26,7 +49,7 @@
               Us_qrdd="1.5" Us_qd="18.8" Us_const="120"
               amplitude="0.5" frequency="0.5" transient="0.5"/>
 
-  <log decimation="10" channels="link.* ctl.*"/>
+  <log decimation="10" channels="link.* link_bt.* ctl.*"/>
 
   <!-- The seed's figures 1-3. -->
   <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link.q1 link.qd1"/>

@@ -7,7 +7,7 @@
     SP-106; see scenes/README.md, "Spacecraft elements"). The craft slews to a new attitude
     (0..60 s), then fires its 22 N, Isp 220 s main engine for 40 s (60..100 s) while the
     attitude controller holds the attitude through three thruster couples (5 N m per axis,
-    minimum impulse bit 0.01 N m s) that also burn fuel. The slosh masses and the fuel's
+    minimum impulse bit 0.002 N m s: commands below 0.2 N m are not delivered) that also burn fuel. The slosh masses and the fuel's
     inertia drain with the burn; the spring stiffness follows the drained mass and the
     acceleration (k = m1 w1^2) so the slosh frequency stays physical.
       tvsim run scenes/spacecraft_slosh.xml --set controller=sac
@@ -39,7 +39,7 @@
     </tank>
     <thruster name="main" pos="-0.6 0 0" direction="1 0 0" thrust="22" isp="220" tanks="t1 t2"
               schedule="${burn_start} ${burn_end}"/>
-    <thruster_couples name="rcs" torque_limit="5" min_impulse="0.01" period="0.01" arm="1.0" isp="220" tanks="t1 t2"/>
+    <thruster_couples name="rcs" torque_limit="5" min_impulse="0.002" period="0.01" arm="1.0" isp="220" tanks="t1 t2"/>
     <sensor name="gyro" type="rate" noise="1e-4" bias="1e-5 -2e-5 0" period="0.05"/>
     <sensor name="star" type="attitude" noise="2e-5" period="0.1"/>
   </multibody>

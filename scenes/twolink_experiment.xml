@@ -7,17 +7,42 @@
     plant integrated at 0.1 ms. Positions are read through a resolver of 156,400 counts per
     revolution. The seed reports a peak link-1 tracking error below 0.04 rad.
   </description>
-  <param name="plant" value="analytic" doc="analytic (Bullet version planned)"/>
+  <param name="plant" value="analytic" doc="analytic (eqs. 29-36, RK4) | bullet (the same arm as a Bullet multibody, RK4)"/>
   <param name="counts" value="156400" doc="resolver counts per revolution (0 = exact)"/>
   <param name="Kv" value="100" unit="N m s/rad"/>
   <param name="Lambda" value="20" unit="1/s"/>
 
-  <physics dt="0.0001" duration="30" plant="${plant}"/>
+  <physics dt="0.0001" duration="30" plant="${plant}" integrator="rk4"/>
   <!-- Joint 1: fv = 0.01 N m s, fc = 3 N m (the values of the seed's single link; the seed
        does not print the arm's), compensated by the controller with the same numbers.
        Joint 2: fv = 0.2 N m s so that 4 N m gives ~20 rad/s as in the seed. -->
   <analytic model="two_link" name="arm" p1="3.4" p2="0.4" p3="0.3" fv="0.01 0.2" fc="3 0"
             u2="4" resolver_counts="${counts}"/>
+  <!-- The Bullet twin (plant=bullet), with the numbers of tests/analytic/two_link_bullet_test.cc:
+       link 1: 2 kg, COM 0.5 m, Izz 1.5 kg m^2, length 1 m; link 2: 1 kg, COM 0.3 m,
+       Izz 0.31 kg m^2, so p2 = 0.31 + 0.09 = 0.4, p3 = 1 x 1 x 0.3 = 0.3,
+       p1 = 1.5 + 0.5 + 1 + 0.4 = 3.4 kg m^2. The same friction as the analytic arm, u2 as a
+       constant joint torque load, the resolver as a joint encoder on both joints (the
+       controller reads quantised q), and <joint_dynamics/> logs arm_bt.link1.I and
+       arm_bt.link1.d measured from Bullet's dynamics (eqs. 34-35). -->
+  <multibody name="arm_bt" base="fixed">
+    <link name="l1" parent="base">
+      <joint name="joint1" type="revolute" axis="0 0 1" viscous="0.01" coulomb="3"/>
+      <inertial mass="2" com="0.5 0 0" diag="1 1 1.5"/>
+      <visual type="box" size="1 0.06 0.06" pos="0.5 0 0"/>
+    </link>
+    <link name="l2" parent="l1">
+      <joint name="joint2" type="revolute" axis="0 0 1" pos="1 0 0" viscous="0.2"/>
+      <inertial mass="1" com="0.3 0 0" diag="0.2 0.2 0.31"/>
+      <visual type="box" size="0.6 0.05 0.05" pos="0.3 0 0.07" rgba="0.3 0.5 0.9 1"/>
+    </link>
+    <sensor name="resolver" type="encoder" counts="${counts}"/>
+    <joint_dynamics/>
+  </multibody>
+  <load name="u2" type="joint_torque" body="arm_bt" link="l2">
+    <constant value="4"/>
+  </load>
+
 
   <!-- Gains as in scenes/single_link_taylor.xml (same reasoning; I(t) is now 2.775..3.0
        and d up to ~125 N m at ~3 and ~6 Hz), with the d boxes widened to +-300 N m and
@@ -30,7 +55,7 @@
               K1="0.002" K2="1.9" K3="0.085"
               amplitude="0.5" frequency="0.5" transient="3"/>
 
-  <log decimation="20" channels="arm.* ctl.*"/>
+  <log decimation="20" channels="arm.* arm_bt.* ctl.*"/>
 
   <!-- The seed's figures 7-9. -->
   <plot name="fig7_tracking_error" title="Tracking error of link 1" channels="ctl.e1" ylabel="rad"/>

@@ -30,6 +30,8 @@ class RegressorModel {
   virtual int num_params() const = 0;  // m, size of phi
   // Names of phi's entries as estimated functions in logs, e.g. "Ihat", "p1hat".
   virtual std::vector<std::string> param_names() const = 0;
+  // Units of phi's entries for logs (e.g. "kg m^2"); empty strings when unitless.
+  virtual std::vector<std::string> param_units() const { return std::vector<std::string>(size_t(num_params())); }
   virtual MatX Y1(const VecX& q, const VecX& qd, const VecX& qr_dot, const VecX& qr_ddot) const = 0;  // n x m
   virtual MatX Y2(const VecX& q, const VecX& v) const = 0;                                            // n x m
   // Terms known exactly, added to the control (friction compensation).
@@ -53,6 +55,7 @@ class SingleLinkRegressor : public RegressorModel {
   int dof() const override { return 1; }
   int num_params() const override { return 1; }
   std::vector<std::string> param_names() const override { return {"Ihat"}; }
+  std::vector<std::string> param_units() const override { return {"kg m^2"}; }
   MatX Y1(const VecX& q, const VecX& qd, const VecX& qr_dot, const VecX& qr_ddot) const override;
   MatX Y2(const VecX& q, const VecX& v) const override;
   VecX known_torque(const VecX& q, const VecX& qd, const VecX& qr_dot) const override;
@@ -73,6 +76,7 @@ class TwoLinkPayloadRegressor : public RegressorModel {
   int dof() const override { return 2; }
   int num_params() const override { return 3; }
   std::vector<std::string> param_names() const override { return {"p1hat", "p2hat", "p3hat"}; }
+  std::vector<std::string> param_units() const override { return {"kg m^2", "kg m^2", "kg m^2"}; }
   MatX Y1(const VecX& q, const VecX& qd, const VecX& qr_dot, const VecX& qr_ddot) const override;
   MatX Y2(const VecX& q, const VecX& v) const override;
   VecX known_torque(const VecX& q, const VecX& qd, const VecX& qr_dot) const override;

@@ -122,9 +122,12 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     c.add(fmt::format("{}.dhat{}", name_, suffix), "N m", [this, a] { return d_now_[a]; });
   }
   const auto names = law_->model().param_names();
+  const auto units = law_->model().param_units();
   for (int k = 0; k < m; ++k) {
-    c.add(fmt::format("{}.{}", name_, names[size_t(k)]), "", [this, k] { return phi_now_[k]; });
-    c.add(fmt::format("{}.{}_rate", name_, names[size_t(k)]), "1/s", [this, k] { return phi_rate_now_[k]; });
+    const std::string& u = units[size_t(k)];
+    c.add(fmt::format("{}.{}", name_, names[size_t(k)]), u, [this, k] { return phi_now_[k]; });
+    c.add(fmt::format("{}.{}_rate", name_, names[size_t(k)]), u.empty() ? "1/s" : u + "/s",
+          [this, k] { return phi_rate_now_[k]; });
   }
   for (int i = 0; i < law_->settings().p; ++i)
     for (int k = 0; k < m; ++k)

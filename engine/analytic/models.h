@@ -10,6 +10,7 @@ namespace tvsim {
 std::unique_ptr<AnalyticModel> make_two_link_model(const AnalyticSpec& spec, const SceneSpec& scene);     // two_link.cc
 std::unique_ptr<AnalyticModel> make_single_link_model(const AnalyticSpec& spec, const SceneSpec& scene);  // single_link.cc
 std::unique_ptr<AnalyticModel> make_rigid_body_model(const AnalyticSpec& spec, const SceneSpec& scene);  // rigid_body.cc
+std::unique_ptr<AnalyticModel> make_pouring_arm_model(const AnalyticSpec& spec, const SceneSpec& scene);  // pouring_arm.cc
 std::unique_ptr<AnalyticModel> make_spacecraft_paper_model(const AnalyticSpec& spec, const SceneSpec& scene);  // spacecraft_paper.cc
 
 }  // namespace tvsim

@@ -10,6 +10,7 @@ const std::map<std::string, AnalyticFactory>& analytic_models() {
       {"single_link", make_single_link_model},
       {"rigid_body", make_rigid_body_model},
       {"spacecraft_paper", make_spacecraft_paper_model},
+      {"pouring_arm", make_pouring_arm_model},
   };
   return models;
 }

@@ -13,6 +13,7 @@
 
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
+#include "engine/app/compare_cmd.h"
 #include "engine/app/sweep_cmd.h"
 #include "engine/core/error.h"
 #include "engine/render/plot.h"
@@ -151,6 +152,7 @@ int tvsim_main(int argc, char** argv) {
 
   CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
   CLI::App* sweep = add_sweep_command(app);
+  CLI::App* compare = add_compare_command(app);
 
   try {
     app.parse(argc, argv);
@@ -163,6 +165,7 @@ int tvsim_main(int argc, char** argv) {
     if (*run) return cmd_run(run_args, out, quiet, no_frames, no_plots, args);
     if (*check) return cmd_check(check_args);
     if (*sweep) return run_sweep_command(args);
+    if (*compare) return run_compare_command();
     if (*plot) {
       PlotRequest req;
       req.out_dir = plot_out;

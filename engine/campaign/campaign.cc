@@ -1,6 +1,7 @@
 #include "engine/campaign/campaign.h"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -244,7 +245,10 @@ pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const C
   std::fflush(nullptr);
   pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-  if (pid == 0) case_worker(s, c, pr, opt, builtins, dir);
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed campaign does not leave its workers running
+    case_worker(s, c, pr, opt, builtins, dir);
+  }
   return pid;
 }
 

@@ -10,6 +10,7 @@
 
 #include "engine/core/error.h"
 #include "engine/physics/bt_convert.h"
+#include "engine/physics/joint_space.h"
 #include "engine/physics/mass_properties.h"
 #include "engine/sim/world.h"
 
@@ -602,6 +603,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
 VecX BulletPlant::q() const {
   VecX out(dof());
   for (int j = 0; j < dof(); ++j) out[j] = mb_->getJointPosMultiDof(actuated_[size_t(j)])[0];
+  for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
   return out;
 }
 
@@ -731,7 +733,9 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
   if (key == "linear_momentum") { value = P; return true; }
   if (key == "angular_momentum") { value = angular_momentum(); return true; }
   for (const auto& e : effectors_) if (e->truth(key, value)) return true;
-  return false;
+  // "M", "bias", "friction", "link<k>.I", "link<k>.d" (joint_space.h): probes the forward
+  // dynamics and restores the state, hence the const_cast.
+  return joint_space_truth(const_cast<BulletPlant&>(*this), key, value);
 }
 
 EffectorHost::Momentum BulletPlant::momentum() const {

@@ -61,13 +61,15 @@ class BulletPlant final : public Plant, public EffectorHost {
   // Applied at the base's centre of mass (a force through the COM: no moment).
   void set_base_force(const Vec3& force_world) override;
   Vec3 applied_base_torque() const override;
+  const VecX& joint_torques() const { return tau_cmd_; }  // held commands, per actuated joint
   MassProperties composite() const override;
   // Analytic rate of the kinematic part (links moving relative to the base, at the
   // current rates) plus the effectors' mass changes of the last step divided by dt.
   Mat3 composite_inertia_rate() const override;
   Vec3 angular_momentum() const override;
   // Keys: "energy" (kinetic + potential in gravity) [J], "kinetic", "potential",
-  // "linear_momentum" (3) [kg m/s], "mass_matrix" not provided.
+  // "linear_momentum" (3) [kg m/s], and the joint-space keys of joint_space.h ("M", "bias",
+  // "friction", "link<k>.I", "link<k>.d").
   bool truth(std::string_view key, VecX& value) const override;
 
   // ------------------------------------------------------------------ EffectorHost

@@ -15,6 +15,7 @@
 #include "engine/physics/bullet_version.h"
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
+#include "engine/physics/effectors/particles.h"
 #include "engine/physics/integrators.h"
 
 namespace tvsim {
@@ -201,7 +202,11 @@ class BulletWorld final : public World, private OdeSystem {
     const auto& reg = effector_registry();
     auto it = reg.find(el.kind);
     if (it == reg.end()) {
-      if (el.kind == "particles") return;  // handled by the particle system (Bullet stepping)
+      if (el.kind == "particles") {  // rigid spheres in this dynamics world (Bullet stepping)
+        BulletPlant& p = plant_for(el.body, el.loc, el.kind);
+        p.add_effector(make_particles(el, spec_, p, *world_));
+        return;
+      }
       throw InputError(el.loc, el.kind, "unknown element kind '" + el.kind + "'");
     }
     BulletPlant& p = plant_for(el.body, el.loc, el.kind);

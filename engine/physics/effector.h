@@ -105,6 +105,11 @@ class Effector {
   }
   virtual std::string check_finite(const double* x) const { (void)x; return {}; }
 
+  // Intercepts the actuated joint positions a controller reads through Plant::q() (joint
+  // encoders that quantise). Return false when not a joint sensor. BulletPlant's own
+  // channels and state stay the truth.
+  virtual bool map_joint_positions(VecX& q) const { (void)q; return false; }
+
   // Ground truth a controller may ask for through Plant::truth (e.g. "sensor.imu.q").
   virtual bool truth(std::string_view key, VecX& value) const { (void)key; (void)value; return false; }
   // Summary metrics at the end of the run (also after a failure).

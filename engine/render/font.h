@@ -1,5 +1,5 @@
 // A tiny built-in 5x7 bitmap font for text on frames (simulated time, labels): digits,
-// letters (lower case drawn as capitals) and a few symbols. No font files needed.
+// upper and lower case letters and a few symbols. No font files needed.
 #pragma once
 
 #include <cstdint>

@@ -192,6 +192,19 @@ struct FrameRecorder::Impl {
   std::map<std::pair<std::string, int>, Pose> pose_map;
   FrameImages images;
 
+  // GL objects belong to this recorder's context, which need not be current (two runs in
+  // one process): make it current before the renderer deletes them.
+  ~Impl() {
+    writer.reset();
+    if (gl && renderer) {
+      try {
+        gl->make_current();
+      } catch (const std::exception&) {
+      }
+      renderer.reset();
+    }
+  }
+
   int mesh_for(const GeometrySpec& g) {
     std::string key;
     if (g.kind == GeometrySpec::Kind::Mesh) {

@@ -102,7 +102,9 @@ void main() {
   vec3 h = normalize(uLightDir + v);
   float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
   vec3 ambient = base * (0.22 + 0.10 * n.z);
-  vec3 col = ambient + base * 0.78 * ndl * sh + vec3(spec);
+  // A weak fill light from the eye keeps faces turned away from the sun readable.
+  float fill = 0.2 * max(dot(n, v), 0.0);
+  vec3 col = ambient + base * (0.78 * ndl * sh + fill) + vec3(spec);
   frag = vec4(min(col, vec3(1.0)), vC.a);
 })";
 

@@ -1,5 +1,6 @@
 // A shaded OpenGL renderer for an OSMesa context: Blinn-Phong with one directional light
-// plus hemispheric ambient, shadow map with 4-tap bilinear PCF, multisample anti-aliasing, a checker
+// plus hemispheric ambient and a weak fill light from the eye, shadow map with 4-tap
+// bilinear PCF, multisample anti-aliasing, a checker
 // pattern on ground planes, unlit lines for trails and arrows; optional depth and
 // segmentation passes. Meshes are uploaded once; a frame is a list of (mesh, pose, colour).
 #pragma once

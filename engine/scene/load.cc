@@ -1207,9 +1207,14 @@ class Reader {
       throw InputError(ph.loc, "physics", fmt::format("duration / dt = {:.3g} steps; at most {:.0e} are allowed",
                                                       ph.duration / ph.dt, kMaxSteps));
     if (spec_.analytic) {
-      if (plant_given_ && ph.plant == PlantKind::Bullet)
-        throw InputError(plant_loc_, "physics", "attribute 'plant': 'bullet', but the scene has an <analytic> plant");
-      ph.plant = PlantKind::Analytic;
+      // A scene may hold both twins: plant="bullet" runs its multibodies and ignores the
+      // <analytic> element; without plant= the analytic plant runs.
+      if (plant_given_ && ph.plant == PlantKind::Bullet) {
+        if (spec_.bodies.empty())
+          throw InputError(plant_loc_, "physics", "attribute 'plant': 'bullet', but the scene has no <multibody>");
+      } else {
+        ph.plant = PlantKind::Analytic;
+      }
     } else if (ph.plant == PlantKind::Analytic) {
       throw InputError(plant_loc_, "physics", "attribute 'plant': 'analytic' needs an <analytic model=\"...\"> element");
     }

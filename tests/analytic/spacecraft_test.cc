@@ -239,8 +239,8 @@ TEST(SpacecraftSlosh, AngularMomentumConservedOver1000sWithSloshAndTransfer) {
   EXPECT_NEAR(p.composite().mass, M0, 1e-8);  // t1's drained slosh link keeps 1e-9 kg
   // |L| ~ 8 kg m^2/s. What limits it: RK4's truncation error of the slosh oscillations
   // (omega dt = 0.012: local error ~ (omega dt)^5 / 120 per step) and round-off of the
-  // momentum restorations after each of the 1e5 transfer steps. Measured ~1e-12; the bound
-  // leaves a factor of 100 for other compilers and ASan builds.
+  // momentum restorations after each of the 1e5 transfer steps. Measured 2e-12 at dt = 10 ms
+  // and at 5 ms alike (round-off, not truncation); the bound leaves a factor of 50.
   EXPECT_LT(worst, 1e-10);
   EXPECT_LT(worstP, 1e-10);
   RecordProperty("L_rel_error_1000s", std::to_string(worst));

@@ -8,3 +8,12 @@ if(bench_srcs)
     target_compile_definitions(tvsim_bench PRIVATE TVSIM_HAVE_MUJOCO=1)
   endif()
 endif()
+
+# The physics benchmark: a plain command that prints its figures (see its header).
+add_executable(tvsim_physics_bench physics/physics_bench.cc)
+target_link_libraries(tvsim_physics_bench PRIVATE tvsim_app tvsim::bullet tvsim_warnings)
+find_package(mujoco CONFIG QUIET)
+if(mujoco_FOUND)
+  target_link_libraries(tvsim_physics_bench PRIVATE mujoco::mujoco)
+  target_compile_definitions(tvsim_physics_bench PRIVATE TVSIM_HAVE_MUJOCO=1)
+endif()

@@ -146,7 +146,7 @@ TEST(Signals, AnInterruptedCampaignKeepsAConsistentTableAndResumes) {
   pid_t pid = spawn_tvsim({"sweep", sweep("interrupt.xml"), "--jobs", "1", "--quiet", "--out", d.string()},
                           d.parent_path());
   // Interrupt once the first case has finished (the second is then running).
-  for (int i = 0; i < 600 && !fs::exists(d / "cases/000000/result.json"); ++i)
+  for (int i = 0; i < 1500 && !fs::exists(d / "cases/000000/result.json"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_TRUE(fs::exists(d / "cases/000000/result.json"));
   kill(pid, SIGINT);

@@ -152,8 +152,9 @@ TEST(RenderFrame, LitFaceIsBrighterThanFaceTurnedAwayAndBackgroundKeepsItsColour
   const auto top = project(cam, Vec3(0, 0, 0.5)), side = project(cam, Vec3(-0.5, 0, 0));
   const std::uint8_t* a = pixel(img, top.x(), top.y());
   const std::uint8_t* b = pixel(img, side.x(), side.y());
-  // The light comes from (0.35, 0.25, 1): the top face gets n.l = 0.91, the -x face n.l < 0
-  // (ambient only, 0.22 of the colour); the model says about 4x, asked here: 2x.
+  // The light comes from (0.35, 0.25, 1): the top face gets n.l = 0.91 (saturates at the
+  // colour, 204), the -x face n.l < 0: ambient 0.22 plus the eye fill 0.2 n.v = 0.15 of
+  // the colour (75); the shading model says 2.7x, asked here: 2x.
   EXPECT_GT(int(a[0]), 2 * int(b[0])) << "top " << int(a[0]) << " side " << int(b[0]);
   EXPECT_GT(int(b[0]), 0);
   const std::uint8_t* corner = pixel(img, 1, 1);

@@ -266,6 +266,46 @@ TEST(SceneLoad, AnalyticPlant) {
   EXPECT_EQ(s.loads[0].name, "load0");
 }
 
+TEST(SceneLoad, IncludeInsideAMultibodySplicesLinks) {
+  std::string path = kScenes + "/virtual_links.xml";
+  SceneSpec s = parse_scene_string(R"(<tvsim>
+  <param name="lower_mass" value="0.25"/>
+  <multibody name="leg">
+    <include file="part_links.xml"/>
+    <link name="foot" parent="lower">
+      <joint type="fixed" pos="0 0 -1"/>
+      <inertial mass="0.1" diag="1e-3 1e-3 1e-3"/>
+    </link>
+  </multibody>
+</tvsim>)", path);
+  ASSERT_EQ(s.bodies.size(), 1u);
+  const MultibodySpec& leg = s.bodies[0];
+  ASSERT_EQ(leg.links.size(), 3u);
+  EXPECT_EQ(leg.links[1].name, "lower");
+  EXPECT_EQ(leg.links[1].parent, 0);
+  EXPECT_NEAR(leg.links[1].inertial.mass, 0.25, kExact);
+  EXPECT_EQ(leg.links[1].loc.file, kScenes + "/part_links.xml");
+  EXPECT_EQ(leg.links[1].loc.line, 7);
+  EXPECT_EQ(leg.links[2].parent, 1);  // a link of the scene whose parent came from the include
+  EXPECT_EQ(s.files, (std::vector<std::string>{path, kScenes + "/part_links.xml"}));
+}
+
+TEST(SceneLoad, AnalyticAndBulletTwinsInOneScene) {
+  auto twin = [](const std::string& plant) {
+    return "<tvsim>\n  <physics " + plant + "/>\n"
+           "  <multibody name=\"arm\"><link name=\"l1\"><joint type=\"revolute\"/>"
+           "<inertial mass=\"1\" diag=\"1 1 1\"/></link></multibody>\n"
+           "  <analytic model=\"single_link\" name=\"arm_model\"/>\n</tvsim>";
+  };
+  EXPECT_EQ(parse_scene_string(twin(""), "/v/t.xml").physics.plant, PlantKind::Analytic);
+  EXPECT_EQ(parse_scene_string(twin("plant=\"analytic\""), "/v/t.xml").physics.plant, PlantKind::Analytic);
+  EXPECT_EQ(parse_scene_string(twin("plant=\"bullet\""), "/v/t.xml").physics.plant, PlantKind::Bullet);
+  std::string msg = message_of([] {
+    parse_scene_string("<tvsim>\n  <physics plant=\"bullet\"/>\n  <analytic model=\"x\"/>\n</tvsim>", "/v/t.xml");
+  });
+  EXPECT_EQ(msg.rfind("/v/t.xml:2: error: <physics>: attribute 'plant'", 0), 0u) << msg;
+}
+
 // A scratch directory with a mesh, a plugin file, an include and a symbolic link that
 // escapes it, to test path resolution and the allowed roots.
 class ScenePaths : public ::testing::Test {

@@ -43,7 +43,9 @@ fs::path fresh(const std::string& name) {
 // controller would.
 class CrashingController : public Controller {
  public:
-  void init(ControllerContext& ctx) override { ctx.params->reject_unread(); }
+  void init(ControllerContext& ctx) override {
+    for (const auto& [name, v] : ctx.params->values()) (void)ctx.params->string(name);  // accept any parameter
+  }
   void update(double, Plant&) override { ::raise(SIGSEGV); }
 };
 
@@ -123,10 +125,10 @@ TEST(SweepCampaign, OneJobAndTwoJobsGiveTheSameTable) {
 }
 
 TEST(SweepCampaign, DivergedBadAndCrashedCasesAreRecordedAndNeverStopTheCampaign) {
-  std::string f = write_sweep("mixed", R"(<grid param="kp" values="400 1e7"/>
+  std::string f = write_sweep("mixed", R"(<grid param="kp" values="400 1e9"/>
 <grid param="I0" values="3 -1"/>
 <grid param="controller" values="pd test_crash"/>
-<set param="duration" value="0.2"/>
+<set param="duration" value="0.5"/>
 )");
   SweepSpec s = load_sweep(f);
   ASSERT_EQ(case_count(s), 8);
@@ -138,7 +140,8 @@ TEST(SweepCampaign, DivergedBadAndCrashedCasesAreRecordedAndNeverStopTheCampaign
   json t = results(out);
   // case = (kp, I0, controller): 0 = (400, 3, pd) is the only good one.
   EXPECT_EQ(t["rows"][0]["status"], "done");
-  // (1e7, 3, pd) = case 4 diverges: the sampled PD loop is unstable.
+  // (1e9, 3, pd) = case 4 diverges: the sampled loop is unstable (omega T = sqrt(kp / I) T
+  // = 37 > 2), its error grows about (omega T)^2 = 1300-fold per 2 ms update, past 1e308.
   EXPECT_EQ(t["rows"][4]["status"], "failed");
   EXPECT_THAT(t["rows"][4]["reason"].get<std::string>(), HasSubstr("non-finite"));
   // I0 = -1 (cases 2, 6 with pd) is bad input for that case: file:line of the scene.

@@ -116,7 +116,7 @@ TEST(LoadErrors, ControlPeriodNotAMultipleOfTheStepViaOverride) {
   t.insert(t.find("  <physics"), "  <param name=\"p\" value=\"0.002\"/>\n");
   EXPECT_EQ(build_error({}, t), "");
   std::string e = build_error({{"p", "0.0015"}}, t);
-  EXPECT_THAT(e, HasSubstr("inline.xml:5: error: <controller>"));
+  EXPECT_THAT(e, HasSubstr("inline.xml:6: error: <controller>: attribute 'period'"));  // the attribute's line
   EXPECT_THAT(e, HasSubstr("multiple"));
 }
 

@@ -4,6 +4,7 @@
 #include <set>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -170,25 +171,44 @@ bool physical(const Mat3& I, double tol = 1e-9) {
   return m[0] > 0 && m[0] + m[1] >= m[2] * (1 - tol);
 }
 
-TEST(SweepDispersion, InertiaDrawsArePhysicalAndCentredOnTheNominalTensor) {
+TEST(SweepDispersion, InertiaDrawsStayPhysicalNearTheTriangleLimit) {
   // A nearly flat plate (I1 + I2 = 1.02 I3) is the hard case: the triangle inequality
-  // fails for about half of the unconstrained perturbations.
+  // fails for about half of the unconstrained perturbations, which are redrawn.
   Mat3 nominal;
   nominal << 1.0, 0.1, 0.0, 0.1, 2.0, 0.05, 0.0, 0.05, 2.98;
-  Eigen::SelfAdjointEigenSolver<Mat3> es0(nominal);
-  const int n = 4000;
-  Vec3 sum = Vec3::Zero();
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < 4000; ++i) {
     Mat3 I = draw_inertia(nominal, 0.05, 0.2, stream_seed(1, std::to_string(i)));
     ASSERT_TRUE(physical(I)) << I;
-    Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-    sum += es.eigenvalues();
   }
-  // Principal moments m_k (1 + 0.05 n_k): mean m_k to 5 standard errors (0.05 m_k / sqrt(n)),
-  // plus the bias of the rejection step, which is below 1% of the largest moment here.
+}
+
+TEST(SweepDispersion, InertiaMomentsAreCentredOnTheNominalOnes) {
+  // Far from the triangle limit (I1 + I2 - I3 = 0.7, 6.5 standard deviations of that
+  // combination at moment_sd = 0.05) no draw is rejected, so each principal moment, read in
+  // the nominal principal axes (angle_sd = 0: no sorting bias), has mean m_k and standard
+  // deviation 0.05 m_k. Tolerance: 5 standard errors.
+  Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 m0(1.0, 1.2, 1.5);
+  Mat3 nominal = R * m0.asDiagonal() * R.transpose();
+  const int n = 4000;
+  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    Mat3 I = draw_inertia(nominal, 0.05, 0.0, stream_seed(2, std::to_string(i)));
+    ASSERT_TRUE(physical(I)) << I;
+    Vec3 m = (R.transpose() * I * R).diagonal();
+    // The principal axes did not move: the off-diagonal part in them is rounding only.
+    Mat3 off = R.transpose() * I * R;
+    off.diagonal().setZero();
+    ASSERT_LT(off.cwiseAbs().maxCoeff(), 1e-14);
+    sum += m;
+    sum2 += m.cwiseProduct(m);
+  }
   Vec3 mean = sum / n;
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(mean[k], es0.eigenvalues()[k], 5 * 0.05 * es0.eigenvalues()[k] / std::sqrt(n) + 0.01 * 3.0);
+  for (int k = 0; k < 3; ++k) {
+    const double sd = 0.05 * m0[k];
+    EXPECT_NEAR(mean[k], m0[k], 5 * sd / std::sqrt(n)) << k;
+    EXPECT_NEAR(std::sqrt(sum2[k] / n - mean[k] * mean[k]), sd, 5 * sd / std::sqrt(2.0 * n)) << k;
+  }
 }
 
 TEST(SweepDispersion, InertiaRotationAloneKeepsThePrincipalMoments) {
@@ -259,7 +279,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"param_name", "<sweep scene=\"a.xml\">\n<grid param=\"a b\" values=\"1\"/>\n</sweep>", "bad.xml:2: error: <grid>", "not a parameter name"},
         BadCase{"metrics_empty", "<sweep scene=\"a.xml\">\n<metrics names=\" \"/>\n</sweep>", "bad.xml:2: error: <metrics>", "expected metric names"},
         BadCase{"child", "<sweep scene=\"a.xml\">\n<grid param=\"a\" values=\"1\">\n<x/></grid>\n</sweep>", "bad.xml:3: error: <x>", "takes no child elements"},
-        BadCase{"text", "<sweep scene=\"a.xml\">\nhello\n</sweep>", "bad.xml:1: error: <sweep>", "unexpected text"}),
+        BadCase{"text", "<sweep scene=\"a.xml\">\nhello\n</sweep>", "bad.xml:2: error: <sweep>", "unexpected text"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -14,6 +14,14 @@ std::unique_ptr<Effector> make_torque_actuator(const ElementSpec& el, const Scen
 std::unique_ptr<Effector> make_pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
 std::unique_ptr<Effector> make_sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
 
+// Arms (seed 001): prescribed_motion.cc, encoder.cc (<sensor type="encoder">),
+// joint_dynamics.cc, outflow.cc. Particles (particles.cc) need the dynamics world: see
+// engine/physics/effectors/particles.h.
+std::unique_ptr<Effector> make_prescribed_motion(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_joint_encoder(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_joint_dynamics(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_outflow(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+
 // The scene with the links that effectors declare (each <slosh> child of a <tank> becomes
 // a link "<tank>_<slosh>" of the tank's body). Called by the Bullet world before it builds
 // the plants.

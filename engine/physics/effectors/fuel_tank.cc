@@ -281,8 +281,11 @@ void FuelTank::update_slosh_parameters(double m, double accel) {
       s.omega2 = s.type == SloshMode::Type::Spring ? s.omega2_given : 0.0;
     }
     // k = m w^2: the frequency stays what the fill says while the mass drains.
-    s.stiffness = s.type == SloshMode::Type::Spring ? s.mass * s.omega2 : 0.0;
-    s.damping = s.zeta >= 0 ? 2.0 * s.zeta * s.mass * std::sqrt(s.omega2) : s.c_per_mass * s.mass;
+    // (With the link's mass, floored at kMinLinkMass: a drained mode keeps oscillating
+    // with a negligible mass instead of drifting freely.)
+    const double ml = std::max(s.mass, kMinLinkMass);
+    s.stiffness = s.type == SloshMode::Type::Spring ? ml * s.omega2 : 0.0;
+    s.damping = s.zeta >= 0 ? 2.0 * s.zeta * ml * std::sqrt(s.omega2) : s.c_per_mass * ml;
   }
 }
 
@@ -343,6 +346,12 @@ void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& ho
     dry_reported_ = true;
     host.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
   }
+}
+
+void FuelTank::sync(EffectorHost& host) {
+  const double m = std::max(x_last_, 0.0);
+  update_slosh_parameters(m, std::max(accel_, min_accel_));
+  write_mass(m, host);
 }
 
 double FuelTank::slosh_potential() const {

@@ -104,7 +104,7 @@ class FuelTank final : public Effector {
   void write_mass(double m, EffectorHost& host);
   // Pumps: the tank then defers the transferred part of its mass change to sync().
   void set_has_transfer() { has_transfer_ = true; }
-  void sync(EffectorHost& host) { write_mass(x_last_, host); }
+  void sync(EffectorHost& host);
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const;
   const std::vector<SloshMode>& slosh() const { return modes_; }

@@ -12,7 +12,16 @@ const std::map<std::string, EffectorFactory>& effector_registry() {
       {"thruster_couples", make_thruster_couples},
       {"torque_actuator", make_torque_actuator},
       {"pump", make_pump},
-      {"sensor", make_sensor},
+      // type="encoder" is a joint encoder (encoder.cc); the other types are base sensors.
+      {"sensor",
+       [](const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+         return el.params.string("type", "") == "encoder" ? make_joint_encoder(el, spec, plant)
+                                                          : make_sensor(el, spec, plant);
+       }},
+      // Arms (seed 001): prescribed_motion.cc, joint_dynamics.cc, outflow.cc, particles.cc.
+      {"prescribed_motion", make_prescribed_motion},
+      {"joint_dynamics", make_joint_dynamics},
+      {"outflow", make_outflow},
   };
   return kinds;
 }

@@ -1,0 +1,119 @@
+// <outflow name="pour" link="l2" R="0.05" H="0.2" spout_area="1e-4" Cd="0.6" rho="1000"
+//          h0="0.12" pos="0.5 0 0" axis="0 0 1"/>: a cylindrical container on a link whose
+// liquid leaves through a spout at the rim by Torricelli's law, driven by the fill height
+// and the container's tilt (the law and its assumptions: engine/analytic/pouring_arm.h,
+// TorricelliContainer, shared with the analytic twin "pouring_arm"). `pos` is the centre
+// of the container's bottom and `axis` its axis (towards the open top), link frame.
+// State: the fill height h [m], integrated with the multibody (RK4 stages see the stage's
+// tilt). After every step the link's mass, centre of mass and inertia become the dry
+// link's (as in the scene) plus the liquid's (EffectorHost::set_link_mass_properties).
+// Channels: <body>.<name>.mass [kg], .h [m], .head [m], .flow [m^3/s]. Truth:
+// "payload.mass", "payload.h". Metrics: <name>.poured [kg], <name>.mass_final [kg].
+#include <cmath>
+
+#include "engine/analytic/pouring_arm.h"
+#include "engine/core/error.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/effectors/effectors.h"
+
+namespace tvsim {
+
+namespace {
+
+class Outflow final : public Effector {
+ public:
+  Outflow(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant) {
+    const ParamMap& p = el.params;
+    name_ = el.name.empty() ? "outflow" : el.name;
+    link_ = plant.link_index(el.link);
+    if (el.link.empty() || link_ < -1) throw InputError(el.loc, "outflow", "needs link= naming the container's link");
+    c_.R = p.positive("R", c_.R);
+    c_.H = p.positive("H", c_.H);
+    c_.spout_area = p.positive("spout_area", c_.spout_area);
+    c_.Cd = p.positive("Cd", c_.Cd);
+    c_.rho = p.positive("rho", c_.rho);
+    h0_ = p.non_negative("h0", 0.5 * c_.H);
+    if (h0_ > c_.H) p.fail("h0", "the initial fill must not exceed the container's height H");
+    pos_ = p.vec3("pos", Vec3::Zero());
+    axis_ = p.vec3("axis", Vec3::UnitZ());
+    if (!(axis_.norm() > 1e-12)) p.fail("axis", "must not be zero");
+    axis_.normalize();
+    p.reject_unread();
+    const double gn = spec.physics.gravity.norm();
+    g_ = gn;
+    up_ = gn > 0.0 ? Vec3(-spec.physics.gravity / gn) : Vec3::UnitZ();
+    dry_ = plant.link_mass_properties(link_);
+    h_ = h0_;
+    plant.set_link_mass_properties(link_, with_liquid(h0_));
+  }
+
+  const std::string& name() const override { return name_; }
+  int state_size() const override { return 1; }
+  void initial_state(double* x) const override { x[0] = h0_; }
+
+  void apply(StageState& s) override {
+    const double ct = (s.link_pose(link_).q * axis_).dot(up_);
+    s.dx[0] = c_.dh_dt(s.x[0], ct, g_);
+  }
+
+  void after_step(double, double, const double* x, EffectorHost& host) override {
+    h_ = x[0];
+    cos_tilt_ = (plant_.link_pose(link_).q * axis_).dot(up_);
+    host.set_link_mass_properties(link_, with_liquid(h_));
+  }
+
+  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+    const std::string b = plant_.name() + "." + name_ + ".";
+    ch.add(b + "mass", "kg", [this] { return c_.mass(h_); });
+    ch.add(b + "h", "m", [this] { return h_; });
+    ch.add(b + "head", "m", [this] { return c_.head(h_, cos_tilt_); });
+    ch.add(b + "flow", "m^3/s", [this] { return c_.flow(h_, cos_tilt_, g_); });
+  }
+
+  bool truth(std::string_view key, VecX& v) const override {
+    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, c_.mass(h_)); return true; }
+    if (key == "payload.h") { v = VecX::Constant(1, h_); return true; }
+    return false;
+  }
+
+  std::string check_finite(const double* x) const override {
+    return std::isfinite(x[0]) ? std::string() : std::string("fill height is not finite");
+  }
+
+  void finish(Metrics& m) override {
+    m.set(name_ + ".poured", c_.mass(h0_) - c_.mass(h_), "kg");
+    m.set(name_ + ".mass_final", c_.mass(h_), "kg");
+  }
+
+ private:
+  // Dry link plus the liquid: parallel-axis sum in the link frame.
+  MassProperties with_liquid(double h) const {
+    const double mL = c_.mass(h);
+    if (!(mL > 0.0)) return dry_;
+    const Vec3 cl = pos_ + 0.5 * std::max(h, 0.0) * axis_;
+    const Vec3 d = c_.inertia_diag(h);  // across, across, along
+    const Mat3 IL = d[0] * (Mat3::Identity() - axis_ * axis_.transpose()) + d[2] * axis_ * axis_.transpose();
+    MassProperties out;
+    out.mass = dry_.mass + mL;
+    out.com = (dry_.mass * dry_.com + mL * cl) / out.mass;
+    auto shift = [](double m, const Vec3& r) { return Mat3(m * (r.squaredNorm() * Mat3::Identity() - r * r.transpose())); };
+    out.inertia = dry_.inertia + shift(dry_.mass, dry_.com - out.com) + IL + shift(mL, cl - out.com);
+    return out;
+  }
+
+  BulletPlant& plant_;
+  std::string name_;
+  int link_ = -1;
+  TorricelliContainer c_;
+  double h0_ = 0.0, h_ = 0.0, g_ = 9.81, cos_tilt_ = 1.0;
+  Vec3 pos_ = Vec3::Zero(), axis_ = Vec3::UnitZ(), up_ = Vec3::UnitZ();
+  MassProperties dry_;
+};
+
+}  // namespace
+
+std::unique_ptr<Effector> make_outflow(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+  return std::make_unique<Outflow>(el, spec, plant);
+}
+
+}  // namespace tvsim

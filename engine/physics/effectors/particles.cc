@@ -1,0 +1,131 @@
+#include "engine/physics/effectors/particles.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/core/error.h"
+#include "engine/physics/bt_convert.h"
+#include "engine/physics/bullet_plant.h"
+
+namespace tvsim {
+
+namespace {
+
+class Particles final : public Effector {
+ public:
+  Particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant, btMultiBodyDynamicsWorld& world)
+      : plant_(plant), world_(world) {
+    const ParamMap& p = el.params;
+    name_ = el.name.empty() ? "particles" : el.name;
+    link_ = plant.link_index(el.link);
+    if (link_ < -1) throw InputError(el.loc, "particles", "needs link= naming the container's link");
+    const long count = p.integer("count", 200);
+    if (count < 1 || count > 100000) p.fail("count", "expected 1 to 100000 particles");
+    radius_ = p.positive("radius", 0.008);
+    const double density = p.positive("density", 1000.0);
+    pos_ = p.vec3("pos", Vec3::Zero());
+    size_ = p.vec3("size");
+    if (!(size_.minCoeff() > 2.0 * radius_)) p.fail("size", "every inner dimension must exceed the particles' diameter");
+    const double friction = p.non_negative("friction", 0.3), restitution = p.non_negative("restitution", 0.0);
+    p.reject_unread();
+    (void)spec;
+    mass_ = density * 4.0 / 3.0 * M_PI * radius_ * radius_ * radius_;
+    shape_ = std::make_unique<btSphereShape>(radius_);
+    btVector3 inertia(0, 0, 0);
+    shape_->calculateLocalInertia(mass_, inertia);
+    // Lattice in the container, from the bottom up, a little apart so that none overlap.
+    const double a = 2.05 * radius_;
+    const int nx = int(std::floor((size_.x() - 2.0 * radius_) / a)) + 1;
+    const int ny = int(std::floor((size_.y() - 2.0 * radius_) / a)) + 1;
+    const int nz = int(std::floor((size_.z() - 2.0 * radius_) / a)) + 1;
+    if (long(nx) * ny * nz < count)
+      p.fail("count", "the container holds at most " + std::to_string(long(nx) * ny * nz) + " particles of this radius");
+    const Pose X = plant.link_pose(link_);
+    const double x0 = -0.5 * (nx - 1) * a, y0 = -0.5 * (ny - 1) * a;
+    for (long i = 0; i < count; ++i) {
+      const int iz = int(i / (nx * ny)), r = int(i % (nx * ny));
+      const Vec3 local = pos_ + Vec3(x0 + (r % nx) * a, y0 + (r / nx) * a, radius_ * 1.01 + iz * a);
+      btTransform tr;
+      tr.setIdentity();
+      tr.setOrigin(to_bt(X.apply(local)));
+      btRigidBody::btRigidBodyConstructionInfo info(mass_, nullptr, shape_.get(), inertia);
+      info.m_startWorldTransform = tr;
+      info.m_friction = friction;
+      info.m_restitution = restitution;
+      auto body = std::make_unique<btRigidBody>(info);
+      body->setActivationState(DISABLE_DEACTIVATION);
+      world_.addRigidBody(body.get());
+      bodies_.push_back(std::move(body));
+    }
+    inside_ = count_inside();
+    initial_ = inside_;
+  }
+
+  ~Particles() override {
+    for (auto& b : bodies_) world_.removeRigidBody(b.get());
+  }
+
+  const std::string& name() const override { return name_; }
+  void apply(StageState&) override {}
+
+  void after_step(double, double, const double*, EffectorHost&) override { inside_ = count_inside(); }
+
+  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+    const std::string b = plant_.name() + "." + name_ + ".";
+    ch.add(b + "inside", "", [this] { return double(inside_); });
+    ch.add(b + "mass", "kg", [this] { return mass_ * double(inside_); });
+  }
+
+  bool truth(std::string_view key, VecX& v) const override {
+    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, mass_ * double(inside_)); return true; }
+    if (key == name_ + ".inside") { v = VecX::Constant(1, double(inside_)); return true; }
+    return false;
+  }
+
+  std::string check_finite(const double*) const override {
+    for (const auto& b : bodies_)
+      if (!std::isfinite(b->getWorldTransform().getOrigin().length2())) return "a particle's position is not finite";
+    return {};
+  }
+
+  void finish(Metrics& m) override {
+    m.set(name_ + ".inside_final", double(inside_), "");
+    m.set(name_ + ".spilled", mass_ * double(initial_ - inside_), "kg");
+  }
+
+ private:
+  long count_inside() const {
+    const Pose X = plant_.link_pose(link_);
+    const Mat3 Rt = X.q.toRotationMatrix().transpose();
+    long n = 0;
+    for (const auto& b : bodies_) {
+      const Vec3 l = Rt * (from_bt(b->getWorldTransform().getOrigin()) - X.p) - pos_;
+      if (std::abs(l.x()) <= 0.5 * size_.x() && std::abs(l.y()) <= 0.5 * size_.y() && l.z() >= 0.0 &&
+          l.z() <= size_.z())
+        ++n;
+    }
+    return n;
+  }
+
+  BulletPlant& plant_;
+  btMultiBodyDynamicsWorld& world_;
+  std::string name_;
+  int link_ = -1;
+  double radius_ = 0.0, mass_ = 0.0;
+  Vec3 pos_ = Vec3::Zero(), size_ = Vec3::Ones();
+  std::unique_ptr<btSphereShape> shape_;
+  std::vector<std::unique_ptr<btRigidBody>> bodies_;
+  long inside_ = 0, initial_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
+                                         btMultiBodyDynamicsWorld& world) {
+  return std::make_unique<Particles>(el, spec, plant, world);
+}
+
+}  // namespace tvsim

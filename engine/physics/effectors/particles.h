@@ -1,0 +1,29 @@
+// <particles name="water" link="l2" count="200" radius="0.008" density="1000"
+//            pos="0.5 0 0" size="0.1 0.1 0.12" friction="0.3" restitution="0"/>:
+// a payload of real particles: `count` Bullet rigid spheres in the same
+// btMultiBodyDynamicsWorld as the arm, spawned on a lattice inside the container region of
+// a link (box of inner size `size`, its bottom centre at `pos`, link axes; the container's
+// walls are the link's own <collision> shapes, which the scene must provide), spilling
+// under gravity and contact with Bullet's stepping (integrator "bullet"; the scene has
+// collision geometry, so "auto" picks it). The payload mass is the mass of the particles
+// whose centres are inside the container region; it is measured, not imposed: the arm
+// feels the particles through contact only.
+// Channels: <body>.<name>.inside [-], .mass [kg]. Truth: "payload.mass". Metrics:
+// <name>.inside_final, <name>.spilled [kg].
+#pragma once
+
+#include <memory>
+
+#include "engine/physics/effector.h"
+#include "engine/scene/spec.h"
+
+class btMultiBodyDynamicsWorld;
+
+namespace tvsim {
+
+// The particle effector needs the dynamics world (to add its rigid bodies); the Bullet
+// world calls this for every <particles> element. The world must outlive the effector.
+std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
+                                         btMultiBodyDynamicsWorld& world);
+
+}  // namespace tvsim

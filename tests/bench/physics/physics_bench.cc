@@ -1,0 +1,387 @@
+// tvsim physics benchmark: prints, measured in one run on this machine,
+//   - steps/s of the two-link arm and the tumbling body stepped by raw Bullet
+//     (btMultiBodyDynamicsWorld::stepSimulation, the same forces) and through tvsim
+//     (step bus, a controller, logging every 10th step to a CSV) with the same stepper:
+//     the ratio is tvsim's overhead;
+//   - tvsim's accurate integrators (RK4, Dopri5) per step cost and error against a
+//     reference (closed-form ODE, RK4 at 1e-5 s);
+//   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed).
+// Each figure is the best of several repetitions. Usage: tvsim_physics_bench [--quick]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <btBulletDynamicsCommon.h>
+
+#ifdef TVSIM_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
+
+#include "controllers/builtin.h"
+#include "engine/scene/spec.h"
+#include "engine/sim/simulation.h"
+
+using namespace tvsim;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// ------------------------------------------------------------------ the systems
+// Two-link arm of seed 001: m1 = 2 kg, lc1 = 0.5 m, I1 = 1.5; l1 = 1 m; m2 = 1 kg,
+// lc2 = 0.3 m, I2 = 0.31 kg m^2 give p1 = 3.4, p2 = 0.4, p3 = 0.3 kg m^2. Horizontal
+// (joint axes along gravity). Joint 2: u2 = 4 N m against viscous friction 0.2 N m s.
+constexpr double kU2 = 4.0, kVisc2 = 0.2, kArmTime = 5.0;
+// Tumbling body: inertia diag(10, 15, 20) kg m^2, w0 = (0.1, 2, 0.05) rad/s (near the
+// intermediate axis), torque-free, 100 s.
+const Vec3 kBodyI(10, 15, 20), kBodyW0(0.1, 2, 0.05);
+constexpr double kBodyTime = 100.0;
+
+Eigen::Vector4d arm_rhs(const Eigen::Vector4d& x) {
+  const double p1 = 3.4, p2 = 0.4, p3 = 0.3;
+  const double c2 = std::cos(x[1]), s2 = std::sin(x[1]);
+  Eigen::Matrix2d M, C;
+  M << p1 + 2 * p3 * c2, p2 + p3 * c2, p2 + p3 * c2, p2;
+  C << -p3 * x[3] * s2, -p3 * (x[2] + x[3]) * s2, p3 * x[2] * s2, 0;
+  Eigen::Vector2d qd(x[2], x[3]);
+  Eigen::Vector2d u(0.0, kU2 - kVisc2 * x[3]);
+  Eigen::Vector2d qdd = M.ldlt().solve(u - C * qd);
+  return {x[2], x[3], qdd[0], qdd[1]};
+}
+
+Eigen::Vector2d arm_reference() {
+  Eigen::Vector4d x = Eigen::Vector4d::Zero();
+  const double h = 1e-5;
+  const long n = std::lround(kArmTime / h);
+  for (long i = 0; i < n; ++i) {
+    Eigen::Vector4d k1 = arm_rhs(x), k2 = arm_rhs(x + 0.5 * h * k1), k3 = arm_rhs(x + 0.5 * h * k2),
+                    k4 = arm_rhs(x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return {x[0], x[1]};
+}
+
+SceneSpec arm_scene(Integrator integ, double dt, double duration) {
+  SceneSpec s;
+  s.file = "<bench:two_link>";
+  s.physics.dt = dt;
+  s.physics.duration = duration;
+  s.physics.integrator = integ;
+  MultibodySpec b;
+  b.name = "arm";
+  b.fixed_base = true;
+  b.base_inertial.mass = 10.0;
+  LinkSpec l1;
+  l1.name = "l1";
+  l1.joint.name = "q1";
+  l1.joint.axis = Vec3::UnitZ();
+  l1.inertial.mass = 2.0;
+  l1.inertial.com = Vec3(0.5, 0, 0);
+  l1.inertial.inertia = Vec3(1.0, 1.0, 1.5).asDiagonal();
+  LinkSpec l2;
+  l2.name = "l2";
+  l2.parent = 0;
+  l2.joint.name = "q2";
+  l2.joint.origin.p = Vec3(1.0, 0, 0);
+  l2.joint.axis = Vec3::UnitZ();
+  l2.joint.viscous = kVisc2;
+  l2.inertial.mass = 1.0;
+  l2.inertial.com = Vec3(0.3, 0, 0);
+  l2.inertial.inertia = Vec3(0.2, 0.2, 0.31).asDiagonal();
+  b.links = {l1, l2};
+  s.bodies.push_back(b);
+  LoadSpec u2;
+  u2.name = "u2";
+  u2.kind = LoadSpec::Kind::JointTorque;
+  u2.body = "arm";
+  u2.link = "l2";
+  u2.f.offset = VecX::Constant(1, kU2);
+  s.loads.push_back(u2);
+  return s;
+}
+
+// A joint-1 PD that holds q1 near 0 (its torque is tiny: the trajectory error is the
+// same as without it to well below the figures printed).
+void add_controller(SceneSpec& s) {
+  ControllerSpec c;
+  c.name = "ctl";
+  c.type = "pd";
+  c.body = "arm";
+  c.period = s.physics.dt;
+  c.params = ParamMap("controller", {});
+  c.params.set("Kp", {"0", {}});
+  c.params.set("Kd", {"0", {}});
+  c.params.set("joints", {"1", {}});
+  s.controllers.push_back(c);
+  s.log.decimation = 10;
+}
+
+SceneSpec body_scene(Integrator integ, double dt, double duration) {
+  SceneSpec s;
+  s.file = "<bench:tumbling_body>";
+  s.physics.dt = dt;
+  s.physics.duration = duration;
+  s.physics.gravity = Vec3::Zero();
+  s.physics.integrator = integ;
+  MultibodySpec b;
+  b.name = "body";
+  b.fixed_base = false;
+  b.base_inertial.mass = 1.0;
+  b.base_inertial.inertia = kBodyI.asDiagonal();
+  b.base_angular_velocity = kBodyW0;
+  s.bodies.push_back(b);
+  return s;
+}
+
+template <class F>
+double best_seconds(int reps, F&& f) {
+  double best = 1e300;
+  for (int i = 0; i < reps; ++i) {
+    auto t0 = Clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return best;
+}
+
+// ------------------------------------------------------------------ raw Bullet
+struct RawBullet {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btMultiBody> mb;
+  ~RawBullet() {
+    if (mb) world.removeMultiBody(mb.get());
+  }
+  void finish_setup() {
+    mb->setLinearDamping(0);
+    mb->setAngularDamping(0);
+    mb->setCanSleep(false);
+    mb->setMaxCoordinateVelocity(1e4);
+    mb->finalizeMultiDof();
+    world.addMultiBody(mb.get());
+  }
+};
+
+std::unique_ptr<RawBullet> raw_arm() {
+  auto r = std::make_unique<RawBullet>();
+  r->world.setGravity(btVector3(0, 0, -9.81));
+  r->mb = std::make_unique<btMultiBody>(2, 10.0, btVector3(1, 1, 1), true, false);
+  r->mb->setupRevolute(0, 2.0, btVector3(1, 1, 1.5), -1, btQuaternion::getIdentity(), btVector3(0, 0, 1),
+                       btVector3(0, 0, 0), btVector3(0.5, 0, 0), true);
+  r->mb->setupRevolute(1, 1.0, btVector3(0.2, 0.2, 0.31), 0, btQuaternion::getIdentity(), btVector3(0, 0, 1),
+                       btVector3(0.5, 0, 0), btVector3(0.3, 0, 0), true);
+  r->finish_setup();
+  return r;
+}
+
+std::unique_ptr<RawBullet> raw_body() {
+  auto r = std::make_unique<RawBullet>();
+  r->world.setGravity(btVector3(0, 0, 0));
+  r->mb = std::make_unique<btMultiBody>(0, 1.0, btVector3(kBodyI.x(), kBodyI.y(), kBodyI.z()), false, false);
+  r->finish_setup();
+  r->mb->setBaseOmega(btVector3(kBodyW0.x(), kBodyW0.y(), kBodyW0.z()));  // world = body at t = 0
+  return r;
+}
+
+Vec3 raw_body_momentum(const btMultiBody& mb) {
+  btMatrix3x3 R(mb.getWorldToBaseRot().inverse());  // base -> world
+  btVector3 w = mb.getBaseOmega();                  // world
+  btVector3 Ib(kBodyI.x(), kBodyI.y(), kBodyI.z());
+  btVector3 wb = R.transpose() * w;
+  btVector3 L = R * (Ib * wb);
+  return {L.x(), L.y(), L.z()};
+}
+
+// ------------------------------------------------------------------ tvsim runs
+struct TvsimRun {
+  double seconds = 0;
+  long steps = 0;
+  VecX q;
+  Vec3 L0, L1;
+};
+
+TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps) {
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  TvsimRun out;
+  std::string dir = (std::filesystem::temp_directory_path() / "tvsim_physics_bench").string();
+  out.seconds = best_seconds(reps, [&] {
+    RunOptions o;
+    o.quiet = true;
+    o.frames = false;
+    if (with_outputs) o.out_dir = dir;
+    Simulation sim(spec, o, &reg);
+    Plant* p = sim.world().plants().front();
+    out.L0 = p->angular_momentum();
+    RunResult r = sim.run();
+    out.steps = r.steps;
+    out.q = p->q();
+    out.L1 = p->angular_momentum();
+  });
+  return out;
+}
+
+#ifdef TVSIM_HAVE_MUJOCO
+mjModel* mujoco_model(const std::string& xml) {
+  auto path = std::filesystem::temp_directory_path() / "tvsim_bench_model.xml";
+  std::ofstream(path) << xml;
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  if (!m) std::fprintf(stderr, "mujoco: %s\n", err);
+  return m;
+}
+#endif
+
+void row(const char* what, double us_per_step, const std::string& extra) {
+  std::printf("  %-46s %9.3f us/step %12.0f steps/s   %s\n", what, us_per_step, 1e6 / us_per_step, extra.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const int reps = quick ? 1 : 5;
+  const double dt = 1e-3;
+  char buf[256];
+
+  std::printf("tvsim physics benchmark (dt = %g s, best of %d)\n\n", dt, reps);
+
+  // ---------------- two-link arm
+  const Eigen::Vector2d qref = arm_reference();
+  const long arm_steps = std::lround(kArmTime / dt);
+  std::printf("two-link arm, 5 s, u2 = 4 N m (reference q(5 s) = %.12f, %.12f rad)\n", qref[0], qref[1]);
+  double raw_s = 0;
+  Eigen::Vector2d raw_q;
+  raw_s = best_seconds(reps, [&] {
+    auto r = raw_arm();
+    for (long k = 0; k < arm_steps; ++k) {
+      double qd1 = r->mb->getJointVel(0), qd2 = r->mb->getJointVel(1);
+      r->mb->addJointTorque(0, -0.0 * qd1);  // the same zero-gain PD as the tvsim run
+      r->mb->addJointTorque(1, kU2 - kVisc2 * qd2);
+      r->world.stepSimulation(dt, 0);
+    }
+    raw_q = {r->mb->getJointPos(0), r->mb->getJointPos(1)};
+  });
+  double raw_us = raw_s / double(arm_steps) * 1e6;
+  std::snprintf(buf, sizeof buf, "error %.3e rad", (raw_q - qref).cwiseAbs().maxCoeff());
+  row("raw Bullet stepSimulation (semi-implicit Euler)", raw_us, buf);
+
+  SceneSpec sb = arm_scene(Integrator::Bullet, dt, kArmTime);
+  add_controller(sb);
+  TvsimRun tb = run_tvsim(sb, true, reps);
+  double tb_us = tb.seconds / double(tb.steps) * 1e6;
+  std::snprintf(buf, sizeof buf, "error %.3e rad   overhead vs raw: %+.1f %%", (tb.q - qref).cwiseAbs().maxCoeff(),
+                100 * (tb_us / raw_us - 1));
+  row("tvsim, Bullet stepper, PD + log every 10th", tb_us, buf);
+
+  for (Integrator integ : {Integrator::Rk4, Integrator::Dopri5}) {
+    SceneSpec s = arm_scene(integ, dt, kArmTime);
+    add_controller(s);
+    TvsimRun t = run_tvsim(s, true, reps);
+    double us = t.seconds / double(t.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "error %.3e rad   cost vs raw Bullet: %.2fx", (t.q - qref).cwiseAbs().maxCoeff(),
+                  us / raw_us);
+    row(integ == Integrator::Rk4 ? "tvsim RK4, PD + log every 10th" : "tvsim Dopri5 (rtol 1e-10), PD + log",
+        us, buf);
+  }
+  {
+    // RK4 at a larger step: the error/cost trade against MuJoCo's RK4 at 1 ms.
+    SceneSpec s = arm_scene(Integrator::Rk4, 2 * dt, kArmTime);
+    TvsimRun t = run_tvsim(s, false, reps);
+    double us_sim = t.seconds / double(t.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "error %.3e rad   (cost per simulated ms: %.3f us)",
+                  (t.q - qref).cwiseAbs().maxCoeff(), us_sim / 2);
+    row("tvsim RK4 at dt = 2 ms, no outputs", us_sim, buf);
+  }
+#ifdef TVSIM_HAVE_MUJOCO
+  {
+    mjModel* m = mujoco_model(R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
+      <flag contact="disable"/></option><worldbody><body name="l1"><joint name="q1" type="hinge" axis="0 0 1"/>
+      <inertial pos="0.5 0 0" mass="2" diaginertia="1 1 1.5"/><body name="l2" pos="1 0 0">
+      <joint name="q2" type="hinge" axis="0 0 1" damping="0.2"/><inertial pos="0.3 0 0" mass="1"
+      diaginertia="0.2 0.2 0.31"/></body></body></worldbody><actuator><motor joint="q2"/></actuator></mujoco>)");
+    if (m) {
+      Eigen::Vector2d mq;
+      double s = best_seconds(reps, [&] {
+        mjData* d = mj_makeData(m);
+        d->ctrl[0] = kU2;
+        for (long k = 0; k < arm_steps; ++k) mj_step(m, d);
+        mq = {d->qpos[0], d->qpos[1]};
+        mj_deleteData(d);
+      });
+      double us = s / double(arm_steps) * 1e6;
+      std::snprintf(buf, sizeof buf, "error %.3e rad   cost vs raw Bullet: %.2fx", (mq - qref).cwiseAbs().maxCoeff(),
+                    us / raw_us);
+      row("MuJoCo 2.2.2 RK4", us, buf);
+      mj_deleteModel(m);
+    }
+  }
+#endif
+
+  // ---------------- tumbling body
+  const long body_steps = std::lround(kBodyTime / dt);
+  std::printf("\ntumbling body, 100 s, I = diag(10, 15, 20), w0 = (0.1, 2, 0.05) rad/s\n");
+  Vec3 L0 = kBodyI.cwiseProduct(kBodyW0), L1;
+  raw_s = best_seconds(quick ? 1 : 3, [&] {
+    auto r = raw_body();
+    for (long k = 0; k < body_steps; ++k) r->world.stepSimulation(dt, 0);
+    L1 = raw_body_momentum(*r->mb);
+  });
+  raw_us = raw_s / double(body_steps) * 1e6;
+  std::snprintf(buf, sizeof buf, "|L| drift %.3e relative", (L1 - L0).norm() / L0.norm());
+  row("raw Bullet stepSimulation (semi-implicit Euler)", raw_us, buf);
+  {
+    SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
+    s.log.decimation = 10;
+    TvsimRun t = run_tvsim(s, true, quick ? 1 : 3);
+    double us = t.seconds / double(t.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "|L| drift %.3e   overhead vs raw: %+.1f %%", (t.L1 - t.L0).norm() / t.L0.norm(),
+                  100 * (us / raw_us - 1));
+    row("tvsim, Bullet stepper, log every 10th", us, buf);
+  }
+  {
+    SceneSpec s = body_scene(Integrator::Rk4, dt, kBodyTime);
+    s.log.decimation = 10;
+    TvsimRun t = run_tvsim(s, true, quick ? 1 : 3);
+    double us = t.seconds / double(t.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "|L| drift %.3e   cost vs raw Bullet: %.2fx", (t.L1 - t.L0).norm() / t.L0.norm(),
+                  us / raw_us);
+    row("tvsim RK4, log every 10th", us, buf);
+  }
+#ifdef TVSIM_HAVE_MUJOCO
+  {
+    mjModel* m = mujoco_model(R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
+      <flag contact="disable"/></option><worldbody><body name="b"><freejoint/>
+      <inertial pos="0 0 0" mass="1" diaginertia="10 15 20"/></body></worldbody></mujoco>)");
+    if (m) {
+      Vec3 Lm;
+      double s = best_seconds(quick ? 1 : 3, [&] {
+        mjData* d = mj_makeData(m);
+        d->qvel[3] = kBodyW0.x(), d->qvel[4] = kBodyW0.y(), d->qvel[5] = kBodyW0.z();  // body frame
+        for (long k = 0; k < body_steps; ++k) mj_step(m, d);
+        Quat q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+        Vec3 wb(d->qvel[3], d->qvel[4], d->qvel[5]);
+        Lm = q * kBodyI.cwiseProduct(wb);
+        mj_deleteData(d);
+      });
+      double us = s / double(body_steps) * 1e6;
+      std::snprintf(buf, sizeof buf, "|L| drift %.3e   cost vs raw Bullet: %.2fx", (Lm - L0).norm() / L0.norm(),
+                    us / raw_us);
+      row("MuJoCo 2.2.2 RK4", us, buf);
+      mj_deleteModel(m);
+    }
+  }
+#endif
+  return 0;
+}
