@@ -9,7 +9,7 @@
     (Torricelli, Cd = 0.6; engine/analytic/pouring_arm.h states the law), from about 58
     degrees of tilt on; link 2's mass, centre of mass and inertia follow the fill at every
     step. plant=analytic integrates the twin "pouring_arm" (the same law, closed-form
-    M, C, g); plant=bullet the same arm on Bullet with an <outflow> effector.
+    M, C, g); plant=bullet the same arm on Bullet with an outflow effector.
       tvsim run scenes/pouring_outflow.xml --set plant=bullet
   </description>
   <param name="plant" value="bullet" doc="bullet | analytic"/>
@@ -47,9 +47,9 @@
               offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
               phase="0 1.5707963267948966" transient="1"/>
 
-  <log decimation="10" channels="arm.* arm_bt.* ctl.*"/>
-  <plot name="payload" title="Liquid in the container" channels="arm.pour.mass arm_bt.pour.mass" ylabel="kg"/>
-  <plot name="joints" title="Joint angles" channels="arm.q* arm_bt.joint*.q" ylabel="rad"/>
+  <log decimation="10" channels="arm* ctl.*"/>
+  <plot name="payload" title="Liquid in the container" channels="arm*.pour.mass" ylabel="kg"/>
+  <plot name="joints" title="Joint angles" channels="arm*.q*" ylabel="rad"/>
   <plot name="tracking" title="Tracking error" channels="ctl.e*" ylabel="rad"/>
   <plot name="torques" title="Joint torques" channels="ctl.tau*" ylabel="N m"/>
 </tvsim>

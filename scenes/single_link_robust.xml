@@ -49,12 +49,12 @@
               Us_qrdd="1.5" Us_qd="18.8" Us_const="120"
               amplitude="0.5" frequency="0.5" transient="0.5"/>
 
-  <log decimation="10" channels="link.* link_bt.* ctl.*"/>
+  <log decimation="10" channels="link* ctl.*"/>
 
   <!-- The seed's figures 1-3. -->
-  <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link.q1 link.qd1"/>
+  <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link*.q* link*.qd*"/>
   <plot name="fig1_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
-  <plot name="fig2_inertia" title="Time-varying moment of inertia" channels="link.I" ylabel="kg m^2"/>
-  <plot name="fig2_disturbance" title="Time-varying disturbance" channels="link.d" ylabel="N m"/>
+  <plot name="fig2_inertia" title="Time-varying moment of inertia" channels="link*.I" ylabel="kg m^2"/>
+  <plot name="fig2_disturbance" title="Time-varying disturbance" channels="link*.d" ylabel="N m"/>
   <plot name="fig3_control_effort" title="Control effort (robust law)" channels="ctl.tau1" ylabel="N m"/>
 </tvsim>

@@ -61,13 +61,13 @@
               proj_q="4" proj_eps="0.1" K1="0.002" K2="1.9" K3="0.085"
               amplitude="0.5" frequency="0.5" transient="0.5"/>
 
-  <log decimation="10" channels="link.* link_bt.* ctl.*"/>
+  <log decimation="10" channels="link* ctl.*"/>
 
   <!-- The seed's figures 4-5, and the estimates beside the truth. -->
-  <plot name="fig4_position_velocity" title="Angular position and velocity" channels="link.q1 link.qd1"/>
+  <plot name="fig4_position_velocity" title="Angular position and velocity" channels="link*.q* link*.qd*"/>
   <plot name="fig4_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
   <plot name="fig5_control_effort" title="Control effort (adaptive law)" channels="ctl.tau1" ylabel="N m"/>
-  <plot name="inertia_estimate" title="I(t) and its estimate" channels="link.I ctl.Ihat" ylabel="kg m^2"/>
-  <plot name="disturbance_estimate" title="d(t) and its estimate" channels="link.d ctl.dhat" ylabel="N m"/>
+  <plot name="inertia_estimate" title="I(t) and its estimate" channels="link*.I ctl.Ihat" ylabel="kg m^2"/>
+  <plot name="disturbance_estimate" title="d(t) and its estimate" channels="link*.d ctl.dhat" ylabel="N m"/>
   <plot name="robustness_term" title="Robustness gain U" channels="ctl.U" ylabel="N m"/>
 </tvsim>

@@ -55,13 +55,13 @@
               K1="0.002" K2="1.9" K3="0.085"
               amplitude="0.5" frequency="0.5" transient="3"/>
 
-  <log decimation="20" channels="arm.* arm_bt.* ctl.*"/>
+  <log decimation="20" channels="arm* ctl.*"/>
 
   <!-- The seed's figures 7-9. -->
   <plot name="fig7_tracking_error" title="Tracking error of link 1" channels="ctl.e1" ylabel="rad"/>
-  <plot name="fig7_rates" title="Joint rates" channels="arm.qd1 arm.qd2" ylabel="rad/s"/>
-  <plot name="fig7_torques" title="Joint torques" channels="arm.tau1 arm.tau2" ylabel="N m"/>
-  <plot name="fig8_inertia" title="I(t) of link 1 (eq. 34) and its estimate" channels="arm.link1.I ctl.Ihat" ylabel="kg m^2"/>
-  <plot name="fig8_disturbance" title="d(t) of link 1 (eq. 35) and its estimate" channels="arm.link1.d ctl.dhat" ylabel="N m"/>
+  <plot name="fig7_rates" title="Joint rates" channels="arm*.qd*" ylabel="rad/s"/>
+  <plot name="fig7_torques" title="Joint torques" channels="arm*.tau*" ylabel="N m"/>
+  <plot name="fig8_inertia" title="I(t) of link 1 (eq. 34) and its estimate" channels="arm*.link1.I ctl.Ihat" ylabel="kg m^2"/>
+  <plot name="fig8_disturbance" title="d(t) of link 1 (eq. 35) and its estimate" channels="arm*.link1.d ctl.dhat" ylabel="N m"/>
   <plot name="fig9_estimates" title="Estimated coefficients" channels="ctl.khat* ctl.lhat*"/>
 </tvsim>

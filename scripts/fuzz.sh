@@ -31,7 +31,7 @@ for t in scene sweep; do
     "$work" "${existing[@]}" >"$build/fuzz-$t.log" 2>&1
   rc=$?
   set -e
-  grep -E "^#[0-9]+ +(INITED|DONE)|^stat::(number_of_executed_units|peak_rss)|ERROR|SUMMARY" "$build/fuzz-$t.log" || true
+  grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::(number_of_executed_units|peak_rss)|ERROR|SUMMARY" "$build/fuzz-$t.log" || true
   if [ $rc -ne 0 ]; then
     echo "fuzz_$t found a crash: see $build/fuzz-$t.log and $build/fuzz-artifacts/" >&2
     exit 1

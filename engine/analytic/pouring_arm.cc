@@ -35,7 +35,7 @@ PlanarArmTerms pouring_arm_terms(const PouringArmParams& p, const Eigen::Vector2
   t.M(1, 1) = I2 + m2 * r2;
   const double beta = m2 * p.l1 * (a2 * s2 + b2 * c2);
   t.Cqd << -beta * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), beta * qd[0] * qd[0];
-  const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
   const double c12 = std::cos(q[0] + q[1]), s12 = std::sin(q[0] + q[1]);
   const double g2 = p.g * m2 * (a2 * c12 - b2 * s12);
   t.grav << p.g * (p.m1 * p.lc1 * c1 + m2 * p.l1 * c1) + g2, g2;
