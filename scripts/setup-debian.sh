@@ -9,6 +9,7 @@ packages=(
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
   ffmpeg clang libclang-rt-14-dev
   libmujoco-dev
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -110,11 +110,11 @@ void AttitudeController::init(ControllerContext& ctx) {
     ch.add(n + ".V", "J", [this] { return V_; });
     ch.add(n + ".sigma", "W", [this] { return sigma_; });        // s^T Y ahat (0 without adaptation)
     ch.add(n + ".kappa", "N m s", [this] { return kappa_; });    // switching gain (0 without switching)
-    if (adaptive()) {
-      for (int j = 0; j < 6; ++j) {
-        ch.add(n + ".ahat." + kParam[j], "kg m^2", [this, j] { return ahat_[j]; });
-        ch.add(n + ".aerr." + kParam[j], "kg m^2", [this, j] { return ahat_[j] - a_true_[j]; });
-      }
+    // Every law publishes the inertia parameters it uses, so one scene's plots serve all:
+    // the estimate (adaptive laws), the true H1(t) (oracle), zeros (PD, which uses none).
+    for (int j = 0; j < 6; ++j) {
+      ch.add(n + ".ahat." + kParam[j], "kg m^2", [this, j] { return ahat_[j]; });
+      ch.add(n + ".aerr." + kParam[j], "kg m^2", [this, j] { return ahat_[j] - a_true_[j]; });
     }
     declare_law_channels(ch);
   }
@@ -122,7 +122,7 @@ void AttitudeController::init(ControllerContext& ctx) {
 }
 
 void AttitudeController::reset() {
-  ahat_ = ahat0_;
+  ahat_ = adaptive() ? ahat0_ : attitude::Vec6(attitude::Vec6::Zero());
   ahat_rate_.setZero();
   have_prev_ = false;
   t_prev_ = 0.0;
@@ -265,7 +265,8 @@ class ComputedTorqueAttitude : public AttitudeController {
     bool with_hdot = true;  // a physical plant has d(H w)/dt = tau
     if (hdot_ == HdotMode::Off) with_hdot = false;
     else if (hdot_ == HdotMode::Auto && plant.truth("hdot_term", v) && v.size() == 1) with_hdot = v[0] != 0.0;
-    const Vec3 F1 = tr.Y * att::inertia_to_params(H1) - P_ * tr.s;
+    ahat_ = att::inertia_to_params(H1);  // what the law uses, for the log
+    const Vec3 F1 = tr.Y * ahat_ - P_ * tr.s;
     Vec3 tau = tr.k.J.transpose() * F1;
     if (with_hdot) tau += H1dot * tr.k.w;
     return tau;

@@ -75,7 +75,7 @@ class AttitudeController : public Controller {
   DesiredAttitude xd_;
 
   // state
-  attitude::Vec6 ahat_ = attitude::Vec6::Zero();
+  attitude::Vec6 ahat_ = attitude::Vec6::Zero();  // estimate of a (adaptive), true H1(t) (oracle), 0 (PD)
   attitude::Vec6 ahat_rate_ = attitude::Vec6::Zero();  // from the previous update
   attitude::Vec6 a_true_ = attitude::Vec6::Zero();
   bool have_prev_ = false;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -192,6 +193,7 @@ RunResult Simulation::run() {
   RunResult r;
   long k = 0;
   bool logged_last = false;
+  std::exception_ptr bad_input;
   try {
     for (k = 0;; ++k) {
       time_ = double(k) * dt;
@@ -211,8 +213,12 @@ RunResult Simulation::run() {
       if (int sig = interrupt_signal().load()) request_stop(RunStatus::Interrupted, fmt::format("signal {}", sig));
       if ((k & 255) == 0) progress(k, n, false);
     }
-  } catch (const InputError&) {
-    throw;
+  } catch (const InputError& e) {
+    // Bad input found only once running (an overlay naming a channel that is not logged):
+    // keep what was simulated, then report it as bad input.
+    bad_input = std::current_exception();
+    request_stop(RunStatus::Failed, e.what());
+    logged_last = false;
   } catch (const std::exception& e) {
     request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
     logged_last = false;
@@ -229,6 +235,7 @@ RunResult Simulation::run() {
   r.summary = make_summary(r);
   if (log_) log_->flush();
   if (!opt_.out_dir.empty()) write_json_file(opt_.out_dir + "/summary.json", r.summary);
+  if (bad_input) std::rethrow_exception(bad_input);
   return r;
 }
 

@@ -84,8 +84,11 @@ TEST(ArmSingleLinkBullet, TrajectoryAgreesWithEquation21) {
   std::printf("[ measured ] open loop 2 s: |q_bullet - q_eq21| max %.3g rad, |qd| diff max %.3g rad/s "
               "(|q| up to %.3g rad)\n", worst_q, worst_qd, q_max);
   EXPECT_GT(q_max, 0.1);  // the disturbance really moves the link
-  EXPECT_LT(worst_q, 1e-6);
-  EXPECT_LT(worst_qd, 1e-5);
+  // The slider's path error (< 1e-11 m, first test) changes I by < 3e-11 kg m^2, i.e. a
+  // relative 1e-11 of the inertia; over 2 s of |qdd| ~ 40 rad/s^2 that moves q by far
+  // less than 1e-8 rad (measured: 4e-11).
+  EXPECT_LT(worst_q, 1e-8);
+  EXPECT_LT(worst_qd, 1e-7);
 }
 
 }  // namespace
