@@ -41,6 +41,11 @@
               offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
               phase="0 1.5707963267948966" transient="1"/>
 
+  <!-- The arm moves in the x-z plane: look at it from -y. (The particles themselves are
+       Bullet rigid bodies outside the multibody and are not drawn yet.) -->
+  <camera name="side" mode="fixed" eye="0.45 -1.5 1.15" target="0.45 0 1.05" width="640" height="480" period="0.1">
+    <overlay name="time" value="true"/>
+  </camera>
   <log decimation="10" channels="arm_bt.* ctl.*"/>
   <plot name="payload" title="Particles inside the box" channels="arm_bt.water.mass" ylabel="kg"/>
   <plot name="tracking" title="Tracking error" channels="ctl.e*" ylabel="rad"/>
