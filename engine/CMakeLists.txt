@@ -24,7 +24,7 @@ tvsim_module(tvsim_analytic DIRS analytic PUBLIC tvsim_core)
 # physics: SceneSpec -> Bullet multibody world, integrators, effectors, actuators, sensors
 tvsim_module(tvsim_physics DIRS physics physics/effectors PUBLIC tvsim_core tvsim_analytic PRIVATE tvsim::bullet)
 # io: logs, summary, manifest, plots
-tvsim_module(tvsim_io DIRS io PUBLIC tvsim_core nlohmann_json::nlohmann_json)
+tvsim_module(tvsim_io DIRS io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads)
 # sim: the run loop, the step-callback bus, plugin loading
 tvsim_module(tvsim_sim DIRS sim PUBLIC tvsim_core tvsim_io tvsim_physics tvsim_analytic tvsim_render ${CMAKE_DL_LIBS})
 # campaign: sweep files, worker processes, results tables, Slurm job arrays

@@ -11,18 +11,24 @@
     exactly affine in exp(-eta t). The pump "px" fits H(t) = H_inf (1 - m exp(-eta t)) by
     least squares to the logged composite inertia (trace and each diagonal entry) and
     publishes px.fit.*.m, .eta, .Hinf, .rel_rms in summary.json.
-    The controller (pd_attitude by default, or sac) tracks seed 000's Gibbs trajectory with an
-    ideal torque actuator, so the fuel's motion is the only time variation.
+    The controller (pd_attitude by default, or sac) tracks seed 000's Gibbs trajectory from
+    seed 000's initial attitude (Gibbs vector 0.3 -0.2 0.1) through three thruster couples
+    with a per-axis torque limit (no minimum impulse, no fuel drawn, so the fuel's motion is
+    the only time variation). The problem is scenes/paper_sac.xml scaled to this craft:
+    its inertia is 1.889 times the paper's (trace 98.2 against 52 kg m^2), and P, Gamma, the
+    initial estimate (half of H_inf) and the torque limit are scaled by the same factor, so
+    that on the paper's idealised plant the closed loop would be the same; what differs is
+    the plant itself (Hdot w is present, as it must be, and the fuel moves for real).
       tvsim run scenes/spacecraft_transfer.xml --set controller=sac
   </description>
 
   <param name="controller" value="pd_attitude" doc="pd_attitude | sac | adaptive_slotine_li | computed_torque_attitude"/>
   <param name="eta" value="0.2" unit="1/s" doc="pump rate constant (seed 000: eta = 0.2)"/>
 
-  <physics dt="0.01" duration="40" gravity="0 0 0" integrator="rk4" seed="3"/>
+  <physics dt="0.01" duration="60" gravity="0 0 0" integrator="rk4" seed="3"/>
 
   <multibody name="sc" base="floating">
-    <base pos="0 0 0" angular_velocity="0 0 0">
+    <base pos="0 0 0" quat="0.936585811581694 0.280975743474508 -0.187317162316339 0.093658581158169" angular_velocity="0 0 0">
       <!-- Dry hub: 150 kg, inertia about its COM with small products of inertia. -->
       <inertial mass="150" com="0 0 0" inertia="30 0.4 -0.3 35 0.5 25"/>
       <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj"/>
@@ -48,13 +54,17 @@
     <pump name="pump_my" from="c" to="my" law="first_order" eta="${eta}" target="2"/>
     <pump name="pump_pz" from="c" to="pz" law="first_order" eta="${eta}" target="2"/>
     <pump name="pump_mz" from="c" to="mz" law="first_order" eta="${eta}" target="2"/>
-    <torque_actuator name="ideal" limit="10"/>
+    <thruster_couples name="rcs" torque_limit="18.9"/>
     <sensor name="gyro" type="rate" noise="1e-4" bias="0 0 0" period="0.1"/>
   </multibody>
 
-  <!-- Gains as in scenes/paper_sac.xml (H ~ 30 kg m^2 here rather than ~20: same order). -->
+  <!-- Gains of scenes/paper_sac.xml scaled by the inertia ratio 1.889: Lambda = 1 (a rate,
+       not scaled), P = 30 x 1.889 = 56.7 N m s, Gamma = 200 x 1.889 = 378, ahat0 = H_inf / 2
+       (H_inf from the pump's fit: 32.74 38.18 27.31 on the diagonal, the hub's products),
+       torque limit 10 x 1.889 = 18.9 N m. The control period is 10 ms (1 ms in the paper's
+       scene). Metrics after the 10 s transient. -->
   <controller name="ctl" type="${controller}" body="sc" period="0.01"
-              Lambda="1" P="30" Gamma="200" ahat0="15 0.2 -0.15 17.5 0.25 12.5"
+              Lambda="1" P="56.7" Gamma="378" ahat0="16.37 0.2 -0.15 19.09 0.25 13.655"
               law="sat" phi="0.01" representation="gibbs" transient="10"
               xd_offset="0 0 0" xd_amp="0.2 0.2 0.1" xd_omega="0.5 0.3 0.4" xd_phase="0 1 1.5707963267948966"/>
 

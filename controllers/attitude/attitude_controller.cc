@@ -92,6 +92,17 @@ void AttitudeController::init(ControllerContext& ctx) {
   else if (hd == "false") hdot_ = HdotMode::Off;
   else p.fail("hdot", fmt::format("expected auto, true or false, got '{}'", hd));
   xd_ = DesiredAttitude::from_params(p);
+  attitude_key_ = rate_key_ = "";
+  for (const char* which : {"attitude_sensor", "rate_sensor"}) {
+    const std::string s = p.string(which, "");
+    if (s.empty() || s == "truth") continue;
+    const bool is_att = std::string(which) == "attitude_sensor";
+    const std::string key = "sensor." + s + (is_att ? ".q" : ".w");
+    VecX v;
+    if (ctx.plant && !(ctx.plant->truth(key, v) && v.size() == (is_att ? 4 : 3)))
+      p.fail(which, fmt::format("the plant has no {} sensor named '{}'", is_att ? "attitude" : "rate", s));
+    (is_att ? attitude_key_ : rate_key_) = key;
+  }
   p.reject_unread();
 
   if (ctx.plant) a_true_ = att::inertia_to_params(reference_inertia(*ctx.plant));
@@ -136,8 +147,13 @@ void AttitudeController::reset() {
 }
 
 void AttitudeController::update(double t, Plant& plant) {
-  const Quat q = plant.base_pose().q.normalized();
-  const Vec3 w = plant.base_angular_velocity();
+  const Quat q_true = plant.base_pose().q.normalized();
+  Quat q = q_true;
+  Vec3 w = plant.base_angular_velocity();
+  VecX meas;
+  if (!attitude_key_.empty() && plant.truth(attitude_key_, meas) && meas.size() == 4)
+    q = Quat(meas[0], meas[1], meas[2], meas[3]).normalized();
+  if (!rate_key_.empty() && plant.truth(rate_key_, meas) && meas.size() == 3) w = meas;
 
   Tracking& tr = tr_;
   tr.t = t;
@@ -165,10 +181,10 @@ void AttitudeController::update(double t, Plant& plant) {
   // Errors for logs and metrics: rotation vector of body relative to desired [rad], and
   // the angular velocity error in body axes [rad/s].
   const Quat qd = att::quat_from_params(rep_, tr.xd);
-  const Quat dq = qd.conjugate() * q;
+  const Quat dq = qd.conjugate() * q_true;
   err_ = att::rotvec_from_quat(dq);
   const Vec3 wd = att::kinematics_inverse(rep_, tr.xd) * tr.xd_dot;
-  rate_err_ = w - dq.conjugate() * wd;
+  rate_err_ = plant.base_angular_velocity() - dq.conjugate() * wd;
 
   // Lyapunov function, seed 000 eq. (10): V = 1/2 s^T H* s + 1/2 at^T Gamma^-1 at.
   V_ = 0.5 * tr.s.dot(att::h_star(tr.k, H_ref) * tr.s);

@@ -15,11 +15,15 @@
 //   ahat0 [kg m^2] (6: H11 H12 H13 H22 H23 H33, default 0), law = sign|sat, phi [W]
 //   (boundary width of sat(sigma/phi)), representation = gibbs|mrp, transient [s]
 //   (metrics are taken after it, default 10), hdot = auto|true|false (oracle only),
-//   xd_offset, xd_amp, xd_omega, xd_phase (desired_attitude.h).
+//   xd_offset, xd_amp, xd_omega, xd_phase (desired_attitude.h),
+//   attitude_sensor, rate_sensor (names of <sensor> elements; default or "truth": the truth).
 //
 // Attitude from plant.base_pose().q (world_R_body), rates from plant.base_angular_velocity()
-// (body axes). The "truth" a (final inertia) for V and the parameter error is
-// plant.truth("H") when the plant knows it, else plant.composite().inertia (current).
+// (body axes), or, with attitude_sensor / rate_sensor, the measured ones:
+// plant.truth("sensor.<name>.q") (w x y z) and plant.truth("sensor.<name>.w") [rad/s].
+// Errors in logs and metrics are always against the true attitude. The "truth" a (final
+// inertia) for V and the parameter error is plant.truth("H") when the plant knows it, else
+// plant.composite().inertia (current).
 #pragma once
 
 #include <memory>
@@ -73,6 +77,7 @@ class AttitudeController : public Controller {
   double transient_ = 10.0;
   HdotMode hdot_ = HdotMode::Auto;
   DesiredAttitude xd_;
+  std::string attitude_key_, rate_key_;  // "" = truth, else "sensor.<name>.q" / ".w"
 
   // state
   attitude::Vec6 ahat_ = attitude::Vec6::Zero();  // estimate of a (adaptive), true H1(t) (oracle), 0 (PD)

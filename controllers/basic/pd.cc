@@ -29,7 +29,9 @@ class PdController : public Controller {
     traj_ = SineTrajectory::from_params(pm, n);
     stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
     pm.reject_unread();
-    e_ = VecX::Zero(n), tau_ = VecX::Zero(n);
+    e_ = VecX::Zero(n), tau_ = VecX::Zero(n), q_ = VecX::Zero(n), qd_ = VecX::Zero(n);
+    qdes_ = VecX::Zero(n), qddes_ = VecX::Zero(n), qdddes_ = VecX::Zero(n);
+    tau_full_ = VecX::Zero(sel_.plant_dof);  // unselected joints stay at zero
     for (int j = 0; j < n; ++j) {
       const int k = sel_.index[size_t(j)] + 1;
       ctx.channels->add(fmt::format("{}.e{}", name_, k), "rad", [this, j] { return e_[j]; });
@@ -37,13 +39,18 @@ class PdController : public Controller {
     }
   }
 
+  // Works in preallocated vectors (sized in init): no allocation here but the Plant's q(), qd().
   void update(double t, Plant& plant) override {
-    VecX qdes, qddes, qdddes;
-    traj_.eval(t, qdes, qddes, qdddes);
-    const VecX q = sel_.gather(plant.q()), qd = sel_.gather(plant.qd());
-    e_ = q - qdes;
-    tau_ = -kp_.cwiseProduct(e_) - kd_.cwiseProduct(qd - qddes) + inertia_.cwiseProduct(qdddes) + ff_;
-    plant.set_joint_torques(sel_.scatter(tau_));
+    traj_.eval(t, qdes_, qddes_, qdddes_);
+    const VecX q = plant.q(), qd = plant.qd();
+    for (int j = 0; j < sel_.size(); ++j) {
+      const int i = sel_.index[size_t(j)];
+      q_[j] = q[i], qd_[j] = qd[i];
+    }
+    e_ = q_ - qdes_;
+    tau_ = -kp_.cwiseProduct(e_) - kd_.cwiseProduct(qd_ - qddes_) + inertia_.cwiseProduct(qdddes_) + ff_;
+    for (int j = 0; j < sel_.size(); ++j) tau_full_[sel_.index[size_t(j)]] = tau_[j];
+    plant.set_joint_torques(tau_full_);
     stats_.add(t, e_, tau_);
   }
 
@@ -53,6 +60,7 @@ class PdController : public Controller {
   std::string name_;
   JointSelection sel_;
   VecX kp_, kd_, inertia_, ff_, e_, tau_;
+  VecX q_, qd_, qdes_, qddes_, qdddes_, tau_full_;  // scratch of update()
   SineTrajectory traj_;
   TrackingStats stats_;
 };

@@ -391,7 +391,7 @@ void BulletPlant::update_kinematics(Kin& k) const {
 }
 
 const BulletPlant::Kin& BulletPlant::kin() const {
-  if (!kin_valid_) { update_kinematics(*kin_); kin_valid_ = true; }
+  if (!kin_valid_) { update_kinematics(*kin_); kin_valid_ = true; ++kin_gen_; }
   return *kin_;
 }
 
@@ -423,13 +423,22 @@ void BulletPlant::apply_loads(double t, Kin* k) {
     mb.addBaseTorque(to_bt(Vec3(Rs * base_torque_applied_)));
     mb.addBaseForce(to_bt(base_force_cmd_));
   }
-  if (!loads_.empty() || !effectors_.empty()) {
+  // Joint torques need no kinematics: the stage's kinematics are computed only for
+  // loads in Cartesian space and for effectors.
+  bool cartesian = !effectors_.empty();
+  for (const Load& ld : loads_) {
+    if (ld.kind != LoadSpec::Kind::JointTorque) { cartesian = true; continue; }
+    double f = 0.0;
+    eval_into(ld.f, t, &f, 1);
+    mb.addJointTorque(ld.link, f);
+  }
+  if (cartesian) {
     if (k == nullptr) { update_kinematics(*stage_kin_); k = stage_kin_.get(); }
     Stage s(*this, *k, t);
     for (const Load& ld : loads_) {
+      if (ld.kind == LoadSpec::Kind::JointTorque) continue;
       double f[3] = {0, 0, 0};
-      eval_into(ld.f, t, f, ld.kind == LoadSpec::Kind::JointTorque ? 1 : 3);
-      if (ld.kind == LoadSpec::Kind::JointTorque) { mb.addJointTorque(ld.link, f[0]); continue; }
+      eval_into(ld.f, t, f, 3);
       Vec3 F(f[0], f[1], f[2]);
       if (ld.frame == LoadSpec::Frame::Body) F = s.link_pose(ld.link).q * F;
       if (ld.kind == LoadSpec::Kind::Torque) s.add_torque(ld.link, F);
@@ -619,7 +628,11 @@ std::vector<std::string> BulletPlant::joint_names() const {
   return out;
 }
 
-Pose BulletPlant::base_pose() const { return link_pose(-1); }
+Pose BulletPlant::base_pose() const {
+  kin();
+  if (derived_.base_pose_gen != kin_gen_) { derived_.base_pose = link_pose(-1); derived_.base_pose_gen = kin_gen_; }
+  return derived_.base_pose;
+}
 
 Vec3 BulletPlant::base_linear_velocity() const {
   const Kin& k = kin();
@@ -674,7 +687,11 @@ MassProperties BulletPlant::composite_of(const Kin& k) const {
   return out;
 }
 
-MassProperties BulletPlant::composite() const { return composite_of(kin()); }
+MassProperties BulletPlant::composite() const {
+  const Kin& k = kin();
+  if (derived_.composite_gen != kin_gen_) { derived_.composite = composite_of(k); derived_.composite_gen = kin_gen_; }
+  return derived_.composite;
+}
 
 Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
   const size_t n = links_.size() + 1;
@@ -706,27 +723,36 @@ Mat3 BulletPlant::composite_inertia_rate() const {
 
 Vec3 BulletPlant::angular_momentum() const {
   const Kin& k = kin();
-  const Vec3 c = composite_of(k).com;
+  if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
+  const Vec3 c = composite().com;
   Vec3 H = Vec3::Zero();
   for (size_t b = 0; b < links_.size() + 1; ++b) {
     const LinkData& L = b == 0 ? *base_ : links_[b - 1];
     H += L.mp.mass * (k.p[b] - c).cross(k.v[b]) +
          k.R[b] * (L.Id.asDiagonal() * (k.R[b].transpose() * k.w[b]));
   }
+  derived_.angular_momentum = H;
+  derived_.momentum_gen = kin_gen_;
   return H;
 }
 
 bool BulletPlant::truth(std::string_view key, VecX& value) const {
   const Kin& k = kin();
-  double T = 0.0, U = 0.0;
-  Vec3 P = Vec3::Zero();
-  for (size_t b = 0; b < links_.size() + 1; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    const Vec3 wb = k.R[b].transpose() * k.w[b];
-    T += 0.5 * L.mp.mass * k.v[b].squaredNorm() + 0.5 * wb.dot(L.Id.asDiagonal() * wb);
-    U -= L.mp.mass * gravity_.dot(k.p[b]);
-    P += L.mp.mass * k.v[b];
+  if (derived_.energy_gen != kin_gen_) {
+    double T = 0.0, U = 0.0;
+    Vec3 P = Vec3::Zero();
+    for (size_t b = 0; b < links_.size() + 1; ++b) {
+      const LinkData& L = b == 0 ? *base_ : links_[b - 1];
+      const Vec3 wb = k.R[b].transpose() * k.w[b];
+      T += 0.5 * L.mp.mass * k.v[b].squaredNorm() + 0.5 * wb.dot(L.Id.asDiagonal() * wb);
+      U -= L.mp.mass * gravity_.dot(k.p[b]);
+      P += L.mp.mass * k.v[b];
+    }
+    derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
+    derived_.energy_gen = kin_gen_;
   }
+  const double T = derived_.kinetic, U = derived_.potential;
+  const Vec3& P = derived_.linear_momentum;
   if (key == "energy") { value = VecX::Constant(1, T + U); return true; }
   if (key == "kinetic") { value = VecX::Constant(1, T); return true; }
   if (key == "potential") { value = VecX::Constant(1, U); return true; }
@@ -832,7 +858,8 @@ void BulletPlant::declare_channels(Channels& ch) {
 }
 
 std::string BulletPlant::check_finite() const {
-  std::vector<double> y(static_cast<size_t>(state_size()));
+  std::vector<double>& y = check_y_;
+  y.resize(static_cast<size_t>(state_size()));
   get_state(y.data());
   auto bad = [&](const std::string& where, const std::string& what) {
     return "body '" + name_ + "' " + where + ": " + what + " is not finite";

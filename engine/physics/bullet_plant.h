@@ -172,6 +172,20 @@ class BulletPlant final : public Plant, public EffectorHost {
   std::unique_ptr<Kin> stage_kin_;       // scratch for stages
   mutable std::unique_ptr<Kin> kin_;     // cache of the current state
   mutable bool kin_valid_ = false;
+  // Quantities of the current state computed once per state (log channels read them per
+  // component): valid while their generation equals kin_gen_, which counts the updates
+  // of kin_ (every change of the state or of the mass properties invalidates kin_).
+  mutable long kin_gen_ = 0;
+  struct Derived {
+    long composite_gen = -1, momentum_gen = -1, energy_gen = -1, base_pose_gen = -1;
+    Pose base_pose;
+    MassProperties composite;
+    Vec3 angular_momentum = Vec3::Zero();
+    double kinetic = 0.0, potential = 0.0;
+    Vec3 linear_momentum = Vec3::Zero();
+  };
+  mutable Derived derived_;
+  mutable std::vector<double> check_y_;  // scratch of check_finite
   Mat3 inertia_rate_effectors_ = Mat3::Zero();
   // Scratch buffers of Bullet's forward dynamics (kept to avoid allocation per stage).
   struct Scratch;

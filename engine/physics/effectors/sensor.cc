@@ -7,7 +7,8 @@
 //   attitude:  q_meas = q (x) exp((bias + n) / 2),      a small rotation in body axes [rad]
 // Samples are taken every `period` [s] (default: every step) and held in between. The
 // noise comes from tvsim::Rng seeded with stream_seed(scene seed, "sensor.<body>.<name>"),
-// so adding a sensor does not change what another one sees.
+// so adding a sensor does not change what another one sees. Before its first sample (at
+// the end of the first step) a sensor reads the truth.
 #include <cmath>
 
 #include "engine/core/error.h"
@@ -48,6 +49,7 @@ class Sensor final : public Effector {
     while (next_ <= t) next_ += period_;
     Vec3 n(rng_.normal(), rng_.normal(), rng_.normal());
     n = bias_ + noise_ * n;
+    sampled_ = true;
     if (attitude_) {
       const Quat q = plant_.base_pose().q;
       const double a = n.norm();
@@ -60,8 +62,12 @@ class Sensor final : public Effector {
   }
 
   bool truth(std::string_view key, VecX& v) const override {
-    if (attitude_ && key == key_q_) { v = Vec4(q_.w(), q_.x(), q_.y(), q_.z()); return true; }
-    if (!attitude_ && key == key_w_) { v = w_; return true; }
+    if (attitude_ && key == key_q_) {
+      const Quat q = sampled_ ? q_ : plant_.base_pose().q;
+      v = Vec4(q.w(), q.x(), q.y(), q.z());
+      return true;
+    }
+    if (!attitude_ && key == key_w_) { v = sampled_ ? w_ : plant_.base_angular_velocity(); return true; }
     return false;
   }
 
@@ -80,7 +86,7 @@ class Sensor final : public Effector {
   BulletPlant& plant_;
   Rng rng_;
   std::string name_, key_q_, key_w_;
-  bool attitude_ = false;
+  bool attitude_ = false, sampled_ = false;
   double noise_ = 0, period_ = 0, next_ = 0;
   Vec3 bias_ = Vec3::Zero(), w_ = Vec3::Zero();
   Quat q_ = Quat::Identity();

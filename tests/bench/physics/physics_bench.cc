@@ -6,16 +6,30 @@
 //   - tvsim's accurate integrators (RK4, Dopri5) per step cost and error against a
 //     reference (closed-form ODE, RK4 at 1e-5 s);
 //   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed).
-// Each figure is the best of several repetitions. Usage: tvsim_physics_bench [--quick]
+// Each figure is the best of several repetitions.
+//
+// Usage: tvsim_physics_bench [--quick]
+//        tvsim_physics_bench --only raw-arm|tvsim-arm|raw-body|tvsim-body
+//            one Bullet-stepped run only, for profilers: under
+//            valgrind --tool=callgrind --collect-atstart=no only the stepping loop (raw) or
+//            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step;
+//        tvsim_physics_bench --render [duration_s]
+//            the cost of rendering as a fraction of a run: scenes/spacecraft_slosh.xml
+//            (default 20 s of its 150 s) with its camera every 0.05 s of simulated time,
+//            against the same run without frames (wall and process CPU time).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
+
+#include <time.h>
+#include <valgrind/callgrind.h>
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -27,6 +41,7 @@
 #endif
 
 #include "controllers/builtin.h"
+#include "engine/scene/load.h"
 #include "engine/scene/spec.h"
 #include "engine/sim/simulation.h"
 
@@ -211,7 +226,7 @@ struct TvsimRun {
   Vec3 L0, L1;
 };
 
-TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps) {
+TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool instrument = false) {
   ControllerRegistry reg;
   register_builtin_controllers(reg);
   TvsimRun out;
@@ -224,7 +239,9 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps) {
     Simulation sim(spec, o, &reg);
     Plant* p = sim.world().plants().front();
     out.L0 = p->angular_momentum();
+    if (instrument) CALLGRIND_START_INSTRUMENTATION;
     RunResult r = sim.run();
+    if (instrument) CALLGRIND_STOP_INSTRUMENTATION;
     out.steps = r.steps;
     out.q = p->q();
     out.L1 = p->angular_momentum();
@@ -247,9 +264,105 @@ void row(const char* what, double us_per_step, const std::string& extra) {
   std::printf("  %-46s %9.3f us/step %12.0f steps/s   %s\n", what, us_per_step, 1e6 / us_per_step, extra.c_str());
 }
 
+// ------------------------------------------------------------------ profiling mode
+void arm_raw_steps(RawBullet& r, long steps) {
+  for (long k = 0; k < steps; ++k) {
+    double qd1 = r.mb->getJointVel(0), qd2 = r.mb->getJointVel(1);
+    r.mb->addJointTorque(0, -0.0 * qd1);  // the same zero-gain PD as the tvsim run
+    r.mb->addJointTorque(1, kU2 - kVisc2 * qd2);
+    r.world.stepSimulation(1e-3, 0);
+  }
+}
+
+int only(const std::string& what) {
+  const double dt = 1e-3;
+  long steps = 0;
+  auto t0 = Clock::now();
+  if (what == "raw-arm" || what == "raw-body") {
+    const bool arm = what == "raw-arm";
+    auto r = arm ? raw_arm() : raw_body();
+    steps = std::lround((arm ? kArmTime : kBodyTime) / dt);
+    t0 = Clock::now();
+    CALLGRIND_START_INSTRUMENTATION;
+    if (arm) arm_raw_steps(*r, steps);
+    else for (long k = 0; k < steps; ++k) r->world.stepSimulation(dt, 0);
+    CALLGRIND_STOP_INSTRUMENTATION;
+  } else if (what == "tvsim-arm") {
+    SceneSpec s = arm_scene(Integrator::Bullet, dt, kArmTime);
+    add_controller(s);
+    steps = run_tvsim(s, true, 1, true).steps;
+  } else if (what == "tvsim-body") {
+    SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
+    s.log.decimation = 10;
+    steps = run_tvsim(s, true, 1, true).steps;
+  } else {
+    std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, raw-body or tvsim-body, got '%s'\n", what.c_str());
+    return 2;
+  }
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("%s: %ld steps in %.3f s (%.0f steps/s; setup included for tvsim)\n", what.c_str(), steps, s,
+              double(steps) / s);
+  return 0;
+}
+
+// ------------------------------------------------------------------ render cost
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// The source tree from this file's path (tests/bench/physics/physics_bench.cc).
+const std::filesystem::path kRoot = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().parent_path();
+
+int render_cost(double duration) {
+  SceneSpec spec = load_scene((kRoot / "scenes/spacecraft_slosh.xml").string());
+  spec.physics.duration = duration;
+  for (auto& c : spec.cameras) c.period = 0.05;
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  std::printf("render cost: scenes/spacecraft_slosh.xml, %g s simulated (dt = %g s), camera '%s' %dx%d every 0.05 s\n",
+              duration, spec.physics.dt, spec.cameras.empty() ? "?" : spec.cameras[0].name.c_str(),
+              spec.cameras.empty() ? 0 : spec.cameras[0].width, spec.cameras.empty() ? 0 : spec.cameras[0].height);
+  struct Timing { double wall, cpu; long frames; };
+  auto run = [&](bool frames) {
+    const std::string dir = (std::filesystem::temp_directory_path() / "tvsim_render_cost").string();
+    std::filesystem::remove_all(dir);
+    RunOptions o;
+    o.quiet = true;
+    o.frames = frames;
+    o.out_dir = dir;
+    const double c0 = process_cpu_s();
+    const auto t0 = Clock::now();
+    long n = 0;
+    {
+      Simulation sim(spec, o, &reg);
+      RunResult r = sim.run();
+      if (r.status != RunStatus::Done) std::fprintf(stderr, "run: %s\n", r.reason.c_str());
+    }  // frames all written once the simulation is gone
+    Timing t{std::chrono::duration<double>(Clock::now() - t0).count(), process_cpu_s() - c0, 0};
+    if (std::filesystem::exists(dir + "/frames"))
+      for (const auto& e : std::filesystem::recursive_directory_iterator(dir + "/frames"))
+        n += e.path().extension() == ".png";
+    t.frames = n;
+    return t;
+  };
+  run(false);  // warm-up (page cache, lazy libraries)
+  const Timing off = run(false), on = run(true);
+  std::printf("  %-28s wall %8.3f s   CPU %8.3f s\n", "--no-frames", off.wall, off.cpu);
+  std::printf("  %-28s wall %8.3f s   CPU %8.3f s   %ld PNG frames\n", "frames every 0.05 s", on.wall, on.cpu, on.frames);
+  if (on.frames > 0)
+    std::printf("  rendering: %.1f %% of the run's wall time, %.1f %% of its CPU time; %.2f ms wall, %.2f ms CPU per frame\n",
+                100 * (on.wall - off.wall) / on.wall, 100 * (on.cpu - off.cpu) / on.cpu,
+                1e3 * (on.wall - off.wall) / double(on.frames), 1e3 * (on.cpu - off.cpu) / double(on.frames));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 && std::strcmp(argv[1], "--only") == 0) return only(argv[2]);
+  if (argc > 1 && std::strcmp(argv[1], "--render") == 0) return render_cost(argc > 2 ? std::atof(argv[2]) : 20.0);
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const int reps = quick ? 1 : 5;
   const double dt = 1e-3;
