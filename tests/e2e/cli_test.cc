@@ -4,8 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
-#include <regex>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -19,6 +19,21 @@ using namespace tvsim::testing;
 using ::testing::HasSubstr;
 
 namespace {
+
+// "<something>.xml:<digits>: error: <element>: <text>" on the first line.
+bool starts_with_file_line_element(const std::string& err) {
+  std::string line = err.substr(0, err.find('\n'));
+  size_t xml = line.find(".xml:");
+  if (xml == std::string::npos) return false;
+  size_t i = xml + 5, digits = 0;
+  while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i, ++digits;
+  if (digits == 0 || line.compare(i, 10, ": error: <") != 0) return false;
+  size_t close = line.find(">: ", i + 10);
+  if (close == std::string::npos || close == i + 10) return false;
+  for (size_t k = i + 10; k < close; ++k)
+    if (!(std::islower(static_cast<unsigned char>(line[k])) || line[k] == '_')) return false;
+  return close + 3 < line.size();
+}
 
 std::string plugin_args(const char* lib) {
   fs::path p(lib);
@@ -57,8 +72,7 @@ TEST(Cli, EveryMalformedFixtureFailsCheckWithFileLineAndExitTwo) {
     ++n;
     auto r = run_tvsim("check " + e.path().string(), "malformed");
     EXPECT_EQ(r.exit_code, 2) << e.path() << "\n" << r.err;
-    std::regex re(R"(^[^\n:]+\.xml:[0-9]+: error: <[a-z_]+>: .+)");
-    EXPECT_TRUE(std::regex_search(r.err, re)) << e.path() << " printed: " << r.err;
+    EXPECT_TRUE(starts_with_file_line_element(r.err)) << e.path() << " printed: " << r.err;
   }
   EXPECT_GT(n, 10);
 }

@@ -64,7 +64,14 @@ TEST(Soak, MillionsOfStepsWithFlatMemoryAndCompleteOutput) {
   // remaining 2.25 million steps, so it could not pass.
   const size_t warm = rss.size() / 10;
   auto [lo, hi] = std::minmax_element(rss.begin() + long(warm), rss.end());
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed blocks in a quarantine (256 MB by default) so that it can
+  // catch use after free: resident memory then grows by design and says nothing about
+  // tvsim. The flatness claim is checked in the normal build; here only the output is.
+  std::printf("soak: resident memory not checked under AddressSanitizer (quarantine)\n");
+#else
   EXPECT_LT(*hi - *lo, 1L << 20) << "resident memory grew from " << *lo << " to " << *hi << " bytes";
+#endif
   std::printf("soak: %ld steps in %.2f s (%.0f steps/s), resident %ld -> %ld kB\n", r.steps, r.wall_time,
               r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, rss[warm] / 1024, rss.back() / 1024);
 
