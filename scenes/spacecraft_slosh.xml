@@ -33,7 +33,8 @@
   <multibody name="sc" base="floating">
     <base pos="0 0 0" angular_velocity="0 0 0">
       <inertial mass="150" com="0 0 0" inertia="30 0.4 -0.3 35 0.5 25"/>
-      <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj"/>
+      <!-- translucent bus, so that the tanks inside it show in the frames -->
+      <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj" rgba="0.85 0.72 0.35 0.4"/>
       <visual type="sphere" radius="0.2" pos="0 0.45 0" rgba="0.8 0.6 0.2 1"/>
       <visual type="cylinder" radius="0.15" length="0.45" pos="0 -0.45 0" rpy="0 1.5707963 0" rgba="0.8 0.6 0.2 1"/>
     </base>

@@ -416,18 +416,32 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glBindTexture(GL_TEXTURE_2D, shadows ? I.shadow_tex : 0);
   const GLint u_model = I.loc(mp, "uModel"), u_nm = I.loc(mp, "uNormalMat"), u_color = I.loc(mp, "uColor"),
               u_vc = I.loc(mp, "uVertexColors"), u_check = I.loc(mp, "uChecker"), u_lit = I.loc(mp, "uLit");
-  for (const auto& it : items) {
-    const Eigen::Matrix3f nm = it.model.block<3, 3>(0, 0).inverse().transpose();
-    glUniformMatrix4fv(u_model, 1, GL_FALSE, it.model.data());
-    glUniformMatrix3fv(u_nm, 1, GL_FALSE, nm.data());
-    glUniform4fv(u_color, 1, it.color.data());
-    glUniform1i(u_vc, it.vertex_colors ? 1 : 0);
-    glUniform1i(u_check, it.checker ? 1 : 0);
-    glUniform1i(u_lit, it.lit ? 1 : 0);
-    const auto& g = I.meshes[std::size_t(it.mesh)];
-    glBindVertexArray(g.vao);
-    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+  // Opaque items first; then translucent ones (a colour with alpha < 1, e.g. a bus that
+  // shows the tanks inside) blended over them without writing depth, so what is behind
+  // or inside a translucent shell stays visible.
+  auto translucent = [](const auto& it) { return !it.vertex_colors && it.color.w() < 0.999f; };
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+    }
+    for (const auto& it : items) {
+      if (translucent(it) != (pass == 1)) continue;
+      const Eigen::Matrix3f nm = it.model.block<3, 3>(0, 0).inverse().transpose();
+      glUniformMatrix4fv(u_model, 1, GL_FALSE, it.model.data());
+      glUniformMatrix3fv(u_nm, 1, GL_FALSE, nm.data());
+      glUniform4fv(u_color, 1, it.color.data());
+      glUniform1i(u_vc, it.vertex_colors ? 1 : 0);
+      glUniform1i(u_check, it.checker ? 1 : 0);
+      glUniform1i(u_lit, it.lit ? 1 : 0);
+      const auto& g = I.meshes[std::size_t(it.mesh)];
+      glBindVertexArray(g.vao);
+      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    }
   }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
   I.draw_lines(lines, VP, false);
   if (T.ms_fbo != T.fbo) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, T.ms_fbo);
