@@ -492,7 +492,7 @@ struct FrameRecorder::Impl {
     const double fps = 1.0 / cam.spec.period;
     const std::string cmd = fmt::format(
         "ffmpeg -hide_banner -loglevel error -nostdin -y -framerate {} -i {} -c:v libx264 -preset veryfast -crf 20 "
-        "-pix_fmt yuv420p -vf pad=ceil(iw/2)*2:ceil(ih/2)*2 {} 2>&1",
+        "-pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' {} 2>&1",
         fps, shell_quote(cam.dir + "/%06d.png"), shell_quote(file));
     std::FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return "camera '" + cam.spec.name + "': cannot start ffmpeg";

@@ -155,3 +155,25 @@ TEST(Cli, BadSetSyntaxIsBadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+bool ffmpeg_on_path() { return std::system("command -v ffmpeg >/dev/null 2>&1") == 0; }
+
+TEST(Cli, CameraWithVideoWritesFramesAndAnMp4) {
+  if (!ffmpeg_on_path()) GTEST_SKIP() << "ffmpeg is not installed (Debian package ffmpeg)";
+  auto d = fresh_dir("video");
+  auto r = run_tvsim("run " + fixture("scenes/e2e_video.xml") + " --quiet --out " + d.string(), "video");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 1 s at a 0.05 s period: frames at t = 0, 0.05, ..., 1.0.
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(d / "frames" / "side")) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 21);
+  auto summary = nlohmann::json::parse(read_file(d / "summary.json"));
+  EXPECT_TRUE(summary["frames"]["warnings"].empty()) << summary["frames"]["warnings"].dump();
+  std::string mp4 = read_file(d / "video.mp4");
+  ASSERT_GT(mp4.size(), 100u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp") << "an MP4 file starts with its ftyp box";
+}
+
+}  // namespace
