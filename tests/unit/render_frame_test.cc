@@ -263,3 +263,39 @@ TEST(RenderFrame, UnknownOverlayKeyIsAnErrorAtItsLine) {
 
 }  // namespace
 }  // namespace tvsim
+
+namespace tvsim {
+namespace {
+
+// A red sphere inside a green box: with an opaque box the centre pixel is the box's green;
+// with a translucent box (alpha 0.4) the sphere behind it shows, so the centre pixel
+// carries red, and it is no longer the opaque box's colour.
+TEST(RenderFrame, TranslucentShellShowsWhatIsInside) {
+  auto frame = [](double box_alpha, const std::string& dir) {
+    GeometrySpec box;
+    box.kind = GeometrySpec::Kind::Box;
+    box.size = Vec3(1.2, 1.2, 1.2);
+    box.rgba = Vec4(0.1, 0.8, 0.1, box_alpha);
+    box.rgba_set = true;
+    GeometrySpec ball;
+    ball.kind = GeometrySpec::Kind::Sphere;
+    ball.radius = 0.4;
+    ball.rgba = Vec4(0.9, 0.05, 0.05, 1.0);
+    ball.rgba_set = true;
+    SceneSpec s = one_body_scene(box, plain_camera(96, 72));
+    s.bodies[0].base_visuals.push_back(ball);
+    return render_one(s, pose_at(Vec3::Zero()), dir);
+  };
+  const PngImage opaque = frame(1.0, fresh_dir("shell_opaque"));
+  const PngImage clear = frame(0.4, fresh_dir("shell_clear"));
+  auto centre = [](const PngImage& img) {
+    return img.data.data() + (std::size_t(img.height / 2) * std::size_t(img.width) + std::size_t(img.width / 2)) * 3;
+  };
+  const std::uint8_t* o = centre(opaque);
+  const std::uint8_t* c = centre(clear);
+  EXPECT_GT(int(o[1]), 3 * int(o[0])) << "opaque box: green dominates";
+  EXPECT_GT(int(c[0]), int(o[0]) + 40) << "translucent box: the red sphere shows through";
+}
+
+}  // namespace
+}  // namespace tvsim
