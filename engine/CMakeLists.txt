@@ -1,39 +1,65 @@
-# The engine is one library (tvsim::engine) made of modules with one owner per dependency:
-# only scene/ sees tinyxml2, only physics/ sees Bullet, only render/ sees OSMesa and assimp.
+# The engine: one static library per module, each the only owner of its dependencies.
+#
+# Layers (a module may include and link only the modules below it; docs/architecture.md):
+#   api       the plugin API, self-contained: Eigen and the standard library only (installed)
+#   core      interfaces every engine module shares: World, LinkPose, seeded RNG, shared laws
+#   spec      SceneSpec, plain data
+#   scene     XML -> SceneSpec (tinyxml2)
+#   analytic  the papers' plants as ODEs
+#   physics   SceneSpec -> Bullet multibody world (Bullet)
+#   io        channels, CSV log, JSON files, the frame-sink interface (nlohmann-json)
+#   render    OSMesa frames, assimp meshes, PNG, PLplot figures
+#   sim       the run loop and the step bus (links physics and analytic privately; never render)
+#   campaign  sweeps and worker processes
+#   app       the tvsim command
+#
+# Each module's headers are reachable only through its own include tree,
+# ${TVSIM_INCLUDE_TREES}/<module>/engine/<module> (a symbolic link to the source folder),
+# which the module exports to what links it. An `#include "engine/physics/..."` in a module
+# that does not link tvsim_physics therefore fails to compile. scripts/check_layering.py
+# (a ctest test) checks the same rules over the include graph, including third-party
+# headers that the compiler's default paths would otherwise let through.
 
-set(TVSIM_ROOT ${PROJECT_SOURCE_DIR})
+set(TVSIM_INCLUDE_TREES ${PROJECT_BINARY_DIR}/include-trees CACHE INTERNAL "")
 
-function(tvsim_module name)
-  cmake_parse_arguments(M "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
-  set(srcs)
-  foreach(d IN LISTS M_DIRS)
-    file(GLOB s CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/*.cc)
+# tvsim_module(<module> [EXTRA_DIRS d...] [PUBLIC deps...] [PRIVATE deps...])
+function(tvsim_module module)
+  cmake_parse_arguments(M "" "" "EXTRA_DIRS;PUBLIC;PRIVATE" ${ARGN})
+  set(src ${PROJECT_SOURCE_DIR}/engine/${module})
+  set(tree ${TVSIM_INCLUDE_TREES}/${module})
+  file(MAKE_DIRECTORY ${tree}/engine)
+  file(CREATE_LINK ${src} ${tree}/engine/${module} SYMBOLIC)
+  file(GLOB srcs CONFIGURE_DEPENDS ${src}/*.cc)
+  foreach(d IN LISTS M_EXTRA_DIRS)
+    file(GLOB s CONFIGURE_DEPENDS ${src}/${d}/*.cc)
     list(APPEND srcs ${s})
   endforeach()
-  add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${TVSIM_ROOT} ${TVSIM_ROOT}/engine/api)
-  target_link_libraries(${name} PUBLIC ${M_PUBLIC} PRIVATE tvsim_warnings ${M_PRIVATE})
+  set(target tvsim_${module})
+  if(srcs)
+    add_library(${target} STATIC ${srcs})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${tree}>)
+    target_link_libraries(${target} PUBLIC ${M_PUBLIC} PRIVATE tvsim_warnings ${M_PRIVATE})
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${tree}>)
+    target_link_libraries(${target} INTERFACE ${M_PUBLIC})
+  endif()
 endfunction()
 
-# core: math, errors, parameters, plain scene data (Eigen, fmt only)
-tvsim_module(tvsim_core DIRS core api/tvsim scene/spec PUBLIC Eigen3::Eigen fmt::fmt)
-# scene: XML -> SceneSpec
-tvsim_module(tvsim_scene DIRS scene PUBLIC tvsim_core PRIVATE tinyxml2::tinyxml2)
-# analytic: the papers' plants as ODEs
-tvsim_module(tvsim_analytic DIRS analytic PUBLIC tvsim_core)
-# physics: SceneSpec -> Bullet multibody world, integrators, effectors, actuators, sensors
-tvsim_module(tvsim_physics DIRS physics physics/effectors PUBLIC tvsim_core tvsim_analytic PRIVATE tvsim::bullet)
-# io: logs, summary, manifest, plots
-tvsim_module(tvsim_io DIRS io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads)
-# sim: the run loop, the step-callback bus, plugin loading
-tvsim_module(tvsim_sim DIRS sim PUBLIC tvsim_core tvsim_io tvsim_physics tvsim_analytic tvsim_render ${CMAKE_DL_LIBS})
-# campaign: sweep files, worker processes, results tables, Slurm job arrays
-tvsim_module(tvsim_campaign DIRS campaign PUBLIC tvsim_core tvsim_scene tvsim_sim nlohmann_json::nlohmann_json PRIVATE tinyxml2::tinyxml2)
+# api: compiled from engine/api/tvsim; its include root is engine/api (so <tvsim/...>).
+file(GLOB api_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/tvsim/*.cc)
+add_library(tvsim_api STATIC ${api_srcs})
+target_include_directories(tvsim_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/api>)
+target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 
+tvsim_module(core PUBLIC tvsim_api)
+tvsim_module(spec PUBLIC tvsim_core)
+tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
+tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)
+tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)
 add_subdirectory(render)
-
-add_library(tvsim_engine INTERFACE)
-target_link_libraries(tvsim_engine INTERFACE tvsim_campaign tvsim_scene tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic tvsim_core)
-add_library(tvsim::engine ALIAS tvsim_engine)
+tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics fmt::fmt ${CMAKE_DL_LIBS})
+tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -2,7 +2,7 @@
 # Installs everything tvsim needs on Debian 12 (run as root, or with sudo available).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git python3
   libbullet-dev libbullet-extras-dev libeigen3-dev libtinyxml2-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

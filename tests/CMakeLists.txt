@@ -7,7 +7,8 @@ function(tvsim_test_suite name dir)
     return()
   endif()
   add_executable(${name} ${srcs})
-  target_link_libraries(${name} PRIVATE tvsim_app GTest::gtest_main GTest::gmock tvsim_warnings ${ARGN})
+  target_link_libraries(${name} PRIVATE tvsim_app GTest::gtest_main GTest::gmock tvsim_warnings fmt::fmt ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/...
   target_compile_definitions(${name} PRIVATE
     TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -19,10 +20,11 @@ endfunction()
 
 # An external controller plugin, built as a shared library the way a user would.
 add_library(tvsim_example_plugin MODULE plugin/example_plugin.cc)
-target_include_directories(tvsim_example_plugin PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
+# Only the API folder on the include path: the API headers must be self-contained.
+target_include_directories(tvsim_example_plugin PRIVATE ${PROJECT_SOURCE_DIR}/engine/api)
 target_link_libraries(tvsim_example_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
 add_library(tvsim_wrong_version_plugin MODULE plugin/wrong_version_plugin.cc)
-target_include_directories(tvsim_wrong_version_plugin PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
+target_include_directories(tvsim_wrong_version_plugin PRIVATE ${PROJECT_SOURCE_DIR}/engine/api)
 target_link_libraries(tvsim_wrong_version_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
 
 tvsim_test_suite(tvsim_unit_tests unit)
@@ -32,4 +34,21 @@ tvsim_test_suite(tvsim_soak_tests soak)
 if(TARGET tvsim_e2e_tests)
   add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin)
 endif()
+# The layering rules over the include graph (the build enforces the engine modules; this
+# also covers third-party headers in default include paths).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layering COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layering.py ${PROJECT_SOURCE_DIR})
+# ...and that the build itself refuses an include across a boundary: these objects are
+# built with a module's own include directories and must fail to find the header.
+foreach(probe physics_includes_sim:tvsim_physics controllers_include_physics:tvsim_controllers)
+  string(REPLACE ":" ";" probe ${probe})
+  list(GET probe 0 src)
+  list(GET probe 1 module)
+  add_library(layering_probe_${src} OBJECT EXCLUDE_FROM_ALL layering/${src}.cc)
+  target_include_directories(layering_probe_${src} PRIVATE $<TARGET_PROPERTY:${module},INCLUDE_DIRECTORIES>)
+  add_test(NAME layering_enforced_by_build.${src}
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_probe_${src})
+  set_tests_properties(layering_enforced_by_build.${src} PROPERTIES
+                       PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file")
+endforeach()
 add_subdirectory(fuzz)

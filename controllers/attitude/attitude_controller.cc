@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
-#include "engine/core/attitude.h"
+#include "tvsim/attitude.h"
 
 namespace tvsim {
 

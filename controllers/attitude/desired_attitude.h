@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

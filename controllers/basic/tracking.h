@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "tvsim/controller.h"
 
 namespace tvsim {

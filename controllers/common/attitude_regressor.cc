@@ -1,6 +1,6 @@
 #include "controllers/common/attitude_regressor.h"
 
-#include "engine/core/attitude.h"
+#include "tvsim/attitude.h"
 
 namespace tvsim::attitude {
 

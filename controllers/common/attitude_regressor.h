@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim::attitude {
 

@@ -15,7 +15,7 @@
 // onto P = 1, so the bound above holds at every sample.
 #pragma once
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

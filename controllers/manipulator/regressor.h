@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "tvsim/params.h"
 
 namespace tvsim {

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
 

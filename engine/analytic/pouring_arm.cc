@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 

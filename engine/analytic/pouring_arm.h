@@ -1,6 +1,6 @@
 // The pouring arm: a two-link arm in a vertical plane with gravity, carrying at the tip of
 // link 2 a cylindrical container whose liquid leaves through a spout at the rim by
-// Torricelli's law. The outflow law is shared, as inline functions, with the Bullet
+// Torricelli's law. The outflow law (engine/core/torricelli.h) is shared with the Bullet
 // effector <outflow> (engine/physics/effectors/outflow.cc), so the twins differ only in
 // the multibody dynamics.
 //
@@ -39,34 +39,9 @@
 #include <string>
 
 #include "engine/analytic/model.h"
+#include "engine/core/torricelli.h"
 
 namespace tvsim {
-
-struct TorricelliContainer {
-  double R = 0.05, H = 0.2;   // [m] inner radius, height
-  double spout_area = 1e-4;   // [m^2]
-  double Cd = 0.6;            // discharge coefficient
-  double rho = 1000.0;        // [kg/m^3]
-
-  double area() const { return M_PI * R * R; }
-  // cos_tilt = axis . up (unit vectors).
-  double head(double h, double cos_tilt) const {
-    const double c = std::clamp(cos_tilt, 0.0, 1.0), s = std::sqrt(1.0 - c * c);
-    return (h - H) * c + R * s;
-  }
-  double flow(double h, double cos_tilt, double g) const {  // [m^3/s]
-    const double he = head(h, cos_tilt);
-    return (h > 0.0 && he > 0.0 && g > 0.0) ? Cd * spout_area * std::sqrt(2.0 * g * he) : 0.0;
-  }
-  double dh_dt(double h, double cos_tilt, double g) const { return -flow(h, cos_tilt, g) / area(); }
-  double mass(double h) const { return rho * area() * std::max(h, 0.0); }
-  // Liquid about its COM, container axes (z = axis): (across, across, along).
-  Vec3 inertia_diag(double h) const {
-    const double m = mass(h), hh = std::max(h, 0.0);
-    const double across = m * (3.0 * R * R + hh * hh) / 12.0;
-    return {across, across, 0.5 * m * R * R};
-  }
-};
 
 struct PouringArmParams {
   double m1 = 4.0, l1 = 0.6, lc1 = 0.3, I1 = 0.12;   // [kg], [m], [m], [kg m^2]

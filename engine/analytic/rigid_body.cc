@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "engine/analytic/models.h"
-#include "engine/core/attitude.h"
-#include "engine/scene/spec.h"
+#include "tvsim/attitude.h"
+#include "engine/spec/spec.h"
 #include "tvsim/params.h"
 
 namespace tvsim {

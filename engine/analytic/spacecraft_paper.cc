@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "engine/analytic/models.h"
-#include "engine/core/attitude.h"
-#include "engine/scene/spec.h"
+#include "tvsim/attitude.h"
+#include "engine/spec/spec.h"
 #include "tvsim/params.h"
 
 namespace tvsim {

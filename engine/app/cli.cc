@@ -15,8 +15,9 @@
 #include "engine/analytic/model.h"
 #include "engine/app/compare_cmd.h"
 #include "engine/app/sweep_cmd.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/render/plot.h"
+#include "engine/render/recorder.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
 
@@ -85,6 +86,7 @@ int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, boo
   opt.out_dir = out;
   opt.quiet = quiet;
   opt.frames = !no_frames;
+  opt.frame_sink = FrameRecorder::factory();
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
   ControllerRegistry builtins = builtin_registry();

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "controllers/builtin.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
 

@@ -12,7 +12,8 @@
 
 #include "controllers/builtin.h"
 #include "engine/campaign/campaign.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
+#include "engine/render/recorder.h"
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
@@ -124,6 +125,7 @@ int run_sweep_command(const std::vector<std::string>& argv) {
   opt.jobs = a.jobs > 0 ? a.jobs : std::max(1, int(std::thread::hardware_concurrency()));
   opt.retry_failed = a.retry_failed;
   opt.keep = a.keep == "logs" ? Keep::Logs : a.keep == "frames" ? Keep::Frames : Keep::None;
+  opt.frame_sink = FrameRecorder::factory();
   opt.quiet = a.quiet;
   opt.load = load_options(s, a);
   opt.command_line = argv;

@@ -18,7 +18,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/io/channel_table.h"
 #include "engine/io/json_file.h"
 #include "engine/sim/simulation.h"
@@ -183,6 +183,7 @@ json params_json(const SweepCase& c) {
     ro.out_dir = dir;
     ro.quiet = true;
     ro.frames = opt.keep == Keep::Frames;
+    ro.frame_sink = opt.frame_sink;
     ro.command_line = opt.command_line;
     ro.command_line.push_back("--case");
     ro.command_line.push_back(std::to_string(c.index));

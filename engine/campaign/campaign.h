@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/campaign/sweep.h"
+#include "engine/io/frame_sink.h"
 #include "engine/scene/load.h"
 #include "tvsim/controller.h"
 
@@ -35,6 +36,7 @@ struct CampaignOptions {
   bool quiet = false;            // no progress bar
   LoadOptions load;              // allowed roots for the base scene (overrides come from the cases)
   std::vector<std::string> command_line;
+  FrameSinkFactory frame_sink;   // the renderer, for Keep::Frames
 };
 
 // Case status in the table: done, failed (diverged, a controller's stop, bad parameters),

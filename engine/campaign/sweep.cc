@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/scene/sha256.h"
 #include "tvsim/params.h"

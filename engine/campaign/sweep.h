@@ -16,8 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/core/source.h"
-#include "engine/core/types.h"
+#include "tvsim/source.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

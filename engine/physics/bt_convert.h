@@ -4,7 +4,7 @@
 #include <LinearMath/btQuaternion.h>
 #include <LinearMath/btVector3.h>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

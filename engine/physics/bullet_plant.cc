@@ -8,11 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/joint_space.h"
 #include "engine/physics/mass_properties.h"
-#include "engine/sim/world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "engine/physics/effector.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
 

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_version.h"

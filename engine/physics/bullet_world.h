@@ -14,8 +14,8 @@
 
 #include <memory>
 
-#include "engine/scene/spec.h"
-#include "engine/sim/world.h"
+#include "engine/spec/spec.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 

@@ -24,7 +24,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "tvsim/controller.h"
 
 namespace tvsim {

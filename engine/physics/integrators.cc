@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 
 namespace tvsim {
 

@@ -19,7 +19,7 @@
 
 #include <string_view>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

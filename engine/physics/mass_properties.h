@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

@@ -6,10 +6,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(assimp REQUIRED CONFIG)
 find_package(PNG REQUIRED)
-file(GLOB render_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(tvsim_render STATIC ${render_srcs})
-target_include_directories(tvsim_render PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/engine/api)
+tvsim_module(render
+  PUBLIC tvsim_io tvsim_spec
+  PRIVATE PkgConfig::OSMESA PkgConfig::PLPLOT assimp::assimp PNG::PNG Threads::Threads fmt::fmt)
 target_compile_definitions(tvsim_render PRIVATE GL_GLEXT_PROTOTYPES)
-target_link_libraries(tvsim_render
-  PUBLIC tvsim_core nlohmann_json::nlohmann_json
-  PRIVATE tvsim_warnings PkgConfig::OSMESA PkgConfig::PLPLOT assimp::assimp PNG::PNG Threads::Threads)

@@ -12,7 +12,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 
 namespace tvsim {
 

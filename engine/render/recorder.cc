@@ -14,7 +14,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/render/font.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/mesh.h"
@@ -507,6 +507,12 @@ struct FrameRecorder::Impl {
 
 FrameRecorder::FrameRecorder() : impl_(new Impl) {}
 FrameRecorder::~FrameRecorder() = default;
+
+FrameSinkFactory FrameRecorder::factory() {
+  return [](const SceneSpec& spec, const std::string& out_dir) -> std::unique_ptr<FrameSink> {
+    return create(spec, out_dir);
+  };
+}
 
 std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, const std::string& out_dir) {
   std::unique_ptr<FrameRecorder> r(new FrameRecorder());

@@ -16,32 +16,32 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/io/frame_sink.h"
 #include "engine/render/plot.h"
-#include "engine/scene/spec.h"
-#include "engine/sim/world.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 
-using ChannelLookup = std::function<bool(const std::string& name, double& value)>;  // current value of a log channel
-
-class FrameRecorder {
+class FrameRecorder final : public FrameSink {
  public:
   // Loads every mesh of every visual now (errors: InputError at the visual's file:line),
   // checks every camera's overlays (InputError at their lines), and creates the OSMesa
   // context only if the scene has cameras. Creates out_dir/frames/<camera>/.
   static std::unique_ptr<FrameRecorder> create(const SceneSpec& spec, const std::string& out_dir);
-  ~FrameRecorder();
+  // The factory a RunOptions takes (engine/io/frame_sink.h).
+  static FrameSinkFactory factory();
+  ~FrameRecorder() override;
 
   bool active() const;             // any camera
-  double next_frame_time() const;  // [s] earliest time a camera wants a frame (infinity without cameras)
+  double next_frame_time() const override;  // [s] earliest time a camera wants a frame (infinity without cameras)
   // Called after a physics step at simulated time t; renders every camera whose period is
   // due (a camera's first frame is at t = 0 or the first call). An overlay channel that is
   // not in the log: InputError at the overlay's line.
-  void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup);
+  void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) override;
   // Waits for pending PNG writes, encodes videos where asked, returns
   // {"gl": ..., "cameras": {name: {frames, fps, width, height, dir, video, blank_frames,
   //  render_ms}}, "segmentation": {body: [r, g, b]}, "warnings": [...]}.
-  nlohmann::json finish();
+  nlohmann::json finish() override;
 
   const std::string& gl_description() const;  // GL version and renderer ("" without cameras)
 

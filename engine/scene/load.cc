@@ -18,7 +18,7 @@
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/scene/element_kinds.h"
 #include "engine/scene/sha256.h"
 

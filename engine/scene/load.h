@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "engine/analytic/model.h"
-#include "engine/sim/world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 
 namespace tvsim {
 

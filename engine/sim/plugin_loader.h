@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/source.h"
+#include "tvsim/source.h"
 #include "tvsim/controller.h"
 
 namespace tvsim {

@@ -1,4 +1,5 @@
 #include "engine/sim/simulation.h"
+#include "engine/sim/build_world.h"
 
 #include <unistd.h>
 
@@ -9,12 +10,11 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/io/csv_log.h"
 #include "engine/io/json_file.h"
 #include "engine/physics/bullet_version.h"
-#include "engine/render/recorder.h"
 #include "engine/sim/version.h"
 
 namespace tvsim {
@@ -123,7 +123,9 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     bus_.subscribe("log", Phase::PreStep, double(every) * spec.physics.dt,
                    [log](const StepInfo& s) { log->sample(s.t); });
     if (opt_.frames && !spec.cameras.empty()) {
-      recorder_ = FrameRecorder::create(spec, opt_.out_dir);
+      if (!opt_.frame_sink)
+        throw InputError(spec.cameras.front().loc, "camera", "this run has no renderer; run without frames");
+      recorder_ = opt_.frame_sink(spec, opt_.out_dir);
       // Frames at t = 0 (after the controllers' first call) and after every step that is due.
       bus_.subscribe("frames", Phase::PreStep, 0.0, [this](const StepInfo& s) {
         if (s.step == 0) capture_frames(s.t);

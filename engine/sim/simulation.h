@@ -12,21 +12,22 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/channel_table.h"
-#include "engine/scene/spec.h"
+#include "engine/io/frame_sink.h"
+#include "engine/spec/spec.h"
 #include "engine/sim/plugin_loader.h"
 #include "engine/sim/step_bus.h"
-#include "engine/sim/world.h"
+#include "engine/core/world.h"
 #include "tvsim/controller.h"
 
 namespace tvsim {
 
 class CsvLog;
-class FrameRecorder;
 
 struct RunOptions {
   std::string out_dir;                    // "" = write nothing (tests); else log.csv, summary.json, manifest.json, frames/
   bool quiet = false;                     // no progress output
-  bool frames = true;                     // render the scene's cameras
+  bool frames = true;                     // render the scene's cameras (through frame_sink)
+  FrameSinkFactory frame_sink;            // the renderer; scenes with cameras need it when frames is set
   std::vector<std::string> command_line;  // for the manifest
   std::string scene_hash;                 // for the manifest
 };
@@ -84,7 +85,7 @@ class Simulation {
   };
   std::vector<ControllerSlot> controllers_;
   std::unique_ptr<CsvLog> log_;
-  std::unique_ptr<FrameRecorder> recorder_;
+  std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   std::vector<std::string> events_;
   RunStatus stop_status_ = RunStatus::Running;

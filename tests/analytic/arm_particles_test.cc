@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "engine/physics/bullet_plant.h"
-#include "engine/sim/world.h"
+#include "engine/core/world.h"
+#include "engine/sim/build_world.h"
 
 namespace tvsim {
 namespace {

@@ -9,7 +9,8 @@
 #include "engine/analytic/pouring_arm.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/scene/load.h"
-#include "engine/sim/world.h"
+#include "engine/sim/build_world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 namespace {

@@ -10,7 +10,8 @@
 
 #include "engine/physics/bullet_plant.h"
 #include "engine/scene/load.h"
-#include "engine/sim/world.h"
+#include "engine/sim/build_world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 namespace {

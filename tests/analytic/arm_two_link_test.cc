@@ -12,7 +12,8 @@
 #include "engine/analytic/two_link.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/scene/load.h"
-#include "engine/sim/world.h"
+#include "engine/sim/build_world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 namespace {

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_world.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 namespace {

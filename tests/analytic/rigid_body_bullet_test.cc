@@ -8,7 +8,7 @@
 
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_world.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 namespace {

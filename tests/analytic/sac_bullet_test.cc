@@ -28,10 +28,11 @@
 
 #include "controllers/attitude/attitude_controller.h"
 #include "controllers/builtin.h"
-#include "engine/core/attitude.h"
-#include "engine/core/error.h"
+#include "tvsim/attitude.h"
+#include "tvsim/error.h"
 #include "engine/scene/load.h"
-#include "engine/sim/world.h"
+#include "engine/sim/build_world.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 namespace {

@@ -9,8 +9,8 @@
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_world.h"
 #include "engine/physics/effectors/fuel_tank.h"
-#include "engine/scene/spec.h"
-#include "engine/sim/world.h"
+#include "engine/spec/spec.h"
+#include "engine/core/world.h"
 
 namespace tvsim::test {
 

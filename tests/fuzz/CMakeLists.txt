@@ -15,12 +15,13 @@ endif()
 
 set(root ${PROJECT_SOURCE_DIR})
 file(GLOB fuzz_parser_srcs CONFIGURE_DEPENDS
-  ${root}/engine/core/*.cc ${root}/engine/api/tvsim/*.cc ${root}/engine/scene/spec/*.cc ${root}/engine/scene/*.cc)
+  ${root}/engine/api/tvsim/*.cc ${root}/engine/spec/*.cc ${root}/engine/scene/*.cc)
 list(APPEND fuzz_parser_srcs ${root}/engine/campaign/sweep.cc)
 set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
 add_library(tvsim_fuzz_parsers STATIC ${fuzz_parser_srcs})
-target_include_directories(tvsim_fuzz_parsers PUBLIC ${root} ${root}/engine/api)
+target_include_directories(tvsim_fuzz_parsers PUBLIC ${TVSIM_INCLUDE_TREES}/core ${TVSIM_INCLUDE_TREES}/spec
+  ${TVSIM_INCLUDE_TREES}/scene ${TVSIM_INCLUDE_TREES}/campaign ${root}/engine/api)
 target_compile_options(tvsim_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags})
 target_link_libraries(tvsim_fuzz_parsers PUBLIC Eigen3::Eigen fmt::fmt tinyxml2::tinyxml2)
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "engine/campaign/sweep.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);

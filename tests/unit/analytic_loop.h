@@ -16,7 +16,7 @@
 
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 #include "tvsim/controller.h"
 
 namespace tvsim::testing {

@@ -1,7 +1,7 @@
-// Attitude library (engine/core/attitude.h): conversions round-trip, kinematic matrices
+// Attitude library (tvsim/attitude.h): conversions round-trip, kinematic matrices
 // invert, their rates match finite differences, and every representation integrated with
 // the same body-rate history lands on the quaternion's attitude.
-#include "engine/core/attitude.h"
+#include "tvsim/attitude.h"
 
 #include <gtest/gtest.h>
 

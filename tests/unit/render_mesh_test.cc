@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/render/mesh.h"
 #include "engine/render/recorder.h"
 

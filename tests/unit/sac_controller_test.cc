@@ -9,7 +9,7 @@
 #include <random>
 
 #include "controllers/common/attitude_regressor.h"
-#include "engine/core/attitude.h"
+#include "tvsim/attitude.h"
 #include "tests/unit/sac_loop.h"
 
 namespace tvsim {

@@ -13,7 +13,7 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/analytic/models.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim::sac_test {
 

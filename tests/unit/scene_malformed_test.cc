@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/scene/load.h"
 
 namespace tvsim {

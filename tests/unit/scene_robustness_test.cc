@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/scene/load.h"
 #include "engine/scene/sha256.h"
 

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "engine/analytic/spacecraft_paper.h"
-#include "engine/core/attitude.h"
-#include "engine/core/error.h"
+#include "tvsim/attitude.h"
+#include "tvsim/error.h"
 #include "tests/unit/sac_loop.h"
 
 namespace tvsim {

@@ -13,7 +13,7 @@
 
 #include "controllers/builtin.h"
 #include "engine/campaign/campaign.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/io/json_file.h"
 
 namespace fs = std::filesystem;

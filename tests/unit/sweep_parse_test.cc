@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/campaign/sweep.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "tvsim/params.h"
 

@@ -5,9 +5,18 @@
 #include <cstdlib>
 #include <sstream>
 
-#include <fmt/format.h>
+#include <charconv>
 
 namespace tvsim {
+
+namespace {
+// Shortest text that reads back to the same double.
+std::string num(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
 
 std::optional<double> parse_number(const std::string& text) {
   size_t b = text.find_first_not_of(" \t\r\n");
@@ -48,21 +57,21 @@ const ParamValue* ParamMap::find(const std::string& name) const {
 }
 
 void ParamMap::fail(const std::string& name, const std::string& what) const {
-  throw InputError(loc_of(name), element_, fmt::format("parameter '{}': {}", name, what));
+  throw InputError(loc_of(name), element_, "parameter '" + name + "': " + what);
 }
 
 double ParamMap::number(const std::string& name) const {
   const ParamValue* v = find(name);
   if (!v) fail(name, "missing; expected a number");
   auto d = parse_number(v->raw);
-  if (!d) fail(name, fmt::format("expected a finite number, got '{}'", v->raw));
+  if (!d) fail(name, "expected a finite number, got '" + v->raw + "'");
   return *d;
 }
 
 long ParamMap::integer(const std::string& name) const {
   double d = number(name);
   if (d != std::floor(d) || std::fabs(d) > 9.0e15)
-    fail(name, fmt::format("expected an integer, got '{}'", values_.at(name).raw));
+    fail(name, "expected an integer, got '" + values_.at(name).raw + "'");
   return static_cast<long>(d);
 }
 
@@ -71,7 +80,7 @@ bool ParamMap::boolean(const std::string& name) const {
   if (!v) fail(name, "missing; expected true or false");
   if (v->raw == "true" || v->raw == "1" || v->raw == "yes" || v->raw == "on") return true;
   if (v->raw == "false" || v->raw == "0" || v->raw == "no" || v->raw == "off") return false;
-  fail(name, fmt::format("expected true or false, got '{}'", v->raw));
+  fail(name, "expected true or false, got '" + v->raw + "'");
 }
 
 std::string ParamMap::string(const std::string& name) const {
@@ -82,12 +91,12 @@ std::string ParamMap::string(const std::string& name) const {
 
 Eigen::VectorXd ParamMap::vector(const std::string& name, int expected_size) const {
   const ParamValue* v = find(name);
-  if (!v) fail(name, expected_size > 0 ? fmt::format("missing; expected {} numbers", expected_size)
+  if (!v) fail(name, expected_size > 0 ? "missing; expected " + std::to_string(expected_size) + " numbers"
                                        : std::string("missing; expected numbers"));
   auto nums = parse_numbers(v->raw);
-  if (!nums || nums->empty()) fail(name, fmt::format("expected finite numbers, got '{}'", v->raw));
+  if (!nums || nums->empty()) fail(name, "expected finite numbers, got '" + v->raw + "'");
   if (expected_size > 0 && int(nums->size()) != expected_size)
-    fail(name, fmt::format("expected {} numbers, got {}", expected_size, nums->size()));
+    fail(name, "expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(nums->size()));
   return Eigen::Map<const Eigen::VectorXd>(nums->data(), Eigen::Index(nums->size()));
 }
 
@@ -101,7 +110,7 @@ Eigen::Matrix3d ParamMap::mat3(const std::string& name) const {
   } else if (n && n->size() == 6) {
     m << (*n)[0], (*n)[1], (*n)[2], (*n)[1], (*n)[3], (*n)[4], (*n)[2], (*n)[4], (*n)[5];
   } else {
-    fail(name, fmt::format("expected 9 numbers (row-major) or 6 (xx xy xz yy yz zz), got '{}'", v->raw));
+    fail(name, "expected 9 numbers (row-major) or 6 (xx xy xz yy yz zz), got '" + v->raw + "'");
   }
   return m;
 }
@@ -127,7 +136,7 @@ Eigen::Vector3d ParamMap::vec3(const std::string& name, const Eigen::Vector3d& f
 
 double ParamMap::positive(const std::string& name) const {
   double v = number(name);
-  if (!(v > 0.0)) fail(name, fmt::format("expected a positive number, got {}", v));
+  if (!(v > 0.0)) fail(name, "expected a positive number, got " + num(v));
   return v;
 }
 double ParamMap::positive(const std::string& name, double fallback) const {
@@ -136,7 +145,7 @@ double ParamMap::positive(const std::string& name, double fallback) const {
 double ParamMap::non_negative(const std::string& name, double fallback) const {
   if (!has(name)) return fallback;
   double v = number(name);
-  if (v < 0.0) fail(name, fmt::format("expected a number >= 0, got {}", v));
+  if (v < 0.0) fail(name, "expected a number >= 0, got " + num(v));
   return v;
 }
 
@@ -152,8 +161,8 @@ void ParamMap::reject_unread() const {
   std::string known;
   for (const auto& [k, v] : read_) known += (known.empty() ? "" : ", ") + k;
   throw InputError(loc_of(u.front()), element_,
-                   fmt::format("unknown parameter '{}'{}", u.front(),
-                               known.empty() ? std::string() : " (known here: " + known + ")"));
+                   "unknown parameter '" + u.front() + "'" +
+                       (known.empty() ? std::string() : " (known here: " + known + ")"));
 }
 
 }  // namespace tvsim

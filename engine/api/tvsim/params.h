@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "engine/core/error.h"
-#include "engine/core/source.h"
+#include "tvsim/error.h"
+#include "tvsim/source.h"
 
 namespace tvsim {
 

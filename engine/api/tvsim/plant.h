@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim {
 

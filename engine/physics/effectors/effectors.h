@@ -2,7 +2,7 @@
 #pragma once
 
 #include "engine/physics/effector.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 

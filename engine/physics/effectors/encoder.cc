@@ -8,7 +8,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 

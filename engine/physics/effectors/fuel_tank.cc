@@ -7,10 +7,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "engine/physics/effector.h"
 
 namespace tvsim {

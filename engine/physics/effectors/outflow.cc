@@ -1,7 +1,7 @@
 // <outflow name="pour" link="l2" R="0.05" H="0.2" spout_area="1e-4" Cd="0.6" rho="1000"
 //          h0="0.12" pos="0.5 0 0" axis="0 0 1"/>: a cylindrical container on a link whose
 // liquid leaves through a spout at the rim by Torricelli's law, driven by the fill height
-// and the container's tilt (the law and its assumptions: engine/analytic/pouring_arm.h,
+// and the container's tilt (the law and its assumptions: engine/core/torricelli.h,
 // TorricelliContainer, shared with the analytic twin "pouring_arm"). `pos` is the centre
 // of the container's bottom and `axis` its axis (towards the open top), link frame.
 // State: the fill height h [m], integrated with the multibody (RK4 stages see the stage's
@@ -11,8 +11,8 @@
 // "payload.mass", "payload.h". Metrics: <name>.poured [kg], <name>.mass_final [kg].
 #include <cmath>
 
-#include "engine/analytic/pouring_arm.h"
-#include "engine/core/error.h"
+#include "engine/core/torricelli.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/bullet_plant.h"
 

@@ -15,7 +15,7 @@
 #include <memory>
 
 #include "engine/physics/effector.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 class btMultiBodyDynamicsWorld;
 

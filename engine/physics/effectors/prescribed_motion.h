@@ -31,7 +31,7 @@
 #include <memory>
 
 #include "engine/physics/effector.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 
 namespace tvsim {
 

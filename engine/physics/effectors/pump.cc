@@ -18,7 +18,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/fuel_tank.h"

@@ -11,7 +11,7 @@
 // the end of the first step) a sensor reads the truth.
 #include <cmath>
 
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"

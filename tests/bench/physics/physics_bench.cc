@@ -41,8 +41,9 @@
 #endif
 
 #include "controllers/builtin.h"
+#include "engine/render/recorder.h"
 #include "engine/scene/load.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 #include "engine/sim/simulation.h"
 
 using namespace tvsim;
@@ -331,6 +332,7 @@ int render_cost(double duration) {
     RunOptions o;
     o.quiet = true;
     o.frames = frames;
+    o.frame_sink = FrameRecorder::factory();
     o.out_dir = dir;
     const double c0 = process_cpu_s();
     const auto t0 = Clock::now();

@@ -1,4 +1,4 @@
-#include "engine/core/attitude.h"
+#include "tvsim/attitude.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "engine/sim/world.h"
+#include "engine/sim/build_world.h"
 
 #include "engine/analytic/model.h"
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 #include "engine/physics/bullet_world.h"
-#include "engine/scene/spec.h"
+#include "engine/spec/spec.h"
 #include "engine/sim/analytic_world.h"
 
 namespace tvsim {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/core/source.h"
+#include "tvsim/source.h"
 
 namespace tvsim {
 

@@ -1,14 +1,13 @@
-#include "engine/core/error.h"
+#include "tvsim/error.h"
 
-#include <fmt/format.h>
 
 namespace tvsim {
 
 std::string format_input_error(const SourceLoc& where, const std::string& element,
                                const std::string& what) {
-  std::string head = where.known() ? fmt::format("{}:{}: ", where.file, where.line) : "";
-  if (element.empty()) return fmt::format("{}error: {}", head, what);
-  return fmt::format("{}error: <{}>: {}", head, element, what);
+  std::string head = where.known() ? where.file + ":" + std::to_string(where.line) + ": " : "";
+  if (element.empty()) return head + "error: " + what;
+  return head + "error: <" + element + ">: " + what;
 }
 
 InputError::InputError(SourceLoc where, std::string element, std::string what)

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/source.h"
-#include "engine/core/types.h"
+#include "tvsim/source.h"
+#include "tvsim/types.h"
 #include "tvsim/params.h"
 
 namespace tvsim {

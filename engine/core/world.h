@@ -1,4 +1,5 @@
-// What the run loop steps: a Bullet world or an analytic plant. Built from a SceneSpec,
+// What the run loop steps: a Bullet world or an analytic plant. Built from a SceneSpec
+// (engine/sim/build_world.h),
 // advanced one physics step at a time with the commands that controllers left on its
 // plants (held constant over the step), and asked for channels, poses and checks.
 #pragma once
@@ -7,13 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
 
 namespace tvsim {
-
-struct SceneSpec;
 
 // World pose of one link of one body, for rendering and overlays.
 struct LinkPose {
@@ -55,9 +54,5 @@ class World {
   // One-line description of the stepping used, for the manifest ("rk4 over Bullet ...").
   virtual std::string stepper_description() const = 0;
 };
-
-// Builds the world the scene asks for (Bullet or analytic). Throws InputError with the
-// line of the offending element.
-std::unique_ptr<World> build_world(const SceneSpec& spec);
 
 }  // namespace tvsim

@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "engine/core/types.h"
+#include "tvsim/types.h"
 
 namespace tvsim::attitude {
 

@@ -1,0 +1,37 @@
+// What the run loop hands rendered output to. The run loop (engine/sim) knows only this
+// interface; the OSMesa renderer (engine/render, FrameRecorder) implements it, and the
+// command line passes a factory in RunOptions, so a run loop without frames never links
+// the renderer.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/world.h"
+
+namespace tvsim {
+
+struct SceneSpec;
+
+using ChannelLookup = std::function<bool(const std::string& name, double& value)>;  // current value of a log channel
+
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // [s] earliest time a camera wants a frame (infinity when none does).
+  virtual double next_frame_time() const = 0;
+  // Called at simulated time t [s] with the world's link poses; renders what is due.
+  virtual void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) = 0;
+  // Waits for pending writes and returns what the summary records under "frames".
+  virtual nlohmann::json finish() = 0;
+};
+
+// Creates the sink of a scene's cameras writing under out_dir; throws InputError at the
+// offending element's line (a mesh that does not load, an unknown overlay).
+using FrameSinkFactory = std::function<std::unique_ptr<FrameSink>(const SceneSpec& spec, const std::string& out_dir)>;
+
+}  // namespace tvsim
