@@ -69,9 +69,15 @@ struct JointSpec {
   Pose origin;
   Vec3 axis{0.0, 0.0, 1.0};           // unit axis in the link frame (revolute, prismatic)
   bool limited = false;
-  double lower = 0.0, upper = 0.0;    // [rad or m]
-  double viscous = 0.0;               // [N m s/rad or N s/m]
-  double coulomb = 0.0;               // [N m or N]
+  double lower = 0.0, upper = 0.0;    // [rad or m] position stops when limited
+  double restitution = 0.0;           // coefficient of restitution at a stop, in [0, 1]
+  double viscous = 0.0;               // [N m s/rad or N s/m] damping
+  double coulomb = 0.0;               // [N m or N] dry friction (MJCF frictionloss)
+  double stiffness = 0.0;             // [N m/rad or N/m] joint spring: tau = -stiffness (q - spring_ref)
+  double spring_ref = 0.0;            // [rad or m]
+  double armature = 0.0;              // [kg m^2 or kg] added joint-space inertia (rotor inertia)
+  double effort_limit = 0.0;          // [N m or N] |commanded torque| clipped to it; 0 = none
+  double velocity_limit = 0.0;        // [rad/s or m/s] actuator velocity limit; 0 = none
   double q0 = 0.0, qd0 = 0.0;         // initial position and rate
   Quat q0_spherical = Quat::Identity();
   Vec3 w0_spherical = Vec3::Zero();   // [rad/s] in the link frame
@@ -99,6 +105,7 @@ struct MultibodySpec {
   std::vector<GeometrySpec> base_visuals;
   std::vector<GeometrySpec> base_collisions;
   std::vector<LinkSpec> links;         // parents come before children
+  std::string source;                  // the model file it was imported from (URDF, MJCF), "" = the scene
   SourceLoc loc;
 
   int link_index(const std::string& link) const {  // -1 = base, -2 = not found
