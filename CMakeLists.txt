@@ -30,6 +30,12 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(urdfdom REQUIRED CONFIG)
+# MJCF import reads models through MuJoCo's own compiler: optional, off when libmujoco is absent.
+option(TVSIM_WITH_MUJOCO "Import MJCF models with MuJoCo (libmujoco-dev) when it is found" ON)
+if(TVSIM_WITH_MUJOCO)
+  find_package(mujoco CONFIG QUIET)
+endif()
 
 # Bullet's headers must see BT_USE_DOUBLE_PRECISION everywhere they are included;
 # the pkg-config target carries it as a compile definition.

@@ -5,6 +5,7 @@
 #   core      interfaces every engine module shares: World, LinkPose, seeded RNG, shared laws
 #   spec      SceneSpec, plain data
 #   scene     XML -> SceneSpec (tinyxml2)
+#   import    URDF (urdfdom) and MJCF (MuJoCo, optional) -> MultibodySpec
 #   analytic  the papers' plants as ODEs
 #   physics   SceneSpec -> Bullet multibody world (Bullet)
 #   io        channels, CSV log, JSON files, the frame-sink interface (nlohmann-json)
@@ -55,6 +56,12 @@ target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+if(mujoco_FOUND)
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model mujoco::mujoco)
+  target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1)
+else()
+  tvsim_module(import PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
+endif()
 tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
 tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)
 tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)

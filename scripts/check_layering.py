@@ -39,7 +39,7 @@ MODULES = {
 THIRD_PARTY = [
     (r"^(btBulletDynamicsCommon|btBulletCollisionCommon)\.h$|^(BulletDynamics|BulletCollision|LinearMath|Bullet3Common)/",
      {"physics"}),
-    (r"^tinyxml2\.h$", {"xml", "scene", "campaign"}),
+    (r"^tinyxml2\.h$", {"xml", "scene", "import", "campaign"}),
     (r"^(GL|EGL|GLES\d?)/|^osmesa\.h$", {"render"}),
     (r"^assimp/", {"render"}),
     (r"^png\.h$|^zlib\.h$", {"render"}),
@@ -50,7 +50,7 @@ THIRD_PARTY = [
     (r"^fmt/", {"controllers", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",
                 "campaign", "testing", "app"}),
     (r"^CLI/", {"app"}),
-    (r"^urdf_model/|^urdf_parser/|^urdf_world/", {"import"}),
+    (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
     (r"^dlfcn\.h$", {"sim"}),
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),

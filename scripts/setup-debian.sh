@@ -8,7 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
   ffmpeg clang libclang-rt-14-dev
-  libmujoco-dev
+  libmujoco-dev libmujoco-samples liburdfdom-dev dart-doc
   slurm-wlm munge
 )
 missing=()

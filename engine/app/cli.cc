@@ -14,6 +14,8 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/app/compare_cmd.h"
+#include "engine/app/import_cmd.h"
+#include "engine/import/import.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/render/plot.h"
@@ -44,6 +46,8 @@ struct SceneArgs {
   std::string scene;
   std::vector<std::string> sets;
   std::vector<std::string> allow_roots;
+  ModelArgs model;
+  std::string base;
 };
 
 void add_scene_args(CLI::App* cmd, SceneArgs& a) {
@@ -51,6 +55,10 @@ void add_scene_args(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("--set", a.sets, "override a scene parameter: --set name=value (repeatable)");
   cmd->add_option("--allow-root", a.allow_roots,
                   "a directory meshes, includes and plugins may come from (besides the scene's own and assets/)");
+  cmd->add_option("--package-path", a.model.package_path,
+                  "a directory searched for package://NAME/... in URDF models (repeatable; ROS_PACKAGE_PATH too)");
+  cmd->add_option("--base", a.base, "a bare URDF or MJCF model's base: fixed or floating (default: the model's)")
+      ->check(CLI::IsMember({"fixed", "floating"}));
 }
 
 LoadOptions load_options(const SceneArgs& a) {
@@ -69,7 +77,14 @@ LoadOptions load_options(const SceneArgs& a) {
   o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
 #endif
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
+  add_importer(o, a.model);
   return o;
+}
+
+SceneSpec load(const SceneArgs& a) {
+  ModelArgs m = a.model;
+  if (!a.base.empty()) m.fixed_base = a.base == "fixed";
+  return load_scene_or_model(a.scene, load_options(a), m);
 }
 
 ControllerRegistry builtin_registry() {
@@ -80,7 +95,8 @@ ControllerRegistry builtin_registry() {
 
 int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, bool no_plots,
             const std::vector<std::string>& argv) {
-  SceneSpec spec = load_scene(a.scene, load_options(a));
+  SceneSpec spec = load(a);
+  if (!quiet) std::fputs(import_warnings(spec).c_str(), stderr);
   if (out.empty()) out = "runs/" + fs::path(a.scene).stem().string();
   RunOptions opt;
   opt.out_dir = out;
@@ -111,11 +127,12 @@ int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, boo
 }
 
 int cmd_check(const SceneArgs& a) {
-  SceneSpec spec = load_scene(a.scene, load_options(a));
+  SceneSpec spec = load(a);
   ControllerRegistry builtins = builtin_registry();
   RunOptions opt;
   opt.quiet = true;
   Simulation sim(spec, opt, &builtins);  // builds the world and initialises every controller
+  std::fputs(import_report(spec).c_str(), stdout);
   std::printf("%s: ok (%zu bodies, %zu controllers, %ld steps of %g s)\n", a.scene.c_str(), spec.bodies.size(),
               spec.controllers.size(), std::lround(spec.physics.duration / spec.physics.dt), spec.physics.dt);
   return kExitOk;

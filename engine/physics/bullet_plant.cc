@@ -165,7 +165,14 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
     L.qi = nq_; L.vi = nv_ - (floating_ ? 6 : 0);
     nq_ += L.nqv; nv_ += L.ndof;
   }
-  auto principal = [](LinkData& L, const std::string& what) {
+  auto principal = [](LinkData& L, const std::string& what, bool may_be_massless) {
+    // A massless frame (a link between two joints of one imported body, a fixed base
+    // without an inertial): no inertia, Bullet's articulated inertia comes from beyond it.
+    if (may_be_massless && L.mp.mass == 0.0 && L.mp.inertia.isZero(0.0)) {
+      L.P.setIdentity();
+      L.Id.setZero();
+      return;
+    }
     if (!(L.mp.mass > 0.0)) throw InputError(L.loc, "inertial", "mass of " + what + " must be > 0");
     PrincipalAxes pa;
     std::string why;
@@ -173,8 +180,8 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
       throw InputError(L.loc, "inertial", "inertia of " + what + ": " + why);
     L.P = pa.R; L.Id = pa.moments;
   };
-  principal(*base_, "the base of '" + name_ + "'");
-  for (auto& L : links_) principal(L, "link '" + L.name + "'");
+  principal(*base_, "the base of '" + name_ + "'", !floating_);
+  for (auto& L : links_) principal(L, "link '" + L.name + "'", true);
 
   mb_ = std::make_unique<btMultiBody>(n, base_->mp.mass, to_bt(base_->Id), !floating_, false);
   for (int i = 0; i < n; ++i) {

@@ -843,7 +843,54 @@ class Reader {
     for (auto& e : nested) spec_.elements.push_back(std::move(e));
   }
 
+  // <multibody name="arm" urdf="arm.urdf" [base="fixed|floating"] [collisions="true"]
+  // [pos=... rpy|quat=...]/> (or mjcf="model.xml" [root="body"]): the importer builds the
+  // tree; the model file and every file it read join the scene's files and hashes.
+  void imported_multibody(Elem& el) {
+    auto u = el.get("urdf");
+    auto m = el.get("mjcf");
+    if (u && m) el.fail(*m, "give either urdf or mjcf, not both");
+    const Val v = u ? *u : *m;
+    ModelImportRequest rq;
+    rq.format = u ? "urdf" : "mjcf";
+    rq.loc = el.loc();
+    rq.name = el.name_of("name", std::nullopt);
+    check_body_name(el, *el.get("name"));
+    if (el.has("base")) rq.fixed_base = el.choice("base", {"fixed", "floating"}, 0) == 0;
+    rq.collisions = el.boolean("collisions", false);
+    if (m) rq.root = el.str("root", "");
+    else el.forbid("root", "applies to mjcf models only");
+    const Pose place = el.pose();
+    rq.file = resolve(el, v).shown;
+    rq.package_path = opt_.package_path;
+    if (allowed_set_) {
+      rq.allowed_roots = roots_;
+      if (rq.allowed_roots.empty()) rq.allowed_roots.push_back("/nonexistent-root");
+    }
+    el.finish();
+    std::vector<ElementSpec> nested;
+    for_children(el, [&](const XMLElement* c, const File* f) {
+      Elem ce(*this, c, f);
+      if (!is_element_kind(ce.tag())) unknown_child(c, f, "multibody (imported)", element_kinds());
+      nested.push_back(element(ce, rq.name, "", true, 0));
+    });
+    if (!opt_.import_model) el.fail(v, "this program was built without a model importer");
+    ModelImportResult res = opt_.import_model(rq);
+    res.body.name = rq.name;
+    res.body.loc = rq.loc;
+    res.body.base_pose = place * res.body.base_pose;
+    for (const auto& file : res.record.files) {
+      std::string bytes;
+      if (!read_bytes(file, bytes)) el.fail(v, fmt::format("cannot read '{}' (imported by the model)", file));
+      add_file(file, bytes);
+    }
+    spec_.imports.push_back(std::move(res.record));
+    spec_.bodies.push_back(std::move(res.body));
+    for (auto& e : nested) spec_.elements.push_back(std::move(e));
+  }
+
   void multibody(Elem& el) {
+    if (el.has("urdf") || el.has("mjcf")) return imported_multibody(el);
     BodyCtx b;
     b.mb.loc = el.loc();
     b.mb.name = el.name_of("name", std::nullopt);

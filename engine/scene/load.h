@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/spec/model_import.h"
 #include "engine/spec/spec.h"
 
 namespace tvsim {
@@ -18,6 +19,10 @@ struct LoadOptions {
   // directories; empty = no restriction. The CLI passes the scene's directory, the
   // repository's assets/ and every --allow-root.
   std::vector<std::string> allowed_roots;
+  // Turns <multibody urdf="..."/> and <multibody mjcf="..."/> into multibodies (the
+  // command line passes engine/import's); without one such scenes are refused.
+  ModelImporter import_model;
+  std::vector<std::string> package_path;  // roots for package:// URIs in imported models
 };
 
 // Reads and validates a scene file and everything it includes.

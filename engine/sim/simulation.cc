@@ -278,6 +278,25 @@ void Simulation::write_manifest() const {
   j["title"] = spec_.title;
   j["scene_hash"] = opt_.scene_hash;
   j["files"] = spec_.files;
+  // Imported models (URDF, MJCF): every file each read, with its SHA-256, and what the
+  // import could not represent.
+  nlohmann::json imports = nlohmann::json::array();
+  for (const auto& im : spec_.imports) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const auto& f : im.files) {
+      std::string hash;
+      for (size_t k = 0; k < spec_.files.size() && k < spec_.file_hashes.size(); ++k)
+        if (spec_.files[k] == f) hash = spec_.file_hashes[k];
+      files.push_back({{"file", f}, {"sha256", hash}});
+    }
+    nlohmann::json warnings = nlohmann::json::array();
+    for (const auto& w : im.warnings)
+      warnings.push_back({{"code", w.code}, {"element", w.element}, {"file", w.loc.file}, {"line", w.loc.line},
+                          {"message", w.message}});
+    imports.push_back({{"format", im.format}, {"file", im.file}, {"bodies", im.bodies}, {"files", files},
+                       {"warnings", warnings}});
+  }
+  j["imports"] = imports;
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [name, p] : spec_.params) params[name] = {{"value", p.value}, {"overridden", p.overridden}};
   j["parameters"] = params;

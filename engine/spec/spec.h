@@ -224,6 +224,26 @@ struct SceneParam {
   bool overridden = false;     // set by --set on the command line
 };
 
+// ---------------------------------------------------------------- imported models
+// A model file that multibodies were imported from (URDF, MJCF; engine/import): what the
+// importer read and everything it could not represent, each with the model file's line.
+struct ImportWarningSpec {
+  std::string code;            // a stable name, e.g. "transmission", "tendon", "mimic"
+  std::string element;         // the model file's element, e.g. "joint"
+  std::string message;
+  SourceLoc loc;               // in the model file (or a file it includes)
+};
+
+struct ImportSpec {
+  std::string format;                  // "urdf" or "mjcf"
+  std::string file;                    // the model file
+  std::vector<std::string> bodies;     // the multibodies made from it
+  std::vector<std::string> base_links; // per body, the model's link (MJCF: body) that is its base
+  std::vector<std::string> files;      // every file read: the model, its includes, meshes
+  std::vector<ImportWarningSpec> warnings;
+  SourceLoc loc;                       // the scene element that imported it ("" for a bare model)
+};
+
 struct SceneSpec {
   std::string file;                          // the top-level scene file
   std::vector<std::string> files;            // it and every included file, in load order
@@ -241,6 +261,7 @@ struct SceneSpec {
   std::vector<CameraSpec> cameras;
   std::vector<PlotSpec> plots;
   std::vector<ElementSpec> elements;
+  std::vector<ImportSpec> imports;           // models imported into bodies (their files are in files too)
 
   const MultibodySpec* body(const std::string& name) const {
     for (const auto& b : bodies) if (b.name == name) return &b;

@@ -1,0 +1,28 @@
+// The command line's face of engine/import: a scene or a bare model file (URDF, MJCF) as
+// a SceneSpec, and what `check` and `run` print about imported models.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "engine/scene/load.h"
+#include "engine/spec/spec.h"
+
+namespace tvsim {
+
+struct ModelArgs {
+  std::vector<std::string> package_path;   // --package-path (ROS_PACKAGE_PATH is appended)
+  std::optional<bool> fixed_base;          // --base fixed|floating for a bare model
+};
+
+// Fills the importer and the package path into scene load options.
+void add_importer(LoadOptions& options, const ModelArgs& args);
+
+// A tvsim scene (load_scene) or, when the file is a URDF or MJCF model, its default scene
+// (engine/import's model_scene) with the files' hashes.
+SceneSpec load_scene_or_model(const std::string& path, const LoadOptions& options, const ModelArgs& args);
+
+// Every import warning, one per line (for run's start on stderr).
+std::string import_warnings(const SceneSpec& spec);
+
+}  // namespace tvsim

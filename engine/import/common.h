@@ -1,0 +1,69 @@
+// What the URDF and MJCF importers share: warnings, names, mesh paths, mass checks.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/spec/model_import.h"
+#include "engine/spec/spec.h"
+
+namespace tinyxml2 { class XMLDocument; class XMLElement; }
+
+namespace tvsim::import_detail {
+
+// Collects the warnings of one import.
+class Diagnostics {
+ public:
+  explicit Diagnostics(ImportSpec& record) : record_(record) {}
+  void warn(const std::string& code, const std::string& element, const SourceLoc& loc, const std::string& message);
+  ImportSpec& record() { return record_; }
+
+ private:
+  ImportSpec& record_;
+};
+
+// A name tvsim accepts (no spaces, none of . * ? , $ { } [ ] / \): others become '_', a
+// leading run of them is dropped. "" stays "".
+std::string clean_name(const std::string& name);
+
+// Names of links and joints, made valid and unique in one multibody; a changed name is
+// reported (code "name").
+class NameTable {
+ public:
+  explicit NameTable(Diagnostics& d) : d_(d) {}
+  std::string link(const std::string& name, const std::string& element, const SourceLoc& loc);
+  std::string joint(const std::string& name, const std::string& element, const SourceLoc& loc);
+
+ private:
+  std::string make(std::vector<std::string>& used, const std::string& name, const std::string& element,
+                   const SourceLoc& loc, const char* what);
+  Diagnostics& d_;
+  std::vector<std::string> links_{"base"}, joints_;
+};
+
+// A mesh (or other asset) reference of a model file: package://NAME/path through the
+// package path, file:///abs, absolute, or relative to the model file's directory. Returns
+// the canonical path; throws InputError at loc (naming element) when it does not resolve,
+// or resolves outside the allowed roots (the request's roots, its package path and the
+// model's directory count as allowed).
+std::string resolve_asset(const std::string& uri, const std::string& model_file, const ModelImportRequest& rq,
+                          const SourceLoc& loc, const std::string& element);
+
+// Reads a whole file; throws InputError naming the file when it cannot.
+std::string read_text(const std::string& path);
+
+// Parses XML text with line numbers; throws "file:line: error: xml: malformed XML ...".
+void parse_xml(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& file);
+
+// Checks a link's or base's inertia (positive definite, triangle inequality) when the mass
+// is > 0; throws InputError at in.loc naming element.
+void check_inertial(const InertialSpec& in, const std::string& what, const std::string& element);
+
+// Every moving joint must carry mass beyond it (else its dynamics are singular): throws at
+// the joint's line. A massless floating base without massive links is refused too.
+void check_masses(const MultibodySpec& mb);
+
+// Rotation from URDF's roll, pitch, yaw (fixed axes x, then y, then z).
+Quat rpy_to_quat(double roll, double pitch, double yaw);
+
+}  // namespace tvsim::import_detail

@@ -1,0 +1,57 @@
+// Model importers: URDF (urdfdom) and MJCF (MuJoCo's own compiler, when tvsim is built
+// with it) -> MultibodySpec, with every element the model file holds that tvsim cannot
+// represent reported as a named warning (or an error) at the model file's line. They are
+// front ends like the scene reader: nothing after the SceneSpec knows where a body came
+// from, except the manifest, which lists the imported files (SceneSpec::imports).
+//
+// The mapping and its limits are documented in scenes/README.md ("Imported models").
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/spec/model_import.h"
+#include "engine/spec/spec.h"
+
+namespace tvsim {
+
+// "urdf" (root <robot>), "mjcf" (root <mujoco>) or "" (anything else, e.g. a tvsim scene)
+// by a look at the file's root element; "" when the file cannot be read.
+std::string model_format(const std::string& path);
+
+// True when this build can import MJCF (MuJoCo was found at configure time).
+bool mjcf_available();
+
+// One model file -> one multibody (the importer LoadOptions::import_model takes).
+ModelImportResult import_model(const ModelImportRequest& request);
+ModelImportResult import_urdf(const ModelImportRequest& request);
+ModelImportResult import_mjcf(const ModelImportRequest& request);
+
+// MJCF: the names of the top-level bodies that become multibodies (bodies of the world
+// with a joint, or with mass); used to pick `root` and for bare models with several trees.
+std::vector<std::string> mjcf_trees(const std::string& path);
+
+// A bare model file run as a scene: the model's bodies (URDF: one; MJCF: every tree),
+// passive under gravity (the MJCF's <option> timestep, gravity and integrator when it has
+// them), a camera that looks at the first body, plots of its joint positions and rates,
+// every channel logged. Files are listed in files; file_hashes is left to the caller.
+struct ModelSceneOptions {
+  double duration = 5.0;                  // [s]
+  double dt = 1e-3;                       // [s] unless the model says otherwise (MJCF)
+  bool collisions = false;
+  std::optional<bool> fixed_base;         // unset: the model decides
+  std::vector<std::string> package_path;
+  std::vector<std::string> allowed_roots;
+};
+SceneSpec model_scene(const std::string& path, const ModelSceneOptions& options);
+
+// The text `tvsim check` prints for imported models: per import the tree (links, joints,
+// masses, limits) and every warning as "file:line: warning: <element>: [code] message".
+std::string import_report(const SceneSpec& spec);
+std::string format_warning(const ImportWarningSpec& w);
+
+// ROS_PACKAGE_PATH (':'-separated) as a list, empty when unset.
+std::vector<std::string> ros_package_path();
+
+}  // namespace tvsim

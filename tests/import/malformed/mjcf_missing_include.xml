@@ -1,0 +1,4 @@
+<mujoco>
+  <include file="nowhere.xml"/> <!--here-->
+  <worldbody/>
+</mujoco>
