@@ -3,13 +3,17 @@
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
+#include "engine/physics/joint_stops.h"
 #include "engine/physics/joint_space.h"
 #include "engine/physics/mass_properties.h"
 #include "engine/core/world.h"
@@ -23,6 +27,9 @@ struct BulletPlant::LinkData {
   Pose origin;                 // parent scene frame -> this scene frame at q = 0
   Vec3 axis = Vec3::UnitZ();   // scene link frame
   double viscous = 0.0, coulomb = 0.0;
+  double stiffness = 0.0, spring_ref = 0.0;       // joint spring (1-dof joints)
+  double armature = 0.0;                          // added joint-space inertia, every dof
+  double effort_limit = 0.0, velocity_limit = 0.0;  // actuator limits, 0 = none
   MassProperties mp;           // scene link frame
   Mat3 P = Mat3::Identity();   // principal axes (columns) in the scene link frame
   Vec3 Id = Vec3::Ones();      // principal moments
@@ -45,6 +52,14 @@ struct BulletPlant::Scratch {
   btAlignedObjectArray<btVector3> v;
   btAlignedObjectArray<btMatrix3x3> m;
   std::vector<double> effector_dx;
+  // M^-1 columns (calcAccelerationDeltasMultiDof) for armature and held stops.
+  btAlignedObjectArray<btScalar> r2;
+  btAlignedObjectArray<btVector3> v2;
+  std::vector<double> unit, col, dy;
+  MatX Ga, B, S;       // N x r (M^-1 at the armature dofs), N x h, h x h
+  VecX z, lambda;
+  Eigen::LLT<MatX> K;  // diag(1/armature) + U^T M^-1 U
+  std::vector<int> held_dofs, held_stops;
 };
 
 namespace {
@@ -144,6 +159,11 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
     L.origin = ls.joint.origin;
     L.viscous = ls.joint.viscous;
     L.coulomb = ls.joint.coulomb;
+    L.stiffness = ls.joint.stiffness;
+    L.spring_ref = ls.joint.spring_ref;
+    L.armature = ls.joint.armature;
+    L.effort_limit = ls.joint.effort_limit;
+    L.velocity_limit = ls.joint.velocity_limit;
     L.mp = {ls.inertial.mass, ls.inertial.com, ls.inertial.inertia};
     L.loc = ls.loc;
     if (ls.parent < -1 || ls.parent >= i)
@@ -159,9 +179,27 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
     }
     if (ls.joint.viscous < 0 || ls.joint.coulomb < 0)
       throw InputError(ls.joint.loc, "joint", "friction of joint '" + L.joint + "' must be >= 0");
-    if (ls.joint.limited)
-      throw InputError(ls.joint.loc, "joint",
-                       "joint limits are not supported yet by tvsim's Bullet world (joint '" + L.joint + "')");
+    const JointSpec& js = ls.joint;
+    auto refuse = [&](const std::string& what) {
+      throw InputError(js.loc, "joint", "joint '" + L.joint + "': " + what);
+    };
+    const bool one_dof = L.type == JointType::Revolute || L.type == JointType::Prismatic;
+    if (js.limited && !one_dof) refuse("limits need a revolute or prismatic joint");
+    if (js.limited && !(js.lower <= js.upper)) refuse("lower must not exceed upper");
+    if (js.limited && (js.q0 < js.lower || js.q0 > js.upper)) refuse("q0 is outside [lower, upper]");
+    if (!(js.restitution >= 0.0 && js.restitution <= 1.0)) refuse("restitution must be in [0, 1]");
+    if (!(js.stiffness >= 0.0)) refuse("stiffness must be >= 0");
+    if (js.stiffness > 0.0 && !one_dof) refuse("a joint spring needs a revolute or prismatic joint");
+    if (!(js.armature >= 0.0)) refuse("armature must be >= 0");
+    if (js.armature > 0.0 && L.type == JointType::Fixed) refuse("a fixed joint has no armature");
+    if (!(js.effort_limit >= 0.0) || !(js.velocity_limit >= 0.0)) refuse("actuator limits must be >= 0");
+    if (js.stiffness > 0.0) has_springs_ = true;
+    if (js.limited) {
+      Stop st;
+      st.link = i;
+      st.lower = js.lower; st.upper = js.upper; st.restitution = js.restitution;
+      stops_.push_back(st);
+    }
     L.qi = nq_; L.vi = nv_ - (floating_ ? 6 : 0);
     nq_ += L.nqv; nv_ += L.ndof;
   }
@@ -175,6 +213,20 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   };
   principal(*base_, "the base of '" + name_ + "'");
   for (auto& L : links_) principal(L, "link '" + L.name + "'");
+  for (Stop& st : stops_) {
+    const LinkData& L = links_[size_t(st.link)];
+    st.qi = L.qi;
+    st.vi = nq_ + (floating_ ? 6 : 0) + L.vi;
+  }
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (L.armature > 0.0)
+      for (int d = 0; d < L.ndof; ++d) {
+        armature_dofs_.push_back(L.vi + d);
+        armature_.push_back(L.armature);
+        armature_link_.push_back(int(i));
+      }
+  }
 
   mb_ = std::make_unique<btMultiBody>(n, base_->mp.mass, to_bt(base_->Id), !floating_, false);
   for (int i = 0; i < n; ++i) {
@@ -203,6 +255,8 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   configure_base();
   for (int i = 0; i < n; ++i) configure_link(i);
   tau_cmd_ = VecX::Zero(int(actuated_.size()));
+  tau_applied_ = tau_cmd_;
+  limit_stats_.resize(actuated_.size());
   kin_->resize(n + 1);
   stage_kin_->resize(n + 1);
 
@@ -405,7 +459,13 @@ Pose BulletPlant::link_pose(int link) const {
 void BulletPlant::apply_loads(double t, Kin* k) {
   btMultiBody& mb = *mb_;
   mb.clearForcesAndTorques();
-  for (size_t j = 0; j < actuated_.size(); ++j) mb.addJointTorque(actuated_[j], tau_cmd_[Eigen::Index(j)]);
+  const VecX& tau = clip_efforts_ ? tau_applied_ : tau_cmd_;
+  for (size_t j = 0; j < actuated_.size(); ++j) mb.addJointTorque(actuated_[j], tau[Eigen::Index(j)]);
+  if (has_springs_)
+    for (size_t i = 0; i < links_.size(); ++i) {
+      const LinkData& L = links_[i];
+      if (L.stiffness > 0.0) mb.addJointTorque(int(i), -L.stiffness * (mb.getJointPos(int(i)) - L.spring_ref));
+    }
   for (size_t i = 0; i < links_.size(); ++i) {
     const LinkData& L = links_[i];
     if (L.ndof == 0 || (L.viscous == 0.0 && L.coulomb == 0.0)) continue;
@@ -461,7 +521,9 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
   mb.addBaseForce(to_bt(Vec3(base_->mp.mass * gravity_)));
   for (size_t i = 0; i < links_.size(); ++i) mb.addLinkForce(int(i), to_bt(Vec3(links_[i].mp.mass * gravity_)));
   mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_->r, scratch_->v, scratch_->m, false, false, false);
-  const btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
+  btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
+  const bool holds = held_count_ > 0 && !probing_;
+  if (!armature_dofs_.empty() || holds) correct_accelerations(acc, holds);
   if (floating_) {
     const double* q = y + 3;
     const double* w = y + nq_ + 3;
@@ -488,11 +550,40 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
     }
     for (int d = 0; d < L.ndof; ++d) dy[vj + L.vi + d] = acc[6 + L.vi + d];
   }
+  if (holds)
+    for (const Stop& st : stops_)
+      if (st.held != 0) { dy[st.qi] = 0.0; dy[st.vi] = 0.0; }
   if (ne_ > 0) std::copy(scratch_->effector_dx.begin(), scratch_->effector_dx.end(), dy + nq_ + nv_);
 }
 
 void BulletPlant::add_loads_for_bullet_step(double t) {
-  apply_loads(t, nullptr);  // gravity comes from the dynamics world
+  if (armature_dofs_.empty()) {
+    apply_loads(t, nullptr);  // gravity comes from the dynamics world
+    return;
+  }
+  // Armature under Bullet's stepping: the step integrates the articulated-body
+  // accelerations M^-1 f of the step's start. The extra joint force -A qdd_A, with qdd_A
+  // the exact accelerations with armature at that state ((M + A) qdd_A = f), makes them
+  // M^-1 (f - A qdd_A) = qdd_A: exact for the unconstrained motion. Contact and stop
+  // impulses see Bullet's own inertia (without armature).
+  std::vector<double>& y = check_y_;
+  y.resize(size_t(state_size()));
+  scratch_->dy.resize(size_t(state_size()));
+  get_state(y.data());
+  derivative(t, y.data(), scratch_->dy.data());
+  std::vector<double> qdd(armature_dofs_.size());
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (size_t k = 0; k < armature_dofs_.size(); ++k) qdd[k] = scratch_->dy[size_t(vj + armature_dofs_[k])];
+  apply_loads(t, nullptr);
+  for (size_t k = 0; k < armature_dofs_.size(); ++k) {
+    const int link = armature_link_[k];
+    mb_->addJointTorqueMultiDof(link, armature_dofs_[k] - links_[size_t(link)].vi, -armature_[k] * qdd[k]);
+  }
+}
+
+void BulletPlant::make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out) {
+  for (const Stop& st : stops_)
+    out.push_back(make_joint_stop_constraint(mb_.get(), st.link, st.lower, st.upper, st.restitution));
 }
 
 void BulletPlant::euler_effector_states(double dt) {
@@ -519,7 +610,9 @@ void BulletPlant::finish_step(double t, double dt) {
 VecX BulletPlant::accelerations(double t) {
   std::vector<double> y(static_cast<size_t>(state_size())), dy(static_cast<size_t>(state_size()));
   get_state(y.data());
+  probing_ = true;
   derivative(t, y.data(), dy.data());
+  probing_ = false;
   write_bullet_state(y.data());
   VecX a(nv_);
   for (int k = 0; k < nv_; ++k) a[k] = dy[size_t(nq_ + k)];
@@ -650,6 +743,12 @@ void BulletPlant::set_joint_torques(const VecX& tau) {
     throw RunError("body '" + name_ + "': set_joint_torques got " + std::to_string(tau.size()) +
                    " torques, the plant has " + std::to_string(tau_cmd_.size()) + " actuated joints");
   tau_cmd_ = tau;
+  tau_applied_ = tau;
+  for (size_t j = 0; j < actuated_.size(); ++j) {
+    const double lim = links_[size_t(actuated_[j])].effort_limit;
+    const Eigen::Index k = Eigen::Index(j);
+    if (lim > 0.0) tau_applied_[k] = std::clamp(tau[k], -lim, lim);
+  }
 }
 
 void BulletPlant::set_base_torque(const Vec3& torque_body) {
@@ -748,6 +847,13 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
       U -= L.mp.mass * gravity_.dot(k.p[b]);
       P += L.mp.mass * k.v[b];
     }
+    // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
+    for (size_t i = 0; i < links_.size(); ++i) {
+      const LinkData& L = links_[i];
+      const btScalar* qd = mb_->getJointVelMultiDof(int(i));
+      for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
+    }
+    U += joint_spring_potential();
     derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
     derived_.energy_gen = kin_gen_;
   }
@@ -807,7 +913,7 @@ void BulletPlant::declare_channels(Channels& ch) {
       ch.add(j + "qd", lin ? "m/s" : "rad/s", [mb, li] { return mb->getJointVelMultiDof(li)[0]; });
       if (L.actuated >= 0) {
         const int a = L.actuated;
-        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_cmd_[a]; });
+        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_applied_[a]; });
       }
     } else if (L.nqv == 4) {
       // Joint rotation and rate in the scene's link frame.
@@ -889,6 +995,196 @@ std::string BulletPlant::check_finite() const {
 void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
   out.push_back({name_, -1, link_pose(-1)});
   for (int i = 0; i < num_links(); ++i) out.push_back({name_, i, link_pose(i)});
+}
+
+}  // namespace tvsim
+
+namespace tvsim {
+
+// ------------------------------------------------------------------ armature and held stops
+// Bullet's articulated-body algorithm gives a0 = M^-1 f (f: every generalized force but
+// the armature's). With a diagonal armature A = U diag(a) U^T on the dofs U the
+// equations of motion are (M + A) qdd = f, and by the Woodbury identity
+//   (M + A)^-1 = M^-1 - M^-1 U K^-1 U^T M^-1,   K = diag(1/a) + U^T M^-1 U,
+// so qdd = a0 - G K^-1 a0[U] with G = M^-1 U, whose columns are the responses of the
+// articulated bodies to unit joint forces (calcAccelerationDeltasMultiDof, an O(n) pass
+// over the inertias that computeAccelerations cached). This is exact (round-off), which
+// is what MuJoCo's armature is: the joint-space mass matrix plus diag(armature).
+void BulletPlant::prepare_armature() {
+  const int r = int(armature_dofs_.size());
+  if (r == 0) return;
+  const int N = 6 + mb_->getNumDofs();
+  Scratch& S = *scratch_;
+  S.unit.assign(size_t(N), 0.0);
+  S.Ga.resize(N, r);
+  for (int k = 0; k < r; ++k) {
+    const int d = 6 + armature_dofs_[size_t(k)];
+    S.unit[size_t(d)] = 1.0;
+    mb_->calcAccelerationDeltasMultiDof(S.unit.data(), S.Ga.col(k).data(), S.r2, S.v2);
+    S.unit[size_t(d)] = 0.0;
+  }
+  MatX K(r, r);
+  for (int a = 0; a < r; ++a)
+    for (int b = 0; b < r; ++b) K(a, b) = S.Ga(6 + armature_dofs_[size_t(a)], b);
+  K = 0.5 * (K + K.transpose());
+  for (int a = 0; a < r; ++a) K(a, a) += 1.0 / armature_[size_t(a)];
+  S.K.compute(K);
+}
+
+void BulletPlant::effective_inverse_column(int dof, double* out) {
+  const int N = 6 + mb_->getNumDofs();
+  Scratch& S = *scratch_;
+  S.unit.assign(size_t(N), 0.0);
+  S.unit[size_t(dof)] = 1.0;
+  mb_->calcAccelerationDeltasMultiDof(S.unit.data(), out, S.r2, S.v2);
+  const int r = int(armature_dofs_.size());
+  if (r == 0) return;
+  VecX g(r);
+  for (int a = 0; a < r; ++a) g[a] = out[6 + armature_dofs_[size_t(a)]];
+  const VecX z = S.K.solve(g);
+  Eigen::Map<VecX>(out, N) -= S.Ga * z;
+}
+
+// Held stops: the joints h of H keep qdd_h = 0 through constraint forces lambda along
+// them: qdd = qdd_free + B lambda with B = (M + A)^-1 columns at H, B[H] lambda = -qdd_free[H].
+void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
+  const int N = 6 + mb_->getNumDofs();
+  Scratch& S = *scratch_;
+  Eigen::Map<VecX> a(acc, N);
+  const int r = int(armature_dofs_.size());
+  if (r > 0) {
+    prepare_armature();
+    VecX g(r);
+    for (int k = 0; k < r; ++k) g[k] = a[6 + armature_dofs_[size_t(k)]];
+    S.z = S.K.solve(g);
+    a -= S.Ga * S.z;
+  }
+  if (!with_holds) return;
+  S.held_dofs.clear(); S.held_stops.clear();
+  for (size_t k = 0; k < stops_.size(); ++k)
+    if (stops_[k].held != 0) {
+      S.held_dofs.push_back(6 + links_[size_t(stops_[k].link)].vi);
+      S.held_stops.push_back(int(k));
+    }
+  const int h = int(S.held_dofs.size());
+  S.B.resize(N, h);
+  for (int c = 0; c < h; ++c) effective_inverse_column(S.held_dofs[size_t(c)], S.B.col(c).data());
+  S.S.resize(h, h);
+  VecX rhs(h);
+  for (int i = 0; i < h; ++i) {
+    rhs[i] = -a[S.held_dofs[size_t(i)]];
+    for (int c = 0; c < h; ++c) S.S(i, c) = S.B(S.held_dofs[size_t(i)], c);
+  }
+  S.lambda = S.S.partialPivLu().solve(rhs);
+  a += S.B * S.lambda;
+  for (int c = 0; c < h; ++c) stops_[size_t(S.held_stops[size_t(c)])].force = S.lambda[c];
+}
+
+bool BulletPlant::stop_impact(double t, double* y, int k, int side, double hold_window) {
+  Stop& st = stops_.at(size_t(k));
+  const int N = 6 + mb_->getNumDofs();
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  Scratch& S = *scratch_;
+  S.dy.resize(size_t(state_size()));
+  y[st.qi] = side < 0 ? st.lower : st.upper;
+  // The inverse inertia at the impact configuration: a forward-dynamics pass caches the
+  // articulated inertias (and the armature's K) for this configuration.
+  auto free_dynamics = [&] {
+    probing_ = true;
+    derivative(t, y, S.dy.data());
+    probing_ = false;
+  };
+  auto impulse_to = [&](double target) {
+    S.col.assign(size_t(N), 0.0);
+    const int dof = 6 + links_[size_t(st.link)].vi;
+    effective_inverse_column(dof, S.col.data());
+    const double lambda = (target - y[st.vi]) / S.col[size_t(dof)];
+    if (floating_)
+      for (int c = 0; c < 3; ++c) { y[nq_ + c] += lambda * S.col[size_t(3 + c)]; y[nq_ + 3 + c] += lambda * S.col[size_t(c)]; }
+    for (int d = 0; d < mb_->getNumDofs(); ++d) y[vj + d] += lambda * S.col[size_t(6 + d)];
+    y[st.vi] = target;
+  };
+  free_dynamics();
+  impulse_to(-st.restitution * y[st.vi]);
+  // Hold when pressed against the stop and the rebound would return within the window.
+  free_dynamics();
+  const double a = S.dy[size_t(st.vi)];
+  const double v = y[st.vi];
+  const bool pressed = side < 0 ? a < 0.0 : a > 0.0;
+  if (pressed && (v == 0.0 || 2.0 * std::abs(v) < std::abs(a) * hold_window)) {
+    impulse_to(0.0);
+    st.held = side;
+    ++held_count_;
+    return true;
+  }
+  return false;
+}
+
+bool BulletPlant::release_stops(double t, double* y) {
+  if (held_count_ == 0) return false;
+  scratch_->dy.resize(size_t(state_size()));
+  derivative(t, y, scratch_->dy.data());  // records the constraint forces
+  bool changed = false;
+  for (Stop& st : stops_)
+    if (st.held != 0 && st.held * st.force > 0.0) {  // lower stop pushes up (force > 0)
+      st.held = 0;
+      --held_count_;
+      changed = true;
+    }
+  return changed;
+}
+
+double BulletPlant::joint_spring_potential() const {
+  if (!has_springs_) return 0.0;
+  double U = 0.0;
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (L.stiffness <= 0.0) continue;
+    const double e = mb_->getJointPos(int(i)) - L.spring_ref;
+    U += 0.5 * L.stiffness * e * e;
+  }
+  return U;
+}
+
+void BulletPlant::check_actuator_limits(double t, double dt) {
+  for (size_t j = 0; j < actuated_.size(); ++j) {
+    const LinkData& L = links_[size_t(actuated_[j])];
+    LimitStats& s = limit_stats_[j];
+    const Eigen::Index k = Eigen::Index(j);
+    if (L.effort_limit > 0.0 && std::abs(tau_cmd_[k]) > L.effort_limit) {
+      s.effort_time += dt;
+      if (!s.effort_reported) {
+        s.effort_reported = true;
+        event(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
+                          name_, L.joint, tau_cmd_[k], L.effort_limit, t));
+      }
+    }
+    if (L.velocity_limit > 0.0) {
+      const double r = std::abs(mb_->getJointVel(actuated_[j])) / L.velocity_limit;
+      s.peak_speed_ratio = std::max(s.peak_speed_ratio, r);
+      if (r > 1.0) {
+        s.velocity_time += dt;
+        if (!s.velocity_reported) {
+          s.velocity_reported = true;
+          event(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
+                            name_, L.joint, r * L.velocity_limit, L.velocity_limit, t));
+        }
+      }
+    }
+  }
+}
+
+void BulletPlant::finish(Metrics& metrics) {
+  for (size_t j = 0; j < actuated_.size(); ++j) {
+    const LinkData& L = links_[size_t(actuated_[j])];
+    const LimitStats& s = limit_stats_[j];
+    const std::string b = name_ + "." + L.joint + ".";
+    if (L.effort_limit > 0.0) metrics.set(b + "effort_limited_time", s.effort_time, "s");
+    if (L.velocity_limit > 0.0) {
+      metrics.set(b + "over_velocity_limit_time", s.velocity_time, "s");
+      metrics.set(b + "peak_speed_over_velocity_limit", s.peak_speed_ratio, "");
+    }
+  }
 }
 
 }  // namespace tvsim

@@ -33,6 +33,7 @@
 #include "tvsim/plant.h"
 
 class btMultiBody;
+class btMultiBodyConstraint;
 
 namespace tvsim {
 
@@ -61,7 +62,12 @@ class BulletPlant final : public Plant, public EffectorHost {
   // Applied at the base's centre of mass (a force through the COM: no moment).
   void set_base_force(const Vec3& force_world) override;
   Vec3 applied_base_torque() const override;
-  const VecX& joint_torques() const { return tau_cmd_; }  // held commands, per actuated joint
+  // Held joint torques per actuated joint, as delivered (clipped to the joints' effort
+  // limits; as commanded while clipping is off).
+  const VecX& joint_torques() const { return clip_efforts_ ? tau_applied_ : tau_cmd_; }
+  const VecX& commanded_joint_torques() const { return tau_cmd_; }
+  // Off while joint-space quantities are probed with unit torques (joint_space.h).
+  void set_effort_clipping(bool on) { clip_efforts_ = on; }
   MassProperties composite() const override;
   // Analytic rate of the kinematic part (links moving relative to the base, at the
   // current rates) plus the effectors' mass changes of the last step divided by dt.
@@ -127,6 +133,35 @@ class BulletPlant final : public Plant, public EffectorHost {
   void set_joint_state(const VecX& q, const VecX& qd);
   void set_base_state(const Pose& world_T_base, const Vec3& v_origin_world, const Vec3& w_body);
 
+  // ------------------------------------------------------------------ joint stops
+  // A limited 1-dof joint: its stop positions and restitution. Under tvsim's integrators
+  // the world locates the time the joint reaches a stop (engine/physics/joint_stops.h),
+  // applies the impact impulse here, and may hold the joint at the stop (a unilateral
+  // constraint applied inside derivative()) until the constraint force would pull.
+  struct Stop {
+    int link = -1;
+    int qi = 0, vi = 0;         // offsets of q and qd in the plant's state vector
+    double lower = 0.0, upper = 0.0, restitution = 0.0;
+    int held = 0;               // 0 free, -1 held at lower, +1 held at upper
+    double force = 0.0;         // constraint generalized force of the last held evaluation [N m or N]
+  };
+  const std::vector<Stop>& stops() const { return stops_; }
+  // At state y (this plant's part), the joint of stop k reaches the stop on `side` (-1
+  // lower, +1 upper) with rate qd-: q is set to the stop and the rates change by the
+  // generalized impulse along the joint that makes qd+ = -e qd- (Newton's law, e = the
+  // stop's restitution; the other joints and the base take the reaction, momentum is
+  // kept). Then, if the joint would come back to the stop within hold_window [s] (or is
+  // pressed against it with no rebound), it is held. Returns true when held.
+  bool stop_impact(double t, double* y, int k, int side, double hold_window);
+  // Releases held joints whose constraint force at (t, y) would pull; true if any changed.
+  bool release_stops(double t, double* y);
+  // Bullet's stepping: a unilateral joint-limit constraint per stop in the dynamics world.
+  void make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out);
+
+  // Events and metrics of actuator limits (effort clipping, velocity limit), per step.
+  void check_actuator_limits(double t, double dt);
+  void finish(Metrics& metrics);
+
   void declare_channels(Channels& channels);
   std::string check_finite() const;
   void link_poses(std::vector<struct LinkPose>& out) const;
@@ -148,6 +183,14 @@ class BulletPlant final : public Plant, public EffectorHost {
   Mat3 composite_rate_kinematic(const Kin& k) const;
   void read_bullet_state(double* y) const;
   void write_bullet_state(const double* y);
+  // Bullet's articulated-body accelerations acc (6 base + dofs, Bullet order) at the state
+  // in the btMultiBody (computeAccelerations must have run at it) corrected for armature
+  // and held stops: exact, through M^-1 columns from calcAccelerationDeltasMultiDof.
+  void correct_accelerations(double* acc, bool with_holds);
+  // Column of (M + A)^-1 for joint dof d (Bullet order, 6 + dofs) into out.
+  void effective_inverse_column(int dof, double* out);
+  void prepare_armature();
+  double joint_spring_potential() const;
 
   std::string name_;
   MultibodySpec spec_;
@@ -161,7 +204,21 @@ class BulletPlant final : public Plant, public EffectorHost {
   int nq_ = 0, nv_ = 0, ne_ = 0;
   std::vector<int> effector_offset_;     // into the effector part of y
   std::vector<double> effector_state_;   // current effector states
-  VecX tau_cmd_;                          // held joint torques, per actuated joint
+  VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
+  VecX tau_applied_;                      // the same, clipped to the joints' effort limits
+  std::vector<Stop> stops_;
+  int held_count_ = 0;
+  bool clip_efforts_ = true;
+  bool probing_ = false;                  // accelerations(): the free dynamics, no held stops
+  std::vector<int> armature_dofs_;        // Bullet joint dof indices with armature
+  std::vector<double> armature_;          // [kg m^2 or kg], same order
+  std::vector<int> armature_link_;        // the link of each, same order
+  bool has_springs_ = false;
+  struct LimitStats {                     // per actuated joint
+    double effort_time = 0.0, velocity_time = 0.0, peak_speed_ratio = 0.0;
+    bool effort_reported = false, velocity_reported = false;
+  };
+  std::vector<LimitStats> limit_stats_;
   Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded
   Vec3 base_torque_applied_ = Vec3::Zero();
   Vec3 base_force_cmd_ = Vec3::Zero();   // world

@@ -17,6 +17,7 @@
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/particles.h"
 #include "engine/physics/integrators.h"
+#include "engine/physics/joint_stops.h"
 
 namespace tvsim {
 
@@ -68,8 +69,14 @@ class BulletWorld final : public World, private OdeSystem {
       plants_.push_back(std::make_unique<BulletPlant>(b, spec.physics));
       world_->addMultiBody(plants_.back()->multibody());
     }
-    if (integrator_ == Integrator::Bullet) build_colliders();
-    else check_no_contact();
+    if (integrator_ == Integrator::Bullet) {
+      build_colliders();
+      for (auto& p : plants_) p->make_stop_constraints(constraints_);
+      for (auto& c : constraints_) world_->addMultiBodyConstraint(c.get());
+      add_stop_colliders();
+    } else {
+      check_no_contact();
+    }
     for (const auto& ld : spec.loads) add_load(ld);
     for (const auto& el : spec.elements) add_element(el);
 
@@ -78,10 +85,16 @@ class BulletWorld final : public World, private OdeSystem {
     y_.assign(size_t(n_), 0.0);
     if (integrator_ == Integrator::Rk4) rk4_ = std::make_unique<Rk4>(n_);
     if (integrator_ == Integrator::Dopri5) dopri_ = std::make_unique<Dopri5>(n_, spec.physics.rtol, spec.physics.atol);
+    if (integrator_ != Integrator::Bullet) {
+      std::vector<StopPlant> sp;
+      for (size_t i = 0; i < plants_.size(); ++i) sp.push_back({plants_[i].get(), offsets_[i]});
+      stops_ = std::make_unique<StopStepper>(std::move(sp), n_);
+    }
     for (auto& p : plants_) p->finish_step(0.0, 0.0);
   }
 
   ~BulletWorld() override {
+    for (auto& c : constraints_) world_->removeMultiBodyConstraint(c.get());
     for (auto& c : colliders_) world_->removeCollisionObject(c.get());
     for (auto& o : statics_) world_->removeCollisionObject(o.get());
     for (auto& p : plants_) world_->removeMultiBody(p->multibody());
@@ -96,18 +109,31 @@ class BulletWorld final : public World, private OdeSystem {
         break;
       case Integrator::Dopri5:
         pack();
-        dopri_->advance(*this, t_, dt, y_.data());
+        if (stops_->active()) {
+          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) {
+            dopri_->reset();  // each trial starts from a state of its own
+            dopri_->advance(*this, t, h, y);
+          });
+        } else {
+          dopri_->advance(*this, t_, dt, y_.data());
+        }
         unpack(t_ + dt);
         break;
       default:
         pack();
-        rk4_->step(*this, t_, dt, y_.data());
+        if (stops_->active())
+          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) { rk4_->step(*this, t, h, y); });
+        else
+          rk4_->step(*this, t_, dt, y_.data());
         unpack(t_ + dt);
         break;
     }
     t_ += dt;
     ++steps_;
-    for (auto& p : plants_) p->finish_step(t_, dt);
+    for (auto& p : plants_) {
+      p->finish_step(t_, dt);
+      p->check_actuator_limits(t_, dt);
+    }
   }
 
   double time() const override { return t_; }
@@ -141,7 +167,10 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   void finish(Metrics& metrics) override {
-    for (auto& p : plants_) for (const auto& e : p->effectors()) e->finish(metrics);
+    for (auto& p : plants_) {
+      p->finish(metrics);
+      for (const auto& e : p->effectors()) e->finish(metrics);
+    }
   }
 
   std::string stepper_description() const override {
@@ -227,6 +256,26 @@ class BulletWorld final : public World, private OdeSystem {
     }
   }
 
+  // Bullet solves a multibody constraint only inside the simulation island of its link's
+  // collider (and its path for unsplit islands drops multibody constraints). A limited
+  // link without collision geometry gets a collider that collides with nothing (group and
+  // mask 0), so that its stop has an island.
+  void add_stop_colliders() {
+    for (auto& p : plants_) {
+      btMultiBody* mb = p->multibody();
+      for (const auto& st : p->stops()) {
+        if (mb->getLink(st.link).m_collider != nullptr) continue;
+        shapes_.push_back(std::make_unique<btSphereShape>(1e-3));
+        auto col = std::make_unique<btMultiBodyLinkCollider>(mb, st.link);
+        col->setCollisionShape(shapes_.back().get());
+        col->setWorldTransform(to_bt(p->link_pose(st.link) * p->bullet_frame_in_link(st.link)));
+        world_->addCollisionObject(col.get(), 0, 0);
+        mb->getLink(st.link).m_collider = col.get();
+        colliders_.push_back(std::move(col));
+      }
+    }
+  }
+
   void build_colliders() {
     for (auto& p : plants_) {
       btMultiBody* mb = p->multibody();
@@ -277,6 +326,8 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;  // joint stops (Bullet stepping)
+  std::unique_ptr<StopStepper> stops_;                                // joint stops (rk4, dopri5)
   std::vector<std::unique_ptr<BulletPlant>> plants_;
   std::vector<int> offsets_;
   int n_ = 0;

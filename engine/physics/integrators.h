@@ -33,6 +33,9 @@ class Dopri5 {
   // internal step size carries over between calls. Throws RunError if the step size
   // falls below 1e-14 h (a singularity).
   void advance(OdeSystem& sys, double t, double h, double* y);
+  // Forget the derivative carried over from the last call (FSAL): call it when the state
+  // or the system changed between calls (an impact, new mass properties).
+  void reset() { fsal_valid_ = false; }
   long steps() const { return accepted_; }
   long rejected() const { return rejected_; }
   long evaluations() const { return evaluations_; }

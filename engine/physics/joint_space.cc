@@ -29,8 +29,10 @@ JointSpaceDynamics joint_space_dynamics(BulletPlant& plant) {
   JointSpaceDynamics out;
   const int n = plant.dof();
   const double t = plant.time();
-  out.tau = plant.joint_torques();
+  const VecX commanded = plant.commanded_joint_torques();
+  out.tau = plant.joint_torques();  // as delivered (effort limits)
   out.qdd = plant.joint_accelerations(t);
+  plant.set_effort_clipping(false);  // unit probes must reach the dynamics unclipped
   plant.set_joint_torques(VecX::Zero(n));
   const VecX a0 = plant.joint_accelerations(t);
   out.Minv.resize(n, n);
@@ -38,7 +40,8 @@ JointSpaceDynamics joint_space_dynamics(BulletPlant& plant) {
     plant.set_joint_torques(VecX::Unit(n, i));
     out.Minv.col(i) = plant.joint_accelerations(t) - a0;
   }
-  plant.set_joint_torques(out.tau);
+  plant.set_effort_clipping(true);
+  plant.set_joint_torques(commanded);
   out.Minv = 0.5 * (out.Minv + out.Minv.transpose());  // symmetric up to round-off
   out.M = out.Minv.inverse();
   out.bias = -out.M * a0;

@@ -714,7 +714,10 @@ class Reader {
     };
     bool one_dof = j.type == JointType::Revolute || j.type == JointType::Prismatic;
     bool moving = j.type != JointType::Fixed;
-    for (const char* a : {"axis", "lower", "upper", "q0", "qd0"}) only(a, one_dof);
+    for (const char* a : {"axis", "lower", "upper", "q0", "qd0", "restitution", "stiffness", "spring_ref",
+                          "effort_limit", "velocity_limit"})
+      only(a, one_dof);
+    only("armature", moving);
     for (const char* a : {"quat0", "w0"}) only(a, j.type == JointType::Spherical);
     for (const char* a : {"viscous", "coulomb", "actuated"}) only(a, moving);
     j.origin = el.pose();
@@ -736,6 +739,17 @@ class Reader {
     }
     j.viscous = el.non_negative("viscous", 0.0);
     j.coulomb = el.non_negative("coulomb", 0.0);
+    if (auto v = el.get("restitution")) {
+      if (!j.limited) el.fail(*v, "restitution applies to a joint with lower and upper stops");
+      j.restitution = el.number(*v);
+      if (!(j.restitution >= 0.0 && j.restitution <= 1.0))
+        el.fail(*v, fmt::format("expected a number in [0, 1], got '{}'", v->text));
+    }
+    j.stiffness = el.non_negative("stiffness", 0.0);
+    j.spring_ref = el.number("spring_ref", 0.0);
+    j.armature = el.non_negative("armature", 0.0);
+    j.effort_limit = el.non_negative("effort_limit", 0.0);
+    j.velocity_limit = el.non_negative("velocity_limit", 0.0);
     j.q0 = el.number("q0", 0.0);
     j.qd0 = el.number("qd0", 0.0);
     if (auto v = el.get("quat0")) j.q0_spherical = el.quat(*v);
