@@ -394,7 +394,6 @@ TEST(MujocoReference, UrdfDrcHuboFloatingBaseFromDartDoc) {
 TEST(MujocoReference, MjcfHumanoidFromMujocoSamples) {
   Case c{"humanoid.xml", kSamples + "/humanoid/humanoid.xml", "mjcf"};
   c.q_spread = 0.5;
-  c.springs_and_armature = false;
   const Figures f = compare(c);
   EXPECT_LT(f.M, 1e-9);
   EXPECT_LT(f.bias, 1e-9);
@@ -403,7 +402,6 @@ TEST(MujocoReference, MjcfHumanoidFromMujocoSamples) {
 
 TEST(MujocoReference, MjcfTendonArmFromMujocoSamples) {
   Case c{"arm26.xml", kSamples + "/tendon_arm/arm26.xml", "mjcf"};
-  c.springs_and_armature = false;
   const Figures f = compare(c);
   EXPECT_LT(f.M, 1e-9);
   EXPECT_LT(f.bias, 1e-9);
