@@ -7,7 +7,7 @@
 #   scene     XML -> SceneSpec (tinyxml2)
 #   analytic  the papers' plants as ODEs
 #   physics   SceneSpec -> Bullet multibody world (Bullet)
-#   io        channels, CSV log, JSON files, the frame-sink interface (nlohmann-json)
+#   io        channels, CSV and HDF5 logs, JSON files, the frame-sink interface (nlohmann-json, HDF5)
 #   render    OSMesa frames, assimp meshes, PNG, PLplot figures
 #   sim       the run loop and the step bus (links physics and analytic privately; never render)
 #   campaign  sweeps and worker processes
@@ -57,7 +57,8 @@ tvsim_module(spec PUBLIC tvsim_core)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
 tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)
-tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian's libhdf5-dev (serial)
+tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt PkgConfig::HDF5)
 add_subdirectory(render)
 tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics fmt::fmt ${CMAKE_DL_LIBS})
 tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tinyxml2::tinyxml2 fmt::fmt)

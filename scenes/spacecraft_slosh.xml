@@ -77,10 +77,20 @@
 
   <log decimation="10" channels="sc.* ctl.*"/>
   <camera name="main" mode="look_at" body="sc" eye="3 -3 2" width="320" height="240" period="0.5"/>
-  <plot name="tracking" title="Attitude error" channels="ctl.err.*"/>
-  <plot name="torque" title="Delivered torque (thruster couples)" channels="sc.base.tau_*"/>
-  <plot name="fuel" title="Fuel" channels="sc.t1.mass sc.t2.mass"/>
-  <plot name="slosh" title="Slosh modes" channels="sc.t1_p.q* sc.t2_s.q"/>
+  <!-- Plots: the error angle on a log axis shows the 0.51 rad slew and the ~3e-3 rad hold
+       in one figure; the hold is also shown alone, per axis, on a linear axis. The two
+       outer tanks drain alike (their curves coincide: the second one is drawn dashed with
+       markers). The slosh figure has two panels: the spring's displacement [m] and the
+       pendulum's swing rate [rad/s]. -->
+  <plot name="error_angle" title="Attitude error angle (log scale)" channels="ctl.err" yscale="log"
+        labels="error angle |θ|"/>
+  <plot name="hold" title="Attitude error per axis during the hold and the burn (20-150 s)" channels="ctl.err.*"
+        window="20 150"/>
+  <plot name="torque" title="Torque delivered by the thruster couples" channels="sc.base.tau_*"/>
+  <plot name="fuel" title="Fuel in the tanks (t1, t2 drain alike; c is filled by the pumps)"
+        channels="sc.t1.mass sc.t2.mass sc.c.mass"/>
+  <plot name="slosh" title="Slosh: spring displacement (t2) and pendulum swing rate (t1)"
+        channels="sc.t2_s.q sc.t1_p.w*"/>
   <plot name="inertia" title="Composite inertia about the COM (body axes)" channels="sc.I.xx sc.I.yy sc.I.zz"/>
   <plot name="momentum" title="Angular momentum about the COM (world)" channels="sc.L.*"/>
 </tvsim>

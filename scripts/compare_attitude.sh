@@ -62,16 +62,16 @@ def fuel(dirname):
         rows = list(csv.DictReader(f))
     if not rows:
         return None
-    keys = rows[0].keys()
-    burnt = [k for k in keys if k.endswith(".burnt[kg]")]
-    rcs = [k for k in keys if k.endswith(".rcs.mdot[kg/s]")]
+    keys = rows[0].keys()  # channel names (units are in log_columns.json)
+    burnt = [k for k in keys if k.endswith(".burnt")]
+    rcs = [k for k in keys if k.endswith(".rcs.mdot")]
     if not burnt or not rcs:
         return None
     total = sum(float(rows[-1][k]) for k in burnt)
-    main = [k for k in keys if k.endswith(".main.mdot[kg/s]")]
+    main = [k for k in keys if k.endswith(".main.mdot")]
     burnt_main = 0.0
     if main:  # the schedule switches on log samples, so the rectangle rule is exact
-        t = [float(r["time[s]"]) for r in rows]
+        t = [float(r["time"]) for r in rows]
         for i in range(len(rows) - 1):
             burnt_main += sum(float(rows[i][k]) for k in main) * (t[i + 1] - t[i])
     return total - burnt_main

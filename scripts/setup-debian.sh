@@ -9,6 +9,7 @@ packages=(
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
   ffmpeg clang libclang-rt-14-dev
   libmujoco-dev
+  libhdf5-dev hdf5-tools python3-pandas python3-numpy python3-h5py chromium
   slurm-wlm munge
 )
 missing=()

@@ -51,4 +51,14 @@ foreach(probe physics_includes_sim:tvsim_physics controllers_include_physics:tvs
   set_tests_properties(layering_enforced_by_build.${src} PROPERTIES
                        PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file")
 endforeach()
+# Logs and reports as tools and people open them: pandas, numpy and h5py read the logs
+# (Debian's python3 with python3-pandas, -numpy, -h5py), headless chromium loads the reports.
+find_program(TVSIM_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TVSIM_DEBIAN_PYTHON3)
+  add_test(NAME log_tools COMMAND ${TVSIM_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/log_tools_test.py
+           $<TARGET_FILE:tvsim> ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/scenes/outputs.xml ${CMAKE_CURRENT_BINARY_DIR}/log_tools)
+  add_test(NAME report_browser COMMAND ${TVSIM_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py
+           $<TARGET_FILE:tvsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
+  set_tests_properties(report_browser PROPERTIES TIMEOUT 120)
+endif()
 add_subdirectory(fuzz)

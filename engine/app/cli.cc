@@ -14,6 +14,7 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/app/compare_cmd.h"
+#include "engine/app/report.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/render/plot.h"
@@ -151,6 +152,22 @@ int tvsim_main(int argc, char** argv) {
   plot->add_option("--out,-o", plot_out, "output directory (default <first run>/plots)");
   plot->add_option("--width", plot_w, "width [px]");
   plot->add_option("--height", plot_h, "height [px]");
+  PlotRequest plot_req;
+  std::string plot_yscale;
+  std::vector<double> plot_xlim, plot_ylim, plot_window;
+  plot->add_option("--only", plot_req.only, "make only these figures (names)");
+  plot->add_option("--channels", plot_req.channels, "one figure of these channels (names or glob patterns) instead");
+  plot->add_option("--title", plot_req.title, "title of the --channels figure");
+  plot->add_option("--yscale", plot_yscale, "linear or log, for every figure")->check(CLI::IsMember({"linear", "log"}));
+  plot->add_option("--xlim", plot_xlim, "x axis limits: LOW HIGH")->expected(2);
+  plot->add_option("--ylim", plot_ylim, "y axis limits: LOW HIGH")->expected(2);
+  plot->add_option("--window", plot_window, "only samples with time in T0 T1 [s]")->expected(2);
+
+  std::vector<std::string> report_dirs;
+  std::string report_out;
+  CLI::App* report = app.add_subcommand("report", "an HTML page of one or several runs (side by side)");
+  report->add_option("rundirs", report_dirs, "run directories")->required();
+  report->add_option("--out,-o", report_out, "the page (default RUNDIR/report.html, or report.html for several runs)");
 
   CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
   CLI::App* sweep = add_sweep_command(app);
@@ -169,11 +186,21 @@ int tvsim_main(int argc, char** argv) {
     if (*sweep) return run_sweep_command(args);
     if (*compare) return run_compare_command();
     if (*plot) {
-      PlotRequest req;
+      PlotRequest req = plot_req;
       req.out_dir = plot_out;
       req.width = plot_w;
       req.height = plot_h;
+      if (!plot_yscale.empty()) req.ylog = plot_yscale == "log";
+      if (!plot_xlim.empty()) req.xlim = Range{plot_xlim[0], plot_xlim[1]};
+      if (!plot_ylim.empty()) req.ylim = Range{plot_ylim[0], plot_ylim[1]};
+      if (!plot_window.empty()) req.window = Range{plot_window[0], plot_window[1]};
       for (const auto& f : plot_runs(plot_dirs, req)) std::printf("%s\n", f.c_str());
+      return kExitOk;
+    }
+    if (*report) {
+      ReportOptions ro;
+      ro.out = report_out;
+      std::printf("%s\n", write_run_report(report_dirs, ro).c_str());
       return kExitOk;
     }
     if (*list) {

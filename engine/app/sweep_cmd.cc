@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "controllers/builtin.h"
+#include "engine/app/report.h"
 #include "engine/campaign/campaign.h"
 #include "tvsim/error.h"
 #include "engine/render/recorder.h"
@@ -90,6 +91,17 @@ void print_report(const std::string& out, const CampaignReport& r) {
 
 int exit_code(const CampaignReport& r) { return r.done == r.total ? 0 : 1; }
 
+// The campaign's HTML page (engine/app/report.h); a failure to write it is reported, and
+// leaves the results table and the exit status as they are.
+void write_report(const std::string& out, bool quiet) {
+  try {
+    const std::string page = write_campaign_report(out);
+    if (!quiet) std::fprintf(stderr, "%s: report in %s\n", out.c_str(), page.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: warning: no report: %s\n", out.c_str(), e.what());
+  }
+}
+
 }  // namespace
 
 CLI::App* add_sweep_command(CLI::App& app) {
@@ -149,6 +161,7 @@ int run_sweep_command(const std::vector<std::string>& argv) {
   if (a.collect) {
     CampaignReport r = collect_results(s, opt.out_dir);
     print_report(opt.out_dir, r);
+    write_report(opt.out_dir, a.quiet);
     return exit_code(r);
   }
   if (!a.emit.empty()) {
@@ -185,6 +198,7 @@ int run_sweep_command(const std::vector<std::string>& argv) {
   }
   CampaignReport r = run_campaign(s, opt, &builtins);
   if (!a.quiet || exit_code(r) != 0) print_report(opt.out_dir, r);
+  write_report(opt.out_dir, a.quiet);
   return exit_code(r);
 }
 

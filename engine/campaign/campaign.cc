@@ -209,7 +209,10 @@ json params_json(const SweepCase& c) {
   if (!r.contains("steps")) r["steps"] = nullptr, r["simulated_time"] = nullptr, r["metrics"] = json::object();
   r["wall_time"] = std::chrono::duration<double>(Clock::now() - t0).count();
   std::error_code ec;
-  if (opt.keep == Keep::None) fs::remove(dir + "/log.csv", ec);
+  if (opt.keep == Keep::None) {
+    fs::remove(dir + "/log.csv", ec);
+    fs::remove(dir + "/log.h5", ec);
+  }
   try {
     write_json_file(dir + "/result.json", r);
   } catch (const std::exception&) {

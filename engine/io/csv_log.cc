@@ -28,10 +28,10 @@ CsvLog::CsvLog(const std::string& path, std::vector<const Channel*> channels)
   f_ = std::fopen(path.c_str(), "wb");
   if (!f_) throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
   std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
-  std::string header = "time[s]";
+  std::string header = "time";  // names only: units are in log_columns.json (engine/io/log_writer.h)
   for (const Channel* c : channels_) {
     header += ',';
-    header += channel_header(c->name, c->unit);
+    header += c->name;
   }
   header += '\n';
   std::fwrite(header.data(), 1, header.size(), f_);

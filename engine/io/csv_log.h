@@ -1,4 +1,4 @@
-// log.csv: a header "time[s],arm.q1[rad],..." and one row per logged sample. Numbers are
+// log.csv: a header "time,arm.q1,..." (channel names; units in log_columns.json) and one row per logged sample. Numbers are
 // written in the shortest form that reads back to the same double, so a log is exact and
 // the same run gives the same bytes.
 //

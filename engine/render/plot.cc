@@ -1,17 +1,20 @@
 #include "engine/render/plot.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 #include <plplot.h>
+
+#include "engine/io/channel_table.h"
+#include "engine/io/log_reader.h"
 
 namespace tvsim {
 
@@ -20,14 +23,9 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Log {
-  std::string run;                   // run dir name (legend)
+  std::string run;  // run dir name (legend)
   std::string dir;
-  std::vector<std::string> names, units;
-  std::vector<std::vector<double>> cols;
-  int column(const std::string& name) const {
-    for (std::size_t i = 0; i < names.size(); ++i) if (names[i] == name) return int(i);
-    return -1;
-  }
+  RunLog data;
 };
 
 struct Figure {
@@ -35,14 +33,8 @@ struct Figure {
   std::vector<std::string> channels;  // patterns
   int width = 1200, height = 800;
   bool declared = false;
+  PlotOptions opt;
 };
-
-bool glob(const char* p, const char* s) {
-  if (*p == 0) return *s == 0;
-  if (*p == '*') return glob(p + 1, s) || (*s && glob(p, s + 1));
-  if (*s && (*p == '?' || *p == *s)) return glob(p + 1, s + 1);
-  return false;
-}
 
 std::string run_name(const std::string& dir) {
   fs::path p = fs::path(dir).lexically_normal();
@@ -50,44 +42,13 @@ std::string run_name(const std::string& dir) {
   return p.filename().string();
 }
 
-Log read_log(const std::string& dir) {
-  Log log;
-  log.dir = dir;
-  log.run = run_name(dir);
-  const std::string path = (fs::path(dir) / "log.csv").string();
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("run '" + dir + "': cannot read " + path);
-  std::string line;
-  if (!std::getline(in, line)) throw std::invalid_argument("run '" + dir + "': " + path + " is empty");
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) {
-    if (!cell.empty() && cell.back() == '\r') cell.pop_back();
-    const auto lb = cell.find('[');
-    std::string name = cell.substr(0, lb), unit;
-    if (lb != std::string::npos) {
-      const auto rb = cell.find(']', lb);
-      unit = cell.substr(lb + 1, rb == std::string::npos ? std::string::npos : rb - lb - 1);
-    }
-    log.names.push_back(name);
-    log.units.push_back(unit);
-  }
-  log.cols.resize(log.names.size());
-  long row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty()) continue;
-    const char* p = line.c_str();
-    for (std::size_t c = 0; c < log.cols.size(); ++c) {
-      char* end = nullptr;
-      const double v = std::strtod(p, &end);
-      log.cols[c].push_back(end == p ? std::nan("") : v);
-      p = end;
-      while (*p && *p != ',') ++p;
-      if (*p == ',') ++p;
-    }
-  }
-  if (log.names.empty() || log.cols[0].empty()) throw std::invalid_argument("run '" + dir + "': " + path + " has no samples");
-  return log;
+std::optional<Range> json_range(const nlohmann::json& p, const char* key, const std::string& dir) {
+  if (!p.contains(key) || p[key].is_null()) return std::nullopt;
+  const auto& v = p[key];
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+    throw std::invalid_argument("run '" + dir + "': manifest.json: plot '" + p.value("name", "") + "': " + key +
+                                " must be two numbers");
+  return Range{v[0].get<double>(), v[1].get<double>()};
 }
 
 std::vector<Figure> declared_figures(const std::string& dir) {
@@ -111,6 +72,11 @@ std::vector<Figure> declared_figures(const std::string& dir) {
     f.ylabel = p.value("ylabel", "");
     f.width = p.value("width", 1200);
     f.height = p.value("height", 800);
+    f.opt.ylog = p.value("yscale", "linear") == "log";
+    f.opt.xlim = json_range(p, "xlim", dir);
+    f.opt.ylim = json_range(p, "ylim", dir);
+    f.opt.window = json_range(p, "window", dir);
+    if (p.contains("labels")) for (const auto& l : p["labels"]) f.opt.labels.push_back(l.get<std::string>());
     if (p.contains("channels")) for (const auto& c : p["channels"]) f.channels.push_back(c.get<std::string>());
     if (f.name.empty()) throw std::invalid_argument("run '" + dir + "': manifest.json: a plot without a name");
     out.push_back(f);
@@ -132,7 +98,12 @@ int priority(const std::string& prefix) {
   return 6;
 }
 
-std::vector<Figure> default_figures(const Log& log) {
+std::string file_stem(std::string s) {
+  std::replace_if(s.begin(), s.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'); }, '_');
+  return s;
+}
+
+std::vector<Figure> default_figures(const RunLog& log) {
   std::map<std::pair<std::string, std::string>, std::vector<std::string>> groups;
   std::vector<std::pair<std::string, std::string>> order;
   for (std::size_t i = 1; i < log.names.size(); ++i) {
@@ -151,17 +122,12 @@ std::vector<Figure> default_figures(const Log& log) {
     const auto& chans = groups[key];
     for (std::size_t start = 0; start < chans.size() && out.size() < kMaxFigures; start += kMaxCurves) {
       Figure f;
-      std::string stem = key.first;
-      std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'); }, '_');
-      if (chans.size() == 1) {
-        stem = chans[0];
-        std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'); }, '_');
-      }
+      std::string stem = file_stem(chans.size() == 1 ? chans[0] : key.first);
       if (start > 0) stem += "_" + std::to_string(start / kMaxCurves + 1);
       while (used.count(stem)) stem += "_";
       used.insert(stem);
       f.name = stem;
-      f.title = (chans.size() == 1 ? chans[0] : key.first) + (key.second.empty() ? "" : " [" + key.second + "]");
+      f.title = chans.size() == 1 ? chans[0] : key.first;
       f.channels.assign(chans.begin() + long(start), chans.begin() + long(std::min(chans.size(), start + kMaxCurves)));
       out.push_back(f);
     }
@@ -169,7 +135,7 @@ std::vector<Figure> default_figures(const Log& log) {
   return out;
 }
 
-// PLplot treats '#' as its escape character.
+// PLplot treats '#' as its escape character; the rest (UTF-8 included) goes to cairo.
 std::string pl_text(const std::string& s) {
   std::string out;
   for (char c : s) { out += c; if (c == '#') out += '#'; }
@@ -177,9 +143,18 @@ std::string pl_text(const std::string& s) {
 }
 
 struct Curve {
-  std::vector<double> x, y;
+  std::string channel;                 // full channel name
+  std::string description;             // from the log's sidecar ("" when unknown)
+  std::vector<double> x, y;            // decimated for drawing
+  std::vector<double> rx, ry;          // the samples in the window (for the identity check)
   std::string label;
-  int color = 0, style = 1;
+  std::string same_as;                 // label of an identical curve drawn earlier
+  int color = 0, style = 1, run = 0;
+};
+
+struct Panel {
+  std::string unit;
+  std::vector<Curve> curves;
 };
 
 // Keeps, per horizontal bucket, the samples with the smallest and largest value, so a
@@ -203,23 +178,13 @@ const int kPalette[][3] = {{31, 119, 180}, {255, 127, 14}, {44, 160, 44}, {214, 
                            {140, 86, 75}, {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
 constexpr int kPaletteSize = 10, kFirstColor = 3;
 
-void draw_figure(const std::string& path, const Figure& f, const std::vector<Curve>& curves, const std::string& xlabel,
-                 const std::string& ylabel, int width, int height) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const auto& c : curves) {
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-      if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;
-      x0 = std::min(x0, c.x[i]); x1 = std::max(x1, c.x[i]);
-      y0 = std::min(y0, c.y[i]); y1 = std::max(y1, c.y[i]);
-    }
-  }
-  if (!(x0 <= x1)) { x0 = 0; x1 = 1; }
-  if (!(y0 <= y1)) { y0 = -1; y1 = 1; }
-  if (x1 - x0 < 1e-300) { x0 -= 0.5; x1 += 0.5; }
-  const double pad = y1 - y0 > 1e-12 * std::max(1.0, std::abs(y1)) ? 0.05 * (y1 - y0) : std::max(1e-3, 0.05 * std::abs(y1));
-  y0 -= pad; y1 += pad;
+// PLplot keeps global state per stream; figures are drawn one at a time.
+std::mutex& pl_lock() {
+  static std::mutex m;
+  return m;
+}
 
-  const std::string tmp = path + ".tmp.png";
+void begin_page(const std::string& tmp, int width, int height) {
   PLINT stream = 0;
   plmkstrm(&stream);
   plsdev("pngcairo");
@@ -233,52 +198,189 @@ void draw_figure(const std::string& path, const Figure& f, const std::vector<Cur
   for (int i = 0; i < kPaletteSize; ++i) plscol0(kFirstColor + i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
   plinit();
   pladv(0);
-  const bool legend = !curves.empty();
-  plvpor(0.11, legend ? 0.74 : 0.95, 0.11, 0.90);
-  plwind(x0, x1, y0, y1);
-  plcol0(2);
-  plwidth(0.5);
-  plbox("g", 0, 0, "g", 0, 0);
-  plcol0(1);
-  plwidth(1.0);
-  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-  pllab(pl_text(xlabel).c_str(), pl_text(ylabel).c_str(), pl_text(f.title).c_str());
-  for (const auto& c : curves) {
-    plcol0(c.color);
-    pllsty(c.style);
-    plwidth(1.6);
-    // Lines break at non-finite samples.
-    std::size_t i = 0;
-    while (i < c.x.size()) {
-      while (i < c.x.size() && !(std::isfinite(c.x[i]) && std::isfinite(c.y[i]))) ++i;
-      std::size_t j = i;
-      while (j < c.x.size() && std::isfinite(c.x[j]) && std::isfinite(c.y[j])) ++j;
-      if (j > i + 1) plline(PLINT(j - i), c.x.data() + i, c.y.data() + i);
-      i = j;
-    }
-  }
-  pllsty(1);
-  if (legend) {
-    const std::size_t n = curves.size();
-    std::vector<PLINT> opts(n, PL_LEGEND_LINE), colors(n), styles(n), text_colors(n, 1);
-    std::vector<PLFLT> widths(n, 1.6);
-    std::vector<std::string> labels(n);
-    std::vector<const char*> texts(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      colors[k] = curves[k].color;
-      styles[k] = curves[k].style;
-      labels[k] = pl_text(curves[k].label);
-      texts[k] = labels[k].c_str();
-    }
-    PLFLT lw = 0, lh = 0;
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT,
-             1.02, 0.0, 0.05, 0, 1, 1, 0, 0, PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(),
-             nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(), nullptr, nullptr, nullptr, nullptr);
-  }
+}
+
+void end_page(const std::string& tmp, const std::string& path) {
   plend1();
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+}
+
+// Draws x/y as connected lines broken at non-finite samples.
+void draw_line(const std::vector<double>& x, const std::vector<double>& y) {
+  std::size_t i = 0;
+  while (i < x.size()) {
+    while (i < x.size() && !(std::isfinite(x[i]) && std::isfinite(y[i]))) ++i;
+    std::size_t j = i;
+    while (j < x.size() && std::isfinite(x[j]) && std::isfinite(y[j])) ++j;
+    if (j > i + 1) plline(PLINT(j - i), x.data() + i, y.data() + i);
+    i = j;
+  }
+}
+
+void nice_range(double& lo, double& hi, bool log) {
+  if (!(lo <= hi)) { lo = log ? 0 : -1; hi = log ? 1 : 1; return; }
+  const double span = hi - lo;
+  if (span > 1e-12 * std::max(1.0, std::abs(hi))) {
+    lo -= 0.05 * span;
+    hi += 0.05 * span;
+  } else {
+    const double pad = log ? 0.5 : std::max(1e-3, 0.05 * std::abs(hi));
+    lo -= pad;
+    hi += pad;
+  }
+}
+
+// Two curves are the same when every sample agrees to 1e-12 of the panel's range.
+bool same_samples(const Curve& a, const Curve& b, double range) {
+  if (a.ry.size() != b.ry.size() || a.rx.size() != b.rx.size()) return false;
+  const double tol = 1e-12 * std::max(range, 1e-300);
+  for (std::size_t i = 0; i < a.ry.size(); ++i) {
+    if (a.rx[i] != b.rx[i]) return false;
+    const bool fa = std::isfinite(a.ry[i]), fb = std::isfinite(b.ry[i]);
+    if (fa != fb) return false;
+    if (fa && std::abs(a.ry[i] - b.ry[i]) > tol) return false;
+  }
+  return true;
+}
+
+void draw_figure(const std::string& path, const std::string& title, std::vector<Panel>& panels,
+                 const std::vector<std::string>& ylabels, const std::string& xlabel, const PlotOptions& opt, int width,
+                 int height) {
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const auto& p : panels)
+    for (const auto& c : p.curves)
+      for (double x : c.x) if (std::isfinite(x)) { x0 = std::min(x0, x); x1 = std::max(x1, x); }
+  if (!(x0 <= x1)) { x0 = 0; x1 = 1; }
+  if (x1 - x0 < 1e-300) { x0 -= 0.5; x1 += 0.5; }
+  if (opt.xlim) { x0 = (*opt.xlim)[0]; x1 = (*opt.xlim)[1]; }
+
+  const std::string tmp = path + ".tmp.png";
+  std::lock_guard<std::mutex> lk(pl_lock());
+  begin_page(tmp, width, height);
+  const std::size_t np = std::max<std::size_t>(1, panels.size());
+  const double top = 0.875, bottom = 0.115, gap = np > 1 ? 0.07 : 0.0;
+  const double h = (top - bottom - gap * double(np - 1)) / double(np);
+  plschr(0, np > 2 ? 0.85 : 1.0);
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    Panel& p = panels[k];
+    double y0 = INFINITY, y1 = -INFINITY;
+    for (auto& c : p.curves) {
+      if (opt.ylog) for (double& y : c.y) y = y != 0 ? std::log10(std::abs(y)) : NAN;  // magnitudes
+      for (std::size_t i = 0; i < c.y.size(); ++i) {
+        if (!std::isfinite(c.y[i]) || !std::isfinite(c.x[i]) || c.x[i] < x0 || c.x[i] > x1) continue;
+        y0 = std::min(y0, c.y[i]);
+        y1 = std::max(y1, c.y[i]);
+      }
+    }
+    nice_range(y0, y1, opt.ylog);
+    if (opt.ylim) {
+      y0 = (*opt.ylim)[0];
+      y1 = (*opt.ylim)[1];
+      if (opt.ylog) { y0 = y0 > 0 ? std::log10(y0) : y1 > 0 ? std::log10(y1) - 6 : 0; y1 = y1 > 0 ? std::log10(y1) : y0 + 1; }
+    }
+    const double vtop = top - double(k) * (h + gap), vbot = vtop - h;
+    plvpor(0.10, 0.73, vbot, vtop);
+    plwind(x0, x1, y0, y1);
+    const std::string ylog = opt.ylog ? "l" : "";
+    plcol0(2);
+    plwidth(0.5);
+    plbox("g", 0, 0, ("g" + ylog).c_str(), 0, 0);
+    plcol0(1);
+    plwidth(1.0);
+    const bool last = k + 1 == panels.size();
+    plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), 0, 0);
+    plmtex("l", 5.0, 0.5, 0.5, pl_text(ylabels[k]).c_str());
+    if (k == 0) plmtex("t", 2.4, 0.5, 0.5, pl_text(title).c_str());
+    if (last) plmtex("b", 2.8, 0.5, 0.5, pl_text(xlabel).c_str());
+    // Clip to the panel (axis limits may cut curves).
+    for (const auto& c : p.curves) {
+      plcol0(c.color);
+      pllsty(c.style);
+      plwidth(c.same_as.empty() ? 1.6 : 2.2);
+      draw_line(c.x, c.y);
+      if (!c.same_as.empty()) {
+        // Markers every ~40th of the width, offset per curve so two of them do not overlap.
+        std::vector<double> mx, my;
+        const double step = (x1 - x0) / 40.0;
+        double next = x0 + step * 0.5 * double(1 + c.run % 2);
+        for (std::size_t i = 0; i < c.x.size(); ++i) {
+          if (c.x[i] >= next && std::isfinite(c.y[i])) {
+            mx.push_back(c.x[i]);
+            my.push_back(c.y[i]);
+            next += step;
+          }
+        }
+        pllsty(1);
+        plssym(0, 0.55);
+        if (!mx.empty()) plpoin(PLINT(mx.size()), mx.data(), my.data(), 4);
+      }
+    }
+    pllsty(1);
+    if (!p.curves.empty()) {
+      const std::size_t n = p.curves.size();
+      std::vector<PLINT> opts(n), colors(n), styles(n), text_colors(n, 1), symbol_numbers(n, 3), symbol_colors(n);
+      std::vector<PLFLT> widths(n, 1.6), symbol_scales(n, 1.0);
+      std::vector<std::string> labels(n), symbols(n, "#(850)");  // a circle
+      std::vector<const char*> texts(n), syms(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Curve& c = p.curves[i];
+        opts[i] = PL_LEGEND_LINE | (c.same_as.empty() ? 0 : PL_LEGEND_SYMBOL);
+        colors[i] = symbol_colors[i] = c.color;
+        styles[i] = c.style;
+        labels[i] = pl_text(c.label + (c.same_as.empty() ? "" : "  (= " + c.same_as + ")"));
+        texts[i] = labels[i].c_str();
+        syms[i] = symbols[i].c_str();
+      }
+      PLFLT lw = 0, lh = 0;
+      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+               PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, 1.02, 0.0, 0.05, 0, 1, 1, 0, 0,
+               PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr,
+               nullptr, colors.data(), styles.data(), widths.data(), symbol_colors.data(), symbol_scales.data(),
+               symbol_numbers.data(), syms.data());
+    }
+  }
+  end_page(tmp, path);
+}
+
+// What the channels of a panel measure, from their descriptions: the description they
+// share, or the part before ", " that they share ("attitude error, ... x (body axes)" and
+// "..., y ..." -> "attitude error"), without a trailing "(...)"; "" when they differ.
+std::string common_quantity(const std::vector<std::string>& descriptions) {
+  if (descriptions.empty()) return "";
+  std::string q;
+  for (std::size_t i = 0; i < descriptions.size(); ++i) {
+    std::string d = descriptions[i];
+    if (d.empty()) return "";
+    if (descriptions.size() > 1 || d.find(", ") != std::string::npos) {
+      const bool all_same = std::all_of(descriptions.begin(), descriptions.end(), [&](const std::string& x) { return x == d; });
+      if (!all_same) {
+        const auto comma = d.find(", ");
+        if (comma == std::string::npos) return "";
+        d = d.substr(0, comma);
+      }
+    }
+    if (i == 0) q = d;
+    else if (d != q) return "";
+  }
+  const auto paren = q.find(" (");
+  if (paren != std::string::npos) q = q.substr(0, paren);
+  return q;
+}
+
+// The longest common dotted prefix of names ("ctl.err.x", "ctl.err.y" -> "ctl.err").
+std::string common_prefix(const std::vector<std::string>& names) {
+  if (names.empty()) return "";
+  std::string p = names[0];
+  for (const auto& n : names) {
+    std::size_t i = 0;
+    while (i < p.size() && i < n.size() && p[i] == n[i]) ++i;
+    p = p.substr(0, i);
+  }
+  if (names.size() == 1) return names[0];
+  const auto dot = p.rfind('.');
+  return dot == std::string::npos ? "" : p.substr(0, dot);
 }
 
 }  // namespace
@@ -288,10 +390,22 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
   if (req.format != "png") throw std::invalid_argument("plot: format '" + req.format + "' is not supported (png only)");
   if (req.width < 0 || req.height < 0 || req.width > 10000 || req.height > 10000)
     throw std::invalid_argument("plot: size must be 0 (the figure's own) or up to 10000 px");
+  for (const auto* r : {&req.xlim, &req.ylim, &req.window})
+    if (*r && !((**r)[0] < (**r)[1])) throw std::invalid_argument("plot: a range must be two numbers, low < high");
   std::vector<Log> logs;
-  for (const auto& d : run_dirs) logs.push_back(read_log(d));
-  std::vector<Figure> figures = declared_figures(run_dirs[0]);
-  if (figures.empty()) figures = default_figures(logs[0]);
+  for (const auto& d : run_dirs) logs.push_back({run_name(d), d, read_run_log(d)});
+  std::vector<Figure> figures;
+  if (!req.channels.empty()) {
+    Figure f;
+    f.declared = true;
+    f.name = file_stem(req.name);
+    f.title = req.title.empty() ? req.name : req.title;
+    f.channels = req.channels;
+    figures.push_back(f);
+  } else {
+    figures = declared_figures(run_dirs[0]);
+    if (figures.empty()) figures = default_figures(logs[0].data);
+  }
   if (!req.only.empty()) {
     std::vector<Figure> kept;
     for (const auto& f : figures)
@@ -307,51 +421,201 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
   if (ec) throw std::runtime_error("cannot create '" + out_dir.string() + "': " + ec.message());
 
   std::vector<std::string> written;
-  for (const auto& f : figures) {
-    std::vector<Curve> curves;
-    std::vector<std::string> units;
-    int color = 0;
+  for (Figure f : figures) {
+    if (req.ylog) f.opt.ylog = *req.ylog;
+    if (req.xlim) f.opt.xlim = req.xlim;
+    if (req.ylim) f.opt.ylim = req.ylim;
+    if (req.window) f.opt.window = req.window;
+    std::vector<Panel> panels;
     std::map<std::string, int> channel_color;
+    int color = 0, curve_index = 0;
     for (std::size_t r = 0; r < logs.size(); ++r) {
-      const Log& log = logs[r];
+      const RunLog& log = logs[r].data;
       const int xc = log.column(f.x);
-      if (xc < 0) throw std::invalid_argument("plot '" + f.name + "': x channel '" + f.x + "' is not in the log of run '" + log.dir + "'");
+      if (xc < 0) throw std::invalid_argument("plot '" + f.name + "': x channel '" + f.x + "' is not in the log of run '" + logs[r].dir + "'");
+      const int tc = log.column("time");
       for (const auto& pat : f.channels) {
         bool any = false;
         for (std::size_t c = 0; c < log.names.size(); ++c) {
-          if (int(c) == xc || !glob(pat.c_str(), log.names[c].c_str())) continue;
+          if (int(c) == xc || !glob_match(pat, log.names[c])) continue;
           any = true;
           Curve cv;
-          decimate(log.cols[std::size_t(xc)], log.cols[c], 2000, cv);
-          auto it = channel_color.find(log.names[c]);
-          if (it == channel_color.end()) it = channel_color.emplace(log.names[c], color++).first;
+          cv.channel = log.names[c];
+          cv.description = c < log.descriptions.size() ? log.descriptions[c] : "";
+          cv.run = int(r);
+          const auto& xs = log.cols[std::size_t(xc)];
+          const auto& ys = log.cols[c];
+          for (std::size_t i = 0; i < xs.size(); ++i) {
+            if (f.opt.window && tc >= 0) {
+              const double t = log.cols[std::size_t(tc)][i];
+              if (t < (*f.opt.window)[0] || t > (*f.opt.window)[1]) continue;
+            }
+            cv.rx.push_back(xs[i]);
+            cv.ry.push_back(ys[i]);
+          }
+          decimate(cv.rx, cv.ry, 2000, cv);
+          auto it = channel_color.find(cv.channel);
+          if (it == channel_color.end()) it = channel_color.emplace(cv.channel, color++).first;
           // One colour per channel, one line style per run.
           cv.color = kFirstColor + it->second % kPaletteSize;
           cv.style = 1 + int(r % 8);
-          cv.label = log.names[c] + (logs.size() > 1 ? " (" + log.run + ")" : "");
-          if (std::find(units.begin(), units.end(), log.units[c]) == units.end() && !log.units[c].empty()) units.push_back(log.units[c]);
-          curves.push_back(std::move(cv));
+          if (std::size_t(curve_index) < f.opt.labels.size() && !f.opt.labels[std::size_t(curve_index)].empty())
+            cv.label = f.opt.labels[std::size_t(curve_index)];
+          ++curve_index;
+          const std::string& unit = log.units[c];
+          auto p = std::find_if(panels.begin(), panels.end(), [&](const Panel& q) { return q.unit == unit; });
+          if (p == panels.end()) {
+            panels.push_back({unit, {}});
+            p = panels.end() - 1;
+          }
+          p->curves.push_back(std::move(cv));
         }
         if (!any) {
           if (!f.declared) continue;  // default figures skip what another run lacks
-          throw std::invalid_argument("plot '" + f.name + "': channel '" + pat + "' is not in the log of run '" + log.dir + "'");
+          throw std::invalid_argument("plot '" + f.name + "': channel '" + pat + "' is not in the log of run '" + logs[r].dir + "'");
         }
       }
     }
-    std::string ylabel = f.ylabel;
-    if (ylabel.empty()) {
-      for (std::size_t i = 0; i < units.size(); ++i) ylabel += (i ? ", " : "") + units[i];
-      if (!ylabel.empty()) ylabel = "[" + ylabel + "]";
+    // Labels: the y axis names what a panel's channels share, the legend the rest.
+    std::vector<std::string> ylabels;
+    for (auto& p : panels) {
+      std::vector<std::string> names;
+      for (const auto& c : p.curves) if (std::find(names.begin(), names.end(), c.channel) == names.end()) names.push_back(c.channel);
+      std::vector<std::string> descriptions;
+      for (const auto& c : p.curves) descriptions.push_back(c.description);
+      const std::string quantity = common_quantity(descriptions);
+      const std::string prefix = common_prefix(names);
+      const std::string what = quantity.empty() ? prefix : quantity;
+      std::string yl = panels.size() == 1 && !f.ylabel.empty() ? f.ylabel
+                       : f.opt.ylog && !what.empty()              ? "|" + what + "|"
+                                                                  : what;
+      if (panels.size() > 1 || f.ylabel.empty()) yl += p.unit.empty() ? (yl.empty() ? "(no unit)" : " (no unit)") : " [" + p.unit + "]";
+      ylabels.push_back(yl);
+      for (auto& c : p.curves) {
+        if (c.label.empty()) {
+          std::string rest = names.size() > 1 && c.channel.size() > prefix.size() + 1 ? c.channel.substr(prefix.size() + 1) : c.channel;
+          c.label = rest + (logs.size() > 1 ? " (" + logs[std::size_t(c.run)].run + ")" : "");
+        }
+      }
+      // Curves that would hide behind an earlier one.
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& c : p.curves)
+        for (double y : c.ry) if (std::isfinite(y)) { lo = std::min(lo, y); hi = std::max(hi, y); }
+      const double range = hi >= lo ? std::max(hi - lo, std::max(std::abs(hi), std::abs(lo))) : 1.0;
+      for (std::size_t i = 1; i < p.curves.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          if (same_samples(p.curves[i], p.curves[j], range)) {
+            p.curves[i].same_as = p.curves[j].label;
+            if (p.curves[i].style == p.curves[j].style) p.curves[i].style = p.curves[j].style == 2 ? 3 : 2;
+            break;
+          }
     }
-    const int xi = logs[0].column(f.x);
-    const std::string xunit = logs[0].units[std::size_t(xi)];
+    const int xi = logs[0].data.column(f.x);
+    const std::string xunit = logs[0].data.units[std::size_t(xi)];
     const std::string xlabel = f.x + (xunit.empty() ? "" : " [" + xunit + "]");
     const int w = req.width > 0 ? req.width : f.width, h = req.height > 0 ? req.height : f.height;
     const std::string path = (out_dir / (f.name + ".png")).string();
-    draw_figure(path, f, curves, xlabel, ylabel, w, h);
+    draw_figure(path, f.title, panels, ylabels, xlabel, f.opt, w, h);
     written.push_back(path);
   }
   return written;
+}
+
+void plot_spread(const std::string& path, const std::string& title, const std::string& xlabel,
+                 const std::string& ylabel, const std::vector<SpreadSeries>& series, bool xlog, int width, int height) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  const auto X = [&](double x) { return xlog ? (x > 0 ? std::log10(x) : NAN) : x; };
+  struct Stat { double x, mean, sd; };
+  std::vector<std::vector<Stat>> stats;
+  for (const auto& s : series) {
+    std::map<double, std::vector<double>> by_x;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i]) || !std::isfinite(X(s.x[i]))) continue;
+      by_x[s.x[i]].push_back(s.y[i]);
+      x0 = std::min(x0, X(s.x[i])); x1 = std::max(x1, X(s.x[i]));
+      y0 = std::min(y0, s.y[i]); y1 = std::max(y1, s.y[i]);
+    }
+    std::vector<Stat> st;
+    for (const auto& [x, ys] : by_x) {
+      double m = 0, v = 0;
+      for (double y : ys) m += y;
+      m /= double(ys.size());
+      for (double y : ys) v += (y - m) * (y - m);
+      const double sd = ys.size() > 1 ? std::sqrt(v / double(ys.size() - 1)) : 0.0;
+      st.push_back({X(x), m, sd});
+      y0 = std::min(y0, m - sd); y1 = std::max(y1, m + sd);
+    }
+    stats.push_back(std::move(st));
+  }
+  if (!(x0 <= x1)) { x0 = 0; x1 = 1; }
+  const double xs = x1 - x0 > 1e-300 ? 0.06 * (x1 - x0) : 0.5;
+  x0 -= xs; x1 += xs;
+  nice_range(y0, y1, false);
+
+  const std::string tmp = path + ".tmp.png";
+  std::lock_guard<std::mutex> lk(pl_lock());
+  begin_page(tmp, width, height);
+  const bool legend = series.size() > 1 || (!series.empty() && !series[0].label.empty());
+  plvpor(0.13, legend ? 0.74 : 0.95, 0.14, 0.90);
+  plwind(x0, x1, y0, y1);
+  plcol0(2);
+  plwidth(0.5);
+  plbox(xlog ? "gl" : "g", 0, 0, "g", 0, 0);
+  plcol0(1);
+  plwidth(1.0);
+  plbox(xlog ? "bcnstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
+  pllab(pl_text(xlabel).c_str(), pl_text(ylabel).c_str(), pl_text(title).c_str());
+  const double jitter = (x1 - x0) * 0.006;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const int col = kFirstColor + int(k % kPaletteSize);
+    plcol0(col);
+    // Every case: a small open circle, offset a little per series so the series stay apart.
+    const double off = (double(k) - 0.5 * double(series.size() - 1)) * jitter * 3;
+    std::vector<double> px, py;
+    for (std::size_t i = 0; i < series[k].x.size(); ++i) {
+      if (!std::isfinite(series[k].y[i]) || !std::isfinite(X(series[k].x[i]))) continue;
+      px.push_back(X(series[k].x[i]) + off);
+      py.push_back(series[k].y[i]);
+    }
+    plssym(0, 0.7);
+    if (!px.empty()) plpoin(PLINT(px.size()), px.data(), py.data(), 4);
+    // Mean +- sd: a line through the means and error bars.
+    std::vector<double> mx, my, lo, hi;
+    for (const auto& s : stats[k]) {
+      mx.push_back(s.x + off);
+      my.push_back(s.mean);
+      lo.push_back(s.mean - s.sd);
+      hi.push_back(s.mean + s.sd);
+    }
+    plwidth(2.0);
+    if (mx.size() > 1) plline(PLINT(mx.size()), mx.data(), my.data());
+    if (!mx.empty()) {
+      plerry(PLINT(mx.size()), mx.data(), lo.data(), hi.data());
+      plssym(0, 1.4);
+      plpoin(PLINT(mx.size()), mx.data(), my.data(), 17);
+    }
+  }
+  if (legend) {
+    const std::size_t n = series.size();
+    std::vector<PLINT> opts(n, PL_LEGEND_LINE | PL_LEGEND_SYMBOL), colors(n), styles(n, 1), text_colors(n, 1),
+        symbol_numbers(n, 1);
+    std::vector<PLFLT> widths(n, 2.0), symbol_scales(n, 1.2);
+    std::vector<std::string> labels(n), symbols(n, "#(851)");
+    std::vector<const char*> texts(n), syms(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      colors[i] = kFirstColor + int(i % kPaletteSize);
+      labels[i] = pl_text(series[i].label);
+      texts[i] = labels[i].c_str();
+      syms[i] = symbols[i].c_str();
+    }
+    PLFLT lw = 0, lh = 0;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, 1.02, 0.0, 0.05, 0, 1, 1, 0, 0,
+             PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr,
+             colors.data(), styles.data(), widths.data(), colors.data(), symbol_scales.data(), symbol_numbers.data(),
+             syms.data());
+  }
+  end_page(tmp, path);
 }
 
 }  // namespace tvsim

@@ -1078,6 +1078,20 @@ class Reader {
     have_log_ = true;
     spec_.log.loc = el.loc();
     spec_.log.decimation = el.positive_integer("decimation", 1);
+    if (auto v = el.get("rate")) {
+      if (el.has("decimation")) el.fail(*v, "give either rate [Hz] or decimation [steps], not both");
+      spec_.log.rate = el.positive("rate", 0.0);
+    }
+    if (auto v = el.get("format")) {
+      spec_.log.formats = split_words(v->text);
+      if (spec_.log.formats.empty()) el.fail(*v, "expected csv, hdf5 or \"csv hdf5\"");
+      for (std::size_t i = 0; i < spec_.log.formats.size(); ++i) {
+        const std::string& f = spec_.log.formats[i];
+        if (f != "csv" && f != "hdf5") el.fail(*v, fmt::format("unknown log format '{}' (expected csv, hdf5 or both)", f));
+        for (std::size_t j = 0; j < i; ++j)
+          if (spec_.log.formats[j] == f) el.fail(*v, fmt::format("log format '{}' given twice", f));
+      }
+    }
     if (auto v = el.get("channels")) {
       spec_.log.channels = split_words(v->text);
       if (spec_.log.channels.empty()) el.fail(*v, "expected channel patterns, e.g. \"arm.* ctl.*\"");
@@ -1149,6 +1163,22 @@ class Reader {
     p.width = int(el.positive_integer("width", p.width));
     p.height = int(el.positive_integer("height", p.height));
     if (p.width > 16384 || p.height > 16384) el.fail("width and height must be at most 16384 px");
+    p.ylog = el.choice("yscale", {"linear", "log"}, 0) == 1;
+    for (auto [attr, range] : {std::pair{"xlim", &p.xlim}, std::pair{"ylim", &p.ylim}, std::pair{"window", &p.window}}) {
+      if (auto v = el.get(attr)) {
+        *range = el.numbers(*v, 2);
+        if (!((*range)[0] < (*range)[1])) el.fail(*v, fmt::format("expected low < high, got '{}'", v->text));
+      }
+    }
+    if (p.ylog && !p.ylim.empty() && !(p.ylim[0] > 0)) el.fail(*el.get("ylim"), "a log scale needs ylim > 0");
+    if (auto v = el.get("labels")) {  // "a|b|c": labels may hold spaces and any UTF-8
+      std::string cur;
+      for (char c : v->text + "|") {
+        if (c != '|') { cur += c; continue; }
+        p.labels.push_back(trim(cur));
+        cur.clear();
+      }
+    }
     el.finish();
     no_children(el);
     spec_.plots.push_back(std::move(p));

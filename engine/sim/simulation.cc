@@ -12,7 +12,7 @@
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
-#include "engine/io/csv_log.h"
+#include "engine/io/log_writer.h"
 #include "engine/io/json_file.h"
 #include "engine/physics/bullet_version.h"
 #include "engine/sim/version.h"
@@ -109,6 +109,12 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     bus_.subscribe(slot.name, Phase::PreStep, slot.ctx.period, [c, p](const StepInfo& s) { c->update(s.t, *p); });
   }
 
+  try {
+    log_schedule_ = spec.log.rate > 0 ? LogSchedule::at_rate(spec.log.rate, spec.physics.dt)
+                                      : LogSchedule::every(spec.log.decimation < 1 ? 1 : spec.log.decimation);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(spec.log.loc, "log", e.what());
+  }
   if (!opt_.out_dir.empty()) {
     std::filesystem::create_directories(opt_.out_dir);
     auto selected = channels_.select(spec.log.channels);
@@ -117,11 +123,21 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
       for (const auto& c : channels_.all()) any = any || glob_match(pat, c.name);
       if (!any) throw InputError(spec.log.loc, "log", fmt::format("channel pattern '{}' matches no channel", pat));
     }
-    log_ = std::make_unique<CsvLog>(opt_.out_dir + "/log.csv", selected);
-    CsvLog* log = log_.get();
-    long every = spec.log.decimation < 1 ? 1 : spec.log.decimation;
-    bus_.subscribe("log", Phase::PreStep, double(every) * spec.physics.dt,
-                   [log](const StepInfo& s) { log->sample(s.t); });
+    const double rate = log_schedule_.rate(spec.physics.dt);
+    log_ = open_log(opt_.out_dir, spec.log.formats, selected, rate);
+    // The sidecar: every column's unit and description (log.csv's header has names only).
+    write_json_file(opt_.out_dir + "/" + kLogColumnsFile, log_columns_json(log_columns(selected), log_->files(), rate));
+    log_info_ = {{"files", log_->files()}, {"columns", kLogColumnsFile}, {"rate", rate}};
+    if (spec.log.rate > 0) log_info_["requested_rate"] = spec.log.rate;
+    LogWriter* log = log_.get();
+    if (log_schedule_.every_steps() > 0) {
+      bus_.subscribe("log", Phase::PreStep, double(log_schedule_.every_steps()) * spec.physics.dt,
+                     [log](const StepInfo& s) { log->sample(s.t); });
+    } else {
+      bus_.subscribe("log", Phase::PreStep, 0.0, [log, sched = log_schedule_](const StepInfo& s) {
+        if (sched.due(s.step)) log->sample(s.t);
+      });
+    }
     if (opt_.frames && !spec.cameras.empty()) {
       if (!opt_.frame_sink)
         throw InputError(spec.cameras.front().loc, "camera", "this run has no renderer; run without frames");
@@ -190,7 +206,6 @@ void Simulation::progress(long k, long n, bool final) {
 RunResult Simulation::run() {
   const double dt = spec_.physics.dt;
   const long n = std::lround(spec_.physics.duration / dt);
-  const long log_every = spec_.log.decimation < 1 ? 1 : spec_.log.decimation;
   start_ = last_progress_ = std::chrono::steady_clock::now();
   RunResult r;
   long k = 0;
@@ -200,7 +215,7 @@ RunResult Simulation::run() {
     for (k = 0;; ++k) {
       time_ = double(k) * dt;
       bus_.run(Phase::PreStep, k, time_);
-      logged_last = (k % log_every == 0);
+      logged_last = log_schedule_.due(k);
       if (stop_status_ != RunStatus::Running || k >= n) break;
       world_->step(dt);
       time_ = double(k + 1) * dt;
@@ -235,7 +250,7 @@ RunResult Simulation::run() {
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   progress(k, n, true);
   r.summary = make_summary(r);
-  if (log_) log_->flush();
+  if (log_) log_->close();
   if (!opt_.out_dir.empty()) write_json_file(opt_.out_dir + "/summary.json", r.summary);
   if (bad_input) std::rethrow_exception(bad_input);
   return r;
@@ -267,7 +282,11 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
   j["realtime_factor"] = r.wall_time > 0 ? r.time / r.wall_time : 0.0;
   j["metrics"] = m.j_;
   j["events"] = events_;
-  if (log_) j["log"] = {{"file", "log.csv"}, {"rows", log_->rows()}};
+  if (log_) {
+    j["log"] = log_info_;
+    j["log"]["file"] = log_->files().front();
+    j["log"]["rows"] = log_->rows();
+  }
   if (recorder_) j["frames"] = recorder_->finish();
   return j;
 }
@@ -294,8 +313,13 @@ void Simulation::write_manifest() const {
   nlohmann::json plots = nlohmann::json::array();
   for (const auto& p : spec_.plots)
     plots.push_back({{"name", p.name}, {"title", p.title}, {"channels", p.channels}, {"x", p.x},
-                     {"ylabel", p.ylabel}, {"width", p.width}, {"height", p.height}});
+                     {"ylabel", p.ylabel}, {"width", p.width}, {"height", p.height},
+                     {"yscale", p.ylog ? "log" : "linear"}, {"labels", p.labels},
+                     {"xlim", p.xlim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.xlim)},
+                     {"ylim", p.ylim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.ylim)},
+                     {"window", p.window.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.window)}});
   j["plots"] = plots;
+  j["log"] = log_info_;
   nlohmann::json chans = nlohmann::json::array();
   for (const auto& c : channels_.all()) chans.push_back({{"name", c.name}, {"unit", c.unit}});
   j["channels"] = chans;

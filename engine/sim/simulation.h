@@ -13,6 +13,7 @@
 
 #include "engine/io/channel_table.h"
 #include "engine/io/frame_sink.h"
+#include "engine/io/log_schedule.h"
 #include "engine/spec/spec.h"
 #include "engine/sim/plugin_loader.h"
 #include "engine/sim/step_bus.h"
@@ -21,7 +22,7 @@
 
 namespace tvsim {
 
-class CsvLog;
+class LogWriter;
 
 struct RunOptions {
   std::string out_dir;                    // "" = write nothing (tests); else log.csv, summary.json, manifest.json, frames/
@@ -84,7 +85,9 @@ class Simulation {
     ControllerContext ctx;
   };
   std::vector<ControllerSlot> controllers_;
-  std::unique_ptr<CsvLog> log_;
+  std::unique_ptr<LogWriter> log_;
+  LogSchedule log_schedule_;
+  nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   std::vector<std::string> events_;

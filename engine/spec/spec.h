@@ -166,6 +166,8 @@ struct PluginSpec {
 struct LogSpec {
   std::vector<std::string> channels{"*"};  // glob patterns ('*', '?') over channel names
   long decimation = 1;                     // log every n-th step
+  double rate = 0.0;                       // [Hz] > 0: sample at this rate instead (engine/io/log_schedule.h)
+  std::vector<std::string> formats{"csv"}; // "csv" (log.csv) and/or "hdf5" (log.h5)
   SourceLoc loc;
 };
 
@@ -192,8 +194,11 @@ struct PlotSpec {
   std::string title;
   std::vector<std::string> channels;      // y channels (glob patterns allowed)
   std::string x = "time";                 // x channel
-  std::string ylabel;                     // defaults to the channels' unit
+  std::string ylabel;                     // defaults to the channels' common name and unit
   int width = 1200, height = 800;
+  bool ylog = false;                      // yscale="log"
+  std::vector<double> xlim, ylim, window; // empty or {low, high}; window [s] selects samples by time
+  std::vector<std::string> labels;        // legend labels, one per curve
   SourceLoc loc;
 };
 

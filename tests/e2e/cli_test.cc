@@ -49,10 +49,18 @@ TEST(Cli, RunWritesLogSummaryManifestAndIsByteIdentical) {
   for (const char* f : {"log.csv", "summary.json", "manifest.json"}) ASSERT_TRUE(fs::exists(a / f)) << f;
   std::string la = read_file(a / "log.csv");
   EXPECT_EQ(la, read_file(b / "log.csv")) << "same scene and seed must give byte-identical logs";
-  // The header carries units.
+  // The header has the channel names alone; their units are in the sidecar the manifest names.
   std::string header = la.substr(0, la.find('\n'));
-  EXPECT_THAT(header, ::testing::StartsWith("time[s],"));
-  EXPECT_THAT(header, HasSubstr("[rad]"));
+  EXPECT_THAT(header, ::testing::StartsWith("time,"));
+  EXPECT_EQ(header.find('['), std::string::npos) << header;
+  auto columns = nlohmann::json::parse(read_file(a / "log_columns.json"));
+  ASSERT_EQ(columns["columns"][0]["name"], "time");
+  EXPECT_EQ(columns["columns"][0]["unit"], "s");
+  long fields = std::count(header.begin(), header.end(), ',') + 1;
+  EXPECT_EQ(long(columns["columns"].size()), fields);
+  bool radians = false;
+  for (const auto& c : columns["columns"]) radians = radians || c["unit"] == "rad";
+  EXPECT_TRUE(radians);
   auto summary = nlohmann::json::parse(read_file(a / "summary.json"));
   EXPECT_EQ(summary["status"], "done");
   for (const char* k : {"reason", "steps", "simulated_time", "wall_time", "steps_per_second", "metrics"})
@@ -61,6 +69,7 @@ TEST(Cli, RunWritesLogSummaryManifestAndIsByteIdentical) {
   for (const char* k : {"scene_hash", "parameters", "seed", "versions", "stepper"}) EXPECT_TRUE(manifest.contains(k)) << k;
   EXPECT_THAT(manifest["versions"]["bullet"].get<std::string>(), HasSubstr("double"));
   EXPECT_EQ(manifest["scene_hash"], nlohmann::json::parse(read_file(b / "manifest.json"))["scene_hash"]);
+  EXPECT_EQ(manifest["log"]["columns"], "log_columns.json");
 }
 
 TEST(Cli, EveryMalformedFixtureFailsCheckWithFileLineAndExitTwo) {

@@ -63,6 +63,7 @@ TEST(SweepCli, OneAndTwoJobsWriteTheSameTable) {
   EXPECT_EQ(read_file(a / "results.json"), read_file(b / "results.json"));
   EXPECT_EQ(lines(csv).size(), 5u);
   EXPECT_TRUE(fs::exists(a / "timing.csv"));
+  EXPECT_TRUE(fs::exists(a / "report.html")) << "the campaign report";
   // A rerun finds everything finished.
   auto again = run_tvsim("sweep " + sweep("gains.xml") + " --jobs 2 --out " + a.string(), "again");
   EXPECT_EQ(again.exit_code, 0);

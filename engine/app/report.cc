@@ -1,0 +1,497 @@
+#include "engine/app/report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/json_file.h"
+#include "engine/render/plot.h"
+#include "engine/sim/version.h"
+
+namespace tvsim {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& in) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = unsigned((unsigned char)in[i]) << 16 | unsigned((unsigned char)in[i + 1]) << 8 | (unsigned char)in[i + 2];
+    out += k[v >> 18 & 63]; out += k[v >> 12 & 63]; out += k[v >> 6 & 63]; out += k[v & 63];
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = unsigned((unsigned char)in[i]) << 16;
+    out += k[v >> 18 & 63]; out += k[v >> 12 & 63]; out += "==";
+  } else if (i + 2 == in.size()) {
+    const unsigned v = unsigned((unsigned char)in[i]) << 16 | unsigned((unsigned char)in[i + 1]) << 8;
+    out += k[v >> 18 & 63]; out += k[v >> 12 & 63]; out += k[v >> 6 & 63]; out += '=';
+  }
+  return out;
+}
+
+namespace {
+
+const char* kStyle = R"css(
+body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;margin:0;color:#1d2430;background:#f4f5f7;font-size:14px}
+header{background:#1f2a3a;color:#fff;padding:18px 28px}
+header h1{margin:0;font-size:22px;font-weight:600}
+header p{margin:4px 0 0;color:#c8d0dc;font-size:13px}
+main{padding:18px 28px}
+section{background:#fff;border:1px solid #dde1e7;border-radius:6px;padding:14px 18px;margin:0 0 16px}
+h2{font-size:17px;margin:0 0 10px}
+h3{font-size:14px;margin:14px 0 6px;color:#394457}
+table{border-collapse:collapse;font-size:13px}
+th,td{border-bottom:1px solid #e6e9ee;padding:4px 10px;text-align:left;vertical-align:top}
+th{background:#f0f2f5;font-weight:600}
+td.num{text-align:right;font-variant-numeric:tabular-nums;font-family:"DejaVu Sans Mono",monospace}
+.badge{display:inline-block;padding:2px 10px;border-radius:10px;font-weight:600;color:#fff;font-size:12px}
+.done{background:#2e8b57}.failed,.crashed,.io_error{background:#c0392b}.interrupted,.pending,.running{background:#d68910}
+.runs{display:grid;gap:16px}
+.plots img{max-width:100%;height:auto;display:block;margin:0 0 10px;border:1px solid #eee}
+.plots.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(520px,1fr));gap:10px}
+.strip{display:flex;flex-wrap:wrap;gap:6px}
+.strip figure{margin:0;font-size:11px;color:#555;text-align:center}
+.strip img{height:150px;width:auto;display:block;border:1px solid #ccc}
+video{max-width:100%}
+pre{background:#f6f8fa;border:1px solid #e1e4e8;padding:10px;overflow:auto;font-size:12px;max-height:420px}
+.muted{color:#6a7385}
+ul.events{margin:0;padding-left:18px}
+details summary{cursor:pointer;color:#394457;margin:8px 0}
+)css";
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string img_tag(const fs::path& png, const std::string& alt, const std::string& extra = "") {
+  return "<img alt=\"" + html_escape(alt) + "\" " + extra + " src=\"data:image/png;base64," + base64(read_bytes(png)) + "\">";
+}
+
+json read_json_or_null(const fs::path& p) {
+  if (!fs::exists(p)) return json();
+  try {
+    return read_json_file(p.string());
+  } catch (const std::exception&) {
+    return json();
+  }
+}
+
+std::string num(const json& v) {
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) {
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) return "-";
+    return fmt::format("{:.4g}", d);
+  }
+  if (v.is_null()) return "-";
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::string status_badge(const std::string& s) {
+  return "<span class=\"badge " + html_escape(s) + "\">" + html_escape(s.empty() ? "unknown" : s) + "</span>";
+}
+
+std::string run_label(const std::string& dir) {
+  fs::path p = fs::path(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+struct Run {
+  std::string dir, label;
+  json summary, manifest;
+};
+
+// name -> {value, unit}, sorted by name.
+std::map<std::string, json> metrics_of(const Run& r) {
+  std::map<std::string, json> m;
+  if (r.summary.contains("metrics") && r.summary["metrics"].is_object())
+    for (const auto& [k, v] : r.summary["metrics"].items()) m[k] = v;
+  return m;
+}
+
+std::string metric_value(const json& v) {
+  if (!v.is_object()) return num(v);
+  std::string s = num(v.value("value", json()));
+  if (v.value("value", json()).is_null() && v.contains("reason")) s += " <span class=\"muted\">(" + html_escape(num(v["reason"])) + ")</span>";
+  return s;
+}
+
+std::string summary_table(const Run& r) {
+  const json& s = r.summary;
+  std::string h = "<table>";
+  const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
+  row("status", status_badge(s.value("status", "")) + (s.value("reason", "").empty() ? "" : " " + html_escape(s.value("reason", ""))));
+  row("simulated time", num(s.value("simulated_time", json())) + " s of " + num(s.value("duration", json())) + " s");
+  row("steps", num(s.value("steps", json())));
+  row("wall time", num(s.value("wall_time", json())) + " s (" + num(s.value("steps_per_second", json())) + " steps/s, " +
+                       num(s.value("realtime_factor", json())) + " x real time)");
+  if (s.contains("log") && s["log"].is_object()) {
+    const json& l = s["log"];
+    std::string files;
+    if (l.contains("files")) for (const auto& f : l["files"]) files += (files.empty() ? "" : ", ") + html_escape(num(f));
+    else files = html_escape(l.value("file", ""));
+    row("log", files + ": " + num(l.value("rows", json())) + " rows at " + num(l.value("rate", json())) + " Hz" +
+                   (l.contains("columns") ? ", columns in " + html_escape(num(l["columns"])) : ""));
+  }
+  return h + "</table>";
+}
+
+std::string metrics_table(const Run& r) {
+  const auto m = metrics_of(r);
+  if (m.empty()) return "<p class=\"muted\">no metrics</p>";
+  std::string h = "<table><tr><th>metric</th><th>value</th><th>unit</th></tr>";
+  for (const auto& [k, v] : m)
+    h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + metric_value(v) + "</td><td>" +
+         html_escape(v.is_object() ? v.value("unit", "") : "") + "</td></tr>";
+  return h + "</table>";
+}
+
+std::string events_list(const Run& r) {
+  std::vector<std::string> ev;
+  if (r.summary.contains("events")) for (const auto& e : r.summary["events"]) ev.push_back(num(e));
+  if (r.summary.contains("frames") && r.summary["frames"].contains("warnings"))
+    for (const auto& w : r.summary["frames"]["warnings"]) ev.push_back("frames: " + num(w));
+  if (ev.empty()) return "<p class=\"muted\">no events</p>";
+  std::string h = "<ul class=\"events\">";
+  for (const auto& e : ev) h += "<li>" + html_escape(e) + "</li>";
+  return h + "</ul>";
+}
+
+std::vector<fs::path> pngs_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".png" && e.path().string().find(".tmp") == std::string::npos) out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The run's plots in the order the manifest declares them (others after).
+std::vector<fs::path> run_plots(const Run& r) {
+  std::vector<fs::path> files = pngs_in(fs::path(r.dir) / "plots");
+  if (files.empty() && (fs::exists(fs::path(r.dir) / "log.csv") || fs::exists(fs::path(r.dir) / "log.h5"))) {
+    try {
+      for (const auto& f : plot_runs({r.dir})) files.emplace_back(f);
+    } catch (const std::exception&) {
+      return {};
+    }
+  }
+  std::vector<fs::path> ordered;
+  if (r.manifest.contains("plots"))
+    for (const auto& p : r.manifest["plots"]) {
+      auto it = std::find_if(files.begin(), files.end(), [&](const fs::path& f) { return f.stem() == p.value("name", ""); });
+      if (it != files.end()) { ordered.push_back(*it); files.erase(it); }
+    }
+  for (auto& f : files) ordered.push_back(f);
+  return ordered;
+}
+
+std::string plots_html(const std::vector<fs::path>& files, bool grid) {
+  if (files.empty()) return "<p class=\"muted\">no plots</p>";
+  std::string h = std::string("<div class=\"plots") + (grid ? " grid" : "") + "\">";
+  for (const auto& f : files) h += img_tag(f, "plot " + f.stem().string(), "title=\"" + html_escape(f.stem().string()) + "\"");
+  return h + "</div>";
+}
+
+std::string frames_html(const Run& r, const ReportOptions& opt) {
+  std::string h;
+  const json fr = r.summary.value("frames", json());
+  if (!fr.is_object() || !fr.contains("cameras")) return "";
+  for (const auto& [cam, info] : fr["cameras"].items()) {
+    h += "<h3>camera " + html_escape(cam) + "</h3>";
+    const fs::path dir = fs::path(r.dir) / info.value("dir", "frames/" + cam);
+    const double fps = info.value("fps", 0.0);
+    if (info.contains("video") && info["video"].is_string()) {
+      const fs::path v = fs::path(r.dir) / info["video"].get<std::string>();
+      std::error_code ec;
+      const auto size = fs::file_size(v, ec);
+      if (!ec && long(size) <= opt.max_embed_bytes)
+        h += "<video controls muted preload=\"metadata\" src=\"data:video/mp4;base64," + base64(read_bytes(v)) + "\"></video>";
+      else if (!ec)
+        h += "<p>video: " + html_escape(v.string()) + " (" + std::to_string(size >> 20) + " MiB, not embedded)</p>";
+    }
+    std::vector<fs::path> frames;
+    for (const auto& p : pngs_in(dir)) {
+      const std::string n = p.stem().string();
+      if (!n.empty() && std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); })) frames.push_back(p);
+    }
+    if (frames.empty()) {
+      h += "<p class=\"muted\">no frames kept</p>";
+      continue;
+    }
+    const std::size_t n = std::min<std::size_t>(std::size_t(std::max(1, opt.max_frames)), frames.size());
+    h += "<div class=\"strip\">";
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = n == 1 ? 0 : i * (frames.size() - 1) / (n - 1);
+      const long index = std::stol(frames[k].stem().string());
+      const std::string cap = fps > 0 ? fmt::format("t = {:g} s", double(index) / fps) : frames[k].stem().string();
+      h += "<figure>" + img_tag(frames[k], cam + " " + cap) + "<figcaption>" + html_escape(cap) + "</figcaption></figure>";
+    }
+    h += "</div><p class=\"muted\">" + std::to_string(n) + " of " + std::to_string(frames.size()) + " frames (" +
+         html_escape(dir.string()) + ")</p>";
+  }
+  return h;
+}
+
+std::string manifest_html(const Run& r) {
+  const json& m = r.manifest;
+  if (!m.is_object()) return "<p class=\"muted\">no manifest.json</p>";
+  std::string h = "<table>";
+  const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
+  row("scene", html_escape(m.value("scene", "")) + (m.value("title", "").empty() ? "" : " (" + html_escape(m.value("title", "")) + ")"));
+  row("scene hash", "<code>" + html_escape(m.value("scene_hash", "")) + "</code>");
+  row("seed", num(m.value("seed", json())));
+  row("step", num(m.value("dt", json())) + " s, " + html_escape(num(m.value("stepper", json()))));
+  std::string cl;
+  if (m.contains("command_line")) for (const auto& a : m["command_line"]) cl += (cl.empty() ? "" : " ") + num(a);
+  row("command", "<code>" + html_escape(cl) + "</code>");
+  if (m.contains("versions") && m["versions"].is_object()) {
+    std::string v;
+    for (const auto& [k, x] : m["versions"].items()) v += (v.empty() ? "" : ", ") + html_escape(k + " " + num(x));
+    row("versions", v);
+  }
+  h += "</table>";
+  if (m.contains("parameters") && m["parameters"].is_object() && !m["parameters"].empty()) {
+    h += "<h3>parameters</h3><table><tr><th>name</th><th>value</th><th></th></tr>";
+    for (const auto& [k, p] : m["parameters"].items())
+      h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + html_escape(num(p.value("value", json()))) + "</td><td>" +
+           (p.value("overridden", false) ? "set on the command line" : "") + "</td></tr>";
+    h += "</table>";
+  }
+  // The scene file itself, when it is still where the manifest says.
+  const std::string scene = m.value("scene", "");
+  std::error_code ec;
+  if (!scene.empty() && fs::is_regular_file(scene, ec) && fs::file_size(scene, ec) < (1 << 20))
+    h += "<details><summary>scene file " + html_escape(scene) + "</summary><pre>" + html_escape(read_bytes(scene)) + "</pre></details>";
+  return h;
+}
+
+std::string page(const std::string& title, const std::string& subtitle, const std::string& body) {
+  return "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
+         "<title>" + html_escape(title) + "</title><link rel=\"icon\" href=\"data:,\"><style>" + kStyle +
+         "</style></head><body><header><h1>" + html_escape(title) + "</h1><p>" + subtitle + "</p></header><main>" + body +
+         "</main></body></html>\n";
+}
+
+Run load_run(const std::string& dir) {
+  Run r;
+  r.dir = dir;
+  r.label = run_label(dir);
+  r.summary = read_json_or_null(fs::path(dir) / "summary.json");
+  r.manifest = read_json_or_null(fs::path(dir) / "manifest.json");
+  if (r.summary.is_null() && r.manifest.is_null())
+    throw std::invalid_argument("report: '" + dir + "' is not a run directory (no summary.json or manifest.json)");
+  if (r.summary.is_null()) r.summary = json::object();
+  return r;
+}
+
+std::string generated_note(double seconds = -1) {
+  std::string s = "tvsim " + tvsim_version();
+  if (seconds >= 0) s += fmt::format(", {:.2f} s", seconds);
+  return s;
+}
+
+}  // namespace
+
+std::string write_run_report(const std::vector<std::string>& run_dirs, const ReportOptions& opt) {
+  if (run_dirs.empty()) throw std::invalid_argument("report: no run directory given");
+  std::vector<Run> runs;
+  for (const auto& d : run_dirs) runs.push_back(load_run(d));
+  const bool several = runs.size() > 1;
+  const std::string out = !opt.out.empty() ? opt.out : several ? "report.html" : (fs::path(run_dirs[0]) / "report.html").string();
+  std::string body;
+  std::string title;
+  if (!several) {
+    const Run& r = runs[0];
+    title = r.manifest.value("title", "");
+    if (title.empty()) title = r.label;
+    body += "<section><h2>Summary</h2>" + summary_table(r) + "</section>";
+    body += "<section><h2>Metrics</h2>" + metrics_table(r) + "</section>";
+    body += "<section><h2>Status and events</h2>" + events_list(r) + "</section>";
+    body += "<section><h2>Plots</h2>" + plots_html(run_plots(r), true) + "</section>";
+    const std::string fr = frames_html(r, opt);
+    if (!fr.empty()) body += "<section><h2>Frames</h2>" + fr + "</section>";
+    body += "<section><h2>Manifest</h2>" + manifest_html(r) + "</section>";
+  } else {
+    title = "Comparison of " + std::to_string(runs.size()) + " runs";
+    // Metrics side by side.
+    std::set<std::string> names;
+    for (const auto& r : runs) for (const auto& [k, v] : metrics_of(r)) names.insert(k);
+    std::string t = "<table><tr><th>metric</th><th>unit</th>";
+    for (const auto& r : runs) t += "<th>" + html_escape(r.label) + "</th>";
+    t += "</tr><tr><td>status</td><td></td>";
+    for (const auto& r : runs) t += "<td>" + status_badge(r.summary.value("status", "")) + "</td>";
+    t += "</tr>";
+    for (const auto& n : names) {
+      std::string unit;
+      std::string cells;
+      for (const auto& r : runs) {
+        const auto m = metrics_of(r);
+        auto it = m.find(n);
+        if (it != m.end() && it->second.is_object() && unit.empty()) unit = it->second.value("unit", "");
+        cells += "<td class=\"num\">" + (it == m.end() ? std::string("-") : metric_value(it->second)) + "</td>";
+      }
+      t += "<tr><td>" + html_escape(n) + "</td><td>" + html_escape(unit) + "</td>" + cells + "</tr>";
+    }
+    body += "<section><h2>Metrics</h2>" + t + "</table></section>";
+    // Overlaid plots of every run (the first run's declarations).
+    const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).stem().string() + "_plots");
+    std::vector<fs::path> overlay;
+    try {
+      PlotRequest req;
+      req.out_dir = tmp.string();
+      for (const auto& f : plot_runs(run_dirs, req)) overlay.emplace_back(f);
+    } catch (const std::exception& e) {
+      body += "<section><h2>Plots</h2><p class=\"muted\">" + html_escape(e.what()) + "</p></section>";
+    }
+    if (!overlay.empty()) body += "<section><h2>Plots (runs overlaid: one line style per run)</h2>" + plots_html(overlay, true) + "</section>";
+    std::string cols = "<div class=\"runs\" style=\"grid-template-columns:repeat(" + std::to_string(runs.size()) + ",minmax(0,1fr))\">";
+    for (const auto& r : runs) {
+      cols += "<section><h2>" + html_escape(r.label) + "</h2>" + summary_table(r) + "<h3>events</h3>" + events_list(r) +
+              frames_html(r, opt) + "<h3>manifest</h3>" + manifest_html(r) + "</section>";
+    }
+    body += cols + "</div>";
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+  }
+  std::string sub;
+  for (const auto& r : runs) sub += (sub.empty() ? "" : " &middot; ") + html_escape(r.dir);
+  sub += " &middot; " + html_escape(generated_note());
+  if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+  write_text_file(out, page(title, sub, body));
+  return out;
+}
+
+std::string write_campaign_report(const std::string& dir, const ReportOptions& opt) {
+  const json table = read_json_or_null(fs::path(dir) / "results.json");
+  if (!table.is_object()) throw std::invalid_argument("report: '" + dir + "' has no results.json (run or collect the sweep first)");
+  const std::string out = opt.out.empty() ? (fs::path(dir) / "report.html").string() : opt.out;
+  std::vector<std::string> params;
+  for (const auto& p : table.value("parameters", json::array())) params.push_back(p.get<std::string>());
+  std::vector<std::pair<std::string, std::string>> metrics;  // name, unit
+  for (const auto& m : table.value("metrics", json::array())) metrics.push_back({m.value("name", ""), m.value("unit", "")});
+  const json rows = table.value("rows", json::array());
+
+  // Status counts.
+  std::map<std::string, int> counts;
+  for (const auto& r : rows) ++counts[r.value("status", "")];
+  std::string body = "<section><h2>Campaign</h2><table>";
+  body += "<tr><th>sweep</th><td>" + html_escape(table.value("sweep", "")) + "</td></tr>";
+  body += "<tr><th>scene</th><td>" + html_escape(table.value("scene", "")) + "</td></tr>";
+  body += "<tr><th>cases</th><td>" + num(table.value("cases", json())) + ": ";
+  for (const auto& [s, n] : counts) body += status_badge(s) + " " + std::to_string(n) + " &nbsp;";
+  std::string ps;
+  for (const auto& p : params) ps += (ps.empty() ? "" : ", ") + html_escape(p);
+  body += "</td></tr><tr><th>swept</th><td>" + (ps.empty() ? std::string("-") : ps) + "</td></tr></table></section>";
+
+  // Numeric values of every parameter, per row (NaN when not a single number).
+  const auto param_value = [&](const json& r, const std::string& p) {
+    const std::string v = r.contains("params") && r["params"].contains(p) ? r["params"][p].get<std::string>() : "";
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    return end && end != v.c_str() && *end == 0 ? d : std::nan("");
+  };
+  const auto metric_num = [&](const json& r, const std::string& m) {
+    if (!r.contains("metrics") || !r["metrics"].contains(m) || !r["metrics"][m].is_number()) return std::nan("");
+    return r["metrics"][m].get<double>();
+  };
+  std::map<std::string, std::set<double>> distinct;
+  for (const auto& p : params)
+    for (const auto& r : rows) if (double v = param_value(r, p); std::isfinite(v)) distinct[p].insert(v);
+
+  // Plots: each metric against each numeric parameter; one series per value of another
+  // parameter with few values (a grid), the spread over the cases that share x (the seeds).
+  const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).stem().string() + "_plots");
+  fs::create_directories(tmp);
+  std::string plots;
+  int figure = 0;
+  for (const auto& [m, unit] : metrics) {
+    std::string row_html;
+    for (const auto& p : params) {
+      if (distinct[p].size() < 2) continue;
+      std::string group;  // the parameter that splits the series
+      for (const auto& q : params)
+        if (q != p && distinct[q].size() >= 2 && distinct[q].size() <= 6) { group = q; break; }
+      std::map<double, SpreadSeries> series;
+      for (const auto& r : rows) {
+        if (r.value("status", "") != "done") continue;
+        const double g = group.empty() ? 0.0 : param_value(r, group);
+        auto& s = series[g];
+        if (s.label.empty() && !group.empty()) s.label = fmt::format("{} = {:g}", group, g);
+        s.x.push_back(param_value(r, p));
+        s.y.push_back(metric_num(r, m));
+      }
+      std::vector<SpreadSeries> list;
+      for (auto& [g, s] : series) list.push_back(std::move(s));
+      bool xlog = false;
+      if (distinct[p].size() >= 3 && *distinct[p].begin() > 0 && *distinct[p].rbegin() / *distinct[p].begin() > 50) xlog = true;
+      const fs::path png = tmp / fmt::format("m{:03d}.png", figure++);
+      plot_spread(png.string(), m + " against " + p, p, m + (unit.empty() ? "" : " [" + unit + "]"), list, xlog, 760, 460);
+      row_html += img_tag(png, m + " against " + p);
+    }
+    if (!row_html.empty()) plots += "<h3>" + html_escape(m) + (unit.empty() ? "" : " [" + html_escape(unit) + "]") + "</h3><div class=\"plots grid\">" + row_html + "</div>";
+  }
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  if (!plots.empty())
+    body += "<section><h2>Metrics against the swept parameters</h2><p class=\"muted\">Every case is a small circle; "
+            "the filled square and its bar are the mean and +- one standard deviation over the cases with that value "
+            "(the seeds and the dispersed parameters).</p>" + plots + "</section>";
+
+  // The results table.
+  std::string t = "<table><tr><th>case</th><th>seed</th>";
+  for (const auto& p : params) t += "<th>" + html_escape(p) + "</th>";
+  t += "<th>status</th>";
+  for (const auto& [m, unit] : metrics) t += "<th>" + html_escape(m) + (unit.empty() ? "" : "<br><span class=\"muted\">[" + html_escape(unit) + "]</span>") + "</th>";
+  t += "</tr>";
+  for (const auto& r : rows) {
+    t += "<tr><td class=\"num\">" + num(r.value("case", json())) + "</td><td class=\"num\">" + num(r.value("seed", json())) + "</td>";
+    for (const auto& p : params) t += "<td class=\"num\">" + html_escape(r.contains("params") && r["params"].contains(p) ? num(r["params"][p]) : "") + "</td>";
+    const std::string st = r.value("status", "");
+    t += "<td>" + status_badge(st) + (r.value("reason", "").empty() ? "" : " <span class=\"muted\">" + html_escape(r.value("reason", "")) + "</span>") + "</td>";
+    for (const auto& [m, unit] : metrics)
+      t += "<td class=\"num\">" + (r.contains("metrics") && r["metrics"].contains(m) ? num(r["metrics"][m]) : std::string("-")) + "</td>";
+    t += "</tr>";
+  }
+  body += "<section><h2>Results</h2>" + t + "</table><p class=\"muted\">Also in results.csv and results.json.</p></section>";
+  write_text_file(out, page("Campaign " + table.value("sweep", ""), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
+  return out;
+}
+
+}  // namespace tvsim

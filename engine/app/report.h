@@ -1,0 +1,33 @@
+// HTML reports: one self-contained page (styles and images inline, no script, nothing
+// fetched) that a person opens after a run or a campaign.
+//
+//   tvsim report RUNDIR [RUNDIR...] [--out FILE]   summary, metrics with units, status and
+//       events, the plots, the video or a strip of frames, the manifest (scene, parameters,
+//       versions); several runs side by side, with their metrics in one table and overlaid plots.
+//   tvsim sweep ... writes DIR/report.html: the results table and, for each metric, a plot
+//       against each swept parameter with the spread over seeds (mean +- sd and every case).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tvsim {
+
+struct ReportOptions {
+  std::string out;            // the page; "" = RUNDIR/report.html (one run) or ./report.html
+  int max_frames = 8;         // frames in the strip
+  long max_embed_bytes = 24L << 20;  // a video larger than this is linked, not embedded
+};
+
+// Writes the page and returns its path. std::invalid_argument when a directory is not a
+// run directory (no summary.json and no manifest.json).
+std::string write_run_report(const std::vector<std::string>& run_dirs, const ReportOptions& opt = {});
+
+// DIR/report.html of a campaign directory (results.json, sweep.json); returns its path.
+std::string write_campaign_report(const std::string& campaign_dir, const ReportOptions& opt = {});
+
+// Helpers (tested on their own).
+std::string html_escape(const std::string& s);
+std::string base64(const std::string& bytes);
+
+}  // namespace tvsim

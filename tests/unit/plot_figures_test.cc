@@ -1,0 +1,166 @@
+// Plots that read at a glance, checked on the pixels: one panel per unit, identical
+// curves both visible, a log axis that makes an exponential a straight line, a time
+// window, and UTF-8 text drawn with a real font (not as '?').
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "engine/render/plot.h"
+#include "engine/render/png_io.h"
+
+namespace tvsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run directory with log.csv (plain names), log_columns.json and a manifest declaring `plots`.
+std::string make_run(const std::string& name, const std::vector<std::pair<std::string, std::string>>& cols,
+                     const std::function<std::vector<double>(double)>& row, const std::string& plots) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("tvsim_figs_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream log(d / "log.csv");
+  std::string side = R"({"columns": [{"name": "time", "unit": "s", "description": ""})";
+  log << "time";
+  for (const auto& [n, u] : cols) {
+    log << "," << n;
+    side += R"(, {"name": ")" + n + R"(", "unit": ")" + u + R"(", "description": ""})";
+  }
+  log << "\n";
+  log.precision(17);
+  for (int i = 0; i <= 400; ++i) {
+    const double t = 0.01 * i;
+    log << t;
+    for (double v : row(t)) log << "," << v;
+    log << "\n";
+  }
+  std::ofstream(d / "log_columns.json") << side << "]}";
+  std::ofstream(d / "manifest.json") << R"({"plots": [)" << plots << "]}";
+  return d.string();
+}
+
+const unsigned char kBlue[3] = {31, 119, 180}, kOrange[3] = {255, 127, 14};
+
+bool is(const PngImage& im, int x, int y, const unsigned char c[3]) {
+  const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+  return std::abs(p[0] - c[0]) <= 12 && std::abs(p[1] - c[1]) <= 12 && std::abs(p[2] - c[2]) <= 12;
+}
+
+// Pixels of colour c in the plot area (left of the legend column).
+long count(const PngImage& im, const unsigned char c[3], int y0 = 0, int y1 = -1) {
+  if (y1 < 0) y1 = im.height;
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < int(0.74 * im.width); ++x) n += is(im, x, y, c);
+  return n;
+}
+
+TEST(PlotFigures, ChannelsOfTwoUnitsGoToTwoPanels) {
+  const std::string run = make_run("units", {{"a.err", "rad"}, {"a.tau", "N m"}},
+                                   [](double t) { return std::vector<double>{std::sin(t), 100 * std::cos(t)}; },
+                                   R"({"name": "mix", "title": "mixed", "channels": ["a.*"], "width": 800, "height": 600})");
+  const PngImage im = read_png(plot_runs({run}).at(0));
+  // The rad curve (first colour) only in the upper half, the N m curve (second) only in the lower.
+  const int mid = im.height / 2;
+  EXPECT_GT(count(im, kBlue, 0, mid), 300);
+  EXPECT_EQ(count(im, kBlue, mid, im.height), 0);
+  EXPECT_GT(count(im, kOrange, mid, im.height), 300);
+  EXPECT_EQ(count(im, kOrange, 0, mid), 0);
+}
+
+TEST(PlotFigures, AnIdenticalCurveDoesNotHideTheOneBeneathIt) {
+  const std::string run = make_run("same", {{"t1.mass", "kg"}, {"t2.mass", "kg"}},
+                                   [](double t) { return std::vector<double>{15 - t, 15 - t}; },
+                                   R"({"name": "fuel", "channels": ["t1.mass", "t2.mass"], "width": 800, "height": 500})");
+  const PngImage im = read_png(plot_runs({run}).at(0));
+  // The second curve is dashed with markers: the first one shows through its gaps.
+  EXPECT_GT(count(im, kBlue), 150) << "the first curve is hidden";
+  EXPECT_GT(count(im, kOrange), 150);
+}
+
+// Mean pixel row of colour c per pixel column, over the columns where it is drawn.
+std::vector<std::pair<double, double>> trace(const PngImage& im, const unsigned char c[3]) {
+  std::vector<std::pair<double, double>> out;
+  for (int x = 0; x < int(0.74 * im.width); ++x) {
+    double s = 0;
+    int n = 0;
+    for (int y = 0; y < im.height; ++y) if (is(im, x, y, c)) { s += y; ++n; }
+    if (n) out.push_back({double(x), s / n});
+  }
+  return out;
+}
+
+// Largest distance [px] of the trace from its least-squares line.
+double line_residual(const std::vector<std::pair<double, double>>& p) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (auto [x, y] : p) { sx += x; sy += y; sxx += x * x; sxy += x * y; }
+  const double n = double(p.size()), b = (n * sxy - sx * sy) / (n * sxx - sx * sx), a = (sy - b * sx) / n;
+  double worst = 0;
+  for (auto [x, y] : p) worst = std::max(worst, std::abs(y - (a + b * x)));
+  return worst;
+}
+
+TEST(PlotFigures, LogScaleDrawsAnExponentialAsAStraightLine) {
+  const auto decay = [](double t) { return std::vector<double>{std::pow(10.0, -t)}; };  // 1 .. 1e-4
+  const std::string lin = make_run("lin", {{"e.angle", "rad"}}, decay, R"({"name": "e", "channels": ["e.angle"], "width": 800, "height": 500})");
+  const std::string log = make_run("log", {{"e.angle", "rad"}}, decay,
+                                   R"({"name": "e", "channels": ["e.angle"], "yscale": "log", "width": 800, "height": 500})");
+  const auto tl = trace(read_png(plot_runs({log}).at(0)), kBlue);
+  const auto tn = trace(read_png(plot_runs({lin}).at(0)), kBlue);
+  ASSERT_GT(tl.size(), 300u);
+  ASSERT_GT(tn.size(), 300u);
+  EXPECT_LT(line_residual(tl), 3.0) << "log axis: 10^-t is a line";
+  EXPECT_GT(line_residual(tn), 40.0) << "linear axis: it is not";
+}
+
+TEST(PlotFigures, TimeWindowShowsOnlyThoseSamples) {
+  const auto wave = [](double t) { return std::vector<double>{std::sin(2 * M_PI * t)}; };
+  // In [0, 0.25] s the sine only rises: the traced curve climbs (rows fall) across the width.
+  const std::string run = make_run("window", {{"s.y", "m"}}, wave,
+                                   R"({"name": "w", "channels": ["s.y"], "window": [0, 0.25], "width": 800, "height": 500})");
+  const auto tr = trace(read_png(plot_runs({run}).at(0)), kBlue);
+  ASSERT_GT(tr.size(), 300u);
+  for (std::size_t i = 8; i < tr.size(); ++i) EXPECT_LE(tr[i].second, tr[i - 8].second + 1.0) << "at column " << tr[i].first;
+  // And the command line's window replaces the figure's own: the whole 4 s oscillates.
+  PlotRequest req;
+  req.window = Range{0, 4};
+  req.out_dir = run + "/all";
+  const auto all = trace(read_png(plot_runs({run}, req).at(0)), kBlue);
+  bool falls = false;
+  for (std::size_t i = 8; i < all.size(); ++i) falls = falls || all[i].second > all[i - 8].second + 5.0;
+  EXPECT_TRUE(falls);
+}
+
+// The ink of a figure's title band: how many pixels are dark.
+std::vector<bool> title_ink(const std::string& title) {
+  const std::string run = make_run("title", {{"a.b", "rad"}}, [](double t) { return std::vector<double>{t}; },
+                                   R"({"name": "t", "title": ")" + title + R"(", "channels": ["a.b"], "width": 600, "height": 400})");
+  const PngImage im = read_png(plot_runs({run}).at(0));
+  std::vector<bool> ink;
+  for (int y = 0; y < int(0.07 * im.height); ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+      ink.push_back(p[0] + p[1] + p[2] < 3 * 128);
+    }
+  return ink;
+}
+
+TEST(PlotFigures, Utf8TextIsDrawnWithItsOwnGlyphs) {
+  const auto greek = title_ink("ωθΔ"), question = title_ink("???"), blank = title_ink(" ");
+  long g = 0, differ = 0;
+  for (std::size_t i = 0; i < greek.size(); ++i) { g += greek[i]; differ += greek[i] != question[i]; }
+  EXPECT_GT(g, 30) << "the Greek letters left no ink";
+  EXPECT_GT(differ, 30) << "the Greek letters were drawn as '?'";
+  long b = 0;
+  for (bool x : blank) b += x;
+  EXPECT_EQ(b, 0);
+}
+
+}  // namespace
+}  // namespace tvsim

@@ -1,0 +1,75 @@
+// The HTML report's pieces: base64 (RFC 4648's test vectors), escaping, and a campaign
+// page built from a results table: one plot per metric and swept parameter.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/app/report.h"
+
+namespace tvsim {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Report, Base64MatchesRfc4648) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\x00\xfe", 3)), "/wD+");
+}
+
+TEST(Report, EscapesMarkup) {
+  EXPECT_EQ(html_escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(html_escape("θ ≥ 1e-3"), "θ ≥ 1e-3");
+}
+
+TEST(Report, CampaignPagePlotsEveryMetricAgainstEverySweptParameter) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("tvsim_report_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  nlohmann::json rows = nlohmann::json::array();
+  long i = 0;
+  for (const char* kp : {"100", "400", "1600"})
+    for (const char* eta : {"0.05", "0.2"})
+      for (int seed = 0; seed < 3; ++seed, ++i)
+        rows.push_back({{"case", i}, {"seed", seed}, {"params", {{"kp", kp}, {"eta", eta}}}, {"status", i == 4 ? "failed" : "done"},
+                        {"reason", i == 4 ? "non-finite <state>" : ""}, {"steps", 10}, {"simulated_time", 1.0},
+                        {"metrics", {{"e_rms", 0.01 / std::stod(kp) + 1e-5 * seed}, {"tau_peak", nullptr}}}});
+  nlohmann::json table = {{"sweep", "demo"}, {"scene", "x.xml"}, {"cases", i}, {"parameters", {"kp", "eta"}},
+                          {"metrics", {{{"name", "e_rms"}, {"unit", "rad"}}, {{"name", "tau_peak"}, {"unit", "N m"}}}},
+                          {"rows", rows}};
+  std::ofstream(d / "results.json") << table.dump();
+  const std::string page_path = write_campaign_report(d.string());
+  EXPECT_EQ(page_path, (d / "report.html").string());
+  const std::string page = slurp(page_path);
+  // e_rms against kp and against eta; tau_peak has no numbers, so no plot.
+  std::size_t images = 0;
+  for (std::size_t p = page.find("<img"); p != std::string::npos; p = page.find("<img", p + 1)) ++images;
+  EXPECT_EQ(images, 2u);
+  EXPECT_THAT(page, HasSubstr("e_rms against kp"));
+  EXPECT_THAT(page, HasSubstr("e_rms against eta"));
+  EXPECT_THAT(page, HasSubstr("[rad]"));
+  EXPECT_THAT(page, HasSubstr("badge failed"));
+  EXPECT_THAT(page, HasSubstr("non-finite &lt;state&gt;"));  // escaped
+  EXPECT_FALSE(fs::exists(d / "report_plots")) << "temporary plots are removed";
+  EXPECT_THROW(write_campaign_report((d / "nothing").string()), std::invalid_argument);
+  EXPECT_THROW(write_run_report({(d / "nothing").string()}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tvsim
