@@ -56,7 +56,7 @@ TEST(Outputs, Hdf5LogReadsBackEqualToTheCsvLog) {
 TEST(Outputs, H5dumpReadsTheDatasetsWithUnitsChunkedAndCompressed) {
   const fs::path& d = outputs_run();
   auto out = fresh_dir("h5dump");
-  const std::string cmd = "h5dump -p -H -d /ctl.e1 " + (d / "log.h5").string() + " >" + (out / "o").string() + " 2>&1";
+  const std::string cmd = "h5dump -p -d /ctl.e1 " + (d / "log.h5").string() + " >" + (out / "o").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(out / "o");
   const std::string o = read_file(out / "o");
   EXPECT_THAT(o, HasSubstr("DATASET \"/ctl.e1\""));
