@@ -447,7 +447,11 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
       if (distinct[p].size() < 2) continue;
       std::string group;  // the parameter that splits the series
       for (const auto& q : params)
-        if (q != p && distinct[q].size() >= 2 && distinct[q].size() <= 6) { group = q; break; }
+        // a grid (values repeat over the cases), not a dispersion (a value per case)
+        if (q != p && distinct[q].size() >= 2 && distinct[q].size() <= 6 && 2 * distinct[q].size() <= rows.size()) {
+          group = q;
+          break;
+        }
       std::map<double, SpreadSeries> series;
       for (const auto& r : rows) {
         if (r.value("status", "") != "done") continue;
@@ -458,7 +462,12 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
         s.y.push_back(metric_num(r, m));
       }
       std::vector<SpreadSeries> list;
-      for (auto& [g, s] : series) list.push_back(std::move(s));
+      bool any = false;
+      for (auto& [g, s] : series) {
+        for (std::size_t k = 0; k < s.y.size(); ++k) any = any || (std::isfinite(s.y[k]) && std::isfinite(s.x[k]));
+        list.push_back(std::move(s));
+      }
+      if (!any) continue;  // a metric with no value in any case (null): nothing to draw
       bool xlog = false;
       if (distinct[p].size() >= 3 && *distinct[p].begin() > 0 && *distinct[p].rbegin() / *distinct[p].begin() > 50) xlog = true;
       const fs::path png = tmp / fmt::format("m{:03d}.png", figure++);

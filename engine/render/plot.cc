@@ -149,6 +149,7 @@ struct Curve {
   std::vector<double> rx, ry;          // the samples in the window (for the identity check)
   std::string label;
   std::string same_as;                 // label of an identical curve drawn earlier
+  bool covered = false;                // a later curve is identical: drawn wide, as a halo around it
   int color = 0, style = 1, run = 0;
 };
 
@@ -291,14 +292,23 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     plwidth(1.0);
     const bool last = k + 1 == panels.size();
     plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), 0, 0);
-    plmtex("l", 5.0, 0.5, 0.5, pl_text(ylabels[k]).c_str());
-    if (k == 0) plmtex("t", 2.4, 0.5, 0.5, pl_text(title).c_str());
+    if (panels.size() == 1) {
+      plmtex("l", 5.0, 0.5, 0.5, pl_text(ylabels[k]).c_str());
+    } else {
+      // Stacked panels are too short for a long axis label: the quantity goes above the
+      // panel, the unit on the axis.
+      const std::string& yl = ylabels[k];
+      const auto lb = yl.rfind(" [");
+      plmtex("t", 0.6, 0.0, 0.0, pl_text(yl).c_str());
+      plmtex("l", 5.0, 0.5, 0.5, pl_text(lb == std::string::npos ? std::string() : yl.substr(lb + 1)).c_str());
+    }
+    if (k == 0) plmtex("t", panels.size() > 1 ? 2.6 : 2.4, 0.5, 0.5, pl_text(title).c_str());
     if (last) plmtex("b", 2.8, 0.5, 0.5, pl_text(xlabel).c_str());
     // Clip to the panel (axis limits may cut curves).
     for (const auto& c : p.curves) {
       plcol0(c.color);
       pllsty(c.style);
-      plwidth(c.same_as.empty() ? 1.6 : 2.2);
+      plwidth(c.covered ? 5.0 : 1.6);
       draw_line(c.x, c.y);
       if (!c.same_as.empty()) {
         // Markers every ~40th of the width, offset per curve so two of them do not overlap.
@@ -327,6 +337,7 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
       for (std::size_t i = 0; i < n; ++i) {
         const Curve& c = p.curves[i];
         opts[i] = PL_LEGEND_LINE | (c.same_as.empty() ? 0 : PL_LEGEND_SYMBOL);
+        widths[i] = c.covered ? 5.0 : 1.6;
         colors[i] = symbol_colors[i] = c.color;
         styles[i] = c.style;
         labels[i] = pl_text(c.label + (c.same_as.empty() ? "" : "  (= " + c.same_as + ")"));
@@ -506,6 +517,7 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
         for (std::size_t j = 0; j < i; ++j)
           if (same_samples(p.curves[i], p.curves[j], range)) {
             p.curves[i].same_as = p.curves[j].label;
+            p.curves[j].covered = true;
             if (p.curves[i].style == p.curves[j].style) p.curves[i].style = p.curves[j].style == 2 ? 3 : 2;
             break;
           }

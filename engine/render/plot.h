@@ -41,8 +41,9 @@ struct PlotRequest {
 // one axis; the panels share the x axis. Axis labels come from the channels' names and
 // units: the y axis names what the panel's channels have in common ("ctl.err [rad]"), the
 // legend the rest ("x", "angle"). A curve identical to one drawn before it in the panel
-// (same samples to 1e-12 of the panel's range) is drawn dashed with markers, and its
-// legend says "= <other>", so it does not hide behind the other.
+// (same samples to 1e-12 of the panel's range) is drawn thin, dashed and with markers
+// over the earlier one, which is drawn wide (a halo), and its legend says "= <other>": both
+// stay visible.
 //
 // With several runs the figures of the first run's declarations overlay every run
 // (legend: channel and run dir name; one line style per run). Without declared plots:

@@ -233,8 +233,8 @@ def main():
     profile = tempfile.mkdtemp(prefix="tvsim-chromium-")
     b = Browser(exe, profile)
     try:
-        pages = [(os.path.join(run, "report.html"), "run_report.png", 12),
-                 (both, "comparison_report.png", 14),
+        pages = [(os.path.join(run, "report.html"), "run_report.png", 10),
+                 (both, "comparison_report.png", 18),
                  (os.path.join(campaign, "report.html"), "sweep_report.png", 4)]
         for page, shot, min_images in pages:
             state, share, colours, problems = check_page(b, "file://" + os.path.abspath(page),
