@@ -158,7 +158,7 @@ SceneSpec model_scene(const std::string& path, const ModelSceneOptions& o) {
   cam.mode = CameraSpec::Mode::LookAt;
   cam.body = b.name;
   const double r = std::max(0.5, extent(b));
-  cam.eye = Vec3(2.2 * r, -2.2 * r, 1.2 * r);
+  cam.eye = b.base_pose.p + Vec3(1.6 * r, -1.6 * r, 0.9 * r);
   cam.loc = {path, 1};
   s.cameras.push_back(cam);
   for (const auto& body : s.bodies) {
