@@ -601,8 +601,30 @@ void BulletPlant::finish_step(double t, double dt) {
   inertia_rate_effectors_.setZero();
   if (effectors_.empty()) return;
   const Mat3 before = composite().inertia;
+  // Momentum bookkeeping of the mass changes (floating bases; a fixed base takes any
+  // reaction): what remains keeps the momentum before the changes less the exhaust's,
+  // and the centre of mass of what remains is where the mass was.
+  Momentum m0;
+  double M0 = 0.0;
+  if (floating_) { m0 = momentum(); M0 = composite().mass; }
+  exhaust_step_ = {};
+  mass_changed_ = false;
   for (size_t e = 0; e < effectors_.size(); ++e)
     effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], *this);
+  kin_valid_ = false;
+  if (floating_ && mass_changed_) {
+    const double M1 = composite().mass;
+    // Mass that vanished without being declared as exhaust: keep the old behaviour
+    // (velocities kept) rather than guess where it went.
+    if (std::abs(M0 - exhaust_step_.mass - M1) <= 1e-9 * M0) {
+      Momentum target;
+      target.linear = m0.linear - exhaust_step_.linear;
+      target.com = (M0 * m0.com - exhaust_step_.mx) / M1;
+      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - exhaust_step_.angular;
+      target.angular = H_origin - target.com.cross(target.linear);
+      restore_momentum(target);
+    }
+  }
   kin_valid_ = false;
   if (dt > 0) inertia_rate_effectors_ = (composite().inertia - before) / dt;
 }
@@ -668,6 +690,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   const Mat3 P_old = L.P;
   const Vec3 c_old = L.mp.com;
   L.mp = mp; L.P = pa.R; L.Id = pa.moments;
+  mass_changed_ = true;
   if (link < 0) {
     configure_base();
     const Mat3 Rs = from_bt(mb_->getWorldToBaseRot()).conjugate().toRotationMatrix() * P_old.transpose();
@@ -854,6 +877,7 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
       for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
     }
     U += joint_spring_potential();
+    for (const auto& e : effectors_) U += e->potential_energy();
     derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
     derived_.energy_gen = kin_gen_;
   }
@@ -1185,6 +1209,55 @@ void BulletPlant::finish(Metrics& metrics) {
       metrics.set(b + "peak_speed_over_velocity_limit", s.peak_speed_ratio, "");
     }
   }
+}
+
+}  // namespace tvsim
+
+namespace tvsim {
+
+Vec3 BulletPlant::link_point_velocity(int link, const Vec3& point) const {
+  const Kin& k = kin();
+  Stage s(const_cast<BulletPlant&>(*this), k, time_);
+  return s.link_point_velocity(link, point);
+}
+
+Vec3 BulletPlant::link_angular_velocity(int link) const { return kin().w.at(size_t(link + 1)); }
+
+void BulletPlant::exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
+  if (!(mass > 0.0)) return;
+  const Pose X = link_pose(link);
+  const Vec3 x = X.apply(point);
+  const Vec3 v = link_point_velocity(link, point);
+  const Mat3 R = X.q.toRotationMatrix();
+  const Vec3 H = mass * x.cross(v) + R * inertia * R.transpose() * link_angular_velocity(link);
+  exhaust_step_.mass += mass;
+  exhaust_step_.mx += mass * x;
+  exhaust_step_.linear += mass * v;
+  exhaust_step_.angular += H;
+  exhaust_total_.mass += mass;
+  exhaust_total_.linear += mass * v;
+  exhaust_total_.angular += H;
+}
+
+}  // namespace tvsim
+
+namespace tvsim {
+
+std::string BulletPlant::velocity_at_clamp() const {
+  const double c = mb_->getMaxCoordinateVelocity() * (1.0 - 1e-12);
+  const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
+  if (floating_)
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(v[k]) >= c)
+        return fmt::format("body '{}': base {} velocity component {} = {:.6g}", name_, k < 3 ? "angular" : "linear",
+                           "xyz"[k % 3], v[k]);
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    for (int d = 0; d < L.ndof; ++d)
+      if (std::abs(v[6 + L.vi + d]) >= c)
+        return fmt::format("body '{}' joint '{}': rate {:.6g}", name_, L.joint, v[6 + L.vi + d]);
+  }
+  return {};
 }
 
 }  // namespace tvsim

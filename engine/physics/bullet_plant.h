@@ -73,7 +73,8 @@ class BulletPlant final : public Plant, public EffectorHost {
   // current rates) plus the effectors' mass changes of the last step divided by dt.
   Mat3 composite_inertia_rate() const override;
   Vec3 angular_momentum() const override;
-  // Keys: "energy" (kinetic + potential in gravity) [J], "kinetic", "potential",
+  // Keys: "energy" (kinetic, with the armature's, + potential in gravity, of joint springs
+  // and of effectors' springs such as slosh modes) [J], "kinetic", "potential",
   // "linear_momentum" (3) [kg m/s], and the joint-space keys of joint_space.h ("M", "bias",
   // "friction", "link<k>.I", "link<k>.d").
   bool truth(std::string_view key, VecX& value) const override;
@@ -82,6 +83,17 @@ class BulletPlant final : public Plant, public EffectorHost {
   void set_link_mass_properties(int link, const MassProperties& mp) override;
   MassProperties link_mass_properties(int link) const override;
   void event(const std::string& message) override { events_.push_back(message); }
+  void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) override;
+  // Velocity [m/s] (world) of a point given in the scene frame of link (-1 base).
+  Vec3 link_point_velocity(int link, const Vec3& point_in_link) const;
+  // Angular velocity [rad/s] (world axes) of link (-1 base).
+  Vec3 link_angular_velocity(int link) const;
+  // Mass that left through exhaust() since the start: linear momentum [kg m/s] and angular
+  // momentum about the world origin [kg m^2/s] it took (world axes) at the time it left.
+  struct ExhaustTotal { double mass = 0.0; Vec3 linear = Vec3::Zero(), angular = Vec3::Zero(); };
+  const ExhaustTotal& exhaust_total() const { return exhaust_total_; }
+  // The last finish_step changed mass properties (an integrator's carried derivative is stale).
+  bool masses_changed() const { return mass_changed_; }
   Momentum momentum() const override;
   void restore_momentum(const Momentum& m) override;
 
@@ -158,6 +170,9 @@ class BulletPlant final : public Plant, public EffectorHost {
   // Bullet's stepping: a unilateral joint-limit constraint per stop in the dynamics world.
   void make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out);
 
+  // Bullet's stepping: the first coordinate (base or joint) whose rate sits at Bullet's
+  // clamp (max_coordinate_velocity), described, or "" when none does.
+  std::string velocity_at_clamp() const;
   // Events and metrics of actuator limits (effort clipping, velocity limit), per step.
   void check_actuator_limits(double t, double dt);
   void finish(Metrics& metrics);
@@ -219,6 +234,12 @@ class BulletPlant final : public Plant, public EffectorHost {
     bool effort_reported = false, velocity_reported = false;
   };
   std::vector<LimitStats> limit_stats_;
+  // Exhaust of the current after_step pass: mass, sum of m x, momentum, angular momentum
+  // about the world origin (world axes).
+  struct ExhaustSum { double mass = 0.0; Vec3 mx = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
+  ExhaustSum exhaust_step_;
+  ExhaustTotal exhaust_total_;
+  bool mass_changed_ = false;
   Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded
   Vec3 base_torque_applied_ = Vec3::Zero();
   Vec3 base_force_cmd_ = Vec3::Zero();   // world

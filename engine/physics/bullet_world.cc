@@ -80,6 +80,13 @@ class BulletWorld final : public World, private OdeSystem {
     for (const auto& ld : spec.loads) add_load(ld);
     for (const auto& el : spec.elements) add_element(el);
 
+    clamp_reported_.assign(plants_.size(), false);
+    if (scene.physics.integrator == Integrator::Auto && integrator_ == Integrator::Bullet) {
+      const std::string note = fmt::format("integrator=\"auto\" runs Bullet's first-order stepping (semi-implicit Euler) "
+                                           "because of {}; tvsim's rk4 and dopri5 have no contact", contact_reason());
+      std::fprintf(stderr, "%s: note: %s\n", contact_reason_loc().c_str(), note.c_str());
+      pending_events_.push_back(contact_reason_loc() + ": " + note);
+    }
     n_ = 0;
     for (auto& p : plants_) { offsets_.push_back(n_); n_ += p->state_size(); }
     y_.assign(size_t(n_), 0.0);
@@ -106,9 +113,12 @@ class BulletWorld final : public World, private OdeSystem {
         for (auto& p : plants_) p->add_loads_for_bullet_step(t_);
         world_->stepSimulation(dt, 0, dt);
         for (auto& p : plants_) p->euler_effector_states(dt);
+        check_velocity_clamp(t_ + dt);
         break;
       case Integrator::Dopri5:
         pack();
+        for (auto& p : plants_)
+          if (p->masses_changed()) dopri_->reset();  // FSAL's f(t, y) was for the old masses
         if (stops_->active()) {
           stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) {
             dopri_->reset();  // each trial starts from a state of its own
@@ -138,6 +148,21 @@ class BulletWorld final : public World, private OdeSystem {
 
   double time() const override { return t_; }
 
+  // Reaching Bullet's coordinate-velocity clamp hides a divergence: an event (once per
+  // body), or a failure when the scene asks for it.
+  void check_velocity_clamp(double t) {
+    for (size_t i = 0; i < plants_.size(); ++i) {
+      if (clamp_reported_[i]) continue;
+      const std::string what = plants_[i]->velocity_at_clamp();
+      if (what.empty()) continue;
+      const std::string msg = fmt::format("{} reached Bullet's coordinate-velocity clamp (max_coordinate_velocity = {}) at t = {} s",
+                                          what, spec_.physics.max_coordinate_velocity, t);
+      if (spec_.physics.velocity_clamp_fails) throw RunError(msg + " (on_velocity_clamp=\"fail\")");
+      clamp_reported_[i] = true;
+      pending_events_.push_back(msg);
+    }
+  }
+
   std::vector<Plant*> plants() override {
     std::vector<Plant*> out;
     for (auto& p : plants_) out.push_back(p.get());
@@ -161,7 +186,8 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   std::vector<std::string> take_events() override {
-    std::vector<std::string> out;
+    std::vector<std::string> out = std::move(pending_events_);
+    pending_events_.clear();
     for (auto& p : plants_) for (auto& e : p->take_events()) out.push_back(std::move(e));
     return out;
   }
@@ -242,10 +268,31 @@ class BulletWorld final : public World, private OdeSystem {
     p.add_effector(it->second(el, spec_, p));
   }
 
+  // The first element that needs contact, and where it is.
+  const SourceLoc* contact_element(std::string* what) const {
+    for (const auto& g : spec_.statics) {
+      if (what) *what = g.kind == GeometrySpec::Kind::Plane ? "<ground>" : "static <collision>";
+      return &g.loc;
+    }
+    for (const auto& b : spec_.bodies) {
+      if (!b.base_collisions.empty()) { if (what) *what = "<collision> of body '" + b.name + "'"; return &b.base_collisions.front().loc; }
+      for (const auto& l : b.links)
+        if (!l.collisions.empty()) { if (what) *what = "<collision> of link '" + l.name + "'"; return &l.collisions.front().loc; }
+    }
+    for (const auto& e : spec_.elements)
+      if (e.kind == "particles") { if (what) *what = "<particles>"; return &e.loc; }
+    return nullptr;
+  }
+  std::string contact_reason() const { std::string w; contact_element(&w); return w; }
+  std::string contact_reason_loc() const {
+    const SourceLoc* l = contact_element(nullptr);
+    return l ? fmt::format("{}:{}", l->file, l->line) : std::string("scene");
+  }
+
   void check_no_contact() {
     // Explicitly asked for rk4/dopri5 while the scene has collision geometry: say so.
     for (const auto& g : spec_.statics)
-      throw InputError(g.loc, "collision",
+      throw InputError(g.loc, g.kind == GeometrySpec::Kind::Plane ? "ground" : "collision",
                        "static collision geometry needs integrator=\"bullet\" (tvsim's accurate integrators have no contact)");
     for (const auto& b : spec_.bodies) {
       if (!b.base_collisions.empty())
@@ -328,6 +375,8 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;  // joint stops (Bullet stepping)
   std::unique_ptr<StopStepper> stops_;                                // joint stops (rk4, dopri5)
+  std::vector<bool> clamp_reported_;
+  std::vector<std::string> pending_events_;
   std::vector<std::unique_ptr<BulletPlant>> plants_;
   std::vector<int> offsets_;
   int n_ = 0;

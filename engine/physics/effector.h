@@ -56,14 +56,27 @@ class StageState {
   double* dx = nullptr;
 };
 
-// What an effector may change between steps.
+// What an effector may change between steps. The engine does the momentum bookkeeping:
+// effectors say what the mass properties become and which mass leaves the plant, from
+// where; after every effector's after_step of a step the engine sets the velocities so
+// that what remains has the momentum that physics says (see BulletPlant::finish_step).
 class EffectorHost {
  public:
   virtual ~EffectorHost() = default;
   // Mass, centre of mass (scene link frame) and inertia about it (scene link axes, full
-  // symmetric). Positions, velocities and joint coordinates of the scene frames are kept;
-  // the momentum changes accordingly (mass that leaves takes its share with it).
+  // symmetric). Positions and joint coordinates of the scene frames are kept; on a
+  // floating base the velocities are then corrected so that the plant's linear momentum,
+  // angular momentum and centre of mass are those of before the step's changes, less what
+  // left through exhaust() (mass moved inside the plant, or a model whose COM moves with
+  // the fill, keeps the momentum; mass that leaves takes its share with it).
   virtual void set_link_mass_properties(int link, const MassProperties& mp) = 0;
+  // Mass [kg] that leaves the plant at this step's end from `link`: its centre of mass is
+  // at point (scene link frame) and it moves with the link there; inertia [kg m^2] about
+  // that point (link axes) for the spin it takes along. Declare it before changing the
+  // link's mass properties, in the same after_step.
+  virtual void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
+    (void)link; (void)mass; (void)point; (void)inertia;
+  }
   virtual MassProperties link_mass_properties(int link) const = 0;
   virtual void event(const std::string& message) = 0;  // lands in the run's event log
 
@@ -104,6 +117,10 @@ class Effector {
     (void)channels; (void)state;
   }
   virtual std::string check_finite(const double* x) const { (void)x; return {}; }
+
+  // Potential energy [J] the effector stores at the current state (springs of slosh
+  // modes); part of the plant's logged energy.
+  virtual double potential_energy() const { return 0.0; }
 
   // Intercepts the actuated joint positions a controller reads through Plant::q() (joint
   // encoders that quantise). Return false when not a joint sensor. BulletPlant's own

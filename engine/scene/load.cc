@@ -606,6 +606,7 @@ class Reader {
     ph.rtol = el.positive("rtol", ph.rtol);
     ph.atol = el.positive("atol", ph.atol);
     ph.max_coordinate_velocity = el.positive("max_coordinate_velocity", ph.max_coordinate_velocity);
+    ph.velocity_clamp_fails = el.choice("on_velocity_clamp", {"event", "fail"}, 0) == 1;
     if (el.has("plant")) {
       plant_given_ = true;
       plant_loc_ = el.get("plant")->loc;

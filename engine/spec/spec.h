@@ -32,6 +32,7 @@ struct PhysicsSpec {
   Integrator integrator = Integrator::Auto;
   double rtol = 1e-10, atol = 1e-12;         // Dopri5 tolerances
   double max_coordinate_velocity = 1e4;      // [rad/s or m/s] Bullet's per-coordinate clamp
+  bool velocity_clamp_fails = false;         // reaching the clamp fails the run (else an event)
   PlantKind plant = PlantKind::Bullet;
   SourceLoc loc;
 };

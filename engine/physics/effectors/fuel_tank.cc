@@ -338,7 +338,8 @@ void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& ho
   x_last_ = x[0];
   const double burnt = x[1] - burnt_applied_;
   burnt_applied_ = x[1];
-  // Burnt mass leaves now (velocities kept); transfers are written by the pump's sync().
+  // Burnt mass leaves now; transfers are written by the pump's sync().
+  if (burnt > 0.0) declare_exhaust(burnt, host);
   const double m = has_transfer_ ? m_applied_ - burnt : x[0];
   update_slosh_parameters(std::max(m, 0.0), std::max(accel_, min_accel_));
   write_mass(std::max(m, 0.0), host);
@@ -346,6 +347,29 @@ void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& ho
     dry_reported_ = true;
     host.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
   }
+}
+
+// The burnt mass leaves from every part of the fuel in proportion to the part's mass:
+// from each slosh mode's bob (at its centre of mass, with its share of the bob's
+// inertia) and from the rigid fuel at the tank's centre, taking the rigid model's outer
+// part (the inertia of the rigid fuel before less after). For modes of given mass
+// fraction this is exactly the mass each part loses, and the engine's momentum
+// bookkeeping changes nothing; for derived modes (whose mass fraction and length follow
+// the fill) the rest of the change is internal and the engine keeps the momentum.
+void FuelTank::declare_exhaust(double burnt, EffectorHost& host) {
+  const double m_old = m_applied_;
+  if (!(m_old > 0.0)) return;
+  const double f = std::min(burnt / m_old, 1.0);
+  double slosh = 0.0;
+  for (const SloshMode& s : modes_) {
+    const MassProperties mp = host.link_mass_properties(s.link);
+    slosh += mp.mass;
+    host.exhaust(s.link, f * mp.mass, mp.com, f * mp.inertia);
+  }
+  const double rigid_old = std::max(m_old - slosh, 0.0);
+  const double rigid_out = f * rigid_old;
+  const Mat3 dI = rigid_fuel(rigid_old).inertia - rigid_fuel(rigid_old - rigid_out).inertia;
+  host.exhaust(link_, rigid_out, T_.p, dI);
 }
 
 void FuelTank::sync(EffectorHost& host) {

@@ -11,10 +11,11 @@
 // inertia are added to the owning link's dry mass properties (a MassBook shared by every
 // tank on that link); each slosh mode's mass is written into its own link.
 //
-// Momentum bookkeeping:
-//   * burnt mass leaves with the local velocity of the fuel it was part of, so the
-//     remaining craft's velocities do not jump (BulletPlant keeps scene-frame velocities
-//     when a link's mass changes; the momentum that leaves is the leaving mass's own);
+// Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
+//   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
+//     to the parts (rigid fuel, each slosh bob), declared through EffectorHost::exhaust;
+//     what remains keeps the rest of the momentum, also when a derived mode's bob moves
+//     with the fill (the velocities change so that it does);
 //   * transferred mass stays in the craft: the pump restores the total linear momentum,
 //     the angular momentum about the system COM and the COM itself after the tanks have
 //     taken their new masses (EffectorHost::restore_momentum), so the rates change as
@@ -85,6 +86,7 @@ class FuelTank final : public Effector {
   void after_step(double t, double dt, const double* x, EffectorHost& host) override;
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
+  double potential_energy() const override { return slosh_potential(); }
 
   // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
   double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
@@ -112,6 +114,7 @@ class FuelTank final : public Effector {
 
  private:
   void update_slosh_parameters(double m, double accel);
+  void declare_exhaust(double burnt, EffectorHost& host);
 
   std::string name_;
   BulletPlant& plant_;
