@@ -63,10 +63,9 @@ const char* kParam[6] = {"H11", "H12", "H13", "H22", "H23", "H33"};
 }  // namespace
 
 double sac_kappa(double sigma, double s_squared, double phi) {
-  if (!(s_squared > 0.0)) return 0.0;
-  if (phi <= 0.0) return sigma > 0.0 ? sigma / s_squared : 0.0;  // sigma (1 + sign sigma) / (2 s^T s)
-  const double sat = std::clamp(sigma / phi, -1.0, 1.0);
-  return sigma * (1.0 + sat) / (2.0 * s_squared);
+  if (!(s_squared > 0.0) || !(sigma > 0.0)) return 0.0;   // kappa = 0 for sigma <= 0 (both laws)
+  if (phi <= 0.0) return sigma / s_squared;                // sign law: sigma (1 + sign sigma) / (2 s^T s)
+  return sigma * std::min(1.0, sigma / phi) / s_squared;   // boundary layer: sigma_+ sat(sigma_+ / phi) / s^T s
 }
 
 void AttitudeController::init(ControllerContext& ctx) {
@@ -220,7 +219,7 @@ void AttitudeController::finish(Metrics& m) {
   m.set(n + "err_rms", n_after_ ? std::sqrt(err_sq_sum_ / double(n_after_)) : nan, "rad");
   m.set(n + "err_peak", n_after_ ? err_peak_ : nan, "rad");
   m.set(n + "err_final", err_.norm(), "rad");
-  m.set(n + "t_err_below_1e-4", t_last_above_, "s");
+  m.set(n + "t_last_err_above_1e-4", t_last_above_, "s");  // the last update with |error| > 1e-4 rad
   m.set(n + "tau_rms", n_all_ ? std::sqrt(tau_sq_sum_ / double(n_all_)) : nan, "N m");
   m.set(n + "tau_peak", tau_peak_, "N m");
   const double span = t_last_ - t_first_;

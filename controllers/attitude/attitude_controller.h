@@ -3,7 +3,7 @@
 //   xt = x - x_d, s = xt_dot + Lambda xt, xr_dot = xd_dot - Lambda xt, xr_ddot = xd_ddot - Lambda xt_dot
 // and tau = J^T F1 sent to plant.set_base_torque (held until the next update).
 //
-//   sac                       F1 = Y ahat - kD s, kD = P + kappa I (seed 000, eqs. 29-30),
+//   sac                       F1 = Y ahat - kD s, kD = P + kappa I (seed 000, eq. 29; kappa: sac_kappa below),
 //                             ahat_dot = -Gamma Y^T s (eq. 15)
 //   adaptive_slotine_li       F1 = Y ahat - P s, same adaptation (constant gain)
 //   pd_attitude               F1 = -P s
@@ -13,7 +13,7 @@
 // All four read the same parameters, so one scene switches between them by type:
 //   Lambda [1/s] (1, 3 or 9 numbers), P [N m s] (1, 3 or 9), Gamma (1, 6 or 36),
 //   ahat0 [kg m^2] (6: H11 H12 H13 H22 H23 H33, default 0), law = sign|sat, phi [W]
-//   (boundary width of sat(sigma/phi)), representation = gibbs|mrp, transient [s]
+//   (width of the boundary layer 0 < sigma < phi of the sat law), representation = gibbs|mrp, transient [s]
 //   (metrics are taken after it, default 10), hdot = auto|true|false (oracle only),
 //   xd_offset, xd_amp, xd_omega, xd_phase (desired_attitude.h),
 //   attitude_sensor, rate_sensor (names of <sensor> elements; default or "truth": the truth).
@@ -101,8 +101,26 @@ std::unique_ptr<Controller> make_adaptive_slotine_li_controller();
 std::unique_ptr<Controller> make_pd_attitude_controller();
 std::unique_ptr<Controller> make_computed_torque_attitude_controller();
 
-// The switching gain kappa of seed 000, eq. (29)/(30): kappa = sigma (1 + sign(sigma)) / (2 s^T s),
-// sign replaced by sat(sigma / phi) for the smoothed law (phi <= 0 means the sign law).
+// The switching gain kappa of SAC, kD = P + kappa I, with sigma = s^T Y ahat [W]:
+//
+//   sign law (seed 000, eq. 29):  kappa s^T s = sigma (1 + sign sigma) / 2 = max(sigma, 0)
+//   boundary layer (law = sat):   kappa s^T s = sigma_+ sat(sigma_+ / phi),  sigma_+ = max(sigma, 0)
+//                                 (= 0 for sigma <= 0, sigma^2 / phi on 0 < sigma < phi, sigma above)
+//
+// With v = 1 - m exp(-eta t) and 0 <= 1 - v <= m < 1, the Lyapunov function of eq. (10) has
+//   v Vdot = (1 - v) sigma - s^T P s - kappa s^T s,
+// so both laws give Vdot <= -s^T P s / v wherever sigma <= 0 or sigma >= phi (for the
+// sign law: everywhere), and inside the layer 0 < sigma < phi the boundary layer gives
+//   v Vdot <= -s^T P s + max_sigma [(1 - v) sigma - sigma^2 / phi] = -s^T P s + (1 - v)^2 phi / 4,
+// at most m^2 phi / 4: s is ultimately bounded by s^T P s <= m^2 phi / 4 instead of going
+// to 0, the price of a continuous control. kappa >= 0 always, so kD >= P.
+//
+// Why not the seed's sat form sigma (1 + sat(sigma / phi)) / 2: it is negative on
+// -phi < sigma < 0 and, divided by s^T s -> 0, makes kappa arbitrarily negative (kD
+// indefinite, V rising by up to phi / 8 / v). Why the control is continuous here: inside
+// the layer |kappa s| = sigma^2 / (phi |s|) <= |Y ahat|^2 |s| / phi -> 0 as s -> 0, while the
+// sign law keeps |kappa s| = sigma / |s| up to |Y ahat| and switches with the direction of s
+// (the chattering the layer removes). phi <= 0 selects the sign law.
 double sac_kappa(double sigma, double s_squared, double phi);
 
 }  // namespace tvsim

@@ -97,7 +97,7 @@ void TrackingStats::add(double t, const VecX& e, const VecX& tau) {
 
 double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : 0.0; }
 double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : 0.0; }
-double TrackingStats::chatter(int j) const {
+double TrackingStats::tv_rate(int j) const {
   return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : 0.0;
 }
 
@@ -110,7 +110,7 @@ void TrackingStats::publish(Metrics& m) const {
     m.set(fmt::format("{}e{}_peak", p, k), e_peak(int(j)), "rad");
     m.set(fmt::format("{}tau{}_peak", p, k), tau_peak(int(j)), "N m");
     m.set(fmt::format("{}tau{}_rms", p, k), tau_rms(int(j)), "N m");
-    m.set(fmt::format("{}tau{}_chatter", p, k), chatter(int(j)), "N m/s");
+    m.set(fmt::format("{}tau{}_tv_rate", p, k), tv_rate(int(j)), "N m/s");
   }
 }
 

@@ -38,8 +38,9 @@ struct SineTrajectory {
 // (parameter `transient` [s], default 0.5): RMS and peak |e|, peak and RMS |tau|, and the
 // chattering index = total variation of tau per second, sum_k |tau_k - tau_{k-1}| / (t_N - t_0)
 // over the samples after the transient. Metric names: <ctl>.e<j>_rms [rad], <ctl>.e<j>_peak,
-// <ctl>.tau<j>_peak [N m], <ctl>.tau<j>_rms, <ctl>.tau<j>_chatter [N m/s] (j = the plant's
-// joint number, for each selected joint).
+// <ctl>.tau<j>_peak [N m], <ctl>.tau<j>_rms, <ctl>.tau<j>_tv_rate [N m/s] (j = the plant's
+// joint number, for each selected joint; the attitude controllers publish the same index
+// summed over the three axes as <ctl>.tau_tv_rate).
 class TrackingStats {
  public:
   void configure(std::string ctl, const JointSelection& sel, double transient);
@@ -52,7 +53,7 @@ class TrackingStats {
   double e_peak(int j) const { return e_peak_[size_t(j)]; }
   double tau_peak(int j) const { return tau_peak_[size_t(j)]; }
   double tau_rms(int j) const;
-  double chatter(int j) const;
+  double tv_rate(int j) const;  // [N m/s]
 
  private:
   std::string ctl_;

@@ -4,7 +4,11 @@
 namespace tvsim {
 
 void register_manipulator_controllers(ControllerRegistry& r) {
-  r.add("taylor_adaptive", make_taylor_adaptive_controller);
+  register_manipulator_controllers(r, RegressorRegistry::with_builtin_models());
+}
+
+void register_manipulator_controllers(ControllerRegistry& r, std::shared_ptr<const RegressorRegistry> models) {
+  r.add("taylor_adaptive", [models] { return make_taylor_adaptive_controller(models); });
   r.add("robust_switching", make_robust_switching_controller);
   r.add("computed_torque", make_computed_torque_controller);
 }

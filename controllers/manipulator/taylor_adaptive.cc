@@ -33,7 +33,7 @@ SmoothProjection read_box(const ParamMap& pm, const std::string& prefix, int siz
 void TaylorAdaptiveController::init(ControllerContext& ctx) {
   const ParamMap& pm = *ctx.params;
   name_ = ctx.name;
-  std::shared_ptr<const RegressorModel> model = make_regressor_model(pm);
+  std::shared_ptr<const RegressorModel> model = models_->make(pm);
   sel_ = JointSelection::from_params(pm, ctx.plant->dof());
   const int n = sel_.size(), m = model->num_params();
   if (n != model->dof())
@@ -61,12 +61,28 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   if (!(peps > 0.0 && peps < 1.0)) pm.fail("proj_eps", "expected 0 < eps < 1");
 
   theta0_ = VecX::Zero(s.p * m + s.r * n);
+  const std::vector<bool> constant = model->constant_params();
+  const auto names = model->param_names();
   for (int i = 0; i < s.p; ++i) {
-    const std::string key = fmt::format("khat{}", i);
-    s.gamma_k.push_back(param_vector(pm, key + "_gamma", m, gamma[i]));
+    const std::string key = "khat" + std::to_string(i);
+    VecX g = param_vector(pm, key + "_gamma", m, gamma[i]);
     s.proj_k.push_back(read_box(pm, key, m, pq, peps));
-    theta0_.segment(Eigen::Index(i) * m, m) =
-        param_vector(pm, key, m, 0.0) + (pm.has(key) || !s.proj_k.back().bounded() ? VecX::Zero(m) : s.proj_k.back().rho());
+    VecX k0 = param_vector(pm, key, m, 0.0) + (pm.has(key) || !s.proj_k.back().bounded() ? VecX::Zero(m) : s.proj_k.back().rho());
+    // A constant parameter (friction) has no Taylor terms beyond khat_0: gain 0, estimate 0.
+    for (int k = 0; k < m && i >= 1; ++k) {
+      if (!constant[size_t(k)]) continue;
+      if (pm.has(key + "_gamma") && g[k] != 0.0)
+        pm.fail(key + "_gamma", "entry " + std::to_string(k + 1) + " ('" + names[size_t(k)] +
+                                    "') is a constant parameter without Taylor terms beyond khat0: its gain must be 0");
+      if (pm.has(key) && k0[k] != 0.0)
+        pm.fail(key, "entry " + std::to_string(k + 1) + " ('" + names[size_t(k)] + "') is a constant parameter: must be 0");
+      g[k] = 0.0;
+      k0[k] = 0.0;
+    }
+    for (int k = 0; k < m; ++k)
+      if (!(g[k] > 0.0) && !(i >= 1 && constant[size_t(k)])) pm.fail(pm.has(key + "_gamma") ? key + "_gamma" : "gamma", "expected adaptation gains > 0");
+    s.gamma_k.push_back(g);
+    theta0_.segment(Eigen::Index(i) * m, m) = k0;
   }
   for (int j = 0; j < s.r; ++j) {
     const std::string key = fmt::format("lhat{}", j);
@@ -75,8 +91,6 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     theta0_.segment(Eigen::Index(s.p) * m + Eigen::Index(j) * n, n) =
         param_vector(pm, key, n, 0.0) + (pm.has(key) || !s.proj_l.back().bounded() ? VecX::Zero(n) : s.proj_l.back().rho());
   }
-  for (const auto& g : s.gamma_k)
-    if ((g.array() <= 0.0).any()) pm.fail("gamma", "expected adaptation gains > 0");
   for (const auto& g : s.gamma_l)
     if ((g.array() <= 0.0).any()) pm.fail("gamma_d", "expected adaptation gains > 0");
 
@@ -107,6 +121,11 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   pm.reject_unread();
 
   h_ = ctx.period > 0.0 ? ctx.period : ctx.dt;
+  try {
+    clock_ = IntervalClock(h_, s.T);
+  } catch (const std::invalid_argument& e) {
+    pm.fail("T", fmt::format("{} (T = {} s, period = {} s)", e.what(), s.T, h_));
+  }
   law_ = std::make_unique<TaylorAdaptiveLaw>(model, std::move(s));
   reset();
 
@@ -121,7 +140,6 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     c.add(fmt::format("{}.U{}", name_, suffix), "N m", [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
     c.add(fmt::format("{}.dhat{}", name_, suffix), "N m", [this, a] { return d_now_[a]; });
   }
-  const auto names = law_->model().param_names();
   const auto units = law_->model().param_units();
   for (int k = 0; k < m; ++k) {
     const std::string& u = units[size_t(k)];
@@ -140,7 +158,8 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
 void TaylorAdaptiveController::reset() {
   theta_ = theta0_;
   law_->contain(theta_);
-  started_ = false;
+  clock_.restart();
+  interval_ = 0;
   resets_ = 0;
   reset_jump_max_ = 0.0;
   U_peak_ = 0.0;
@@ -150,25 +169,21 @@ void TaylorAdaptiveController::reset() {
 }
 
 void TaylorAdaptiveController::update(double t, Plant& plant) {
-  const double T = law_->settings().T;
-  if (!started_) {
-    started_ = true;
-    t0_ = t;
-  }
-  // Re-base when t has reached the end of the interval (1e-9 T absorbs round-off in t).
-  const long shifts = long(std::floor((t - t0_) / T + 1e-9));
-  if (shifts >= 1) {
-    const double shift = double(shifts) * T;
-    const VecX phi_before = law_->phi_hat(t - t0_, theta_), d_before = law_->d_hat(t - t0_, theta_);
+  const IntervalClock::Position pos = clock_.at(t);
+  const double s = pos.s;
+  if (pos.interval != interval_) {
+    // One or more intervals have ended: re-base by the whole number of intervals passed.
+    const std::int64_t shifts = pos.interval - interval_;
+    const double shift = double(shifts) * law_->settings().T;
+    const VecX phi_before = law_->phi_hat(s + shift, theta_), d_before = law_->d_hat(s + shift, theta_);
     law_->rebase(theta_, shift);
-    t0_ += shift;
-    const VecX phi_after = law_->phi_hat(t - t0_, theta_), d_after = law_->d_hat(t - t0_, theta_);
+    interval_ = pos.interval;
+    const VecX phi_after = law_->phi_hat(s, theta_), d_after = law_->d_hat(s, theta_);
     double jump = (phi_after - phi_before).cwiseAbs().maxCoeff();
     if (d_after.size()) jump = std::max(jump, (d_after - d_before).cwiseAbs().maxCoeff());
     reset_jump_max_ = std::max(reset_jump_max_, jump);
-    resets_ += shifts;
+    resets_ += long(shifts);
   }
-  const double s = t - t0_;
   VecX q_des, qd_des, qdd_des;
   traj_.eval(t, q_des, qd_des, qdd_des);
   law_->eval(s, sel_.gather(plant.q()), sel_.gather(plant.qd()), q_des, qd_des, qdd_des, theta_, last_);
@@ -190,6 +205,8 @@ void TaylorAdaptiveController::finish(Metrics& m) {
   m.set(name_ + ".reset_jump_max", reset_jump_max_, "");
 }
 
-std::unique_ptr<Controller> make_taylor_adaptive_controller() { return std::make_unique<TaylorAdaptiveController>(); }
+std::unique_ptr<Controller> make_taylor_adaptive_controller(std::shared_ptr<const RegressorRegistry> models) {
+  return std::make_unique<TaylorAdaptiveController>(std::move(models));
+}
 
 }  // namespace tvsim

@@ -1,14 +1,19 @@
 // "taylor_adaptive": the sampled controller around TaylorAdaptiveLaw (taylor_law.h).
 //
-// At each call (period h, zero-order hold): when t has passed the end of the current
-// interval the estimates are re-based (taylor_law.h: exact Taylor shift, so the estimated
-// functions are continuous); the torque is computed from the estimates at t; the estimates
-// then advance by one explicit Euler step of length h and are kept inside their projection
-// sets (SmoothProjection::contain). The first interval starts at the first call.
+// At each call (period h, zero-order hold): when the call falls in a new interval the
+// estimates are re-based (taylor_law.h: exact Taylor shift, so the estimated functions are
+// continuous); the torque is computed from the estimates at the local time s; the
+// estimates then advance by one explicit Euler step of length h and are kept inside their
+// projection sets (SmoothProjection::contain). The first interval starts at the first call.
+// Intervals are counted in integers (interval_clock.h), so T must be a ratio a / b of the
+// period with b <= 1000 (T = 5 periods, T = period / 2, ...): no reset is ever lost to
+// round-off.
 //
 // Parameters (vectors take one number for all entries, or one per entry):
 //   model            regressor model name (regressor.h), plus that model's own parameters
-//                    (single_link: fv, fc, friction_sign; two_link_payload: fv, fc)
+//                    (single_link: fv, fc, friction, friction_sign; two_link_payload: fv,
+//                    fc, friction); friction = "adapted" adds the friction coefficients to
+//                    phi as constant parameters (seed eq. 27): only their khat0 adapts
 //   joints           plant joints driven (1-based), default all; must match the model's dof
 //   offset, amplitude, frequency [Hz], phase   desired trajectory per joint (tracking.h)
 //   p, r             polynomial terms of phi and d (defaults 2, 2)
@@ -35,6 +40,7 @@
 #include <memory>
 
 #include "controllers/basic/tracking.h"
+#include "controllers/manipulator/interval_clock.h"
 #include "controllers/manipulator/taylor_law.h"
 #include "tvsim/controller.h"
 
@@ -42,6 +48,8 @@ namespace tvsim {
 
 class TaylorAdaptiveController : public Controller {
  public:
+  // models: the regressor models this controller may name (parameter `model`).
+  explicit TaylorAdaptiveController(std::shared_ptr<const RegressorRegistry> models) : models_(std::move(models)) {}
   void init(ControllerContext& ctx) override;
   void reset() override;
   void update(double t, Plant& plant) override;
@@ -50,20 +58,21 @@ class TaylorAdaptiveController : public Controller {
   // For tests and logs.
   const TaylorAdaptiveLaw& law() const { return *law_; }
   const VecX& theta() const { return theta_; }
-  double interval_start() const { return t0_; }
+  double interval_start() const { return clock_.interval_start(interval_); }  // [s] t0 of the current interval
   double reset_jump_max() const { return reset_jump_max_; }
   long resets() const { return resets_; }
   const TrackingStats& stats() const { return stats_; }
 
  private:
+  std::shared_ptr<const RegressorRegistry> models_;
   std::string name_;
   JointSelection sel_;
   SineTrajectory traj_;
   std::unique_ptr<TaylorAdaptiveLaw> law_;
   VecX theta0_, theta_;
   double h_ = 0.0;        // [s] update period
-  bool started_ = false;
-  double t0_ = 0.0;       // current interval start [s]
+  IntervalClock clock_;
+  std::int64_t interval_ = 0;  // index of the current interval (0 = the first)
   long resets_ = 0;
   double reset_jump_max_ = 0.0;
   double U_peak_ = 0.0;

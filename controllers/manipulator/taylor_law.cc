@@ -116,7 +116,9 @@ double TaylorAdaptiveLaw::estimate_energy(const VecX& err) const {
   double V = 0.0;
   for (int i = 0; i < s_.p; ++i) {
     const VecX e = err.segment(k_offset(i), m_);
-    V += 0.5 * e.cwiseProduct(e).cwiseQuotient(s_.gamma_k[size_t(i)]).sum();
+    const VecX& g = s_.gamma_k[size_t(i)];
+    for (int k = 0; k < m_; ++k)
+      if (g[k] > 0.0) V += 0.5 * e[k] * e[k] / g[k];  // a zero gain freezes an entry: not in V
   }
   for (int j = 0; j < s_.r; ++j) {
     const VecX e = err.segment(l_offset(j), n_);

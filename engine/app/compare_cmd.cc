@@ -155,7 +155,7 @@ Row run_case(const PlantCase& pc, const Preset& pr, const ControllerRegistry& re
     row.e_rms = mx(row.e_rms, metric(m, k));
     row.e_peak = mx(row.e_peak, metric(m, fmt::format("ctl.e{}_peak", j)));
     row.tau_peak = mx(row.tau_peak, metric(m, fmt::format("ctl.tau{}_peak", j)));
-    row.chatter = mx(row.chatter, metric(m, fmt::format("ctl.tau{}_chatter", j)));
+    row.chatter = mx(row.chatter, metric(m, fmt::format("ctl.tau{}_tv_rate", j)));
   }
   row.U_peak = metric(m, "ctl.U_peak");
   return row;

@@ -44,7 +44,7 @@ Loop run_taylor() {
 void print(const char* what, const testing::MemoryMetrics& m) {
   std::printf("%-17s e_rms %.3e rad  e_peak %.3e rad  tau_peak %6.1f N m  tau_rms %6.1f N m  chatter %.4g N m/s\n",
               what, m.at("ctl.e1_rms"), m.at("ctl.e1_peak"), m.at("ctl.tau1_peak"), m.at("ctl.tau1_rms"),
-              m.at("ctl.tau1_chatter"));
+              m.at("ctl.tau1_tv_rate"));
 }
 
 // Measured (this build): robust e_rms 1.5e-3 rad, chatter 1.5e5 N m/s, peak 183 N m;
@@ -54,7 +54,7 @@ TEST(ManipulatorSingleLink, TaylorChattersFarLessThanRobustAtComparableError) {
   Loop robust = run_robust(), taylor = run_taylor();
   print("robust_switching", robust.metrics);
   print("taylor_adaptive", taylor.metrics);
-  const double ratio = robust.metrics.at("ctl.tau1_chatter") / taylor.metrics.at("ctl.tau1_chatter");
+  const double ratio = robust.metrics.at("ctl.tau1_tv_rate") / taylor.metrics.at("ctl.tau1_tv_rate");
   std::printf("chattering ratio robust / taylor = %.1f\n", ratio);
   EXPECT_GT(ratio, 50.0);
   EXPECT_LT(taylor.metrics.at("ctl.e1_rms"), 1.5 * robust.metrics.at("ctl.e1_rms"));

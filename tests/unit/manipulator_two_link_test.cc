@@ -6,6 +6,7 @@
 #include <random>
 
 #include "controllers/manipulator/regressor.h"
+#include "controllers/manipulator/taylor_adaptive.h"
 #include "engine/analytic/two_link.h"
 #include "tests/unit/analytic_loop.h"
 
@@ -61,12 +62,42 @@ TEST(TwoLinkExperiment, Link1PeakErrorBelowSeedsBound) {
     const auto& m = loop.metrics;
     std::printf("resolver %s counts/rev: e1 peak %.3e rad, rms %.3e rad, tau1 peak %.1f N m, chatter %.4g N m/s, "
                 "qd2 %.1f rad/s, |d| peak %.1f N m\n",
-                counts, m.at("ctl.e1_peak"), m.at("ctl.e1_rms"), m.at("ctl.tau1_peak"), m.at("ctl.tau1_chatter"),
+                counts, m.at("ctl.e1_peak"), m.at("ctl.e1_rms"), m.at("ctl.tau1_peak"), m.at("ctl.tau1_tv_rate"),
                 loop.plant->qd()[1], d_peak);
     EXPECT_LT(m.at("ctl.e1_peak"), 0.04);
     EXPECT_GT(loop.plant->qd()[1], 15.0);  // link 2 is spinning
     EXPECT_GT(d_peak, 80.0);               // and link 1 does see a large disturbance
   }
+}
+
+// The experiment's reset at t = 15.968 s (update 7984) was once lost to round-off in an
+// accumulated interval start, after which every update ran at s = T. With T = the 2 ms
+// period, every update must start an interval (s = 0) and every update after the first
+// is a reset: checked at each of the 8,250 updates up to 16.5 s, on the real closed loop.
+TEST(TwoLinkExperiment, NoResetIsLostAndEveryUpdateStartsAnInterval) {
+  testing::Loop loop(
+      testing::make_model("two_link", {{"fv", "0.01 0.2"}, {"fc", "3 0"}, {"u2", "4"}, {"resolver_counts", "156400"}}),
+      "taylor_adaptive",
+      testing::make_params(
+          "controller", {{"model", "single_link"}, {"joints", "1"}, {"fv", "0.01"}, {"fc", "3"}, {"Kv", "100"},
+                         {"Lambda", "20"}, {"p", "2"}, {"r", "2"}, {"T", "0.002"}, {"gamma", "100 1e4"},
+                         {"gamma_d", "3e4 3e6"}, {"K1", "0.002"}, {"K2", "1.9"}, {"K3", "0.085"},
+                         {"khat0_rho", "3"}, {"khat0_sigma", "2"}, {"khat1_sigma", "30"}, {"lhat0_sigma", "300"},
+                         {"lhat1_sigma", "5000"}, {"amplitude", "0.5"}, {"frequency", "0.5"}, {"transient", "3"}}),
+      1e-4, 2e-3, 16.5);
+  const auto& ctl = dynamic_cast<const TaylorAdaptiveController&>(*loop.controller);
+  long updates = 0, off = 0;
+  double first_off = -1.0;
+  loop.run([&](double t) {
+    ++updates;
+    if (std::fabs(t - ctl.interval_start()) > 1e-6 * 0.002) {
+      if (off++ == 0) first_off = t;
+    }
+  });
+  std::printf("%ld updates, %ld resets, %ld updates off an interval start (first at %.4f s)\n", updates, ctl.resets(),
+              off, first_off);
+  EXPECT_EQ(off, 0);
+  EXPECT_EQ(ctl.resets(), updates - 1);
 }
 
 }  // namespace

@@ -84,13 +84,14 @@ TEST(SacRegressor, HstarDotMinusTwoCstarIsSkewSymmetric) {
 }
 
 TEST(SacGain, SwitchingGainAddsThePositivePartOfSigmaAlongS) {
-  // kappa s^T s = max(sigma, 0) for the sign law; the sat law is continuous in sigma.
+  // kappa s^T s = max(sigma, 0) for the sign law; the boundary layer is continuous in sigma and >= 0.
   EXPECT_DOUBLE_EQ(sac_kappa(2.0, 4.0, 0.0) * 4.0, 2.0);
   EXPECT_DOUBLE_EQ(sac_kappa(-2.0, 4.0, 0.0), 0.0);
   EXPECT_DOUBLE_EQ(sac_kappa(1.0, 0.0, 0.0), 0.0);
   EXPECT_DOUBLE_EQ(sac_kappa(2.0, 4.0, 1.0) * 4.0, 2.0);       // sat = 1 above phi
-  EXPECT_DOUBLE_EQ(sac_kappa(0.5, 1.0, 1.0), 0.5 * 1.5 / 2.0);  // inside the boundary layer
+  EXPECT_DOUBLE_EQ(sac_kappa(0.5, 1.0, 1.0), 0.5 * 0.5);        // inside the boundary layer: sigma^2 / phi
   EXPECT_DOUBLE_EQ(sac_kappa(-2.0, 4.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(sac_kappa(-0.5, 1.0, 1.0), 0.0);             // never negative (the seed's sat form: -0.125)
 }
 
 // ---------------------------------------------------------------- closed loop
@@ -146,8 +147,8 @@ TEST(Sac, TrackingErrorFallsBelow1e4RadAndEstimatesStayBounded) {
   const std::vector<std::pair<std::string, std::string>> g = {
       {"Lambda", "2"}, {"P", "40"}, {"Gamma", "300"}, {"ahat0", kHalfAhat}, {"law", "sign"}};
   const LoopResult r = run_loop("spacecraft_paper", paper_plant(0.08), "sac", g, 70.0, 1e-3, 1);
-  const double t_below = r.metrics.at("ctl.t_err_below_1e-4");
-  std::printf("SAC (Lambda 2, P 40, Gamma 300): error below 1e-4 rad for good after %.2f s; final %.2e rad; "
+  const double t_below = r.metrics.at("ctl.t_last_err_above_1e-4");
+  std::printf("SAC (Lambda 2, P 40, Gamma 300): error last above 1e-4 rad at %.2f s; final %.2e rad; "
               "peak torque %.1f N m\n", t_below, r.metrics.at("ctl.err_final"), r.metrics.at("ctl.tau_peak"));
   EXPECT_LT(t_below, 50.0);
   // V >= 1/2 at^T Gamma^-1 at and V(t) <= V(0) (to the rise bound above): |at| <= sqrt(2 V(0) Gamma).

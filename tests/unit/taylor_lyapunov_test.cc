@@ -43,7 +43,8 @@ using TrueTheta = std::function<VecX(double t0)>;
 using MassOf = std::function<MatX(double t, const VecX& x)>;
 
 Balance integrate(AnalyticModel& plant, const TaylorAdaptiveLaw& law, VecX theta, const SineTrajectory& traj,
-                  const TrueTheta& true_theta, const MassOf& mass, double h, double duration, bool check_idle) {
+                  const TrueTheta& true_theta, const MassOf& mass, double h, double duration, bool check_idle,
+                  const std::function<void(const VecX& theta)>& on_step = {}) {
   const int n = law.n(), nx = plant.state_size(), nth = law.theta_size();
   const double T = law.settings().T;
   const long per_interval = std::lround(T / h);
@@ -92,6 +93,7 @@ Balance integrate(AnalyticModel& plant, const TaylorAdaptiveLaw& law, VecX theta
     z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     plant.set_state(t + h, z.head(nx));
     const double Vb = V(t + h, z), Wb = z[nx + nth];
+    if (on_step) on_step(z.segment(nx, nth));
     b.worst_increase = std::max(b.worst_increase, Vb - Va);
     if (check_idle) b.worst_residual = std::max(b.worst_residual, std::fabs((Vb + Wb) - (Va + Wa)));
   }
@@ -213,6 +215,102 @@ TEST(TaylorLyapunov, ResidueWithoutRobustnessCanIncreaseV) {
   auto mass = [&](double t, const VecX&) { return MatX::Constant(1, 1, link.params().inertia(t)); };
   const Balance b = integrate(*plant, law, theta, traj, truth, mass, 1e-4, 1.0, false);
   EXPECT_GT(b.worst_increase, 1e-6);
+}
+
+// The multi-parameter projection in continuous time: the two-link arm with the 3-parameter
+// two_link_payload block, unequal gains (20, 0.2, 2) and a box around the truth that the
+// estimates run into (p = r = 1, constant parameters, no disturbance). With the
+// gain-weighted projection (projection.h) Vdot = -ev^T Kv ev + kt^T G^-1 (Proj - y)
+// <= -ev^T Kv ev, so V never increases, and the estimates stay in P <= 1 (to RK4's error).
+TEST(TaylorLyapunov, MultiParameterProjectionNeverIncreasesVAndStaysInTheBox) {
+  auto plant = testing::make_model("two_link", {{"fv", "0.1 0.05"}, {"q0", "0.3 -0.5"}, {"qd0", "0 1"}});
+  const auto& arm = dynamic_cast<TwoLinkModel&>(*plant);
+  TaylorSettings s;
+  s.p = 1;
+  s.r = 1;
+  s.T = 0.005;
+  s.Kv = VecX::Constant(2, 10.0);
+  s.Lambda = VecX::Constant(2, 5.0);
+  s.gamma_k = {(VecX(3) << 20.0, 0.2, 2.0).finished()};
+  s.gamma_l = {VecX::Constant(2, 100.0)};
+  const VecX rho = (VecX(3) << 3.0, 0.45, 0.3).finished(), sigma = (VecX(3) << 0.8, 0.15, 0.2).finished();
+  s.proj_k = {SmoothProjection(rho, sigma, 2.0, 0.5)};
+  auto model = std::make_shared<TwoLinkPayloadRegressor>((VecX(2) << 0.1, 0.05).finished(), VecX::Zero(2));
+  TaylorAdaptiveLaw law(model, s);
+  const SmoothProjection& P = law.settings().proj_k[0];
+  VecX theta = VecX::Zero(law.theta_size());
+  theta.head(3) << 2.3, 0.5, 0.15;  // true (3.4, 0.4, 0.3), inside P <= 0
+  ASSERT_LE(P.P((VecX(3) << 3.4, 0.4, 0.3).finished()), 0.0);
+  SineTrajectory traj{VecX::Zero(2), (VecX(2) << 0.5, 0.8).finished(), (VecX(2) << 0.5, 0.3).finished(), VecX::Zero(2)};
+  auto truth = [&](double) {
+    VecX th = VecX::Zero(law.theta_size());
+    th.head(3) << 3.4, 0.4, 0.3;
+    return th;
+  };
+  auto mass = [&](double, const VecX& x) { return MatX(two_link_mass(arm.params(), x.head<2>())); };
+  double worst_P = -1e9;
+  int near = 0;
+  const Balance b = integrate(*plant, law, theta, traj, truth, mass, 1e-4, 4.0, false, [&](const VecX& th) {
+    const double p = P.P(th.head(3));
+    worst_P = std::max(worst_P, p);
+    if (p > 0.5) ++near;
+  });
+  std::printf("two link, 3-parameter box: V %.4g -> %.4g, worst step increase %.3e, worst P %.9f, steps with "
+              "P > 0.5: %d\n", b.V0, b.V_end, b.worst_increase, worst_P, near);
+  EXPECT_LT(b.worst_increase, 1e-9);
+  EXPECT_LE(worst_P, 1.0 + 1e-6);
+  EXPECT_GT(near, 1000);  // the projection did act
+  EXPECT_LT(b.V_end, b.V0);
+}
+
+// Friction estimated with the parameters (friction = "adapted", seed eq. 27): the single
+// link of the first test with viscous friction fv = 0.5 N m s in the plant, estimated from
+// 0 together with I(t) and d(t) (phi = (I, fv, fc), the fc entry estimating the plant's 0).
+// The friction entries are constant: only their khat_0 adapts, their rate entries stay 0
+// and are not in V. V never increases between resets.
+TEST(TaylorLyapunov, NeverIncreasesBetweenResetsWithFrictionAdapted) {
+  const VecX dpoly = (VecX(3) << 5.0, -3.0, 1.0).finished();
+  auto plant = testing::make_model("single_link", {{"I0", "1e-300"}, {"I1", "0"}, {"I_poly", "2.999999 0.4 -0.05"},
+                                                  {"d0", "0"}, {"d_poly", "5 -3 1"}, {"fc", "0"}, {"fv", "0.5"},
+                                                  {"q0", "0.2"}});
+  auto& link = dynamic_cast<SingleLinkModel&>(*plant);
+  const VecX Ipoly_true = (VecX(3) << link.params().I0 + link.params().I_poly[0], 0.4, -0.05).finished();
+  TaylorSettings s;
+  s.p = 3;
+  s.r = 3;
+  s.T = 0.01;
+  s.Kv = VecX::Constant(1, 20.0);
+  s.Lambda = VecX::Constant(1, 10.0);
+  s.gamma_k = {(VecX(3) << 50.0, 20.0, 20.0).finished(), (VecX(3) << 500.0, 0.0, 0.0).finished(),
+               (VecX(3) << 5000.0, 0.0, 0.0).finished()};
+  s.gamma_l = {VecX::Constant(1, 2000.0), VecX::Constant(1, 2e4), VecX::Constant(1, 2e5)};
+  JointFriction f;
+  f.adapted = true;
+  f.fv = f.fc = VecX::Zero(1);
+  auto model = std::make_shared<SingleLinkRegressor>(f);
+  TaylorAdaptiveLaw law(model, s);
+  VecX theta = VecX::Zero(law.theta_size());
+  theta[0] = 2.0;
+  SineTrajectory traj{VecX::Zero(1), VecX::Constant(1, 0.5), VecX::Constant(1, 0.5), VecX::Zero(1)};
+  auto truth = [&](double t0) {
+    VecX th = VecX::Zero(law.theta_size());
+    const VecX I = shifted_poly(Ipoly_true, t0, 3);
+    for (int i = 0; i < 3; ++i) th[law.k_offset(i)] = I[i];
+    th[law.k_offset(0) + 1] = 0.5;  // fv
+    th.segment(law.l_offset(0), 3) = shifted_poly(dpoly, t0, 3);
+    return th;
+  };
+  auto mass = [&](double t, const VecX&) { return MatX::Constant(1, 1, link.params().inertia(t)); };
+  VecX theta_end;
+  const Balance b = integrate(*plant, law, theta, traj, truth, mass, 1e-4, 2.0, false,
+                              [&](const VecX& th) { theta_end = th; });
+  std::printf("friction adapted: V %.4g -> %.4g, worst step increase %.3e; fvhat %.4f (true 0.5), fchat %.4f (true 0), "
+              "rate entries %.1e %.1e\n", b.V0, b.V_end, b.worst_increase, theta_end[1], theta_end[2],
+              theta_end[law.k_offset(1) + 1], theta_end[law.k_offset(2) + 2]);
+  EXPECT_LT(b.worst_increase, 1e-9);
+  EXPECT_LT(b.V_end, b.V0);
+  EXPECT_EQ(theta_end[law.k_offset(1) + 1], 0.0);
+  EXPECT_EQ(theta_end[law.k_offset(2) + 2], 0.0);
 }
 
 }  // namespace
