@@ -3,7 +3,8 @@
     The seed's single link, eq. (21): I(t) qdd + Idot qd + fc sgn(qd) + fv qd = tau + d(t),
     I(t) = 3 + 1.5 sin(4 pi t) kg m^2, d(t) = 120 sin(3 pi t) N m, fv = 0.01 N m s, fc = 3 N m,
     tracking q_d = 0.5 sin(pi t) rad with the robust law of eqs. (22)-(23):
-    tau = Ihat qr_ddot + fv qd + fc sgn(qd) - Kv ev - Us sgn(ev), Us = 1.5 |qr_ddot| + 18.8 |qd| + 120.
+    tau = Ihat qr_ddot + fv qd + fc sgn(qd) - Kv ev - Us sgn(ev), Us > 1.5 |qr_ddot| + 18.8 |qd| + 120
+    (set 5 % above each bound here: 1.575 |qr_ddot| + 19.79 |qd| + 126).
     The seed reports heavy chattering (control effort swinging over about +-200 N m).
     Compare with scenes/single_link_taylor.xml (same plant, same Kv and Lambda).
   </description>
@@ -42,11 +43,14 @@
 
   <!-- Gains: the seed prints none. Lambda = 20 1/s puts the sliding-surface pole well above
        the 0.5 Hz trajectory; Kv = 100 N m s/rad gives an error time constant I/Kv = 30 ms,
-       i.e. 30 control periods, far from the sampling limit. Ihat = 3 and the bound Us are
-       the seed's eq. (23): |Itilde| <= 1.5, |Idot| <= 18.85, |d| <= 120. -->
+       i.e. 30 control periods, far from the sampling limit. Ihat = 3 and the form of Us are
+       the seed's eq. (23), which asks for Us strictly above the bounds |Itilde| <= 1.5 kg m^2,
+       |Idot| <= 1.5 x 4 pi = 18.85 kg m^2/s and |d| <= 120 N m (the seed's 18.8 is just below
+       18.85). Each coefficient is set 5 % above its bound: Us = 1.575 |qr_ddot| + 19.79 |qd|
+       + 126, i.e. 6 N m above the disturbance bound (0.94 kg m^2/s above the Idot bound). -->
   <controller name="ctl" type="robust_switching" period="${period}"
               Ihat="3" fv="0.01" fc="3" Kv="${Kv}" Lambda="${Lambda}"
-              Us_qrdd="1.5" Us_qd="18.8" Us_const="120"
+              Us_qrdd="1.575" Us_qd="19.79" Us_const="126"
               amplitude="0.5" frequency="0.5" transient="0.5"/>
 
   <log decimation="10" channels="link* ctl.*"/>

@@ -4,6 +4,7 @@
 #   scripts/compare_attitude.sh [--tvsim ./build/tvsim] [--out runs/compare_attitude]
 #                               [--plants "paper_sac spacecraft_transfer spacecraft_slosh"]
 #                               [--controllers "sac adaptive_slotine_li pd_attitude computed_torque_attitude"]
+#   scripts/compare_attitude.sh --campaign runs/slosh_mass_eta
 #
 # Runs `tvsim run scenes/<plant>.xml --set controller=<c> --no-frames --no-plots` for each
 # pair (each scene's own gains, documented in the scene), reads summary.json and log.csv
@@ -12,6 +13,10 @@
 # (total tank mass burnt minus what the main engine burnt, integrated from its logged
 # flow; "-" when the actuator draws none), and the final parameter error |ahat - a| of the
 # adaptive laws against the plant's current inertia (relative in brackets).
+#
+# --campaign DIR summarises a finished `tvsim sweep scenes/sweeps/slosh_mass_eta.xml --out DIR`
+# instead: per (fill, eta), the RMS error's mean and standard deviation over the seeds, the
+# worst seed's peak error, the mean RMS torque and the mean final relative parameter error.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,10 +30,32 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --plants) plants="$2"; shift 2 ;;
     --controllers) controllers="$2"; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    --campaign) campaign="$2"; shift 2 ;;
+    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "compare_attitude.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
+if [[ -n "${campaign:-}" ]]; then
+  python3 - "$campaign/results.csv" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+groups = {}
+for r in rows:
+    groups.setdefault((float(r["fill"]), float(r["eta"])), []).append(r)
+g = lambda x: f"{x:.3g}"
+col = lambda rs, k: [float(r[k]) for r in rs]
+print("| fill [kg/tank] | eta [1/s] | RMS error, mean +- sd over the seeds [rad] | peak error, worst seed [rad] "
+      "| RMS torque, mean [N m] | final parameter error (rel.), mean | cases done |")
+print("|---|---|---|---|---|---|---|")
+for (fill, eta), rs in sorted(groups.items()):
+    e = col(rs, "ctl.err_rms[rad]")
+    print(f"| {fill:g} | {eta:g} | {g(statistics.mean(e))} +- {g(statistics.stdev(e))} "
+          f"| {g(max(col(rs, 'ctl.err_peak[rad]')))} | {g(statistics.mean(col(rs, 'ctl.tau_rms[N m]')))} "
+          f"| {statistics.mean(col(rs, 'ctl.aerr_final_rel[1]')):.2f} "
+          f"| {sum(r['status'] == 'done' for r in rs)} of {len(rs)} |")
+PY
+  exit 0
+fi
 [[ -x "$tvsim" ]] || { echo "compare_attitude.sh: no tvsim binary at $tvsim (use --tvsim)" >&2; exit 2; }
 
 mkdir -p "$out"

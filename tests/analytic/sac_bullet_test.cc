@@ -11,9 +11,8 @@
 // (analytic) against Featherstone's articulated-body algorithm on the 6-dof floating base
 // (Bullet), and the quaternion handling of each integrator. Those are round-off (1e-16
 // relative) per evaluation; the closed loop is stable, so they accumulate at most linearly
-// over the 20 000 steps (measured 1e-14 rad for the smooth laws). SAC's switching gain is
-// large where s is small and amplifies them (measured 9e-11 rad). Tolerance: 1e-9 rad on
-// the error for every law; torque 1e-8 N m (1e-4 N m for SAC, see the test).
+// over the 20 000 steps (measured 1e-14 rad for every law, SAC with its boundary layer
+// included). Tolerance: 1e-9 rad on the error and 1e-8 N m on the torque for every law.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -175,15 +174,11 @@ TEST_P(SacBulletTwin, SameControllerObjectAgreesOnAnalyticAndBulletPlants) {
   EXPECT_LT(ha.err.back(), 0.2 * d.err_max);
   EXPECT_LT(d.err, 1e-9);
   EXPECT_LT(d.ahat, 1e-8);
-  // Torques agree to round-off (measured 1e-13 N m), except SAC's: its switching gain
-  // kappa = sigma (1 + sat(sigma / phi)) / (2 |s|^2) grows like |Y ahat| / |s| as s -> 0
-  // (measured up to 7.6e4 N m s here), so the torque's sensitivity to the state is that
-  // large, the loop amplifies the round-off difference between the two plants' evaluations
-  // from 1e-16 to ~1e-10 in s, and kappa times that gives torque differences of ~1e-5 N m
-  // (measured 2.1e-5 N m, at kappa = 6.6e3 N m s). Bound: 1e-4 N m; the attitude, the
-  // integral of those torques over a 10 ms hold divided by ~70 kg m^2, still agrees to 1e-9 rad.
-  if (type != "sac") EXPECT_LT(d.tau, 1e-8);
-  else EXPECT_LT(d.tau, 1e-4);
+  // Torques agree to round-off (measured 1e-13..1.3e-12 N m), SAC's too: its boundary-layer
+  // gain (sac_kappa) is continuous at s = 0, kappa s -> 0, so the loop does not amplify the
+  // round-off difference between the two plants' evaluations (the seed's sat form, whose
+  // kappa grew like |Y ahat| / |s|, up to 7.6e4 N m s here, did: 2e-5 N m).
+  EXPECT_LT(d.tau, 1e-8);
   EXPECT_NEAR(ha.metrics.at("ctl.err_rms"), hb.metrics.at("ctl.err_rms"), 1e-9);
 }
 

@@ -17,7 +17,7 @@ using testing::make_params;
 Loop run_robust() {
   Loop loop(make_model("single_link", {}, "link"), "robust_switching",
             make_params("controller", {{"Ihat", "3"}, {"fv", "0.01"}, {"fc", "3"}, {"Kv", "100"}, {"Lambda", "20"},
-                                       {"Us_qrdd", "1.5"}, {"Us_qd", "18.8"}, {"Us_const", "120"},
+                                       {"Us_qrdd", "1.575"}, {"Us_qd", "19.79"}, {"Us_const", "126"},
                                        {"amplitude", "0.5"}, {"frequency", "0.5"}}),
             1e-4, 1e-3, 5.0);
   loop.run();

@@ -2,6 +2,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -223,7 +224,7 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     (void)q.string("type");
     q.vec3("pos", Vec3::Zero());
     if (m.type == SloshMode::Type::Pendulum) { q.vec3("angle0", Vec3::Zero()); q.vec3("w0", Vec3::Zero()); }
-    else { q.vec3("axis", Vec3::UnitX()); q.number("q0", 0.0); q.number("qd0", 0.0); }
+    else { m.axis = q.vec3("axis", Vec3::UnitX()).normalized(); q.number("q0", 0.0); q.number("qd0", 0.0); }
     q.reject_unread();
     modes_.push_back(m);
     update_slosh_parameters(m0_, std::max(accel_, min_accel_));
@@ -354,6 +355,45 @@ void FuelTank::sync(EffectorHost& host) {
   write_mass(m, host);
 }
 
+double FuelTank::fixed_hub_frequency(const SloshMode& s) const {
+  return s.type == SloshMode::Type::Spring ? std::sqrt(s.omega2) : std::sqrt(std::max(accel_, min_accel_) / s.length);
+}
+
+std::vector<double> FuelTank::coupled_frequencies(const SloshMode& s) const {
+  const double w2 = std::pow(fixed_hub_frequency(s), 2);
+  const double m1 = std::max(s.mass, kMinLinkMass);
+  const MassProperties all = plant_.composite();  // COM in world, inertia in base axes
+  const Mat3 Rb = plant_.base_pose().q.toRotationMatrix();
+  const Mat3 J = Rb * all.inertia * Rb.transpose();
+  const Pose X = plant_.link_pose(s.link);
+  const bool pendulum = s.type == SloshMode::Type::Pendulum;
+  const Vec3 bob = pendulum ? X.apply(s.length * settle_) : X.p;
+  const double rb = 0.1 * (pendulum ? s.length : radius_);
+  auto shift = [](const Vec3& d) { return Mat3(d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
+  const double Mr = all.mass - m1;
+  const Vec3 cr = (all.mass * all.com - m1 * bob) / Mr;
+  const Mat3 Jr = J - (0.4 * m1 * rb * rb * Mat3::Identity() + m1 * shift(bob - all.com)) - Mr * shift(cr - all.com);
+  const Vec3 r = (pendulum ? X.p : bob) - cr;
+  Mat3 S;  // [r]x
+  S << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
+  const Mat3 C = Mat3::Identity() / Mr + S.transpose() * Jr.inverse() * S;
+  std::vector<double> out;
+  if (!pendulum) {
+    const Vec3 a = X.q * s.axis;
+    out.push_back(std::sqrt(w2 * (1.0 + m1 * a.dot(C * a))));
+    return out;
+  }
+  const Vec3 rod = (X.q * settle_).normalized();
+  const Vec3 d1 = rod.unitOrthogonal(), d2 = rod.cross(d1);
+  Eigen::Matrix<double, 3, 2> D;
+  D << d1, d2;
+  const Eigen::Matrix2d A = Eigen::Matrix2d::Identity() + m1 * D.transpose() * C * D;
+  const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(A).eigenvalues();  // ascending
+  out.push_back(std::sqrt(w2 * ev[0]));
+  out.push_back(std::sqrt(w2 * ev[1]));
+  return out;
+}
+
 double FuelTank::slosh_potential() const {
   double e = 0.0;
   for (const SloshMode& s : modes_)
@@ -373,9 +413,10 @@ void FuelTank::declare_channels(Channels& ch, const std::function<const double*(
     ch.add(b + s.name + ".mass", "kg", [sp] { return sp->mass; });
     if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [sp] { return sp->stiffness; });
     else ch.add(b + s.name + ".length", "m", [sp] { return sp->length; });
-    ch.add(b + s.name + ".omega", "rad/s", [this, sp] {
-      return sp->type == SloshMode::Type::Spring ? std::sqrt(sp->omega2) : std::sqrt(std::max(accel_, min_accel_) / sp->length);
-    });
+    ch.add(b + s.name + ".omega_fixed_hub", "rad/s", [this, sp] { return fixed_hub_frequency(*sp); });
+    ch.add(b + s.name + ".omega_coupled", "rad/s", [this, sp] { return coupled_frequencies(*sp).front(); });
+    if (s.type == SloshMode::Type::Pendulum)
+      ch.add(b + s.name + ".omega_coupled_2", "rad/s", [this, sp] { return coupled_frequencies(*sp).back(); });
   }
 }
 

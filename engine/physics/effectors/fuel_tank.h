@@ -65,6 +65,7 @@ struct SloshMode {
   double fraction = 0.0;    // given: slosh mass / fuel mass
   double omega2_given = 0.0;  // given spring: k0 / m0 [1/s^2] (kept while the mass drains)
   double length = 0.0;      // given pendulum length [m]
+  Vec3 axis = Vec3::UnitX();  // spring: unit axis of the prismatic joint (its link frame)
   // Damping follows the mass: c = c_per_mass m [N s/m or N m s/rad] (the decay rate of
   // the mode stays what the scene gave at the initial fill), or for springs with a
   // damping ratio zeta: c = 2 zeta m omega.
@@ -107,6 +108,21 @@ class FuelTank final : public Effector {
   void sync(EffectorHost& host);
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const;
+  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
+  // (pendulum, a the current non-gravitational acceleration, at least min_accel).
+  double fixed_hub_frequency(const SloshMode& s) const;
+  // Frequencies of a mode with the rest of the craft free [rad/s], ascending: one for a
+  // spring, two for a pendulum (its two swing directions). The rest (hub, rigid fuel, the
+  // other modes frozen) is one rigid body of mass M_r and inertia J_r about its COM c_r; the
+  // mode pushes it at r (the bob of a spring, the pivot of a pendulum) along the mode's
+  // directions D, where the rest's compliance is C = I / M_r + [r - c_r]x^T J_r^-1 [r - c_r]x.
+  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D)),
+  // m1 the mode's mass (point mass; the bob's own small inertia is left out). Exact for a
+  // spring mode (tests/analytic/slosh_coupled_frequency_test.cc: 2e-5 on a light hub) and
+  // for a pendulum pivoting at the rest's centre of mass; a pendulum pivoting off it, under
+  // thrust, also feels the tension's moment arm and the thrust turning with the hub, which
+  // this leaves out (on a 20 kg hub with a 3 kg bob 0.22 m off, 1-3 %).
+  std::vector<double> coupled_frequencies(const SloshMode& s) const;
   const std::vector<SloshMode>& slosh() const { return modes_; }
   TankModel model() const { return model_; }
 

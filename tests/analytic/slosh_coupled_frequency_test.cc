@@ -1,0 +1,121 @@
+// A slosh mode's two frequencies (engine/physics/effectors/fuel_tank.h): `.omega_fixed_hub`
+// (the mode on a hub held fixed) and `.omega_coupled` (the rest of the craft free), against
+// the frequency measured from the simulated oscillation (zero crossings of the mode's joint)
+// on a light hub, where the two differ by well over 10 %.
+#include <gtest/gtest.h>
+
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <vector>
+
+#include "tests/analytic/spacecraft_helpers.h"
+#include "tvsim/controller.h"
+
+namespace tvsim {
+namespace {
+
+using test::element;
+using test::hub_scene;
+using test::plant_of;
+
+struct Getters : Channels {
+  std::map<std::string, std::function<double()>> get;
+  void add(const std::string& name, const std::string&, std::function<double()> g) override { get[name] = std::move(g); }
+};
+
+double crossing_frequency(const std::vector<double>& t, const std::vector<double>& y) {
+  std::vector<double> z;
+  for (size_t i = 1; i < y.size(); ++i)
+    if ((y[i - 1] < 0) != (y[i] < 0)) z.push_back(t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]));
+  if (z.size() < 3) return 0.0;
+  return M_PI * double(z.size() - 1) / (z.back() - z.front());
+}
+
+// Spring mode of 5 kg (half of a 10 kg fill) at 2 rad/s on the fixed hub, in a tank 0.5 m
+// off the centre of a 20 kg hub, along x: the hub recoils and turns, and the mode runs
+// faster. Small amplitude (1 cm), no damping, no gravity.
+TEST(SloshFrequency, SpringModeOnALightHubRunsAtTheCoupledFrequency) {
+  SceneSpec s = hub_scene(20, Vec3(2.0, 2.5, 3.0).asDiagonal(), 0.002);
+  s.elements.push_back(element("tank", "t", {{"radius", "0.2"}, {"density", "1000"}, {"fill_mass", "10"},
+                                             {"pos", "0 0.5 0"}},
+                               {element("slosh", "s", {{"type", "spring"}, {"mass_fraction", "0.5"},
+                                                       {"frequency", "2"}, {"axis", "1 0 0"}, {"q0", "0.01"}})}));
+  auto w = make_bullet_world(s);
+  BulletPlant& p = plant_of(*w);
+  Getters ch;
+  p.declare_channels(ch);
+  const int link = p.link_index("t_s");
+  ASSERT_GE(link, 0);
+  std::vector<double> t, q;
+  double w_fixed = 0, w_coupled = 0;
+  for (int k = 1; k <= 15000; ++k) {
+    w->step(0.002);
+    t.push_back(0.002 * k);
+    q.push_back(p.multibody()->getJointPos(link));
+    if (k == 1) {
+      w_fixed = ch.get.at("sc.t.s.omega_fixed_hub")();
+      w_coupled = ch.get.at("sc.t.s.omega_coupled")();
+    }
+  }
+  const double measured = crossing_frequency(t, q);
+  std::printf("spring on a light hub: measured %.6f rad/s, coupled %.6f, fixed hub %.6f (%.1f %% below)\n", measured,
+              w_coupled, w_fixed, 100.0 * (1.0 - w_fixed / w_coupled));
+  EXPECT_NEAR(w_fixed, 2.0, 1e-12);
+  EXPECT_NEAR(measured / w_coupled, 1.0, 2e-3);
+  EXPECT_LT(w_fixed / w_coupled, 0.9);
+}
+
+// Pendulum of 3 kg (0.3 of 10 kg), L = 0.2 m, pivoting at the centre of a 20 kg hub (the
+// tank at the hub's centre, so the rest of the craft has its centre of mass at the pivot),
+// under a constant 0.5 m/s^2 thrust along x through that point (Isp so large that no fuel
+// leaves). The rest is then pushed only through its centre of mass and never turns: the
+// coupled frequency is sqrt(a / L) sqrt(1 + m1 / M_r), 5.4 % above the fixed-hub one, the
+// same in both swing directions. (With the pivot off the rest's centre of mass the
+// tension's moment arm and a thruster turning with the hub add couplings the channel
+// leaves out; see fuel_tank.h.)
+TEST(SloshFrequency, PendulumOnALightHubRunsAtTheCoupledFrequency) {
+  SceneSpec s = hub_scene(20, Vec3(2.0, 3.0, 5.0).asDiagonal(), 0.002);
+  s.elements.push_back(element("tank", "t", {{"radius", "0.2"}, {"density", "1000"}, {"fill_mass", "10"},
+                                             {"settle_axis", "-1 0 0"}},
+                               {element("slosh", "p", {{"type", "pendulum"}, {"mass_fraction", "0.3"},
+                                                       {"length", "0.2"}, {"angle0", "0 0 0.02"}})}));
+  s.elements.push_back(element("thruster", "main", {{"direction", "1 0 0"}, {"thrust", std::to_string(0.5 * 30.0)},
+                                                    {"isp", "1e15"}, {"tanks", "t"}}));
+  auto w = make_bullet_world(s);
+  BulletPlant& p = plant_of(*w);
+  Getters ch;
+  p.declare_channels(ch);
+  const int link = p.link_index("t_p");
+  ASSERT_GE(link, 0);
+  std::vector<double> t, y;
+  double w_fixed = 0, w1 = 0, w2 = 0;
+  for (int k = 1; k <= 15000; ++k) {
+    w->step(0.002);
+    const btScalar* qq = p.multibody()->getJointPosMultiDof(link);  // x y z w
+    t.push_back(0.002 * k);
+    y.push_back(qq[2]);  // swing about z: the bob moves along y
+    if (k == 100) {
+      w_fixed = ch.get.at("sc.t.p.omega_fixed_hub")();
+      w1 = ch.get.at("sc.t.p.omega_coupled")();
+      w2 = ch.get.at("sc.t.p.omega_coupled_2")();
+    }
+  }
+  const double measured = crossing_frequency(t, y);
+  const double closed_form = std::sqrt(0.5 / 0.2) * std::sqrt(1.0 + 3.0 / 27.0);
+  std::printf("pendulum on a light hub: measured %.6f rad/s, coupled %.6f and %.6f (closed form %.6f), fixed hub "
+              "%.6f (%.1f %% below)\n", measured, w1, w2, closed_form, w_fixed, 100.0 * (1.0 - w_fixed / w1));
+  EXPECT_NEAR(w_fixed, std::sqrt(0.5 / 0.2), 1e-9);
+  EXPECT_NEAR(w1 / closed_form, 1.0, 1e-9);
+  EXPECT_NEAR(w2 / closed_form, 1.0, 1e-9);
+  // The bob is a small sphere (I = 0.004 m L^2 about its centre), which the point-mass
+  // formula leaves out: the measured frequency is lower by about 0.2 %.
+  EXPECT_NEAR(measured / w1, 1.0 - 0.002, 1e-3);
+  EXPECT_LT(w_fixed / w1, 0.96);
+}
+
+}  // namespace
+}  // namespace tvsim
