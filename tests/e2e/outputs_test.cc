@@ -117,6 +117,15 @@ TEST(Outputs, ReportIsOneSelfContainedPageWithSummaryMetricsPlotsFramesAndManife
   EXPECT_THAT(bad.err, HasSubstr("not a run directory"));
 }
 
+TEST(Outputs, PlotsAndReportsReadARunThatKeptOnlyItsHdf5Log) {
+  auto d = fresh_dir("h5_only");
+  for (const char* f : {"log.h5", "manifest.json", "summary.json"}) fs::copy_file(outputs_run() / f, d / f);
+  auto r = run_tvsim("plot " + d.string(), "h5_plot");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(d / "plots/tracking.png"));
+  EXPECT_TRUE(fs::exists(d / "plots/error_log.png"));
+}
+
 TEST(Outputs, ALogRateAboveTheStepRateIsRefusedByCheckAndRun) {
   auto d = fresh_dir("fast_log");
   std::ofstream(d / "fast.xml") << R"(<tvsim>
