@@ -11,10 +11,11 @@
 // inertia are added to the owning link's dry mass properties (a MassBook shared by every
 // tank on that link); each slosh mode's mass is written into its own link.
 //
-// Momentum bookkeeping:
-//   * burnt mass leaves with the local velocity of the fuel it was part of, so the
-//     remaining craft's velocities do not jump (BulletPlant keeps scene-frame velocities
-//     when a link's mass changes; the momentum that leaves is the leaving mass's own);
+// Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
+//   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
+//     to the parts (rigid fuel, each slosh bob), declared through EffectorHost::exhaust;
+//     what remains keeps the rest of the momentum, also when a derived mode's bob moves
+//     with the fill (the velocities change so that it does);
 //   * transferred mass stays in the craft: the pump restores the total linear momentum,
 //     the angular momentum about the system COM and the COM itself after the tanks have
 //     taken their new masses (EffectorHost::restore_momentum), so the rates change as
@@ -65,6 +66,7 @@ struct SloshMode {
   double fraction = 0.0;    // given: slosh mass / fuel mass
   double omega2_given = 0.0;  // given spring: k0 / m0 [1/s^2] (kept while the mass drains)
   double length = 0.0;      // given pendulum length [m]
+  Vec3 axis = Vec3::UnitX();  // spring: unit axis of the prismatic joint (its link frame)
   // Damping follows the mass: c = c_per_mass m [N s/m or N m s/rad] (the decay rate of
   // the mode stays what the scene gave at the initial fill), or for springs with a
   // damping ratio zeta: c = 2 zeta m omega.
@@ -85,6 +87,7 @@ class FuelTank final : public Effector {
   void after_step(double t, double dt, const double* x, EffectorHost& host) override;
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
+  double potential_energy() const override { return slosh_potential(); }
 
   // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
   double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
@@ -107,11 +110,27 @@ class FuelTank final : public Effector {
   void sync(EffectorHost& host);
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const;
+  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
+  // (pendulum, a the current non-gravitational acceleration, at least min_accel).
+  double fixed_hub_frequency(const SloshMode& s) const;
+  // Frequencies of a mode with the rest of the craft free [rad/s], ascending: one for a
+  // spring, two for a pendulum (its two swing directions). The rest (hub, rigid fuel, the
+  // other modes frozen) is one rigid body of mass M_r and inertia J_r about its COM c_r; the
+  // mode pushes it at r (the bob of a spring, the pivot of a pendulum) along the mode's
+  // directions D, where the rest's compliance is C = I / M_r + [r - c_r]x^T J_r^-1 [r - c_r]x.
+  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D)),
+  // m1 the mode's mass (point mass; the bob's own small inertia is left out). Exact for a
+  // spring mode (tests/analytic/slosh_coupled_frequency_test.cc: 2e-5 on a light hub) and
+  // for a pendulum pivoting at the rest's centre of mass; a pendulum pivoting off it, under
+  // thrust, also feels the tension's moment arm and the thrust turning with the hub, which
+  // this leaves out (on a 20 kg hub with a 3 kg bob 0.22 m off, 1-3 %).
+  std::vector<double> coupled_frequencies(const SloshMode& s) const;
   const std::vector<SloshMode>& slosh() const { return modes_; }
   TankModel model() const { return model_; }
 
  private:
   void update_slosh_parameters(double m, double accel);
+  void declare_exhaust(double burnt, EffectorHost& host);
 
   std::string name_;
   BulletPlant& plant_;
