@@ -2,7 +2,7 @@
 # Seed 000's attitude controllers on every plant: one markdown table.
 #
 #   scripts/compare_attitude.sh [--tvsim ./build/tvsim] [--out runs/compare_attitude]
-#                               [--plants "paper_sac spacecraft_transfer spacecraft_slosh"]
+#                               [--plants "paper_sac spacecraft_transfer spacecraft_slosh spacecraft_slosh_tracking"]
 #                               [--controllers "sac adaptive_slotine_li pd_attitude computed_torque_attitude"]
 #   scripts/compare_attitude.sh --campaign runs/slosh_mass_eta
 #
@@ -12,7 +12,9 @@
 # the scene's transient, peak and RMS commanded torque, fuel the attitude thrusters burnt
 # (total tank mass burnt minus what the main engine burnt, integrated from its logged
 # flow; "-" when the actuator draws none), and the final parameter error |ahat - a| of the
-# adaptive laws against the plant's current inertia (relative in brackets).
+# adaptive laws against the plant's current inertia (relative in brackets). A second table
+# follows the adaptive laws' relative parameter error |ahat - a(t)| / |a(t)| through the run
+# (at 0, 1/4, 1/2, 3/4 and the end of the duration; a(t) the plant's inertia of reference).
 #
 # --campaign DIR summarises a finished `tvsim sweep scenes/sweeps/slosh_mass_eta.xml --out DIR`
 # instead: per (fill, eta), the RMS error's mean and standard deviation over the seeds, the
@@ -22,7 +24,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 tvsim="$here/build/tvsim"
 out="runs/compare_attitude"
-plants="paper_sac spacecraft_transfer spacecraft_slosh"
+plants="paper_sac spacecraft_transfer spacecraft_slosh spacecraft_slosh_tracking"
 controllers="sac adaptive_slotine_li pd_attitude computed_torque_attitude"
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -75,7 +77,8 @@ import csv, json, math, os, sys
 out, plants, controllers = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
 labels = {"paper_sac": "paper's plant (analytic, m = 0.08)",
           "spacecraft_transfer": "spacecraft_transfer (Bullet, pumped fuel)",
-          "spacecraft_slosh": "spacecraft_slosh (Bullet, slosh + burn)"}
+          "spacecraft_slosh": "spacecraft_slosh (Bullet, slosh + burn)",
+          "spacecraft_slosh_tracking": "spacecraft_slosh_tracking (Bullet, slosh + burn, tracking)"}
 
 def g(x, d=3):
     return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{d}g}"
@@ -130,4 +133,31 @@ for p in plants:
         pass
 print()
 print("Errors after the transient: " + ", ".join(f"{p} {g(t)} s" for p, t in tr.items()) + ".")
+
+# Parameter convergence of the adaptive laws, from the logged ctl.ahat.* and ctl.aerr.*.
+P = ["H11", "H12", "H13", "H22", "H23", "H33"]
+adaptive = [c for c in controllers if c in ("sac", "adaptive_slotine_li")]
+table = []
+for p in plants:
+    for c in adaptive:
+        path = os.path.join(out, p, c, "log.csv")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            rows = list(csv.DictReader(f))
+        if not rows or "ctl.aerr.H11" not in rows[0]:
+            continue
+        t = [float(r["time"]) for r in rows]
+        cells = []
+        for frac in (0.0, 0.25, 0.5, 0.75, 1.0):
+            i = min(range(len(t)), key=lambda k: abs(t[k] - frac * t[-1]))
+            e = [float(rows[i]["ctl.aerr." + q]) for q in P]
+            a = [float(rows[i]["ctl.ahat." + q]) - x for q, x in zip(P, e)]
+            cells.append(f"{math.sqrt(sum(x * x for x in e)) / math.sqrt(sum(x * x for x in a)):.3f} ({t[i]:g} s)")
+        table.append(f"| {labels.get(p, p)} | {c} | " + " | ".join(cells) + " |")
+if table:
+    print()
+    print("| plant | controller | relative parameter error at the start | 1/4 | 1/2 | 3/4 | end |")
+    print("|---|---|---|---|---|---|---|")
+    print("\n".join(table))
 PY

@@ -121,6 +121,16 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   pm.reject_unread();
 
   h_ = ctx.period > 0.0 ? ctx.period : ctx.dt;
+  // The true inertia of the driven joint, when the model estimates one joint's inertia
+  // ("Ihat") and the plant knows it: "link<j>.I" (joint-space truth), or "I" for a
+  // one-joint plant.
+  inertia_key_.clear();
+  if (n == 1 && names.front() == "Ihat" && ctx.plant) {
+    VecX v;
+    const std::string k = "link" + std::to_string(sel_.index.front() + 1) + ".I";
+    if (ctx.plant->truth(k, v)) inertia_key_ = k;
+    else if (ctx.plant->dof() == 1 && ctx.plant->truth("I", v)) inertia_key_ = "I";
+  }
   try {
     clock_ = IntervalClock(h_, s.T);
   } catch (const std::invalid_argument& e) {
@@ -162,6 +172,9 @@ void TaylorAdaptiveController::reset() {
   interval_ = 0;
   resets_ = 0;
   reset_jump_max_ = 0.0;
+  inertia_err_sq_ = 0.0;
+  inertia_err_n_ = 0;
+  phi_n_ = 0;
   U_peak_ = 0.0;
   phi_now_ = law_->phi_hat(0.0, theta_);
   phi_rate_now_ = law_->phi_rate_hat(0.0, theta_);
@@ -193,6 +206,21 @@ void TaylorAdaptiveController::update(double t, Plant& plant) {
   d_now_ = law_->d_hat(s, theta_);
   U_peak_ = std::max(U_peak_, last_.U.maxCoeff());
   stats_.add(t, last_.e, last_.tau);
+  if (t >= stats_.transient() - 1e-12) {
+    if (phi_n_ == 0) phi_min_ = phi_max_ = phi_now_, phi_sum_ = VecX::Zero(phi_now_.size());
+    phi_min_ = phi_min_.cwiseMin(phi_now_);
+    phi_max_ = phi_max_.cwiseMax(phi_now_);
+    phi_sum_ += phi_now_;
+    ++phi_n_;
+  }
+  if (!inertia_key_.empty() && t >= stats_.transient() - 1e-12) {
+    VecX I;
+    if (plant.truth(inertia_key_, I) && I.size() == 1) {
+      const double e = phi_now_[0] - I[0];
+      inertia_err_sq_ += e * e;
+      ++inertia_err_n_;
+    }
+  }
   // Estimates for the next call: one Euler step of the adaptation laws.
   theta_ += h_ * last_.theta_dot;
   law_->contain(theta_);
@@ -203,6 +231,18 @@ void TaylorAdaptiveController::finish(Metrics& m) {
   m.set(name_ + ".U_peak", U_peak_, "N m");
   m.set(name_ + ".resets", double(resets_), "");
   m.set(name_ + ".reset_jump_max", reset_jump_max_, "");
+  if (inertia_err_n_ > 0) m.set(name_ + ".Ihat_err_rms", std::sqrt(inertia_err_sq_ / double(inertia_err_n_)), "kg m^2");
+  // The estimated functions at the last update, e.g. <ctl>.Ihat_final, <ctl>.fchat_final.
+  const auto names = law_->model().param_names();
+  const auto units = law_->model().param_units();
+  for (size_t k = 0; k < names.size(); ++k) {
+    const Eigen::Index i = Eigen::Index(k);
+    m.set(name_ + "." + names[k] + "_final", phi_now_[i], units[k]);
+    if (phi_n_ == 0) continue;
+    m.set(name_ + "." + names[k] + "_mean", phi_sum_[i] / double(phi_n_), units[k]);
+    m.set(name_ + "." + names[k] + "_min", phi_min_[i], units[k]);
+    m.set(name_ + "." + names[k] + "_max", phi_max_[i], units[k]);
+  }
 }
 
 std::unique_ptr<Controller> make_taylor_adaptive_controller(std::shared_ptr<const RegressorRegistry> models) {

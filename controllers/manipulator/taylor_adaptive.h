@@ -34,7 +34,11 @@
 //   estimated functions .<name> (model's names, e.g. Ihat [kg m^2]) and .<name>_rate,
 //   .dhat (.dhat<j>) [N m], estimates .khat<i>_<k>, .lhat<j>_<a> (k, a from 0).
 // Metrics: tracking.h's, and <ctl>.U_peak [N m], <ctl>.resets, <ctl>.reset_jump_max (the
-//   largest change of an estimated function across a reset; round-off by construction).
+//   largest change of an estimated function across a reset; round-off by construction),
+//   <ctl>.<name>_final: each estimated function at the last update (e.g. Ihat_final),
+//   <ctl>.<name>_mean, _min, _max over the updates after the transient, and
+//   <ctl>.Ihat_err_rms [kg m^2] (after the transient) when the model estimates one joint's
+//   inertia and the plant knows it (truth "link<j>.I", or "I" of a one-joint plant).
 #pragma once
 
 #include <memory>
@@ -76,6 +80,11 @@ class TaylorAdaptiveController : public Controller {
   long resets_ = 0;
   double reset_jump_max_ = 0.0;
   double U_peak_ = 0.0;
+  std::string inertia_key_;  // plant truth of the estimated inertia ("" = none)
+  double inertia_err_sq_ = 0.0;
+  long inertia_err_n_ = 0;
+  VecX phi_sum_, phi_min_, phi_max_;  // of the estimated functions after the transient
+  long phi_n_ = 0;
   TaylorEval last_;
   VecX phi_now_, phi_rate_now_, d_now_;
   TrackingStats stats_;

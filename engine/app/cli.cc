@@ -184,7 +184,7 @@ int tvsim_main(int argc, char** argv) {
     if (*run) return cmd_run(run_args, out, quiet, no_frames, no_plots, args);
     if (*check) return cmd_check(check_args);
     if (*sweep) return run_sweep_command(args);
-    if (*compare) return run_compare_command();
+    if (*compare) return run_compare_command(*compare);
     if (*plot) {
       PlotRequest req = plot_req;
       req.out_dir = plot_out;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <optional>
 
 #include <CLI/CLI.hpp>
@@ -18,14 +19,15 @@ namespace tvsim {
 
 namespace {
 
+// What `tvsim compare` was asked for, read back from its parsed subcommand (no globals).
 struct CompareOptions {
+  std::string table = "seed001";     // seed001 | taylor-window | friction
   std::string root;                  // repository root (scenes/)
-  std::vector<std::string> plants;   // filter: single_link, twolink, pouring
+  std::vector<std::string> plants;   // filter (seed001): single_link, twolink, pouring
   std::vector<std::string> controllers;
   double duration = 0.0;             // 0 = the scenes' own
   std::string out;                   // also write the table here
 };
-CompareOptions g_opt;
 
 using KV = std::vector<std::pair<std::string, std::string>>;
 
@@ -103,62 +105,54 @@ std::vector<PlantCase> cases(const std::string& root) {
   };
 }
 
-SceneSpec load_with_plant(const std::string& scene, const std::string& plant) {
-  LoadOptions o;
-  o.overrides["plant"] = plant;
-  return load_scene(scene, o);
-}
+// ---------------------------------------------------------------- running one case
 
-struct Row {
-  std::string plant, controller, status;
-  double e_rms = NAN, e_peak = NAN, tau_peak = NAN, chatter = NAN, U_peak = NAN, wall = NAN;
-};
+using MetricJson = nlohmann::json;
 
-double metric(const nlohmann::json& m, const std::string& key) {
+double metric(const MetricJson& m, const std::string& key) {
   if (!m.contains(key) || m[key]["value"].is_null()) return NAN;
   return m[key]["value"].get<double>();
 }
 
-Row run_case(const PlantCase& pc, const Preset& pr, const ControllerRegistry& reg) {
-  SceneSpec spec = load_with_plant(pc.scene, pc.plant);
-  if (g_opt.duration > 0.0) spec.physics.duration = g_opt.duration;
+SceneSpec load_with(const std::string& scene, const KV& overrides) {
+  LoadOptions o;
+  for (const auto& [k, v] : overrides) o.overrides[k] = v;
+  return load_scene(scene, o);
+}
+
+struct Outcome {
+  std::string status;
+  double wall = NAN;
+  MetricJson metrics;
+};
+
+// Runs the scene in memory with its first controller renamed "ctl" (its type and
+// parameters replaced by `replace` when given), without frames.
+Outcome run_scene(SceneSpec spec, const CompareOptions& opt, const ControllerRegistry& reg,
+                  const std::function<void(ControllerSpec&)>& replace = {}) {
+  if (opt.duration > 0.0) spec.physics.duration = opt.duration;
   if (spec.controllers.empty()) throw InputError(spec.physics.loc, "compare", "the scene has no controller");
   ControllerSpec c = spec.controllers.front();
-  if (!pr.scene.empty()) {
-    const SceneSpec other = load_with_plant(pr.scene, pc.plant);
-    const ControllerSpec& oc = other.controllers.front();
-    c.type = oc.type;
-    c.params = oc.params;
-  } else {
-    c.type = pr.type;
-    c.params = ParamMap("controller", SourceLoc{"compare_cmd.cc", 0});
-    for (const auto& [k, v] : pr.params) c.params.set(k, ParamValue{v, SourceLoc{"compare_cmd.cc", 0}});
-  }
+  if (replace) replace(c);
   c.name = "ctl";
   spec.controllers = {c};
   spec.cameras.clear();
-  RunOptions opt;
-  opt.quiet = true;
-  opt.frames = false;
-  Row row;
-  row.plant = pc.label;
-  row.controller = pr.label;
-  Simulation sim(spec, opt, &reg);
+  RunOptions ro;
+  ro.quiet = true;
+  ro.frames = false;
+  Simulation sim(spec, ro, &reg);
   RunResult r = sim.run();
-  row.status = status_name(r.status);
-  row.wall = r.wall_time;
-  const nlohmann::json& m = r.summary["metrics"];
+  return {status_name(r.status), r.wall_time, r.summary["metrics"]};
+}
+
+// Largest over joints 1..2 of ctl.<prefix><j><suffix> (the joints a controller drives).
+double over_joints(const MetricJson& m, const std::string& prefix, const std::string& suffix) {
+  double v = NAN;
   for (int j = 1; j <= 2; ++j) {
-    const std::string k = fmt::format("ctl.e{}_rms", j);
-    if (!m.contains(k)) continue;
-    auto mx = [](double a, double b) { return std::isnan(a) ? b : std::max(a, b); };
-    row.e_rms = mx(row.e_rms, metric(m, k));
-    row.e_peak = mx(row.e_peak, metric(m, fmt::format("ctl.e{}_peak", j)));
-    row.tau_peak = mx(row.tau_peak, metric(m, fmt::format("ctl.tau{}_peak", j)));
-    row.chatter = mx(row.chatter, metric(m, fmt::format("ctl.tau{}_tv_rate", j)));
+    const double x = metric(m, fmt::format("ctl.{}{}{}", prefix, j, suffix));
+    if (!std::isnan(x)) v = std::isnan(v) ? x : std::max(v, x);
   }
-  row.U_peak = metric(m, "ctl.U_peak");
-  return row;
+  return v;
 }
 
 std::string num(double v, const char* f = "{:.3g}") { return std::isnan(v) ? "-" : fmt::format(fmt::runtime(f), v); }
@@ -167,48 +161,182 @@ bool selected(const std::vector<std::string>& filter, const std::string& name) {
   return filter.empty() || std::find(filter.begin(), filter.end(), name) != filter.end();
 }
 
+// A table: header, then rows printed as they finish (runs take seconds each).
+class Table {
+ public:
+  explicit Table(const std::string& header) : text_(header) {
+    std::printf("%s", header.c_str());
+    std::fflush(stdout);
+  }
+  void row(const std::string& line, const std::string& what, const Outcome& o) {
+    std::printf("%s", line.c_str());
+    std::fflush(stdout);
+    std::fprintf(stderr, "  (%s: %.1f s wall)\n", what.c_str(), o.wall);
+    text_ += line;
+    all_done_ = all_done_ && o.status == "done";
+  }
+  int finish(const CompareOptions& opt) const {
+    if (!opt.out.empty()) std::ofstream(opt.out) << text_;
+    return all_done_ ? 0 : 1;
+  }
+
+ private:
+  std::string text_;
+  bool all_done_ = true;
+};
+
+// ---------------------------------------------------------------- the tables
+
+int seed001_table(const CompareOptions& opt, const ControllerRegistry& reg) {
+  Table table(
+      "| plant | controller | RMS error [rad] | peak error [rad] | peak torque [N m] | chattering [N m/s] | "
+      "peak U [N m] | status |\n|---|---|---|---|---|---|---|---|\n");
+  for (const PlantCase& pc : cases(opt.root)) {
+    if (!selected(opt.plants, pc.family)) continue;
+    for (const Preset& pr : pc.controllers) {
+      if (!selected(opt.controllers, pr.label)) continue;
+      const Outcome o = run_scene(load_with(pc.scene, {{"plant", pc.plant}}), opt, reg, [&](ControllerSpec& c) {
+        if (!pr.scene.empty()) {
+          const SceneSpec other = load_with(pr.scene, {{"plant", pc.plant}});
+          c.type = other.controllers.front().type;
+          c.params = other.controllers.front().params;
+        } else {
+          c.type = pr.type;
+          c.params = ParamMap("controller", SourceLoc{"compare_cmd.cc", 0});
+          for (const auto& [k, v] : pr.params) c.params.set(k, ParamValue{v, SourceLoc{"compare_cmd.cc", 0}});
+        }
+      });
+      const MetricJson& m = o.metrics;
+      table.row(fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", pc.label, pr.label,
+                            num(over_joints(m, "e", "_rms")), num(over_joints(m, "e", "_peak")),
+                            num(over_joints(m, "tau", "_peak"), "{:.1f}"), num(over_joints(m, "tau", "_tv_rate"), "{:.4g}"),
+                            num(metric(m, "ctl.U_peak")), o.status),
+                pc.label + " / " + pr.label, o);
+    }
+  }
+  return table.finish(opt);
+}
+
+// A copy of `pm` with `set` applied and the names in `erase` removed.
+ParamMap edited(const ParamMap& pm, const KV& set, const std::vector<std::string>& erase) {
+  ParamMap out(pm.element(), pm.loc());
+  for (const auto& [k, v] : pm.values())
+    if (std::find(erase.begin(), erase.end(), k) == erase.end()) out.set(k, v);
+  for (const auto& [k, v] : set) out.set(k, ParamValue{v, SourceLoc{"compare_cmd.cc", 0}});
+  return out;
+}
+
+// The Taylor window (scenes/single_link_taylor_window.xml): T = 1, 5, 10, 20 control
+// periods of 1 ms on both single-link plants, the robustness term following T through the
+// bounds of the scene (section 3 of the seed). Beside the scene's lines (p = r = 2), the
+// same law with constants (p = r = 1: khat0, lhat0 only, re-based at each window start),
+// whose residues are first order in T: cp = sup |Idot| = 1.5 x 4 pi = 18.85 kg m^2/s,
+// cd = sup |ddot| = 120 x 3 pi = 1131 N m/s, K1 = cp T, K3 = cd T.
+int taylor_window_table(const CompareOptions& opt, const ControllerRegistry& reg) {
+  Table table(
+      "| plant | terms p = r | T / period (T [ms]) | RMS error [rad] | peak error [rad] | peak torque [N m] "
+      "| RMS torque [N m] | chattering [N m/s] | peak U [N m] | RMS error of Ihat [kg m^2] | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const std::string scene = opt.root + "/scenes/single_link_taylor_window.xml";
+  for (const char* plant : {"analytic", "bullet"}) {
+    for (int terms : {2, 1}) {
+      for (int periods : {1, 5, 10, 20}) {
+        const std::string T = fmt::format("{:g}", 0.001 * periods);
+        const Outcome o = run_scene(load_with(scene, {{"plant", plant}, {"T", T}}), opt, reg, [&](ControllerSpec& c) {
+          if (terms == 1)
+            c.params = edited(c.params, {{"p", "1"}, {"r", "1"}, {"gamma", "100"}, {"gamma_d", "3e4"},
+                                         {"cp", "18.85"}, {"cd", "1131"}},
+                              {"khat1_sigma", "lhat1_sigma"});
+        });
+        const MetricJson& m = o.metrics;
+        table.row(fmt::format("| single link, {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", plant,
+                              terms, periods, periods, num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.e1_peak")),
+                              num(metric(m, "ctl.tau1_peak"), "{:.1f}"), num(metric(m, "ctl.tau1_rms"), "{:.1f}"),
+                              num(metric(m, "ctl.tau1_tv_rate"), "{:.4g}"), num(metric(m, "ctl.U_peak")),
+                              num(metric(m, "ctl.Ihat_err_rms")), o.status),
+                  fmt::format("{} / p = r = {} / T = {} periods", plant, terms, periods), o);
+      }
+    }
+  }
+  return table.finish(opt);
+}
+
+// "mean (min .. max)" of an estimated function after the transient, "-" when absent.
+std::string range(const MetricJson& m, const std::string& name) {
+  const double mean = metric(m, name + "_mean");
+  if (std::isnan(mean)) return "-";
+  return fmt::format("{} ({} .. {})", num(mean), num(metric(m, name + "_min")), num(metric(m, name + "_max")));
+}
+
+// Link 1's friction in the two-link experiment: compensated with the true coefficients
+// (twolink_experiment.xml), estimated from 0 (twolink_experiment_friction.xml, friction =
+// "adapted"), or ignored (the first scene with fv = fc = 0: the disturbance estimates are
+// left to absorb it).
+int friction_table(const CompareOptions& opt, const ControllerRegistry& reg) {
+  Table table(
+      "| plant | link 1 friction | RMS error [rad] | peak error [rad] | peak torque [N m] | chattering [N m/s] "
+      "| fv estimate: mean (min .. max) [N m s] (true 0.01) | fc estimate: mean (min .. max) [N m] (true 3) "
+      "| status |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
+  const std::string known = opt.root + "/scenes/twolink_experiment.xml";
+  const std::string adapted = opt.root + "/scenes/twolink_experiment_friction.xml";
+  for (const char* plant : {"analytic", "bullet"}) {
+    struct Variant {
+      const char* label;
+      std::string scene;
+      bool zero;
+    };
+    for (const Variant& v : {Variant{"known (compensated)", known, false}, Variant{"adapted (eq. 27)", adapted, false},
+                             Variant{"ignored", known, true}}) {
+      const Outcome o = run_scene(load_with(v.scene, {{"plant", plant}}), opt, reg, [&](ControllerSpec& c) {
+        if (!v.zero) return;
+        for (const char* k : {"fv", "fc"}) c.params.set(k, ParamValue{"0", SourceLoc{"compare_cmd.cc", 0}});
+      });
+      const MetricJson& m = o.metrics;
+      table.row(fmt::format("| two-link experiment, {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", plant, v.label,
+                            num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.e1_peak")),
+                            num(metric(m, "ctl.tau1_peak"), "{:.1f}"), num(metric(m, "ctl.tau1_tv_rate"), "{:.4g}"),
+                            range(m, "ctl.fvhat"), range(m, "ctl.fchat"), o.status),
+                fmt::format("{} / {}", plant, v.label), o);
+    }
+  }
+  return table.finish(opt);
+}
+
 }  // namespace
 
 CLI::App* add_compare_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("compare", "every manipulator controller on every seed-001 plant: a markdown table");
+  CLI::App* cmd = app.add_subcommand("compare", "the manipulator laws on the seed-001 plants: markdown tables");
+  std::string root;
 #ifdef TVSIM_SOURCE_DIR
-  g_opt.root = TVSIM_SOURCE_DIR;
+  root = TVSIM_SOURCE_DIR;
 #endif
-  cmd->add_option("--root", g_opt.root, "repository root (holds scenes/)");
-  cmd->add_option("--plants", g_opt.plants, "only these plant families: single_link, twolink, pouring");
-  cmd->add_option("--controllers", g_opt.controllers,
-                  "only these controllers: taylor_adaptive, robust_switching, computed_torque, pd");
-  cmd->add_option("--duration", g_opt.duration, "override every scene's duration [s]");
-  cmd->add_option("--out,-o", g_opt.out, "also write the table to this file");
+  cmd->add_option("--table", "seed001 (every controller on every plant, the default), taylor-window (the Taylor "
+                             "window over several control periods), friction (link 1's friction known, adapted, ignored)")
+      ->check(CLI::IsMember({"seed001", "taylor-window", "friction"}));
+  cmd->add_option("--root", "repository root (holds scenes/)")->default_str(root);
+  cmd->add_option("--plants", "seed001: only these plant families: single_link, twolink, pouring")->expected(1, -1);
+  cmd->add_option("--controllers", "seed001: only these controllers: taylor_adaptive, robust_switching, computed_torque, pd")
+      ->expected(1, -1);
+  cmd->add_option("--duration", "override every scene's duration [s]");
+  cmd->add_option("--out,-o", "also write the table to this file");
   return cmd;
 }
 
-int run_compare_command() {
+int run_compare_command(const CLI::App& cmd) {
+  CompareOptions opt;
+  auto get = [&](const char* name) { return cmd.get_option(name); };
+  if (get("--table")->count()) opt.table = get("--table")->as<std::string>();
+  opt.root = get("--root")->as<std::string>();
+  if (get("--plants")->count()) opt.plants = get("--plants")->as<std::vector<std::string>>();
+  if (get("--controllers")->count()) opt.controllers = get("--controllers")->as<std::vector<std::string>>();
+  if (get("--duration")->count()) opt.duration = get("--duration")->as<double>();
+  if (get("--out")->count()) opt.out = get("--out")->as<std::string>();
   ControllerRegistry reg;
   register_builtin_controllers(reg);
-  std::string table =
-      "| plant | controller | RMS error [rad] | peak error [rad] | peak torque [N m] | chattering [N m/s] | "
-      "peak U [N m] | status |\n|---|---|---|---|---|---|---|---|\n";
-  std::printf("%s", table.c_str());
-  std::fflush(stdout);
-  bool all_done = true;
-  for (const PlantCase& pc : cases(g_opt.root)) {
-    if (!selected(g_opt.plants, pc.family)) continue;
-    for (const Preset& pr : pc.controllers) {
-      if (!selected(g_opt.controllers, pr.label)) continue;
-      Row r = run_case(pc, pr, reg);
-      const std::string line =
-          fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", r.plant, r.controller, num(r.e_rms),
-                      num(r.e_peak), num(r.tau_peak, "{:.1f}"), num(r.chatter, "{:.4g}"), num(r.U_peak), r.status);
-      std::printf("%s", line.c_str());
-      std::fflush(stdout);
-      std::fprintf(stderr, "  (%s / %s: %.1f s wall)\n", r.plant.c_str(), r.controller.c_str(), r.wall);
-      table += line;
-      all_done = all_done && r.status == "done";
-    }
-  }
-  if (!g_opt.out.empty()) std::ofstream(g_opt.out) << table;
-  return all_done ? 0 : 1;
+  if (opt.table == "taylor-window") return taylor_window_table(opt, reg);
+  if (opt.table == "friction") return friction_table(opt, reg);
+  return seed001_table(opt, reg);
 }
 
 }  // namespace tvsim

@@ -47,8 +47,8 @@ void print(const char* what, const testing::MemoryMetrics& m) {
               m.at("ctl.tau1_tv_rate"));
 }
 
-// Measured (this build): robust e_rms 1.5e-3 rad, chatter 1.5e5 N m/s, peak 183 N m;
-// taylor e_rms 0.9e-3 rad, chatter 0.9e3 N m/s, peak 147 N m: a factor ~160. The test
+// Measured (this build): robust e_rms 1.6e-3 rad, chatter 1.6e5 N m/s, peak 193 N m;
+// taylor e_rms 0.9e-3 rad, chatter 0.9e3 N m/s, peak 147 N m: a factor ~177. The test
 // requires a factor of 50 at no worse than 1.5x the robust law's RMS error.
 TEST(ManipulatorSingleLink, TaylorChattersFarLessThanRobustAtComparableError) {
   Loop robust = run_robust(), taylor = run_taylor();
@@ -99,6 +99,36 @@ TEST(ManipulatorSingleLink, BadParametersNameTheLine) {
                     make_params("controller", {{"Ihat", "3"}, {"Kv", "1"}, {"Lambda", "1"}, {"switch", "maybe"}}),
                     1e-4, 1e-3, 0.1),
                InputError);
+}
+
+// The estimate metrics of taylor_adaptive (Ihat_err_rms against the plant's true I(t), and
+// Ihat_final, _mean, _min, _max) against the same quantities accumulated here from the
+// logged channels ctl.Ihat and link.I at every update after the transient.
+TEST(ManipulatorSingleLink, EstimateMetricsMatchTheChannels) {
+  Loop loop = run_taylor();  // already run; run again to collect the channels
+  Loop again(make_model("single_link", {}, "link"), "taylor_adaptive", loop.params, 1e-4, 1e-3, 5.0);
+  double sq = 0.0, sum = 0.0, lo = 1e300, hi = -1e300, last = 0.0;
+  long n = 0;
+  again.run([&](double t) {
+    const double Ihat = again.channels.get("ctl.Ihat"), I = again.channels.get("link.I");
+    last = Ihat;
+    if (t < 0.5 - 1e-12) return;
+    sq += (Ihat - I) * (Ihat - I);
+    sum += Ihat;
+    lo = std::min(lo, Ihat);
+    hi = std::max(hi, Ihat);
+    ++n;
+  });
+  const auto& m = again.metrics;
+  std::printf("Ihat: RMS error %.4f kg m^2, mean %.4f, range %.4f .. %.4f, final %.4f (%ld updates)\n",
+              m.at("ctl.Ihat_err_rms"), m.at("ctl.Ihat_mean"), m.at("ctl.Ihat_min"), m.at("ctl.Ihat_max"),
+              m.at("ctl.Ihat_final"), n);
+  EXPECT_NEAR(m.at("ctl.Ihat_err_rms"), std::sqrt(sq / double(n)), 1e-12);
+  EXPECT_NEAR(m.at("ctl.Ihat_mean"), sum / double(n), 1e-12);
+  EXPECT_EQ(m.at("ctl.Ihat_min"), lo);
+  EXPECT_EQ(m.at("ctl.Ihat_max"), hi);
+  EXPECT_EQ(m.at("ctl.Ihat_final"), last);
+  EXPECT_EQ(again.metrics.at("ctl.e1_rms"), loop.metrics.at("ctl.e1_rms"));  // the same run twice
 }
 
 }  // namespace

@@ -103,5 +103,21 @@ TEST(IntervalClock, RefusesAnIntervalThatIsNoRatioOfSmallIntegers) {
   EXPECT_THROW(IntervalClock(0.0, 1e-3), std::invalid_argument);
 }
 
+// The controller refuses an interval that is no ratio of small integers of its period, at
+// the line of T.
+TEST(TaylorClock, AnIntervalThatIsNoRatioOfThePeriodNamesItsLine) {
+  try {
+    testing::Loop loop(testing::make_model("single_link", {}, "link"), "taylor_adaptive",
+                       testing::make_params("controller", {{"model", "single_link"}, {"Kv", "10"}, {"Lambda", "10"},
+                                                           {"T", "0.0014142135623730951"}}),
+                       1e-3, 1e-3, 0.01);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test.xml:5"), std::string::npos) << what;
+    EXPECT_NE(what.find("T / period must be a ratio of whole numbers"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace tvsim

@@ -1,0 +1,62 @@
+// `tvsim compare`: the Taylor-window and friction tables run every row to the end (short
+// durations here; the README's tables use the scenes' own), a bad table name is a usage
+// error, and the scenes of those experiments pass `tvsim check`.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "tests/e2e/cli_helpers.h"
+
+namespace tvsim {
+namespace {
+
+using testing::run_tvsim;
+
+int rows_done(const std::string& table, int* rows) {
+  std::istringstream is(table);
+  std::string line;
+  int done = 0;
+  *rows = 0;
+  while (std::getline(is, line)) {
+    if (line.rfind("| ", 0) != 0 || line.find("| status |") != std::string::npos) continue;
+    ++*rows;
+    if (line.size() >= 7 && line.compare(line.size() - 7, 7, " done |") == 0) ++done;
+  }
+  return done;
+}
+
+TEST(CompareCommand, TaylorWindowTableHasEveryRowDone) {
+  const auto r = run_tvsim("compare --table taylor-window --duration 0.6", "taylor_window");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int rows = 0;
+  EXPECT_EQ(rows_done(r.out, &rows), 16) << r.out;
+  EXPECT_EQ(rows, 16);
+  EXPECT_NE(r.out.find("| single link, bullet | 1 | 20 (20) |"), std::string::npos) << r.out;
+}
+
+TEST(CompareCommand, FrictionTableHasEveryRowDone) {
+  const auto r = run_tvsim("compare --table friction --duration 3.2", "friction");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int rows = 0;
+  EXPECT_EQ(rows_done(r.out, &rows), 6) << r.out;
+  EXPECT_NE(r.out.find("| adapted (eq. 27) |"), std::string::npos) << r.out;
+}
+
+TEST(CompareCommand, UnknownTableIsAUsageError) {
+  const auto r = run_tvsim("compare --table nope", "bad_table");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--table"), std::string::npos) << r.err;
+}
+
+// The scenes of these experiments pass `tvsim check` (what `run` would reject at start-up).
+TEST(LawScenes, PassCheck) {
+  for (const char* f : {"single_link_taylor_window.xml", "twolink_experiment_friction.xml",
+                        "spacecraft_slosh_tracking.xml", "single_link_robust.xml"}) {
+    const auto r = run_tvsim("check " + testing::scene(std::string("scenes/") + f), "check");
+    EXPECT_EQ(r.exit_code, 0) << f << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace tvsim
