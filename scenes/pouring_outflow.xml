@@ -34,7 +34,8 @@
       <joint name="joint2" type="revolute" axis="0 -1 0" pos="0.6 0 0" viscous="0.05" q0="-0.7853981633974483"/>
       <inertial mass="2" com="0.25 0 0" diag="0.005 0.04 0.04"/>
       <visual type="box" size="0.5 0.04 0.04" pos="0.25 0 0" rgba="0.3 0.5 0.9 1"/>
-      <visual type="cylinder" radius="0.05" length="0.2" pos="0.5 0 0.1" rgba="0.8 0.8 0.9 0.6"/>
+      <!-- The cup and its liquid are drawn from the outflow element (its level and, while it
+           pours, the stream). -->
       <outflow name="pour" R="0.05" H="0.2" spout_area="${spout}" Cd="0.6" rho="1000" h0="${h0}"
                pos="0.5 0 0" axis="0 0 1"/>
     </link>
@@ -47,9 +48,11 @@
               offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
               phase="0 1.5707963267948966" transient="1"/>
 
-  <!-- The arm moves in the x-z plane: look at it from -y. -->
-  <camera name="side" mode="fixed" eye="0.45 -1.5 1.15" target="0.45 0 1.05" width="640" height="480" period="0.1">
+  <!-- The arm moves in the x-z plane: look at it from -y, wide enough for the cup and the
+       stream it pours (drawn 2 m down from the spout). -->
+  <camera name="side" mode="fixed" eye="0.8 -1.75 1.15" target="0.8 0 1.0" width="640" height="480" period="0.1">
     <overlay name="time" value="true"/>
+    <overlay name="payload" value="true"/>
   </camera>
   <log decimation="10" channels="arm* ctl.*"/>
   <plot name="payload" title="Liquid in the container" channels="arm*.pour.mass" ylabel="kg"/>

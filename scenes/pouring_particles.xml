@@ -41,10 +41,14 @@
               offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
               phase="0 1.5707963267948966" transient="1"/>
 
-  <!-- The arm moves in the x-z plane: look at it from -y. (The particles themselves are
-       Bullet rigid bodies outside the multibody and are not drawn yet.) -->
-  <camera name="side" mode="fixed" eye="0.45 -1.5 1.15" target="0.45 0 1.05" width="640" height="480" period="0.1">
+  <!-- The arm moves in the x-z plane: look at it from -y, wide enough for the box, the
+       particles falling out of it and the ground where they land. The box's walls are
+       collision shapes without visuals (drawn muted and translucent, so the particles
+       inside show); the particles are drawn where Bullet has them. -->
+  <camera name="side" mode="fixed" eye="0.8 -2.1 0.95" target="0.8 0 0.85" width="640" height="480" period="0.1">
     <overlay name="time" value="true"/>
+    <overlay name="particles" value="true"/>
+    <overlay name="payload" value="true"/>
   </camera>
   <log decimation="10" channels="arm_bt.* ctl.*"/>
   <plot name="payload" title="Particles inside the box" channels="arm_bt.water.mass" ylabel="kg"/>

@@ -33,10 +33,9 @@
   <multibody name="sc" base="floating">
     <base pos="0 0 0" angular_velocity="0 0 0">
       <inertial mass="150" com="0 0 0" inertia="30 0.4 -0.3 35 0.5 25"/>
-      <!-- translucent bus, so that the tanks inside it show in the frames -->
+      <!-- translucent bus, so that the tanks inside it show in the frames (the tanks, their
+           fuel and slosh masses, and the thrusters' plumes are drawn from the elements) -->
       <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj" rgba="0.85 0.72 0.35 0.4"/>
-      <visual type="sphere" radius="0.2" pos="0 0.45 0" rgba="0.8 0.6 0.2 1"/>
-      <visual type="cylinder" radius="0.15" length="0.45" pos="0 -0.45 0" rpy="0 1.5707963 0" rgba="0.8 0.6 0.2 1"/>
     </base>
     <!-- Hydrazine 1021 kg/m^3. Sphere R = 0.2 m holds 34.2 kg; cylinder R = 0.15 m, L = 0.45 m holds 32.5 kg. -->
     <tank name="t1" shape="sphere" radius="0.2" density="1021" fill_mass="${fill}" pos="0 0.45 0"
@@ -76,7 +75,13 @@
               xd_offset="0.2 -0.1 0.15" xd_amp="0 0 0" xd_omega="0 0 0"/>
 
   <log decimation="10" channels="sc.* ctl.*"/>
-  <camera name="main" mode="look_at" body="sc" eye="3 -3 2" width="320" height="240" period="0.5"/>
+  <!-- Both cameras follow the craft's centre of mass (it drifts hundreds of metres during
+       the burn) from a fixed offset; the inside view hides the bus. -->
+  <camera name="main" mode="follow" body="sc" track="com" fit="0.8" eye="3 -3 2" width="640" height="480" period="0.5"/>
+  <camera name="inside" mode="follow" body="sc" track="com" eye="1.3 -1.5 0.9" width="640" height="480" period="0.5">
+    <overlay name="hide" value="sc"/>
+    <overlay name="fuel" value="true"/>
+  </camera>
   <plot name="tracking" title="Attitude error" channels="ctl.err.*"/>
   <plot name="torque" title="Delivered torque (thruster couples)" channels="sc.base.tau_*"/>
   <plot name="fuel" title="Fuel" channels="sc.t1.mass sc.t2.mass"/>

@@ -31,14 +31,8 @@
     <base pos="0 0 0" quat="0.936585811581694 0.280975743474508 -0.187317162316339 0.093658581158169" angular_velocity="0 0 0">
       <!-- Dry hub: 150 kg, inertia about its COM with small products of inertia. -->
       <inertial mass="150" com="0 0 0" inertia="30 0.4 -0.3 35 0.5 25"/>
+      <!-- The tanks and their fuel are drawn from the <tank> elements. -->
       <visual type="mesh" file="../assets/meshes/spacecraft_bus.obj"/>
-      <visual type="sphere" radius="0.16" rgba="0.8 0.8 0.85 1"/>
-      <visual type="sphere" radius="0.16" pos="0.5722085 0 0" rgba="0.8 0.6 0.2 1"/>
-      <visual type="sphere" radius="0.16" pos="-0.5722085 0 0" rgba="0.8 0.6 0.2 1"/>
-      <visual type="sphere" radius="0.16" pos="0 0.4676825 0" rgba="0.8 0.6 0.2 1"/>
-      <visual type="sphere" radius="0.16" pos="0 -0.4676825 0" rgba="0.8 0.6 0.2 1"/>
-      <visual type="sphere" radius="0.16" pos="0 0 0.6603925" rgba="0.8 0.6 0.2 1"/>
-      <visual type="sphere" radius="0.16" pos="0 0 -0.6603925" rgba="0.8 0.6 0.2 1"/>
     </base>
     <!-- Hydrazine, 1021 kg/m^3; each tank holds 17.5 kg. -->
     <tank name="c"  radius="0.16" density="1021" fill_mass="12" model="constant_volume_sphere"/>
@@ -69,7 +63,13 @@
               xd_offset="0 0 0" xd_amp="0.2 0.2 0.1" xd_omega="0.5 0.3 0.4" xd_phase="0 1 1.5707963267948966"/>
 
   <log decimation="10" channels="sc.* ctl.*"/>
-  <camera name="main" mode="look_at" body="sc" eye="3 -3 2" width="320" height="240" period="0.5"/>
+  <!-- The outside view, and an inside view with the bus hidden: the fuel moving from the
+       central tank into the six outer ones. -->
+  <camera name="main" mode="follow" body="sc" track="com" eye="3 -3 2" width="640" height="480" period="0.5"/>
+  <camera name="inside" mode="follow" body="sc" track="com" eye="1.4 -1.6 1.0" width="640" height="480" period="0.5">
+    <overlay name="hide" value="sc"/>
+    <overlay name="fuel" value="true"/>
+  </camera>
   <plot name="inertia" title="Composite inertia about the COM (body axes)" channels="sc.I.xx sc.I.yy sc.I.zz"/>
   <plot name="tanks" title="Fuel in the tanks" channels="sc.c.mass sc.px.mass sc.py.mass sc.pz.mass"/>
   <plot name="momentum" title="Angular momentum about the COM (world)" channels="sc.L.*"/>

@@ -44,7 +44,7 @@ THIRD_PARTY = [
     (r"^assimp/", {"render"}),
     (r"^png\.h$|^zlib\.h$", {"render"}),
     (r"^plplot/|^plplot\.h$", {"render"}),
-    (r"^ft2build\.h$|^freetype/", {"render"}),
+    (r"^ft2build\.h$|^freetype/|^fontconfig/", {"render"}),
     (r"^hdf5(_hl)?\.h$|^H5[A-Za-z]*\.h$", {"io"}),
     (r"^nlohmann/", {"io", "render", "sim", "campaign", "testing", "app"}),
     (r"^fmt/", {"controllers", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",

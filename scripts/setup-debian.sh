@@ -7,6 +7,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
+  libfreetype-dev libfontconfig-dev fonts-dejavu-core
   ffmpeg clang libclang-rt-14-dev
   libmujoco-dev
   slurm-wlm munge

@@ -101,6 +101,10 @@ int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, boo
                  status_name(r.status), r.steps, r.time, r.wall_time,
                  r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, r.reason.empty() ? "" : ": ",
                  r.reason.c_str());
+    // What the frames could not show (a subject out of view, a glyph the font lacks, ...).
+    if (r.summary.contains("frames") && r.summary["frames"].contains("warnings"))
+      for (const auto& w : r.summary["frames"]["warnings"])
+        std::fprintf(stderr, "%s: warning: %s\n", out.c_str(), w.get<std::string>().c_str());
   }
   if (r.status == RunStatus::Done && !no_plots && !spec.plots.empty()) {
     PlotRequest req;

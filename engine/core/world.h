@@ -21,6 +21,59 @@ struct LinkPose {
   Pose world_T_link;  // the link frame of the scene (not Bullet's principal-axes frame)
 };
 
+// What frames show besides the scene's visuals: state the physics holds, at the current
+// time, in world coordinates [m]. World::drawables fills it once per frame. Sizes are
+// physical; the renderer chooses colours, and the drawn length of plumes.
+struct Drawables {
+  struct Body {          // a body's centre of mass (cameras that follow it)
+    std::string name;
+    Vec3 com = Vec3::Zero();
+  };
+  struct Spheres {       // many free spheres of one radius (particles)
+    std::string name;    // "<body>.<element>"
+    double radius = 0.0;
+    std::vector<Vec3> centers;
+  };
+  struct Container {     // a tank or an open cup and the liquid in it
+    enum class Shape { Sphere, Cylinder };
+    std::string name;
+    Shape shape = Shape::Sphere;
+    Pose pose;           // world_T_container: its centre; a cylinder's axis is z
+    double radius = 0.0, length = 0.0;  // length: cylinders only
+    double fill = 0.0;   // liquid volume / container volume, in [0, 1]
+    Vec3 up = Vec3::UnitZ();  // unit, world: the free surface is normal to it, the liquid below
+    bool open_top = false;    // a cup: no lid at +z
+  };
+  struct Mass {          // a lumped moving mass (slosh pendulum bob, spring-mass)
+    std::string name;
+    Vec3 position = Vec3::Zero();
+    Vec3 anchor = Vec3::Zero();  // pendulum pivot, or the spring's rest position
+    double mass = 0.0;           // [kg]
+    double radius = 0.0;         // of a sphere of that mass at the liquid's density
+  };
+  struct Stream {        // a free liquid jet: centre line and radius at each point
+    std::string name;
+    std::vector<Vec3> points;
+    std::vector<double> radii;
+  };
+  struct Plume {         // a thruster's exhaust
+    std::string name;
+    Vec3 origin = Vec3::Zero();     // nozzle
+    Vec3 direction = Vec3::UnitX(); // unit, the exhaust's (against the force)
+    double throttle = 0.0;          // [0, 1]; 0 = not firing
+    double thrust_max = 0.0;        // [N] at throttle 1
+  };
+  std::vector<Body> bodies;
+  std::vector<Spheres> spheres;
+  std::vector<Container> containers;
+  std::vector<Mass> masses;
+  std::vector<Stream> streams;
+  std::vector<Plume> plumes;
+  void clear() {
+    bodies.clear(); spheres.clear(); containers.clear(); masses.clear(); streams.clear(); plumes.clear();
+  }
+};
+
 class World {
  public:
   virtual ~World() = default;
@@ -44,6 +97,12 @@ class World {
   virtual std::string check_finite() const = 0;
 
   virtual void link_poses(std::vector<LinkPose>& out) const = 0;
+
+  // What frames show besides the visuals (appends to out). The default gives each plant's
+  // centre of mass; worlds with effectors add what these hold.
+  virtual void drawables(Drawables& out) {
+    for (Plant* p : plants()) out.bodies.push_back({p->name(), p->composite().com});
+  }
 
   // Messages the world wants in the log of events (a tank ran dry at t = ...).
   virtual std::vector<std::string> take_events() { return {}; }

@@ -24,8 +24,10 @@ class FrameSink {
   virtual ~FrameSink() = default;
   // [s] earliest time a camera wants a frame (infinity when none does).
   virtual double next_frame_time() const = 0;
-  // Called at simulated time t [s] with the world's link poses; renders what is due.
-  virtual void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) = 0;
+  // Called at simulated time t [s] with the world's link poses and what the physics holds
+  // (World::drawables); renders what is due.
+  virtual void capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
+                       const ChannelLookup& lookup) = 0;
   // Waits for pending writes and returns what the summary records under "frames".
   virtual nlohmann::json finish() = 0;
 };

@@ -886,6 +886,10 @@ std::string BulletPlant::check_finite() const {
   return {};
 }
 
+void BulletPlant::drawables(Drawables& out) const {
+  for (const auto& e : effectors_) e->drawables(out);
+}
+
 void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
   out.push_back({name_, -1, link_pose(-1)});
   for (int i = 0; i < num_links(); ++i) out.push_back({name_, i, link_pose(i)});

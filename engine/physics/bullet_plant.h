@@ -130,6 +130,8 @@ class BulletPlant final : public Plant, public EffectorHost {
   void declare_channels(Channels& channels);
   std::string check_finite() const;
   void link_poses(std::vector<struct LinkPose>& out) const;
+  // The effectors' drawables (Effector::drawables), in the order they were added.
+  void drawables(Drawables& out) const;
   std::vector<std::string> take_events() { return std::move(events_); }
 
   // Scene link frame of link (-1 base) in the world, at the current state.

@@ -134,6 +134,11 @@ class BulletWorld final : public World, private OdeSystem {
     for (auto& p : plants_) p->link_poses(out);
   }
 
+  void drawables(Drawables& out) override {
+    World::drawables(out);
+    for (auto& p : plants_) p->drawables(out);
+  }
+
   std::vector<std::string> take_events() override {
     std::vector<std::string> out;
     for (auto& p : plants_) for (auto& e : p->take_events()) out.push_back(std::move(e));

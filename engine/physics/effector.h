@@ -26,6 +26,7 @@
 
 #include "tvsim/types.h"
 #include "tvsim/controller.h"
+#include "engine/core/world.h"
 
 namespace tvsim {
 
@@ -114,6 +115,10 @@ class Effector {
   virtual bool truth(std::string_view key, VecX& value) const { (void)key; (void)value; return false; }
   // Summary metrics at the end of the run (also after a failure).
   virtual void finish(Metrics& metrics) { (void)metrics; }
+
+  // What frames should show of the effector's state after the last accepted step
+  // (particles, liquid, slosh masses, streams, plumes), world coordinates; appends.
+  virtual void drawables(Drawables& out) const { (void)out; }
 };
 
 // Builds an effector for one <element>; `plant` is the body named by element.body.

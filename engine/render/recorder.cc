@@ -20,6 +20,7 @@
 #include "engine/render/mesh.h"
 #include "engine/render/png_io.h"
 #include "engine/render/renderer.h"
+#include "engine/render/volume.h"
 
 namespace tvsim {
 
@@ -47,6 +48,8 @@ void segmentation_color(int body_index, unsigned char rgb[3]) {
 }
 
 namespace {
+
+constexpr double kSmallSubjectPx = 3.0;  // [px] a subject's projected radius under this is "too small"
 
 Eigen::Matrix4f to_matrix(const Pose& p) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -124,11 +127,15 @@ struct VisualItem {
   int body_index = -1;
   int link = -1;
   bool is_static = false;
+  bool collision = false;  // a collision shape no visual covers
   int mesh = -1;        // index into the recorder's meshes
   Eigen::Matrix4f local = Eigen::Matrix4f::Identity();  // link_T_geometry
   DrawItem draw;
   SourceLoc loc;
 };
+
+// How collision shapes that no visual covers are drawn.
+enum class CollisionStyle { Muted, Wire, Hidden };
 
 struct Camera {
   CameraSpec spec;
@@ -139,6 +146,14 @@ struct Camera {
   bool started = false;
   long frames = 0;
   long blank = 0, empty = 0;
+  long out_of_view = 0, too_small = 0;  // frames where the subject is outside / a few pixels
+  bool warned_com = false;
+  std::vector<std::pair<std::string, int>> hide;  // (body, link) whose visuals are not drawn; link -2 = all
+  CollisionStyle collisions = CollisionStyle::Muted;
+  bool show_particles = false, show_payload = false, show_fuel = false;
+  double plume_scale = 0.15;  // [m / sqrt(N)] plume length at full throttle per sqrt of the thrust
+  std::vector<char32_t> missing_glyphs;
+  bool warned_utf8 = false;
   double render_s = 0.0;
   int samples = 4;
   bool shadows = true;
@@ -186,11 +201,24 @@ struct FrameRecorder::Impl {
   std::unique_ptr<Renderer> renderer;
   std::unique_ptr<PngWriterQueue> writer;
   std::vector<int> gpu_mesh;  // cpu mesh -> renderer id
+  std::vector<std::pair<Eigen::Vector3f, float>> mesh_sphere;  // cpu mesh -> bounding sphere (centre, radius)
   int arrow_shaft = -1, arrow_head = -1;
   std::string gl_desc;
   std::vector<std::string> warnings;
   std::map<std::pair<std::string, int>, Pose> pose_map;
+  std::map<std::string, Vec3> com_map;
+  const Drawables* drawables = nullptr;  // during capture()
   FrameImages images;
+  std::unique_ptr<Font> font;
+  // Meshes of what the physics holds: unit spheres (coarse for small particles, fine),
+  // a unit cone (plumes), and per container shape its shell and its liquid.
+  int sphere_coarse = -1, sphere_fine = -1, unit_sphere_mesh = -1, unit_cone = -1;
+  std::map<std::string, std::pair<int, int>> container_meshes;  // shape key -> (shell, liquid)
+  std::vector<int> stream_meshes;                                // replaced every frame
+  std::map<std::string, int> drawable_seg;                       // drawable name -> segmentation index
+  // Readouts (overlay keys particles, payload, fuel): label and the channel it shows.
+  struct Readout { std::string label, channel, unit, format; };
+  std::vector<Readout> particle_readouts, payload_readouts, fuel_readouts;
 
   // GL objects belong to this recorder's context, which need not be current (two runs in
   // one process): make it current before the renderer deletes them.
@@ -239,6 +267,45 @@ struct FrameRecorder::Impl {
     visuals.push_back(v);
   }
 
+  // A collision shape is covered when a visual of the same link has its kind, size and
+  // origin: then it is already drawn.
+  static bool same_geometry(const GeometrySpec& a, const GeometrySpec& b) {
+    if (a.kind != b.kind || a.kind == GeometrySpec::Kind::Mesh) return a.kind == b.kind && a.mesh == b.mesh && a.origin.p.isApprox(b.origin.p, 1e-9);
+    const bool pose = (a.origin.p - b.origin.p).norm() < 1e-9 && a.origin.q.angularDistance(b.origin.q) < 1e-9;
+    return pose && (a.size - b.size).norm() < 1e-9 && std::abs(a.radius - b.radius) < 1e-12 && std::abs(a.length - b.length) < 1e-12;
+  }
+
+  void add_collisions(const std::vector<GeometrySpec>& collisions, const std::vector<GeometrySpec>& visuals,
+                      const std::string& body, int body_index, int link) {
+    for (const auto& g : collisions) {
+      bool covered = false;
+      for (const auto& v : visuals) covered = covered || same_geometry(g, v);
+      if (covered || g.kind == GeometrySpec::Kind::Plane) continue;
+      add_visual(g, body, body_index, link, false);
+      visuals_back_collision();
+    }
+  }
+  void visuals_back_collision() {
+    VisualItem& v = visuals.back();
+    v.collision = true;
+    v.draw.vertex_colors = false;
+    v.draw.color = Eigen::Vector4f(0.62f, 0.66f, 0.74f, 0.38f);  // muted and translucent: what is inside shows
+    v.draw.casts_shadow = false;
+  }
+
+  int seg_index(const std::string& drawable_name) {
+    auto it = drawable_seg.find(drawable_name);
+    if (it != drawable_seg.end()) return it->second;
+    const int i = int(body_names.size() + drawable_seg.size());
+    drawable_seg[drawable_name] = i;
+    return i;
+  }
+  Eigen::Vector3f seg_of(const std::string& drawable_name) {
+    unsigned char c[3];
+    segmentation_color(seg_index(drawable_name), c);
+    return Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f;
+  }
+
   void parse_overlays(Camera& cam) {
     const ParamMap& p = cam.spec.overlays;
     cam.show_time = p.boolean("time", true);
@@ -248,6 +315,28 @@ struct FrameRecorder::Impl {
     cam.samples = int(p.integer("msaa", 4));
     if (cam.samples != 1 && cam.samples != 2 && cam.samples != 4) p.fail("msaa", "expected 1, 2 or 4 samples");
     cam.shadows = p.boolean("shadows", true);
+    {
+      const std::string c = p.string("collisions", "muted");
+      if (c == "muted") cam.collisions = CollisionStyle::Muted;
+      else if (c == "wire") cam.collisions = CollisionStyle::Wire;
+      else if (c == "hidden") cam.collisions = CollisionStyle::Hidden;
+      else p.fail("collisions", "expected muted, wire or hidden, got '" + c + "'");
+    }
+    if (p.has("hide"))
+      for (const auto& w : split_words(p.string("hide"))) {
+        const LinkRef r = parse_link(*spec, w, p.loc_of("hide"), "camera");
+        cam.hide.emplace_back(r.body, w.find('/') == std::string::npos ? -2 : r.link);
+      }
+    cam.show_particles = p.boolean("particles", false);
+    cam.show_payload = p.boolean("payload", false);
+    cam.show_fuel = p.boolean("fuel", false);
+    if (cam.show_particles && particle_readouts.empty())
+      p.fail("particles", "the scene has no <particles> to count");
+    if (cam.show_payload && payload_readouts.empty())
+      p.fail("payload", "the scene has no payload (<particles> or <outflow>)");
+    if (cam.show_fuel && fuel_readouts.empty()) p.fail("fuel", "the scene has no <tank>");
+    cam.plume_scale = p.positive("plume_scale", 0.15);
+    if (!cam.text.empty()) check_text(cam, cam.text);
     if (p.has("axes")) {
       const double len = p.positive("axes_length", 0.3);
       for (const auto& w : split_words(p.string("axes"))) cam.axes.push_back({parse_link(*spec, w, p.loc_of("axes"), "camera"), len});
@@ -311,6 +400,42 @@ struct FrameRecorder::Impl {
     p.reject_unread();
   }
 
+  // The readouts the scene's elements offer (names and channels as the effectors declare them).
+  void collect_readouts(const SceneSpec& s) {
+    for (const auto& e : s.elements) {
+      std::string body = e.body;
+      if (body.empty() && s.bodies.size() == 1) body = s.bodies.front().name;
+      if (e.kind == "particles") {
+        const std::string n = e.name.empty() ? "particles" : e.name;
+        const long count = e.params.has("count") ? std::atol(e.params.values().at("count").raw.c_str()) : 200;
+        particle_readouts.push_back({n + " in the container", body + "." + n + ".inside", fmt::format(" / {}", count), "{:.0f}"});
+        payload_readouts.push_back({"payload", body + "." + n + ".mass", " kg", "{:.3f}"});
+      } else if (e.kind == "outflow") {
+        const std::string n = e.name.empty() ? "outflow" : e.name;
+        payload_readouts.push_back({"payload", body + "." + n + ".mass", " kg", "{:.3f}"});
+      } else if (e.kind == "tank" && !e.name.empty()) {
+        fuel_readouts.push_back({"fuel " + e.name, body + "." + e.name + ".mass", " kg", "{:.2f}"});
+      }
+    }
+  }
+
+  // Warns once per camera about characters the font lacks and invalid UTF-8.
+  void check_text(Camera& cam, const std::string& text) {
+    bool invalid = false;
+    for (char32_t c : decode_utf8(text, &invalid)) {
+      if (c == ' ' || c == 0xFFFD || font->has_glyph(c)) continue;
+      if (std::find(cam.missing_glyphs.begin(), cam.missing_glyphs.end(), c) != cam.missing_glyphs.end()) continue;
+      cam.missing_glyphs.push_back(c);
+      warnings.push_back(fmt::format("camera '{}': text \"{}\": the font {} ({}) has no glyph for {}; it is drawn as a box",
+                                     cam.spec.name, text, font->family(), fs::path(font->file()).filename().string(),
+                                     code_point_name(c)));
+    }
+    if (invalid && !cam.warned_utf8) {
+      cam.warned_utf8 = true;
+      warnings.push_back(fmt::format("camera '{}': text is not valid UTF-8; invalid bytes are drawn as U+FFFD", cam.spec.name));
+    }
+  }
+
   Pose pose_of(const std::string& body, int link, bool& found) const {
     auto it = pose_map.find({body, link});
     found = it != pose_map.end();
@@ -349,6 +474,155 @@ struct FrameRecorder::Impl {
     return v;
   }
 
+  bool hidden(const Camera& cam, const VisualItem& v) const {
+    for (const auto& [body, link] : cam.hide)
+      if (v.body == body && (link == -2 || link == v.link)) return true;
+    return false;
+  }
+
+  std::pair<int, int> container_mesh(const Drawables::Container& c) {
+    const bool cyl = c.shape == Drawables::Container::Shape::Cylinder;
+    const std::string key = fmt::format("{}|{}|{}|{}", cyl, c.radius, c.length, c.open_top);
+    auto it = container_meshes.find(key);
+    if (it != container_meshes.end()) return it->second;
+    const float R = float(c.radius), L = float(c.length);
+    TriMesh shell = cyl ? (c.open_top ? make_open_cylinder(R, L, 40) : make_cylinder(R, L, 40)) : make_sphere(R, 40);
+    // The liquid a little inside the wall, so the two do not fight for the same depth.
+    const float k = 0.985f;
+    TriMesh liquid = cyl ? make_cylinder(k * R, k * L, 40) : make_sphere(k * R, 40);
+    const std::pair<int, int> ids{renderer->upload(shell), renderer->upload(liquid)};
+    container_meshes[key] = ids;
+    return ids;
+  }
+
+  // Items for what the physics holds (Drawables), appended to the scene's items.
+  void drawable_items(const Camera& cam, const ViewSpec& view, std::vector<DrawItem>& items,
+                      std::vector<DrawInstances>& inst, std::vector<DrawLine>& lines) {
+    if (!drawables) return;
+    const Drawables& D = *drawables;
+    static const Eigen::Vector4f water(0.22f, 0.52f, 0.95f, 1.0f);
+    const double f_px = (view.height / 2.0) / std::tan(view.fovy / 2);
+    for (const auto& sp : D.spheres) {
+      DrawInstances d;
+      // Coarse spheres when the nearest is a few pixels across, else fine ones.
+      double nearest = 1e300;
+      for (const auto& c : sp.centers) nearest = std::min(nearest, (c - view.eye).norm());
+      const double px = f_px * sp.radius / std::max(nearest, 1e-9);
+      d.mesh = px < 6.0 ? sphere_coarse : sphere_fine;
+      d.at.reserve(sp.centers.size());
+      for (const auto& c : sp.centers)
+        if (c.allFinite()) d.at.emplace_back(float(c.x()), float(c.y()), float(c.z()), float(sp.radius));
+      d.color = Eigen::Vector4f(0.25f, 0.58f, 1.0f, 1.0f);
+      d.seg_color = seg_of(sp.name);
+      inst.push_back(std::move(d));
+    }
+    for (const auto& c : D.containers) {
+      const auto [shell_mesh, liquid_mesh] = container_mesh(c);
+      const Eigen::Matrix4f M = to_matrix(c.pose);
+      DrawItem shell;
+      shell.mesh = shell_mesh;
+      shell.model = M;
+      shell.color = Eigen::Vector4f(0.85f, 0.85f, 0.9f, 0.22f);
+      shell.casts_shadow = false;
+      shell.labelled = false;  // the labels show the liquid inside
+      items.push_back(shell);
+      if (!(c.fill > 1e-6)) continue;
+      DrawItem liq;
+      liq.mesh = liquid_mesh;
+      liq.model = M;
+      liq.color = water;
+      liq.glow = 0.3f;  // a liquid in the shade still reads as liquid
+      liq.seg_color = seg_of(c.name + ".liquid");
+      if (c.fill < 1.0 - 1e-9) {
+        const Vec3 up_local = c.pose.q.conjugate() * c.up.normalized();
+        const ContainerShape shape{c.shape == Drawables::Container::Shape::Cylinder, 0.985 * c.radius, 0.985 * c.length};
+        const double s = liquid_level(shape, up_local, c.fill);
+        const Vec3 up = c.up.normalized();
+        // Keep up . (p - centre) <= s.
+        liq.clipped = true;
+        liq.cap = true;
+        liq.clip = Eigen::Vector4f(float(-up.x()), float(-up.y()), float(-up.z()), float(up.dot(c.pose.p) + s));
+      }
+      items.push_back(liq);
+    }
+    for (const auto& m : D.masses) {
+      if (!m.position.allFinite()) continue;
+      DrawItem b;
+      b.mesh = unit_sphere_mesh;
+      const float r = float(std::max(m.radius, 0.01));
+      Eigen::Affine3f T = Eigen::Translation3f(m.position.cast<float>()) * Eigen::Scaling(r);
+      b.model = T.matrix();
+      b.color = Eigen::Vector4f(1.0f, 0.55f, 0.12f, 1.0f);
+      b.seg_color = seg_of(m.name);
+      items.push_back(b);
+      lines.push_back({{m.anchor.cast<float>(), m.position.cast<float>()}, Eigen::Vector4f(1.0f, 0.8f, 0.4f, 1.0f), 2.0f});
+    }
+    std::size_t si = 0;
+    for (const auto& st : D.streams) {
+      if (st.points.size() < 2) continue;
+      std::vector<Eigen::Vector3f> p;
+      std::vector<float> r;
+      // At least 0.7 px across the radius, so a thin jet reads as a line, not dots.
+      for (std::size_t i = 0; i < st.points.size() && i < st.radii.size(); ++i) {
+        p.push_back(st.points[i].cast<float>());
+        r.push_back(float(std::max(st.radii[i], 0.7 * (st.points[i] - view.eye).norm() / f_px)));
+      }
+      if (si == stream_meshes.size()) stream_meshes.push_back(renderer->upload(make_tube(p, r)));
+      else renderer->replace(stream_meshes[si], make_tube(p, r));
+      DrawItem d;
+      d.mesh = stream_meshes[si++];
+      d.color = water;
+      d.glow = 0.3f;
+      d.seg_color = seg_of(st.name + ".stream");
+      items.push_back(d);
+    }
+    for (const auto& pl : D.plumes) {
+      if (!(pl.throttle > 1e-6) || !pl.origin.allFinite() || !pl.direction.allFinite()) continue;
+      const double len = cam.plume_scale * std::sqrt(std::max(pl.thrust_max, 0.0)) * std::min(pl.throttle, 1.0);
+      if (!(len > 1e-4)) continue;
+      const Vec3 e = pl.direction.normalized();
+      // Cone apex at the nozzle, widening along the exhaust; a bright core inside.
+      for (int core = 0; core < 2; ++core) {
+        const double l = core ? 0.6 * len : len, rad = (core ? 0.12 : 0.25) * len;
+        DrawItem d;
+        d.mesh = unit_cone;
+        const Eigen::Affine3d T = Eigen::Translation3d(pl.origin + l * e) * Quat::FromTwoVectors(Vec3::UnitZ(), -e) *
+                                  Eigen::Scaling(rad, rad, l);
+        d.model = T.matrix().cast<float>();
+        d.color = core ? Eigen::Vector4f(1.0f, 0.95f, 0.75f, 0.85f) : Eigen::Vector4f(1.0f, 0.55f, 0.15f, 0.55f);
+        d.lit = false;
+        d.casts_shadow = false;
+        items.push_back(d);
+      }
+    }
+  }
+
+  // The subject a camera is about: its body's visuals (or, without a body, every body's),
+  // as a world bounding sphere.
+  bool subject_sphere(const Camera& cam, const std::vector<DrawItem>& items, const std::vector<int>& owner,
+                      Vec3& centre, double& radius) const {
+    // Each visual's bounding sphere in the world; then a sphere around all of them.
+    std::vector<std::pair<Vec3, double>> spheres;
+    Eigen::AlignedBox3d box;
+    for (std::size_t i = 0; i < owner.size(); ++i) {
+      const VisualItem& v = visuals[std::size_t(owner[i])];
+      if (v.is_static || v.collision) continue;
+      if (cam.has_target && v.body != cam.target.body) continue;
+      const auto& [c, r] = mesh_sphere[std::size_t(v.mesh)];
+      const Eigen::Matrix4f& M = items[i].model;
+      const Vec3 cw = (M * c.homogeneous()).head<3>().cast<double>();
+      const double rw = double(r * M.block<3, 3>(0, 0).colwise().norm().maxCoeff());
+      spheres.emplace_back(cw, rw);
+      box.extend(Vec3(cw - Vec3::Constant(rw)));
+      box.extend(Vec3(cw + Vec3::Constant(rw)));
+    }
+    if (spheres.empty()) return false;
+    centre = spheres.size() == 1 ? spheres[0].first : Vec3(box.center());
+    radius = 0.0;
+    for (const auto& [c, r] : spheres) radius = std::max(radius, (c - centre).norm() + r);
+    return true;
+  }
+
   void render_camera(Camera& cam, double t, const ChannelLookup& lookup) {
     const CameraSpec& cs = cam.spec;
     ViewSpec view;
@@ -361,18 +635,38 @@ struct FrameRecorder::Impl {
     view.shadows = cam.shadows;
     view.eye = cs.eye;
     view.target = cs.target;
+    Vec3 tracked = Vec3::Zero();
     if (cam.has_target) {
       bool found = false;
       const Pose p = pose_of(cam.target.body, cam.target.link, found);
       if (!found) throw RunError(fmt::format("camera '{}': no pose for body '{}'", cs.name, cam.target.body));
-      view.target = p.p + cs.target;
-      if (cs.mode == CameraSpec::Mode::Follow) view.eye = p.p + cs.eye;
+      tracked = p.p;
+      if (cs.track == CameraSpec::Track::Com) {
+        auto it = com_map.find(cam.target.body);
+        if (it != com_map.end() && it->second.allFinite()) tracked = it->second;
+        else if (!cam.warned_com) {
+          cam.warned_com = true;
+          warnings.push_back(fmt::format("camera '{}': the world gives no centre of mass for body '{}'; tracking its base origin",
+                                         cs.name, cam.target.body));
+        }
+      }
+      view.target = tracked + cs.target;
+      if (cs.mode == CameraSpec::Mode::Follow) view.eye = tracked + cs.eye;
     }
     std::vector<DrawItem> items;
+    std::vector<int> owner;  // visual index of each scene item
     items.reserve(visuals.size() + 16);
-    for (const auto& v : visuals) {
+    for (std::size_t vi = 0; vi < visuals.size(); ++vi) {
+      const auto& v = visuals[vi];
+      if (hidden(cam, v)) continue;
+      if (v.collision && cam.collisions == CollisionStyle::Hidden) continue;
       DrawItem d = v.draw;
       d.mesh = gpu_mesh[std::size_t(v.mesh)];
+      if (v.collision && cam.collisions == CollisionStyle::Wire) {
+        d.wire = true;
+        d.lit = false;
+        d.color = Eigen::Vector4f(0.75f, 0.8f, 0.9f, 1.0f);
+      }
       if (v.is_static) {
         d.model = v.local;
       } else {
@@ -382,9 +676,44 @@ struct FrameRecorder::Impl {
         d.model = to_matrix(p) * v.local;
       }
       items.push_back(d);
+      owner.push_back(int(vi));
+    }
+    // Keeping the subject framed: its bounding sphere fills `fit` of the image height,
+    // by distance along the eye offset (follow) or by zoom (look_at).
+    if (cs.fit > 0 && cam.has_target) {
+      Vec3 c;
+      double r = 0;
+      // The subject's bounds including hidden visuals: a cut-away view frames the same craft.
+      std::vector<DrawItem> all;
+      std::vector<int> all_owner;
+      for (std::size_t vi = 0; vi < visuals.size(); ++vi) {
+        const auto& v = visuals[vi];
+        if (v.is_static || v.body != cam.target.body) continue;
+        bool found = false;
+        const Pose p = pose_of(v.body, v.link, found);
+        if (!found) continue;
+        DrawItem d;
+        d.mesh = gpu_mesh[std::size_t(v.mesh)];
+        d.model = to_matrix(p) * v.local;
+        all.push_back(d);
+        all_owner.push_back(int(vi));
+      }
+      if (subject_sphere(cam, all, all_owner, c, r) && r > 0) {
+        const double reach = r + (c - tracked).norm();  // the sphere about the tracked point
+        if (cs.mode == CameraSpec::Mode::Follow) {
+          const Vec3 dir = cs.eye.norm() > 1e-12 ? Vec3(cs.eye.normalized()) : Vec3(1, -1, 0.6).normalized();
+          view.eye = view.target + dir * (reach / (cs.fit * std::tan(cs.fovy / 2)));
+        } else {
+          const double d = (view.target - view.eye).norm();
+          view.fovy = std::clamp(2.0 * std::atan(reach / (cs.fit * std::max(d, 1e-9))), 1e-3, 3.0);
+        }
+      }
     }
     const std::size_t scene_items = items.size();
     std::vector<DrawLine> lines;
+    std::vector<DrawInstances> inst;
+    drawable_items(cam, view, items, inst, lines);
+    const std::size_t physics_items = items.size();
     // Trails: append this frame's point, draw the history.
     for (auto& tr : cam.trails) {
       Vec3 w;
@@ -431,19 +760,17 @@ struct FrameRecorder::Impl {
     }
 
     const auto t0 = std::chrono::steady_clock::now();
-    renderer->render(view, items, lines, cs.depth, cs.segmentation, images);
+    renderer->render(view, items, inst, lines, cs.depth, cs.segmentation, images);
+    const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
+    const double f = (cs.height / 2.0) / std::tan(view.fovy / 2);
     // Should anything be in view? Any scene item whose centre projects inside the image.
     bool expect_visible = false;
-    {
-      const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
-      const double f = (cs.height / 2.0) / std::tan(cs.fovy / 2);
-      for (std::size_t i = 0; i < scene_items && !expect_visible; ++i) {
-        const auto b = renderer->mesh_bounds(items[i].mesh);
-        const Eigen::Vector4f c = V * items[i].model * b.center().homogeneous();
-        if (c.z() >= 0) continue;
-        const double u = cs.width / 2.0 + f * c.x() / -c.z(), vv = cs.height / 2.0 - f * c.y() / -c.z();
-        expect_visible = u >= 0 && u < cs.width && vv >= 0 && vv < cs.height;
-      }
+    for (std::size_t i = 0; i < physics_items && !expect_visible; ++i) {
+      const auto b = renderer->mesh_bounds(items[i].mesh);
+      const Eigen::Vector4f c = V * items[i].model * b.center().homogeneous();
+      if (c.z() >= 0) continue;
+      const double u = cs.width / 2.0 + f * c.x() / -c.z(), vv = cs.height / 2.0 - f * c.y() / -c.z();
+      expect_visible = u >= 0 && u < cs.width && vv >= 0 && vv < cs.height;
     }
     if (images.all_background) {
       if (expect_visible) {
@@ -456,15 +783,49 @@ struct FrameRecorder::Impl {
         ++cam.empty;
       }
     }
-    // Text overlays on the pixels.
-    const std::uint8_t white[3] = {240, 240, 240};
-    const int margin = 4 * cam.text_scale;
-    int y = margin;
-    if (cam.show_time) {
-      draw_text(images.rgb, images.width, images.height, margin, y, fmt::format("t = {:.2f} s", t), cam.text_scale, white);
-      y += (kGlyphHeight + 3) * cam.text_scale;
+    // Is the subject in view, and larger than a few pixels? Its bounding sphere projected.
+    {
+      Vec3 c;
+      double r = 0;
+      if (subject_sphere(cam, items, owner, c, r)) {
+        const Eigen::Vector4f cc = V * Eigen::Vector4f(float(c.x()), float(c.y()), float(c.z()), 1.0f);
+        const double z = -cc.z();
+        const double u = cs.width / 2.0 + (z > 0 ? f * cc.x() / z : 0.0), vv = cs.height / 2.0 - (z > 0 ? f * cc.y() / z : 0.0);
+        const double rp = z > 0 ? f * r / z : 0.0;
+        const bool outside = z <= 0 || u + rp < 0 || u - rp >= cs.width || vv + rp < 0 || vv - rp >= cs.height;
+        const std::string who = cam.has_target ? "body '" + cam.target.body + "'" : "the scene's bodies";
+        if (outside) {
+          if (cam.out_of_view == 0)
+            warnings.push_back(fmt::format("camera '{}': frame {} at t = {:.3f} s: {} out of view", cs.name, cam.frames, t, who));
+          ++cam.out_of_view;
+        } else if (rp < kSmallSubjectPx) {
+          if (cam.too_small == 0)
+            warnings.push_back(fmt::format("camera '{}': frame {} at t = {:.3f} s: {} is {:.1f} px across (under {} px), {:.1f} m away",
+                                           cs.name, cam.frames, t, who, 2 * rp, 2 * kSmallSubjectPx, z));
+          ++cam.too_small;
+        }
+      }
     }
-    if (!cam.text.empty()) draw_text(images.rgb, images.width, images.height, margin, y, cam.text, cam.text_scale, white);
+    // Text on the pixels: time, the scene's line, readouts.
+    std::vector<std::string> text;
+    if (cam.show_time) text.push_back(fmt::format("t = {:.2f} s", t));
+    if (!cam.text.empty()) text.push_back(cam.text);
+    auto readouts = [&](const std::vector<Readout>& list, const std::string& key) {
+      for (const auto& r : list) {
+        const double v = channel(lookup, r.channel, cs.overlays.loc_of(key), "overlay '" + key + "'");
+        text.push_back(r.label + ": " + fmt::format(fmt::runtime(r.format), v) + r.unit);
+      }
+    };
+    if (cam.show_particles) readouts(particle_readouts, "particles");
+    if (cam.show_payload) readouts(payload_readouts, "payload");
+    if (cam.show_fuel) readouts(fuel_readouts, "fuel");
+    const std::uint8_t white[3] = {240, 240, 240};
+    const int px = 9 * cam.text_scale;
+    int y = 4 * cam.text_scale;
+    for (const auto& line : text) {
+      font->draw(images.rgb, images.width, images.height, 4 * cam.text_scale, y, line, px, white);
+      y += px + cam.text_scale;
+    }
     cam.render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     const std::string stem = fmt::format("{:06d}", cam.frames);
@@ -525,8 +886,13 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
     for (const auto& g : body.base_visuals) I.add_visual(g, body.name, int(b), -1, false);
     for (std::size_t l = 0; l < body.links.size(); ++l)
       for (const auto& g : body.links[l].visuals) I.add_visual(g, body.name, int(b), int(l), false);
+    I.add_collisions(body.base_collisions, body.base_visuals, body.name, int(b), -1);
+    for (std::size_t l = 0; l < body.links.size(); ++l)
+      I.add_collisions(body.links[l].collisions, body.links[l].visuals, body.name, int(b), int(l));
   }
   for (const auto& g : spec.statics) I.add_visual(g, "", -1, -1, true);
+  I.collect_readouts(spec);
+  if (!spec.cameras.empty()) I.font = Font::load();
 
   std::map<std::string, bool> names;
   for (const auto& cs : spec.cameras) {
@@ -562,11 +928,21 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
   I.gl = GlContext::create();
   I.gl_desc = I.gl->description();
   I.renderer = std::make_unique<Renderer>();
-  for (const auto& m : I.cpu_meshes) I.gpu_mesh.push_back(I.renderer->upload(m));
+  for (const auto& m : I.cpu_meshes) {
+    I.gpu_mesh.push_back(I.renderer->upload(m));
+    const Eigen::Vector3f c = m.bounds().center();
+    float r = 0.0f;
+    for (const auto& p : m.positions) r = std::max(r, (p - c).norm());
+    I.mesh_sphere.emplace_back(c, r);
+  }
   {
     TriMesh shaft = make_cylinder(1.0f, 1.0f, 12);
     I.arrow_shaft = I.renderer->upload(shaft);
     I.arrow_head = I.renderer->upload(make_cone(1.0f, 1.0f, 16));
+    I.sphere_coarse = I.renderer->upload(make_sphere(1.0f, 8));
+    I.sphere_fine = I.renderer->upload(make_sphere(1.0f, 16));
+    I.unit_sphere_mesh = I.renderer->upload(make_sphere(1.0f, 24));
+    I.unit_cone = I.renderer->upload(make_cone(1.0f, 1.0f, 20));
   }
   I.writer = std::make_unique<PngWriterQueue>(6, 1);
   return r;
@@ -582,7 +958,8 @@ double FrameRecorder::next_frame_time() const {
   return t;
 }
 
-void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) {
+void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
+                            const ChannelLookup& lookup) {
   Impl& I = *impl_;
   if (I.cameras.empty()) return;
   bool any = false;
@@ -590,6 +967,9 @@ void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const 
   if (!any) return;
   I.pose_map.clear();
   for (const auto& p : poses) I.pose_map[{p.body, p.link}] = p.world_T_link;
+  I.com_map.clear();
+  for (const auto& b : drawables.bodies) I.com_map[b.name] = b.com;
+  I.drawables = &drawables;
   I.gl->make_current();
   for (auto& c : I.cameras) {
     const double tol = 1e-9 * std::max(1.0, std::abs(t));
@@ -598,6 +978,7 @@ void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const 
     I.render_camera(c, t, lookup);
     while (c.next_t <= t + tol) c.next_t += c.spec.period;
   }
+  I.drawables = nullptr;
 }
 
 nlohmann::json FrameRecorder::finish() {
@@ -618,6 +999,8 @@ nlohmann::json FrameRecorder::finish() {
     j["dir"] = (fs::path("frames") / c.spec.name).string();
     j["blank_frames"] = c.blank;
     j["empty_frames"] = c.empty;
+    j["subject_out_of_view"] = c.out_of_view;
+    j["subject_too_small"] = c.too_small;
     j["render_ms"] = c.frames ? 1e3 * c.render_s / double(c.frames) : 0.0;
     j["video"] = nullptr;
     if (c.spec.video) {
@@ -629,6 +1012,12 @@ nlohmann::json FrameRecorder::finish() {
     if (c.blank > 0)
       I.warnings.push_back(fmt::format("camera '{}': {} of {} frames are all background although objects should be in view",
                                        c.spec.name, c.blank, c.frames));
+    if (c.out_of_view > 0)
+      I.warnings.push_back(fmt::format("camera '{}': the subject is out of view in {} of {} frames", c.spec.name,
+                                       c.out_of_view, c.frames));
+    if (c.too_small > 0)
+      I.warnings.push_back(fmt::format("camera '{}': the subject is under {} px across in {} of {} frames", c.spec.name,
+                                       2 * kSmallSubjectPx, c.too_small, c.frames));
     out["cameras"][c.spec.name] = j;
   }
   nlohmann::json seg = nlohmann::json::object();
@@ -636,6 +1025,11 @@ nlohmann::json FrameRecorder::finish() {
     unsigned char c[3];
     segmentation_color(int(b), c);
     seg[I.body_names[b]] = {c[0], c[1], c[2]};
+  }
+  for (const auto& [name, index] : I.drawable_seg) {
+    unsigned char c[3];
+    segmentation_color(index, c);
+    seg[name] = {c[0], c[1], c[2]};
   }
   out["segmentation"] = seg;
   out["warnings"] = I.warnings;

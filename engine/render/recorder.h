@@ -37,7 +37,12 @@ class FrameRecorder final : public FrameSink {
   // Called after a physics step at simulated time t; renders every camera whose period is
   // due (a camera's first frame is at t = 0 or the first call). An overlay channel that is
   // not in the log: InputError at the overlay's line.
-  void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) override;
+  void capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
+               const ChannelLookup& lookup) override;
+  // The same without anything beyond the visuals.
+  void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) {
+    capture(t, poses, Drawables{}, lookup);
+  }
   // Waits for pending PNG writes, encodes videos where asked, returns
   // {"gl": ..., "cameras": {name: {frames, fps, width, height, dir, video, blank_frames,
   //  render_ms}}, "segmentation": {body: [r, g, b]}, "warnings": [...]}.

@@ -54,31 +54,33 @@ const char* kMainVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColor;
+layout(location = 3) in vec4 aInst;
 uniform mat4 uModel, uViewProj, uLightVP;
 uniform mat3 uNormalMat;
-uniform vec4 uColor;
-uniform int uVertexColors;
+uniform vec4 uColor, uClip;
+uniform int uVertexColors, uInstanced;
 out vec3 vN; out vec3 vW; out vec4 vC; out vec4 vL;
 void main() {
-  vec4 w = uModel * vec4(aPos, 1.0);
+  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
   vW = w.xyz;
-  vN = uNormalMat * aNormal;
+  vN = uInstanced == 1 ? aNormal : uNormalMat * aNormal;
   vC = uVertexColors == 1 ? aColor : uColor;
   vL = uLightVP * w;
+  gl_ClipDistance[0] = dot(uClip, w);
   gl_Position = uViewProj * w;
 })";
 
 const char* kMainFs = R"(#version 330 core
 in vec3 vN; in vec3 vW; in vec4 vC; in vec4 vL;
-uniform vec3 uLightDir, uEye;
-uniform int uChecker, uShadows, uLit;
-uniform float uTexel;
+uniform vec3 uLightDir, uEye, uCapN;
+uniform int uChecker, uShadows, uLit, uCap;
+uniform float uTexel, uBias, uGlow;
 uniform sampler2DShadow uShadowMap;
 out vec4 frag;
 float shadow(float ndl) {
   vec3 p = vL.xyz / vL.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0 || p.z >= 1.0) return 1.0;
-  float bias = uTexel * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
+  float bias = uBias * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
   // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
   float z = p.z - bias;
   float s = texture(uShadowMap, vec3(p.xy + vec2(-0.5, -0.5) * uTexel, z)) +
@@ -91,27 +93,39 @@ void main() {
   vec3 base = vC.rgb;
   if (uLit == 0) { frag = vec4(base, vC.a); return; }
   vec3 n = normalize(vN);
-  if (!gl_FrontFacing) n = -n;
+  // The inside of a cut closed surface, seen through the cut, stands for the cut face
+  // (lit as that face, unshadowed: the inside lies below the face it stands for).
+  bool cut_face = uCap == 1 && dot(n, uEye - vW) < 0.0;
+  if (cut_face) n = uCapN;
+  else if (!gl_FrontFacing) n = -n;
   if (uChecker == 1) {
     float c = mod(floor(vW.x) + floor(vW.y), 2.0);
     base *= mix(0.78, 1.0, c);
   }
   float ndl = max(dot(n, uLightDir), 0.0);
-  float sh = (uShadows == 1 && ndl > 0.0) ? shadow(ndl) : 1.0;
+  float sh = (uShadows == 1 && ndl > 0.0 && !cut_face) ? shadow(ndl) : 1.0;
   vec3 v = normalize(uEye - vW);
   vec3 h = normalize(uLightDir + v);
   float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
   vec3 ambient = base * (0.22 + 0.10 * n.z);
   // A weak fill light from the eye keeps faces turned away from the sun readable.
   float fill = 0.2 * max(dot(n, v), 0.0);
-  vec3 col = ambient + base * (0.78 * ndl * sh + fill) + vec3(spec);
+  vec3 col = ambient + base * (0.78 * ndl * sh + fill + uGlow) + vec3(spec);
   frag = vec4(min(col, vec3(1.0)), vC.a);
 })";
 
-const char* kDepthVs = R"(#version 330 core
+// Depth (shadow map) and flat colour (segmentation, lines): model or instance, clip plane.
+const char* kFlatVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
-uniform mat4 uMVP;
-void main() { gl_Position = uMVP * vec4(aPos, 1.0); })";
+layout(location = 3) in vec4 aInst;
+uniform mat4 uModel, uViewProj;
+uniform vec4 uClip;
+uniform int uInstanced;
+void main() {
+  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
+  gl_ClipDistance[0] = dot(uClip, w);
+  gl_Position = uViewProj * w;
+})";
 const char* kFlatFs = R"(#version 330 core
 uniform vec4 uColor;
 out vec4 frag;
@@ -161,17 +175,30 @@ struct Target {
   GLuint fbo = 0, color = 0, depth = 0;           // resolve and segmentation/depth pass
 };
 
+// World bounds of an item (its mesh's box through the model matrix).
+Eigen::AlignedBox3f world_box(const Eigen::AlignedBox3f& b, const Eigen::Matrix4f& m) {
+  Eigen::AlignedBox3f out;
+  if (b.isEmpty()) return out;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3f c = b.corner(Eigen::AlignedBox3f::CornerType(k));
+    out.extend((m * c.homogeneous()).head<3>());
+  }
+  return out;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
-  GLuint main_prog = 0, flat_prog = 0, depth_prog = 0;
+  GLuint main_prog = 0, flat_prog = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
-  int shadow_size = 1024;  // [px] the casters' bounding sphere fills it
+  int shadow_size = 2048;  // [px] the light's box: what the camera sees
   std::vector<std::uint8_t> flip_buf;
   GLuint line_vao = 0, line_vbo = 0;
+  GLuint inst_vbo = 0;
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
+  ShadowBox shadow_box;
 
   GLint loc(GLuint p, const char* name) const { return glGetUniformLocation(p, name); }
 
@@ -230,10 +257,36 @@ struct Renderer::Impl {
       throw std::runtime_error("GL: incomplete shadow framebuffer");
   }
 
+  // Per-instance attribute 3 (x, y, z, scale) of a mesh's VAO from `at`.
+  void bind_instances(const GpuMesh& g, const std::vector<Eigen::Vector4f>& at) {
+    glBindVertexArray(g.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, inst_vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(at.size() * sizeof(Eigen::Vector4f)), at.data(), GL_STREAM_DRAW);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glVertexAttribDivisor(3, 1);
+  }
+  void unbind_instances(const GpuMesh& g) {
+    glBindVertexArray(g.vao);
+    glDisableVertexAttribArray(3);
+    glVertexAttribDivisor(3, 0);
+    glVertexAttrib4f(3, 0, 0, 0, 1);
+  }
+
+  // Clip plane state for one item (a plane that keeps everything when unused).
+  void set_clip(GLuint prog, bool clipped, const Eigen::Vector4f& plane) {
+    static const Eigen::Vector4f keep(0, 0, 0, 1);
+    glUniform4fv(loc(prog, "uClip"), 1, clipped ? plane.data() : keep.data());
+  }
+
   void draw_lines(const std::vector<DrawLine>& lines, const Eigen::Matrix4f& vp, bool seg) {
     if (lines.empty() || seg) return;
     glUseProgram(flat_prog);
-    glUniformMatrix4fv(loc(flat_prog, "uMVP"), 1, GL_FALSE, vp.data());
+    const Eigen::Matrix4f I = Eigen::Matrix4f::Identity();
+    glUniformMatrix4fv(loc(flat_prog, "uViewProj"), 1, GL_FALSE, vp.data());
+    glUniformMatrix4fv(loc(flat_prog, "uModel"), 1, GL_FALSE, I.data());
+    glUniform1i(loc(flat_prog, "uInstanced"), 0);
+    set_clip(flat_prog, false, {});
     glBindVertexArray(line_vao);
     glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
     for (const auto& l : lines) {
@@ -245,14 +298,19 @@ struct Renderer::Impl {
     }
     glBindVertexArray(0);
   }
+
+  // The light's orthographic box (see the header): light view LV and ortho bounds.
+  bool fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+                      const Eigen::Vector3f& light_dir, float far_d, Eigen::Matrix4f& light_vp, float& texel_world,
+                      float& depth_range);
 };
 
 Renderer::Renderer() : impl_(new Impl) {
   impl_->main_prog = program(kMainVs, kMainFs);
-  impl_->flat_prog = program(kDepthVs, kFlatFs);
-  impl_->depth_prog = program(kDepthVs, kFlatFs);
+  impl_->flat_prog = program(kFlatVs, kFlatFs);
   glGenVertexArrays(1, &impl_->line_vao);
   glGenBuffers(1, &impl_->line_vbo);
+  glGenBuffers(1, &impl_->inst_vbo);
   glBindVertexArray(impl_->line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, impl_->line_vbo);
   glEnableVertexAttribArray(0);
@@ -282,14 +340,14 @@ Renderer::~Renderer() {
   }
   glDeleteVertexArrays(1, &impl_->line_vao);
   glDeleteBuffers(1, &impl_->line_vbo);
+  glDeleteBuffers(1, &impl_->inst_vbo);
   glDeleteProgram(impl_->main_prog);
   glDeleteProgram(impl_->flat_prog);
-  glDeleteProgram(impl_->depth_prog);
   delete impl_;
 }
 
-int Renderer::upload(const TriMesh& m) {
-  GpuMesh g;
+namespace {
+void fill_mesh(GpuMesh& g, const TriMesh& m, GLenum usage) {
   g.bounds = m.bounds();
   std::vector<float> v;
   v.reserve(m.positions.size() * 10);
@@ -299,14 +357,11 @@ int Renderer::upload(const TriMesh& m) {
     const Eigen::Vector4f c = m.colors.empty() ? Eigen::Vector4f::Ones() : m.colors[i];
     v.insert(v.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), c.x(), c.y(), c.z(), c.w()});
   }
-  glGenVertexArrays(1, &g.vao);
-  glGenBuffers(1, &g.vbo);
-  glGenBuffers(1, &g.ibo);
   glBindVertexArray(g.vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), usage);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(), usage);
   const GLsizei stride = 10 * sizeof(float);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
@@ -314,13 +369,27 @@ int Renderer::upload(const TriMesh& m) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
+  glVertexAttrib4f(3, 0, 0, 0, 1);
   glBindVertexArray(0);
   g.count = GLsizei(m.indices.size());
+}
+}  // namespace
+
+int Renderer::upload(const TriMesh& m) {
+  GpuMesh g;
+  glGenVertexArrays(1, &g.vao);
+  glGenBuffers(1, &g.vbo);
+  glGenBuffers(1, &g.ibo);
+  fill_mesh(g, m, GL_STATIC_DRAW);
   impl_->meshes.push_back(g);
   return int(impl_->meshes.size()) - 1;
 }
 
+void Renderer::replace(int id, const TriMesh& m) { fill_mesh(impl_->meshes.at(std::size_t(id)), m, GL_DYNAMIC_DRAW); }
+
 Eigen::AlignedBox3f Renderer::mesh_bounds(int id) const { return impl_->meshes.at(std::size_t(id)).bounds; }
+
+const Renderer::ShadowBox& Renderer::last_shadow_box() const { return impl_->shadow_box; }
 
 namespace {
 // One read of the bound framebuffer as RGBA (llvmpipe's fast path: a copy), rows reordered
@@ -340,14 +409,104 @@ void read_rgb(Renderer::Impl& I, int w, int h, std::vector<std::uint8_t>& out) {
     }
   }
 }
+
+Eigen::AlignedBox3f instances_box(const DrawInstances& d, const Eigen::AlignedBox3f& mesh) {
+  Eigen::AlignedBox3f out;
+  const float r = std::max(mesh.min().cwiseAbs().maxCoeff(), mesh.max().cwiseAbs().maxCoeff());
+  for (const auto& a : d.at) {
+    out.extend(a.head<3>() - Eigen::Vector3f::Constant(r * a.w()));
+    out.extend(a.head<3>() + Eigen::Vector3f::Constant(r * a.w()));
+  }
+  return out;
+}
 }  // namespace
 
-void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawLine>& lines,
-                      bool want_depth, bool want_seg, FrameImages& out) {
+bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items,
+                                    const std::vector<DrawInstances>& inst, const Eigen::Vector3f& light_dir,
+                                    float far_d, Eigen::Matrix4f& light_vp, float& texel_world, float& depth_range) {
+  const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
+  const float ty = float(std::tan(view.fovy / 2)), tx = ty * float(view.width) / float(view.height);
+  // Is a box at least partly inside the view frustum? (Its camera-space box against the
+  // side planes at its far depth: conservative.)
+  auto in_view = [&](const Eigen::AlignedBox3f& b) {
+    const Eigen::AlignedBox3f c = world_box(b, V);
+    if (c.min().z() >= 0) return false;  // behind the eye
+    const float zf = -c.min().z();
+    return c.max().x() >= -tx * zf && c.min().x() <= tx * zf && c.max().y() >= -ty * zf && c.min().y() <= ty * zf;
+  };
+  // World boxes of the receivers (everything drawn) and the casters.
+  Eigen::AlignedBox3f scene;
+  std::vector<Eigen::AlignedBox3f> caster_boxes;
+  for (const auto& it : items) {
+    const Eigen::AlignedBox3f b = world_box(meshes.at(std::size_t(it.mesh)).bounds, it.model);
+    if (b.isEmpty()) continue;
+    scene.extend(b);
+    if (!it.checker && it.casts_shadow && !it.wire) caster_boxes.push_back(b);
+  }
+  for (const auto& d : inst) {
+    if (d.at.empty()) continue;
+    const Eigen::AlignedBox3f b = instances_box(d, meshes.at(std::size_t(d.mesh)).bounds);
+    scene.extend(b);
+    if (d.casts_shadow) caster_boxes.push_back(b);
+  }
+  if (caster_boxes.empty()) return false;
+  // Where a caster's shadow can fall: its box and the box's projection along the light
+  // onto the scene's floor (its lowest point). Casters whose shadow zone is out of view
+  // are left out; what the camera sees of the others' zones (cut to the scene) is what
+  // the light's box must cover.
+  const float floor_z = scene.min().z();
+  Eigen::AlignedBox3f zone, casters;
+  for (const auto& b : caster_boxes) {
+    Eigen::AlignedBox3f z = b;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3f p = b.corner(Eigen::AlignedBox3f::CornerType(k));
+      z.extend(p - light_dir * ((p.z() - floor_z) / std::max(light_dir.z(), 1e-3f)));
+    }
+    casters.extend(b);
+    if (in_view(z)) zone.extend(z);
+  }
+  if (zone.isEmpty()) return false;
+  // The view frustum's box, from the eye to the far plane.
+  const Eigen::Matrix4f Vinv = V.inverse();
+  Eigen::AlignedBox3f frustum;
+  for (float d : {0.0f, far_d})
+    for (int sx = -1; sx <= 1; sx += 2)
+      for (int sy = -1; sy <= 1; sy += 2)
+        frustum.extend((Vinv * Eigen::Vector4f(sx * tx * d, sy * ty * d, -d, 1)).head<3>());
+  Eigen::AlignedBox3f region = frustum.intersection(scene).intersection(zone);
+  if (region.isEmpty()) return false;
+  const Eigen::Vector3f c = region.center();
+  const Eigen::Matrix4f LV = look_at(c.cast<double>() + light_dir.cast<double>(), c.cast<double>(), Eigen::Vector3d(0, 0, 1));
+  Eigen::AlignedBox3f lr = world_box(region, LV), lc = world_box(casters, LV);
+  // Casters outside the region's footprint (seen from the light) throw no shadow into it.
+  float zmax = lr.max().z(), zmin = lr.min().z();
+  if (lc.max().x() >= lr.min().x() && lc.min().x() <= lr.max().x() && lc.max().y() >= lr.min().y() &&
+      lc.min().y() <= lr.max().y())
+    zmax = std::max(zmax, lc.max().z());
+  // Square footprint, its side rounded up to a step of 2^(1/4) and its centre on whole
+  // texels, so a moving camera does not make the shadows crawl.
+  float side = std::max(lr.sizes().x(), lr.sizes().y()) * 1.02f + 1e-4f;
+  side = std::exp2(std::ceil(4.0f * std::log2(side)) / 4.0f);
+  const float texel = side / float(shadow_size);
+  // Snap in the light's axes of the world origin (the box centre moves with the region).
+  const Eigen::Vector3f o = (LV * Eigen::Vector4f(0, 0, 0, 1)).head<3>();
+  float cx = 0.5f * (lr.min().x() + lr.max().x()), cy = 0.5f * (lr.min().y() + lr.max().y());
+  cx = o.x() + std::round((cx - o.x()) / texel) * texel;
+  cy = o.y() + std::round((cy - o.y()) / texel) * texel;
+  const float margin = 0.02f * (zmax - zmin) + 1e-3f;
+  const float n = -(zmax + margin), f = -(zmin - margin);  // distances along -z of the light view
+  light_vp = ortho(cx - side / 2, cx + side / 2, cy - side / 2, cy + side / 2, n, f) * LV;
+  shadow_box = {LV, cx - side / 2, cx + side / 2, cy - side / 2, cy + side / 2, n, f};
+  texel_world = texel;
+  depth_range = f - n;
+  return true;
+}
+
+void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+                      const std::vector<DrawLine>& lines, bool want_depth, bool want_seg, FrameImages& out) {
   Impl& I = *impl_;
   const int w = view.width, h = view.height;
-  // Bounds of everything drawn except ground planes: near/far planes and the shadow box.
-  Eigen::AlignedBox3f casters;
+  // Near/far planes from everything drawn.
   float far_d = 1.0f;
   const Eigen::Vector3f eye = view.eye.cast<float>();
   for (const auto& it : items) {
@@ -355,10 +514,10 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     const Eigen::Vector3f c = (it.model * b.center().homogeneous()).head<3>();
     const float r = b.diagonal().norm() / 2 * it.model.block<3, 3>(0, 0).colwise().norm().maxCoeff();
     far_d = std::max(far_d, (c - eye).norm() + r);
-    if (!it.checker && it.casts_shadow) {
-      casters.extend(c - Eigen::Vector3f::Constant(r));
-      casters.extend(c + Eigen::Vector3f::Constant(r));
-    }
+  }
+  for (const auto& d : inst) {
+    const float r = I.meshes.at(std::size_t(d.mesh)).bounds.diagonal().norm() / 2;
+    for (const auto& a : d.at) far_d = std::max(far_d, (a.head<3>() - eye).norm() + r * a.w());
   }
   for (const auto& l : lines)
     for (const auto& p : l.points) far_d = std::max(far_d, (p - eye).norm());
@@ -372,29 +531,49 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+
+  // Draws one item or instanced set with program `prog` (uModel/uInstanced/uClip set here).
+  auto draw_item = [&](GLuint prog, const DrawItem& it) {
+    glUniformMatrix4fv(I.loc(prog, "uModel"), 1, GL_FALSE, it.model.data());
+    glUniform1i(I.loc(prog, "uInstanced"), 0);
+    I.set_clip(prog, it.clipped, it.clip);
+    if (it.clipped) glEnable(GL_CLIP_DISTANCE0);
+    if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    const auto& g = I.meshes[std::size_t(it.mesh)];
+    glBindVertexArray(g.vao);
+    glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    if (it.clipped) glDisable(GL_CLIP_DISTANCE0);
+  };
+  auto draw_instances = [&](GLuint prog, const DrawInstances& d) {
+    if (d.at.empty()) return;
+    glUniform1i(I.loc(prog, "uInstanced"), 1);
+    I.set_clip(prog, false, {});
+    const auto& g = I.meshes[std::size_t(d.mesh)];
+    I.bind_instances(g, d.at);
+    glDrawElementsInstanced(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr, GLsizei(d.at.size()));
+    I.unbind_instances(g);
+    glUniform1i(I.loc(prog, "uInstanced"), 0);
+  };
 
   // ---- shadow map
   Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();
-  const bool shadows = view.shadows && !casters.isEmpty();
+  float texel_world = 1.0f, depth_range = 1.0f;
+  const bool shadows = view.shadows && I.fit_shadow_box(view, items, inst, light_dir, far_d, light_vp, texel_world, depth_range);
   if (shadows) {
     I.ensure_shadow_map();
-    const Eigen::Vector3f c = casters.center();
-    const float R = std::max(1e-3f, casters.diagonal().norm() / 2);
-    const Eigen::Matrix4f LV = look_at((c + light_dir * 2 * R).cast<double>(), c.cast<double>(), Eigen::Vector3d(0, 0, 1));
-    light_vp = ortho(-R, R, -R, R, 0.0f, 4 * R) * LV;
     glBindFramebuffer(GL_FRAMEBUFFER, I.shadow_fbo);
     glViewport(0, 0, I.shadow_size, I.shadow_size);
     glClear(GL_DEPTH_BUFFER_BIT);
-    glUseProgram(I.depth_prog);
-    const GLint mvp = I.loc(I.depth_prog, "uMVP");
+    glUseProgram(I.flat_prog);
+    glUniformMatrix4fv(I.loc(I.flat_prog, "uViewProj"), 1, GL_FALSE, light_vp.data());
     for (const auto& it : items) {
-      if (it.checker || !it.casts_shadow) continue;
-      const Eigen::Matrix4f m = light_vp * it.model;
-      glUniformMatrix4fv(mvp, 1, GL_FALSE, m.data());
-      const auto& g = I.meshes[std::size_t(it.mesh)];
-      glBindVertexArray(g.vao);
-      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      if (it.checker || !it.casts_shadow || it.wire) continue;
+      draw_item(I.flat_prog, it);
     }
+    for (const auto& d : inst)
+      if (d.casts_shadow) draw_instances(I.flat_prog, d);
   }
 
   // ---- colour pass (multisampled)
@@ -411,11 +590,14 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glUniform3fv(I.loc(mp, "uEye"), 1, eye.data());
   glUniform1i(I.loc(mp, "uShadows"), shadows ? 1 : 0);
   glUniform1f(I.loc(mp, "uTexel"), 1.0f / float(I.shadow_size));
+  // Depth bias: about one texel's world size, in the light's depth units.
+  glUniform1f(I.loc(mp, "uBias"), texel_world / depth_range);
   glUniform1i(I.loc(mp, "uShadowMap"), 0);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, shadows ? I.shadow_tex : 0);
-  const GLint u_model = I.loc(mp, "uModel"), u_nm = I.loc(mp, "uNormalMat"), u_color = I.loc(mp, "uColor"),
-              u_vc = I.loc(mp, "uVertexColors"), u_check = I.loc(mp, "uChecker"), u_lit = I.loc(mp, "uLit");
+  const GLint u_nm = I.loc(mp, "uNormalMat"), u_color = I.loc(mp, "uColor"), u_vc = I.loc(mp, "uVertexColors"),
+              u_check = I.loc(mp, "uChecker"), u_lit = I.loc(mp, "uLit"), u_cap = I.loc(mp, "uCap"),
+              u_capn = I.loc(mp, "uCapN"), u_glow = I.loc(mp, "uGlow");
   // Opaque items first; then translucent ones (a colour with alpha < 1, e.g. a bus that
   // shows the tanks inside) blended over them without writing depth, so what is behind
   // or inside a translucent shell stays visible.
@@ -429,15 +611,26 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     for (const auto& it : items) {
       if (translucent(it) != (pass == 1)) continue;
       const Eigen::Matrix3f nm = it.model.block<3, 3>(0, 0).inverse().transpose();
-      glUniformMatrix4fv(u_model, 1, GL_FALSE, it.model.data());
       glUniformMatrix3fv(u_nm, 1, GL_FALSE, nm.data());
       glUniform4fv(u_color, 1, it.color.data());
       glUniform1i(u_vc, it.vertex_colors ? 1 : 0);
       glUniform1i(u_check, it.checker ? 1 : 0);
       glUniform1i(u_lit, it.lit ? 1 : 0);
-      const auto& g = I.meshes[std::size_t(it.mesh)];
-      glBindVertexArray(g.vao);
-      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      glUniform1i(u_cap, it.clipped && it.cap ? 1 : 0);
+      glUniform1f(u_glow, it.glow);
+      const Eigen::Vector3f capn = -it.clip.head<3>().normalized();
+      glUniform3fv(u_capn, 1, capn.data());
+      draw_item(mp, it);
+    }
+    for (const auto& d : inst) {
+      if ((d.color.w() < 0.999f) != (pass == 1)) continue;
+      glUniform4fv(u_color, 1, d.color.data());
+      glUniform1i(u_vc, 0);
+      glUniform1i(u_check, 0);
+      glUniform1i(u_lit, 1);
+      glUniform1i(u_cap, 0);
+      glUniform1f(u_glow, 0.0f);
+      draw_instances(mp, d);
     }
   }
   glDepthMask(GL_TRUE);
@@ -474,16 +667,19 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     glClearColor(0, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glUseProgram(I.flat_prog);
-    const GLint mvp = I.loc(I.flat_prog, "uMVP"), col = I.loc(I.flat_prog, "uColor");
+    glUniformMatrix4fv(I.loc(I.flat_prog, "uViewProj"), 1, GL_FALSE, VP.data());
+    const GLint col = I.loc(I.flat_prog, "uColor");
     for (const auto& it : items) {
-      if (!it.lit) continue;  // overlays are not part of the scene's depth or labels
-      const Eigen::Matrix4f m = VP * it.model;
+      // Overlays and edges are not part of the scene's depth or labels.
+      if (!it.lit || it.wire || !it.labelled) continue;
       const Eigen::Vector4f c(it.seg_color.x(), it.seg_color.y(), it.seg_color.z(), 1.0f);
-      glUniformMatrix4fv(mvp, 1, GL_FALSE, m.data());
       glUniform4fv(col, 1, c.data());
-      const auto& g = I.meshes[std::size_t(it.mesh)];
-      glBindVertexArray(g.vao);
-      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      draw_item(I.flat_prog, it);
+    }
+    for (const auto& d : inst) {
+      const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
+      glUniform4fv(col, 1, c.data());
+      draw_instances(I.flat_prog, d);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);

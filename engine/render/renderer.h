@@ -1,8 +1,16 @@
 // A shaded OpenGL renderer for an OSMesa context: Blinn-Phong with one directional light
 // plus hemispheric ambient and a weak fill light from the eye, shadow map with 4-tap
-// bilinear PCF, multisample anti-aliasing, a checker
+// bilinear PCF fitted to what the camera sees, multisample anti-aliasing, a checker
 // pattern on ground planes, unlit lines for trails and arrows; optional depth and
-// segmentation passes. Meshes are uploaded once; a frame is a list of (mesh, pose, colour).
+// segmentation passes. Meshes are uploaded once (or replaced, for shapes that change:
+// streams); a frame is a list of (mesh, pose, colour), instanced sets of one mesh at
+// many places (particles), and lines.
+//
+// Shadows: the light's orthographic box covers what the camera sees of the scene (its
+// view frustum, out to the farthest object in view, cut to the scene's bounds: the
+// receivers in view) and, along the light, every caster that can throw a shadow into
+// it; its size is rounded to steps of 2^(1/4) and its origin snapped to whole texels, so
+// shadows do not crawl as the camera moves.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +31,23 @@ struct DrawItem {
   bool casts_shadow = true;
   bool lit = true;                                    // false: flat colour (overlay arrows)
   Eigen::Vector3f seg_color = Eigen::Vector3f::Zero();  // segmentation colour [0, 1]
+  // Cut by a world plane: only points with clip.xyz . p + clip.w >= 0 are drawn. With
+  // `cap`, the inside of the closed surface seen through the cut is shaded as the flat
+  // cut face (normal -clip.xyz): a liquid's free surface.
+  bool clipped = false, cap = false;
+  Eigen::Vector4f clip = Eigen::Vector4f::Zero();
+  bool wire = false;                                  // edges only (collision shapes)
+  bool labelled = true;                               // drawn in the depth and segmentation images
+  float glow = 0.0f;                                  // share of the colour added unlit (liquids)
+};
+
+// One mesh drawn at many places with a uniform scale each (particles: a unit sphere).
+struct DrawInstances {
+  int mesh = -1;
+  std::vector<Eigen::Vector4f> at;                    // world x, y, z and scale
+  Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.0f};
+  bool casts_shadow = true;
+  Eigen::Vector3f seg_color = Eigen::Vector3f::Zero();
 };
 
 struct DrawLine {
@@ -62,10 +87,20 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   int upload(const TriMesh& mesh);  // returns the mesh id
+  void replace(int id, const TriMesh& mesh);  // new geometry for an uploaded mesh
   Eigen::AlignedBox3f mesh_bounds(int id) const;
 
   void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawLine>& lines,
-              bool want_depth, bool want_segmentation, FrameImages& out);
+              bool want_depth, bool want_segmentation, FrameImages& out) {
+    render(view, items, {}, lines, want_depth, want_segmentation, out);
+  }
+  void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& instanced,
+              const std::vector<DrawLine>& lines, bool want_depth, bool want_segmentation, FrameImages& out);
+
+  // The light's box of the last frame with shadows: world_T_light (light looking along
+  // -z) and the box's half extents and depth range [m]. For tests.
+  struct ShadowBox { Eigen::Matrix4f view = Eigen::Matrix4f::Identity(); float l = 0, r = 0, b = 0, t = 0, n = 0, f = 0; };
+  const ShadowBox& last_shadow_box() const;
 
  struct Impl;
 

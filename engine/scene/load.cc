@@ -1110,6 +1110,15 @@ class Reader {
     }
     c.body = el.str("body", "");
     c.link = el.str("link", "");
+    c.track = CameraSpec::Track(el.choice("track", {"origin", "com"}, 0));
+    if (auto v = el.get("fit")) {
+      c.fit = el.number(*v);
+      if (!(c.fit > 0.0 && c.fit <= 1.0)) el.fail(*v, fmt::format("expected a fraction of the image height in (0, 1], got {}", v->text));
+    }
+    if (c.mode == CameraSpec::Mode::Fixed) {
+      el.forbid("track", "a fixed camera tracks nothing; use mode=\"look_at\" or \"follow\"");
+      el.forbid("fit", "a fixed camera frames nothing; use mode=\"look_at\" or \"follow\"");
+    }
     if (c.mode != CameraSpec::Mode::Fixed && c.body.empty())
       el.fail("missing attribute 'body' (the body a look_at or follow camera tracks)");
     if (c.mode == CameraSpec::Mode::Fixed && !c.body.empty())

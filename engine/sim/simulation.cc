@@ -142,7 +142,9 @@ Simulation::~Simulation() = default;
 void Simulation::capture_frames(double t) {
   if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
   world_->link_poses(poses_);
-  recorder_->capture(t, poses_, [this](const std::string& name, double& v) {
+  drawables_.clear();
+  world_->drawables(drawables_);
+  recorder_->capture(t, poses_, drawables_, [this](const std::string& name, double& v) {
     const Channel* c = channels_.find(name);
     if (!c) return false;
     v = c->get();

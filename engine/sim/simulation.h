@@ -87,6 +87,7 @@ class Simulation {
   std::unique_ptr<CsvLog> log_;
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
+  Drawables drawables_;
   std::vector<std::string> events_;
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;

@@ -180,6 +180,10 @@ struct CameraSpec {
   Vec3 target = Vec3::Zero();             // [m] Fixed: world point looked at
   Vec3 up{0.0, 0.0, 1.0};
   std::string body, link;                 // LookAt/Follow target
+  enum class Track { Origin, Com };
+  Track track = Track::Origin;            // LookAt/Follow: the link's origin or the body's centre of mass
+  double fit = 0.0;                       // > 0: the subject's bounding sphere kept at this fraction of the
+                                          // image height (follow: by distance along `eye`; look_at: by zoom)
   Vec4 background{0.12, 0.13, 0.16, 1.0};
   bool depth = false, segmentation = false;
   bool video = false;                     // also encode frames to video.mp4 (ffmpeg)

@@ -385,6 +385,35 @@ std::string FuelTank::check_finite(const double* x) const {
   return {};
 }
 
+void FuelTank::drawables(Drawables& out) const {
+  const Pose X = plant_.link_pose(link_) * T_;
+  Drawables::Container c;
+  c.name = plant_.name() + "." + name_;
+  c.shape = cylinder_ ? Drawables::Container::Shape::Cylinder : Drawables::Container::Shape::Sphere;
+  c.pose = X;
+  c.radius = radius_;
+  c.length = length_;
+  c.fill = capacity_ > 0 ? std::clamp(x_last_ / capacity_, 0.0, 1.0) : 0.0;
+  c.up = -(X.q * settle_).normalized();
+  out.containers.push_back(c);
+  for (const SloshMode& s : modes_) {
+    Drawables::Mass m;
+    m.name = c.name + "." + s.name;
+    const Pose L = plant_.link_pose(s.link);
+    m.mass = s.mass;
+    m.radius = std::cbrt(3.0 * std::max(s.mass, 0.0) / (4.0 * M_PI * density_));
+    if (s.type == SloshMode::Type::Pendulum) {
+      m.anchor = L.p;
+      m.position = L.apply(s.length * settle_);
+    } else {
+      m.position = L.p;
+      const JointSpec& j = plant_.spec().links[size_t(s.link)].joint;
+      m.anchor = plant_.link_pose(link_).apply(j.origin.p);
+    }
+    out.masses.push_back(m);
+  }
+}
+
 FuelTank& find_tank(BulletPlant& plant, const std::string& name, const SourceLoc& loc, const std::string& element) {
   for (const auto& e : plant.effectors()) {
     auto* t = dynamic_cast<FuelTank*>(e.get());

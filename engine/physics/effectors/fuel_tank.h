@@ -85,6 +85,8 @@ class FuelTank final : public Effector {
   void after_step(double t, double dt, const double* x, EffectorHost& host) override;
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
+  // The tank and its fuel settled along settle_axis, and each slosh mode's mass.
+  void drawables(Drawables& out) const override;
 
   // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
   double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }

@@ -9,6 +9,7 @@
 // link's (as in the scene) plus the liquid's (EffectorHost::set_link_mass_properties).
 // Channels: <body>.<name>.mass [kg], .h [m], .head [m], .flow [m^3/s]. Truth:
 // "payload.mass", "payload.h". Metrics: <name>.poured [kg], <name>.mass_final [kg].
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/torricelli.h"
@@ -78,6 +79,45 @@ class Outflow final : public Effector {
 
   std::string check_finite(const double* x) const override {
     return std::isfinite(x[0]) ? std::string() : std::string("fill height is not finite");
+  }
+
+  // The cup with its liquid, and while it pours the jet from the lowest point of the rim:
+  // leaving along the axis at Torricelli's speed v0 = sqrt(2 g head), falling freely; its
+  // radius follows continuity, r = sqrt(Q / (pi |v|)) (at the rim: the contracted spout).
+  void drawables(Drawables& out) const override {
+    const Pose X = plant_.link_pose(link_);
+    const Vec3 a = X.q * axis_;
+    Drawables::Container c;
+    c.name = plant_.name() + "." + name_;
+    c.shape = Drawables::Container::Shape::Cylinder;
+    c.pose.p = X.apply(pos_ + 0.5 * c_.H * axis_);
+    c.pose.q = Quat::FromTwoVectors(Vec3::UnitZ(), a) ;
+    c.radius = c_.R;
+    c.length = c_.H;
+    c.fill = std::clamp(h_ / c_.H, 0.0, 1.0);
+    c.up = up_;
+    c.open_top = true;
+    out.containers.push_back(c);
+    const double q = c_.flow(h_, cos_tilt_, g_);
+    if (!(q > 0.0)) return;
+    Vec3 down = -(up_ - up_.dot(a) * a);  // in the rim's plane, towards the lowest point
+    if (!(down.norm() > 1e-9)) return;
+    down.normalize();
+    Drawables::Stream s;
+    s.name = c.name;
+    const Vec3 p0 = X.apply(pos_ + c_.H * axis_) + c_.R * down;
+    const Vec3 v0 = std::sqrt(2.0 * g_ * std::max(c_.head(h_, cos_tilt_), 0.0)) * a;
+    const Vec3 gv = -g_ * up_;
+    // Fall 2 m below the spout (or 1.5 s of flight), sampled at 24 points.
+    const double drop = 2.0, vz = v0.dot(up_);
+    const double t_end = std::min(1.5, (vz + std::sqrt(vz * vz + 2.0 * g_ * drop)) / std::max(g_, 1e-9));
+    for (int i = 0; i <= 24; ++i) {
+      const double t = t_end * i / 24.0;
+      const Vec3 v = v0 + gv * t;
+      s.points.push_back(p0 + v0 * t + 0.5 * gv * t * t);
+      s.radii.push_back(std::min(c_.R, std::sqrt(q / (M_PI * std::max(v.norm(), 1e-6)))));
+    }
+    out.streams.push_back(std::move(s));
   }
 
   void finish(Metrics& m) override {

@@ -91,6 +91,15 @@ class Particles final : public Effector {
     return {};
   }
 
+  void drawables(Drawables& out) const override {
+    Drawables::Spheres s;
+    s.name = plant_.name() + "." + name_;
+    s.radius = radius_;
+    s.centers.reserve(bodies_.size());
+    for (const auto& b : bodies_) s.centers.push_back(from_bt(b->getWorldTransform().getOrigin()));
+    out.spheres.push_back(std::move(s));
+  }
+
   void finish(Metrics& m) override {
     m.set(name_ + ".inside_final", double(inside_), "");
     m.set(name_ + ".spilled", mass_ * double(initial_ - inside_), "kg");

@@ -142,6 +142,11 @@ class Thruster final : public Effector {
     ch.add(b + "mdot", "kg/s", [this] { return u_ * thrust_ / (isp_ * kG0); });
   }
 
+  void drawables(Drawables& out) const override {
+    const Pose X = plant_.link_pose(link_);
+    out.plumes.push_back({plant_.name() + "." + name_, X.apply(pos_), -(X.q * dir_), u_, thrust_});
+  }
+
  private:
   BulletPlant& plant_;
   std::string name_;
@@ -208,6 +213,27 @@ class ThrusterCouples final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     if (!tanks_.empty()) ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+  }
+
+  // Per axis k, the couple as two thrusters of force |tau_k| / arm_k at +-arm_k/2 along
+  // the next axis, firing along the one after (e_j x e_l = e_k): six plumes, the delivered
+  // torque's share of the limit as the throttle.
+  void drawables(Drawables& out) const override {
+    const Pose X = plant_.base_pose();
+    const Vec3 tau = plant_.applied_base_torque();
+    for (int k = 0; k < 3; ++k) {
+      const int j = (k + 1) % 3, l = (k + 2) % 3;
+      const bool limited = limit_[k] < 1e299;
+      const double f_max = (limited ? limit_[k] : std::fabs(tau[k])) / arm_[k];
+      const double u = limited ? std::min(1.0, std::fabs(tau[k]) / limit_[k]) : (tau[k] != 0.0 ? 1.0 : 0.0);
+      const double sgn = tau[k] < 0 ? -1.0 : 1.0;
+      for (int side = -1; side <= 1; side += 2) {
+        const Vec3 at = 0.5 * arm_[k] * side * Vec3::Unit(j);
+        const Vec3 exhaust = -sgn * side * Vec3::Unit(l);
+        out.plumes.push_back({fmt::format("{}.{}.{}{}", plant_.name(), name_, "xyz"[k], side < 0 ? '-' : '+'),
+                              X.apply(at), X.q * exhaust, u, f_max});
+      }
+    }
   }
 
  private:
