@@ -10,6 +10,7 @@ packages=(
   libfreetype-dev libfontconfig-dev fonts-dejavu-core
   ffmpeg clang libclang-rt-14-dev
   libmujoco-dev
+  libhdf5-dev hdf5-tools python3-pandas python3-numpy python3-h5py chromium
   slurm-wlm munge
 )
 missing=()
