@@ -90,6 +90,7 @@ class Simulation {
   nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
+  Drawables drawables_;
   std::vector<std::string> events_;
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
