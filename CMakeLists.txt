@@ -12,6 +12,7 @@ endif()
 option(TVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TVSIM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(TVSIM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+include(GNUInstallDirs)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
 add_library(tvsim_warnings INTERFACE)
@@ -40,6 +41,8 @@ target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)
+# libtvsim.so, install rules, the CMake package (find_package(tvsim)) and the .deb.
+include(cmake/tvsim_install.cmake)
 
 if(TVSIM_BUILD_TESTS)
   enable_testing()

@@ -11,7 +11,12 @@
 #   render    OSMesa frames, assimp meshes, PNG, PLplot figures
 #   sim       the run loop and the step bus (links physics and analytic privately; never render)
 #   campaign  sweeps and worker processes
+#   testing   the plugin test kit (tvsim/testing.h: scenes in memory, histories, comparisons)
 #   app       the tvsim command
+#
+# Every module library (and controllers and app) is also compiled into the one shared
+# library libtvsim.so (cmake/tvsim_install.cmake) that the tvsim executable, the test kit
+# and plugins link.
 #
 # Each module's headers are reachable only through its own include tree,
 # ${TVSIM_INCLUDE_TREES}/<module>/engine/<module> (a symbolic link to the source folder),
@@ -37,6 +42,7 @@ function(tvsim_module module)
   set(target tvsim_${module})
   if(srcs)
     add_library(${target} STATIC ${srcs})
+    set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS ${target})
     target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${tree}>)
     target_link_libraries(${target} PUBLIC ${M_PUBLIC} PRIVATE tvsim_warnings ${M_PRIVATE})
   else()
@@ -51,6 +57,7 @@ file(GLOB api_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/tvsim/*.cc)
 add_library(tvsim_api STATIC ${api_srcs})
 target_include_directories(tvsim_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/api>)
 target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
+set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS tvsim_api)
 
 tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
@@ -63,3 +70,11 @@ tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics
 tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# data_dir(): share/tvsim relative to the installed libtvsim.so, else the source tree.
+file(RELATIVE_PATH tvsim_data_from_lib ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/tvsim)
+target_compile_definitions(tvsim_sim PRIVATE TVSIM_DATA_DIR_FROM_LIB="${tvsim_data_from_lib}"
+                                             TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# testing: the plugin test kit; its public header is engine/testing/tvsim/testing.h (<tvsim/testing.h>).
+tvsim_module(testing PUBLIC tvsim_api PRIVATE tvsim_sim tvsim_scene tvsim_io tvsim::controllers nlohmann_json::nlohmann_json)
+target_include_directories(tvsim_testing PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing>)

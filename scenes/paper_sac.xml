@@ -1,6 +1,6 @@
 <tvsim title="Seed 000: switching adaptive attitude control of a spacecraft with time-varying inertia">
   <description>
-    The seed's simulation (section 4) on its own plant (MATH.md section 2): a rigid spacecraft
+    The seed's simulation (section 4) on its own plant (docs/math.md section 2): a rigid spacecraft
     with H1(t) = H (1 - m exp(-eta t)), eta = 0.2, m = 0.08, the Hdot w term neglected as in
     the seed, tracking a Gibbs-vector trajectory with the switching adaptive control of
     eqs. (15), (26), (30) (saturated switching law). The same scene runs the baselines:
@@ -21,7 +21,7 @@
   <physics dt="0.001" duration="60" plant="analytic"/>
 
   <!-- What the seed prints (the OCR of its table is garbled): eta = 0.2, m = 0.08 and,
-       probably, Lambda = 20 I. What tvsim chooses (MATH.md section 3):
+       probably, Lambda = 20 I. What tvsim chooses (docs/math.md section 3):
        H = [[20, 1.2, 0.9], [1.2, 17, 1.4], [0.9, 1.4, 15]] kg m^2 (a small-spacecraft size,
          full tensor so that all six regressor columns matter);
        x(0) = (0.3, -0.2, 0.1) (Gibbs vector), w(0) = 0; against x_d(0) that is a 0.91 rad
@@ -45,10 +45,10 @@
          x_d (its accelerations are ~0.1 rad/s^2, a weak excitation); Gamma = 1000 converges
          faster but the early transient (large s) throws the estimates about and the torque
          peaks at 30-40 N m; Gamma = 100 is too slow to beat the constant-gain law.
-       ahat(0) = a / 2 (MATH.md): H11 H12 H13 H22 H23 H33 = 10 0.6 0.45 8.5 0.7 7.5.
+       ahat(0) = a / 2 (docs/math.md): H11 H12 H13 H22 H23 H33 = 10 0.6 0.45 8.5 0.7 7.5.
        phi = 0.01 W: boundary width of sat(sigma / phi); sigma = s^T Y ahat is ~1e-2..1 W in
          the transient, so the smoothing acts only near sigma = 0, where the sign law chatters.
-       x_d(t) = (0.2 sin(0.5 t), 0.2 sin(0.3 t + 1), 0.1 cos(0.4 t)) (MATH.md's example).
+       x_d(t) = (0.2 sin(0.5 t), 0.2 sin(0.3 t + 1), 0.1 cos(0.4 t)) (docs/math.md's example).
        transient = 10 s: metrics (RMS and peak error) are taken after it. -->
   <controller name="ctl" type="${controller}" body="sc" period="0.001"
               Lambda="${Lambda}" P="${P}" Gamma="${Gamma}" ahat0="10 0.6 0.45 8.5 0.7 7.5"

@@ -31,6 +31,16 @@ tvsim_test_suite(tvsim_unit_tests unit)
 tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
 tvsim_test_suite(tvsim_e2e_tests e2e)
 tvsim_test_suite(tvsim_soak_tests soak)
+# The plugin test kit as a plugin author uses it: <tvsim/testing.h> only (no engine/ path
+# on the include path), linked against libtvsim through tvsim::testing.
+add_executable(tvsim_kit_tests kit/kit_test.cc)
+target_link_libraries(tvsim_kit_tests PRIVATE tvsim::testing GTest::gtest_main GTest::gmock tvsim_warnings)
+target_compile_definitions(tvsim_kit_tests PRIVATE
+  TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>")
+add_dependencies(tvsim_kit_tests tvsim_example_plugin)
+gtest_discover_tests(tvsim_kit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kit)
+
 if(TARGET tvsim_e2e_tests)
   add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin)
 endif()

@@ -6,8 +6,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
-
+#include "controllers/common/text.h"
 #include "tvsim/attitude.h"
 
 namespace tvsim {
@@ -19,6 +18,7 @@ namespace {
 // n x n gain: 1 number (scalar times I), n numbers (diagonal) or n^2 (row-major, symmetric).
 // Must be positive definite (or semi-definite when allow_zero).
 MatX read_gain(const ParamMap& p, const std::string& name, int n, double fallback, bool allow_zero) {
+  p.check_default(name, number_to_string(fallback));
   MatX G = fallback * MatX::Identity(n, n);
   if (p.has(name)) {
     const VecX v = p.vector(name);
@@ -32,8 +32,7 @@ MatX read_gain(const ParamMap& p, const std::string& name, int n, double fallbac
       if ((G - G.transpose()).cwiseAbs().maxCoeff() > 1e-12 * G.cwiseAbs().maxCoeff())
         p.fail(name, "a full gain matrix must be symmetric");
     } else {
-      p.fail(name, fmt::format("expected 1 (scalar), {} (diagonal) or {} (row-major) numbers, got {}", n, n * n,
-                               v.size()));
+      p.fail(name, text::cat("expected 1 (scalar), ", n, " (diagonal) or ", n * n, " (row-major) numbers, got ", v.size()));
     }
   }
   Eigen::SelfAdjointEigenSolver<MatX> es(G);
@@ -79,28 +78,28 @@ void AttitudeController::init(ControllerContext& ctx) {
   const std::string law = p.string("law", "sign");
   if (law == "sign") law_ = Law::Sign;
   else if (law == "sat") law_ = Law::Sat;
-  else p.fail("law", fmt::format("expected sign or sat, got '{}'", law));
+  else p.fail("law", text::cat("expected sign or sat, got '", law, "'"));
   phi_ = p.positive("phi", 1e-2);
   const std::string rep = p.string("representation", "gibbs");
   if (rep == "gibbs") rep_ = att::Representation::Gibbs;
   else if (rep == "mrp") rep_ = att::Representation::Mrp;
-  else p.fail("representation", fmt::format("expected gibbs or mrp, got '{}'", rep));
+  else p.fail("representation", text::cat("expected gibbs or mrp, got '", rep, "'"));
   transient_ = p.non_negative("transient", 10.0);
   const std::string hd = p.string("hdot", "auto");
   if (hd == "auto") hdot_ = HdotMode::Auto;
   else if (hd == "true") hdot_ = HdotMode::On;
   else if (hd == "false") hdot_ = HdotMode::Off;
-  else p.fail("hdot", fmt::format("expected auto, true or false, got '{}'", hd));
+  else p.fail("hdot", text::cat("expected auto, true or false, got '", hd, "'"));
   xd_ = DesiredAttitude::from_params(p);
   attitude_key_ = rate_key_ = "";
   for (const char* which : {"attitude_sensor", "rate_sensor"}) {
-    const std::string s = p.string(which, "");
+    const std::string s = p.string(which, "truth");
     if (s.empty() || s == "truth") continue;
     const bool is_att = std::string(which) == "attitude_sensor";
     const std::string key = "sensor." + s + (is_att ? ".q" : ".w");
     VecX v;
     if (ctx.plant && !(ctx.plant->truth(key, v) && v.size() == (is_att ? 4 : 3)))
-      p.fail(which, fmt::format("the plant has no {} sensor named '{}'", is_att ? "attitude" : "rate", s));
+      p.fail(which, text::cat("the plant has no ", is_att ? "attitude" : "rate", " sensor named '", s, "'"));
     (is_att ? attitude_key_ : rate_key_) = key;
   }
   p.reject_unread();
@@ -296,6 +295,27 @@ std::unique_ptr<Controller> make_adaptive_slotine_li_controller() { return std::
 std::unique_ptr<Controller> make_pd_attitude_controller() { return std::make_unique<PdAttitude>(); }
 std::unique_ptr<Controller> make_computed_torque_attitude_controller() {
   return std::make_unique<ComputedTorqueAttitude>();
+}
+
+ParamDecls attitude_params(const std::string& summary) {
+  using enum ParamType;
+  return ParamDecls(summary)
+      .optional("Lambda", Numbers, "1/s", "1", "s = xt_dot + Lambda xt: 1 number (times I), 3 (diagonal) or 9 (row-major, symmetric)")
+      .optional("P", Numbers, "N m s", "10", "gain on s, positive definite: 1, 3 or 9 numbers")
+      .optional("Gamma", Numbers, "kg m^2 s^2", "1", "adaptation gain, positive definite: 1, 6 or 36 numbers (adaptive laws)")
+      .optional("ahat0", Numbers, "kg m^2", "0 0 0 0 0 0", "initial estimate of H11 H12 H13 H22 H23 H33 (adaptive laws)").count(6)
+      .choice("law", {"sign", "sat"}, "sign", "sac's switching: sign(sigma), or sat(sigma / phi)")
+      .optional("phi", Number, "W", "0.01", "boundary width of sat(sigma / phi), > 0")
+      .choice("representation", {"gibbs", "mrp"}, "gibbs", "kinematic coordinates x: Gibbs vector or modified Rodrigues parameters")
+      .optional("transient", Number, "s", "10", "error and torque metrics are taken from this time on")
+      .choice("hdot", {"auto", "true", "false"}, "auto",
+              "computed_torque_attitude: add H1dot w (auto: when the plant's dynamics has the term)")
+      .optional("xd_offset", Numbers, "1", "0 0 0", "desired x_d(t) = xd_offset + sum_k xd_amp_k sin(xd_omega_k t + xd_phase_k), per axis").count(3)
+      .optional("xd_amp", Numbers, "1", "(the paper's example)", "amplitudes, 3 numbers (x y z) per term; with xd_omega")
+      .optional("xd_omega", Numbers, "rad/s", "(the paper's example)", "angular frequencies, as many as xd_amp")
+      .optional("xd_phase", Numbers, "rad", "(0 for every term)", "phases, as many as xd_amp")
+      .optional("attitude_sensor", String, "", "truth", "a <sensor> (star tracker) whose attitude the law reads, or truth")
+      .optional("rate_sensor", String, "", "truth", "a <sensor> (gyro) whose body rates the law reads, or truth");
 }
 
 }  // namespace tvsim

@@ -1,4 +1,4 @@
-// Attitude tracking controllers of seed 000 and their baselines (MATH.md section 3), all in
+// Attitude tracking controllers of seed 000 and their baselines (docs/math.md section 3), all in
 // the kinematic coordinates x (Gibbs vector by default, MRP as an option):
 //   xt = x - x_d, s = xt_dot + Lambda xt, xr_dot = xd_dot - Lambda xt, xr_ddot = xd_ddot - Lambda xt_dot
 // and tau = J^T F1 sent to plant.set_base_torque (held until the next update).
@@ -100,6 +100,8 @@ std::unique_ptr<Controller> make_sac_controller();
 std::unique_ptr<Controller> make_adaptive_slotine_li_controller();
 std::unique_ptr<Controller> make_pd_attitude_controller();
 std::unique_ptr<Controller> make_computed_torque_attitude_controller();
+// The parameters all four read (one scene switches between them by type).
+ParamDecls attitude_params(const std::string& summary);
 
 // The switching gain kappa of seed 000, eq. (29)/(30): kappa = sigma (1 + sign(sigma)) / (2 s^T s),
 // sign replaced by sat(sigma / phi) for the smoothed law (phi <= 0 means the sign law).

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include <fmt/format.h>
-
+#include "controllers/common/text.h"
 #include "tvsim/params.h"
 
 namespace tvsim {
@@ -48,10 +47,10 @@ DesiredAttitude DesiredAttitude::from_params(const ParamMap& p) {
   if (!p.has("xd_omega")) p.fail("xd_omega", "missing; xd_amp and xd_omega go together");
   const VecX a = p.vector("xd_amp");
   const VecX w = p.vector("xd_omega");
-  if (a.size() % 3 != 0) p.fail("xd_amp", fmt::format("expected 3 numbers per term (x y z), got {}", a.size()));
-  if (w.size() != a.size()) p.fail("xd_omega", fmt::format("expected {} numbers like xd_amp, got {}", a.size(), w.size()));
+  if (a.size() % 3 != 0) p.fail("xd_amp", text::cat("expected 3 numbers per term (x y z), got ", a.size()));
+  if (w.size() != a.size()) p.fail("xd_omega", text::cat("expected ", a.size(), " numbers like xd_amp, got ", w.size()));
   const VecX ph = p.has("xd_phase") ? p.vector("xd_phase") : VecX(VecX::Zero(a.size()));
-  if (ph.size() != a.size()) p.fail("xd_phase", fmt::format("expected {} numbers like xd_amp, got {}", a.size(), ph.size()));
+  if (ph.size() != a.size()) p.fail("xd_phase", text::cat("expected ", a.size(), " numbers like xd_amp, got ", ph.size()));
   d.amp.clear();
   d.omega.clear();
   d.phase.clear();

@@ -3,7 +3,7 @@
 //   x_d,i(t) = offset_i + sum_k amp_k,i sin(omega_k,i t + phase_k,i)
 // Parameters (3 numbers per term, terms concatenated x y z, x y z, ...):
 //   xd_offset (3), xd_amp (3 K), xd_omega [rad/s] (3 K), xd_phase [rad] (3 K).
-// Defaults: MATH.md's example x_d = (0.2 sin(0.5 t), 0.2 sin(0.3 t + 1), 0.1 cos(0.4 t)).
+// Defaults: docs/math.md's example x_d = (0.2 sin(0.5 t), 0.2 sin(0.3 t + 1), 0.1 cos(0.4 t)).
 #pragma once
 
 #include <vector>

@@ -9,5 +9,7 @@ namespace tvsim {
 
 std::unique_ptr<Controller> make_pd_controller();               // "pd", pd.cc
 std::unique_ptr<Controller> make_constant_torque_controller();  // "constant_torque", constant_torque.cc
+ParamDecls pd_params();
+ParamDecls constant_torque_params();
 
 }  // namespace tvsim

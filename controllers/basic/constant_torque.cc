@@ -3,10 +3,9 @@
 // Channels: <ctl>.tau<j> [N m]; metrics <ctl>.tau<j>_peak [N m].
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "controllers/basic/basic.h"
 #include "controllers/basic/tracking.h"
+#include "controllers/common/text.h"
 
 namespace tvsim {
 
@@ -21,7 +20,7 @@ class ConstantTorqueController : public Controller {
     tau_ = param_vector(pm, "tau", sel_.size());
     pm.reject_unread();
     for (int j = 0; j < sel_.size(); ++j)
-      ctx.channels->add(fmt::format("{}.tau{}", name_, sel_.index[size_t(j)] + 1), "N m", [this, j] { return tau_[j]; });
+      ctx.channels->add(text::cat(name_, ".tau", sel_.index[size_t(j)] + 1), "N m", [this, j] { return tau_[j]; });
   }
   void update(double t, Plant& plant) override {
     (void)t;
@@ -29,7 +28,7 @@ class ConstantTorqueController : public Controller {
   }
   void finish(Metrics& m) override {
     for (int j = 0; j < sel_.size(); ++j)
-      m.set(fmt::format("{}.tau{}_peak", name_, sel_.index[size_t(j)] + 1), std::abs(tau_[j]), "N m");
+      m.set(text::cat(name_, ".tau", sel_.index[size_t(j)] + 1, "_peak"), std::abs(tau_[j]), "N m");
   }
 
  private:
@@ -41,5 +40,12 @@ class ConstantTorqueController : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_constant_torque_controller() { return std::make_unique<ConstantTorqueController>(); }
+
+ParamDecls constant_torque_params() {
+  using enum ParamType;
+  return ParamDecls("constant joint torque: tau = value on each driven joint")
+      .required("tau", Numbers, "N m", "the torque (1 number, or one per driven joint; N for prismatic joints)")
+      .include(joint_selection_params());
+}
 
 }  // namespace tvsim

@@ -6,10 +6,9 @@
 // Channels: <ctl>.e<j> [rad], <ctl>.tau<j> [N m]; metrics as in tracking.h.
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "controllers/basic/basic.h"
 #include "controllers/basic/tracking.h"
+#include "controllers/common/text.h"
 
 namespace tvsim {
 
@@ -34,8 +33,8 @@ class PdController : public Controller {
     tau_full_ = VecX::Zero(sel_.plant_dof);  // unselected joints stay at zero
     for (int j = 0; j < n; ++j) {
       const int k = sel_.index[size_t(j)] + 1;
-      ctx.channels->add(fmt::format("{}.e{}", name_, k), "rad", [this, j] { return e_[j]; });
-      ctx.channels->add(fmt::format("{}.tau{}", name_, k), "N m", [this, j] { return tau_[j]; });
+      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, j] { return e_[j]; });
+      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, j] { return tau_[j]; });
     }
   }
 
@@ -68,5 +67,17 @@ class PdController : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_pd_controller() { return std::make_unique<PdController>(); }
+
+ParamDecls pd_params() {
+  using enum ParamType;
+  return ParamDecls("joint PD with feed-forward: tau = -Kp (q - q_d) - Kd (qd - qd_d) + inertia qdd_d + feedforward")
+      .required("Kp", Numbers, "N m/rad", "proportional gain (1 number, or one per driven joint)")
+      .optional("Kd", Numbers, "N m s/rad", "0", "derivative gain (1 number, or one per driven joint)")
+      .optional("inertia", Numbers, "kg m^2", "0", "acceleration feed-forward gain on qdd_d (1 number, or one per joint)")
+      .optional("feedforward", Numbers, "N m", "0", "constant torque added (1 number, or one per driven joint)")
+      .include(joint_selection_params())
+      .include(trajectory_params())
+      .include(transient_param());
+}
 
 }  // namespace tvsim

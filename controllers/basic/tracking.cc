@@ -2,19 +2,47 @@
 
 #include <cmath>
 
-#include <fmt/format.h>
+#include "controllers/common/text.h"
 
 namespace tvsim {
 
+ParamDecls joint_selection_params() {
+  using enum ParamType;
+  return ParamDecls().optional("joints", Numbers, "", "(all joints)",
+                               "1-based numbers of the plant joints driven, e.g. \"1\" or \"1 2\"; the others get zero torque");
+}
+
+ParamDecls trajectory_params() {
+  using enum ParamType;
+  return ParamDecls()
+      .optional("offset", Numbers, "rad", "0",
+                "desired q_d = offset + amplitude sin(2 pi frequency t + phase): offset (1 number or one per joint)")
+      .optional("amplitude", Numbers, "rad", "0", "amplitude of q_d (1 number or one per joint)")
+      .optional("frequency", Numbers, "Hz", "0", "frequency of q_d (1 number or one per joint)")
+      .optional("phase", Numbers, "rad", "0", "phase of q_d (1 number or one per joint)");
+}
+
+ParamDecls transient_param() {
+  using enum ParamType;
+  return ParamDecls().optional("transient", Number, "s", "0.5",
+                               "tracking metrics (RMS, peak, chattering) are taken from this time on");
+}
+
 VecX param_vector(const ParamMap& pm, const std::string& name, int n, double fallback) {
+  pm.check_default(name, number_to_string(fallback));
   if (!pm.has(name)) return VecX::Constant(n, fallback);
+  return param_vector(pm, name, n);
+}
+
+VecX param_vector_or(const ParamMap& pm, const std::string& name, int n, double derived) {
+  if (!pm.has(name)) return VecX::Constant(n, derived);
   return param_vector(pm, name, n);
 }
 
 VecX param_vector(const ParamMap& pm, const std::string& name, int n) {
   VecX v = pm.vector(name);
   if (v.size() == 1) return VecX::Constant(n, v[0]);
-  if (v.size() != n) pm.fail(name, fmt::format("expected 1 or {} numbers, got {}", n, v.size()));
+  if (v.size() != n) pm.fail(name, text::cat("expected 1 or ", n, " numbers, got ", v.size()));
   return v;
 }
 
@@ -41,9 +69,9 @@ JointSelection JointSelection::from_params(const ParamMap& pm, int plant_dof) {
   for (Eigen::Index i = 0; i < j.size(); ++i) {
     const double v = j[i];
     if (v != std::floor(v) || v < 1 || v > plant_dof)
-      pm.fail("joints", fmt::format("expected joint numbers from 1 to {} (the plant's joints), got {}", plant_dof, v));
+      pm.fail("joints", text::cat("expected joint numbers from 1 to ", plant_dof, " (the plant's joints), got ", v));
     for (int k : s.index)
-      if (k == int(v) - 1) pm.fail("joints", fmt::format("joint {} is listed twice", v));
+      if (k == int(v) - 1) pm.fail("joints", text::cat("joint ", v, " is listed twice"));
     s.index.push_back(int(v) - 1);
   }
   return s;
@@ -104,13 +132,13 @@ double TrackingStats::chatter(int j) const {
 void TrackingStats::publish(Metrics& m) const {
   m.set(ctl_ + ".transient", transient_, "s");
   for (size_t j = 0; j < e_sq_.size(); ++j) {
-    const std::string p = fmt::format("{}.", ctl_);
+    const std::string p = ctl_ + ".";
     const int k = plant_index_[j] + 1;  // plant joint number
-    m.set(fmt::format("{}e{}_rms", p, k), e_rms(int(j)), "rad");
-    m.set(fmt::format("{}e{}_peak", p, k), e_peak(int(j)), "rad");
-    m.set(fmt::format("{}tau{}_peak", p, k), tau_peak(int(j)), "N m");
-    m.set(fmt::format("{}tau{}_rms", p, k), tau_rms(int(j)), "N m");
-    m.set(fmt::format("{}tau{}_chatter", p, k), chatter(int(j)), "N m/s");
+    m.set(text::cat(p, "e", k, "_rms"), e_rms(int(j)), "rad");
+    m.set(text::cat(p, "e", k, "_peak"), e_peak(int(j)), "rad");
+    m.set(text::cat(p, "tau", k, "_peak"), tau_peak(int(j)), "N m");
+    m.set(text::cat(p, "tau", k, "_rms"), tau_rms(int(j)), "N m");
+    m.set(text::cat(p, "tau", k, "_chatter"), chatter(int(j)), "N m/s");
   }
 }
 

@@ -12,8 +12,16 @@
 namespace tvsim {
 
 // A vector parameter of size n: one number (applied to every entry) or n numbers.
-VecX param_vector(const ParamMap& pm, const std::string& name, int n, double fallback);
 VecX param_vector(const ParamMap& pm, const std::string& name, int n);  // required
+VecX param_vector(const ParamMap& pm, const std::string& name, int n, double fallback);  // the declared default
+// The same for a parameter whose default is derived from other parameters (declared "(...)").
+VecX param_vector_or(const ParamMap& pm, const std::string& name, int n, double derived);
+
+// Declarations of the shared parameters: `joints`, the trajectory (offset, amplitude,
+// frequency, phase) and `transient`.
+ParamDecls joint_selection_params();
+ParamDecls trajectory_params();
+ParamDecls transient_param();
 
 // Joints the controller drives: parameter `joints` (1-based indices into the plant's q,
 // e.g. "1" or "1 2"); default all joints. The controller writes zero torque on the others.

@@ -1,4 +1,4 @@
-// Attitude dynamics in kinematic coordinates and their inertia regressor (MATH.md
+// Attitude dynamics in kinematic coordinates and their inertia regressor (docs/math.md
 // sections 2-3, seed 000).
 //
 // With x a three-parameter attitude (Gibbs vector or MRP), xdot = J(x) w_B and a body of

@@ -9,9 +9,8 @@
 // The truth is sampled at the call and held, so between calls the cancellation is only as
 // good as the zero-order hold. Parameters: mode, Kp [1/s^2], Kd [1/s], trajectory, transient.
 // Channels: <ctl>.e<j> [rad], .tau<j> [N m]. Metrics: tracking.h's.
-#include <fmt/format.h>
-
 #include "controllers/basic/tracking.h"
+#include "controllers/common/text.h"
 #include "controllers/manipulator/manipulator.h"
 
 namespace tvsim {
@@ -30,17 +29,15 @@ class ComputedTorqueController : public Controller {
       link1_ = false;
       for (int i = 0; i < dof; ++i) sel_.index.push_back(i);
       if (!ctx.plant->truth("M", probe) || !ctx.plant->truth("bias", probe))
-        pm.fail("mode", fmt::format("plant '{}' does not provide the truth 'M' and 'bias' this oracle needs",
-                                    ctx.plant->name()));
+        pm.fail("mode", text::cat("plant '", ctx.plant->name(), "' does not provide the truth 'M' and 'bias' this oracle needs"));
     } else if (mode == "link1") {
       link1_ = true;
       sel_.index.push_back(0);
       if (!ctx.plant->truth("link1.I", probe) || !ctx.plant->truth("link1.d", probe) ||
           !ctx.plant->truth("friction", probe))
-        pm.fail("mode", fmt::format("plant '{}' does not provide 'link1.I', 'link1.d' and 'friction'",
-                                    ctx.plant->name()));
+        pm.fail("mode", text::cat("plant '", ctx.plant->name(), "' does not provide 'link1.I', 'link1.d' and 'friction'"));
     } else {
-      pm.fail("mode", fmt::format("expected 'full' or 'link1', got '{}'", mode));
+      pm.fail("mode", text::cat("expected 'full' or 'link1', got '", mode, "'"));
     }
     sel_.plant_dof = dof;
     const int n = sel_.size();
@@ -52,8 +49,8 @@ class ComputedTorqueController : public Controller {
     e_ = tau_ = VecX::Zero(n);
     for (int a = 0; a < n; ++a) {
       const int k = sel_.index[size_t(a)] + 1;
-      ctx.channels->add(fmt::format("{}.e{}", name_, k), "rad", [this, a] { return e_[a]; });
-      ctx.channels->add(fmt::format("{}.tau{}", name_, k), "N m", [this, a] { return tau_[a]; });
+      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, a] { return e_[a]; });
+      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, a] { return tau_[a]; });
     }
   }
 
@@ -90,5 +87,16 @@ class ComputedTorqueController : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_computed_torque_controller() { return std::make_unique<ComputedTorqueController>(); }
+
+ParamDecls computed_torque_params() {
+  using enum ParamType;
+  return ParamDecls("oracle: tau = M (qdd_d - Kd e_dot - Kp e) + bias with the plant's true model (truth M, bias)")
+      .choice("mode", {"full", "link1"}, "full",
+              "full: all joints with truth M and bias; link1: joint 1 only with truth link1.I, link1.d, friction")
+      .required("Kp", Numbers, "1/s^2", "position gain of the error dynamics (1 number, or one per joint)")
+      .required("Kd", Numbers, "1/s", "rate gain of the error dynamics (1 number, or one per joint)")
+      .include(trajectory_params())
+      .include(transient_param());
+}
 
 }  // namespace tvsim

@@ -3,9 +3,8 @@
 #include <cmath>
 #include <mutex>
 
-#include <fmt/format.h>
-
 #include "controllers/basic/tracking.h"
+#include "controllers/common/text.h"
 
 namespace tvsim {
 
@@ -64,7 +63,7 @@ std::unique_ptr<RegressorModel> make_regressor_model(const ParamMap& pm) {
   if (!f) {
     std::string known;
     for (const auto& k : regressor_model_names()) known += (known.empty() ? "" : ", ") + k;
-    pm.fail("model", fmt::format("unknown regressor model '{}' (known: {})", name, known));
+    pm.fail("model", text::cat("unknown regressor model '", name, "' (known: ", known, ")"));
   }
   return f(pm);
 }

@@ -9,9 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <fmt/format.h>
-
 #include "controllers/basic/tracking.h"
+#include "controllers/common/text.h"
 #include "controllers/manipulator/manipulator.h"
 
 namespace tvsim {
@@ -40,17 +39,17 @@ class RobustSwitchingController : public Controller {
     if (sw == "sat") {
       boundary_ = pm.positive("boundary");
     } else if (sw != "sgn") {
-      pm.fail("switch", fmt::format("expected 'sgn' or 'sat', got '{}'", sw));
+      pm.fail("switch", text::cat("expected 'sgn' or 'sat', got '", sw, "'"));
     }
     stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
     pm.reject_unread();
     e_ = ev_ = tau_ = U_ = VecX::Zero(n);
     for (int a = 0; a < n; ++a) {
       const int k = sel_.index[size_t(a)] + 1;
-      ctx.channels->add(fmt::format("{}.e{}", name_, k), "rad", [this, a] { return e_[a]; });
-      ctx.channels->add(fmt::format("{}.ev{}", name_, k), "rad/s", [this, a] { return ev_[a]; });
-      ctx.channels->add(fmt::format("{}.tau{}", name_, k), "N m", [this, a] { return tau_[a]; });
-      ctx.channels->add(fmt::format("{}.U{}", name_, n > 1 ? std::to_string(k) : std::string()), "N m",
+      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, a] { return e_[a]; });
+      ctx.channels->add(text::cat(name_, ".ev", k), "rad/s", [this, a] { return ev_[a]; });
+      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, a] { return tau_[a]; });
+      ctx.channels->add(text::cat(name_, ".U", n > 1 ? std::to_string(k) : std::string()), "N m",
                         [this, a] { return U_[a]; });
     }
   }
@@ -87,5 +86,23 @@ class RobustSwitchingController : public Controller {
 }  // namespace
 
 std::unique_ptr<Controller> make_robust_switching_controller() { return std::make_unique<RobustSwitchingController>(); }
+
+ParamDecls robust_switching_params() {
+  using enum ParamType;
+  return ParamDecls("robust switching law (seed 001, eqs. 22-23): tau = Ihat qr_ddot + friction - Kv ev - Us sw(ev)")
+      .required("Ihat", Numbers, "kg m^2", "constant inertia estimate (1 number, or one per driven joint)")
+      .optional("fv", Numbers, "N m s/rad", "0", "viscous friction compensated (1 number, or one per joint)")
+      .optional("fc", Numbers, "N m", "0", "Coulomb friction compensated, fc sgn(qd) (1 number, or one per joint)")
+      .required("Kv", Numbers, "N m s/rad", "gain on ev = e_dot + Lambda e (1 number, or one per joint)")
+      .required("Lambda", Numbers, "1/s", "sliding-variable slope (1 number, or one per joint)")
+      .optional("Us_qrdd", Numbers, "kg m^2", "0", "switching gain Us = Us_qrdd |qr_ddot| + Us_qd |qd| + Us_const: first term")
+      .optional("Us_qd", Numbers, "N m s/rad", "0", "switching gain: coefficient of |qd|")
+      .optional("Us_const", Numbers, "N m", "0", "switching gain: constant term")
+      .choice("switch", {"sgn", "sat"}, "sgn", "sw(ev): sgn(ev), or sat(ev / boundary)")
+      .optional("boundary", Number, "rad/s", "", "boundary-layer width of sat (required with switch=sat)")
+      .include(joint_selection_params())
+      .include(trajectory_params())
+      .include(transient_param());
+}
 
 }  // namespace tvsim

@@ -2,8 +2,7 @@
 
 #include <cmath>
 
-#include <fmt/format.h>
-
+#include "controllers/common/text.h"
 #include "controllers/manipulator/manipulator.h"
 
 namespace tvsim {
@@ -38,8 +37,7 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   const int n = sel_.size(), m = model->num_params();
   if (n != model->dof())
     pm.fail(pm.has("joints") ? "joints" : "model",
-            fmt::format("model '{}' describes {} joint(s) but the controller drives {}", pm.string("model"),
-                        model->dof(), n));
+            text::cat("model '", pm.string("model"), "' describes ", model->dof(), " joint(s) but the controller drives ", n));
   traj_ = SineTrajectory::from_params(pm, n);
 
   TaylorSettings s;
@@ -54,26 +52,26 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     if (!(s.Kv[a] > 0.0)) pm.fail("Kv", "expected gains > 0");
     if (!(s.Lambda[a] > 0.0)) pm.fail("Lambda", "expected gains > 0");
   }
-  VecX gamma = pm.has("gamma") ? param_vector(pm, "gamma", s.p) : VecX::Ones(s.p);
-  VecX gamma_d = s.r == 0 ? VecX() : (pm.has("gamma_d") ? param_vector(pm, "gamma_d", s.r) : VecX::Ones(s.r));
+  VecX gamma = param_vector(pm, "gamma", s.p, 1.0);
+  VecX gamma_d = s.r == 0 ? VecX() : param_vector(pm, "gamma_d", s.r, 1.0);
   const double pq = pm.number("proj_q", 4.0), peps = pm.number("proj_eps", 0.1);
   if (!(pq >= 2.0)) pm.fail("proj_q", "expected q >= 2");
   if (!(peps > 0.0 && peps < 1.0)) pm.fail("proj_eps", "expected 0 < eps < 1");
 
   theta0_ = VecX::Zero(s.p * m + s.r * n);
   for (int i = 0; i < s.p; ++i) {
-    const std::string key = fmt::format("khat{}", i);
-    s.gamma_k.push_back(param_vector(pm, key + "_gamma", m, gamma[i]));
+    const std::string key = text::cat("khat", i);
+    s.gamma_k.push_back(param_vector_or(pm, key + "_gamma", m, gamma[i]));
     s.proj_k.push_back(read_box(pm, key, m, pq, peps));
     theta0_.segment(Eigen::Index(i) * m, m) =
-        param_vector(pm, key, m, 0.0) + (pm.has(key) || !s.proj_k.back().bounded() ? VecX::Zero(m) : s.proj_k.back().rho());
+        param_vector_or(pm, key, m, 0.0) + (pm.has(key) || !s.proj_k.back().bounded() ? VecX::Zero(m) : s.proj_k.back().rho());
   }
   for (int j = 0; j < s.r; ++j) {
-    const std::string key = fmt::format("lhat{}", j);
-    s.gamma_l.push_back(param_vector(pm, key + "_gamma", n, gamma_d[j]));
+    const std::string key = text::cat("lhat", j);
+    s.gamma_l.push_back(param_vector_or(pm, key + "_gamma", n, gamma_d[j]));
     s.proj_l.push_back(read_box(pm, key, n, pq, peps));
     theta0_.segment(Eigen::Index(s.p) * m + Eigen::Index(j) * n, n) =
-        param_vector(pm, key, n, 0.0) + (pm.has(key) || !s.proj_l.back().bounded() ? VecX::Zero(n) : s.proj_l.back().rho());
+        param_vector_or(pm, key, n, 0.0) + (pm.has(key) || !s.proj_l.back().bounded() ? VecX::Zero(n) : s.proj_l.back().rho());
   }
   for (const auto& g : s.gamma_k)
     if ((g.array() <= 0.0).any()) pm.fail("gamma", "expected adaptation gains > 0");
@@ -101,7 +99,7 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     s.sw = SwitchKind::Sat;
     s.boundary = pm.positive("boundary");
   } else {
-    pm.fail("switch", fmt::format("expected 'sgn' or 'sat', got '{}'", sw));
+    pm.fail("switch", text::cat("expected 'sgn' or 'sat', got '", sw, "'"));
   }
   stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
   pm.reject_unread();
@@ -114,27 +112,27 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   Channels& c = *ctx.channels;
   for (int a = 0; a < n; ++a) {
     const int k = sel_.index[size_t(a)] + 1;
-    c.add(fmt::format("{}.e{}", name_, k), "rad", [this, a] { return last_.e.size() ? last_.e[a] : 0.0; });
-    c.add(fmt::format("{}.ev{}", name_, k), "rad/s", [this, a] { return last_.ev.size() ? last_.ev[a] : 0.0; });
-    c.add(fmt::format("{}.tau{}", name_, k), "N m", [this, a] { return last_.tau.size() ? last_.tau[a] : 0.0; });
+    c.add(text::cat(name_, ".e", k), "rad", [this, a] { return last_.e.size() ? last_.e[a] : 0.0; });
+    c.add(text::cat(name_, ".ev", k), "rad/s", [this, a] { return last_.ev.size() ? last_.ev[a] : 0.0; });
+    c.add(text::cat(name_, ".tau", k), "N m", [this, a] { return last_.tau.size() ? last_.tau[a] : 0.0; });
     const std::string suffix = n > 1 ? std::to_string(k) : std::string();
-    c.add(fmt::format("{}.U{}", name_, suffix), "N m", [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
-    c.add(fmt::format("{}.dhat{}", name_, suffix), "N m", [this, a] { return d_now_[a]; });
+    c.add(text::cat(name_, ".U", suffix), "N m", [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
+    c.add(text::cat(name_, ".dhat", suffix), "N m", [this, a] { return d_now_[a]; });
   }
   const auto names = law_->model().param_names();
   const auto units = law_->model().param_units();
   for (int k = 0; k < m; ++k) {
     const std::string& u = units[size_t(k)];
-    c.add(fmt::format("{}.{}", name_, names[size_t(k)]), u, [this, k] { return phi_now_[k]; });
-    c.add(fmt::format("{}.{}_rate", name_, names[size_t(k)]), u.empty() ? "1/s" : u + "/s",
+    c.add(text::cat(name_, ".", names[size_t(k)]), u, [this, k] { return phi_now_[k]; });
+    c.add(text::cat(name_, ".", names[size_t(k)], "_rate"), u.empty() ? "1/s" : u + "/s",
           [this, k] { return phi_rate_now_[k]; });
   }
   for (int i = 0; i < law_->settings().p; ++i)
     for (int k = 0; k < m; ++k)
-      c.add(fmt::format("{}.khat{}_{}", name_, i, k), "", [this, i, k] { return theta_[law_->k_offset(i) + k]; });
+      c.add(text::cat(name_, ".khat", i, "_", k), "", [this, i, k] { return theta_[law_->k_offset(i) + k]; });
   for (int j = 0; j < law_->settings().r; ++j)
     for (int a = 0; a < n; ++a)
-      c.add(fmt::format("{}.lhat{}_{}", name_, j, a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
+      c.add(text::cat(name_, ".lhat", j, "_", a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
 }
 
 void TaylorAdaptiveController::reset() {
@@ -191,5 +189,41 @@ void TaylorAdaptiveController::finish(Metrics& m) {
 }
 
 std::unique_ptr<Controller> make_taylor_adaptive_controller() { return std::make_unique<TaylorAdaptiveController>(); }
+
+ParamDecls taylor_adaptive_params() {
+  using enum ParamType;
+  return ParamDecls("Taylor-series adaptive law (seed 001, eqs. 10-17, 25-28): phi(t), d(t) as polynomials on intervals of T")
+      .required("model", String, "", "regressor model: single_link (1 joint, phi = I) or two_link_payload (2 joints, phi = p1 p2 p3)")
+      .optional("fv", Numbers, "N m s/rad", "0", "the model's known viscous friction (single_link: 1 number; two_link_payload: 1 or 2)")
+      .optional("fc", Numbers, "N m", "0", "the model's known Coulomb friction (as fv)")
+      .choice("friction_sign", {"qr", "q"}, "qr", "single_link: Coulomb term fc sgn(qr_dot) or fc sgn(qd)")
+      .required("Kv", Numbers, "N m s/rad", "gain on ev = e_dot + Lambda e, > 0 (1 number, or one per joint)")
+      .required("Lambda", Numbers, "1/s", "sliding-variable slope, > 0 (1 number, or one per joint)")
+      .optional("p", Integer, "", "2", "terms of phi's polynomial, khat0..khat<p-1> (1 to 8)")
+      .optional("r", Integer, "", "2", "terms of d's polynomial, lhat0..lhat<r-1> (0 to 8)")
+      .optional("T", Number, "s", "0.002", "interval length: the polynomials are re-based every T")
+      .optional("gamma", Numbers, "", "1", "adaptation gains of khat0..khat<p-1> (1 number, or p)")
+      .optional("gamma_d", Numbers, "", "1", "adaptation gains of lhat0..lhat<r-1> (1 number, or r)")
+      .optional("khat<i>", Numbers, "(model)", "(khat<i>_rho, or 0)", "initial estimate of phi's i-th Taylor coefficient (m numbers)")
+      .optional("khat<i>_gamma", Numbers, "", "(gamma's entry i)", "adaptation gains of khat<i>, per entry (1 or m)")
+      .optional("khat<i>_rho", Numbers, "(model)", "0", "centre of khat<i>'s projection box (1 or m)")
+      .optional("khat<i>_sigma", Numbers, "(model)", "", "half-widths of khat<i>'s projection box, > 0 (none: unbounded)")
+      .optional("lhat<j>", Numbers, "N m", "(lhat<j>_rho, or 0)", "initial estimate of d's j-th Taylor coefficient (1 or n)")
+      .optional("lhat<j>_gamma", Numbers, "", "(gamma_d's entry j)", "adaptation gains of lhat<j>, per joint (1 or n)")
+      .optional("lhat<j>_rho", Numbers, "N m", "0", "centre of lhat<j>'s projection box (1 or n)")
+      .optional("lhat<j>_sigma", Numbers, "N m", "", "half-widths of lhat<j>'s projection box, > 0 (none: unbounded)")
+      .optional("proj_q", Number, "", "4", "exponent q >= 2 of the smooth projection's box norm")
+      .optional("proj_eps", Number, "", "0.1", "projection boundary layer eps in (0, 1)")
+      .optional("K1", Number, "", "0", "robustness U = K1 |Y1| + K2/2 |Y2| + K3: coefficient of |Y1| (or give cp, cd)")
+      .optional("K2", Number, "", "0", "robustness: coefficient of |Y2|/2")
+      .optional("K3", Numbers, "N m", "0", "robustness: constant term (1 number, or one per joint)")
+      .optional("cp", Number, "", "0", "bound on phi's p-th derivative: K1 = cp T^p/p!, K2 = cp T^(p-1)/(p-1)! (instead of K1, K2)")
+      .optional("cd", Number, "", "0", "bound on d's r-th derivative: K3 = cd T^r/r! (instead of K3)")
+      .choice("switch", {"sgn", "sat"}, "sgn", "robustness term U sgn(ev), or U sat(ev / boundary)")
+      .optional("boundary", Number, "rad/s", "", "boundary-layer width of sat (required with switch=sat)")
+      .include(joint_selection_params())
+      .include(trajectory_params())
+      .include(transient_param());
+}
 
 }  // namespace tvsim

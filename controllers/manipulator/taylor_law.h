@@ -1,4 +1,4 @@
-// The Taylor-series adaptive law of seed 001 (section 4, eqs. (10)-(17); MATH.md section 5)
+// The Taylor-series adaptive law of seed 001 (section 4, eqs. (10)-(17); docs/math.md section 5)
 // for n joints, as a pure function of time, state and estimates, so that a sampled
 // controller (taylor_adaptive.cc) and a continuous-time test integrate the same law.
 //

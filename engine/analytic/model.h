@@ -37,6 +37,9 @@ using AnalyticFactory =
 // Every analytic model by name ("two_link", "rigid_body", ...). Built explicitly in
 // registry.cc (no static-initialisation tricks, which static libraries drop).
 const std::map<std::string, AnalyticFactory>& analytic_models();
+// Their parameter declarations, by the same names (build_world checks a scene's
+// <analytic> parameters against them before the factory reads them).
+const std::map<std::string, std::shared_ptr<const ParamDecls>>& analytic_model_params();
 
 // Classical RK4 step of an AnalyticModel by h [s] from its current state.
 void rk4_step(AnalyticModel& model, double t, double h);

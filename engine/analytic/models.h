@@ -13,4 +13,11 @@ std::unique_ptr<AnalyticModel> make_rigid_body_model(const AnalyticSpec& spec, c
 std::unique_ptr<AnalyticModel> make_pouring_arm_model(const AnalyticSpec& spec, const SceneSpec& scene);  // pouring_arm.cc
 std::unique_ptr<AnalyticModel> make_spacecraft_paper_model(const AnalyticSpec& spec, const SceneSpec& scene);  // spacecraft_paper.cc
 
+// Their parameter declarations (each in the model's file).
+ParamDecls two_link_params();
+ParamDecls single_link_params();
+ParamDecls rigid_body_params();
+ParamDecls pouring_arm_params();
+ParamDecls spacecraft_paper_params();
+
 }  // namespace tvsim

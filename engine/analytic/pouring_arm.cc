@@ -112,6 +112,31 @@ void PouringArmModel::declare_channels(Channels& c) {
   });
 }
 
+ParamDecls pouring_arm_params() {
+  using enum ParamType;
+  return ParamDecls("a planar two-link arm in a vertical plane pouring water from a cylinder on link 2 (Torricelli outflow)")
+      .optional("m1", Number, "kg", "4", "link 1 mass, > 0")
+      .optional("l1", Number, "m", "0.6", "link 1 length (joint 1 to joint 2), > 0")
+      .optional("lc1", Number, "m", "0.3", "joint 1 to link 1's centre of mass")
+      .optional("I1", Number, "kg m^2", "0.12", "link 1 inertia about its centre of mass, > 0")
+      .optional("m2", Number, "kg", "2", "dry link 2 mass, > 0")
+      .optional("lc2", Number, "m", "0.25", "joint 2 to dry link 2's centre of mass")
+      .optional("I2", Number, "kg m^2", "0.04", "dry link 2 inertia about its centre of mass, > 0")
+      .optional("xc", Number, "m", "0.5", "container bottom centre along link 2")
+      .optional("zc", Number, "m", "0", "container bottom centre across link 2")
+      .optional("R", Number, "m", "0.05", "container inner radius, > 0")
+      .optional("H", Number, "m", "0.2", "container height, > 0")
+      .optional("spout_area", Number, "m^2", "0.0001", "spout opening at the rim, > 0")
+      .optional("Cd", Number, "1", "0.6", "discharge coefficient, > 0")
+      .optional("rho", Number, "kg/m^3", "1000", "liquid density, > 0")
+      .optional("h0", Number, "m", "0.12", "initial fill height, 0 <= h0 <= H")
+      .optional("fv", Numbers, "N m s/rad", "0 0", "viscous friction per joint, >= 0").count(2)
+      .optional("fc", Numbers, "N m", "0 0", "Coulomb friction per joint, >= 0").count(2)
+      .optional("g", Number, "m/s^2", "(|gravity z| of the scene)", "gravity, >= 0")
+      .optional("q0", Numbers, "rad", "0 0", "initial angles").count(2)
+      .optional("qd0", Numbers, "rad/s", "0 0", "initial rates").count(2);
+}
+
 std::unique_ptr<AnalyticModel> make_pouring_arm_model(const AnalyticSpec& spec, const SceneSpec& scene) {
   const ParamMap& pm = spec.params;
   PouringArmParams p;

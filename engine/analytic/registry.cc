@@ -15,4 +15,15 @@ const std::map<std::string, AnalyticFactory>& analytic_models() {
   return models;
 }
 
+const std::map<std::string, std::shared_ptr<const ParamDecls>>& analytic_model_params() {
+  static const std::map<std::string, std::shared_ptr<const ParamDecls>> params = {
+      {"two_link", std::make_shared<const ParamDecls>(two_link_params())},
+      {"single_link", std::make_shared<const ParamDecls>(single_link_params())},
+      {"rigid_body", std::make_shared<const ParamDecls>(rigid_body_params())},
+      {"spacecraft_paper", std::make_shared<const ParamDecls>(spacecraft_paper_params())},
+      {"pouring_arm", std::make_shared<const ParamDecls>(pouring_arm_params())},
+  };
+  return params;
+}
+
 }  // namespace tvsim

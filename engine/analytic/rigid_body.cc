@@ -126,6 +126,16 @@ Quat read_quat_param(const ParamMap& p, const std::string& name, const Quat& fal
   return Quat(v[0], v[1], v[2], v[3]).normalized();
 }
 
+ParamDecls rigid_body_params() {
+  using enum ParamType;
+  return ParamDecls("a free rigid body's attitude: H wdot + w x (H w) = tau (body axes)")
+      .required("inertia", Numbers, "kg m^2", "inertia about the centre of mass, body axes: 6 numbers (xx xy xz yy yz zz) or 9")
+      .optional("w0", Numbers, "rad/s", "0 0 0", "initial body rates").count(3)
+      .optional("quat0", Numbers, "1", "1 0 0 0", "initial attitude world_R_body, w x y z").count(4)
+      .optional("mass", Number, "kg", "1", "mass (reported only), > 0")
+      .optional("torque_limit", Numbers, "N m", "0", "per-axis saturation of the applied torque: 1 or 3 numbers, 0 = none");
+}
+
 std::unique_ptr<AnalyticModel> make_rigid_body_model(const AnalyticSpec& spec, const SceneSpec& scene) {
   (void)scene;
   const ParamMap& p = spec.params;

@@ -78,6 +78,24 @@ void SingleLinkModel::declare_channels(Channels& c) {
   c.add(name_ + ".d", "N m", [this] { return p_.disturbance(t_); });
 }
 
+ParamDecls single_link_params() {
+  using enum ParamType;
+  return ParamDecls("seed 001's single link, eq. (21): d(I(t) qd)/dt = tau + d(t) - fc sgn(qd) - fv qd")
+      .optional("I0", Number, "kg m^2", "3", "I(t) = I0 + I1 sin(w_I t + I_phase) + sum_k I_poly_k t^k: mean inertia, > 0")
+      .optional("I1", Number, "kg m^2", "1.5", "amplitude of I(t)'s sine, |I1| < I0")
+      .optional("w_I", Number, "rad/s", "12.566370614359172", "angular frequency of I(t)'s sine (4 pi)")
+      .optional("I_phase", Number, "rad", "0", "phase of I(t)'s sine")
+      .optional("I_poly", Numbers, "kg m^2/s^k", "(none)", "polynomial coefficients added to I(t), constant term first")
+      .optional("d0", Number, "N m", "120", "disturbance d(t) = d0 sin(w_d t + d_phase) + sum_k d_poly_k t^k: amplitude")
+      .optional("w_d", Number, "rad/s", "9.42477796076938", "angular frequency of d(t)'s sine (3 pi)")
+      .optional("d_phase", Number, "rad", "0", "phase of d(t)'s sine")
+      .optional("d_poly", Numbers, "N m/s^k", "(none)", "polynomial coefficients added to d(t), constant term first")
+      .optional("fv", Number, "N m s/rad", "0.01", "viscous friction, >= 0")
+      .optional("fc", Number, "N m", "3", "Coulomb friction, >= 0")
+      .optional("q0", Number, "rad", "0", "initial angle")
+      .optional("qd0", Number, "rad/s", "0", "initial rate");
+}
+
 std::unique_ptr<AnalyticModel> make_single_link_model(const AnalyticSpec& spec, const SceneSpec& scene) {
   (void)scene;
   const ParamMap& pm = spec.params;

@@ -35,6 +35,20 @@ void SpacecraftPaperModel::declare_channels(Channels& ch) {
   ch.add(name_ + ".v", "1", [this] { return v(t_); });
 }
 
+ParamDecls spacecraft_paper_params() {
+  using enum ParamType;
+  return ParamDecls("seed 000's spacecraft: H1(t) = H (1 - m exp(-eta t)), H1 wdot + w x (H1 w) [+ H1dot w] = tau")
+      .required("H", Numbers, "kg m^2", "final inertia, body axes: 6 numbers (xx xy xz yy yz zz) or 9, positive definite")
+      .optional("m", Number, "1", "0", "fraction of H missing at t = 0, 0 <= m < 1")
+      .required("eta", Number, "1/s", "rate at which the inertia approaches H, > 0")
+      .optional("w0", Numbers, "rad/s", "0 0 0", "initial body rates").count(3)
+      .optional("quat0", Numbers, "1", "1 0 0 0", "initial attitude world_R_body, w x y z (or x0)").count(4)
+      .optional("x0", Numbers, "1", "(from quat0)", "initial attitude as a Gibbs vector (or quat0)").count(3)
+      .optional("hdot_term", Boolean, "", "false", "include H1dot w in the dynamics (d(H1 w)/dt = tau); the seed omits it")
+      .optional("mass", Number, "kg", "1", "mass (reported only), > 0")
+      .optional("torque_limit", Numbers, "N m", "0", "per-axis saturation of the applied torque: 1 or 3 numbers, 0 = none");
+}
+
 std::unique_ptr<AnalyticModel> make_spacecraft_paper_model(const AnalyticSpec& spec, const SceneSpec& scene) {
   (void)scene;
   const ParamMap& p = spec.params;

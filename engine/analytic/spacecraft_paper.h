@@ -1,4 +1,4 @@
-// The plant of seed 000 (MATH.md section 2): a rigid spacecraft whose inertia grows as
+// The plant of seed 000 (docs/math.md section 2): a rigid spacecraft whose inertia grows as
 //   H1(t) = H v(t),  v(t) = 1 - m exp(-eta t),  0 <= m < 1, eta > 0,
 //   tau = H1 wdot + w x (H1 w)          (hdot_term = false, the seed's model; default)
 //   tau = H1 wdot + w x (H1 w) + H1dot w (hdot_term = true, d(H1 w)/dt = tau in body axes)

@@ -129,6 +129,20 @@ void TwoLinkModel::declare_channels(Channels& c) {
   c.add(name_ + ".E", "J", [this] { return energy(); });
 }
 
+ParamDecls two_link_params() {
+  using enum ParamType;
+  return ParamDecls("seed 001's planar two-link arm: M(q) qdd + C(q, qd) qd + friction = tau, M from p1 p2 p3")
+      .optional("p1", Number, "kg m^2", "3.4", "M11 = p1 + 2 p3 cos q2, > 0")
+      .optional("p2", Number, "kg m^2", "0.4", "M22 = p2, M12 = p2 + p3 cos q2; p2 (p1 - p2) > p3^2")
+      .optional("p3", Number, "kg m^2", "0.3", "coupling term, >= 0")
+      .optional("fv", Numbers, "N m s/rad", "0 0", "viscous friction per joint, >= 0").count(2)
+      .optional("fc", Numbers, "N m", "0 0", "Coulomb friction per joint, >= 0").count(2)
+      .optional("u2", Number, "N m", "0", "constant extra torque on joint 2 (spins link 2)")
+      .optional("q0", Numbers, "rad", "0 0", "initial angles").count(2)
+      .optional("qd0", Numbers, "rad/s", "0 0", "initial rates").count(2)
+      .optional("resolver_counts", Integer, "", "0", "counts per revolution that quantise q as the controller reads it (0 = exact)");
+}
+
 std::unique_ptr<AnalyticModel> make_two_link_model(const AnalyticSpec& spec, const SceneSpec& scene) {
   (void)scene;
   const ParamMap& pm = spec.params;

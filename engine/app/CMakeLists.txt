@@ -5,12 +5,14 @@ file(MAKE_DIRECTORY ${tree}/engine)
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${tree}/engine/app SYMBOLIC)
 add_library(tvsim_app STATIC ${app_srcs})
 target_include_directories(tvsim_app PUBLIC $<BUILD_INTERFACE:${tree}>)
-target_compile_definitions(tvsim_app PRIVATE TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tvsim_app
   PUBLIC tvsim_campaign tvsim_scene tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic
          tvsim::controllers CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tvsim_warnings fmt::fmt)
+set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS tvsim_app)
+# The command is main.cc over libtvsim.so (cmake/tvsim_install.cmake), against which
+# plugins resolve the API's symbols.
 add_executable(tvsim main.cc)
-target_link_libraries(tvsim PRIVATE tvsim_app tvsim_warnings)
-# Plugins resolve tvsim's API symbols against the executable.
-set_target_properties(tvsim PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_include_directories(tvsim PRIVATE ${tree})
+target_link_libraries(tvsim PRIVATE tvsim_shared tvsim_warnings)
+set_target_properties(tvsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

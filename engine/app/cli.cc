@@ -14,11 +14,13 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/app/compare_cmd.h"
+#include "engine/app/describe_cmd.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
@@ -64,10 +66,10 @@ LoadOptions load_options(const SceneArgs& a) {
   std::error_code ec;
   fs::path scene_dir = fs::weakly_canonical(fs::absolute(a.scene), ec).parent_path();
   o.allowed_roots.push_back(scene_dir.string());
-#ifdef TVSIM_SOURCE_DIR
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
-#endif
+  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
+    o.allowed_roots.push_back(data + "/assets");
+    o.allowed_roots.push_back(data + "/scenes");
+  }
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
   return o;
 }
@@ -152,7 +154,8 @@ int tvsim_main(int argc, char** argv) {
   plot->add_option("--width", plot_w, "width [px]");
   plot->add_option("--height", plot_h, "height [px]");
 
-  CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
+  CLI::App* list = app.add_subcommand("list", "list built-in controllers, analytic models and effectors");
+  CLI::App* describe = add_describe_command(app);
   CLI::App* sweep = add_sweep_command(app);
   CLI::App* compare = add_compare_command(app);
 
@@ -176,14 +179,8 @@ int tvsim_main(int argc, char** argv) {
       for (const auto& f : plot_runs(plot_dirs, req)) std::printf("%s\n", f.c_str());
       return kExitOk;
     }
-    if (*list) {
-      std::printf("controllers:\n");
-      ControllerRegistry reg = builtin_registry();
-      for (const auto& [name, f] : reg.all()) std::printf("  %s\n", name.c_str());
-      std::printf("analytic models:\n");
-      for (const auto& [name, f] : analytic_models()) std::printf("  %s\n", name.c_str());
-      return kExitOk;
-    }
+    if (*list) return run_list_command();
+    if (*describe) return run_describe_command();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

@@ -12,6 +12,7 @@
 #include "controllers/builtin.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 
 namespace tvsim {
@@ -171,9 +172,7 @@ bool selected(const std::vector<std::string>& filter, const std::string& name) {
 
 CLI::App* add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "every manipulator controller on every seed-001 plant: a markdown table");
-#ifdef TVSIM_SOURCE_DIR
-  g_opt.root = TVSIM_SOURCE_DIR;
-#endif
+  g_opt.root = data_dir();  // installed or source-tree scenes
   cmd->add_option("--root", g_opt.root, "repository root (holds scenes/)");
   cmd->add_option("--plants", g_opt.plants, "only these plant families: single_link, twolink, pouring");
   cmd->add_option("--controllers", g_opt.controllers,

@@ -14,6 +14,7 @@
 #include "engine/campaign/campaign.h"
 #include "tvsim/error.h"
 #include "engine/render/recorder.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
@@ -66,10 +67,10 @@ LoadOptions load_options(const SweepSpec& s, const SweepArgs& a) {
   LoadOptions o;
   o.allowed_roots.push_back(fs::path(absolute(s.file)).parent_path().string());
   o.allowed_roots.push_back(fs::path(absolute(s.scene)).parent_path().string());
-#ifdef TVSIM_SOURCE_DIR
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
-#endif
+  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
+    o.allowed_roots.push_back(data + "/assets");
+    o.allowed_roots.push_back(data + "/scenes");
+  }
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(absolute(r));
   return o;
 }

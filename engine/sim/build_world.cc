@@ -20,8 +20,11 @@ std::unique_ptr<World> build_world(const SceneSpec& spec) {
       for (const auto& [k, f] : models) known += (known.empty() ? "" : ", ") + k;
       throw InputError(a.loc, "analytic", "unknown model '" + a.model + "' (known: " + known + ")");
     }
-    auto model = it->second(a, spec);
-    a.params.reject_unread();
+    AnalyticSpec declared = a;  // the scene's values, checked against the model's declarations
+    auto decls = analytic_model_params().find(a.model);
+    if (decls != analytic_model_params().end()) declared.params.declare(decls->second);
+    auto model = it->second(declared, spec);
+    declared.params.reject_unread();
     return std::make_unique<AnalyticWorld>(std::move(model));
   }
   return make_bullet_world(spec);

@@ -35,7 +35,7 @@ void PluginLibraries::load(const std::string& path, const SourceLoc& where, Cont
                                  "rebuild the plugin against this tvsim's headers",
                                  path, version, TVSIM_PLUGIN_API_VERSION));
   }
-  for (const auto& [name, f] : scratch.all()) registry.add(name, f);
+  registry.merge(scratch);
   handles_.push_back(h);
 }
 

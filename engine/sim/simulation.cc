@@ -85,7 +85,10 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     slot.plant = plant;
     slot.ctx.name = cs.name;
     slot.ctx.plant = plant;
-    slot.ctx.params = &cs.params;
+    // The scene's values, checked against the type's declarations when it has them.
+    slot.params = std::make_unique<ParamMap>(cs.params);
+    slot.params->declare(registry_.params(cs.type));
+    slot.ctx.params = slot.params.get();
     slot.ctx.channels = &channels_;
     slot.ctx.dt = spec.physics.dt;
     slot.ctx.period = double(every) * spec.physics.dt;

@@ -81,6 +81,7 @@ class Simulation {
     std::string name;
     std::unique_ptr<Controller> ctl;
     Plant* plant = nullptr;
+    std::unique_ptr<ParamMap> params;  // the scene's, with the type's declarations
     ControllerContext ctx;
   };
   std::vector<ControllerSlot> controllers_;

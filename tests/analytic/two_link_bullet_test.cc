@@ -1,4 +1,4 @@
-// The two-link arm of MATH.md section 4 on Bullet, against its closed form.
+// The two-link arm of docs/math.md section 4 on Bullet, against its closed form.
 //
 // Planar 2R arm, joints about z, gravity along -z (along the joint axes: no gravity torque).
 // Link 1: mass m1, COM at lc1 from joint 1 along the link, inertia I1 about its COM (z);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/e2e/cli_helpers.h"
+#include "tvsim/controller.h"
 
 namespace fs = std::filesystem;
 using namespace tvsim::testing;
@@ -96,7 +97,9 @@ TEST(Cli, PluginBuiltAgainstAnotherApiVersionIsRefused) {
   auto r = run_tvsim("check " + fixture("scenes/e2e_plugin.xml") + plugin_args(TVSIM_WRONG_VERSION_PLUGIN));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("e2e_plugin.xml:"));
-  EXPECT_THAT(r.err, HasSubstr("plugin API version 2"));
+  // The wrong-version library claims the host's version + 1.
+  EXPECT_THAT(r.err, HasSubstr("plugin API version " + std::to_string(TVSIM_PLUGIN_API_VERSION + 1) +
+                               ", this tvsim has version " + std::to_string(TVSIM_PLUGIN_API_VERSION)));
 }
 
 TEST(Cli, UnknownControllerTypeNamesTheLine) {

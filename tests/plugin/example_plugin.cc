@@ -43,7 +43,12 @@ class BlowUp : public tvsim::Controller {
 
 }  // namespace
 
+// example_damper declares its parameter (the host checks scenes against it);
+// example_blow_up does not (it is given its parameters unchecked).
 TVSIM_PLUGIN(registry) {
-  registry->add("example_damper", [] { return std::make_unique<JointDamper>(); });
+  using enum tvsim::ParamType;
+  registry->add("example_damper", [] { return std::make_unique<JointDamper>(); },
+                tvsim::ParamDecls("viscous joint damper: tau = -damping qd")
+                    .required("damping", Number, "N m s/rad", "damping, > 0"));
   registry->add("example_blow_up", [] { return std::make_unique<BlowUp>(); });
 }

@@ -118,7 +118,7 @@ double rms_between(const LoopResult& r, double t0, double t1) {
 }
 
 TEST(Sac, LyapunovNeverIncreasesOnAnalyticPlant) {
-  // Continuous time: Vdot = [(1 - v) sigma - s^T kD s] / v <= -s^T P s / v (MATH.md 3).
+  // Continuous time: Vdot = [(1 - v) sigma - s^T kD s] / v <= -s^T P s / v (docs/math.md 3).
   // Sampled with a zero-order hold at the step h and Euler adaptation, V can rise by the
   // discretisation error only: O(h^2) per step. Measured largest one-step rise (40 s):
   // see the printout; the bound asserted is 1e-6 V(0) at h = 1 ms, and halving the step

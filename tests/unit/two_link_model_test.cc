@@ -39,7 +39,7 @@ TEST(TwoLinkModel, Link1InertiaAndDisturbanceMatchEqs34And35) {
     const double u1 = tau[0] - f[0];
     const double scale = std::fabs(u1) + std::fabs(d[0]) + std::fabs(I[0] * dx[2]) + 1.0;
     EXPECT_NEAR(I[0] * dx[2], u1 + d[0], 1e-12 * scale) << "trial " << trial;
-    // I(t) stays in [p1 - p2 - p3^2/p2, p1 - p2] = [2.775, 3.0] kg m^2 (MATH.md section 4).
+    // I(t) stays in [p1 - p2 - p3^2/p2, p1 - p2] = [2.775, 3.0] kg m^2 (docs/math.md section 4).
     EXPECT_GE(I[0], 2.775 - 1e-15);
     EXPECT_LE(I[0], 3.0 + 1e-15);
     // The oracle's keys: M qdd + bias = tau.

@@ -1,4 +1,5 @@
-// Attitude representations, their conversions and kinematics (MATH.md section 1).
+// Attitude representations, their conversions and kinematics (docs/math.md, section 1).
+// Free functions with no state: call them anywhere.
 //
 // Frames (Drake-style names): every attitude here describes a body frame B relative to a
 // parent frame N (the world). The quaternion q and the DCM R are parent_R_body:

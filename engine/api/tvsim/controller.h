@@ -1,12 +1,27 @@
 // The controller plugin API. A controller is created by name from a registry, reads its
 // typed parameters, declares log channels, and is called by the step bus at its period
-// (a multiple of the physics step); its commands are held between calls.
+// (a whole multiple of the physics step); its commands are held between calls.
 //
-// Lifecycle, one line each:
-//   init(ctx)      read parameters (errors name the scene line), declare channels
-//   reset()        set the internal state to its initial value; called once before the first update
-//   update(t, p)   read the plant at time t [s], write commands to it
-//   finish(m)      publish summary metrics at the end of the run (also after a failure)
+// Lifecycle and when each call is made (one simulation, one thread):
+//   factory()      once per <controller> element, when the simulation is built
+//   init(ctx)      once, right after: read parameters (errors name the scene line), size
+//                  buffers, declare log channels. ctx.plant is the plant at t = 0 (its
+//                  state, dof() and truth() may be read; commands written here are
+//                  overwritten by the first update). Throw InputError (ParamMap::fail) for
+//                  bad parameters; std::invalid_argument is reported at the element's line.
+//   reset()        once after init, before the first update: the internal state's initial value
+//   update(t, p)   at t = 0, period, 2 period, ... (t = k dt exactly for the step k it runs
+//                  before): read the plant at time t [s], write commands to it. They are held
+//                  (zero-order hold) until the next update, over every physics step in between.
+//                  Controllers run in scene order, before the log samples time t.
+//   finish(m)      once at the end of the run, also after a failure or an interrupt:
+//                  publish summary metrics
+// The objects in ctx (plant, params, channels) outlive the controller; the Plant reference
+// passed to update() is ctx.plant. A controller never outlives its simulation.
+//
+// Log channels: the getter given to Channels::add is called at every logged sample
+// (after the controllers' updates of that step), so it returns the value of the last
+// update; it must stay valid for the whole run (capture `this`, not locals).
 #pragma once
 
 #include <cstdint>
@@ -18,19 +33,24 @@
 #include "tvsim/params.h"
 #include "tvsim/plant.h"
 
-#define TVSIM_PLUGIN_API_VERSION 1
+// The version of everything a plugin compiles against (this header, plant.h, params.h,
+// types.h, error.h, source.h, attitude.h). The host refuses a library built with another.
+//   1: first version
+//   2: parameter declarations (ParamDecls, ControllerRegistry::add with declarations)
+#define TVSIM_PLUGIN_API_VERSION 2
 
 namespace tvsim {
 
-// Log channels: name (dotted, e.g. "ctl.tau1"), unit (e.g. "N m"), and a getter called
-// at every logged sample. Channels are read after the step's post-step callbacks.
+// Log channels: name (dotted, e.g. "ctl.tau1"; the controller's name first), unit (SI,
+// e.g. "N m"; "" or "1" for a pure number), and a getter called at every logged sample.
 class Channels {
  public:
   virtual ~Channels() = default;
   virtual void add(const std::string& name, const std::string& unit, std::function<double()> get) = 0;
 };
 
-// Summary metrics: name, value, unit. They land in summary.json under "metrics".
+// Summary metrics: name (e.g. "ctl.e1_rms"), value, unit. They land in summary.json under
+// "metrics" as {value, unit}; a non-finite value is written as null.
 class Metrics {
  public:
   virtual ~Metrics() = default;
@@ -41,13 +61,13 @@ enum class RunStatus { Running, Done, Failed, Interrupted };
 
 struct ControllerContext {
   std::string name;        // the controller's name in the scene
-  Plant* plant = nullptr;  // the plant it controls
-  const ParamMap* params = nullptr;
+  Plant* plant = nullptr;  // the plant it controls (never null)
+  const ParamMap* params = nullptr;  // its parameters (declared when the type declares them)
   Channels* channels = nullptr;
   double dt = 0.0;         // physics step [s]
-  double period = 0.0;     // this controller's period [s]
+  double period = 0.0;     // this controller's period [s] (dt when the scene gives none)
   double duration = 0.0;   // run length [s]
-  std::uint64_t seed = 0;  // stream seed for this controller (derived from the scene seed)
+  std::uint64_t seed = 0;  // stream seed for this controller (derived from the scene seed and its name)
   // Ends the run after the current step with a status and a reason that reach the summary.
   std::function<void(RunStatus, const std::string&)> stop;
 };
@@ -63,18 +83,41 @@ class Controller {
 
 using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
 
+// Controller types by name. A type registered with declarations has its parameters
+// checked against them before init() (unknown names, malformed values and missing
+// required ones are errors at their scene line, also for `tvsim check`), and
+// `tvsim describe TYPE` prints them.
 class ControllerRegistry {
  public:
-  void add(const std::string& type, ControllerFactory f) { factories_[type] = std::move(f); }
+  void add(const std::string& type, ControllerFactory f) {
+    factories_[type] = std::move(f);
+    params_.erase(type);
+  }
+  void add(const std::string& type, ControllerFactory f, ParamDecls params) {
+    factories_[type] = std::move(f);
+    params_[type] = std::make_shared<const ParamDecls>(std::move(params));
+  }
   bool has(const std::string& type) const { return factories_.count(type) != 0; }
   std::unique_ptr<Controller> create(const std::string& type) const {
     auto it = factories_.find(type);
     return it == factories_.end() ? nullptr : it->second();
   }
+  // The declarations of a type; null when it has none (or is unknown).
+  std::shared_ptr<const ParamDecls> params(const std::string& type) const {
+    auto it = params_.find(type);
+    return it == params_.end() ? nullptr : it->second;
+  }
   const std::map<std::string, ControllerFactory>& all() const { return factories_; }
+  // Adds (or replaces) every type of another registry, with its declarations.
+  void merge(const ControllerRegistry& other) {
+    for (const auto& [type, f] : other.factories_) factories_[type] = f;
+    for (const auto& [type, f] : other.factories_) params_.erase(type);
+    for (const auto& [type, p] : other.params_) params_[type] = p;
+  }
 
  private:
   std::map<std::string, ControllerFactory> factories_;
+  std::map<std::string, std::shared_ptr<const ParamDecls>> params_;
 };
 
 }  // namespace tvsim

@@ -1,5 +1,7 @@
 // Errors that carry file:line. One format everywhere:
 //   file:line: error: <element>: what was expected
+// A controller reports a bad parameter by ParamMap::fail() (an InputError at the
+// parameter's line), from init(). RunError ends a run that has started.
 #pragma once
 
 #include <stdexcept>

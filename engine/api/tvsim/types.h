@@ -1,4 +1,5 @@
-// Math types shared by every part of tvsim. SI units, radians, quaternions (w, x, y, z),
+// Math types shared by every part of tvsim and its plugins (Eigen, double precision).
+// SI units, radians, quaternions (w, x, y, z in files; Eigen stores x, y, z, w),
 // right-handed frames with z up unless a scene says otherwise.
 #pragma once
 
