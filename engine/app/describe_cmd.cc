@@ -8,6 +8,7 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/physics/effector.h"
+#include "engine/sim/plugin_loader.h"
 
 namespace tvsim {
 
@@ -16,6 +17,7 @@ namespace {
 struct Options {
   std::string name;
   bool markdown = false;
+  std::vector<std::string> plugins;
 } g_describe;
 
 std::string type_text(const ParamDecl& d) {
@@ -131,6 +133,7 @@ CLI::App* add_describe_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("describe", "parameters of a built-in controller, analytic model or effector");
   cmd->add_option("name", g_describe.name, "a controller type, analytic model or effector (default: all)");
   cmd->add_flag("--markdown", g_describe.markdown, "all of them as markdown (docs/parameters.md)");
+  cmd->add_option("--plugin", g_describe.plugins, "also the controllers of this plugin library (repeatable)");
   return cmd;
 }
 
@@ -141,7 +144,14 @@ int run_describe_command() {
   }
   bool found = false;
   std::string known;
-  for (const DescribedType& t : builtin_types()) {
+  // Destroyed in reverse order: what the plugins made (factories, declarations) before
+  // the libraries are unloaded.
+  PluginLibraries libraries;
+  ControllerRegistry from_plugins;
+  std::vector<DescribedType> types = builtin_types();
+  for (const auto& p : g_describe.plugins) libraries.load(p, {}, from_plugins);
+  for (const auto& [name, f] : from_plugins.all()) types.push_back({"controller", name, from_plugins.params(name)});
+  for (const DescribedType& t : types) {
     known += (known.empty() ? "" : ", ") + t.name;
     if (!g_describe.name.empty() && t.name != g_describe.name) continue;
     if (found) std::fputs("\n", stdout);

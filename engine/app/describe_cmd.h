@@ -1,7 +1,8 @@
 // `tvsim list` and `tvsim describe [NAME]`: the built-in controllers, analytic models and
 // effectors with their parameters (name, type, unit, default, meaning), printed from the
 // same declarations (tvsim/params.h: ParamDecls) the code checks scenes against.
-// `tvsim describe --markdown` writes docs/parameters.md (a test compares the two).
+// `tvsim describe --markdown` writes docs/parameters.md (a test compares the two);
+// `tvsim describe --plugin libfoo.so [NAME]` prints a plugin's controllers too.
 #pragma once
 
 #include <memory>

@@ -10,6 +10,7 @@
 
 #include "controllers/builtin.h"
 #include "engine/io/channel_table.h"
+#include "engine/io/log_schedule.h"
 #include "engine/scene/load.h"
 #include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
@@ -90,8 +91,8 @@ History History::renamed(const std::map<std::string, std::string>& names) const 
 void History::write_csv(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("history: cannot write '" + path + "'");
-  out << "time[s]";
-  for (size_t c = 0; c < names_.size(); ++c) out << ',' << channel_header(names_[c], units_[c]);
+  out << "time";  // names only, as in a run's log.csv (units: History::unit)
+  for (const auto& n : names_) out << ',' << n;
   out << '\n';
   for (size_t i = 0; i < time_.size(); ++i) {
     out << number_to_string(time_[i]);
@@ -294,9 +295,17 @@ RunResult Scenario::run() const {
     if (result->history.size() && !(t > result->history.time().back())) return;
     result->history.append(t, row);
   };
-  const long every = every_ > 0 ? every_ : std::max(1L, spec.log.decimation);
-  sim.bus().subscribe("tvsim::testing", Phase::PreStep, double(every) * spec.physics.dt,
-                      [sample](const StepInfo& s) { sample(s.t); });
+  // The log's schedule (engine/io/log_schedule.h): every n-th step, or a rate in Hz.
+  const LogSchedule sched = every_ > 0          ? LogSchedule::every(every_)
+                            : spec.log.rate > 0 ? LogSchedule::at_rate(spec.log.rate, spec.physics.dt)
+                                                : LogSchedule::every(std::max(1L, spec.log.decimation));
+  if (sched.every_steps() > 0)
+    sim.bus().subscribe("tvsim::testing", Phase::PreStep, double(sched.every_steps()) * spec.physics.dt,
+                        [sample](const StepInfo& s) { sample(s.t); });
+  else
+    sim.bus().subscribe("tvsim::testing", Phase::PreStep, 0.0, [sample, sched](const StepInfo& s) {
+      if (sched.due(s.step)) sample(s.t);
+    });
 
   tvsim::RunResult r = sim.run();
   if (result->history.size() == 0 || result->history.time().back() < r.time) sample(r.time);  // the last state

@@ -130,7 +130,8 @@ TEST(TestKit, HistoryEqualsTheRunDirectoryLog) {
   std::stringstream hs(line);
   for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
   ASSERT_EQ(header.size(), r.history.channels().size() + 1);
-  EXPECT_EQ(header[1], r.history.channels()[0] + "[" + r.history.unit(r.history.channels()[0]) + "]");
+  EXPECT_EQ(header[0], "time");
+  for (size_t i = 0; i < r.history.channels().size(); ++i) EXPECT_EQ(header[i + 1], r.history.channels()[i]);
   size_t row = 0;
   while (std::getline(in, line)) {
     std::stringstream ls(line);

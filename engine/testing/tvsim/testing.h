@@ -34,8 +34,9 @@ namespace tvsim::testing {
 // ---------------------------------------------------------------- histories
 
 // Logged channels of one run: one time column and one column per channel, all of the
-// same length, sampled where the run's log samples (every <log decimation> physics steps,
-// after the controllers' updates of that step, plus the last state reached).
+// same length, sampled where the run's log samples (every <log decimation> physics steps
+// or at its <log rate>, after the controllers' updates of that step, plus the last state
+// reached).
 class History {
  public:
   const std::vector<double>& time() const { return time_; }  // [s], increasing
@@ -55,7 +56,7 @@ class History {
   History renamed(const std::string& from, const std::string& to) const;
   // The same with whole names mapped: renamed({{"link_bt.joint1.q", "link.q1"}}).
   History renamed(const std::map<std::string, std::string>& names) const;
-  // "time[s],name[unit],..." and one row per sample, like a run's log.csv.
+  // "time,name,..." and one row per sample, like a run's log.csv.
   void write_csv(const std::string& path) const;
 
   // Building one (the kit does; tests may, for reference data).
