@@ -125,7 +125,7 @@ void TrackingStats::add(double t, const VecX& e, const VecX& tau) {
 
 double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : 0.0; }
 double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : 0.0; }
-double TrackingStats::chatter(int j) const {
+double TrackingStats::tv_rate(int j) const {
   return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : 0.0;
 }
 
@@ -138,7 +138,7 @@ void TrackingStats::publish(Metrics& m) const {
     m.set(text::cat(p, "e", k, "_peak"), e_peak(int(j)), "rad");
     m.set(text::cat(p, "tau", k, "_peak"), tau_peak(int(j)), "N m");
     m.set(text::cat(p, "tau", k, "_rms"), tau_rms(int(j)), "N m");
-    m.set(text::cat(p, "tau", k, "_chatter"), chatter(int(j)), "N m/s");
+    m.set(text::cat(p, "tau", k, "_tv_rate"), tv_rate(int(j)), "N m/s");
   }
 }
 
