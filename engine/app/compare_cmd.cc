@@ -13,6 +13,7 @@
 #include "controllers/builtin.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 
 namespace tvsim {
@@ -307,10 +308,7 @@ int friction_table(const CompareOptions& opt, const ControllerRegistry& reg) {
 
 CLI::App* add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "the manipulator laws on the seed-001 plants: markdown tables");
-  std::string root;
-#ifdef TVSIM_SOURCE_DIR
-  root = TVSIM_SOURCE_DIR;
-#endif
+  const std::string root = data_dir();  // installed or source-tree scenes
   cmd->add_option("--table", "seed001 (every controller on every plant, the default), taylor-window (the Taylor "
                              "window over several control periods), friction (link 1's friction known, adapted, ignored)")
       ->check(CLI::IsMember({"seed001", "taylor-window", "friction"}));
