@@ -31,14 +31,17 @@ Vec3 craft_H_origin(BulletPlant& p) { return p.angular_momentum() + p.composite(
 // negligible thrust (1e-12 N) drains 10 kg in 100 s: a torque-free burn.
 SceneSpec draining_craft(bool derived) {
   SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.08, 0.2));
-  test::Params slosh = derived ? test::Params{{"type", "pendulum"}, {"derived", "true"}, {"angle0", "0.3 0.1 0"},
-                                              {"w0", "0 0 0.5"}}
-                               : test::Params{{"type", "pendulum"}, {"mass_fraction", "0.3"}, {"length", "0.12"},
-                                              {"angle0", "0.3 0.1 0"}, {"w0", "0 0 0.5"}};
+  // Built inside the call: an initializer_list's array lives only to the end of its
+  // full expression, so it cannot be chosen by ?: into a named variable.
+  const ElementSpec slosh =
+      derived ? element("slosh", "p", {{"type", "pendulum"}, {"derived", "true"}, {"angle0", "0.3 0.1 0"},
+                                      {"w0", "0 0 0.5"}})
+              : element("slosh", "p", {{"type", "pendulum"}, {"mass_fraction", "0.3"}, {"length", "0.12"},
+                                      {"angle0", "0.3 0.1 0"}, {"w0", "0 0 0.5"}});
   s.elements.push_back(element("tank", "t1",
                                {{"shape", "cylinder"}, {"radius", "0.2"}, {"length", "0.4"}, {"density", "1000"},
                                 {"fill_mass", "15"}, {"pos", "0.4 0.3 -0.1"}},
-                               {element("slosh", "p", slosh)}));
+                               {slosh}));
   const double mdot = 0.1, thrust = 1e-15;
   s.elements.push_back(element("thruster", "leak",
                                {{"direction", "1 0 0"}, {"thrust", num(thrust)},
