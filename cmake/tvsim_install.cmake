@@ -97,6 +97,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${PROJECT_BINARY_DIR})
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, libeigen3-dev")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "cmake, g++")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "ffmpeg, libgtest-dev")
+# MuJoCo only imports MJCF models and is loaded when one is (engine/import/mujoco/mujoco_library.h).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libmujoco2.2.2, ffmpeg, libgtest-dev")
 set(CPACK_GENERATOR DEB)
 include(CPack)

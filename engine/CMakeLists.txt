@@ -64,8 +64,12 @@ tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 if(mujoco_FOUND)
-  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model mujoco::mujoco)
-  target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1)
+  # MuJoCo's headers at build time; the library itself is loaded when an MJCF model is
+  # first imported (engine/import/mujoco/mujoco_library.h), so nothing tvsim ships needs it.
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model ${CMAKE_DL_LIBS})
+  target_include_directories(tvsim_import SYSTEM PRIVATE $<TARGET_PROPERTY:mujoco::mujoco,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1
+    TVSIM_MUJOCO_SONAME="$<TARGET_SONAME_FILE_NAME:mujoco::mujoco>")
 else()
   tvsim_module(import PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
 endif()

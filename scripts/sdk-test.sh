@@ -55,6 +55,10 @@ rm -f "$build"/tvsim_*.deb
 (cd "$build" && cpack -G DEB >/dev/null)
 deb=$(ls "$build"/tvsim_*.deb)
 dpkg-deb -f "$deb" Package Version Depends
+if dpkg-deb -f "$deb" Depends | grep -q mujoco; then
+  echo "error: the package depends on MuJoCo, which only MJCF import may use (loaded when needed)" >&2
+  exit 1
+fi
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO=sudo
 if dpkg-query -W -f='${Status}' tvsim 2>/dev/null | grep -q "install ok installed"; then

@@ -36,6 +36,19 @@ Result sh(const std::string& args) {
   return r;
 }
 
+Result sh_cmd(const std::string& command) {
+  Result r;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (fgets(buf, sizeof buf, p)) r.out += buf;
+  r.rc = WEXITSTATUS(pclose(p));
+  return r;
+}
+
+// The command with environment assignments ("NAME=value ") before it.
+Result sh_env(const std::string& env, const std::string& args) { return sh_cmd(env + TVSIM_BINARY + " " + args); }
+
 std::string q(const std::string& s) { return "'" + s + "'"; }
 
 std::string slurp(const fs::path& p) {
@@ -100,6 +113,22 @@ TEST(ImportCli, RunsAnMjcfFromOutsideTheRepository) {
   EXPECT_DOUBLE_EQ(double(manifest["dt"]), 0.005);  // the MJCF's <option timestep>
   ASSERT_EQ(manifest["imports"].size(), 1u);
   EXPECT_EQ(manifest["imports"][0]["warnings"].size(), 29u);
+}
+
+// MuJoCo is loaded only when an MJCF model is imported: tvsim itself links no MuJoCo
+// library, and without one a scene runs while MJCF import says what it needs.
+TEST(ImportCli, MujocoIsLoadedOnlyForMjcf) {
+  const std::string none = "TVSIM_MUJOCO_LIBRARY=/nonexistent/libmujoco.so.2.2.2 ";
+  const Result mjcf = sh_env(none, "check " + q(kHumanoid));
+  EXPECT_EQ(mjcf.rc, 2) << mjcf.out;
+  EXPECT_NE(mjcf.out.find(kHumanoid + ":1: error: <mjcf>: MJCF import needs MuJoCo 2.2.2"), std::string::npos)
+      << mjcf.out;
+  const Result urdf = sh_env(none, "check " + q(kModels + "/arm.urdf"));
+  EXPECT_EQ(urdf.rc, 0) << urdf.out;
+  const Result ldd = sh_cmd("ldd " + q(TVSIM_BINARY));
+  ASSERT_EQ(ldd.rc, 0) << ldd.out;
+  EXPECT_NE(ldd.out.find("libc.so"), std::string::npos) << ldd.out;  // ldd listed the libraries
+  EXPECT_EQ(ldd.out.find("mujoco"), std::string::npos) << ldd.out;
 }
 
 TEST(ImportCli, ASceneHoldingAUrdf) {

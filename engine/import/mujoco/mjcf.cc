@@ -35,6 +35,7 @@
 #include "tvsim/error.h"
 #include "engine/import/common.h"
 #include "engine/import/import.h"
+#include "engine/import/mujoco/mujoco_library.h"
 
 namespace tvsim {
 namespace {
@@ -209,7 +210,8 @@ class TextScanner {
 
 // ------------------------------------------------------------------ MuJoCo
 struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
+  void (*del)(mjModel*) = nullptr;
+  void operator()(mjModel* m) const { del(m); }
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 
@@ -261,8 +263,9 @@ std::mutex& mujoco_mutex() {
 
 ModelPtr load_mujoco(const std::string& file, const MjcfText& t) {
   std::lock_guard<std::mutex> lock(mujoco_mutex());
+  const mujoco_library::Functions& mj = mujoco_library::get(file);  // loaded on first use
   char err[2048] = "";
-  ModelPtr m(mj_loadXML(file.c_str(), nullptr, err, sizeof err));
+  ModelPtr m(mj.load_xml(file.c_str(), nullptr, err, sizeof err), ModelDeleter{mj.delete_model});
   if (!m) throw_mujoco_error(file, err, t);
   return m;
 }
@@ -654,7 +657,14 @@ std::vector<int> top_level(const mjModel* m) {
 
 }  // namespace
 
-bool mjcf_available() { return true; }
+bool mjcf_available() {
+  try {
+    mujoco_library::get("");
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
 
 std::vector<std::string> mjcf_trees(const std::string& path) {
   const MjcfText t = scan_text(path);
