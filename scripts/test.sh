@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Configures, builds and runs the whole test suite. TVSIM_BUILD_DIR (default build) and
-# TVSIM_SANITIZE=ON (ASan + UBSan) select the build.
+# TVSIM_SANITIZE=ON (ASan + UBSan) select the build; TVSIM_FUZZ=ON (with CC=clang
+# CXX=clang++) also builds the libFuzzer targets in it, for scripts/fuzz.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${TVSIM_BUILD_DIR:-build}
 sanitize=${TVSIM_SANITIZE:-OFF}
+fuzz=${TVSIM_FUZZ:-OFF}
 jobs=$(nproc 2>/dev/null || echo 2)
 bench=ON
 # Line tables only (-g1): backtraces and sanitizer reports keep file:line, and objects are
@@ -19,7 +21,7 @@ if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" -DTVSIM_SANITIZE="$sanitize" -DTVSIM_BUILD_BENCH="$bench" \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" -DTVSIM_SANITIZE="$sanitize" -DTVSIM_FUZZ="$fuzz" -DTVSIM_BUILD_BENCH="$bench" \
   "${launcher[@]}" >/dev/null
 cmake --build "$build" -j"$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
