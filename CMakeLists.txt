@@ -20,12 +20,21 @@ if(TVSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (tests/fuzz, clang only): a build directory of its own (build-fuzz, see
+# scripts/fuzz.sh) in which all of tvsim is compiled with coverage instrumentation and
+# AddressSanitizer + UndefinedBehaviorSanitizer, so the fuzzers reach past the reader.
+option(TVSIM_FUZZ "Build the libFuzzer targets (needs clang; instruments this whole build)" OFF)
+if(TVSIM_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies: all Debian packages, all imported targets ----
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
-find_package(tinyxml2 REQUIRED CONFIG)
+find_package(EXPAT 2.4 REQUIRED)  # the XML parser (engine/xml)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)

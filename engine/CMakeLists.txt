@@ -4,7 +4,8 @@
 #   api       the plugin API, self-contained: Eigen and the standard library only (installed)
 #   core      interfaces every engine module shares: World, LinkPose, seeded RNG, shared laws
 #   spec      SceneSpec, plain data
-#   scene     XML -> SceneSpec (tinyxml2)
+#   xml       the XML reader core: documents, attributes and typed values with file:line (expat)
+#   scene     XML -> SceneSpec
 #   analytic  the papers' plants as ODEs
 #   physics   SceneSpec -> Bullet multibody world (Bullet)
 #   io        channels, CSV log, JSON files, the frame-sink interface (nlohmann-json)
@@ -54,12 +55,13 @@ target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 
 tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
-tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+tvsim_module(xml PUBLIC tvsim_core PRIVATE EXPAT::EXPAT fmt::fmt)
+tvsim_module(scene PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt)
 tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
 tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)
 tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)
 add_subdirectory(render)
 tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics fmt::fmt ${CMAKE_DL_LIBS})
-tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tvsim_xml fmt::fmt)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

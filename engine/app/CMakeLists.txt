@@ -7,7 +7,7 @@ add_library(tvsim_app STATIC ${app_srcs})
 target_include_directories(tvsim_app PUBLIC $<BUILD_INTERFACE:${tree}>)
 target_compile_definitions(tvsim_app PRIVATE TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tvsim_app
-  PUBLIC tvsim_campaign tvsim_scene tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic
+  PUBLIC tvsim_campaign tvsim_scene tvsim_xml tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic
          tvsim::controllers CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tvsim_warnings fmt::fmt)
 add_executable(tvsim main.cc)

@@ -11,17 +11,16 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <fmt/format.h>
-#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/scene/sha256.h"
+#include "engine/xml/document.h"
+#include "engine/xml/fields.h"
 #include "tvsim/params.h"
 
 namespace fs = std::filesystem;
-using tinyxml2::XMLAttribute;
-using tinyxml2::XMLElement;
-using tinyxml2::XMLNode;
+using XElem = tvsim::xml::Element;
 
 namespace tvsim {
 
@@ -36,21 +35,10 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-bool blank(const char* s) {
-  if (!s) return true;
-  for (; *s; ++s)
-    if (!std::isspace(static_cast<unsigned char>(*s))) return false;
-  return true;
-}
-
-// Whole-string finite decimal numbers only: no hex, nan, inf, overflow or trailing text.
-std::optional<double> strict_number(const std::string& text) {
-  std::string s = trim(text);
-  if (s.empty()) return std::nullopt;
+bool blank(const std::string& s) {
   for (char c : s)
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E'))
-      return std::nullopt;
-  return parse_number(s);
+    if (!std::isspace(static_cast<unsigned char>(c))) return false;
+  return true;
 }
 
 std::vector<std::string> split_words(const std::string& text) {
@@ -62,24 +50,6 @@ std::vector<std::string> split_words(const std::string& text) {
   std::string w;
   while (is >> w) out.push_back(w);
   return out;
-}
-
-std::optional<std::vector<double>> strict_numbers(const std::string& text) {
-  std::vector<double> out;
-  for (const auto& w : split_words(text)) {
-    auto v = strict_number(w);
-    if (!v) return std::nullopt;
-    out.push_back(*v);
-  }
-  return out;
-}
-
-std::optional<std::uint64_t> strict_uint(const std::string& text) {
-  std::string s = trim(text);
-  if (s.empty() || s.size() > 19) return std::nullopt;
-  for (char c : s)
-    if (!std::isdigit(static_cast<unsigned char>(c))) return std::nullopt;
-  return std::stoull(s);
 }
 
 bool valid_param_name(const std::string& s) {
@@ -95,35 +65,31 @@ std::string join_numbers(const std::vector<double>& v) {
   return out;
 }
 
-// The attributes of one element, read once each; anything left unread is an error.
+// The attributes of one element (engine/xml's Fields), read once each; anything left
+// unread is an error. Messages name the attribute first ("sd: must be >= 0").
 class Elem {
  public:
-  Elem(const XMLElement* e, const std::string& file) : e_(e), file_(file) {}
-  std::string tag() const { return e_->Name(); }
-  SourceLoc loc() const { return {file_, e_->GetLineNum()}; }
-  SourceLoc loc(const char* attr) const {
-    for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next())
-      if (std::string(a->Name()) == attr) return {file_, a->GetLineNum()};
-    return loc();
-  }
+  explicit Elem(const XElem* e) : e_(e), f_(*e) {}
+  std::string tag() const { return e_->name(); }
+  SourceLoc loc() const { return e_->loc(); }
+  SourceLoc loc(const char* attr) const { return f_.loc_of(attr); }
   [[noreturn]] void fail(const char* attr, const std::string& what) const {
     throw InputError(attr ? loc(attr) : loc(), tag(), what);
   }
-  bool has(const char* attr) const { return e_->Attribute(attr) != nullptr; }
+  bool has(const char* attr) const { return e_->attribute(attr) != nullptr; }
   std::optional<std::string> get(const char* attr) {
-    read_.insert(attr);
-    const char* v = e_->Attribute(attr);
+    auto v = f_.get(attr);
     if (!v) return std::nullopt;
-    return std::string(v);
+    return v->text;
   }
   std::string need(const char* attr) {
     auto v = get(attr);
-    if (!v) fail(nullptr, fmt::format("attribute '{}' is required", attr));
+    if (!v) fail(nullptr, fmt::format("missing attribute '{}'", attr));
     return *v;
   }
   std::vector<double> numbers(const char* attr, int count = -1) {
     std::string t = need(attr);
-    auto v = strict_numbers(t);
+    auto v = parse_numbers(t);
     if (!v || v->empty()) fail(attr, fmt::format("{}: expected finite numbers, got '{}'", attr, t));
     if (count >= 0 && int(v->size()) != count)
       fail(attr, fmt::format("{}: expected {} numbers, got {}", attr, count, v->size()));
@@ -131,33 +97,29 @@ class Elem {
   }
   double number(const char* attr) {
     std::string t = need(attr);
-    auto v = strict_number(t);
+    auto v = parse_number(t);
     if (!v) fail(attr, fmt::format("{}: expected a finite number, got '{}'", attr, t));
     return *v;
   }
   std::uint64_t uint(const char* attr) {
     std::string t = need(attr);
-    auto v = strict_uint(t);
-    if (!v) fail(attr, fmt::format("{}: expected a non-negative whole number, got '{}'", attr, t));
+    auto v = parse_unsigned(t);
+    if (!v)
+      fail(attr, fmt::format("{}: expected a non-negative whole number, got '{}'", attr, t));
     return *v;
   }
   void done() const {
-    for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next())
-      if (!read_.count(a->Name()))
-        throw InputError({file_, a->GetLineNum()}, tag(), fmt::format("unknown attribute '{}'", a->Name()));
-    for (const XMLNode* n = e_->FirstChild(); n; n = n->NextSibling()) {
-      if (n->ToElement())
-        throw InputError({file_, n->GetLineNum()}, n->Value() ? n->Value() : "xml",
-                         fmt::format("<{}> takes no child elements", tag()));
-      if (n->ToText() && !blank(n->Value()) && tag() != "description")
-        throw InputError({file_, n->GetLineNum()}, tag(), "unexpected text");
+    f_.finish();
+    for (const auto& n : e_->content()) {
+      if (n.element)
+        throw InputError(n.element->loc(), n.element->name(), fmt::format("<{}> takes no child elements", tag()));
+      if (!blank(n.text) && tag() != "description") throw InputError({e_->file(), n.line}, tag(), "unexpected text");
     }
   }
 
  private:
-  const XMLElement* e_;
-  std::string file_;
-  std::set<std::string> read_;
+  const XElem* e_;
+  tvsim::xml::Fields f_;
 };
 
 bool is_positive_inertia(const Mat3& I) {
@@ -178,26 +140,12 @@ class Parser {
     SweepSpec s;
     s.file = file_;
     s.text_hash = sha256_hex(xml);
-    if (xml.find('\0') != std::string::npos)
-      throw InputError({file_, 1}, "xml", "the file contains a NUL byte; expected XML text");
-    tinyxml2::XMLDocument doc;
-    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-      std::string name = tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID());
-      throw InputError({file_, std::max(1, doc.ErrorLineNum())}, "xml", fmt::format("malformed XML ({})", name));
-    }
-    const XMLElement* root = doc.RootElement();
-    if (!root) throw InputError({file_, 1}, "xml", "no root element; expected <sweep>");
-    for (const XMLNode* n = doc.FirstChild(); n; n = n->NextSibling()) {
-      if (n->ToElement() && n != root)
-        throw InputError({file_, n->GetLineNum()}, n->Value() ? n->Value() : "xml",
-                         "a second root element; everything must be inside one <sweep>");
-      if (n->ToText() && !blank(n->Value()))
-        throw InputError({file_, n->GetLineNum()}, "xml", "text outside the <sweep> root element");
-    }
-    if (std::string(root->Name()) != "sweep")
-      throw InputError({file_, root->GetLineNum()}, root->Name(), "the root element of a sweep file must be <sweep>");
+    const tvsim::xml::Document doc = tvsim::xml::Document::parse(xml, file_);
+    const XElem* root = &doc.root();
+    if (root->name() != "sweep")
+      throw InputError(root->loc(), root->name(), "the root element of a sweep file must be <sweep>");
 
-    Elem r(root, file_);
+    Elem r(root);
     s.name = r.get("name").value_or(fs::path(file_).stem().string());
     if (s.name.empty()) r.fail("name", "name: must not be empty");
     std::string scene = r.need("scene");
@@ -209,19 +157,17 @@ class Parser {
     if (r.has("seed")) s.seed = r.uint("seed");
     (void)r.get("seed");
     // Attributes only; children are checked below.
-    for (const XMLAttribute* a = root->FirstAttribute(); a; a = a->Next()) {
-      std::string n = a->Name();
-      if (n != "name" && n != "scene" && n != "seed")
-        throw InputError({file_, a->GetLineNum()}, "sweep", fmt::format("unknown attribute '{}'", n));
-    }
+    for (const auto& a : root->attributes())
+      if (a.name != "name" && a.name != "scene" && a.name != "seed")
+        throw InputError(root->loc_of(a), "sweep", fmt::format("unknown attribute '{}'", a.name));
 
     bool have_seeds = false, have_description = false;
-    for (const XMLNode* n = root->FirstChild(); n; n = n->NextSibling()) {
-      if (n->ToText() && !blank(n->Value()))
-        throw InputError({file_, n->GetLineNum()}, "sweep", "unexpected text; wrap notes in <description>");
-      const XMLElement* c = n->ToElement();
+    for (const auto& n : root->content()) {
+      if (!n.element && !blank(n.text))
+        throw InputError({file_, n.line}, "sweep", "unexpected text; wrap notes in <description>");
+      const XElem* c = n.element;
       if (!c) continue;
-      Elem e(c, file_);
+      Elem e(c);
       const std::string tag = e.tag();
       if (tag == "description") {
         if (have_description) e.fail(nullptr, "at most one <description>");
@@ -394,7 +340,7 @@ class Parser {
       std::string t = *e.get("values");
       std::set<std::uint64_t> seen;
       for (const auto& w : split_words(t)) {
-        auto v = strict_uint(w);
+        auto v = parse_unsigned(w);
         if (!v) e.fail("values", fmt::format("values: expected non-negative whole numbers, got '{}'", w));
         if (!seen.insert(*v).second) e.fail("values", fmt::format("values: seed {} is listed twice", *v));
         out.push_back(*v);

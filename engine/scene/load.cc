@@ -16,49 +16,39 @@
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
-#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 #include "engine/scene/element_kinds.h"
 #include "engine/scene/sha256.h"
+#include "engine/spec/steps.h"
+#include "engine/xml/document.h"
+#include "engine/xml/fields.h"
+#include "tvsim/params.h"
 
 namespace tvsim {
 namespace {
 
 namespace fs = std::filesystem;
-using tinyxml2::XMLAttribute;
-using tinyxml2::XMLElement;
-using tinyxml2::XMLNode;
+using XElem = xml::Element;
+using Val = xml::Value;
+using xml::join;
 
 constexpr int kMaxIncludes = 256;         // total included files per scene
 constexpr int kMaxElementDepth = 16;      // nesting of effector elements
 constexpr double kQuatNormTolerance = 1e-3;
-constexpr double kPeriodTolerance = 1e-9;   // relative, controller period / dt
 constexpr double kTriangleTolerance = 1e-9; // relative, I1 + I2 >= I3
-constexpr double kMaxSteps = 1e12;          // duration / dt
+constexpr int kMinImageSide = 16;           // [px] a camera's frames (what the renderer takes)
+constexpr int kMaxImageSide = 8192;
+constexpr double kMaxFovy = 3.1;            // [rad] vertical field of view, below pi
 
 struct File {
   std::string path;  // as shown in messages
   std::string dir;   // directory that relative paths in this file start from
 };
 
-// An attribute value after ${name} substitution, with where it was written.
-struct Val {
-  std::string attr;  // attribute name
-  std::string text;  // after substitution
-  std::string raw;   // as written
-  SourceLoc loc;
-};
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
-  return s;
-}
-
-bool blank(const char* s) {
-  if (!s) return true;
-  for (; *s; ++s) if (!std::isspace(static_cast<unsigned char>(*s))) return false;
+bool blank(const std::string& s) {
+  for (char c : s)
+    if (!std::isspace(static_cast<unsigned char>(c))) return false;
   return true;
 }
 
@@ -67,53 +57,6 @@ std::string trim(const std::string& s) {
   if (b == std::string::npos) return "";
   size_t e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
-}
-
-std::string note(const Val& v) {
-  return v.raw == v.text ? std::string() : fmt::format(" (from '{}')", v.raw);
-}
-
-// Strict, whole-string, finite decimal numbers (no hex, nan, inf, overflow, trailing text).
-std::optional<double> strict_number(const std::string& text) {
-  std::string s = trim(text);
-  if (s.empty()) return std::nullopt;
-  for (char c : s)
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' ||
-          c == 'e' || c == 'E'))
-      return std::nullopt;
-  return parse_number(s);
-}
-
-// Numbers separated by whitespace or single commas ("1 2 3", "1,2,3", "1, 2, 3").
-std::optional<std::vector<double>> strict_numbers(const std::string& text) {
-  std::vector<double> out;
-  std::string tok;
-  bool comma = false;   // a comma seen since the last token
-  bool any = false;     // a token seen
-  auto flush = [&]() -> bool {
-    if (tok.empty()) return true;
-    auto v = strict_number(tok);
-    if (!v) return false;
-    out.push_back(*v);
-    tok.clear();
-    comma = false;
-    any = true;
-    return true;
-  };
-  for (char c : text) {
-    if (c == ',') {
-      if (!flush()) return std::nullopt;
-      if (comma || !any) return std::nullopt;  // ",," or a leading comma
-      comma = true;
-    } else if (std::isspace(static_cast<unsigned char>(c))) {
-      if (!flush()) return std::nullopt;
-    } else {
-      tok += c;
-    }
-  }
-  if (!flush()) return std::nullopt;
-  if (comma) return std::nullopt;  // trailing comma
-  return out;
 }
 
 std::vector<std::string> split_words(const std::string& text) {
@@ -144,88 +87,19 @@ bool valid_param_name(const std::string& s) {
 
 class Reader;
 
-// One XML element being read: which attributes were asked for (known) so that any other
-// attribute is reported as unknown.
-class Elem {
+// One XML element being read (engine/xml's Fields: known attributes, typed values, errors)
+// with the scene's ${name} substitution and the scene's own value types.
+class Elem : public xml::Fields {
  public:
-  Elem(Reader& r, const XMLElement* e, const File* f) : r_(r), e_(e), f_(f), tag_(e->Name() ? e->Name() : "") {}
+  Elem(Reader& r, const XElem* e, const File* f);
 
-  const std::string& tag() const { return tag_; }
-  const XMLElement* xml() const { return e_; }
+  const XElem* xml() const { return &element(); }
   const File* file() const { return f_; }
-  SourceLoc loc() const { return {f_->path, e_->GetLineNum()}; }
 
-  [[noreturn]] void fail(const std::string& what) const { throw InputError(loc(), tag_, what); }
-  [[noreturn]] void fail(const Val& v, const std::string& what) const {
-    throw InputError(v.loc, tag_, fmt::format("attribute '{}': {}{}", v.attr, what, note(v)));
-  }
+  using xml::Fields::fail;
+  using xml::Fields::number;
 
-  bool has(const std::string& name) {
-    know(name);
-    return e_->FindAttribute(name.c_str()) != nullptr;
-  }
-  std::optional<Val> get(const std::string& name);
-  Val req(const std::string& name) {
-    auto v = get(name);
-    if (!v) fail(fmt::format("missing attribute '{}'", name));
-    return *v;
-  }
-  void forbid(const std::string& name, const std::string& why) {
-    if (auto v = get(name)) fail(*v, why);
-  }
-
-  // Typed readers: a missing optional attribute gives the fallback.
-  std::string str(const std::string& name, const std::string& fallback) {
-    auto v = get(name);
-    return v ? v->text : fallback;
-  }
   std::string name_of(const std::string& attr, const std::optional<std::string>& fallback);
-  double number(const Val& v) {
-    auto d = strict_number(v.text);
-    if (!d) fail(v, fmt::format("expected a finite number, got '{}'", v.text));
-    return *d;
-  }
-  double number(const std::string& name, double fallback) {
-    auto v = get(name);
-    return v ? number(*v) : fallback;
-  }
-  double number_req(const std::string& name) { return number(req(name)); }
-  double positive(const std::string& name, double fallback) {
-    auto v = get(name);
-    if (!v) return fallback;
-    double d = number(*v);
-    if (!(d > 0.0)) fail(*v, fmt::format("expected a number > 0, got {}", v->text));
-    return d;
-  }
-  double non_negative(const std::string& name, double fallback) {
-    auto v = get(name);
-    if (!v) return fallback;
-    double d = number(*v);
-    if (d < 0.0) fail(*v, fmt::format("expected a number >= 0, got {}", v->text));
-    return d;
-  }
-  long integer(const Val& v) {
-    double d = number(v);
-    if (d != std::floor(d) || std::fabs(d) > 9.0e15)
-      fail(v, fmt::format("expected an integer, got '{}'", v.text));
-    return static_cast<long>(d);
-  }
-  long positive_integer(const std::string& name, long fallback) {
-    auto v = get(name);
-    if (!v) return fallback;
-    long n = integer(*v);
-    if (n <= 0) fail(*v, fmt::format("expected a positive integer, got '{}'", v->text));
-    return n;
-  }
-  std::vector<double> numbers(const Val& v, int count) {
-    auto n = strict_numbers(v.text);
-    if (!n || n->empty())
-      fail(v, count > 0 ? fmt::format("expected {} finite numbers, got '{}'", count, v.text)
-                        : fmt::format("expected finite numbers, got '{}'", v.text));
-    if (count > 0 && int(n->size()) != count)
-      fail(v, fmt::format("expected {} numbers, got {} ('{}')", count, n->size(), v.text));
-    return *n;
-  }
   VecX vecx(const Val& v, int count = -1) {
     auto n = numbers(v, count);
     return Eigen::Map<const VecX>(n.data(), Eigen::Index(n.size()));
@@ -244,24 +118,6 @@ class Elem {
       if (x < 0.0 || x > 1.0) fail(*v, fmt::format("expected r g b a each in [0, 1], got '{}'", v->text));
     if (set) *set = true;
     return {n[0], n[1], n[2], n[3]};
-  }
-  bool boolean(const std::string& name, bool fallback) {
-    auto v = get(name);
-    if (!v) return fallback;
-    const std::string& s = v->text;
-    if (s == "true" || s == "1" || s == "yes" || s == "on") return true;
-    if (s == "false" || s == "0" || s == "no" || s == "off") return false;
-    fail(*v, fmt::format("expected true or false, got '{}'", s));
-  }
-  // Index of the value among options; fallback when absent (-1 = required).
-  int choice(const std::string& name, const std::vector<std::string>& options, int fallback) {
-    auto v = get(name);
-    if (!v) {
-      if (fallback < 0) fail(fmt::format("missing attribute '{}' (one of: {})", name, join(options, ", ")));
-      return fallback;
-    }
-    for (size_t i = 0; i < options.size(); ++i) if (v->text == options[i]) return int(i);
-    fail(*v, fmt::format("unknown value '{}' (expected one of: {})", v->text, join(options, ", ")));
   }
   Quat quat(const Val& v) {
     auto n = numbers(v, 4);
@@ -286,29 +142,9 @@ class Elem {
     }
     return p;
   }
-  // Every attribute not asked for so far, substituted (parameters of controllers etc.).
-  std::vector<Val> rest();
-  // Throws on the first attribute nobody asked for.
-  void finish() const {
-    for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next()) {
-      std::string n = a->Name() ? a->Name() : "";
-      if (std::find(known_.begin(), known_.end(), n) == known_.end())
-        throw InputError({f_->path, a->GetLineNum()}, tag_,
-                         fmt::format("unknown attribute '{}'{}", n,
-                                     known_.empty() ? std::string(" (this element takes none)")
-                                                    : " (expected: " + join(known_) + ")"));
-    }
-  }
 
  private:
-  void know(const std::string& name) {
-    if (std::find(known_.begin(), known_.end(), name) == known_.end()) known_.push_back(name);
-  }
-  Reader& r_;
-  const XMLElement* e_;
   const File* f_;
-  std::string tag_;
-  std::vector<std::string> known_;
 };
 
 struct Reference {  // a body/link reference checked once the whole scene is read
@@ -326,7 +162,12 @@ class Reader {
       if (!ec) roots_.push_back(c.string());
     }
     allowed_set_ = !opt.allowed_roots.empty();
+    subst_fn_ = [this](const std::string& raw, const SourceLoc& loc, const std::string& tag, const std::string& attr) {
+      return subst(raw, loc, tag, attr);
+    };
   }
+
+  const xml::Fields::Substitute& substitute() const { return subst_fn_; }
 
   SceneSpec read_file(const std::string& path) {
     std::string bytes;
@@ -337,16 +178,20 @@ class Reader {
 
   SceneSpec read_text(const std::string& xml, const std::string& path) {
     spec_.file = path;
+    if (allowed_set_) spec_.allowed_roots = roots_;
     File f{path, dir_of(path)};
     std::error_code ec;
     stack_.push_back(fs::weakly_canonical(fs::absolute(path, ec), ec).string());
     add_file(path, xml);
-    tinyxml2::XMLDocument doc;
-    const XMLElement* root = parse(doc, xml, f);
+    std::optional<xml::Document> doc;
+    const XElem* root = parse(doc, xml, f);
     Elem el(*this, root, &f);
+    root_loc_ = el.loc();
+    spec_.physics.loc = root_loc_;  // until a <physics> says otherwise, errors about it name the root
+    spec_.log.loc = root_loc_;
     spec_.title = el.str("title", fs::path(path).stem().string());
     el.finish();
-    for_children(el, [&](const XMLElement* c, const File* cf) { top_child(c, cf); });
+    for_children(el, [&](const XElem* c, const File* cf) { top_child(c, cf); });
     finalize();
     return std::move(spec_);
   }
@@ -399,62 +244,37 @@ class Reader {
   }
 
   // Parses a document and returns its <tvsim> root.
-  const XMLElement* parse(tinyxml2::XMLDocument& doc, const std::string& xml, const File& f) {
-    if (xml.find('\0') != std::string::npos)
-      throw InputError({f.path, 1}, "xml", "the file contains a NUL byte; expected XML text");
-    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
-      std::string detail = doc.ErrorStr() ? doc.ErrorStr() : "";
-      // tinyxml2's text repeats the error id and line; keep what follows "Line number=N: "
-      size_t p = detail.find(": ");
-      if (p != std::string::npos && detail.rfind("Error=", 0) == 0) detail = detail.substr(p + 2);
-      std::string name = tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID());
-      throw InputError({f.path, std::max(1, doc.ErrorLineNum())}, "xml",
-                       fmt::format("malformed XML ({}){}", name, detail.empty() ? "" : ": " + detail));
-    }
-    const XMLElement* root = doc.RootElement();
-    if (!root) throw InputError({f.path, 1}, "xml", "no root element; expected <tvsim>");
-    for (const XMLNode* n = doc.FirstChild(); n; n = n->NextSibling()) {
-      if (n->ToElement() && n != root)
-        throw InputError({f.path, n->GetLineNum()}, n->Value() ? n->Value() : "xml",
-                         "a second root element; everything must be inside one <tvsim>");
-      if (n->ToText() && !blank(n->Value()))
-        throw InputError({f.path, n->GetLineNum()}, "xml", "text outside the <tvsim> root element");
-    }
-    if (std::string(root->Name()) != "tvsim")
-      throw InputError({f.path, root->GetLineNum()}, root->Name(),
-                       "the root element must be <tvsim>");
+  static const XElem* parse(std::optional<xml::Document>& doc, const std::string& text, const File& f) {
+    doc.emplace(xml::Document::parse(text, f.path));
+    const XElem* root = &doc->root();
+    if (root->name() != "tvsim") throw InputError(root->loc(), root->name(), "the root element must be <tvsim>");
     return root;
   }
 
-  using ChildFn = std::function<void(const XMLElement*, const File*)>;
+  using ChildFn = std::function<void(const XElem*, const File*)>;
 
-  // Calls fn for each child element; text and other markup inside are errors.
+  // Calls fn for each child element; text inside is an error.
   void for_children(Elem& el, const ChildFn& fn) {
-    for (const XMLNode* n = el.xml()->FirstChild(); n; n = n->NextSibling()) {
-      if (const XMLElement* c = n->ToElement()) {
-        fn(c, el.file());
-      } else if (n->ToText()) {
-        if (!blank(n->Value()))
-          throw InputError({el.file()->path, n->GetLineNum()}, el.tag(),
-                           fmt::format("unexpected text '{}'", trim(n->Value()).substr(0, 40)));
-      } else if (n->ToComment()) {
-        continue;
-      } else {
-        throw InputError({el.file()->path, n->GetLineNum()}, el.tag(), "unexpected markup");
+    for (const xml::Item& n : el.xml()->content()) {
+      if (n.element) {
+        fn(n.element, el.file());
+      } else if (!blank(n.text)) {
+        throw InputError({el.file()->path, n.line}, el.tag(),
+                         fmt::format("unexpected text '{}'", trim(n.text).substr(0, 40)));
       }
     }
   }
 
   void no_children(Elem& el) {
-    for_children(el, [&](const XMLElement* c, const File* f) {
-      throw InputError({f->path, c->GetLineNum()}, c->Name(),
+    for_children(el, [&](const XElem* c, const File* f) {
+      throw InputError({f->path, c->line()}, c->name(),
                        fmt::format("unexpected element inside <{}> (it takes no children)", el.tag()));
     });
   }
 
-  [[noreturn]] static void unknown_child(const XMLElement* c, const File* f, const std::string& parent,
+  [[noreturn]] static void unknown_child(const XElem* c, const File* f, const std::string& parent,
                                          const std::vector<std::string>& expected) {
-    throw InputError({f->path, c->GetLineNum()}, c->Name(),
+    throw InputError({f->path, c->line()}, c->name(),
                      fmt::format("unknown element inside <{}> (expected: {})", parent, join(expected)));
   }
 
@@ -500,8 +320,8 @@ class Reader {
     if (!read_bytes(r.shown, bytes)) el.fail(v, fmt::format("cannot read '{}'", r.shown));
     add_file(r.shown, bytes);
     File f{r.shown, dir_of(r.shown)};
-    tinyxml2::XMLDocument doc;
-    const XMLElement* root = parse(doc, bytes, f);
+    std::optional<xml::Document> doc;
+    const XElem* root = parse(doc, bytes, f);
     Elem rel(*this, root, &f);
     rel.finish();  // an included <tvsim> takes no attributes
     stack_.push_back(r.real);
@@ -510,12 +330,12 @@ class Reader {
   }
 
   // ------------------------------------------------------------ top level
-  void top_child(const XMLElement* c, const File* f) {
+  void top_child(const XElem* c, const File* f) {
     Elem el(*this, c, f);
     const std::string& t = el.tag();
     if (t == "description") return description(el);
     if (t == "param") return param(el);
-    if (t == "include") return include(el, [&](const XMLElement* cc, const File* ff) { top_child(cc, ff); });
+    if (t == "include") return include(el, [&](const XElem* cc, const File* ff) { top_child(cc, ff); });
     if (t == "physics") return physics(el);
     if (t == "multibody") return multibody(el);
     if (t == "ground") return ground(el);
@@ -542,10 +362,9 @@ class Reader {
     if (have_description_) el.fail("a second <description>");
     have_description_ = true;
     std::string text;
-    for (const XMLNode* n = el.xml()->FirstChild(); n; n = n->NextSibling()) {
-      if (n->ToText()) text += n->Value() ? n->Value() : "";
-      else if (n->ToComment()) continue;
-      else throw InputError({el.file()->path, n->GetLineNum()}, "description", "expected plain text only");
+    for (const xml::Item& n : el.xml()->content()) {
+      if (!n.element) text += n.text;
+      else throw InputError({el.file()->path, n.element->line()}, "description", "expected plain text only");
     }
     // collapse whitespace runs
     std::string out;
@@ -593,15 +412,7 @@ class Reader {
     ph.dt = el.positive("dt", ph.dt);
     ph.duration = el.positive("duration", ph.duration);
     ph.gravity = el.vec3("gravity", ph.gravity);
-    if (auto s = el.get("seed")) {
-      std::string t = trim(s->text);
-      bool digits = !t.empty() && t.size() <= 20 &&
-                    std::all_of(t.begin(), t.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); });
-      errno = 0;
-      unsigned long long v = digits ? std::strtoull(t.c_str(), nullptr, 10) : 0;
-      if (!digits || errno == ERANGE) el.fail(*s, fmt::format("expected a non-negative integer, got '{}'", s->text));
-      ph.seed = std::uint64_t(v);
-    }
+    if (auto s = el.get("seed")) ph.seed = el.unsigned_integer(*s);
     ph.integrator = Integrator(el.choice("integrator", {"auto", "rk4", "dopri5", "bullet"}, 0));
     ph.rtol = el.positive("rtol", ph.rtol);
     ph.atol = el.positive("atol", ph.atol);
@@ -773,7 +584,7 @@ class Reader {
     mb.base_linear_velocity = el.vec3("velocity", Vec3::Zero());
     mb.base_angular_velocity = el.vec3("angular_velocity", Vec3::Zero());
     el.finish();
-    for_children(el, [&](const XMLElement* c, const File* f) {
+    for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() == "inertial") {
         if (b.base_inertial) ce.fail("a second <inertial> in <base>");
@@ -809,7 +620,7 @@ class Reader {
     el.finish();
     bool have_joint = false, have_inertial = false;
     std::vector<ElementSpec> nested;
-    for_children(el, [&](const XMLElement* c, const File* f) {
+    for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() == "joint") {
         if (have_joint) ce.fail(fmt::format("a second <joint> in link '{}' (one joint per link)", l.name));
@@ -850,7 +661,7 @@ class Reader {
     check_body_name(el, *el.get("name"));
     b.mb.fixed_base = el.choice("base", {"fixed", "floating"}, 0) == 0;
     el.finish();
-    std::function<void(const XMLElement*, const File*)> child = [&](const XMLElement* c, const File* f) {
+    std::function<void(const XElem*, const File*)> child = [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() == "base") return base(ce, b);
       if (ce.tag() == "link") return link(ce, b);
@@ -935,7 +746,7 @@ class Reader {
     a.params = ParamMap("analytic", el.loc());
     rest_to_params(el, a.params);
     el.finish();
-    for_children(el, [&](const XMLElement* c, const File* f) {
+    for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() != "param") unknown_child(c, f, "analytic", {"param"});
       param_child(ce, a.params);
@@ -976,7 +787,7 @@ class Reader {
     } else {  // table
       tf.kind = TimeFunction::Kind::Table;
       el.finish();
-      for_children(el, [&](const XMLElement* c, const File* f) {
+      for_children(el, [&](const XElem* c, const File* f) {
         Elem re(*this, c, f);
         if (re.tag() != "row") unknown_child(c, f, "table", {"row"});
         Val t = re.req("t");
@@ -1021,7 +832,7 @@ class Reader {
     l.point = el.vec3("point", Vec3::Zero());
     el.finish();
     bool have = false;
-    for_children(el, [&](const XMLElement* c, const File* f) {
+    for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() != "constant" && ce.tag() != "sine" && ce.tag() != "table")
         unknown_child(c, f, "load", {"constant", "sine", "table"});
@@ -1064,7 +875,7 @@ class Reader {
     c.params = ParamMap("controller", c.loc);
     rest_to_params(el, c.params);
     el.finish();
-    for_children(el, [&](const XMLElement* ch, const File* f) {
+    for_children(el, [&](const XElem* ch, const File* f) {
       Elem ce(*this, ch, f);
       if (ce.tag() != "param") unknown_child(ch, f, "controller", {"param"});
       param_child(ce, c.params);
@@ -1095,11 +906,14 @@ class Reader {
     c.mode = CameraSpec::Mode(el.choice("mode", {"fixed", "look_at", "follow"}, 0));
     c.width = int(el.positive_integer("width", c.width));
     c.height = int(el.positive_integer("height", c.height));
-    if (c.width > 16384 || c.height > 16384) el.fail("width and height must be at most 16384 px");
+    if (c.width < kMinImageSide || c.height < kMinImageSide || c.width > kMaxImageSide || c.height > kMaxImageSide)
+      el.fail(fmt::format("size {}x{}: width and height must be {} to {} px", c.width, c.height, kMinImageSide,
+                          kMaxImageSide));
     c.period = el.positive("period", c.period);
     if (auto v = el.get("fovy")) {
       c.fovy = el.number(*v);
-      if (!(c.fovy > 0.0 && c.fovy < M_PI)) el.fail(*v, fmt::format("expected a field of view in (0, pi) rad, got {}", v->text));
+      if (!(c.fovy > 0.0 && c.fovy < kMaxFovy))
+        el.fail(*v, fmt::format("expected a field of view in (0, {}) rad, got {}", kMaxFovy, v->text));
     }
     c.eye = el.vec3("eye", c.eye);
     c.target = el.vec3("target", c.target);
@@ -1120,7 +934,7 @@ class Reader {
     c.video = el.boolean("video", false);
     el.finish();
     c.overlays = ParamMap("camera", c.loc);
-    for_children(el, [&](const XMLElement* ch, const File* f) {
+    for_children(el, [&](const XElem* ch, const File* f) {
       Elem ce(*this, ch, f);
       if (ce.tag() != "overlay") unknown_child(ch, f, "camera", {"overlay"});
       Val n = ce.req("name");
@@ -1176,7 +990,7 @@ class Reader {
     e.params = ParamMap(e.kind, e.loc);
     rest_to_params(el, e.params);
     el.finish();
-    for_children(el, [&](const XMLElement* c, const File* f) {
+    for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() == "param") return param_child(ce, e.params);
       if (is_element_kind(ce.tag())) {
@@ -1203,9 +1017,17 @@ class Reader {
                                                     : "declared: " + join(declared)));
     }
     PhysicsSpec& ph = spec_.physics;
+    if (spec_.bodies.empty() && !spec_.analytic)
+      throw InputError(root_loc_, "tvsim", "the scene has nothing to simulate: add a <multibody> or an <analytic> plant");
     if (!(ph.duration / ph.dt <= kMaxSteps))
       throw InputError(ph.loc, "physics", fmt::format("duration / dt = {:.3g} steps; at most {:.0e} are allowed",
                                                       ph.duration / ph.dt, kMaxSteps));
+    // At least one whole step (dt above the duration, dt = 1e308 or a duration of 1e-300 s
+    // would end before it starts).
+    if (!(ph.dt <= ph.duration) || step_count(ph.duration, ph.dt) < 1)
+      throw InputError(ph.loc, "physics",
+                       fmt::format("the time step dt = {} s is longer than the duration {} s: the run would take no "
+                                   "whole step", ph.dt, ph.duration));
     if (spec_.analytic) {
       // A scene may hold both twins: plant="bullet" runs its multibodies and ignores the
       // <analytic> element; without plant= the analytic plant runs.
@@ -1220,13 +1042,10 @@ class Reader {
     }
     for (size_t i = 0; i < spec_.controllers.size(); ++i) {
       const ControllerSpec& c = spec_.controllers[i];
-      if (c.period == 0.0) continue;
-      double n = c.period / ph.dt;
-      double k = std::round(n);
-      if (!std::isfinite(n) || n > 1e15 || k < 1.0 || std::fabs(n - k) > kPeriodTolerance * n)
+      if (period_steps(c.period, ph.dt) < 1)
         throw InputError(period_loc_[i], "controller",
                          fmt::format("attribute 'period': {} s is not a positive integer multiple of the "
-                                     "time step dt = {} s ({} steps)", c.period, ph.dt, n));
+                                     "time step dt = {} s ({} steps)", c.period, ph.dt, c.period / ph.dt));
     }
     // loads without a body act on the only multibody
     for (size_t i = 0; i < spec_.loads.size(); ++i) {
@@ -1281,33 +1100,14 @@ class Reader {
   bool have_physics_ = false, have_log_ = false, have_description_ = false;
   bool plant_given_ = false;
   SourceLoc plant_loc_;
+  SourceLoc root_loc_;
+  xml::Fields::Substitute subst_fn_;
   std::map<std::string, SourceLoc> body_names_;
   std::vector<SourceLoc> period_loc_;
   std::vector<Reference> refs_;
 };
 
-std::optional<Val> Elem::get(const std::string& name) {
-  know(name);
-  const XMLAttribute* a = e_->FindAttribute(name.c_str());
-  if (!a) return std::nullopt;
-  Val v;
-  v.attr = name;
-  v.raw = a->Value() ? a->Value() : "";
-  v.loc = {f_->path, a->GetLineNum()};
-  v.text = r_.subst(v.raw, v.loc, tag_, name);
-  return v;
-}
-
-std::vector<Val> Elem::rest() {
-  std::vector<std::string> names;
-  for (const XMLAttribute* a = e_->FirstAttribute(); a; a = a->Next()) {
-    std::string n = a->Name() ? a->Name() : "";
-    if (std::find(known_.begin(), known_.end(), n) == known_.end()) names.push_back(n);
-  }
-  std::vector<Val> out;
-  for (const auto& n : names) out.push_back(*get(n));
-  return out;
-}
+Elem::Elem(Reader& r, const XElem* e, const File* f) : xml::Fields(*e, &r.substitute()), f_(f) {}
 
 std::string Elem::name_of(const std::string& attr, const std::optional<std::string>& fallback) {
   auto v = get(attr);

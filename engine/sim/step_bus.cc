@@ -5,16 +5,11 @@
 
 #include <fmt/format.h>
 
+#include "engine/spec/steps.h"
+
 namespace tvsim {
 
-long StepBus::period_steps(double period, double dt) {
-  if (period == 0.0) return 1;
-  if (!(period > 0.0) || !(dt > 0.0)) return -1;
-  double n = period / dt;
-  double r = std::round(n);
-  if (r < 1.0 || std::fabs(n - r) > 1e-9 * r) return -1;
-  return long(r);
-}
+long StepBus::period_steps(double period, double dt) { return tvsim::period_steps(period, dt); }
 
 void StepBus::subscribe(const std::string& name, Phase phase, double period, Callback cb) {
   long every = period_steps(period, dt_);

@@ -32,7 +32,8 @@ class StepBus {
   void subscribe(const std::string& name, Phase phase, double period, Callback cb);
   void run(Phase phase, long step, double t) const;
 
-  static long period_steps(double period, double dt);  // -1 when not a whole multiple
+  // -1 when not a whole multiple (the rule of engine/spec/steps.h)
+  static long period_steps(double period, double dt);
   double dt() const { return dt_; }
 
  private:

@@ -376,7 +376,7 @@ TEST(SceneHash, ChangesWithTheBytesOfAnyFileAndWithOverrides) {
   EXPECT_EQ(a.size(), 64u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-  std::string text = "<tvsim><physics dt=\"0.001\"/></tvsim>";
+  std::string text = "<tvsim><physics dt=\"0.001\"/><analytic model=\"single_link\"/></tvsim>";
   std::string d = scene_hash(parse_scene_string(text, "/v/a.xml"));
   std::string e = scene_hash(parse_scene_string(text + " ", "/v/a.xml"));
   EXPECT_NE(d, e);

@@ -86,6 +86,17 @@ const Malformed kCases[] = {
     {"second_physics", "second_physics", 9, "physics", "a second <physics>"},
     {"effector_unknown_child", "effector_unknown_child", 10, "slosh_mode", "unknown element inside <tank>"},
     {"unexpected_text", "unexpected_text", 2, "physics", "unexpected text"},
+    // A run must take at least one step (dt above the duration, dt = 1e308, a duration of
+    // 1e-300 s all gave 0-step runs reported as done).
+    {"duration_below_dt", "duration_below_dt", 2, "physics", "would take no whole step"},
+    {"dt_huge", "dt_huge", 2, "physics", "would take no whole step"},
+    {"duration_tiny", "duration_tiny", 2, "physics", "would take no whole step"},
+    // An empty scene names its root element's line (its error had no file:line).
+    {"empty_scene", "empty_scene", 1, "tvsim", "nothing to simulate"},
+    // A Latin-1 file (not UTF-8) is refused at the line of its first bad byte.
+    {"latin1_text", "latin1_text", 1, "xml", "invalid UTF-8 (byte 0xE9)"},
+    // The renderer takes 16 to 8192 px a side; the scene reader allowed up to 16384.
+    {"camera_too_large", "camera_too_large", 10, "camera", "16 to 8192 px"},
 };
 
 class MalformedScene : public ::testing::TestWithParam<Malformed> {};

@@ -256,10 +256,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"malformed", "<sweep scene=\"a.xml\">\n<grid param=\"a\" values=\"1\">\n</sweep>", "bad.xml:", "<xml>: malformed XML"},
         BadCase{"root", "<tvsim/>", "bad.xml:1: error: <tvsim>", "must be <sweep>"},
-        BadCase{"no_scene", "<sweep>\n</sweep>", "bad.xml:1: error: <sweep>", "'scene' is required"},
+        BadCase{"no_scene", "<sweep>\n</sweep>", "bad.xml:1: error: <sweep>", "missing attribute 'scene'"},
         BadCase{"unknown_element", "<sweep scene=\"a.xml\">\n\n<gird param=\"a\"/>\n</sweep>", "bad.xml:3: error: <gird>", "unknown element"},
         BadCase{"unknown_attribute", "<sweep scene=\"a.xml\">\n<grid param=\"a\"\n values=\"1\" vals=\"2\"/>\n</sweep>", "bad.xml:3: error: <grid>", "unknown attribute 'vals'"},
         BadCase{"root_attribute", "<sweep scene=\"a.xml\"\n seeed=\"1\">\n</sweep>", "bad.xml:2: error: <sweep>", "unknown attribute 'seeed'"},
+        // One number parser: "1,,2" (an empty entry) is refused as in scene files.
+        BadCase{"double_comma", "<sweep scene=\"a.xml\">\n<uniform param=\"a\"\n  low=\"1,,2\" high=\"3,4\"/>\n</sweep>", "bad.xml:3: error: <uniform>", "expected finite numbers"},
         BadCase{"nan", "<sweep scene=\"a.xml\">\n<uniform param=\"a\"\n  low=\"nan\" high=\"1\"/>\n</sweep>", "bad.xml:3: error: <uniform>", "expected finite numbers"},
         BadCase{"hex", "<sweep scene=\"a.xml\">\n<grid param=\"a\" from=\"0x1\" to=\"2\" count=\"2\"/>\n</sweep>", "bad.xml:2: error: <grid>", "expected a finite number"},
         BadCase{"twice", "<sweep scene=\"a.xml\">\n<grid param=\"a\" values=\"1\"/>\n<uniform param=\"a\" low=\"0\" high=\"1\"/>\n</sweep>", "bad.xml:3: error: <uniform>", "already set or swept"},

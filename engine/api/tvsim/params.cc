@@ -1,11 +1,8 @@
 #include "tvsim/params.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <sstream>
-
 #include <charconv>
+#include <cmath>
+#include <system_error>
 
 namespace tvsim {
 
@@ -18,30 +15,81 @@ std::string num(double v) {
 }
 }  // namespace
 
-std::optional<double> parse_number(const std::string& text) {
-  size_t b = text.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return std::nullopt;
-  size_t e = text.find_last_not_of(" \t\r\n");
-  std::string s = text.substr(b, e - b + 1);
-  char* end = nullptr;
-  errno = 0;
-  double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+namespace {
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+}  // namespace
+
+std::optional<double> parse_number(std::string_view text) {
+  size_t b = 0, e = text.size();
+  while (b < e && is_space(text[b])) ++b;
+  while (e > b && is_space(text[e - 1])) --e;
+  std::string_view s = text.substr(b, e - b);
+  // [+-] digits [. digits] [(e|E) [+-] digits], at least one mantissa digit; nothing else
+  // (no hex, inf, nan, thousands separators or locale forms).
+  size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  const size_t mantissa = i;
+  size_t digits = 0;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++digits;
+  }
+  if (digits == 0) return std::nullopt;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    size_t exp_digits = 0;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i, ++exp_digits;
+    if (exp_digits == 0) return std::nullopt;
+  }
+  if (i != s.size()) return std::nullopt;
+  // from_chars takes no '+' and is independent of the locale.
+  const char* first = s.data() + (s[0] == '+' ? 1 : 0);
+  (void)mantissa;
+  double v = 0.0;
+  auto r = std::from_chars(first, s.data() + s.size(), v, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
-std::optional<std::vector<double>> parse_numbers(const std::string& text) {
+std::optional<std::vector<double>> parse_numbers(std::string_view text) {
   std::vector<double> out;
-  std::string tok;
-  std::string t = text;
-  for (char& c : t) if (c == ',') c = ' ';
-  std::istringstream is(t);
-  while (is >> tok) {
-    auto v = parse_number(tok);
-    if (!v) return std::nullopt;
-    out.push_back(*v);
+  bool comma = false;  // a comma since the last number
+  size_t i = 0;
+  while (i < text.size()) {
+    const char c = text[i];
+    if (is_space(c)) {
+      ++i;
+    } else if (c == ',') {
+      if (comma || out.empty()) return std::nullopt;  // ",," or a leading comma
+      comma = true;
+      ++i;
+    } else {
+      size_t j = i;
+      while (j < text.size() && !is_space(text[j]) && text[j] != ',') ++j;
+      auto v = parse_number(text.substr(i, j - i));
+      if (!v) return std::nullopt;
+      out.push_back(*v);
+      comma = false;
+      i = j;
+    }
   }
+  if (comma) return std::nullopt;  // a trailing comma
   return out;
+}
+
+std::optional<std::uint64_t> parse_unsigned(std::string_view text) {
+  size_t b = 0, e = text.size();
+  while (b < e && is_space(text[b])) ++b;
+  while (e > b && is_space(text[e - 1])) --e;
+  if (b == e) return std::nullopt;
+  for (size_t i = b; i < e; ++i)
+    if (text[i] < '0' || text[i] > '9') return std::nullopt;
+  std::uint64_t v = 0;
+  auto r = std::from_chars(text.data() + b, text.data() + e, v);
+  if (r.ec != std::errc() || r.ptr != text.data() + e) return std::nullopt;
+  return v;
 }
 
 SourceLoc ParamMap::loc_of(const std::string& name) const {

@@ -3,9 +3,11 @@
 //   file:line: error: <element>: parameter 'name': expected ...
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -70,8 +72,15 @@ class ParamMap {
   mutable std::map<std::string, bool> read_;
 };
 
-// Parse helpers shared with the scene reader: strict, whole-string, finite numbers only.
-std::optional<double> parse_number(const std::string& text);
-std::optional<std::vector<double>> parse_numbers(const std::string& text);
+// The one number parser of scene attributes, controller and effector parameters and sweep
+// files. A number is [+-]digits[.digits][e[+-]digits] (at least one digit before the
+// exponent), surrounding white space allowed; no hex ("0x10"), inf, nan, or a value that
+// overflows a double. Independent of the locale.
+std::optional<double> parse_number(std::string_view text);
+// Numbers separated by white space or single commas: "1 2 3", "1,2,3", "1, 2, 3"; not
+// "1,,2", a leading or a trailing comma. Empty text gives no numbers.
+std::optional<std::vector<double>> parse_numbers(std::string_view text);
+// Digits only (no sign), fitting in 64 bits: seeds and counts.
+std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 
 }  // namespace tvsim
