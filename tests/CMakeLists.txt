@@ -14,7 +14,9 @@ function(tvsim_test_suite name dir)
     TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     TVSIM_BINARY="$<TARGET_FILE:tvsim>"
     TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>"
-    TVSIM_WRONG_VERSION_PLUGIN="$<TARGET_FILE:tvsim_wrong_version_plugin>")
+    TVSIM_WRONG_VERSION_PLUGIN="$<TARGET_FILE:tvsim_wrong_version_plugin>"
+    TVSIM_HOSTILE_PLUGIN="$<TARGET_FILE:tvsim_hostile_plugin>"
+    TVSIM_SHADOW_PLUGIN="$<TARGET_FILE:tvsim_shadow_plugin>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
 endfunction()
 
@@ -23,16 +25,19 @@ add_library(tvsim_example_plugin MODULE plugin/example_plugin.cc)
 # Only the API folder on the include path: the API headers must be self-contained.
 target_include_directories(tvsim_example_plugin PRIVATE ${PROJECT_SOURCE_DIR}/engine/api)
 target_link_libraries(tvsim_example_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
-add_library(tvsim_wrong_version_plugin MODULE plugin/wrong_version_plugin.cc)
-target_include_directories(tvsim_wrong_version_plugin PRIVATE ${PROJECT_SOURCE_DIR}/engine/api)
-target_link_libraries(tvsim_wrong_version_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
+foreach(p wrong_version hostile shadow)
+  add_library(tvsim_${p}_plugin MODULE plugin/${p}_plugin.cc)
+  target_include_directories(tvsim_${p}_plugin PRIVATE ${PROJECT_SOURCE_DIR}/engine/api)
+  target_link_libraries(tvsim_${p}_plugin PRIVATE Eigen3::Eigen tvsim_warnings)
+endforeach()
 
 tvsim_test_suite(tvsim_unit_tests unit)
 tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
 tvsim_test_suite(tvsim_e2e_tests e2e)
 tvsim_test_suite(tvsim_soak_tests soak)
 if(TARGET tvsim_e2e_tests)
-  add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin)
+  add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin tvsim_hostile_plugin
+                   tvsim_shadow_plugin)
 endif()
 # The layering rules over the include graph (the build enforces the engine modules; this
 # also covers third-party headers in default include paths).

@@ -16,29 +16,44 @@
 #include "engine/app/compare_cmd.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
+#include "engine/io/io_error.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
+#include "engine/xml/document.h"
 
 namespace fs = std::filesystem;
 
 namespace tvsim {
+
+void install_interrupt_handlers() {
+  static const auto on_signal = [](int sig) { interrupt_signal().store(sig); };
+  (void)interrupt_signal();  // its static is made now, not inside the handler
+  struct sigaction sa {};
+  sa.sa_handler = +on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+  // A closed terminal or pipe must not kill the run halfway through its summary: writes
+  // to it fail instead.
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+void require_utf8(const std::string& what, const std::string& text) {
+  std::size_t bad = 0;
+  if (!xml::valid_utf8(text, &bad))
+    throw InputError({}, what,
+                     fmt::format("'{}' is not valid UTF-8 (byte 0x{:02X} at offset {}); tvsim records paths and "
+                                 "values in JSON, which needs UTF-8",
+                                 text, static_cast<unsigned char>(text[bad]), bad));
+}
+
 namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
-
-extern "C" void on_signal(int sig) { interrupt_signal().store(sig); }
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
+constexpr int kExitIoError = 3;
 
 struct SceneArgs {
   std::string scene;
@@ -54,8 +69,10 @@ void add_scene_args(CLI::App* cmd, SceneArgs& a) {
 }
 
 LoadOptions load_options(const SceneArgs& a) {
+  require_utf8("scene", a.scene);
   LoadOptions o;
   for (const auto& s : a.sets) {
+    require_utf8("--set", s);
     auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError({}, "--set", fmt::format("expected name=value, got '{}'", s));
@@ -68,7 +85,10 @@ LoadOptions load_options(const SceneArgs& a) {
   o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
   o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
 #endif
-  for (const auto& r : a.allow_roots) o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
+  for (const auto& r : a.allow_roots) {
+    require_utf8("--allow-root", r);
+    o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
+  }
   return o;
 }
 
@@ -78,44 +98,75 @@ ControllerRegistry builtin_registry() {
   return r;
 }
 
-int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, bool no_plots,
-            const std::vector<std::string>& argv) {
-  SceneSpec spec = load_scene(a.scene, load_options(a));
-  if (out.empty()) out = "runs/" + fs::path(a.scene).stem().string();
+struct RunArgs {
+  std::string out;
+  bool quiet = false, no_frames = false, no_plots = false, overwrite = false;
+  long max_steps = -1;
+};
+
+// What `run` and `check` validate: the same options, so that check accepts exactly what
+// run starts.
+RunOptions validation_options(bool frames, bool plots) {
   RunOptions opt;
-  opt.out_dir = out;
-  opt.quiet = quiet;
-  opt.frames = !no_frames;
+  opt.frames = frames;
+  opt.plots = plots;
+  opt.frame_check = FrameRecorder::checker();
+  return opt;
+}
+
+int exit_code(RunStatus s) {
+  switch (s) {
+    case RunStatus::Done: return kExitOk;
+    case RunStatus::IoError: return kExitIoError;
+    default: return kExitRunFailed;
+  }
+}
+
+int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv) {
+  install_interrupt_handlers();
+  SceneSpec spec = load_scene(a.scene, load_options(a));
+  if (ra.out.empty()) ra.out = "runs/" + fs::path(a.scene).stem().string();
+  require_utf8("--out", ra.out);
+  RunOptions opt = validation_options(!ra.no_frames, !ra.no_plots);
+  opt.out_dir = ra.out;
+  opt.overwrite = ra.overwrite;
+  opt.quiet = ra.quiet;
+  opt.max_steps = ra.max_steps;
   opt.frame_sink = FrameRecorder::factory();
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
+  if (!ra.no_plots && !spec.plots.empty()) {
+    opt.post_run = [quiet = ra.quiet, out = ra.out](const std::string& dir) {
+      PlotRequest req;
+      auto files = plot_runs({dir}, req);
+      if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
+      return nlohmann::json{{"files", files.size()}, {"dir", "plots"}};
+    };
+  }
   ControllerRegistry builtins = builtin_registry();
   RunResult r;
   {
     Simulation sim(spec, opt, &builtins);
-    install_signal_handlers();
     r = sim.run();
   }
-  if (!quiet) {
-    std::fprintf(stderr, "%s: %s after %ld steps (t = %g s, %.2f s wall, %.0f steps/s)%s%s\n", out.c_str(),
+  if (!ra.quiet || r.status == RunStatus::IoError) {
+    std::fprintf(stderr, "%s: %s after %ld steps (t = %g s, %.2f s wall, %.0f steps/s)%s%s\n", ra.out.c_str(),
                  status_name(r.status), r.steps, r.time, r.wall_time,
                  r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, r.reason.empty() ? "" : ": ",
                  r.reason.c_str());
   }
-  if (r.status == RunStatus::Done && !no_plots && !spec.plots.empty()) {
-    PlotRequest req;
-    auto files = plot_runs({out}, req);
-    if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
-  }
-  return r.status == RunStatus::Done ? kExitOk : kExitRunFailed;
+  return exit_code(r.status);
 }
 
-int cmd_check(const SceneArgs& a) {
+int cmd_check(const SceneArgs& a, bool load_plugins) {
   SceneSpec spec = load_scene(a.scene, load_options(a));
   ControllerRegistry builtins = builtin_registry();
-  RunOptions opt;
+  RunOptions opt = validation_options(true, true);
   opt.quiet = true;
-  Simulation sim(spec, opt, &builtins);  // builds the world and initialises every controller
+  opt.load_plugins = load_plugins;
+  // Builds the world, initialises every controller, checks the log, the plots and the
+  // cameras (meshes loaded, overlays resolved): everything `run` does before its first step.
+  Simulation sim(spec, opt, &builtins);
   std::printf("%s: ok (%zu bodies, %zu controllers, %ld steps of %g s)\n", a.scene.c_str(), spec.bodies.size(),
               spec.controllers.size(), std::lround(spec.physics.duration / spec.physics.dt), spec.physics.dt);
   return kExitOk;
@@ -130,18 +181,24 @@ int tvsim_main(int argc, char** argv) {
   std::vector<std::string> args(argv, argv + argc);
 
   SceneArgs run_args;
-  std::string out;
-  bool quiet = false, no_frames = false, no_plots = false;
+  RunArgs ra;
   CLI::App* run = app.add_subcommand("run", "run a scene: log.csv, summary.json, manifest.json, frames, plots");
   add_scene_args(run, run_args);
-  run->add_option("--out,-o", out, "run directory (default runs/<scene name>)");
-  run->add_flag("--quiet,-q", quiet, "no progress output");
-  run->add_flag("--no-frames", no_frames, "do not render the scene's cameras");
-  run->add_flag("--no-plots", no_plots, "do not write the scene's plots");
+  run->add_option("--out,-o", ra.out, "run directory (default runs/<scene name>; see docs/run-directory.md)");
+  run->add_flag("--overwrite", ra.overwrite,
+                "replace the run the directory holds (it is kept until the new run ends)");
+  run->add_flag("--quiet,-q", ra.quiet, "no progress output");
+  run->add_flag("--no-frames", ra.no_frames, "do not render the scene's cameras");
+  run->add_flag("--no-plots", ra.no_plots, "do not write the scene's plots");
+  run->add_option("--max-steps", ra.max_steps, "stop after this many steps (status interrupted): a quick trial")
+      ->check(CLI::NonNegativeNumber);
 
   SceneArgs check_args;
-  CLI::App* check = app.add_subcommand("check", "validate a scene: file:line errors, exit 2 when bad");
+  bool load_plugins = false;
+  CLI::App* check = app.add_subcommand("check", "validate a scene as run would before its first step; exit 2 when bad");
   add_scene_args(check, check_args);
+  check->add_flag("--load-plugins", load_plugins,
+                  "load the scene's <plugin> libraries (this runs their code) and check their controllers");
 
   std::vector<std::string> plot_dirs;
   std::string plot_out;
@@ -153,8 +210,8 @@ int tvsim_main(int argc, char** argv) {
   plot->add_option("--height", plot_h, "height [px]");
 
   CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
-  CLI::App* sweep = add_sweep_command(app);
-  CLI::App* compare = add_compare_command(app);
+  SweepCommand sweep = add_sweep_command(app);
+  CompareCommand compare = add_compare_command(app);
 
   try {
     app.parse(argc, argv);
@@ -164,10 +221,10 @@ int tvsim_main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmd_run(run_args, out, quiet, no_frames, no_plots, args);
-    if (*check) return cmd_check(check_args);
-    if (*sweep) return run_sweep_command(args);
-    if (*compare) return run_compare_command();
+    if (*run) return cmd_run(run_args, ra, args);
+    if (*check) return cmd_check(check_args, load_plugins);
+    if (*sweep.cmd) return run_sweep_command(*sweep.args, args);
+    if (*compare.cmd) return run_compare_command(*compare.options);
     if (*plot) {
       PlotRequest req;
       req.out_dir = plot_out;
@@ -187,6 +244,9 @@ int tvsim_main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitIoError;
   } catch (const RunError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitRunFailed;

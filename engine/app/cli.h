@@ -1,9 +1,19 @@
-// The tvsim command line: run, check, plot, sweep. Exit codes: 0 done, 1 the run failed
-// (divergence, a controller's stop, interrupted), 2 bad input.
+// The tvsim command line: run, check, plot, sweep, compare. Exit codes: 0 done, 1 the run
+// failed (divergence, a controller's stop, interrupted), 2 bad input (also a refused run
+// directory), 3 an I/O error (a full disk, a read-only folder).
 #pragma once
+
+#include <string>
 
 namespace tvsim {
 
 int tvsim_main(int argc, char** argv);
+
+// SIGINT, SIGTERM and SIGHUP set interrupt_signal() (runs and campaigns end cleanly);
+// SIGPIPE is ignored.
+void install_interrupt_handlers();
+
+// InputError naming `what` when text is not valid UTF-8.
+void require_utf8(const std::string& what, const std::string& text);
 
 }  // namespace tvsim

@@ -18,15 +18,6 @@ namespace tvsim {
 
 namespace {
 
-struct CompareOptions {
-  std::string root;                  // repository root (scenes/)
-  std::vector<std::string> plants;   // filter: single_link, twolink, pouring
-  std::vector<std::string> controllers;
-  double duration = 0.0;             // 0 = the scenes' own
-  std::string out;                   // also write the table here
-};
-CompareOptions g_opt;
-
 using KV = std::vector<std::pair<std::string, std::string>>;
 
 // A controller preset: taken from a scene's own <controller> (scene non-empty) or built
@@ -119,9 +110,9 @@ double metric(const nlohmann::json& m, const std::string& key) {
   return m[key]["value"].get<double>();
 }
 
-Row run_case(const PlantCase& pc, const Preset& pr, const ControllerRegistry& reg) {
+Row run_case(const PlantCase& pc, const Preset& pr, const ControllerRegistry& reg, const CompareOptions& o) {
   SceneSpec spec = load_with_plant(pc.scene, pc.plant);
-  if (g_opt.duration > 0.0) spec.physics.duration = g_opt.duration;
+  if (o.duration > 0.0) spec.physics.duration = o.duration;
   if (spec.controllers.empty()) throw InputError(spec.physics.loc, "compare", "the scene has no controller");
   ControllerSpec c = spec.controllers.front();
   if (!pr.scene.empty()) {
@@ -169,21 +160,25 @@ bool selected(const std::vector<std::string>& filter, const std::string& name) {
 
 }  // namespace
 
-CLI::App* add_compare_command(CLI::App& app) {
+CompareCommand add_compare_command(CLI::App& app) {
+  CompareCommand c;
+  c.options = std::make_unique<CompareOptions>();
+  CompareOptions& o = *c.options;
   CLI::App* cmd = app.add_subcommand("compare", "every manipulator controller on every seed-001 plant: a markdown table");
 #ifdef TVSIM_SOURCE_DIR
-  g_opt.root = TVSIM_SOURCE_DIR;
+  o.root = TVSIM_SOURCE_DIR;
 #endif
-  cmd->add_option("--root", g_opt.root, "repository root (holds scenes/)");
-  cmd->add_option("--plants", g_opt.plants, "only these plant families: single_link, twolink, pouring");
-  cmd->add_option("--controllers", g_opt.controllers,
+  cmd->add_option("--root", o.root, "repository root (holds scenes/)");
+  cmd->add_option("--plants", o.plants, "only these plant families: single_link, twolink, pouring");
+  cmd->add_option("--controllers", o.controllers,
                   "only these controllers: taylor_adaptive, robust_switching, computed_torque, pd");
-  cmd->add_option("--duration", g_opt.duration, "override every scene's duration [s]");
-  cmd->add_option("--out,-o", g_opt.out, "also write the table to this file");
-  return cmd;
+  cmd->add_option("--duration", o.duration, "override every scene's duration [s]");
+  cmd->add_option("--out,-o", o.out, "also write the table to this file");
+  c.cmd = cmd;
+  return c;
 }
 
-int run_compare_command() {
+int run_compare_command(const CompareOptions& o) {
   ControllerRegistry reg;
   register_builtin_controllers(reg);
   std::string table =
@@ -192,11 +187,11 @@ int run_compare_command() {
   std::printf("%s", table.c_str());
   std::fflush(stdout);
   bool all_done = true;
-  for (const PlantCase& pc : cases(g_opt.root)) {
-    if (!selected(g_opt.plants, pc.family)) continue;
+  for (const PlantCase& pc : cases(o.root)) {
+    if (!selected(o.plants, pc.family)) continue;
     for (const Preset& pr : pc.controllers) {
-      if (!selected(g_opt.controllers, pr.label)) continue;
-      Row r = run_case(pc, pr, reg);
+      if (!selected(o.controllers, pr.label)) continue;
+      Row r = run_case(pc, pr, reg, o);
       const std::string line =
           fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", r.plant, r.controller, num(r.e_rms),
                       num(r.e_peak), num(r.tau_peak, "{:.1f}"), num(r.chatter, "{:.4g}"), num(r.U_peak), r.status);
@@ -207,7 +202,7 @@ int run_compare_command() {
       all_done = all_done && r.status == "done";
     }
   }
-  if (!g_opt.out.empty()) std::ofstream(g_opt.out) << table;
+  if (!o.out.empty()) std::ofstream(o.out) << table;
   return all_done ? 0 : 1;
 }
 

@@ -6,6 +6,7 @@
 // metrics of controllers/basic/tracking.h as a markdown table.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,21 @@ class App;
 
 namespace tvsim {
 
-CLI::App* add_compare_command(CLI::App& app);
-int run_compare_command();
+// The command's options, filled by the parser (owned by the caller, not a global).
+struct CompareOptions {
+  std::string root;                  // repository root (scenes/)
+  std::vector<std::string> plants;   // filter: single_link, twolink, pouring
+  std::vector<std::string> controllers;
+  double duration = 0.0;             // 0 = the scenes' own
+  std::string out;                   // also write the table here
+};
+
+struct CompareCommand {
+  CLI::App* cmd = nullptr;
+  std::unique_ptr<CompareOptions> options;  // stable address for the parser
+};
+
+CompareCommand add_compare_command(CLI::App& app);
+int run_compare_command(const CompareOptions& options);
 
 }  // namespace tvsim

@@ -1,4 +1,5 @@
 #include "engine/app/sweep_cmd.h"
+#include "engine/app/cli.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -20,42 +21,6 @@ namespace fs = std::filesystem;
 
 namespace tvsim {
 namespace {
-
-struct SweepArgs {
-  std::string file;
-  std::string out;
-  int jobs = 0;
-  long case_index = -1;
-  bool retry_failed = false;
-  std::string keep = "none";
-  std::string emit;
-  bool collect = false;
-  bool list = false;
-  bool quiet = false;
-  std::vector<std::string> allow_roots;
-  long chunk = 1;
-  std::string time = "00:30:00";
-  int cpus = 1;
-  std::string mem = "1G";
-  std::string partition;
-};
-
-SweepArgs& args() {
-  static SweepArgs a;
-  return a;
-}
-
-CLI::App* g_cmd = nullptr;
-
-extern "C" void on_sweep_signal(int sig) { interrupt_signal().store(sig); }
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_sweep_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 std::string absolute(const std::string& p) {
   std::error_code ec;
@@ -81,19 +46,33 @@ std::string self_executable() {
 }
 
 void print_report(const std::string& out, const CampaignReport& r) {
-  std::fprintf(stderr, "%s: %ld cases: %ld done, %ld failed, %ld crashed, %ld interrupted, %ld pending", out.c_str(),
-               r.total, r.done, r.failed, r.crashed, r.interrupted, r.pending);
+  if (!r.table_error.empty()) {
+    std::fprintf(stderr, "%s: error: the results table was not written: %s\n", out.c_str(), r.table_error.c_str());
+    if (!r.io_stop.empty()) std::fprintf(stderr, "%s: cases stopped after: %s\n", out.c_str(), r.io_stop.c_str());
+    return;
+  }
+  std::fprintf(stderr, "%s: %ld cases: %ld done, %ld failed, %ld crashed, %ld io_error, %ld interrupted, %ld pending",
+               out.c_str(), r.total, r.done, r.failed, r.crashed, r.io_error, r.interrupted, r.pending);
   if (r.ran || r.skipped)
     std::fprintf(stderr, " (ran %ld, skipped %ld finished in %.1f s)", r.ran, r.skipped, r.wall_time);
   std::fprintf(stderr, "\n%s: results in %s/results.csv and results.json\n", out.c_str(), out.c_str());
+  if (!r.io_stop.empty())
+    std::fprintf(stderr, "%s: error: no more cases were started after an I/O failure: %s\n", out.c_str(),
+                 r.io_stop.c_str());
 }
 
-int exit_code(const CampaignReport& r) { return r.done == r.total ? 0 : 1; }
+// 0 every case done, 1 some case is not, 3 an I/O failure (the table or a case's outputs).
+int exit_code(const CampaignReport& r) {
+  if (!r.table_error.empty() || !r.io_stop.empty() || r.io_error > 0) return 3;
+  return r.done == r.total ? 0 : 1;
+}
 
 }  // namespace
 
-CLI::App* add_sweep_command(CLI::App& app) {
-  SweepArgs& a = args();
+SweepCommand add_sweep_command(CLI::App& app) {
+  SweepCommand sc;
+  sc.args = std::make_unique<SweepArgs>();
+  SweepArgs& a = *sc.args;
   CLI::App* c = app.add_subcommand("sweep", "run a campaign from a sweep file: grids, dispersions, seeds; one results table");
   c->add_option("sweep", a.file, "sweep file (XML, see scenes/sweeps/README.md)")->required();
   c->add_option("--out,-o", a.out, "campaign directory (default runs/<sweep name>)");
@@ -111,17 +90,18 @@ CLI::App* add_sweep_command(CLI::App& app) {
   c->add_option("--chunk", a.chunk, "(--emit slurm) cases per array task")->check(CLI::PositiveNumber);
   c->add_option("--time", a.time, "(--emit slurm) time limit per array task, HH:MM:SS");
   c->add_option("--cpus", a.cpus, "(--emit slurm) cpus per task")->check(CLI::PositiveNumber);
-  c->add_option("--mem", a.mem, "(--emit slurm) memory per task, e.g. 1G");
+  c->add_option("--mem", a.mem, "(--emit slurm) memory per task, e.g. 1G (default: measured from case 0)");
   c->add_option("--partition", a.partition, "(--emit slurm) partition");
-  g_cmd = c;
-  return c;
+  sc.cmd = c;
+  return sc;
 }
 
-int run_sweep_command(const std::vector<std::string>& argv) {
-  const SweepArgs& a = args();
+int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) {
+  require_utf8("sweep", a.file);
   SweepSpec s = load_sweep(a.file);
   CampaignOptions opt;
   opt.out_dir = a.out.empty() ? "runs/" + s.name : a.out;
+  require_utf8("--out", opt.out_dir);
   opt.jobs = a.jobs > 0 ? a.jobs : std::max(1, int(std::thread::hardware_concurrency()));
   opt.retry_failed = a.retry_failed;
   opt.keep = a.keep == "logs" ? Keep::Logs : a.keep == "frames" ? Keep::Frames : Keep::None;
@@ -165,7 +145,9 @@ int run_sweep_command(const std::vector<std::string>& argv) {
       so.extra_args.push_back(absolute(r));
     }
     if (opt.keep != Keep::None) so.extra_args.push_back("--keep=" + a.keep);
-    std::string path = emit_slurm(s, opt, so);
+    ControllerRegistry builtins;
+    register_builtin_controllers(builtins);
+    std::string path = emit_slurm(s, opt, so, &builtins);
     std::printf("%s\n", path.c_str());
     if (!a.quiet)
       std::fprintf(stderr, "%ld cases; submit with: sbatch %s; then: tvsim sweep %s --out %s --collect\n",
@@ -174,14 +156,14 @@ int run_sweep_command(const std::vector<std::string>& argv) {
   }
   ControllerRegistry builtins;
   register_builtin_controllers(builtins);
-  install_signal_handlers();
+  install_interrupt_handlers();
   if (a.case_index >= 0) {
     nlohmann::json r = run_single_case(s, a.case_index, opt, &builtins);
     const std::string st = r.value("status", "");
-    if (!a.quiet)
+    if (!a.quiet || st == "io_error")
       std::fprintf(stderr, "case %ld: %s%s%s\n", a.case_index, st.c_str(), r.value("reason", "").empty() ? "" : ": ",
                    r.value("reason", "").c_str());
-    return st == "done" ? 0 : 1;
+    return st == "done" ? 0 : st == "io_error" ? 3 : 1;
   }
   CampaignReport r = run_campaign(s, opt, &builtins);
   if (!a.quiet || exit_code(r) != 0) print_report(opt.out_dir, r);

@@ -1,11 +1,15 @@
 #include "engine/io/csv_log.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
-#include <stdexcept>
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
+
+#include "engine/io/io_error.h"
 
 namespace tvsim {
 
@@ -25,16 +29,21 @@ void append_number(std::string& text, double v) {
 
 CsvLog::CsvLog(const std::string& path, std::vector<const Channel*> channels)
     : path_(path), channels_(std::move(channels)), width_(channels_.size() + 1) {
-  f_ = std::fopen(path.c_str(), "wb");
-  if (!f_) throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
-  std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw_io("write", path, errno);
   std::string header = "time[s]";
   for (const Channel* c : channels_) {
     header += ',';
     header += channel_header(c->name, c->unit);
   }
   header += '\n';
-  std::fwrite(header.data(), 1, header.size(), f_);
+  if (int err = write_all(fd_, header.data(), header.size())) {
+    (void)::ftruncate(fd_, 0);
+    ::close(fd_);
+    fd_ = -1;
+    throw_io("write", path, err);
+  }
+  bytes_good_ = static_cast<long long>(header.size());
   block_.reserve(kRowsPerBlock * width_);
   writer_ = std::thread([this] { writer_loop(); });
 }
@@ -49,8 +58,8 @@ CsvLog::~CsvLog() {
     stop_ = true;
   }
   work_.notify_all();
-  writer_.join();
-  if (f_) std::fclose(f_);
+  if (writer_.joinable()) writer_.join();
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void CsvLog::sample(double t) {
@@ -77,8 +86,16 @@ void CsvLog::hand_over() {
   work_.notify_one();
 }
 
+void CsvLog::fail(int err, const std::string& what) {
+  std::lock_guard<std::mutex> lk(m_);
+  if (error_.empty()) error_ = io_message(what, path_, err);
+  failed_.store(true);
+}
+
 void CsvLog::write_block(const std::vector<double>& block, std::string& text) {
+  if (failed() || fd_ < 0) return;  // after a failure nothing more is written
   text.clear();
+  long rows = 0;
   for (size_t i = 0; i < block.size(); i += width_) {
     append_number(text, block[i]);
     for (size_t j = 1; j < width_; ++j) {
@@ -86,9 +103,31 @@ void CsvLog::write_block(const std::vector<double>& block, std::string& text) {
       append_number(text, block[i + j]);
     }
     text += '\n';
+    ++rows;
   }
-  if (std::fwrite(text.data(), 1, text.size(), f_) != text.size() && error_.empty())
-    error_ = fmt::format("cannot write {}: {}", path_, std::strerror(errno));
+  size_t written = 0;
+  int err = write_all(fd_, text.data(), text.size(), &written);
+  if (err == 0) {
+    bytes_good_ += static_cast<long long>(text.size());
+    std::lock_guard<std::mutex> lk(m_);
+    rows_written_ += rows;
+    return;
+  }
+  // Keep the complete rows that reached the file; cut the partial one.
+  size_t keep = 0;
+  long kept_rows = 0;
+  for (size_t i = 0; i < written; ++i)
+    if (text[i] == '\n') keep = i + 1, ++kept_rows;
+  bytes_good_ += static_cast<long long>(keep);
+  if (::ftruncate(fd_, bytes_good_) != 0) {
+    // Cannot cut the partial row (very unusual): say so in the error.
+    fail(err, fmt::format("write (and cut back to {} bytes)", bytes_good_));
+  }
+  {
+    std::lock_guard<std::mutex> lk(m_);
+    rows_written_ += kept_rows;
+  }
+  fail(err, "write");
 }
 
 void CsvLog::writer_loop() {
@@ -109,12 +148,33 @@ void CsvLog::writer_loop() {
   }
 }
 
+std::string CsvLog::error() const {
+  std::lock_guard<std::mutex> lk(m_);
+  return error_;
+}
+
+long CsvLog::rows_written() const {
+  std::lock_guard<std::mutex> lk(m_);
+  return rows_written_;
+}
+
 void CsvLog::flush() {
   hand_over();
   std::unique_lock<std::mutex> lk(m_);
   done_.wait(lk, [this] { return queue_.empty() && !busy_; });
-  if (f_) std::fflush(f_);
-  if (!error_.empty()) throw std::runtime_error(error_);
+  if (!error_.empty()) throw IoError(error_);
+}
+
+void CsvLog::close() {
+  flush();
+  if (fd_ < 0) return;
+  int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int err = errno;
+    fail(err, "close");
+    throw IoError(error());
+  }
 }
 
 }  // namespace tvsim

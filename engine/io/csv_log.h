@@ -6,10 +6,17 @@
 // the text formatting (most of a logged row's cost) stays off the stepping thread. At most
 // a few blocks of rows wait for the writer (memory stays bounded); flush() waits until
 // every sampled row is in the file.
+//
+// The file only ever holds whole rows: blocks of complete lines go to the file in single
+// write(2) calls (no stdio buffer that a killed process would lose halfway), and when a
+// write fails (a full disk) the file is cut back to the end of its last complete row.
+// After a failure nothing more is written; failed() turns true at once (the run loop polls
+// it to stop the run), and flush() and close() throw IoError naming the file and the
+// system's reason.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
-#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <string>
@@ -22,32 +29,41 @@ namespace tvsim {
 
 class CsvLog {
  public:
+  // Creates (truncates) the file and writes the header; IoError when that fails.
   CsvLog(const std::string& path, std::vector<const Channel*> channels);
-  ~CsvLog();
+  ~CsvLog();  // closes without throwing (call close() to see errors)
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
 
   void sample(double t);  // reads every channel now
-  void flush();           // every row sampled so far is written to the file
-  long rows() const { return rows_; }
+  void flush();           // every row sampled so far is written to the file; IoError on failure
+  void close();           // flush, then close the file; IoError on failure
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  std::string error() const;         // "" or what failed
+  long rows() const { return rows_; }  // rows sampled
+  long rows_written() const;           // complete rows in the file
 
  private:
   void hand_over();  // queue the block being filled for the writer
   void writer_loop();
   void write_block(const std::vector<double>& block, std::string& text);
+  void fail(int err, const std::string& what);
 
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
   std::string path_;
   std::vector<const Channel*> channels_;
   size_t width_ = 1;  // numbers per row (time and the channels)
   std::vector<double> block_;
   long rows_ = 0;
+  long rows_written_ = 0;     // guarded by m_
+  long long bytes_good_ = 0;  // file length up to the last complete row (writer thread)
 
-  std::mutex m_;
+  mutable std::mutex m_;
   std::condition_variable work_, done_;
   std::deque<std::vector<double>> queue_;
   std::vector<std::vector<double>> spare_;
   bool busy_ = false, stop_ = false;
+  std::atomic<bool> failed_{false};
   std::string error_;
   std::thread writer_;
 };

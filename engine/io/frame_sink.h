@@ -28,10 +28,19 @@ class FrameSink {
   virtual void capture(double t, const std::vector<LinkPose>& poses, const ChannelLookup& lookup) = 0;
   // Waits for pending writes and returns what the summary records under "frames".
   virtual nlohmann::json finish() = 0;
+  // The first failure to write a frame or a video so far ("" when none). The run loop
+  // polls it and ends the run with status io_error.
+  virtual std::string write_error() const { return {}; }
 };
 
 // Creates the sink of a scene's cameras writing under out_dir; throws InputError at the
 // offending element's line (a mesh that does not load, an unknown overlay).
 using FrameSinkFactory = std::function<std::unique_ptr<FrameSink>(const SceneSpec& spec, const std::string& out_dir)>;
+
+// Checks everything the factory would check (meshes load, camera sizes, overlays and the
+// channels they name, which `has_channel` answers) without rendering or writing anything:
+// InputError at the offending element's line. `tvsim check` and the run's start-up use it.
+using FrameCheck =
+    std::function<void(const SceneSpec& spec, const std::function<bool(const std::string& channel)>& has_channel)>;
 
 }  // namespace tvsim

@@ -29,13 +29,28 @@ void PluginLibraries::load(const std::string& path, const SourceLoc& where, Cont
   ControllerRegistry scratch;
   int version = entry(TVSIM_PLUGIN_API_VERSION, &scratch);
   if (version != TVSIM_PLUGIN_API_VERSION) {
+    scratch = ControllerRegistry();
     dlclose(h);
     throw InputError(where, "plugin",
                      fmt::format("'{}' was built against plugin API version {}, this tvsim has version {}; "
                                  "rebuild the plugin against this tvsim's headers",
                                  path, version, TVSIM_PLUGIN_API_VERSION));
   }
-  for (const auto& [name, f] : scratch.all()) registry.add(name, f);
+  // A plugin adds controller types; it never replaces one (a built-in or another plugin's).
+  for (const auto& [name, f] : scratch.all()) {
+    if (!registry.has(name)) continue;
+    auto by = registered_.find(name);
+    const std::string what = fmt::format("'{}' registers controller type '{}', which {} already defines; a plugin may "
+                                         "not replace a controller type: give it another name",
+                                         path, name, by == registered_.end() ? std::string("tvsim") : "'" + by->second + "'");
+    scratch = ControllerRegistry();  // its factories' code lives in the library: drop them before closing it
+    dlclose(h);
+    throw InputError(where, "plugin", what);
+  }
+  for (const auto& [name, f] : scratch.all()) {
+    registry.add(name, f);
+    registered_[name] = path;
+  }
   handles_.push_back(h);
 }
 

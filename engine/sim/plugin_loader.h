@@ -2,6 +2,7 @@
 // (TVSIM_PLUGIN_ENTRY_SYMBOL) that registers controller factories.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,11 +21,13 @@ class PluginLibraries {
   PluginLibraries& operator=(const PluginLibraries&) = delete;
 
   // dlopen, find the entry point, check the API version, register. InputError at `where`
-  // for a missing file, a library without the entry point, or another API version.
+  // for a missing file, a library without the entry point, another API version, or a
+  // controller type that the registry already has (built in or from another library).
   void load(const std::string& path, const SourceLoc& where, ControllerRegistry& registry);
 
  private:
   std::vector<void*> handles_;
+  std::map<std::string, std::string> registered_;  // controller type -> library that added it
 };
 
 }  // namespace tvsim

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <exception>
 #include <filesystem>
 
@@ -13,9 +15,15 @@
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/io/csv_log.h"
+#include "engine/io/io_error.h"
 #include "engine/io/json_file.h"
 #include "engine/physics/bullet_version.h"
+#include "engine/sim/crash_guard.h"
+#include "engine/sim/run_directory.h"
 #include "engine/sim/version.h"
+#include "engine/spec/steps.h"
+
+namespace fs = std::filesystem;
 
 namespace tvsim {
 
@@ -30,18 +38,29 @@ const char* status_name(RunStatus s) {
     case RunStatus::Done: return "done";
     case RunStatus::Failed: return "failed";
     case RunStatus::Interrupted: return "interrupted";
+    case RunStatus::IoError: return "io_error";
   }
   return "unknown";
 }
 
 namespace {
 
+// Room kept free in the run directory for the final summary (a full disk still gets one).
+constexpr std::size_t kSummaryReserve = 256 * 1024;
+// At most this many events are listed in the summary (the rest are counted).
+constexpr std::size_t kMaxEvents = 1000;
+
 class MetricsTable : public Metrics {
  public:
   void set(const std::string& name, double value, const std::string& unit) override {
-    nlohmann::json v = {{"value", std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr)},
-                        {"unit", unit}};
-    j_[name] = v;
+    if (std::isfinite(value)) {
+      j_[name] = {{"value", value}, {"unit", unit}};
+    } else {
+      j_[name] = {{"value", nullptr}, {"unit", unit}, {"reason", fmt::format("the value is not finite ({})", value)}};
+    }
+  }
+  void unavailable(const std::string& name, const std::string& unit, const std::string& reason) override {
+    j_[name] = {{"value", nullptr}, {"unit", unit}, {"reason", reason}};
   }
   nlohmann::json j_ = nlohmann::json::object();
 };
@@ -53,28 +72,56 @@ std::string fmt_duration(double s) {
   return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s / 60, 60));
 }
 
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
 }  // namespace
 
 Simulation::Simulation(const SceneSpec& spec, RunOptions options, const ControllerRegistry* builtins)
     : spec_(spec), opt_(std::move(options)), bus_(spec.physics.dt) {
   if (builtins) registry_ = *builtins;
-  for (const auto& p : spec.plugins) libraries_.load(p.path, p.loc, registry_);
+  const bool plugins_skipped = !opt_.load_plugins && !spec.plugins.empty();
+  if (opt_.load_plugins)
+    for (const auto& p : spec.plugins) libraries_.load(p.path, p.loc, registry_);
 
   world_ = build_world(spec);
   world_->declare_channels(channels_);
 
   // Controllers, in scene order (the order of the step bus).
   std::vector<Plant*> plants = world_->plants();
+  std::vector<std::string> unchecked;  // controllers whose type a plugin that was not loaded may define
   controllers_.reserve(spec.controllers.size());
   for (const ControllerSpec& cs : spec.controllers) {
     if (!registry_.has(cs.type)) {
+      if (plugins_skipped) {
+        unchecked.push_back(fmt::format("'{}' (type {})", cs.name, cs.type));
+        continue;
+      }
       std::string known;
       for (const auto& [k, f] : registry_.all()) known += (known.empty() ? "" : ", ") + k;
       throw InputError(cs.loc, "controller", fmt::format("unknown controller type '{}' (known: {})", cs.type, known));
     }
     Plant* plant = cs.body.empty() ? (plants.empty() ? nullptr : plants.front()) : world_->plant(cs.body);
     if (!plant) throw InputError(cs.loc, "controller", fmt::format("no plant named '{}' in the scene", cs.body));
-    long every = StepBus::period_steps(cs.period, spec.physics.dt);
+    long every = period_steps(cs.period, spec.physics.dt);
     if (every < 1)
       throw InputError(cs.loc, "controller",
                        fmt::format("period {} s is not a positive whole multiple of the time step {} s",
@@ -92,7 +139,7 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     slot.ctx.duration = spec.physics.duration;
     slot.ctx.seed = stream_seed(spec.physics.seed, "controller:" + cs.name);
     slot.ctx.stop = [this, name = cs.name](RunStatus s, const std::string& why) {
-      request_stop(s, fmt::format("controller '{}': {}", name, why));
+      request_stop(s == RunStatus::IoError ? RunStatus::Failed : s, fmt::format("controller '{}': {}", name, why));
     };
     controllers_.push_back(std::move(slot));
   }
@@ -108,36 +155,99 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     Plant* p = slot.plant;
     bus_.subscribe(slot.name, Phase::PreStep, slot.ctx.period, [c, p](const StepInfo& s) { c->update(s.t, *p); });
   }
-
-  if (!opt_.out_dir.empty()) {
-    std::filesystem::create_directories(opt_.out_dir);
-    auto selected = channels_.select(spec.log.channels);
-    for (const auto& pat : spec.log.channels) {
-      bool any = false;
-      for (const auto& c : channels_.all()) any = any || glob_match(pat, c.name);
-      if (!any) throw InputError(spec.log.loc, "log", fmt::format("channel pattern '{}' matches no channel", pat));
-    }
-    log_ = std::make_unique<CsvLog>(opt_.out_dir + "/log.csv", selected);
-    CsvLog* log = log_.get();
-    long every = spec.log.decimation < 1 ? 1 : spec.log.decimation;
-    bus_.subscribe("log", Phase::PreStep, double(every) * spec.physics.dt,
-                   [log](const StepInfo& s) { log->sample(s.t); });
-    if (opt_.frames && !spec.cameras.empty()) {
-      if (!opt_.frame_sink)
-        throw InputError(spec.cameras.front().loc, "camera", "this run has no renderer; run without frames");
-      recorder_ = opt_.frame_sink(spec, opt_.out_dir);
-      // Frames at t = 0 (after the controllers' first call) and after every step that is due.
-      bus_.subscribe("frames", Phase::PreStep, 0.0, [this](const StepInfo& s) {
-        if (s.step == 0) capture_frames(s.t);
-      });
-      bus_.subscribe("frames", Phase::PostStep, 0.0, [this](const StepInfo& s) { capture_frames(s.t); });
-    }
-    write_manifest();
+  validate_outputs();
+  if (plugins_skipped) {
+    const PluginSpec& p = spec.plugins.front();
+    throw InputError(p.loc, "plugin",
+                     fmt::format("'{}' was not loaded: checking a scene runs no library code unless asked to; pass "
+                                 "--load-plugins to load {} and check {}",
+                                 p.path, spec.plugins.size() > 1 ? "the scene's plugins" : "it",
+                                 unchecked.empty() ? std::string("the scene with it")
+                                                   : "the controllers " + join(unchecked)));
   }
   tty_ = isatty(STDERR_FILENO) != 0;
 }
 
 Simulation::~Simulation() = default;
+
+// Everything the outputs will need, checked before anything is written.
+void Simulation::validate_outputs() {
+  const double dt = spec_.physics.dt;
+  const long n = step_count(spec_.physics.duration, dt);
+  if (n < 1 || !(dt <= spec_.physics.duration))
+    throw InputError(spec_.physics.loc, "physics",
+                     fmt::format("duration {} s and dt {} s give {} steps; a run takes at least one whole step",
+                                 spec_.physics.duration, dt, n < 0 ? std::string("too many") : std::to_string(n)));
+  logged_ = channels_.select(spec_.log.channels);
+  for (const auto& pat : spec_.log.channels) {
+    bool any = false;
+    for (const auto& c : channels_.all()) any = any || glob_match(pat, c.name);
+    if (!any) throw InputError(spec_.log.loc, "log", fmt::format("channel pattern '{}' matches no channel", pat));
+  }
+  if (opt_.plots) {
+    // The plots are drawn from log.csv: their channels must be logged.
+    auto logged = [&](const std::string& pat, const std::string& except) {
+      for (const Channel* c : logged_)
+        if (c->name != except && glob_match(pat, c->name)) return true;
+      return false;
+    };
+    for (const auto& p : spec_.plots) {
+      if (p.x != "time" && !logged(p.x, ""))
+        throw InputError(p.loc, "plot", fmt::format("plot '{}': x channel '{}' is not logged", p.name, p.x));
+      for (const auto& pat : p.channels)
+        if (!logged(pat, p.x))
+          throw InputError(p.loc, "plot",
+                           fmt::format("plot '{}': channel pattern '{}' matches no logged channel{}", p.name, pat,
+                                       spec_.log.channels.empty() ? "" : " (see <log channels>)"));
+    }
+  }
+  if (opt_.frames && !spec_.cameras.empty()) {
+    if (opt_.frame_check)
+      opt_.frame_check(spec_, [this](const std::string& name) { return channels_.find(name) != nullptr; });
+    if (!opt_.out_dir.empty() && !opt_.frame_sink)
+      throw InputError(spec_.cameras.front().loc, "camera", "this run has no renderer; run without frames");
+  }
+}
+
+nlohmann::json Simulation::base_summary() const {
+  nlohmann::json j;
+  j["scene"] = spec_.file;
+  j["duration"] = spec_.physics.duration;
+  j["dt"] = spec_.physics.dt;
+  j["started"] = started_at_;
+  j["host"] = host_name();
+  j["pid"] = long(::getpid());
+  return j;
+}
+
+void Simulation::start_outputs(const std::string& dir) {
+  dir_->reserve(kSummaryReserve);
+  nlohmann::json running = base_summary();
+  running["status"] = "running";
+  running["reason"] = fmt::format(
+      "the run has not ended; if no tvsim process {} on host {} is writing it, it was killed (the log holds the "
+      "rows up to then)",
+      ::getpid(), host_name());
+  running["steps"] = nullptr;
+  running["simulated_time"] = nullptr;
+  write_json_file(dir + "/summary.json", running);
+  write_manifest(dir);
+  log_ = std::make_unique<CsvLog>(dir + "/log.csv", logged_);
+  CsvLog* log = log_.get();
+  long every = spec_.log.decimation < 1 ? 1 : spec_.log.decimation;
+  bus_.subscribe("log", Phase::PreStep, double(every) * spec_.physics.dt, [log](const StepInfo& s) { log->sample(s.t); });
+  if (opt_.frames && !spec_.cameras.empty()) {
+    // Absolute: the renderer hands these paths to ffmpeg, which would take "-x/..." for an option.
+    std::error_code ec;
+    fs::path abs = fs::absolute(dir, ec);
+    recorder_ = opt_.frame_sink(spec_, ec ? dir : abs.lexically_normal().string());
+    // Frames at t = 0 (after the controllers' first call) and after every step that is due.
+    bus_.subscribe("frames", Phase::PreStep, 0.0, [this](const StepInfo& s) {
+      if (s.step == 0) capture_frames(s.t);
+    });
+    bus_.subscribe("frames", Phase::PostStep, 0.0, [this](const StepInfo& s) { capture_frames(s.t); });
+  }
+}
 
 void Simulation::capture_frames(double t) {
   if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
@@ -189,8 +299,33 @@ void Simulation::progress(long k, long n, bool final) {
 
 RunResult Simulation::run() {
   const double dt = spec_.physics.dt;
-  const long n = std::lround(spec_.physics.duration / dt);
+  const long n = step_count(spec_.physics.duration, dt);
   const long log_every = spec_.log.decimation < 1 ? 1 : spec_.log.decimation;
+  started_at_ = utc_now();
+  std::unique_ptr<CrashGuard> crash;
+  std::string work;
+  if (!opt_.out_dir.empty()) {
+    // Refusals (InputError) and a directory that cannot be started (IoError) leave
+    // whatever was there as it was.
+    dir_ = opt_.managed_dir ? RunDirectory::managed(opt_.out_dir) : RunDirectory::claim(opt_.out_dir, opt_.overwrite);
+    work = dir_->work_path();
+    try {
+      start_outputs(work);
+    } catch (...) {
+      recorder_.reset();
+      log_.reset();
+      dir_->abandon();
+      throw;
+    }
+    nlohmann::json fields = base_summary();
+    std::string text = fields.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+    // The object's members without its braces, for the crash handler.
+    text = text.substr(text.find('{') + 1);
+    text = text.substr(0, text.rfind('}'));
+    while (!text.empty() && (text.front() == '\n' || text.front() == ' ')) text.erase(text.begin());
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    crash = std::make_unique<CrashGuard>(work + "/summary.json", text, dt);
+  }
   start_ = last_progress_ = std::chrono::steady_clock::now();
   RunResult r;
   long k = 0;
@@ -201,44 +336,134 @@ RunResult Simulation::run() {
       time_ = double(k) * dt;
       bus_.run(Phase::PreStep, k, time_);
       logged_last = (k % log_every == 0);
+      if (opt_.max_steps >= 0 && k >= opt_.max_steps && k < n)
+        request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k));
       if (stop_status_ != RunStatus::Running || k >= n) break;
       world_->step(dt);
       time_ = double(k + 1) * dt;
+      if (crash) crash->set_step(k + 1);
       std::string bad = world_->check_finite();
       if (!bad.empty()) {
         request_stop(RunStatus::Failed, fmt::format("non-finite state at t = {} s: {}", time_, bad));
         ++k;
+        logged_last = false;  // the state that failed goes to the log too
         break;
       }
-      for (auto& e : world_->take_events()) events_.push_back(fmt::format("t = {} s: {}", time_, e));
+      for (auto& e : world_->take_events()) {
+        if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_, e));
+        else ++dropped_events_;
+      }
       bus_.run(Phase::PostStep, k + 1, time_);
-      if (int sig = interrupt_signal().load()) request_stop(RunStatus::Interrupted, fmt::format("signal {}", sig));
-      if ((k & 255) == 0) progress(k, n, false);
+      if (int sig = interrupt_signal().load())
+        request_stop(RunStatus::Interrupted, fmt::format("signal {} ({})", sig, strsignal(sig)));
+      if (log_ && log_->failed()) request_stop(RunStatus::IoError, log_->error());
+      if ((k & 255) == 0) {
+        progress(k, n, false);
+        if (recorder_) {
+          const std::string e = recorder_->write_error();
+          if (!e.empty()) request_stop(RunStatus::IoError, e);
+        }
+      }
     }
   } catch (const InputError& e) {
-    // Bad input found only once running (an overlay naming a channel that is not logged):
-    // keep what was simulated, then report it as bad input.
+    // Bad input found only once running: keep what was simulated, then report it as bad input.
     bad_input = std::current_exception();
     request_stop(RunStatus::Failed, e.what());
+    logged_last = false;
+  } catch (const IoError& e) {
+    request_stop(RunStatus::IoError, e.what());
     logged_last = false;
   } catch (const std::exception& e) {
     request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
     logged_last = false;
   }
   // The last state reached is always in the log, whatever the decimation or the reason to stop.
-  if (log_ && !logged_last) log_->sample(time_);
+  if (log_ && !logged_last && !log_->failed()) log_->sample(time_);
   if (stop_status_ == RunStatus::Running) stop_status_ = RunStatus::Done;
-  r.status = stop_status_;
-  r.reason = stop_reason_;
   r.steps = k;
   r.time = time_;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   progress(k, n, true);
+  if (!work.empty()) finish_outputs(r, work);
+  r.status = stop_status_;
+  r.reason = stop_reason_;
   r.summary = make_summary(r);
-  if (log_) log_->flush();
-  if (!opt_.out_dir.empty()) write_json_file(opt_.out_dir + "/summary.json", r.summary);
+  if (!work.empty()) {
+    dir_->release_reserve();
+    bool written = false;
+    try {
+      write_json_file(work + "/summary.json", r.summary);
+      written = true;
+    } catch (const IoError& e) {
+      // Not even the reserved room was enough: write the essentials.
+      nlohmann::json small = base_summary();
+      small["status"] = "io_error";
+      small["reason"] = fmt::format("{}; the run itself ended: {}{}{}", e.what(), status_name(r.status),
+                                    r.reason.empty() ? "" : ": ", r.reason);
+      small["steps"] = r.steps;
+      small["simulated_time"] = r.time;
+      try {
+        write_json_file(work + "/summary.json", small);
+        r.summary = small;
+        r.status = RunStatus::IoError;
+        r.reason = small["reason"];
+        written = true;
+      } catch (const IoError& e2) {
+        r.status = RunStatus::IoError;
+        r.reason = fmt::format("{} (summary.json still says 'running')", e2.what());
+      }
+    }
+    crash.reset();
+    try {
+      dir_->commit();
+    } catch (const IoError& e) {
+      r.status = RunStatus::IoError;
+      r.reason = fmt::format("{}; the new run is in '{}'", e.what(), dir_->work_path());
+      if (written) r.summary["status"] = "io_error", r.summary["reason"] = r.reason;
+    }
+    dir_.reset();
+  }
   if (bad_input) std::rethrow_exception(bad_input);
   return r;
+}
+
+void Simulation::finish_outputs(RunResult& r, const std::string& dir) {
+  (void)r;
+  if (log_) {
+    try {
+      log_->close();
+    } catch (const IoError& e) {
+      request_stop(RunStatus::IoError, e.what());
+      if (stop_status_ != RunStatus::IoError) {
+        // The run had already ended otherwise: the log's failure still decides the status.
+        stop_reason_ = fmt::format("{}; the run itself ended: {}{}{}", e.what(), status_name(stop_status_),
+                                   stop_reason_.empty() ? "" : ": ", stop_reason_);
+        stop_status_ = RunStatus::IoError;
+      }
+    }
+  }
+  if (recorder_) {
+    frames_ = recorder_->finish();
+    const std::string e = recorder_->write_error();
+    if (!e.empty() && stop_status_ != RunStatus::IoError) {
+      stop_reason_ = stop_status_ == RunStatus::Done ? e
+                                                     : fmt::format("{}; the run itself ended: {}{}{}", e,
+                                                                   status_name(stop_status_),
+                                                                   stop_reason_.empty() ? "" : ": ", stop_reason_);
+      stop_status_ = RunStatus::IoError;
+    }
+  }
+  if (stop_status_ == RunStatus::Done && opt_.post_run) {
+    try {
+      plots_ = opt_.post_run(dir);
+    } catch (const IoError& e) {
+      stop_status_ = RunStatus::IoError;
+      stop_reason_ = e.what();
+    } catch (const std::exception& e) {
+      plots_ = {{"error", e.what()}};
+      if (events_.size() < kMaxEvents) events_.push_back(fmt::format("plots failed: {}", e.what()));
+    }
+  }
 }
 
 nlohmann::json Simulation::make_summary(const RunResult& r) {
@@ -267,12 +492,19 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
   j["realtime_factor"] = r.wall_time > 0 ? r.time / r.wall_time : 0.0;
   j["metrics"] = m.j_;
   j["events"] = events_;
-  if (log_) j["log"] = {{"file", "log.csv"}, {"rows", log_->rows()}};
-  if (recorder_) j["frames"] = recorder_->finish();
+  if (dropped_events_ > 0) j["events_not_listed"] = dropped_events_;
+  if (log_) j["log"] = {{"file", "log.csv"}, {"rows", log_->rows_written()}};
+  if (!frames_.is_null()) j["frames"] = frames_;
+  if (!plots_.is_null()) j["plots"] = plots_;
+  if (!started_at_.empty()) {
+    j["started"] = started_at_;
+    j["host"] = host_name();
+    j["pid"] = long(::getpid());
+  }
   return j;
 }
 
-void Simulation::write_manifest() const {
+void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json j;
   j["scene"] = spec_.file;
   j["title"] = spec_.title;
@@ -299,7 +531,7 @@ void Simulation::write_manifest() const {
   nlohmann::json chans = nlohmann::json::array();
   for (const auto& c : channels_.all()) chans.push_back({{"name", c.name}, {"unit", c.unit}});
   j["channels"] = chans;
-  write_json_file(opt_.out_dir + "/manifest.json", j);
+  write_json_file(dir + "/manifest.json", j);
 }
 
 }  // namespace tvsim

@@ -1,10 +1,22 @@
 // One simulation: a world built from a scene, its controllers and observers on a step
 // bus, the log, frames and the summary. Everything belongs to this object; two
-// simulations in one process share nothing.
+// simulations in one process share nothing (except the signal flag below).
+//
+// Constructing a Simulation validates everything a run needs before its first step
+// (world, plugins, controllers, log patterns, plot channels, cameras through
+// RunOptions::frame_check) and touches no file; `tvsim check` is exactly this. run()
+// then claims the run directory (engine/sim/run_directory.h) and writes it in this order:
+//   summary.json (status "running": a killed run is recognisably unfinished),
+//   manifest.json, log.csv header, frames/, ... rows and frames ..., plots,
+//   summary.json (how the run ended), then the directory is put in place.
+// Every way of ending that the process survives (done, failed, interrupted by SIGINT,
+// SIGTERM or SIGHUP, an I/O error) gets its final summary; a fatal signal (a crash) gets
+// a summary with status "crashed" from a signal handler; SIGKILL leaves the "running" one.
 #pragma once
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,12 +34,24 @@
 namespace tvsim {
 
 class CsvLog;
+class RunDirectory;
 
 struct RunOptions {
-  std::string out_dir;                    // "" = write nothing (tests); else log.csv, summary.json, manifest.json, frames/
+  std::string out_dir;                    // "" = write nothing (tests, check); else the run directory
+  bool overwrite = false;                 // out_dir may hold a previous run, which the new one replaces when it ends
+  bool managed_dir = false;               // out_dir is made empty and owned by the caller (a campaign's case): no lock
   bool quiet = false;                     // no progress output
   bool frames = true;                     // render the scene's cameras (through frame_sink)
+  bool plots = true;                      // the scene's <plot>s will be drawn: their channels must be logged
+  bool load_plugins = true;               // false: <plugin> libraries are not loaded (their code never runs) and
+                                          // the constructor refuses a scene that has one, after checking the rest
+  long max_steps = -1;                    // >= 0: stop after this many steps (status "interrupted")
   FrameSinkFactory frame_sink;            // the renderer; scenes with cameras need it when frames is set
+  FrameCheck frame_check;                 // validates the cameras without rendering (check and start-up)
+  // Called after a run that is done, before the final summary, with the directory being
+  // written (the CLI draws the plots); what it returns goes to the summary under "plots".
+  // An IoError makes the run's status io_error.
+  std::function<nlohmann::json(const std::string& dir)> post_run;
   std::vector<std::string> command_line;  // for the manifest
   std::string scene_hash;                 // for the manifest
 };
@@ -41,19 +65,24 @@ struct RunResult {
   nlohmann::json summary;  // what summary.json holds
 };
 
-// Set from a signal handler (SIGINT, SIGTERM); every running simulation stops after its
-// current step with status "interrupted".
+// Set from a signal handler (SIGINT, SIGTERM, SIGHUP); every running simulation stops
+// after its current step with status "interrupted".
 std::atomic<int>& interrupt_signal();
 
 const char* status_name(RunStatus s);
 
 class Simulation {
  public:
-  // Builds the world, loads plugins, creates and initialises controllers, opens outputs.
+  // Builds the world, loads plugins, creates and initialises controllers and checks the
+  // outputs' requests (log patterns, plot channels, cameras). Writes nothing.
   // Throws InputError (bad input, with file:line).
   Simulation(const SceneSpec& spec, RunOptions options, const ControllerRegistry* builtins = nullptr);
   ~Simulation();
 
+  // Runs to the end. Throws InputError when the run directory is refused or bad input
+  // shows only once running (after writing the summary), IoError when the run directory
+  // cannot be started (nothing is left behind then); an I/O error during the run is the
+  // status io_error instead.
   RunResult run();
 
   // Ends the run after the current step. The first request wins.
@@ -65,9 +94,13 @@ class Simulation {
   Controller* controller(const std::string& name);
 
  private:
-  void write_manifest() const;
+  void validate_outputs();
+  void start_outputs(const std::string& dir);
+  void write_manifest(const std::string& dir) const;
   void capture_frames(double t);
   nlohmann::json make_summary(const RunResult& r);
+  nlohmann::json base_summary() const;
+  void finish_outputs(RunResult& r, const std::string& dir);
   void progress(long k, long n, bool final);
 
   const SceneSpec& spec_;
@@ -84,14 +117,19 @@ class Simulation {
     ControllerContext ctx;
   };
   std::vector<ControllerSlot> controllers_;
+  std::vector<const Channel*> logged_;
+  std::unique_ptr<RunDirectory> dir_;
   std::unique_ptr<CsvLog> log_;
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   std::vector<std::string> events_;
+  long dropped_events_ = 0;
+  nlohmann::json frames_, plots_;
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
   double time_ = 0.0;
   std::chrono::steady_clock::time_point start_, last_progress_;
+  std::string started_at_;
   bool tty_ = false;
   int last_decile_ = -1;
 };

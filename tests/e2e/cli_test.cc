@@ -93,14 +93,14 @@ TEST(Cli, ExternalPluginIsLoadedFromTheSceneAndRuns) {
 }
 
 TEST(Cli, PluginBuiltAgainstAnotherApiVersionIsRefused) {
-  auto r = run_tvsim("check " + fixture("scenes/e2e_plugin.xml") + plugin_args(TVSIM_WRONG_VERSION_PLUGIN));
+  auto r = run_tvsim("check --load-plugins " + fixture("scenes/e2e_plugin.xml") + plugin_args(TVSIM_WRONG_VERSION_PLUGIN));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("e2e_plugin.xml:"));
   EXPECT_THAT(r.err, HasSubstr("plugin API version 2"));
 }
 
 TEST(Cli, UnknownControllerTypeNamesTheLine) {
-  auto r = run_tvsim("check " + fixture("scenes/e2e_plugin.xml") + plugin_args(TVSIM_EXAMPLE_PLUGIN) +
+  auto r = run_tvsim("check --load-plugins " + fixture("scenes/e2e_plugin.xml") + plugin_args(TVSIM_EXAMPLE_PLUGIN) +
                      " --set controller=no_such_controller");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("e2e_plugin.xml:16: error: <controller>: unknown controller type 'no_such_controller'"));
@@ -129,7 +129,8 @@ TEST(Cli, SigtermFlushesTheLogAndWritesAnInterruptedSummary) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     std::string scene_path = fixture("scenes/e2e_long.xml"), out = d.string();
-    execl(TVSIM_BINARY, TVSIM_BINARY, "run", scene_path.c_str(), "--quiet", "--out", out.c_str(), (char*)nullptr);
+    const std::string bin = tvsim_binary();
+    execl(bin.c_str(), bin.c_str(), "run", scene_path.c_str(), "--quiet", "--out", out.c_str(), (char*)nullptr);
     _exit(127);
   }
   // Wait until the run has started writing, then ask it to stop.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -20,37 +21,6 @@ using ::testing::HasSubstr;
 namespace {
 
 std::string sweep(const std::string& name) { return fixture("sweeps/" + name); }
-
-// Starts tvsim with the given arguments (no shell), output to files in `d`.
-pid_t spawn_tvsim(const std::vector<std::string>& args, const fs::path& d) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    FILE* o = std::freopen((d / "stdout").c_str(), "w", stdout);
-    FILE* e = std::freopen((d / "stderr").c_str(), "w", stderr);
-    (void)o;
-    (void)e;
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(TVSIM_BINARY));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(TVSIM_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  size_t b = 0;
-  for (size_t e; (e = s.find('\n', b)) != std::string::npos; b = e + 1) out.push_back(s.substr(b, e - b));
-  return out;
-}
 
 TEST(SweepCli, OneAndTwoJobsWriteTheSameTable) {
   auto a = fresh_dir("sweep_j1"), b = fresh_dir("sweep_j2");
@@ -120,6 +90,49 @@ TEST(SweepCli, EmitSlurmWritesAJobArray) {
   auto local = fresh_dir("sweep_slurm_local");
   ASSERT_EQ(run_tvsim("sweep " + sweep("gains.xml") + " --quiet --out " + local.string(), "emitlocal").exit_code, 0);
   EXPECT_EQ(read_file(d / "results.csv"), read_file(local / "results.csv"));
+}
+
+// A sweep file beside a copy of the fixture scene.
+fs::path sweep_beside_scene(const std::string& name, const std::string& body) {
+  auto dir = fresh_dir("sweep_files_" + name);
+  fs::copy_file(fixture("sweeps/single_link_pd.xml"), dir / "single_link_pd.xml");
+  std::ofstream(dir / "sweep.xml") << "<sweep name=\"" << name << "\" scene=\"single_link_pd.xml\" seed=\"1\">\n"
+                                   << body << "</sweep>\n";
+  return dir / "sweep.xml";
+}
+
+// Failure 4: a case whose run ended before the transient reported errors of 0 and ranked
+// as the best case of the table.
+TEST(SweepCli, ACaseThatMeasuredNothingIsFailedInTheTable) {
+  auto f = sweep_beside_scene("unmeasured", "<grid param=\"duration\" values=\"0.5 0.05\"/>\n<metrics names=\"ctl.e1_rms\"/>\n");
+  auto d = fresh_dir("sweep_unmeasured");
+  auto r = run_tvsim("sweep " + f.string() + " --quiet --jobs 2 --out " + d.string(), "unmeasured");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  auto rows = lines(read_file(d / "results.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_THAT(rows[1], HasSubstr(",done,"));
+  EXPECT_THAT(rows[2], HasSubstr(",failed,"));
+  EXPECT_THAT(rows[2], HasSubstr("has no value"));
+  EXPECT_EQ(rows[2].back(), ',') << "no value in the metric's column: " << rows[2];
+}
+
+// Failure 14: the Slurm script took --time and --out as they came: a newline in --time
+// became a shell line of the job, a space in --out broke #SBATCH --output.
+TEST(SweepCli, EmitSlurmRefusesWhatWouldBreakTheScriptAndQuotesPaths) {
+  auto d = fresh_dir("sweep_slurm_quoted");
+  auto bad = run_tvsim("sweep " + sweep("gains.xml") + " --emit slurm --time \"$(printf '00:10:00\\ntouch /tmp/tvsim-pwned')\" --out " +
+                           d.string(), "emitbad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("--time"));
+  EXPECT_FALSE(fs::exists(d / "sweep.sbatch"));
+  const fs::path spaced = d / "with space";
+  auto r = run_tvsim("sweep " + sweep("gains.xml") + " --emit slurm --out '" + spaced.string() + "'", "emitspace");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string sc = read_file(spaced / "sweep.sbatch");
+  EXPECT_THAT(sc, HasSubstr("#SBATCH --output=\"" + spaced.string() + "/slurm/%A_%a.out\"\n"));
+  const std::string cmd = "SLURM_ARRAY_TASK_ID=2 bash '" + (spaced / "sweep.sbatch").string() + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(spaced / "cases" / "000002" / "result.json"));
 }
 
 TEST(Signals, SigintFlushesTheLogAndWritesAnInterruptedSummary) {

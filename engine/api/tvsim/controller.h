@@ -9,6 +9,7 @@
 //   finish(m)      publish summary metrics at the end of the run (also after a failure)
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -35,9 +36,16 @@ class Metrics {
  public:
   virtual ~Metrics() = default;
   virtual void set(const std::string& name, double value, const std::string& unit) = 0;
+  // A metric that has no value (no samples were taken, ...): null in summary.json, with
+  // the reason, so that a run that never measured cannot look perfect.
+  virtual void unavailable(const std::string& name, const std::string& unit, const std::string& reason) {
+    (void)reason;
+    set(name, std::nan(""), unit);
+  }
 };
 
-enum class RunStatus { Running, Done, Failed, Interrupted };
+// IoError: the file system failed (a full disk); set by the engine, not by controllers.
+enum class RunStatus { Running, Done, Failed, Interrupted, IoError };
 
 struct ControllerContext {
   std::string name;        // the controller's name in the scene

@@ -237,6 +237,7 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool inst
     o.quiet = true;
     o.frames = false;
     if (with_outputs) o.out_dir = dir;
+    o.overwrite = true;  // each repetition replaces the previous run
     Simulation sim(spec, o, &reg);
     Plant* p = sim.world().plants().front();
     out.L0 = p->angular_momentum();

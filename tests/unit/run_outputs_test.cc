@@ -1,0 +1,176 @@
+// What the run loop writes and how it reports failures to write: the log on a full device,
+// JSON files that cannot be written, frames that cannot be written, the run directory's
+// lock, metrics without samples, and the one number parser.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "controllers/basic/tracking.h"
+#include "controllers/builtin.h"
+#include "engine/io/csv_log.h"
+#include "engine/io/io_error.h"
+#include "engine/io/json_file.h"
+#include "engine/scene/load.h"
+#include "engine/sim/run_directory.h"
+#include "engine/sim/simulation.h"
+#include "tvsim/error.h"
+#include "tvsim/params.h"
+
+namespace fs = std::filesystem;
+
+namespace tvsim {
+namespace {
+
+using ::testing::HasSubstr;
+
+fs::path fresh(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("tvsim_outputs_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d.parent_path());
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream is(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+// Failure 2: fflush results were ignored; a full device gave a silently cut log.
+TEST(CsvLogOnAFullDevice, ThrowsIoErrorNamingTheFileAndTheReason) {
+  ChannelTable t;
+  double x = 1.0;
+  t.add("x", "m", [&] { return x; });
+  try {
+    CsvLog log("/dev/full", t.select({"*"}));
+    for (int i = 0; i < 10000; ++i) log.sample(i * 1e-3);
+    log.close();
+    FAIL() << "writing to /dev/full succeeded";
+  } catch (const IoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/full"));
+    EXPECT_THAT(e.what(), HasSubstr("No space left on device"));
+  }
+}
+
+TEST(JsonFile, AFailedWriteNamesTheFileNotItsTemporaryAndLeavesNothing) {
+  const fs::path dir = fresh("json");
+  try {
+    write_json_file((dir / "missing" / "summary.json").string(), nlohmann::json{{"a", 1}});
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("summary.json'"));
+    EXPECT_THAT(std::string(e.what()), ::testing::Not(HasSubstr(".tmp")));
+  }
+  // Invalid UTF-8 in a string is replaced, not an exception from the JSON library.
+  fs::create_directories(dir);
+  write_json_file((dir / "x.json").string(), nlohmann::json{{"path", std::string("r\xe9sultat")}});
+  EXPECT_THAT(slurp(dir / "x.json"), HasSubstr("r\xef\xbf\xbdsultat"));
+}
+
+TEST(RunDirectoryLock, ASecondClaimOfTheSameDirectoryIsRefused) {
+  const fs::path d = fresh("lock");
+  auto a = RunDirectory::claim(d.string(), false);
+  try {
+    auto b = RunDirectory::claim(d.string(), true);
+    FAIL() << "two writers share one directory";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("being written by another tvsim"));
+    EXPECT_THAT(e.what(), HasSubstr("pid " + std::to_string(::getpid())));
+  }
+  a.reset();
+  EXPECT_FALSE(fs::exists(d / ".tvsim.lock")) << "the lock file goes with the writer";
+  auto c = RunDirectory::claim(d.string(), false);  // free again
+  EXPECT_EQ(c->work_path(), d.string());
+}
+
+// A frame sink that fails to write from its third frame on.
+class FailingSink : public FrameSink {
+ public:
+  double next_frame_time() const override { return 0.0; }
+  void capture(double, const std::vector<LinkPose>&, const ChannelLookup&) override { ++frames_; }
+  nlohmann::json finish() override { return {{"frames", frames_}}; }
+  std::string write_error() const override {
+    return frames_ >= 3 ? "frames: cannot write 'frames/side/000002.png': Read-only file system" : "";
+  }
+
+ private:
+  long frames_ = 0;
+};
+
+const char* kPendulum = R"(<tvsim>
+  <physics dt="0.001" duration="5" integrator="rk4"/>
+  <multibody name="p" base="fixed">
+    <link name="rod" parent="base">
+      <joint name="q" type="revolute" axis="0 1 0" q0="0.5"/>
+      <inertial mass="1" com="0 0 -0.5" diag="0.08 0.08 1e-4"/>
+    </link>
+  </multibody>
+  <camera name="side" width="32" height="32" period="0.001"/>
+</tvsim>)";
+
+// Failure 9: frame write failures were invisible (done, exit 0).
+TEST(FrameWriteFailure, EndsTheRunWithStatusIoError) {
+  SceneSpec spec = parse_scene_string(kPendulum, "pendulum.xml");
+  RunOptions opt;
+  opt.out_dir = fresh("frames").string();
+  opt.quiet = true;
+  opt.frame_sink = [](const SceneSpec&, const std::string&) { return std::make_unique<FailingSink>(); };
+  Simulation sim(spec, opt);
+  RunResult r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::IoError);
+  EXPECT_THAT(r.reason, HasSubstr("Read-only file system"));
+  EXPECT_LT(r.time, 1.0) << "the run stops soon after the failure";
+  auto s = read_json_file(opt.out_dir + "/summary.json");
+  EXPECT_EQ(s["status"], "io_error");
+}
+
+// Failure 4: tracking metrics without samples were published as 0.
+TEST(TrackingMetrics, WithoutSamplesTheyAreNullWithAReason) {
+  struct Recorder : Metrics {
+    std::map<std::string, std::string> missing;
+    std::map<std::string, double> values;
+    void set(const std::string& n, double v, const std::string&) override { values[n] = v; }
+    void unavailable(const std::string& n, const std::string&, const std::string& why) override { missing[n] = why; }
+  } m;
+  JointSelection sel;
+  sel.index = {0};
+  sel.plant_dof = 1;
+  TrackingStats stats;
+  stats.configure("ctl", sel, 0.5);
+  stats.add(0.1, VecX::Constant(1, 0.3), VecX::Constant(1, 2.0));  // before the transient: not counted
+  stats.publish(m);
+  for (const char* k : {"ctl.e1_rms", "ctl.e1_peak", "ctl.tau1_peak", "ctl.tau1_rms", "ctl.tau1_chatter"}) {
+    EXPECT_EQ(m.values.count(k), 0u) << k << " = " << m.values[k];
+    EXPECT_THAT(m.missing[k], HasSubstr("no samples")) << k;
+  }
+  EXPECT_EQ(m.values["ctl.transient"], 0.5);
+}
+
+// Failure 15: controller parameters accepted hex floats; sweep files accepted "1,,2".
+TEST(NumberParser, OneStrictGrammarForScenesParametersAndSweeps) {
+  for (const char* ok : {"1", "-2.5", "+3", ".5", "5.", "1e-3", "1E+3", " 7 ", "0"}) EXPECT_TRUE(parse_number(ok)) << ok;
+  for (const char* bad : {"0x10", "0x1p3", "inf", "nan", "1e999", "1,5", "1 2", "", " ", "e3", ".", "-", "3x", "1e"})
+    EXPECT_FALSE(parse_number(bad)) << bad;
+  EXPECT_EQ(*parse_numbers("1 2,3, 4"), (std::vector<double>{1, 2, 3, 4}));
+  for (const char* bad : {"1,,2", ",1", "1,", "1 , , 2", "1 0x2"}) EXPECT_FALSE(parse_numbers(bad)) << bad;
+  EXPECT_EQ(*parse_unsigned("18446744073709551615"), 18446744073709551615ULL);
+  EXPECT_FALSE(parse_unsigned("18446744073709551616"));
+  EXPECT_FALSE(parse_unsigned("-1"));
+  ParamMap pm("controller", {"scene.xml", 3});
+  pm.set("Kp", {"0x10", {"scene.xml", 4}});
+  try {
+    pm.number("Kp");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("scene.xml:4: error: <controller>: parameter 'Kp'"));
+  }
+}
+
+}  // namespace
+}  // namespace tvsim
