@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,7 +21,9 @@
 
 #include "tvsim/error.h"
 #include "engine/io/channel_table.h"
+#include "engine/io/io_error.h"
 #include "engine/io/json_file.h"
+#include "engine/sim/run_directory.h"
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
@@ -51,10 +54,12 @@ LoadOptions case_load_options(const SweepSpec& s, const LoadOptions& base, const
   return lo;
 }
 
+// What a campaign needs of its sweep besides the cases themselves: cases are expanded one
+// at a time (expand_case is a pure function of the sweep and the index), never all at once.
 struct Prepared {
   json identity;
   std::uint64_t scene_seed = 0;
-  std::vector<SweepCase> cases;
+  long n = 0;  // cases
 };
 
 SourceLoc loc_of_param(const SweepSpec& s, const std::string& p) {
@@ -106,8 +111,7 @@ Prepared prepare(const SweepSpec& s, const CampaignOptions& opt) {
   Prepared pr;
   pr.scene_seed = base.physics.seed;
   const long n = case_count(s);
-  pr.cases.reserve(size_t(n));
-  for (long i = 0; i < n; ++i) pr.cases.push_back(expand_case(s, i));
+  pr.n = n;
   pr.identity = {{"sweep", s.name},
                  {"sweep_file", s.file},
                  {"sweep_hash", s.text_hash},
@@ -121,7 +125,9 @@ Prepared prepare(const SweepSpec& s, const CampaignOptions& opt) {
 
 // Writes DIR/sweep.json, or checks that the one there describes the same campaign.
 void claim_directory(const std::string& out_dir, const json& identity) {
-  fs::create_directories(fs::path(out_dir) / "cases");
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "cases", ec);
+  if (ec) throw IoError(fmt::format("cannot create '{}/cases': {}", out_dir, ec.message()));
   const std::string path = out_dir + "/sweep.json";
   if (fs::exists(path)) {
     json old;
@@ -158,10 +164,12 @@ json params_json(const SweepCase& c) {
   return p;
 }
 
+constexpr int kWorkerIoError = 3;  // a worker's exit code when its case hit an I/O error
+
 // The body of a worker process: run one case and write its result.json. Never returns.
 [[noreturn]] void case_worker(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt,
                               const ControllerRegistry* builtins, const std::string& dir) {
-  int fd = ::open((dir + "/stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  int fd = ::open((dir + "/stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd >= 0) {
     ::dup2(fd, STDERR_FILENO);
     ::dup2(fd, STDOUT_FILENO);
@@ -181,8 +189,10 @@ json params_json(const SweepCase& c) {
       spec.log.decimation = std::lround(spec.physics.duration / spec.physics.dt) + 1;
     RunOptions ro;
     ro.out_dir = dir;
+    ro.managed_dir = true;  // the campaign made the directory and owns it
     ro.quiet = true;
     ro.frames = opt.keep == Keep::Frames;
+    ro.plots = false;       // a campaign draws no plots
     ro.frame_sink = opt.frame_sink;
     ro.command_line = opt.command_line;
     ro.command_line.push_back("--case");
@@ -198,10 +208,14 @@ json params_json(const SweepCase& c) {
     r["steps"] = res.steps;
     r["simulated_time"] = res.time;
     r["metrics"] = res.summary.value("metrics", json::object());
-    code = res.status == RunStatus::Done ? 0 : 1;
+    code = res.status == RunStatus::Done ? 0 : res.status == RunStatus::IoError ? kWorkerIoError : 1;
   } catch (const InputError& e) {
     r["status"] = "failed";
     r["reason"] = e.what();
+  } catch (const IoError& e) {
+    r["status"] = "io_error";
+    r["reason"] = e.what();
+    code = kWorkerIoError;
   } catch (const std::exception& e) {
     r["status"] = "failed";
     r["reason"] = fmt::format("error: {}", e.what());
@@ -212,8 +226,9 @@ json params_json(const SweepCase& c) {
   if (opt.keep == Keep::None) fs::remove(dir + "/log.csv", ec);
   try {
     write_json_file(dir + "/result.json", r);
-  } catch (const std::exception&) {
-    code = 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "case %ld: %s\n", c.index, e.what());
+    code = kWorkerIoError;
   }
   std::fflush(nullptr);
   ::_exit(code);
@@ -225,10 +240,14 @@ json crash_result(const SweepCase& c, const Prepared& pr, int status, double wal
   r["seed"] = c.seed ? *c.seed : pr.scene_seed;
   r["params"] = params_json(c);
   r["status"] = "crashed";
-  if (WIFSIGNALED(status))
+  if (WIFSIGNALED(status)) {
     r["reason"] = fmt::format("the worker was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
-  else
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerIoError) {
+    r["status"] = "io_error";
+    r["reason"] = "the case's result could not be written (see its stderr.txt; a full disk?)";
+  } else {
     r["reason"] = fmt::format("the worker exited with code {} without a result", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  }
   r["steps"] = nullptr;
   r["simulated_time"] = nullptr;
   r["metrics"] = json::object();
@@ -237,12 +256,16 @@ json crash_result(const SweepCase& c, const Prepared& pr, int status, double wal
   return r;
 }
 
+// Results the campaign knows but could not store in the case's directory (a full disk).
+using Unsaved = std::map<long, json>;
+
 pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt,
              const ControllerRegistry* builtins) {
-  const std::string dir = case_dir(opt.out_dir, c.index, long(pr.cases.size()));
+  const std::string dir = case_dir(opt.out_dir, c.index, pr.n);
   std::error_code ec;
   fs::remove_all(dir, ec);  // no stale frames, logs or result from an earlier attempt
-  fs::create_directories(dir);
+  fs::create_directories(dir, ec);
+  if (ec) throw IoError(fmt::format("cannot create '{}': {}", dir, ec.message()));
   std::fflush(nullptr);
   pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
@@ -253,14 +276,21 @@ pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const C
   return pid;
 }
 
-// Waits for the worker and makes sure its case has a result.json; returns it.
-json finish(pid_t pid, int status, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt, double wall) {
-  (void)pid;
-  const std::string dir = case_dir(opt.out_dir, c.index, long(pr.cases.size()));
+// The case's result after its worker ended: its result.json, or what the campaign knows
+// (crashed, io_error), stored if possible.
+json finish(int status, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt, double wall,
+            Unsaved& unsaved) {
+  const std::string dir = case_dir(opt.out_dir, c.index, pr.n);
   auto r = read_result(dir);
-  if (r && WIFEXITED(status) && WEXITSTATUS(status) <= 1) return *r;
+  if (r && WIFEXITED(status)) return *r;
   json cr = crash_result(c, pr, status, wall);
-  write_json_file(dir + "/result.json", cr);
+  try {
+    write_json_file(dir + "/result.json", cr);
+  } catch (const IoError& e) {
+    cr["reason"] = cr["reason"].get<std::string>() + "; " + e.what();
+    if (cr["status"] == "crashed") cr["status"] = "io_error", cr["reason"] = "crashed, and " + std::string(e.what());
+    unsaved[c.index] = cr;
+  }
   return cr;
 }
 
@@ -319,25 +349,38 @@ class Progress {
   int last_decile_ = -1;
 };
 
-CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const Prepared& pr) {
-  const long n = long(pr.cases.size());
+// A case that ran to the end but whose collected metrics have no value (no samples: a
+// transient longer than the run, ...) is failed in the table: it measured nothing, so it
+// must not rank with (or above) the cases that did.
+void fail_unmeasured(json& r, const std::vector<std::string>& metrics) {
+  if (r["status"] != "done" || !r.contains("metrics") || !r["metrics"].is_object()) return;
+  for (const auto& m : metrics) {
+    if (!r["metrics"].contains(m)) continue;
+    const json& v = r["metrics"][m];
+    if (!v.is_object() || !v.contains("value") || !v["value"].is_null()) continue;
+    r["status"] = "failed";
+    r["reason"] = fmt::format("metric '{}' has no value: {}", m, v.value("reason", "not measured"));
+    return;
+  }
+}
+
+CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const Prepared& pr, const Unsaved& unsaved) {
+  const long n = pr.n;
   std::vector<json> rows(static_cast<size_t>(n));
   CampaignReport rep;
   rep.total = n;
   for (long i = 0; i < n; ++i) {
     auto r = read_result(case_dir(out_dir, i, n));
-    const SweepCase& c = pr.cases[size_t(i)];
     if (!r) {
+      auto u = unsaved.find(i);
+      if (u != unsaved.end()) r = u->second;
+    }
+    if (!r) {
+      const SweepCase c = expand_case(s, i);
       r = json{{"case", i}, {"seed", c.seed ? *c.seed : pr.scene_seed}, {"params", params_json(c)},
                {"status", "pending"}, {"reason", ""}, {"steps", nullptr}, {"simulated_time", nullptr},
                {"metrics", json::object()}};
     }
-    const std::string st = (*r)["status"].get<std::string>();
-    if (st == "done") ++rep.done;
-    else if (st == "failed") ++rep.failed;
-    else if (st == "crashed") ++rep.crashed;
-    else if (st == "interrupted") ++rep.interrupted;
-    else ++rep.pending;
     rows[size_t(i)] = std::move(*r);
   }
   // Metric columns: every metric matching the sweep's patterns (default all), in pattern
@@ -357,6 +400,16 @@ CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const
   for (const auto& p : patterns)
     for (const auto& m : all)
       if (glob_match(p, m) && seen.insert(m).second) metrics.push_back(m);
+  for (auto& r : rows) {
+    fail_unmeasured(r, metrics);
+    const std::string st = r["status"].get<std::string>();
+    if (st == "done") ++rep.done;
+    else if (st == "failed") ++rep.failed;
+    else if (st == "crashed") ++rep.crashed;
+    else if (st == "interrupted") ++rep.interrupted;
+    else if (st == "io_error") ++rep.io_error;
+    else ++rep.pending;
+  }
   const auto params = parameter_columns(s);
 
   std::string csv = "case,seed";
@@ -402,6 +455,28 @@ CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const
   return rep;
 }
 
+// The final table: the space reserved for it is freed first; a failure is stated in the
+// report (never an exception that loses the campaign's outcome).
+CampaignReport final_table(const SweepSpec& s, const std::string& out_dir, const Prepared& pr, const Unsaved& unsaved,
+                           std::unique_ptr<RunDirectory>& reserve) {
+  if (reserve) reserve->release_reserve();
+  try {
+    return write_table(s, out_dir, pr, unsaved);
+  } catch (const IoError& e) {
+    CampaignReport rep;
+    rep.total = pr.n;
+    rep.table_error = fmt::format(
+        "{}; every finished case's result is in {}/cases/*/result.json: free some space, then gather the table "
+        "with: tvsim sweep {} --out {} --collect",
+        e.what(), out_dir, s.file, out_dir);
+    return rep;
+  }
+}
+
+// Room for the results table: about 2 kB a case (the rows of results.csv, results.json
+// and timing.csv), at least 64 kB.
+std::size_t table_reserve(long n) { return std::size_t(std::min<long>(64 * 1024 + n * 2048, 256L << 20)); }
+
 void forward_interrupt(const std::map<pid_t, long>& running) {
   for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);
 }
@@ -417,8 +492,15 @@ void check_sweep_against_scene(const SweepSpec& s, const LoadOptions& load) {
 CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, const ControllerRegistry* builtins) {
   const auto t0 = Clock::now();
   Prepared pr = prepare(s, opt);
+  // One campaign at a time in a directory (as one run at a time in a run directory).
+  std::error_code ec;
+  fs::create_directories(opt.out_dir, ec);
+  if (ec) throw IoError(fmt::format("cannot create '{}': {}", opt.out_dir, ec.message()));
+  DirectoryLock lock(opt.out_dir);
   claim_directory(opt.out_dir, pr.identity);
-  const long n = long(pr.cases.size());
+  std::unique_ptr<RunDirectory> reserve = RunDirectory::managed(opt.out_dir);
+  reserve->reserve(table_reserve(pr.n), "the campaign's results table");
+  const long n = pr.n;
   std::vector<long> todo;
   long skipped = 0;
   for (long i = 0; i < n; ++i) {
@@ -434,9 +516,11 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
   Progress bar(long(todo.size()), opt.quiet);
   std::map<pid_t, long> running;
   std::map<pid_t, Clock::time_point> started;
+  Unsaved unsaved;
   size_t next = 0;
   long finished = 0, failed = 0;
   bool forwarded = false;
+  std::string io_stop;  // the I/O failure that stopped launching cases
   auto last_table = Clock::now();
   bar.update(0, 0, false);
   while (next < todo.size() || !running.empty()) {
@@ -445,13 +529,17 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
       forward_interrupt(running);
       forwarded = true;
     }
-    while (!stop && next < todo.size() && int(running.size()) < jobs) {
-      const SweepCase& c = pr.cases[size_t(todo[next++])];
-      pid_t pid = launch(s, c, pr, opt, builtins);
-      running[pid] = c.index;
-      started[pid] = Clock::now();
+    while (!stop && io_stop.empty() && next < todo.size() && int(running.size()) < jobs) {
+      const SweepCase c = expand_case(s, todo[next++]);
+      try {
+        pid_t pid = launch(s, c, pr, opt, builtins);
+        running[pid] = c.index;
+        started[pid] = Clock::now();
+      } catch (const IoError& e) {
+        io_stop = e.what();
+      }
     }
-    if (stop && running.empty()) break;
+    if ((stop || !io_stop.empty()) && running.empty()) break;
     bool reaped = false;
     for (;;) {
       int status = 0;
@@ -461,35 +549,42 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
       if (it == running.end()) continue;
       reaped = true;
       double wall = std::chrono::duration<double>(Clock::now() - started[pid]).count();
-      json r = finish(pid, status, pr.cases[size_t(it->second)], pr, opt, wall);
+      json r = finish(status, expand_case(s, it->second), pr, opt, wall, unsaved);
       running.erase(it);
       started.erase(pid);
       ++finished;
       if (r["status"] != "done") ++failed;
+      // A case that could not write its outputs: the disk is full (or gone); launching
+      // more cases would only fail the same way.
+      if (r["status"] == "io_error" && io_stop.empty())
+        io_stop = fmt::format("case {}: {}", r["case"].get<long>(), r.value("reason", ""));
       bar.update(finished, failed, false);
     }
     if (reaped && std::chrono::duration<double>(Clock::now() - last_table).count() > 2.0) {
-      write_table(s, opt.out_dir, pr);
+      try {
+        write_table(s, opt.out_dir, pr, unsaved);  // a table while the campaign runs; the final one counts
+      } catch (const IoError&) {
+      }
       last_table = Clock::now();
     }
     if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   bar.update(finished, failed, true);
-  CampaignReport rep = write_table(s, opt.out_dir, pr);
+  CampaignReport rep = final_table(s, opt.out_dir, pr, unsaved, reserve);
   rep.ran = finished;
   rep.skipped = skipped;
   rep.stopped_by_signal = interrupt_signal().load() != 0;
+  rep.io_stop = io_stop;
   rep.wall_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return rep;
 }
 
 json run_single_case(const SweepSpec& s, long i, const CampaignOptions& opt, const ControllerRegistry* builtins) {
   Prepared pr = prepare(s, opt);
-  if (i < 0 || i >= long(pr.cases.size()))
-    throw InputError({}, "sweep", fmt::format("--case {}: the sweep has {} cases (0 to {})", i, pr.cases.size(),
-                                              long(pr.cases.size()) - 1));
+  if (i < 0 || i >= pr.n)
+    throw InputError({}, "sweep", fmt::format("--case {}: the sweep has {} cases (0 to {})", i, pr.n, pr.n - 1));
   claim_directory(opt.out_dir, pr.identity);
-  const SweepCase& c = pr.cases[size_t(i)];
+  const SweepCase c = expand_case(s, i);  // this case only, whatever the size of the sweep
   const auto t0 = Clock::now();
   pid_t pid = launch(s, c, pr, opt, builtins);
   int status = 0;
@@ -504,7 +599,8 @@ json run_single_case(const SweepSpec& s, long i, const CampaignOptions& opt, con
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  return finish(pid, status, c, pr, opt, std::chrono::duration<double>(Clock::now() - t0).count());
+  Unsaved unsaved;
+  return finish(status, c, pr, opt, std::chrono::duration<double>(Clock::now() - t0).count(), unsaved);
 }
 
 CampaignReport collect_results(const SweepSpec& s, const std::string& out_dir) {
@@ -512,21 +608,130 @@ CampaignReport collect_results(const SweepSpec& s, const std::string& out_dir) {
   // The collected table must describe the campaign the directory holds.
   if (!fs::exists(out_dir + "/sweep.json"))
     throw InputError({}, "sweep", fmt::format("'{}' holds no campaign (no sweep.json)", out_dir));
+  DirectoryLock lock(out_dir);
   json id = read_json_file(out_dir + "/sweep.json");
   if (id.value("sweep_hash", "") != s.text_hash)
     throw InputError({}, "sweep", fmt::format("'{}' holds results of a different sweep file", out_dir));
-  const long n = case_count(s);
-  pr.cases.reserve(size_t(n));
-  for (long i = 0; i < n; ++i) pr.cases.push_back(expand_case(s, i));
+  pr.n = case_count(s);
   pr.scene_seed = id.value("scene_seed", std::uint64_t(0));
-  return write_table(s, out_dir, pr);
+  std::unique_ptr<RunDirectory> none;
+  return final_table(s, out_dir, pr, {}, none);
 }
 
-std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const SlurmOptions& so) {
+namespace {
+
+// Slurm's time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S (digits only).
+bool valid_slurm_time(const std::string& t) {
+  if (t.empty() || t.size() > 32) return false;
+  std::size_t dash = t.find('-');
+  std::string rest = t;
+  if (dash != std::string::npos) {
+    const std::string days = t.substr(0, dash);
+    if (days.empty() || days.find_first_not_of("0123456789") != std::string::npos) return false;
+    rest = t.substr(dash + 1);
+  }
+  int fields = 0;
+  std::size_t i = 0;
+  for (;;) {
+    std::size_t j = rest.find(':', i);
+    std::string f = rest.substr(i, j == std::string::npos ? std::string::npos : j - i);
+    if (f.empty() || f.find_first_not_of("0123456789") != std::string::npos) return false;
+    ++fields;
+    if (j == std::string::npos) break;
+    i = j + 1;
+  }
+  return fields <= 3;
+}
+
+// A memory size for --mem: digits and an optional unit K, M, G or T.
+bool valid_slurm_mem(const std::string& m) {
+  if (m.empty() || m.size() > 16) return false;
+  std::size_t digits = m.find_first_not_of("0123456789");
+  if (digits == 0) return false;
+  if (digits == std::string::npos) return true;
+  return digits == m.size() - 1 && std::string("KMGTkmgt").find(m.back()) != std::string::npos;
+}
+
+bool valid_slurm_name(const std::string& p) {
+  if (p.empty() || p.size() > 64) return false;
+  for (char c : p)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == ','))
+      return false;
+  return true;
+}
+
+// Peak memory [bytes] of building case 0 and taking a few steps, measured in a child
+// process (so that the measurement is of one case, as a Slurm task runs it).
+long measure_case_memory(const SweepSpec& s, const CampaignOptions& o, const ControllerRegistry* builtins) {
+  std::fflush(nullptr);
+  pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    int devnull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (devnull >= 0) ::dup2(devnull, STDERR_FILENO), ::dup2(devnull, STDOUT_FILENO);
+    try {
+      const SweepCase c = expand_case(s, 0);
+      SceneSpec spec = load_scene(s.scene, case_load_options(s, o.load, &c));
+      spec.physics.duration = std::min(spec.physics.duration, 100 * spec.physics.dt);
+      RunOptions ro;
+      ro.quiet = true;
+      ro.frames = false;
+      ro.plots = false;
+      Simulation sim(spec, ro, builtins);
+      (void)sim.run();
+    } catch (...) {
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  struct rusage ru {};
+  if (::wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return long(ru.ru_maxrss) * 1024;
+}
+
+}  // namespace
+
+std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const SlurmOptions& so,
+                       const ControllerRegistry* builtins) {
   const std::string& out_dir = o.out_dir;
+  // Everything that goes into the script is checked or quoted: a value that could end a
+  // line or a directive is refused here rather than written into a job script.
+  if (!valid_slurm_time(so.time))
+    throw InputError({}, "--time", fmt::format("'{}' is not a Slurm time limit (minutes, M:S, H:M:S, D-H, D-H:M or "
+                                               "D-H:M:S)", so.time));
+  if (!so.mem.empty() && !valid_slurm_mem(so.mem))
+    throw InputError({}, "--mem", fmt::format("'{}' is not a Slurm memory size (a number with K, M, G or T)", so.mem));
+  if (!so.partition.empty() && !valid_slurm_name(so.partition))
+    throw InputError({}, "--partition", fmt::format("'{}' is not a partition name (letters, digits, _ - . ,)", so.partition));
+  if (so.cpus < 1) throw InputError({}, "--cpus", "expected a positive number of cpus");
+  std::string abs_out = fs::absolute(out_dir).lexically_normal().string();
+  for (const std::string* p : std::initializer_list<const std::string*>{&abs_out, &so.sweep_file, &so.tvsim_binary})
+    if (p->find_first_of("\n\r\"") != std::string::npos)
+      throw InputError({}, "sweep", fmt::format("the path '{}' holds a newline or a double quote; a job script "
+                                                "cannot name it safely",
+                                                *p));
+  for (const auto& a : so.extra_args)
+    if (a.find_first_of("\n\r") != std::string::npos)
+      throw InputError({}, "sweep", fmt::format("the argument '{}' holds a newline", a));
   Prepared pr = prepare(s, o);
+  std::string mem = so.mem;
+  std::string mem_note;
+  if (mem.empty()) {
+    const long peak = measure_case_memory(s, o, builtins);
+    // Twice the measured peak for what a whole run adds (buffers, the log writer), plus
+    // room for the renderer when frames are kept; in steps of 64 MiB, at least 256 MiB.
+    long need = peak > 0 ? 2 * peak : 1L << 30;
+    if (o.keep == Keep::Frames) need += 512L << 20;
+    long mib = std::max<long>(256, ((need >> 20) + 63) / 64 * 64);
+    mem = fmt::format("{}M", mib);
+    mem_note = peak > 0 ? fmt::format("# memory: case 0 peaked at {} MiB building its world and taking 100 steps; "
+                                      "--mem asks {} (pass --mem to choose)\n",
+                                      peak >> 20, mem)
+                        : "# memory: could not measure case 0; --mem asks 1 GiB (pass --mem to choose)\n";
+  }
   claim_directory(out_dir, pr.identity);
-  const long n = long(pr.cases.size());
+  const long n = pr.n;
   const long chunk = std::max(1L, so.chunk);
   const long tasks = (n + chunk - 1) / chunk;
   auto q = [](const std::string& a) {
@@ -534,23 +739,38 @@ std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const Slurm
     for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return out + "'";
   };
-  fs::create_directories(fs::path(out_dir) / "slurm");
-  std::string abs_out = fs::absolute(out_dir).lexically_normal().string();
+  // In #SBATCH lines Slurm takes a double-quoted value whole; '%' starts its file-name
+  // patterns, so a literal one is doubled.
+  auto sbatch_path = [](const std::string& p) {
+    std::string out;
+    for (char c : p) out += c == '%' ? std::string("%%") : std::string(1, c);
+    return out;
+  };
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "slurm", ec);
+  if (ec) throw IoError(fmt::format("cannot create '{}/slurm': {}", out_dir, ec.message()));
   std::string job = s.name;
   for (char& c : job)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) c = '_';
+  auto comment = [](std::string t) {
+    for (char& c : t)
+      if (c == '\n' || c == '\r') c = ' ';
+    return t;
+  };
   std::string sc;
   sc += "#!/bin/bash\n";
-  sc += fmt::format("# tvsim campaign '{}': {} cases in {} array tasks of up to {} cases.\n", s.name, n, tasks, chunk);
-  sc += "# Submit with: sbatch " + abs_out + "/sweep.sbatch\n";
-  sc += "# then gather the table with: tvsim sweep " + so.sweep_file + " --out " + abs_out + " --collect\n";
   sc += fmt::format("#SBATCH --job-name=tvsim-{}\n", job);
   sc += fmt::format("#SBATCH --array=0-{}\n", tasks - 1);
   sc += fmt::format("#SBATCH --time={}\n", so.time);
   sc += fmt::format("#SBATCH --cpus-per-task={}\n", so.cpus);
-  sc += fmt::format("#SBATCH --mem={}\n", so.mem);
+  sc += fmt::format("#SBATCH --mem={}\n", mem);
   if (!so.partition.empty()) sc += fmt::format("#SBATCH --partition={}\n", so.partition);
-  sc += fmt::format("#SBATCH --output={}/slurm/%A_%a.out\n", abs_out);
+  sc += fmt::format("#SBATCH --output=\"{}/slurm/%A_%a.out\"\n", sbatch_path(abs_out));
+  sc += comment(fmt::format("# tvsim campaign '{}': {} cases in {} array tasks of up to {} cases.", s.name, n, tasks,
+                            chunk)) + "\n";
+  sc += mem_note;
+  sc += comment("# Submit with: sbatch " + q(abs_out + "/sweep.sbatch")) + "\n";
+  sc += comment("# then gather the table with: tvsim sweep " + q(so.sweep_file) + " --out " + q(abs_out) + " --collect") + "\n";
   sc += "set -u\n";
   sc += fmt::format("chunk={}\ncases={}\n", chunk, n);
   sc += "first=$(( SLURM_ARRAY_TASK_ID * chunk ))\n";

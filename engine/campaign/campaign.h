@@ -39,13 +39,17 @@ struct CampaignOptions {
   FrameSinkFactory frame_sink;   // the renderer, for Keep::Frames
 };
 
-// Case status in the table: done, failed (diverged, a controller's stop, bad parameters),
-// crashed (the worker died), interrupted, pending (not run yet).
+// Case status in the table: done, failed (diverged, a controller's stop, bad parameters,
+// or a metric the sweep collects has no value: the case measured nothing), crashed (the
+// worker died), io_error (the case's outputs could not be written), interrupted, pending
+// (not run yet).
 struct CampaignReport {
   long total = 0, ran = 0, skipped = 0;
-  long done = 0, failed = 0, crashed = 0, interrupted = 0, pending = 0;
+  long done = 0, failed = 0, crashed = 0, interrupted = 0, io_error = 0, pending = 0;
   double wall_time = 0.0;  // [s]
   bool stopped_by_signal = false;
+  std::string io_stop;      // an I/O failure that stopped the campaign launching cases ("" = none)
+  std::string table_error;  // the results table could not be written: why, and how to gather it later
 };
 
 // Reads the base scene once (with the <set> overrides) and checks that every swept
@@ -53,12 +57,16 @@ struct CampaignReport {
 void check_sweep_against_scene(const SweepSpec& s, const LoadOptions& load);
 
 // Runs every case not already finished (see retry_failed), `jobs` at a time, and writes the
-// results table. Stops launching cases on SIGINT/SIGTERM (interrupt_signal()), lets the
-// running ones write their interrupted state, and writes a consistent table.
+// results table. Stops launching cases on SIGINT/SIGTERM/SIGHUP (interrupt_signal()), lets
+// the running ones write their interrupted state, and writes a consistent table. One
+// campaign at a time in a directory (a lock); room for the table is reserved before the
+// first case, and an I/O failure (a full disk) stops launching cases and is reported
+// (io_stop, table_error), never lost.
 CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, const ControllerRegistry* builtins);
 
 // Runs case i alone (in a worker process), whatever its recorded state. Does not write the
 // table (tasks of a cluster job array run this concurrently); returns the case's result.
+// Only case i is expanded, whatever the size of the sweep.
 nlohmann::json run_single_case(const SweepSpec& s, long i, const CampaignOptions& opt,
                                const ControllerRegistry* builtins);
 
@@ -69,16 +77,19 @@ struct SlurmOptions {
   long chunk = 1;                // cases per array task
   std::string time = "00:30:00";
   int cpus = 1;
-  std::string mem = "1G";
+  std::string mem;               // "" = measured: twice the peak of case 0 building and taking 100 steps
   std::string partition;         // "" = the cluster's default
   std::string tvsim_binary;      // absolute path of the tvsim executable
   std::string sweep_file;        // absolute path of the sweep file
   std::vector<std::string> extra_args;  // passed to every `tvsim sweep ... --case i` (e.g. --allow-root)
 };
 
-// Writes DIR/sweep.sbatch (and DIR/sweep.json) and returns the script's path.
-// (opt: out_dir and the load options; the cases are expanded to check them.)
-std::string emit_slurm(const SweepSpec& s, const CampaignOptions& opt, const SlurmOptions& slurm);
+// Writes DIR/sweep.sbatch (and DIR/sweep.json) and returns the script's path. Every value
+// written into the script is validated (time, memory, partition) or quoted (paths); a path
+// with a newline or a double quote is refused. Without slurm.mem the memory request is
+// measured from case 0 (with `builtins`, in a child process).
+std::string emit_slurm(const SweepSpec& s, const CampaignOptions& opt, const SlurmOptions& slurm,
+                       const ControllerRegistry* builtins = nullptr);
 
 // The directory of case i under out_dir ("DIR/cases/000012").
 std::string case_dir(const std::string& out_dir, long i, long total);

@@ -1,6 +1,8 @@
 // Campaigns run in worker processes: the results table, resuming, failed, diverged and
 // crashed cases, one case alone, collecting, and the Slurm script.
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -224,6 +226,111 @@ TEST(SweepCampaign, ASweptParameterTheSceneDoesNotDeclareIsAnErrorAtItsLine) {
   }
   SweepSpec set = load_sweep(write_sweep("badset", "<set param=\"nope\" value=\"1\"/>\n"));
   EXPECT_THROW(check_sweep_against_scene(set, {}), InputError);
+}
+
+// Failure 4: a case that measured nothing (its run ended before the tracking transient)
+// reported errors of 0 and looked like the best case in the table.
+TEST(SweepCampaign, ACaseWhoseMetricsHaveNoValueIsFailedInTheTable) {
+  // duration 0.05 s < the controller's transient of 0.1 s: no samples.
+  std::string f = write_sweep("unmeasured", "<grid param=\"duration\" values=\"0.5 0.05\"/>\n"
+                                            "<metrics names=\"ctl.e1_rms\"/>\n");
+  SweepSpec s = load_sweep(f);
+  auto out = fresh("unmeasured");
+  ControllerRegistry reg = registry();
+  CampaignReport r = run_campaign(s, options(out), &reg);
+  json t = results(out);
+  EXPECT_EQ(t["rows"][0]["status"], "done");
+  EXPECT_EQ(t["rows"][1]["status"], "failed");
+  EXPECT_THAT(t["rows"][1]["reason"].get<std::string>(), HasSubstr("'ctl.e1_rms' has no value"));
+  EXPECT_TRUE(t["rows"][1]["metrics"]["ctl.e1_rms"].is_null());
+  EXPECT_EQ(r.done, 1);
+  EXPECT_EQ(r.failed, 1);
+}
+
+// Failure 13: `--case K` expanded every case of the sweep first (one case of a 10M-case
+// sweep: 48 s and 2.7 GB). Now only case K is expanded: the peak memory of the process
+// that runs it stays far below what 10M expanded cases take (each holds its parameters'
+// text: hundreds of bytes, so gigabytes in all).
+TEST(SweepCampaign, OneCaseOfATenMillionCaseSweepExpandsOnlyThatCase) {
+  std::string f = write_sweep("huge", "<grid param=\"kp\" from=\"100\" to=\"400\" count=\"1000000\"/>\n"
+                                      "<uniform param=\"I0\" low=\"2.5\" high=\"3.5\"/>\n<seeds count=\"10\"/>\n"
+                                      "<set param=\"duration\" value=\"0.01\"/>\n");
+  SweepSpec s = load_sweep(f);
+  ASSERT_EQ(case_count(s), 10'000'000);
+  auto out = fresh("huge");
+  ControllerRegistry reg = registry();
+  std::fflush(nullptr);
+  pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    json r = run_single_case(s, 9'999'999, options(out), &reg);
+    ::_exit(r["status"] == "done" ? 0 : 1);
+  }
+  int status = 0;
+  struct rusage ru {};
+  ASSERT_EQ(::wait4(pid, &status, 0, &ru), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const double peak_mib = double(ru.ru_maxrss) / 1024.0;
+  RecordProperty("peak_mib", int(peak_mib));
+  EXPECT_LT(peak_mib, 500.0);
+  json r = read_json_file(case_dir(out.string(), 9'999'999, 10'000'000) + "/result.json");
+  EXPECT_EQ(r["params"]["kp"], "400");
+  EXPECT_EQ(r["seed"], 10);
+}
+
+// Failure 14: the Slurm script was unquoted and unvalidated: a newline in --time injected
+// a shell line, an --out with spaces broke #SBATCH --output.
+TEST(SweepCampaign, TheSlurmScriptRefusesWhatItCannotWriteSafelyAndQuotesPaths) {
+  SweepSpec s = load_sweep(fixture("gains.xml"));
+  auto out = fresh("slurm quoted") / "with space";
+  CampaignOptions o = options(out);
+  SlurmOptions so;
+  so.tvsim_binary = "/opt/tvsim/bin/tvsim";
+  so.sweep_file = "/data/gains.xml";
+  for (const char* bad : {"00:10:00\ntouch /tmp/pwned", "10 minutes", "1:2:3:4", ""}) {
+    so.time = bad;
+    EXPECT_THROW(emit_slurm(s, o, so), InputError) << bad;
+  }
+  so.time = "1-12:00:00";
+  for (const char* bad : {"1G\n#SBATCH --x", "lots", "1GB"}) {
+    so.mem = bad;
+    EXPECT_THROW(emit_slurm(s, o, so), InputError) << bad;
+  }
+  so.mem = "";
+  so.partition = "debug; rm -rf /";
+  EXPECT_THROW(emit_slurm(s, o, so), InputError);
+  so.partition = "";
+  CampaignOptions nl = options(fresh("slurm") / "line\nbreak");
+  EXPECT_THROW(emit_slurm(s, nl, so), InputError);
+  ControllerRegistry reg = registry();
+  std::string sc = slurp(emit_slurm(s, o, so, &reg));
+  const std::string abs = fs::absolute(out).lexically_normal().string();
+  EXPECT_THAT(sc, HasSubstr("#SBATCH --output=\"" + abs + "/slurm/%A_%a.out\"\n"));
+  EXPECT_THAT(sc, HasSubstr("--out '" + abs + "'"));
+  EXPECT_THAT(sc, HasSubstr("#SBATCH --time=1-12:00:00\n"));
+  // The memory asked for is measured, and it is at least what a case takes.
+  EXPECT_THAT(sc, HasSubstr("# memory: case 0 peaked at "));
+  const auto mem_at = sc.find("#SBATCH --mem=");
+  ASSERT_NE(mem_at, std::string::npos);
+  const long mem_mib = std::stol(sc.substr(mem_at + 14));
+  const auto peak_at = sc.find("peaked at ");
+  const long peak_mib = std::stol(sc.substr(peak_at + 10));
+  EXPECT_GE(mem_mib, 2 * peak_mib);
+  EXPECT_GE(mem_mib, 256);
+  // It runs as is (one task, without Slurm) and writes that case's result.
+  const std::string script = (out / "sweep.sbatch").string();
+  std::string local = sc;
+  auto replace_all = [&](const std::string& from, const std::string& to) {
+    for (size_t at = local.find(from); at != std::string::npos; at = local.find(from, at + to.size()))
+      local.replace(at, from.size(), to);
+  };
+  replace_all("'/opt/tvsim/bin/tvsim'", "'" + std::string(TVSIM_BINARY) + "'");
+  replace_all("'/data/gains.xml'", "'" + fixture("gains.xml") + "'");
+  std::ofstream(script) << local;
+  const std::string cmd = "SLURM_ARRAY_TASK_ID=1 bash '" + script + "' >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(case_dir(out.string(), 1, 4) + "/result.json"));
 }
 
 TEST(SweepCampaign, SlurmScriptIsAJobArrayOverChunksOfCases) {
