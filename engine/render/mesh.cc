@@ -13,6 +13,7 @@
 #include <assimp/scene.h>
 
 #include "tvsim/error.h"
+#include "engine/render/confined_io.h"
 
 namespace tvsim {
 
@@ -56,14 +57,22 @@ Eigen::Vector4f material_color(const aiMaterial* m) {
 
 }  // namespace
 
-TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale) {
+TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale, const std::vector<std::string>& roots) {
   Assimp::Importer importer;
+  auto* io = new ConfinedIoSystem(roots);  // the importer owns it
+  importer.SetIOHandler(io);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                          aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
                          aiProcess_SortByPType | aiProcess_FindDegenerates;
   const aiScene* sc = importer.ReadFile(path, flags);
+  if (!io->refused().empty()) {
+    std::string roots_text;
+    for (const auto& r : roots) roots_text += (roots_text.empty() ? "" : ", ") + r;
+    throw std::runtime_error("cannot load mesh '" + path + "': it names '" + io->refused().front() +
+                             "', outside the allowed roots (" + roots_text + "); pass --allow-root to allow it");
+  }
   if (!sc || (sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0) {
     const std::string why = sc && sc->mNumMeshes == 0 ? "the file holds no triangles" : importer.GetErrorString();
     throw std::runtime_error("cannot load mesh '" + path + "': " + why);
@@ -221,7 +230,7 @@ TriMesh make_cone(float r, float len, int seg) {
   return m;
 }
 
-TriMesh geometry_mesh(const GeometrySpec& g, int seg) {
+TriMesh geometry_mesh(const GeometrySpec& g, int seg, const std::vector<std::string>& roots) {
   switch (g.kind) {
     case GeometrySpec::Kind::Box: return make_box(g.size.cast<float>());
     case GeometrySpec::Kind::Sphere: return make_sphere(float(g.radius), seg);
@@ -238,7 +247,7 @@ TriMesh geometry_mesh(const GeometrySpec& g, int seg) {
     }
     case GeometrySpec::Kind::Mesh:
       try {
-        return load_mesh_file(g.mesh, g.scale.cast<float>());
+        return load_mesh_file(g.mesh, g.scale.cast<float>(), roots);
       } catch (const std::runtime_error& e) {
         throw InputError(g.loc, "mesh", e.what());
       }

@@ -31,12 +31,15 @@ struct TriMesh {
 // Triangulates, joins identical vertices, generates smooth normals where the file has
 // none; material diffuse (or glTF base) colours and vertex colours become `colors`.
 // Coordinates are taken as written in the file (COLLADA's up_axis is not applied).
-// Throws std::runtime_error with assimp's message on a missing or unreadable file.
-TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale = Eigen::Vector3f::Ones());
+// Throws std::runtime_error with assimp's message on a missing or unreadable file. With
+// roots, the file and every side file it names (buffers, materials, textures) must lie
+// under one of them (engine/render/confined_io.h); else std::runtime_error names the path.
+TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale = Eigen::Vector3f::Ones(),
+                       const std::vector<std::string>& roots = {});
 
 // Geometry of a visual in its own frame (the geometry origin pose not applied):
 // primitives tessellated, meshes loaded. Errors: InputError at the geometry's line.
-TriMesh geometry_mesh(const GeometrySpec& g, int segments = 32);
+TriMesh geometry_mesh(const GeometrySpec& g, int segments = 32, const std::vector<std::string>& roots = {});
 
 // Primitive tessellations (frame at the centre; cylinder and capsule along z).
 TriMesh make_box(const Eigen::Vector3f& full_extents);

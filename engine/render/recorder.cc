@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
+#include "engine/io/io_error.h"
 #include "engine/render/font.h"
 #include "engine/render/gl_context.h"
 #include "engine/render/mesh.h"
@@ -189,6 +190,7 @@ struct FrameRecorder::Impl {
   int arrow_shaft = -1, arrow_head = -1;
   std::string gl_desc;
   std::vector<std::string> warnings;
+  std::vector<std::string> write_errors;  // frames that could not be written
   std::map<std::pair<std::string, int>, Pose> pose_map;
   FrameImages images;
 
@@ -214,7 +216,7 @@ struct FrameRecorder::Impl {
     }
     auto it = mesh_cache.find(key);
     if (it != mesh_cache.end()) return it->second;
-    cpu_meshes.push_back(geometry_mesh(g));
+    cpu_meshes.push_back(geometry_mesh(g, 32, spec ? spec->allowed_roots : std::vector<std::string>{}));
     const int id = int(cpu_meshes.size()) - 1;
     mesh_cache[key] = id;
     return id;
@@ -272,7 +274,9 @@ struct FrameRecorder::Impl {
       t.name = name;
       t.loc = p.loc_of(pre + "link");
       t.color = rgba_param(p, pre + "rgba", palette[k++ % 4]);
-      t.length = std::size_t(p.integer(pre + "length", 400));
+      const long length = p.integer(pre + "length", 400);
+      if (length < 1 || length > 1000000) p.fail(pre + "length", "expected a number of points from 1 to 1000000");
+      t.length = std::size_t(length);
       if (p.has(pre + "channels")) {
         t.from_channels = true;
         t.channels = split_words(p.string(pre + "channels"));
@@ -514,11 +518,9 @@ FrameSinkFactory FrameRecorder::factory() {
   };
 }
 
-std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, const std::string& out_dir) {
-  std::unique_ptr<FrameRecorder> r(new FrameRecorder());
-  Impl& I = *r->impl_;
+// What create() and check() share: meshes loaded, cameras and overlays checked.
+void FrameRecorder::prepare(Impl& I, const SceneSpec& spec) {
   I.spec = &spec;
-  I.out_dir = out_dir;
   for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
     const MultibodySpec& body = spec.bodies[b];
     I.body_names.push_back(body.name);
@@ -548,6 +550,30 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
     I.cameras.push_back(std::move(cam));
   }
   I.spec = nullptr;
+}
+
+FrameCheck FrameRecorder::checker() {
+  return [](const SceneSpec& spec, const std::function<bool(const std::string&)>& has_channel) {
+    Impl I;
+    prepare(I, spec);
+    for (const auto& cam : I.cameras) {
+      for (const auto& t : cam.trails)
+        for (const auto& c : t.channels)
+          if (!has_channel(c))
+            throw InputError(t.loc, "camera", "trail '" + t.name + "': channel '" + c + "' is not in the log");
+      for (const auto& a : cam.arrows)
+        for (const auto& c : a.channels)
+          if (!has_channel(c))
+            throw InputError(a.loc, "camera", "arrow '" + a.name + "': channel '" + c + "' is not in the log");
+    }
+  };
+}
+
+std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, const std::string& out_dir) {
+  std::unique_ptr<FrameRecorder> r(new FrameRecorder());
+  Impl& I = *r->impl_;
+  I.out_dir = out_dir;
+  prepare(I, spec);
   if (I.cameras.empty()) return r;
 
   int videos = 0;
@@ -556,7 +582,7 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
     c.dir = (fs::path(out_dir) / "frames" / c.spec.name).string();
     std::error_code ec;
     fs::create_directories(c.dir, ec);
-    if (ec) throw std::runtime_error("cannot create '" + c.dir + "': " + ec.message());
+    if (ec) throw IoError("cannot create '" + c.dir + "': " + ec.message());
     if (c.spec.video) c.video = videos > 1 ? "video_" + c.spec.name + ".mp4" : "video.mp4";
   }
   I.gl = GlContext::create();
@@ -607,7 +633,7 @@ nlohmann::json FrameRecorder::finish() {
   out["cameras"] = nlohmann::json::object();
   if (I.writer) {
     I.writer->wait_idle();
-    for (auto& e : I.writer->take_errors()) I.warnings.push_back(e);
+    for (auto& e : I.writer->take_errors()) I.write_errors.push_back(e);
   }
   for (const auto& c : I.cameras) {
     nlohmann::json j;
@@ -639,7 +665,15 @@ nlohmann::json FrameRecorder::finish() {
   }
   out["segmentation"] = seg;
   out["warnings"] = I.warnings;
+  out["errors"] = I.write_errors;
   return out;
+}
+
+std::string FrameRecorder::write_error() const {
+  Impl& I = *impl_;
+  if (I.writer)
+    for (auto& e : I.writer->take_errors()) I.write_errors.push_back(e);
+  return I.write_errors.empty() ? std::string() : "frames: " + I.write_errors.front();
 }
 
 }  // namespace tvsim

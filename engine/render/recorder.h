@@ -30,6 +30,9 @@ class FrameRecorder final : public FrameSink {
   static std::unique_ptr<FrameRecorder> create(const SceneSpec& spec, const std::string& out_dir);
   // The factory a RunOptions takes (engine/io/frame_sink.h).
   static FrameSinkFactory factory();
+  // The same checks as create() (meshes, cameras, overlays and their channels) without an
+  // OpenGL context and without writing anything: RunOptions::frame_check, `tvsim check`.
+  static FrameCheck checker();
   ~FrameRecorder() override;
 
   bool active() const;             // any camera
@@ -42,12 +45,16 @@ class FrameRecorder final : public FrameSink {
   // {"gl": ..., "cameras": {name: {frames, fps, width, height, dir, video, blank_frames,
   //  render_ms}}, "segmentation": {body: [r, g, b]}, "warnings": [...]}.
   nlohmann::json finish() override;
+  // The first frame that could not be written ("" when none); finish() lists them all
+  // under "errors".
+  std::string write_error() const override;
 
   const std::string& gl_description() const;  // GL version and renderer ("" without cameras)
 
  private:
   FrameRecorder();
   struct Impl;
+  static void prepare(Impl& impl, const SceneSpec& spec);
   std::unique_ptr<Impl> impl_;
 };
 

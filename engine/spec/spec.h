@@ -241,6 +241,9 @@ struct SceneSpec {
   std::vector<CameraSpec> cameras;
   std::vector<PlotSpec> plots;
   std::vector<ElementSpec> elements;
+  // Canonical directories the scene's files may come from (LoadOptions::allowed_roots);
+  // empty = any. Mesh side files (a glTF's buffers, an OBJ's materials) are held to them.
+  std::vector<std::string> allowed_roots;
 
   const MultibodySpec* body(const std::string& name) const {
     for (const auto& b : bodies) if (b.name == name) return &b;
