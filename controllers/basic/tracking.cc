@@ -95,22 +95,30 @@ void TrackingStats::add(double t, const VecX& e, const VecX& tau) {
   ++n_;
 }
 
-double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : 0.0; }
-double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : 0.0; }
+// Without samples there is no value (NaN), never a perfect 0.
+double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : NAN; }
+double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : NAN; }
 double TrackingStats::chatter(int j) const {
-  return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : 0.0;
+  return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : NAN;
 }
 
 void TrackingStats::publish(Metrics& m) const {
   m.set(ctl_ + ".transient", transient_, "s");
+  const std::string none =
+      n_ == 0 ? fmt::format("no samples after the transient of {} s (the run ended before it)", transient_) : "";
+  const std::string one = n_ < 2 ? fmt::format("fewer than two samples after the transient of {} s", transient_) : "";
   for (size_t j = 0; j < e_sq_.size(); ++j) {
     const std::string p = fmt::format("{}.", ctl_);
     const int k = plant_index_[j] + 1;  // plant joint number
-    m.set(fmt::format("{}e{}_rms", p, k), e_rms(int(j)), "rad");
-    m.set(fmt::format("{}e{}_peak", p, k), e_peak(int(j)), "rad");
-    m.set(fmt::format("{}tau{}_peak", p, k), tau_peak(int(j)), "N m");
-    m.set(fmt::format("{}tau{}_rms", p, k), tau_rms(int(j)), "N m");
-    m.set(fmt::format("{}tau{}_chatter", p, k), chatter(int(j)), "N m/s");
+    auto put = [&](const std::string& name, double v, const char* unit, const std::string& missing) {
+      if (missing.empty()) m.set(name, v, unit);
+      else m.unavailable(name, unit, missing);
+    };
+    put(fmt::format("{}e{}_rms", p, k), e_rms(int(j)), "rad", none);
+    put(fmt::format("{}e{}_peak", p, k), e_peak(int(j)), "rad", none);
+    put(fmt::format("{}tau{}_peak", p, k), tau_peak(int(j)), "N m", none);
+    put(fmt::format("{}tau{}_rms", p, k), tau_rms(int(j)), "N m", none);
+    put(fmt::format("{}tau{}_chatter", p, k), chatter(int(j)), "N m/s", n_ == 0 ? none : one);
   }
 }
 
