@@ -115,17 +115,20 @@ TEST(TwoLinkBullet, AccelerationsEqualClosedFormToRoundOff) {
   std::printf("[ measured ] two-link accelerations: worst error / bound = %.3g\n", worst);
 }
 
-double run_spinup(Integrator integ, double* worst_out) {
+// The two-link spin-up for 5 s at step dt against a reference RK4 at 1e-5 s; returns the
+// largest joint-angle error over the run.
+double run_spinup(Integrator integ, double* worst_out, double dt = 1e-3) {
   SceneSpec s = two_link_scene(integ, kViscous2);
   auto world = make_bullet_world(s);
   BulletPlant& p = arm(*world);
   const Eigen::Vector2d u(0.0, 4.0);
   p.set_joint_torques(u);
   State ref = State::Zero();
-  const double dt = 1e-3, href = 1e-5;
+  const double href = 1e-5;
   const int sub = int(std::lround(dt / href));
+  const int steps = int(std::lround(5.0 / dt));
   double worst = 0.0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < steps; ++k) {
     world->step(dt);
     for (int j = 0; j < sub; ++j) reference_rk4(ref, u, href);
     const VecX q = p.q();
@@ -157,6 +160,15 @@ TEST(TwoLinkBullet, BulletSteppingIsFirstOrderAndWorse) {
   run_spinup(Integrator::Rk4, &worst_rk4);
   std::printf("[ measured ] two-link spin-up, Bullet's own stepping dt=1ms: max |dq| = %.3g rad\n", worst_bullet);
   EXPECT_GT(worst_bullet, 100.0 * worst_rk4);
+  // The order itself: halving the step of a first-order method halves its error, so
+  // log2(e(dt) / e(dt / 2)) is 1 (RK4 would give 4). Measured at 2 ms, 1 ms and 0.5 ms.
+  double e2 = 0.0, e05 = 0.0;
+  run_spinup(Integrator::Bullet, &e2, 2e-3);
+  run_spinup(Integrator::Bullet, &e05, 5e-4);
+  const double p1 = std::log2(e2 / worst_bullet), p2 = std::log2(worst_bullet / e05);
+  std::printf("[ measured ] Bullet stepping order: %.3f (2 ms -> 1 ms), %.3f (1 ms -> 0.5 ms)\n", p1, p2);
+  EXPECT_NEAR(p1, 1.0, 0.2);
+  EXPECT_NEAR(p2, 1.0, 0.2);
 }
 
 TEST(TwoLinkBullet, StepperDescriptionNamesTheIntegrator) {
