@@ -55,8 +55,11 @@ std::string feed_sweep(const std::string& text) {
 
 TEST(FuzzRegressions, EveryStoredInputParsesOrFailsWithFileLine) {
   const fs::path dir = fs::path(TVSIM_TEST_DIR) / "fuzz" / "regressions";
+  // The folder must be there and hold inputs: a test over a folder that does not exist
+  // checks nothing (it did, until the folder was made).
+  ASSERT_TRUE(fs::is_directory(dir)) << dir;
   int n = 0;
-  if (fs::exists(dir))
+  {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
       const std::string text = slurp(e.path());
@@ -66,19 +69,27 @@ TEST(FuzzRegressions, EveryStoredInputParsesOrFailsWithFileLine) {
       } else if (name.rfind("sweep-", 0) == 0) {
         EXPECT_EQ(feed_sweep(text), "") << name;
         ++n;
+      } else {
+        ADD_FAILURE() << name << ": regression inputs are named scene-* or sweep-*";
       }
     }
+  }
+  EXPECT_GE(n, 10) << "the stored regression inputs";
   RecordProperty("inputs", n);
 }
 
-// The fuzzers' seed corpus itself must go through without surprises.
+// The fuzzers' seed corpus itself must go through without surprises (the world fuzzer's
+// corpus is made of scenes too).
 TEST(FuzzRegressions, TheSeedCorpusParsesOrFailsWithFileLine) {
   const fs::path root = fs::path(TVSIM_TEST_DIR) / "fuzz" / "corpus";
-  for (const char* t : {"scene", "sweep"})
+  int n = 0;
+  for (const char* t : {"scene", "sweep", "world"})
     for (const auto& e : fs::directory_iterator(root / t)) {
       const std::string text = slurp(e.path());
-      EXPECT_EQ(std::string(t) == "scene" ? feed_scene(text) : feed_sweep(text), "") << e.path();
+      EXPECT_EQ(std::string(t) == "sweep" ? feed_sweep(text) : feed_scene(text), "") << e.path();
+      ++n;
     }
+  EXPECT_GE(n, 20);
 }
 
 }  // namespace

@@ -1,0 +1,38 @@
+<tvsim title="Pouring arm: two links in a vertical plane, a container that drains by Torricelli's law">
+  <param name="plant" value="bullet" doc="bullet | analytic"/>
+  <param name="spout" value="4e-4" unit="m^2" doc="spout area"/>
+  <param name="h0" value="0.12" unit="m" doc="initial fill height"/>
+  <physics dt="0.0005" duration="10" plant="${plant}" integrator="rk4"/>
+  <analytic model="pouring_arm" name="arm" m1="4" l1="0.6" lc1="0.3" I1="0.12"
+            m2="2" lc2="0.25" I2="0.04" xc="0.5" zc="0" R="0.05" H="0.2"
+            spout_area="${spout}" Cd="0.6" rho="1000" h0="${h0}"
+            fv="0.05 0.05" fc="0 0" q0="0.7853981633974483 -0.7853981633974483"/>
+  <multibody name="arm_bt" base="fixed">
+    <base pos="0 0 1"/>
+    <link name="l1" parent="base">
+      <joint name="joint1" type="revolute" axis="0 -1 0" viscous="0.05" q0="0.7853981633974483"/>
+      <inertial mass="4" com="0.3 0 0" diag="0.01 0.12 0.12"/>
+      <visual type="box" size="0.6 0.05 0.05" pos="0.3 0 0"/>
+    </link>
+    <link name="l2" parent="l1">
+      <joint name="joint2" type="revolute" axis="0 -1 0" pos="0.6 0 0" viscous="0.05" q0="-0.7853981633974483"/>
+      <inertial mass="2" com="0.25 0 0" diag="0.005 0.04 0.04"/>
+      <visual type="box" size="0.5 0.04 0.04" pos="0.25 0 0" rgba="0.3 0.5 0.9 1"/>
+      <visual type="cylinder" radius="0.05" length="0.2" pos="0.5 0 0.1" rgba="0.8 0.8 0.9 0.6"/>
+      <outflow name="pour" R="0.05" H="0.2" spout_area="${spout}" Cd="0.6" rho="1000" h0="${h0}"
+               pos="0.5 0 0" axis="0 0 1"/>
+    </link>
+    <joint_dynamics/>
+  </multibody>
+  <controller name="ctl" type="computed_torque" period="0.002" Kp="400" Kd="40"
+              offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
+              phase="0 1.5707963267948966" transient="1"/>
+  <camera name="side" mode="fixed" eye="0.45 -1.5 1.15" target="0.45 0 1.05" width="640" height="480" period="0.1">
+    <overlay name="time" value="true"/>
+  </camera>
+  <log decimation="10" channels="arm* ctl.*"/>
+  <plot name="payload" title="Liquid in the container" channels="arm*.pour.mass" ylabel="kg"/>
+  <plot name="joints" title="Joint angles" channels="arm*.q*" ylabel="rad"/>
+  <plot name="tracking" title="Tracking error" channels="ctl.e*" ylabel="rad"/>
+  <plot name="torques" title="Joint torques" channels="ctl.tau*" ylabel="N m"/>
+</tvsim>
