@@ -31,10 +31,10 @@ CsvLog::CsvLog(const std::string& path, std::vector<const Channel*> channels)
     : path_(path), channels_(std::move(channels)), width_(channels_.size() + 1) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw_io("write", path, errno);
-  std::string header = "time[s]";
+  std::string header = "time";  // names only: units are in log_columns.json (engine/io/log_writer.h)
   for (const Channel* c : channels_) {
     header += ',';
-    header += channel_header(c->name, c->unit);
+    header += c->name;
   }
   header += '\n';
   if (int err = write_all(fd_, header.data(), header.size())) {

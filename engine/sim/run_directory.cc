@@ -265,7 +265,8 @@ void RunDirectory::abandon() {
     return;
   }
   // A new directory (or one that was empty): remove what the run wrote.
-  for (const char* f : {"summary.json", "manifest.json", "log.csv", "summary.json.tmp", "manifest.json.tmp"})
+  for (const char* f : {"summary.json", "manifest.json", "log.csv", "log.h5", "log_columns.json", "summary.json.tmp",
+                        "manifest.json.tmp", "log_columns.json.tmp"})
     fs::remove(fs::path(path_) / f, ec);
   fs::remove_all(fs::path(path_) / "frames", ec);
   unlock_dir(lock_fd_, path_);

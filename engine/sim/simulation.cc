@@ -14,8 +14,8 @@
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
-#include "engine/io/csv_log.h"
 #include "engine/io/io_error.h"
+#include "engine/io/log_writer.h"
 #include "engine/io/json_file.h"
 #include "engine/physics/bullet_version.h"
 #include "engine/sim/crash_guard.h"
@@ -155,6 +155,13 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     Plant* p = slot.plant;
     bus_.subscribe(slot.name, Phase::PreStep, slot.ctx.period, [c, p](const StepInfo& s) { c->update(s.t, *p); });
   }
+
+  try {
+    log_schedule_ = spec.log.rate > 0 ? LogSchedule::at_rate(spec.log.rate, spec.physics.dt)
+                                      : LogSchedule::every(spec.log.decimation < 1 ? 1 : spec.log.decimation);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(spec.log.loc, "log", e.what());
+  }
   validate_outputs();
   if (plugins_skipped) {
     const PluginSpec& p = spec.plugins.front();
@@ -231,11 +238,26 @@ void Simulation::start_outputs(const std::string& dir) {
   running["steps"] = nullptr;
   running["simulated_time"] = nullptr;
   write_json_file(dir + "/summary.json", running);
+  const double rate = log_schedule_.rate(spec_.physics.dt);
+  try {
+    log_ = open_log(dir, spec_.log.formats, logged_, rate);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(spec_.log.loc, "log", e.what());
+  }
+  // The sidecar: every column's unit and description (log.csv's header has names only).
+  write_json_file(dir + "/" + kLogColumnsFile, log_columns_json(log_columns(logged_), log_->files(), rate));
+  log_info_ = {{"files", log_->files()}, {"columns", kLogColumnsFile}, {"rate", rate}};
+  if (spec_.log.rate > 0) log_info_["requested_rate"] = spec_.log.rate;
   write_manifest(dir);
-  log_ = std::make_unique<CsvLog>(dir + "/log.csv", logged_);
-  CsvLog* log = log_.get();
-  long every = spec_.log.decimation < 1 ? 1 : spec_.log.decimation;
-  bus_.subscribe("log", Phase::PreStep, double(every) * spec_.physics.dt, [log](const StepInfo& s) { log->sample(s.t); });
+  LogWriter* log = log_.get();
+  if (log_schedule_.every_steps() > 0) {
+    bus_.subscribe("log", Phase::PreStep, double(log_schedule_.every_steps()) * spec_.physics.dt,
+                   [log](const StepInfo& s) { log->sample(s.t); });
+  } else {
+    bus_.subscribe("log", Phase::PreStep, 0.0, [log, sched = log_schedule_](const StepInfo& s) {
+      if (sched.due(s.step)) log->sample(s.t);
+    });
+  }
   if (opt_.frames && !spec_.cameras.empty()) {
     // Absolute: the renderer hands these paths to ffmpeg, which would take "-x/..." for an option.
     std::error_code ec;
@@ -300,7 +322,6 @@ void Simulation::progress(long k, long n, bool final) {
 RunResult Simulation::run() {
   const double dt = spec_.physics.dt;
   const long n = step_count(spec_.physics.duration, dt);
-  const long log_every = spec_.log.decimation < 1 ? 1 : spec_.log.decimation;
   started_at_ = utc_now();
   std::unique_ptr<CrashGuard> crash;
   std::string work;
@@ -335,7 +356,7 @@ RunResult Simulation::run() {
     for (k = 0;; ++k) {
       time_ = double(k) * dt;
       bus_.run(Phase::PreStep, k, time_);
-      logged_last = (k % log_every == 0);
+      logged_last = log_schedule_.due(k);
       if (opt_.max_steps >= 0 && k >= opt_.max_steps && k < n)
         request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k));
       if (stop_status_ != RunStatus::Running || k >= n) break;
@@ -432,7 +453,7 @@ void Simulation::finish_outputs(RunResult& r, const std::string& dir) {
   if (log_) {
     try {
       log_->close();
-    } catch (const IoError& e) {
+    } catch (const std::exception& e) {  // every log backend's close fails only on I/O
       request_stop(RunStatus::IoError, e.what());
       if (stop_status_ != RunStatus::IoError) {
         // The run had already ended otherwise: the log's failure still decides the status.
@@ -493,7 +514,11 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
   j["metrics"] = m.j_;
   j["events"] = events_;
   if (dropped_events_ > 0) j["events_not_listed"] = dropped_events_;
-  if (log_) j["log"] = {{"file", "log.csv"}, {"rows", log_->rows_written()}};
+  if (log_) {
+    j["log"] = log_info_;
+    j["log"]["file"] = log_->files().front();
+    j["log"]["rows"] = log_->rows_written();  // the complete rows in the file
+  }
   if (!frames_.is_null()) j["frames"] = frames_;
   if (!plots_.is_null()) j["plots"] = plots_;
   if (!started_at_.empty()) {
@@ -526,8 +551,13 @@ void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json plots = nlohmann::json::array();
   for (const auto& p : spec_.plots)
     plots.push_back({{"name", p.name}, {"title", p.title}, {"channels", p.channels}, {"x", p.x},
-                     {"ylabel", p.ylabel}, {"width", p.width}, {"height", p.height}});
+                     {"ylabel", p.ylabel}, {"width", p.width}, {"height", p.height},
+                     {"yscale", p.ylog ? "log" : "linear"}, {"labels", p.labels},
+                     {"xlim", p.xlim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.xlim)},
+                     {"ylim", p.ylim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.ylim)},
+                     {"window", p.window.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.window)}});
   j["plots"] = plots;
+  j["log"] = log_info_;
   nlohmann::json chans = nlohmann::json::array();
   for (const auto& c : channels_.all()) chans.push_back({{"name", c.name}, {"unit", c.unit}});
   j["channels"] = chans;

@@ -25,6 +25,7 @@
 
 #include "engine/io/channel_table.h"
 #include "engine/io/frame_sink.h"
+#include "engine/io/log_schedule.h"
 #include "engine/spec/spec.h"
 #include "engine/sim/plugin_loader.h"
 #include "engine/sim/step_bus.h"
@@ -33,7 +34,7 @@
 
 namespace tvsim {
 
-class CsvLog;
+class LogWriter;
 class RunDirectory;
 
 struct RunOptions {
@@ -119,7 +120,9 @@ class Simulation {
   std::vector<ControllerSlot> controllers_;
   std::vector<const Channel*> logged_;
   std::unique_ptr<RunDirectory> dir_;
-  std::unique_ptr<CsvLog> log_;
+  std::unique_ptr<LogWriter> log_;
+  LogSchedule log_schedule_;
+  nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   std::vector<std::string> events_;
