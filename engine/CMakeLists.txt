@@ -6,6 +6,7 @@
 #   spec      SceneSpec, plain data
 #   xml       the XML reader core: documents, attributes and typed values with file:line (expat)
 #   scene     XML -> SceneSpec
+#   import    URDF (urdfdom) and MJCF (MuJoCo, optional) -> MultibodySpec
 #   analytic  the papers' plants as ODEs
 #   physics   SceneSpec -> Bullet multibody world (Bullet)
 #   io        channels, CSV and HDF5 logs, JSON files, the frame-sink interface (nlohmann-json, HDF5)
@@ -57,6 +58,12 @@ tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
 tvsim_module(xml PUBLIC tvsim_core PRIVATE EXPAT::EXPAT fmt::fmt)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt)
+if(mujoco_FOUND)
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model mujoco::mujoco)
+  target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1)
+else()
+  tvsim_module(import PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
+endif()
 tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
 tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian's libhdf5-dev (serial)

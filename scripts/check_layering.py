@@ -40,7 +40,7 @@ THIRD_PARTY = [
     (r"^(btBulletDynamicsCommon|btBulletCollisionCommon)\.h$|^(BulletDynamics|BulletCollision|LinearMath|Bullet3Common)/",
      {"physics"}),
     (r"^expat(_external)?\.h$", {"xml"}),
-    (r"^tinyxml2?\.h$", set()),  # not used: engine/xml reads XML with expat (linear in the attributes)
+    (r"^tinyxml2?\.h$", {"import"}),  # the importers' line finding; scenes and sweeps read XML through engine/xml
     (r"^(GL|EGL|GLES\d?)/|^osmesa\.h$", {"render"}),
     (r"^assimp/", {"render"}),
     (r"^png\.h$|^zlib\.h$", {"render"}),
@@ -51,7 +51,7 @@ THIRD_PARTY = [
     (r"^fmt/", {"controllers", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",
                 "campaign", "testing", "app"}),
     (r"^CLI/", {"app"}),
-    (r"^urdf_model/|^urdf_parser/|^urdf_world/", {"import"}),
+    (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
     (r"^dlfcn\.h$", {"sim"}),
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),

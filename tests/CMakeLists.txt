@@ -35,6 +35,15 @@ tvsim_test_suite(tvsim_unit_tests unit)
 tvsim_test_suite(tvsim_analytic_tests analytic tvsim::bullet)
 tvsim_test_suite(tvsim_e2e_tests e2e)
 tvsim_test_suite(tvsim_soak_tests soak)
+# Imported models (URDF, MJCF): mapping, errors, and the comparison with MuJoCo, the
+# models' reference (only when tvsim was built with MuJoCo).
+if(mujoco_FOUND)
+  tvsim_test_suite(tvsim_import_tests import tvsim::bullet tinyxml2::tinyxml2 mujoco::mujoco)
+  target_compile_definitions(tvsim_import_tests PRIVATE TVSIM_HAVE_MUJOCO=1)
+else()
+  tvsim_test_suite(tvsim_import_tests import tvsim::bullet tinyxml2::tinyxml2)
+endif()
+add_dependencies(tvsim_import_tests tvsim)
 if(TARGET tvsim_e2e_tests)
   add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin tvsim_hostile_plugin
                    tvsim_shadow_plugin)

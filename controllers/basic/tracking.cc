@@ -98,7 +98,7 @@ void TrackingStats::add(double t, const VecX& e, const VecX& tau) {
 // Without samples there is no value (NaN), never a perfect 0.
 double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : NAN; }
 double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : NAN; }
-double TrackingStats::chatter(int j) const {
+double TrackingStats::tv_rate(int j) const {
   return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : NAN;
 }
 
@@ -118,7 +118,7 @@ void TrackingStats::publish(Metrics& m) const {
     put(fmt::format("{}e{}_peak", p, k), e_peak(int(j)), "rad", none);
     put(fmt::format("{}tau{}_peak", p, k), tau_peak(int(j)), "N m", none);
     put(fmt::format("{}tau{}_rms", p, k), tau_rms(int(j)), "N m", none);
-    put(fmt::format("{}tau{}_chatter", p, k), chatter(int(j)), "N m/s", n_ == 0 ? none : one);
+    put(fmt::format("{}tau{}_tv_rate", p, k), tv_rate(int(j)), "N m/s", n_ == 0 ? none : one);
   }
 }
 

@@ -14,6 +14,8 @@
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
 #include "engine/app/compare_cmd.h"
+#include "engine/app/import_cmd.h"
+#include "engine/import/import.h"
 #include "engine/app/report.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
@@ -60,6 +62,8 @@ struct SceneArgs {
   std::string scene;
   std::vector<std::string> sets;
   std::vector<std::string> allow_roots;
+  ModelArgs model;
+  std::string base;
 };
 
 void add_scene_args(CLI::App* cmd, SceneArgs& a) {
@@ -67,6 +71,10 @@ void add_scene_args(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("--set", a.sets, "override a scene parameter: --set name=value (repeatable)");
   cmd->add_option("--allow-root", a.allow_roots,
                   "a directory meshes, includes and plugins may come from (besides the scene's own and assets/)");
+  cmd->add_option("--package-path", a.model.package_path,
+                  "a directory searched for package://NAME/... in URDF models (repeatable; ROS_PACKAGE_PATH too)");
+  cmd->add_option("--base", a.base, "a bare URDF or MJCF model's base: fixed or floating (default: the model's)")
+      ->check(CLI::IsMember({"fixed", "floating"}));
 }
 
 LoadOptions load_options(const SceneArgs& a) {
@@ -90,7 +98,14 @@ LoadOptions load_options(const SceneArgs& a) {
     require_utf8("--allow-root", r);
     o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
   }
+  add_importer(o, a.model);
   return o;
+}
+
+SceneSpec load(const SceneArgs& a) {
+  ModelArgs m = a.model;
+  if (!a.base.empty()) m.fixed_base = a.base == "fixed";
+  return load_scene_or_model(a.scene, load_options(a), m);
 }
 
 ControllerRegistry builtin_registry() {
@@ -125,7 +140,8 @@ int exit_code(RunStatus s) {
 
 int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv) {
   install_interrupt_handlers();
-  SceneSpec spec = load_scene(a.scene, load_options(a));
+  SceneSpec spec = load(a);
+  if (!ra.quiet) std::fputs(import_warnings(spec).c_str(), stderr);
   if (ra.out.empty()) ra.out = "runs/" + fs::path(a.scene).stem().string();
   require_utf8("--out", ra.out);
   RunOptions opt = validation_options(!ra.no_frames, !ra.no_plots);
@@ -160,7 +176,7 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
 }
 
 int cmd_check(const SceneArgs& a, bool load_plugins) {
-  SceneSpec spec = load_scene(a.scene, load_options(a));
+  SceneSpec spec = load(a);
   ControllerRegistry builtins = builtin_registry();
   RunOptions opt = validation_options(true, true);
   opt.quiet = true;
@@ -168,6 +184,7 @@ int cmd_check(const SceneArgs& a, bool load_plugins) {
   // Builds the world, initialises every controller, checks the log, the plots and the
   // cameras (meshes loaded, overlays resolved): everything `run` does before its first step.
   Simulation sim(spec, opt, &builtins);
+  std::fputs(import_report(spec).c_str(), stdout);
   std::printf("%s: ok (%zu bodies, %zu controllers, %ld steps of %g s)\n", a.scene.c_str(), spec.bodies.size(),
               spec.controllers.size(), std::lround(spec.physics.duration / spec.physics.dt), spec.physics.dt);
   return kExitOk;

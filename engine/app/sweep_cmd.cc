@@ -1,5 +1,6 @@
 #include "engine/app/sweep_cmd.h"
 #include "engine/app/cli.h"
+#include "engine/app/import_cmd.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -37,6 +38,7 @@ LoadOptions load_options(const SweepSpec& s, const SweepArgs& a) {
   o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
 #endif
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(absolute(r));
+  add_importer(o, {});  // scenes may hold URDF and MJCF models
   return o;
 }
 
