@@ -283,7 +283,10 @@ TEST(Signals, SigkillLeavesARunningSummaryAndWholeRows) {
   auto out = root / "run";
   pid_t pid = spawn_tvsim({"run", fixture("scenes/e2e_big_log.xml"), "--quiet", "--out", out.string()}, root);
   wait_for(out / "manifest.json");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Until the log holds some rows (a loaded machine may take longer than a fixed pause).
+  for (int i = 0; i < 1000 && lines(read_file(out / "log.csv")).size() <= 10; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
   kill(pid, SIGKILL);
   int status = wait_status(pid);
   ASSERT_TRUE(WIFSIGNALED(status));
@@ -326,7 +329,7 @@ TEST(Metrics, ADivergedRunHasNoTrackingMetricsRatherThanPerfectOnes) {
   json s = summary_of(out);
   ASSERT_EQ(s["status"], "failed");
   ASSERT_LT(s["simulated_time"].get<double>(), 0.5) << "the run must fail before the transient ends";
-  for (const char* m : {"ctl.e1_rms", "ctl.e1_peak", "ctl.tau1_peak", "ctl.tau1_rms", "ctl.tau1_chatter"}) {
+  for (const char* m : {"ctl.e1_rms", "ctl.e1_peak", "ctl.tau1_peak", "ctl.tau1_rms", "ctl.tau1_tv_rate"}) {
     ASSERT_TRUE(s["metrics"].contains(m)) << m;
     EXPECT_TRUE(s["metrics"][m]["value"].is_null()) << m << " = " << s["metrics"][m].dump();
     EXPECT_THAT(s["metrics"][m].value("reason", ""), HasSubstr("no samples")) << m;

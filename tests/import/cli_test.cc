@@ -116,6 +116,7 @@ TEST(ImportCli, ASceneHoldingAUrdf) {
   EXPECT_NE(c.out.find("body 'left'"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("body 'right'"), std::string::npos) << c.out;
   const fs::path out = dir / "run";
+  fs::remove_all(out);
   const Result r = sh("run " + q((dir / "scene.xml").string()) + " --quiet --no-frames --out " + q(out.string()));
   ASSERT_EQ(r.rc, 0) << r.out;
   const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));

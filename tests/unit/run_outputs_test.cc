@@ -145,7 +145,7 @@ TEST(TrackingMetrics, WithoutSamplesTheyAreNullWithAReason) {
   stats.configure("ctl", sel, 0.5);
   stats.add(0.1, VecX::Constant(1, 0.3), VecX::Constant(1, 2.0));  // before the transient: not counted
   stats.publish(m);
-  for (const char* k : {"ctl.e1_rms", "ctl.e1_peak", "ctl.tau1_peak", "ctl.tau1_rms", "ctl.tau1_chatter"}) {
+  for (const char* k : {"ctl.e1_rms", "ctl.e1_peak", "ctl.tau1_peak", "ctl.tau1_rms", "ctl.tau1_tv_rate"}) {
     EXPECT_EQ(m.values.count(k), 0u) << k << " = " << m.values[k];
     EXPECT_THAT(m.missing[k], HasSubstr("no samples")) << k;
   }
