@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -405,11 +406,14 @@ std::string disagreement(const fs::path& scene_path, const std::string& tag) {
 
 TEST(CheckAndRun, AgreeOnEveryFixtureAndEveryShippedScene) {
   std::vector<fs::path> all;
+  // Scenes, sweep files (refused by both), and the URDF and MJCF models of the importer's
+  // tests (run and check take a bare model too).
   for (const std::string& dir : std::vector<std::string>{fixture("scenes"), fixture("malformed"), fixture("startup"), fixture("sweeps"),
-                                fixture("soak"), scene("scenes")})
+                                fixture("soak"), scene("scenes"), scene("tests/import/models"), scene("tests/import/malformed")})
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".xml") all.push_back(e.path());
-  ASSERT_GT(all.size(), 80u);
+      if (e.path().extension() == ".xml" || e.path().extension() == ".urdf") all.push_back(e.path());
+  std::sort(all.begin(), all.end());
+  ASSERT_GT(all.size(), 100u);
   std::vector<std::string> problems(all.size());
   // Two at a time (the machine has two cores).
   std::vector<std::thread> workers;
