@@ -93,7 +93,7 @@ TEST(RunDirectoryLock, ASecondClaimOfTheSameDirectoryIsRefused) {
 class FailingSink : public FrameSink {
  public:
   double next_frame_time() const override { return 0.0; }
-  void capture(double, const std::vector<LinkPose>&, const ChannelLookup&) override { ++frames_; }
+  void capture(double, const std::vector<LinkPose>&, const Drawables&, const ChannelLookup&) override { ++frames_; }
   nlohmann::json finish() override { return {{"frames", frames_}}; }
   std::string write_error() const override {
     return frames_ >= 3 ? "frames: cannot write 'frames/side/000002.png': Read-only file system" : "";

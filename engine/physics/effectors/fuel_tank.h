@@ -88,6 +88,8 @@ class FuelTank final : public Effector {
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
   double potential_energy() const override { return slosh_potential(); }
+  // The tank and its fuel settled along settle_axis, and each slosh mode's mass.
+  void drawables(Drawables& out) const override;
 
   // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
   double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
