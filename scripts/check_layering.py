@@ -53,7 +53,7 @@ THIRD_PARTY = [
     (r"^CLI/", {"app"}),
     (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
-    (r"^dlfcn\.h$", {"sim"}),
+    (r"^dlfcn\.h$", {"sim", "import"}),  # import opens MuJoCo at run time (engine/import/mujoco/mujoco_library.cc)
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
 ]
 
