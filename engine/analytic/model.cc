@@ -11,17 +11,26 @@ std::string AnalyticModel::check_finite() const {
   return {};
 }
 
+void AnalyticOde::derivative(double t, const double* y, double* dy) {
+  const int n = size();
+  x_ = Eigen::Map<const VecX>(y, n);
+  model_.derivative(t, x_, dx_);
+  Eigen::Map<VecX>(dy, n) = dx_;
+}
+
+void AnalyticOde::normalize(double* y) {
+  const int n = size();
+  x_ = Eigen::Map<const VecX>(y, n);
+  model_.normalize(x_);
+  Eigen::Map<VecX>(y, n) = x_;
+}
+
 void rk4_step(AnalyticModel& model, double t, double h) {
-  const VecX x = model.state();
-  const int n = model.state_size();
-  VecX k1(n), k2(n), k3(n), k4(n);
-  model.derivative(t, x, k1);
-  model.derivative(t + 0.5 * h, x + 0.5 * h * k1, k2);
-  model.derivative(t + 0.5 * h, x + 0.5 * h * k2, k3);
-  model.derivative(t + h, x + h * k3, k4);
-  VecX xn = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  model.normalize(xn);
-  model.set_state(t + h, xn);
+  AnalyticOde ode(model);
+  Rk4 rk4(ode.size());
+  VecX x = model.state();
+  rk4.step(ode, t, h, x.data());
+  model.set_state(t + h, x);
 }
 
 }  // namespace tvsim

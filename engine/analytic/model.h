@@ -10,6 +10,7 @@
 #include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
+#include "engine/core/integrators.h"
 
 namespace tvsim {
 
@@ -38,7 +39,24 @@ using AnalyticFactory =
 // registry.cc (no static-initialisation tricks, which static libraries drop).
 const std::map<std::string, AnalyticFactory>& analytic_models();
 
-// Classical RK4 step of an AnalyticModel by h [s] from its current state.
+// An AnalyticModel as an ODE for the integrators of engine/core: y is the model's state
+// vector; derivative() leaves the model's visible state alone. Allocation-free after
+// construction (two scratch vectors).
+class AnalyticOde final : public OdeSystem {
+ public:
+  explicit AnalyticOde(AnalyticModel& model)
+      : model_(model), x_(model.state_size()), dx_(model.state_size()) {}
+  int size() const override { return model_.state_size(); }
+  void derivative(double t, const double* y, double* dy) override;
+  void normalize(double* y) override;
+
+ private:
+  AnalyticModel& model_;
+  VecX x_, dx_;
+};
+
+// One classical RK4 step (engine/core's Rk4) of an AnalyticModel by h [s] from its
+// current state; the model is left at t + h.
 void rk4_step(AnalyticModel& model, double t, double h);
 
 }  // namespace tvsim

@@ -384,6 +384,10 @@ void BulletPlant::read_bullet_state(double* y) const {
 }
 
 void BulletPlant::write_bullet_state(const double* y) {
+  // The multibody already holds y (the first stage of a step, probes at the current
+  // state): setting the joints again would only redo the link caches (sin, cos).
+  const size_t nqv = size_t(nq_ + nv_);
+  if (mb_holds_written_ && std::equal(y, y + nqv, written_.begin())) return;
   if (floating_) {
     mb_->setBasePos(btVector3(y[0], y[1], y[2]));
     const double n = std::sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]);
@@ -404,6 +408,8 @@ void BulletPlant::write_bullet_state(const double* y) {
     }
     if (L.ndof > 0) mb_->setJointVelMultiDof(int(i), y + vj + L.vi);
   }
+  written_.assign(y, y + nqv);
+  mb_holds_written_ = true;
   kin_valid_ = false;
 }
 
@@ -412,10 +418,10 @@ void BulletPlant::get_state(double* y) const {
   std::copy(effector_state_.begin(), effector_state_.end(), y + nq_ + nv_);
 }
 
-void BulletPlant::set_state(double t, const double* y) {
+void BulletPlant::set_state(const double* y) {
   write_bullet_state(y);
   std::copy(y + nq_ + nv_, y + nq_ + nv_ + ne_, effector_state_.begin());
-  time_ = t;
+  kin_valid_ = false;  // a new state (the effectors' part may have changed alone)
 }
 
 void BulletPlant::normalize(double* y) const {
@@ -458,7 +464,7 @@ const BulletPlant::Kin& BulletPlant::kin() const {
 
 Pose BulletPlant::link_pose(int link) const {
   const Kin& k = kin();
-  Stage s(const_cast<BulletPlant&>(*this), k, time_);
+  Stage s(const_cast<BulletPlant&>(*this), k, time());
   return s.link_pose(link);
 }
 
@@ -485,11 +491,11 @@ void BulletPlant::apply_loads(double t, Kin* k) {
         mb.addJointTorqueMultiDof(int(i), d, -L.viscous * qd[d] - (wn > 0 ? L.coulomb * qd[d] / wn : 0.0));
     }
   }
-  if (floating_) {
+  if (floating_ && !base_torque_applied_.isZero(0.0)) {
     const Mat3 Rs = from_bt(mb.getWorldToBaseRot()).conjugate().toRotationMatrix() * base_->P.transpose();
     mb.addBaseTorque(to_bt(Vec3(Rs * base_torque_applied_)));
-    mb.addBaseForce(to_bt(base_force_cmd_));
   }
+  if (floating_ && !base_force_cmd_.isZero(0.0)) mb.addBaseForce(to_bt(base_force_cmd_));
   // Joint torques need no kinematics: the stage's kinematics are computed only for
   // loads in Cartesian space and for effectors.
   bool cartesian = !effectors_.empty();
@@ -564,6 +570,7 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
 }
 
 void BulletPlant::add_loads_for_bullet_step(double t) {
+  mb_holds_written_ = false;  // Bullet's step moves the multibody
   if (armature_dofs_.empty()) {
     apply_loads(t, nullptr);  // gravity comes from the dynamics world
     return;
@@ -586,6 +593,7 @@ void BulletPlant::add_loads_for_bullet_step(double t) {
     const int link = armature_link_[k];
     mb_->addJointTorqueMultiDof(link, armature_dofs_[k] - links_[size_t(link)].vi, -armature_[k] * qdd[k]);
   }
+  mb_holds_written_ = false;
 }
 
 void BulletPlant::make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out) {
@@ -604,7 +612,6 @@ Pose BulletPlant::bullet_frame_in_link(int link) const {
 
 void BulletPlant::finish_step(double t, double dt) {
   kin_valid_ = false;
-  time_ = t;
   inertia_rate_effectors_.setZero();
   if (effectors_.empty()) return;
   const Mat3 before = composite().inertia;
@@ -658,6 +665,7 @@ VecX BulletPlant::joint_accelerations(double t) {
 }
 
 void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
+  mb_holds_written_ = false;
   for (int j = 0; j < dof() && j < q.size(); ++j) {
     double v = q[j];
     mb_->setJointPosMultiDof(actuated_[size_t(j)], &v);
@@ -670,6 +678,7 @@ void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
 }
 
 void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3& w_body) {
+  mb_holds_written_ = false;
   const Mat3 Rs = X.q.normalized().toRotationMatrix();
   const Vec3 wW = Rs * w_body;
   mb_->setBasePos(to_bt(Vec3(X.p + Rs * base_->mp.com)));
@@ -696,6 +705,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   get_state(y.data());
   const Mat3 P_old = L.P;
   const Vec3 c_old = L.mp.com;
+  mb_holds_written_ = false;  // new link geometry: the state is written again
   L.mp = mp; L.P = pa.R; L.Id = pa.moments;
   mass_changed_ = true;
   if (link < 0) {
@@ -728,7 +738,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   }
   for (size_t i = 0; i < links_.size(); ++i)
     if (links_[i].parent == link) configure_link(int(i));
-  set_state(time_, y.data());
+  set_state(y.data());
 }
 
 // ------------------------------------------------------------------ Plant
@@ -758,14 +768,23 @@ Pose BulletPlant::base_pose() const {
 }
 
 Vec3 BulletPlant::base_linear_velocity() const {
-  const Kin& k = kin();
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
-  return k.v[0] - k.w[0].cross(Rs * base_->mp.com);
+  base_twist();
+  return derived_.base_v;
 }
 
 Vec3 BulletPlant::base_angular_velocity() const {
+  base_twist();
+  return derived_.base_w;
+}
+
+// Base origin velocity (world) and angular velocity (body axes), once per state.
+void BulletPlant::base_twist() const {
   const Kin& k = kin();
-  return base_->P * (k.R[0].transpose() * k.w[0]);
+  if (derived_.base_twist_gen == kin_gen_) return;
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  derived_.base_v = k.v[0] - k.w[0].cross(Rs * base_->mp.com);
+  derived_.base_w = base_->P * (k.R[0].transpose() * k.w[0]);
+  derived_.base_twist_gen = kin_gen_;
 }
 
 void BulletPlant::set_joint_torques(const VecX& tau) {
@@ -865,7 +884,7 @@ Vec3 BulletPlant::angular_momentum() const {
   return H;
 }
 
-bool BulletPlant::truth(std::string_view key, VecX& value) const {
+void BulletPlant::energies() const {
   const Kin& k = kin();
   if (derived_.energy_gen != kin_gen_) {
     double T = 0.0, U = 0.0;
@@ -888,6 +907,10 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
     derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
     derived_.energy_gen = kin_gen_;
   }
+}
+
+bool BulletPlant::truth(std::string_view key, VecX& value) const {
+  energies();
   const double T = derived_.kinetic, U = derived_.potential;
   const Vec3& P = derived_.linear_momentum;
   if (key == "energy") { value = VecX::Constant(1, T + U); return true; }
@@ -916,6 +939,7 @@ EffectorHost::Momentum BulletPlant::momentum() const {
 // dP = M (dv + dw x (c - p_base)) and, about the COM c, dL = I_c dw.
 void BulletPlant::restore_momentum(const Momentum& target) {
   if (!floating_) return;
+  mb_holds_written_ = false;
   const Momentum now = momentum();
   mb_->setBasePos(mb_->getBasePos() + to_bt(Vec3(target.com - now.com)));
   kin_valid_ = false;
@@ -987,7 +1011,7 @@ void BulletPlant::declare_channels(Channels& ch) {
     ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite().inertia(r, s); });
   }
   for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum()[c]; });
-  ch.add(b + "energy", "J", [this] { VecX e; truth("energy", e); return e[0]; });
+  ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
   for (size_t e = 0; e < effectors_.size(); ++e) {
     const size_t off = size_t(effector_offset_[e]);
     effectors_[e]->declare_channels(ch, [this, off] { return effector_state_.data() + off; });
@@ -995,26 +1019,29 @@ void BulletPlant::declare_channels(Channels& ch) {
 }
 
 std::string BulletPlant::check_finite() const {
-  std::vector<double>& y = check_y_;
-  y.resize(static_cast<size_t>(state_size()));
-  get_state(y.data());
+  // Straight from the multibody (the state the next step starts from): no copy.
   auto bad = [&](const std::string& where, const std::string& what) {
     return "body '" + name_ + "' " + where + ": " + what + " is not finite";
   };
-  auto fin = [&](int off, int n) {
-    for (int k = 0; k < n; ++k) if (!std::isfinite(y[size_t(off + k)])) return false;
+  auto fin = [](const btScalar* v, int n) {
+    for (int k = 0; k < n; ++k) if (!std::isfinite(v[k])) return false;
     return true;
   };
   if (floating_) {
-    if (!fin(0, 3)) return bad("base", "position");
-    if (!fin(3, 4)) return bad("base", "attitude quaternion");
-    if (!fin(nq_, 3)) return bad("base", "linear velocity");
-    if (!fin(nq_ + 3, 3)) return bad("base", "angular velocity");
+    const btVector3& p = mb_->getBasePos();
+    const btQuaternion& q = mb_->getWorldToBaseRot();
+    const btVector3& v = mb_->getBaseVel();
+    const btVector3& w = mb_->getBaseOmega();
+    if (!fin(&p[0], 3)) return bad("base", "position");
+    const double qa[4] = {q.x(), q.y(), q.z(), q.w()};
+    if (!fin(qa, 4)) return bad("base", "attitude quaternion");
+    if (!fin(&v[0], 3)) return bad("base", "linear velocity");
+    if (!fin(&w[0], 3)) return bad("base", "angular velocity");
   }
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (const auto& L : links_) {
-    if (!fin(L.qi, L.nqv)) return bad("link '" + L.name + "'", "joint position q");
-    if (!fin(vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (!fin(mb_->getJointPosMultiDof(int(i)), L.nqv)) return bad("link '" + L.name + "'", "joint position q");
+    if (!fin(mb_->getJointVelMultiDof(int(i)), L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
   }
   for (size_t e = 0; e < effectors_.size(); ++e) {
     std::string s = effectors_[e]->check_finite(effector_state_.data() + effector_offset_[e]);
@@ -1224,7 +1251,7 @@ namespace tvsim {
 
 Vec3 BulletPlant::link_point_velocity(int link, const Vec3& point) const {
   const Kin& k = kin();
-  Stage s(const_cast<BulletPlant&>(*this), k, time_);
+  Stage s(const_cast<BulletPlant&>(*this), k, time());
   return s.link_point_velocity(link, point);
 }
 

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "tvsim/types.h"
+#include "engine/core/clock.h"
 #include "engine/physics/effector.h"
 #include "engine/spec/spec.h"
 #include "tvsim/controller.h"
@@ -48,7 +49,8 @@ class BulletPlant final : public Plant, public EffectorHost {
 
   // ------------------------------------------------------------------ Plant
   const std::string& name() const override { return name_; }
-  double time() const override { return time_; }
+  // The world's clock (set_clock); 0 before the plant is in a world.
+  double time() const override { return clock_ ? clock_->time() : 0.0; }
   int dof() const override { return int(actuated_.size()); }
   VecX q() const override;
   VecX qd() const override;
@@ -101,7 +103,10 @@ class BulletPlant final : public Plant, public EffectorHost {
   const MultibodySpec& spec() const { return spec_; }
   int num_links() const;
   int link_index(const std::string& link) const { return spec_.link_index(link); }
-  btMultiBody* multibody() { return mb_.get(); }
+  // Whoever writes through this pointer changes the state behind the plant's back: the
+  // plant then writes its next stage state in full.
+  void set_clock(const StepClock* clock) { clock_ = clock; }
+  btMultiBody* multibody() { mb_holds_written_ = false; return mb_.get(); }
 
   // Effectors add loads per stage; loads from the scene are added once at build.
   void add_effector(std::unique_ptr<Effector> e);
@@ -121,7 +126,7 @@ class BulletPlant final : public Plant, public EffectorHost {
   int velocity_size() const { return nv_; }
   void get_state(double* y) const;
   // Writes y into the btMultiBody (quaternions normalised), and the effectors' states.
-  void set_state(double t, const double* y);
+  void set_state(const double* y);
   void derivative(double t, const double* y, double* dy);
   // Renormalise the quaternions of y in place (after an accepted step).
   void normalize(double* y) const;
@@ -131,7 +136,7 @@ class BulletPlant final : public Plant, public EffectorHost {
   // Bullet stepping: advance the effectors' states by explicit Euler with the rates of
   // the loads added at the start of the step.
   void euler_effector_states(double dt);
-  // After a step of either kind: effectors' after_step, caches, time.
+  // After a step of either kind, at the world's new time t: effectors' after_step, caches.
   void finish_step(double t, double dt);
   // Bullet's frame of link (-1 base) in the scene link frame: (com, principal axes).
   Pose bullet_frame_in_link(int link) const;
@@ -206,12 +211,14 @@ class BulletPlant final : public Plant, public EffectorHost {
   void effective_inverse_column(int dof, double* out);
   void prepare_armature();
   double joint_spring_potential() const;
+  void base_twist() const;   // fills derived_.base_v, base_w for the current state
+  void energies() const;     // fills derived_.kinetic, potential, linear_momentum
 
   std::string name_;
   MultibodySpec spec_;
   Vec3 gravity_;
   bool floating_ = false;
-  double time_ = 0.0;
+  const StepClock* clock_ = nullptr;
   std::unique_ptr<btMultiBody> mb_;
   std::vector<LinkData> links_;
   std::unique_ptr<LinkData> base_;
@@ -255,15 +262,19 @@ class BulletPlant final : public Plant, public EffectorHost {
   // of kin_ (every change of the state or of the mass properties invalidates kin_).
   mutable long kin_gen_ = 0;
   struct Derived {
-    long composite_gen = -1, momentum_gen = -1, energy_gen = -1, base_pose_gen = -1;
+    long composite_gen = -1, momentum_gen = -1, energy_gen = -1, base_pose_gen = -1, base_twist_gen = -1;
     Pose base_pose;
+    Vec3 base_v = Vec3::Zero(), base_w = Vec3::Zero();  // scene base origin [m/s] world, [rad/s] body
     MassProperties composite;
     Vec3 angular_momentum = Vec3::Zero();
     double kinetic = 0.0, potential = 0.0;
     Vec3 linear_momentum = Vec3::Zero();
   };
   mutable Derived derived_;
-  mutable std::vector<double> check_y_;  // scratch of check_finite
+  mutable std::vector<double> check_y_;  // scratch of add_loads_for_bullet_step
+  // The positions and rates last written into the multibody, while nothing else changed it.
+  std::vector<double> written_;
+  bool mb_holds_written_ = false;
   Mat3 inertia_rate_effectors_ = Mat3::Zero();
   // Scratch buffers of Bullet's forward dynamics (kept to avoid allocation per stage).
   struct Scratch;

@@ -16,7 +16,7 @@
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/particles.h"
-#include "engine/physics/integrators.h"
+#include "engine/core/integrators.h"
 #include "engine/physics/joint_stops.h"
 
 namespace tvsim {
@@ -67,6 +67,7 @@ class BulletWorld final : public World, private OdeSystem {
       for (const auto& o : plants_)
         if (o->name() == b.name) throw InputError(b.loc, "multibody", "duplicate body name '" + b.name + "'");
       plants_.push_back(std::make_unique<BulletPlant>(b, spec.physics));
+      plants_.back()->set_clock(&clock_);
       world_->addMultiBody(plants_.back()->multibody());
     }
     if (integrator_ == Integrator::Bullet) {
@@ -108,45 +109,46 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   void step(double dt) override {
+    const double t = clock_.time();
     switch (integrator_) {
       case Integrator::Bullet:
-        for (auto& p : plants_) p->add_loads_for_bullet_step(t_);
+        for (auto& p : plants_) p->add_loads_for_bullet_step(t);
         world_->stepSimulation(dt, 0, dt);
         for (auto& p : plants_) p->euler_effector_states(dt);
-        check_velocity_clamp(t_ + dt);
+        check_velocity_clamp(t + dt);
         break;
       case Integrator::Dopri5:
         pack();
         for (auto& p : plants_)
           if (p->masses_changed()) dopri_->reset();  // FSAL's f(t, y) was for the old masses
         if (stops_->active()) {
-          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) {
+          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) {
             dopri_->reset();  // each trial starts from a state of its own
-            dopri_->advance(*this, t, h, y);
+            dopri_->advance(*this, ts, h, y);
           });
         } else {
-          dopri_->advance(*this, t_, dt, y_.data());
+          dopri_->advance(*this, t, dt, y_.data());
         }
-        unpack(t_ + dt);
+        unpack();
         break;
       default:
         pack();
         if (stops_->active())
-          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) { rk4_->step(*this, t, h, y); });
+          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) { rk4_->step(*this, ts, h, y); });
         else
-          rk4_->step(*this, t_, dt, y_.data());
-        unpack(t_ + dt);
+          rk4_->step(*this, t, dt, y_.data());
+        unpack();
         break;
     }
-    t_ += dt;
-    ++steps_;
+    clock_.advance(dt);
+    const double t1 = clock_.time();
     for (auto& p : plants_) {
-      p->finish_step(t_, dt);
-      p->check_actuator_limits(t_, dt);
+      p->finish_step(t1, dt);
+      p->check_actuator_limits(t1, dt);
     }
   }
 
-  double time() const override { return t_; }
+  double time() const override { return clock_.time(); }
 
   // Reaching Bullet's coordinate-velocity clamp hides a divergence: an event (once per
   // body), or a failure when the scene asks for it.
@@ -222,8 +224,8 @@ class BulletWorld final : public World, private OdeSystem {
   void pack() {
     for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->get_state(y_.data() + offsets_[i]);
   }
-  void unpack(double t) {
-    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(t, y_.data() + offsets_[i]);
+  void unpack() {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(y_.data() + offsets_[i]);
   }
 
   BulletPlant& plant_for(const std::string& body, const SourceLoc& loc, const std::string& element) {
@@ -383,8 +385,7 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<double> y_;
   std::unique_ptr<Rk4> rk4_;
   std::unique_ptr<Dopri5> dopri_;
-  double t_ = 0.0;
-  long steps_ = 0;
+  StepClock clock_;  // the world's one clock; the plants read it
 };
 
 }  // namespace

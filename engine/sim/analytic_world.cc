@@ -3,11 +3,10 @@
 namespace tvsim {
 
 void AnalyticWorld::step(double dt) {
-  rk4_step(*model_, t_, dt);
-  // Time as k * dt, not a running sum, so long runs do not drift off the sample grid.
-  if (dt != dt_) { dt_ = dt; steps_ = 0; t0_ = t_; }
-  ++steps_;
-  t_ = t0_ + double(steps_) * dt_;
+  x_ = model_->state();
+  rk4_.step(ode_, clock_.time(), dt, x_.data());
+  clock_.advance(dt);
+  model_->set_state(clock_.time(), x_);
 }
 
 void AnalyticWorld::link_poses(std::vector<LinkPose>& out) const {

@@ -4,15 +4,17 @@
 #include <memory>
 
 #include "engine/analytic/model.h"
+#include "engine/core/clock.h"
 #include "engine/core/world.h"
 
 namespace tvsim {
 
 class AnalyticWorld : public World {
  public:
-  explicit AnalyticWorld(std::unique_ptr<AnalyticModel> model) : model_(std::move(model)) {}
+  explicit AnalyticWorld(std::unique_ptr<AnalyticModel> model)
+      : model_(std::move(model)), ode_(*model_), rk4_(model_->state_size()) {}
   void step(double dt) override;
-  double time() const override { return t_; }
+  double time() const override { return clock_.time(); }
   std::vector<Plant*> plants() override { return {model_.get()}; }
   void declare_channels(Channels& channels) override { model_->declare_channels(channels); }
   std::string check_finite() const override { return model_->check_finite(); }
@@ -22,10 +24,10 @@ class AnalyticWorld : public World {
 
  private:
   std::unique_ptr<AnalyticModel> model_;
-  double t_ = 0.0;
-  long steps_ = 0;
-  double dt_ = 0.0;
-  double t0_ = 0.0;
+  AnalyticOde ode_;
+  Rk4 rk4_;
+  VecX x_;
+  StepClock clock_;
 };
 
 }  // namespace tvsim

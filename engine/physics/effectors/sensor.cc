@@ -44,9 +44,10 @@ class Sensor final : public Effector {
   void apply(StageState&) override {}
 
   void after_step(double t, double, const double*, EffectorHost&) override {
-    if (t + 1e-9 * period_ < next_) return;
-    next_ += period_;
-    while (next_ <= t) next_ += period_;
+    // Samples at n * period (a product, like the world's clock k * dt, so that the two
+    // stay comparable over long runs; a running sum drifts off by round-off).
+    if (t + 1e-9 * period_ < double(next_) * period_) return;
+    next_ = long(std::floor(t / period_ + 1e-9)) + 1;
     Vec3 n(rng_.normal(), rng_.normal(), rng_.normal());
     n = bias_ + noise_ * n;
     sampled_ = true;
@@ -87,7 +88,8 @@ class Sensor final : public Effector {
   Rng rng_;
   std::string name_, key_q_, key_w_;
   bool attitude_ = false, sampled_ = false;
-  double noise_ = 0, period_ = 0, next_ = 0;
+  double noise_ = 0, period_ = 0;
+  long next_ = 0;  // index of the next sample
   Vec3 bias_ = Vec3::Zero(), w_ = Vec3::Zero();
   Quat q_ = Quat::Identity();
 };

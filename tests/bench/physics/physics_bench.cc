@@ -9,9 +9,9 @@
 // Each figure is the best of several repetitions.
 //
 // Usage: tvsim_physics_bench [--quick]
-//        tvsim_physics_bench --only raw-arm|tvsim-arm|raw-body|tvsim-body
-//            one Bullet-stepped run only, for profilers: under
-//            valgrind --tool=callgrind --collect-atstart=no only the stepping loop (raw) or
+//        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4
+//            one run only, for profilers: under
+//            valgrind --tool=callgrind --instr-atstart=no only the stepping loop (raw) or
 //            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step;
 //        tvsim_physics_bench --render [duration_s]
 //            the cost of rendering as a fraction of a run: scenes/spacecraft_slosh.xml
@@ -292,12 +292,18 @@ int only(const std::string& what) {
     SceneSpec s = arm_scene(Integrator::Bullet, dt, kArmTime);
     add_controller(s);
     steps = run_tvsim(s, true, 1, true).steps;
+  } else if (what == "tvsim-arm-rk4" || what == "tvsim-body-rk4") {
+    const bool arm = what == "tvsim-arm-rk4";
+    SceneSpec s = arm ? arm_scene(Integrator::Rk4, dt, kArmTime) : body_scene(Integrator::Rk4, dt, kBodyTime);
+    if (arm) add_controller(s);
+    s.log.decimation = 10;
+    steps = run_tvsim(s, true, 1, true).steps;
   } else if (what == "tvsim-body") {
     SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
   } else {
-    std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, raw-body or tvsim-body, got '%s'\n", what.c_str());
+    std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, tvsim-arm-rk4, raw-body, tvsim-body or tvsim-body-rk4, got '%s'\n", what.c_str());
     return 2;
   }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -1,4 +1,4 @@
-#include "engine/physics/integrators.h"
+#include "engine/core/integrators.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,8 @@
 // tvsim's integrators over an ODE y' = f(t, y): classical RK4 (fixed step) and the
 // embedded Dormand-Prince 5(4) pair with step-size control (FSAL), both allocation-free
 // after construction. The system renormalises its quaternions after every accepted step.
+// The one implementation of each: the Bullet plants (engine/physics) and the analytic
+// plants (engine/analytic) are both stepped through these.
 #pragma once
 
 #include <functional>
