@@ -12,6 +12,9 @@ namespace tvsim {
 std::unique_ptr<Controller> make_taylor_adaptive_controller(std::shared_ptr<const RegressorRegistry> models);
 std::unique_ptr<Controller> make_robust_switching_controller();  // "robust_switching", robust_switching.cc
 std::unique_ptr<Controller> make_computed_torque_controller();   // "computed_torque", computed_torque.cc
+ParamDecls taylor_adaptive_params();
+ParamDecls robust_switching_params();
+ParamDecls computed_torque_params();
 
 // The three above, taylor_adaptive with the given regressor models (register.cc; the
 // built-in register_manipulator_controllers(r) passes RegressorRegistry::with_builtin_models()).

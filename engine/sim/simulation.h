@@ -82,6 +82,7 @@ class Simulation {
     std::string name;
     std::unique_ptr<Controller> ctl;
     Plant* plant = nullptr;
+    std::unique_ptr<ParamMap> params;  // the scene's, with the type's declarations
     ControllerContext ctx;
   };
   std::vector<ControllerSlot> controllers_;
@@ -90,6 +91,7 @@ class Simulation {
   nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
+  Drawables drawables_;
   std::vector<std::string> events_;
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
