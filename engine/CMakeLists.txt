@@ -60,13 +60,13 @@ target_include_directories(tvsim_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS tvsim_api)
 
-tvsim_module(core PUBLIC tvsim_api)
+tvsim_module(core PUBLIC tvsim_api PRIVATE ${CMAKE_DL_LIBS})
 tvsim_module(spec PUBLIC tvsim_core)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 if(mujoco_FOUND)
   # MuJoCo's headers at build time; the library itself is loaded when an MJCF model is
   # first imported (engine/import/mujoco/mujoco_library.h), so nothing tvsim ships needs it.
-  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model ${CMAKE_DL_LIBS})
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
   target_include_directories(tvsim_import SYSTEM PRIVATE $<TARGET_PROPERTY:mujoco::mujoco,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1
     TVSIM_MUJOCO_SONAME="$<TARGET_SONAME_FILE_NAME:mujoco::mujoco>")

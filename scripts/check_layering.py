@@ -52,7 +52,7 @@ THIRD_PARTY = [
     (r"^CLI/", {"app"}),
     (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
-    (r"^dlfcn\.h$", {"sim"}),
+    (r"^dlfcn\.h$", {"core", "sim"}),  # core/shared_library; sim's plugin loader until it uses it
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
 ]
 

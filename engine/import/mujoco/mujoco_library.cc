@@ -1,12 +1,11 @@
 #include "engine/import/mujoco/mujoco_library.h"
 
-#include <dlfcn.h>
-
 #include <cstdlib>
 #include <mutex>
 
 #include <fmt/format.h>
 
+#include "engine/core/shared_library.h"
 #include "tvsim/error.h"
 
 #ifndef TVSIM_MUJOCO_SONAME
@@ -24,17 +23,16 @@ struct Loaded {
 Loaded load() {
   Loaded l;
   const std::string name = searched_name();
-  void* h = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
+  std::string why;
+  void* h = shared_library::open(name, why);
   if (!h) {
-    const char* e = dlerror();
     l.error = fmt::format("MJCF import needs MuJoCo {}.{}.{} ({}; Debian package libmujoco2.2.2), which could not be "
                           "loaded: {}",
-                          mjVERSION_HEADER / 100, mjVERSION_HEADER / 10 % 10, mjVERSION_HEADER % 10, name,
-                          e ? e : "unknown error");
+                          mjVERSION_HEADER / 100, mjVERSION_HEADER / 10 % 10, mjVERSION_HEADER % 10, name, why);
     return l;
   }
   auto sym = [&](const char* s) -> void* {
-    void* p = dlsym(h, s);
+    void* p = shared_library::symbol(h, s);
     if (!p && l.error.empty()) l.error = fmt::format("the MuJoCo library {} has no function {}", name, s);
     return p;
   };
