@@ -4,7 +4,8 @@
 #   api       the plugin API, self-contained: Eigen and the standard library only (installed)
 #   core      interfaces every engine module shares: World, LinkPose, seeded RNG, shared laws
 #   spec      SceneSpec, plain data
-#   scene     XML -> SceneSpec (tinyxml2)
+#   xml       the XML reader core: documents, attributes and typed values with file:line (expat)
+#   scene     XML -> SceneSpec
 #   import    URDF (urdfdom) and MJCF (MuJoCo, optional) -> MultibodySpec
 #   analytic  the papers' plants as ODEs
 #   physics   SceneSpec -> Bullet multibody world (Bullet)
@@ -60,13 +61,14 @@ target_include_directories(tvsim_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS tvsim_api)
 
-tvsim_module(core PUBLIC tvsim_api)
+tvsim_module(core PUBLIC tvsim_api PRIVATE ${CMAKE_DL_LIBS})
 tvsim_module(spec PUBLIC tvsim_core)
-tvsim_module(scene PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+tvsim_module(xml PUBLIC tvsim_core PRIVATE EXPAT::EXPAT fmt::fmt)
+tvsim_module(scene PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt)
 if(mujoco_FOUND)
   # MuJoCo's headers at build time; the library itself is loaded when an MJCF model is
   # first imported (engine/import/mujoco/mujoco_library.h), so nothing tvsim ships needs it.
-  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model ${CMAKE_DL_LIBS})
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
   target_include_directories(tvsim_import SYSTEM PRIVATE $<TARGET_PROPERTY:mujoco::mujoco,INTERFACE_INCLUDE_DIRECTORIES>)
   target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1
     TVSIM_MUJOCO_SONAME="$<TARGET_SONAME_FILE_NAME:mujoco::mujoco>")
@@ -79,7 +81,7 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian's libhdf5-dev (s
 tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt PkgConfig::HDF5)
 add_subdirectory(render)
 tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics fmt::fmt ${CMAKE_DL_LIBS})
-tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tinyxml2::tinyxml2 fmt::fmt)
+tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tvsim_xml fmt::fmt)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # data_dir(): share/tvsim relative to the installed libtvsim.so, else the source tree.

@@ -1,5 +1,6 @@
 #include "engine/io/log_writer.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <stdexcept>
@@ -19,10 +20,11 @@ class CsvBackend : public LogWriter {
       : file_(std::filesystem::path(path).filename().string()), log_(path, std::move(channels)) {}
   void sample(double t) override { log_.sample(t); }
   void flush() override { log_.flush(); }
-  void close() override { log_.flush(); }
-  bool failed() const override { return false; }
-  std::string error() const override { return ""; }
+  void close() override { log_.close(); }
+  bool failed() const override { return log_.failed(); }
+  std::string error() const override { return log_.error(); }
   long rows() const override { return log_.rows(); }
+  long rows_written() const override { return log_.rows_written(); }
   std::vector<std::string> files() const override { return {file_}; }
 
  private:
@@ -56,6 +58,11 @@ class FanOut : public LogWriter {
     return "";
   }
   long rows() const override { return logs_.front()->rows(); }
+  long rows_written() const override {
+    long n = logs_.front()->rows_written();
+    for (auto& l : logs_) n = std::min(n, l->rows_written());
+    return n;
+  }
   std::vector<std::string> files() const override {
     std::vector<std::string> out;
     for (auto& l : logs_) for (auto& f : l->files()) out.push_back(f);

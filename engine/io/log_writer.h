@@ -28,6 +28,7 @@ class LogWriter {
   virtual bool failed() const = 0;    // an I/O error happened (the run loop may stop)
   virtual std::string error() const = 0;
   virtual long rows() const = 0;      // rows sampled
+  virtual long rows_written() const { return rows(); }  // complete rows in the file(s) (fewer after an I/O error)
   virtual std::vector<std::string> files() const = 0;  // file names in the run directory
 };
 

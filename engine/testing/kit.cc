@@ -275,6 +275,7 @@ RunResult Scenario::run() const {
   opt.out_dir = out_dir_;
   opt.quiet = true;
   opt.frames = false;
+  opt.plots = false;  // no figures: a swapped-in controller need not log what the scene's plots show
   opt.command_line = {"tvsim::testing", scene_};
   if (!out_dir_.empty()) opt.scene_hash = scene_hash(spec);
   Simulation sim(spec, opt, &registry);
