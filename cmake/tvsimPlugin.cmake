@@ -14,5 +14,8 @@ function(tvsim_add_plugin name)
     POSITION_INDEPENDENT_CODE ON
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  target_link_options(${name} PRIVATE LINKER:--no-undefined)
+  # (Not in tvsim's own clang sanitizer builds: the executable brings the runtime.)
+  if(NOT ((TVSIM_SANITIZE OR TVSIM_FUZZ) AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+    target_link_options(${name} PRIVATE LINKER:--no-undefined)
+  endif()
 endfunction()

@@ -30,7 +30,11 @@ set_target_properties(tvsim_shared PROPERTIES
   OUTPUT_NAME tvsim EXPORT_NAME libtvsim
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_options(tvsim_shared PRIVATE LINKER:--no-undefined)
+# Every symbol resolved at link time, except in clang's sanitizer builds, whose shared
+# libraries leave the sanitizer runtime to the executable that loads them.
+if(NOT ((TVSIM_SANITIZE OR TVSIM_FUZZ) AND CMAKE_CXX_COMPILER_ID MATCHES "Clang"))
+  target_link_options(tvsim_shared PRIVATE LINKER:--no-undefined)
+endif()
 
 # What an outside project links (also in the build tree, for tests of the package itself).
 add_library(tvsim_plugin_interface INTERFACE)

@@ -255,7 +255,6 @@ class BulletPlant final : public Plant, public EffectorHost {
   std::vector<Load> loads_;
   std::vector<std::unique_ptr<Effector>> effectors_;
   std::vector<std::string> events_;
-  bool need_stage_kin_ = false;
   std::unique_ptr<Kin> stage_kin_;       // scratch for stages
   mutable std::unique_ptr<Kin> kin_;     // cache of the current state
   mutable bool kin_valid_ = false;

@@ -165,7 +165,7 @@ SceneSpec expand_slosh_links(const SceneSpec& in) {
 
 // ------------------------------------------------------------------ FuelTank
 FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, const PhysicsSpec& physics)
-    : name_(std::move(name)), plant_(plant), gravity_(physics.gravity), dt_(physics.dt) {
+    : name_(std::move(name)), plant_(plant), gravity_(physics.gravity) {
   const ParamMap& p = el.params;
   if (!plant.floating_base()) throw InputError(el.loc, "tank", "needs a floating-base multibody");
   link_ = plant.link_index(el.link);

@@ -156,9 +156,7 @@ class FuelTank final : public Effector {
   double m_applied_ = 0.0, burnt_applied_ = 0.0, x_last_ = 0.0;
   const double* stage_x_ = nullptr;
   double* stage_dx_ = nullptr;
-  double dummy_dx_[2] = {0, 0};
   Vec3 gravity_ = Vec3::Zero();
-  double dt_ = 0.0;
 };
 
 // The tank named `name` on `plant`, or an InputError at loc (declared after, or missing).
