@@ -73,7 +73,7 @@ foreach(probe physics_includes_sim:tvsim_physics controllers_include_physics:tvs
   add_test(NAME layering_enforced_by_build.${src}
            COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_probe_${src})
   set_tests_properties(layering_enforced_by_build.${src} PROPERTIES
-                       PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file")
+                       PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file|'engine/[a-z]+/[a-z_]+\\.h' file not found")  # gcc, clang
 endforeach()
 # Logs and reports as tools and people open them: pandas, numpy and h5py read the logs
 # (Debian's python3 with python3-pandas, -numpy, -h5py), headless chromium loads the reports.

@@ -21,8 +21,14 @@ std::string compiler_version() {
 #endif
 }
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TVSIM_ASAN_BUILD 1  // clang's way of saying it
+#endif
+#endif
+
 std::string build_type() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(TVSIM_ASAN_BUILD)
   return std::string(TVSIM_BUILD_TYPE) + "+asan";
 #else
   return TVSIM_BUILD_TYPE;

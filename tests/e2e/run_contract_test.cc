@@ -10,12 +10,15 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <thread>
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -300,6 +303,11 @@ TEST(Signals, SigkillLeavesARunningSummaryAndWholeRows) {
 }
 
 TEST(Signals, ACrashInAPluginLeavesACrashedSummary) {
+  // In a sanitizer build AddressSanitizer would take the SIGSEGV first and abort: the
+  // child leaves it to tvsim's own handler, which is what this test is about.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string opts = asan && *asan ? std::string(asan) + ":handle_segv=0" : std::string("handle_segv=0");
+  setenv("ASAN_OPTIONS", opts.c_str(), 1);
   for (const char* how : {"abort", "segv"}) {
     auto root = fresh_dir(std::string("crash_") + how);
     auto out = root / "run";

@@ -16,7 +16,17 @@
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
-using namespace tvsim;
+using // gcc says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TVSIM_CLANG_ASAN 1
+#endif
+#endif
+#ifndef TVSIM_CLANG_ASAN
+#define TVSIM_CLANG_ASAN 0
+#endif
+
+namespace tvsim;
 
 namespace {
 
@@ -64,11 +74,13 @@ TEST(Soak, MillionsOfStepsWithFlatMemoryAndCompleteOutput) {
   // remaining 2.25 million steps, so it could not pass.
   const size_t warm = rss.size() / 10;
   auto [lo, hi] = std::minmax_element(rss.begin() + long(warm), rss.end());
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || TVSIM_CLANG_ASAN
   // AddressSanitizer keeps freed blocks in a quarantine (256 MB by default) so that it can
   // catch use after free: resident memory then grows by design and says nothing about
   // tvsim. The flatness claim is checked in the normal build; here only the output is.
   std::printf("soak: resident memory not checked under AddressSanitizer (quarantine)\n");
+  (void)lo;
+  (void)hi;
 #else
   EXPECT_LT(*hi - *lo, 1L << 20) << "resident memory grew from " << *lo << " to " << *hi << " bytes";
 #endif

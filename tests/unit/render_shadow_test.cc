@@ -54,7 +54,7 @@ std::vector<double> ratios(bool raised, const std::vector<Vec3>& points, const s
   p.body = "arm";
   const Frame on = render_frame(arm_scene(raised, true), {p}, {}, fresh_dir(name + "_on"));
   const Frame off = render_frame(arm_scene(raised, false), {p}, {}, fresh_dir(name + "_off"));
-  const CameraSpec& cam = arm_scene(raised, true).cameras[0];
+  const CameraSpec cam = arm_scene(raised, true).cameras[0];  // a copy: the scene is a temporary
   std::vector<double> out;
   for (const Vec3& q : points) {
     const Eigen::Vector2d uv = project(cam, q);
