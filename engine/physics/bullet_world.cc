@@ -50,6 +50,49 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
   return nullptr;
 }
 
+// Bullet's collision world grows every active object's bounding box by the global
+// gContactBreakingThreshold (0.02 m) before the broadphase sees it. This world grows the
+// boxes by PhysicsSpec::broadphase_margin instead (the same 0.02 m by default, and then
+// the same boxes as Bullet's). (btDbvtBroadphase fattens its leaves by a further 0.05 m:
+// for 8 mm particles packed in a box nearly every pair overlaps whatever this margin is.) The narrowphase
+// keeps contact points only closer than the manifold's breaking distance (0.02 m times
+// the smaller shape's size: 0.16 mm for an 8 mm sphere), so contacts are unchanged as long
+// as the margin exceeds that plus what two objects approach in one step.
+class DynamicsWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  DynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btMultiBodyConstraintSolver* s, btCollisionConfiguration* c,
+                double margin)
+      : btMultiBodyDynamicsWorld(d, b, s, c), margin_(margin) {}
+
+  void updateAabbs() override {
+    const btVector3 grow(margin_, margin_, margin_);
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      if (!(m_forceUpdateAllAabbs || o->isActive())) continue;
+      btVector3 lo, hi;
+      o->getCollisionShape()->getAabb(o->getWorldTransform(), lo, hi);
+      lo -= grow;
+      hi += grow;
+      // As Bullet does: a moving rigid body's box also covers its interpolation transform.
+      if (getDispatchInfo().m_useContinuous && o->getInternalType() == btCollisionObject::CO_RIGID_BODY &&
+          !o->isStaticOrKinematicObject()) {
+        btVector3 lo2, hi2;
+        o->getCollisionShape()->getAabb(o->getInterpolationWorldTransform(), lo2, hi2);
+        lo.setMin(lo2 - grow);
+        hi.setMax(hi2 + grow);
+      }
+      if (o->isStaticObject() || (hi - lo).length2() < btScalar(1e12)) {
+        m_broadphasePairCache->setAabb(o->getBroadphaseHandle(), lo, hi, m_dispatcher1);
+      } else {
+        o->setActivationState(DISABLE_SIMULATION);  // Bullet's own answer to an overflowing box
+      }
+    }
+  }
+
+ private:
+  double margin_;
+};
+
 class BulletWorld final : public World, private OdeSystem {
  public:
   explicit BulletWorld(const SceneSpec& scene)
@@ -59,8 +102,9 @@ class BulletWorld final : public World, private OdeSystem {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
     solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-    world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                                        config_.get());
+    world_ = std::make_unique<DynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get(),
+                                             spec.physics.broadphase_margin);
+    world_->getSolverInfo().m_numIterations = spec.physics.solver_iterations;
     world_->setGravity(tvsim::to_bt(spec.physics.gravity));
 
     for (const auto& b : spec.bodies) {

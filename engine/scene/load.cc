@@ -607,6 +607,11 @@ class Reader {
     ph.atol = el.positive("atol", ph.atol);
     ph.max_coordinate_velocity = el.positive("max_coordinate_velocity", ph.max_coordinate_velocity);
     ph.velocity_clamp_fails = el.choice("on_velocity_clamp", {"event", "fail"}, 0) == 1;
+    ph.broadphase_margin = el.positive("broadphase_margin", ph.broadphase_margin);
+    if (const long it = el.positive_integer("solver_iterations", ph.solver_iterations); it > 100000)
+      el.fail(*el.get("solver_iterations"), fmt::format("expected at most 100000 iterations, got {}", it));
+    else
+      ph.solver_iterations = int(it);
     if (el.has("plant")) {
       plant_given_ = true;
       plant_loc_ = el.get("plant")->loc;

@@ -33,6 +33,8 @@ struct PhysicsSpec {
   double rtol = 1e-10, atol = 1e-12;         // Dopri5 tolerances
   double max_coordinate_velocity = 1e4;      // [rad/s or m/s] Bullet's per-coordinate clamp
   bool velocity_clamp_fails = false;         // reaching the clamp fails the run (else an event)
+  double broadphase_margin = 0.02;           // [m] growth of bounding boxes for the broadphase (Bullet stepping)
+  int solver_iterations = 10;                // contact solver iterations per step (Bullet stepping)
   PlantKind plant = PlantKind::Bullet;
   SourceLoc loc;
 };

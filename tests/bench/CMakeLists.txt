@@ -17,3 +17,12 @@ if(mujoco_FOUND)
   target_link_libraries(tvsim_physics_bench PRIVATE mujoco::mujoco)
   target_compile_definitions(tvsim_physics_bench PRIVATE TVSIM_HAVE_MUJOCO=1)
 endif()
+
+# The contact benchmark: the particle pour in tvsim, raw Bullet and MuJoCo (see its header).
+add_executable(tvsim_contact_bench contact/contact_bench.cc)
+target_link_libraries(tvsim_contact_bench PRIVATE tvsim_app tvsim::bullet tvsim_warnings)
+target_compile_definitions(tvsim_contact_bench PRIVATE TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(mujoco_FOUND)
+  target_link_libraries(tvsim_contact_bench PRIVATE mujoco::mujoco)
+  target_compile_definitions(tvsim_contact_bench PRIVATE TVSIM_HAVE_MUJOCO=1)
+endif()

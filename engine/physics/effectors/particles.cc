@@ -30,6 +30,13 @@ class Particles final : public Effector {
     size_ = p.vec3("size");
     if (!(size_.minCoeff() > 2.0 * radius_)) p.fail("size", "every inner dimension must exceed the particles' diameter");
     const double friction = p.non_negative("friction", 0.3), restitution = p.non_negative("restitution", 0.0);
+    // Sleeping (off by default: tvsim's bodies never sleep): a particle whose speed and
+    // angular rate stay below these for Bullet's deactivation time (2 s) is no longer
+    // integrated until something touches it.
+    const bool sleep = p.boolean("sleep", false);
+    const double sleep_speed = p.positive("sleep_speed", 0.01), sleep_rate = p.positive("sleep_rate", 1.0);
+    if (!sleep && (p.has("sleep_speed") || p.has("sleep_rate")))
+      p.fail(p.has("sleep_speed") ? "sleep_speed" : "sleep_rate", "needs sleep=\"true\"");
     p.reject_unread();
     (void)spec;
     mass_ = density * 4.0 / 3.0 * M_PI * radius_ * radius_ * radius_;
@@ -56,7 +63,8 @@ class Particles final : public Effector {
       info.m_friction = friction;
       info.m_restitution = restitution;
       auto body = std::make_unique<btRigidBody>(info);
-      body->setActivationState(DISABLE_DEACTIVATION);
+      if (sleep) body->setSleepingThresholds(sleep_speed, sleep_rate);
+      else body->setActivationState(DISABLE_DEACTIVATION);
       world_.addRigidBody(body.get());
       bodies_.push_back(std::move(body));
     }
@@ -77,11 +85,13 @@ class Particles final : public Effector {
     const std::string b = plant_.name() + "." + name_ + ".";
     ch.add(b + "inside", "", [this] { return double(inside_); });
     ch.add(b + "mass", "kg", [this] { return mass_ * double(inside_); });
+    ch.add(b + "asleep", "", [this] { return double(asleep()); });
   }
 
   bool truth(std::string_view key, VecX& v) const override {
     if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, mass_ * double(inside_)); return true; }
     if (key == name_ + ".inside") { v = VecX::Constant(1, double(inside_)); return true; }
+    if (key == name_ + ".asleep") { v = VecX::Constant(1, double(asleep())); return true; }
     return false;
   }
 
@@ -97,6 +107,12 @@ class Particles final : public Effector {
   }
 
  private:
+  long asleep() const {
+    long n = 0;
+    for (const auto& b : bodies_) n += b->getActivationState() == ISLAND_SLEEPING;
+    return n;
+  }
+
   long count_inside() const {
     const Pose X = plant_.link_pose(link_);
     const Mat3 Rt = X.q.toRotationMatrix().transpose();

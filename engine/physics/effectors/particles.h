@@ -8,7 +8,12 @@
 // collision geometry, so "auto" picks it). The payload mass is the mass of the particles
 // whose centres are inside the container region; it is measured, not imposed: the arm
 // feels the particles through contact only.
-// Channels: <body>.<name>.inside [-], .mass [kg]. Truth: "payload.mass". Metrics:
+// Sleeping (sleep="true", off by default): a particle slower than sleep_speed [m/s,
+// default 0.01] and sleep_rate [rad/s, default 1] for Bullet's deactivation time (2 s)
+// stops being integrated until something touches it or its island wakes; particles
+// touching the moving container never sleep (their island holds the arm, which cannot).
+// Channels: <body>.<name>.inside [-], .mass [kg], .asleep [-] (particles sleeping).
+// Truth: "payload.mass", "<name>.inside", "<name>.asleep". Metrics:
 // <name>.inside_final, <name>.spilled [kg].
 #pragma once
 
