@@ -16,12 +16,14 @@
 #include "engine/app/compare_cmd.h"
 #include "engine/app/import_cmd.h"
 #include "engine/import/import.h"
+#include "engine/app/describe_cmd.h"
 #include "engine/app/report.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 
 namespace fs = std::filesystem;
@@ -73,10 +75,10 @@ LoadOptions load_options(const SceneArgs& a) {
   std::error_code ec;
   fs::path scene_dir = fs::weakly_canonical(fs::absolute(a.scene), ec).parent_path();
   o.allowed_roots.push_back(scene_dir.string());
-#ifdef TVSIM_SOURCE_DIR
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
-#endif
+  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
+    o.allowed_roots.push_back(data + "/assets");
+    o.allowed_roots.push_back(data + "/scenes");
+  }
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
   add_importer(o, a.model);
   return o;
@@ -118,6 +120,10 @@ int cmd_run(const SceneArgs& a, std::string out, bool quiet, bool no_frames, boo
                  status_name(r.status), r.steps, r.time, r.wall_time,
                  r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, r.reason.empty() ? "" : ": ",
                  r.reason.c_str());
+    // What the frames could not show (a subject out of view, a glyph the font lacks, ...).
+    if (r.summary.contains("frames") && r.summary["frames"].contains("warnings"))
+      for (const auto& w : r.summary["frames"]["warnings"])
+        std::fprintf(stderr, "%s: warning: %s\n", out.c_str(), w.get<std::string>().c_str());
   }
   if (r.status == RunStatus::Done && !no_plots && !spec.plots.empty()) {
     PlotRequest req;
@@ -186,7 +192,8 @@ int tvsim_main(int argc, char** argv) {
   report->add_option("rundirs", report_dirs, "run directories")->required();
   report->add_option("--out,-o", report_out, "the page (default RUNDIR/report.html, or report.html for several runs)");
 
-  CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
+  CLI::App* list = app.add_subcommand("list", "list built-in controllers, analytic models and effectors");
+  CLI::App* describe = add_describe_command(app);
   CLI::App* sweep = add_sweep_command(app);
   CLI::App* compare = add_compare_command(app);
 
@@ -201,7 +208,7 @@ int tvsim_main(int argc, char** argv) {
     if (*run) return cmd_run(run_args, out, quiet, no_frames, no_plots, args);
     if (*check) return cmd_check(check_args);
     if (*sweep) return run_sweep_command(args);
-    if (*compare) return run_compare_command();
+    if (*compare) return run_compare_command(*compare);
     if (*plot) {
       PlotRequest req = plot_req;
       req.out_dir = plot_out;
@@ -220,14 +227,8 @@ int tvsim_main(int argc, char** argv) {
       std::printf("%s\n", write_run_report(report_dirs, ro).c_str());
       return kExitOk;
     }
-    if (*list) {
-      std::printf("controllers:\n");
-      ControllerRegistry reg = builtin_registry();
-      for (const auto& [name, f] : reg.all()) std::printf("  %s\n", name.c_str());
-      std::printf("analytic models:\n");
-      for (const auto& [name, f] : analytic_models()) std::printf("  %s\n", name.c_str());
-      return kExitOk;
-    }
+    if (*list) return run_list_command();
+    if (*describe) return run_describe_command();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

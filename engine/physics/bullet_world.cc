@@ -229,6 +229,11 @@ class BulletWorld final : public World, private OdeSystem {
     for (auto& p : plants_) p->link_poses(out);
   }
 
+  void drawables(Drawables& out) override {
+    World::drawables(out);
+    for (auto& p : plants_) p->drawables(out);
+  }
+
   std::vector<std::string> take_events() override {
     std::vector<std::string> out = std::move(pending_events_);
     pending_events_.clear();
