@@ -165,12 +165,19 @@ struct Result {
 };
 
 // ------------------------------------------------------------------ raw Bullet
+bool g_raw_sap = false;  // --raw-sap: raw Bullet on a sweep-and-prune broadphase (exact boxes)
+
+std::unique_ptr<btBroadphaseInterface> make_broadphase() {
+  if (g_raw_sap) return std::make_unique<bt32BitAxisSweep3>(btVector3(-1e3, -1e3, -1e3), btVector3(1e3, 1e3, 1e3));
+  return std::make_unique<btDbvtBroadphase>();
+}
+
 struct RawPour {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
+  std::unique_ptr<btBroadphaseInterface> broadphase = make_broadphase();
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btMultiBodyDynamicsWorld world{&dispatcher, broadphase.get(), &solver, &config};
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::unique_ptr<btCompoundShape> box;
@@ -425,6 +432,7 @@ int main(int argc, char** argv) {
     else if (a == "--scene" && i + 1 < argc) scene = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--spread" && i + 1 < argc) spread = std::atoi(argv[++i]);
+    else if (a == "--raw-sap") g_raw_sap = true;
     else {
       std::fprintf(stderr, "usage: tvsim_contact_bench [--duration S] [--scene FILE] [--spread N | --only tvsim|raw|mujoco]\n");
       return 2;
