@@ -123,22 +123,30 @@ void TrackingStats::add(double t, const VecX& e, const VecX& tau) {
   ++n_;
 }
 
-double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : 0.0; }
-double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : 0.0; }
+// Without samples there is no value (NaN), never a perfect 0.
+double TrackingStats::e_rms(int j) const { return n_ ? std::sqrt(e_sq_[size_t(j)] / double(n_)) : NAN; }
+double TrackingStats::tau_rms(int j) const { return n_ ? std::sqrt(tau_sq_[size_t(j)] / double(n_)) : NAN; }
 double TrackingStats::tv_rate(int j) const {
-  return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : 0.0;
+  return t_last_ > t_first_ ? tv_[size_t(j)] / (t_last_ - t_first_) : NAN;
 }
 
 void TrackingStats::publish(Metrics& m) const {
   m.set(ctl_ + ".transient", transient_, "s");
+  const std::string none =
+      n_ == 0 ? text::cat("no samples after the transient of ", transient_, " s (the run ended before it)") : "";
+  const std::string one = n_ < 2 ? text::cat("fewer than two samples after the transient of ", transient_, " s") : "";
   for (size_t j = 0; j < e_sq_.size(); ++j) {
     const std::string p = ctl_ + ".";
     const int k = plant_index_[j] + 1;  // plant joint number
-    m.set(text::cat(p, "e", k, "_rms"), e_rms(int(j)), "rad");
-    m.set(text::cat(p, "e", k, "_peak"), e_peak(int(j)), "rad");
-    m.set(text::cat(p, "tau", k, "_peak"), tau_peak(int(j)), "N m");
-    m.set(text::cat(p, "tau", k, "_rms"), tau_rms(int(j)), "N m");
-    m.set(text::cat(p, "tau", k, "_tv_rate"), tv_rate(int(j)), "N m/s");
+    auto put = [&](const std::string& name, double v, const char* unit, const std::string& missing) {
+      if (missing.empty()) m.set(name, v, unit);
+      else m.unavailable(name, unit, missing);
+    };
+    put(text::cat(p, "e", k, "_rms"), e_rms(int(j)), "rad", none);
+    put(text::cat(p, "e", k, "_peak"), e_peak(int(j)), "rad", none);
+    put(text::cat(p, "tau", k, "_peak"), tau_peak(int(j)), "N m", none);
+    put(text::cat(p, "tau", k, "_rms"), tau_rms(int(j)), "N m", none);
+    put(text::cat(p, "tau", k, "_tv_rate"), tv_rate(int(j)), "N m/s", n_ == 0 ? none : one);
   }
 }
 

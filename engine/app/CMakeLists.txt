@@ -6,7 +6,7 @@ file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${tree}/engine/app SYMBOLIC)
 add_library(tvsim_app STATIC ${app_srcs})
 target_include_directories(tvsim_app PUBLIC $<BUILD_INTERFACE:${tree}>)
 target_link_libraries(tvsim_app
-  PUBLIC tvsim_campaign tvsim_scene tvsim_import tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic
+  PUBLIC tvsim_campaign tvsim_scene tvsim_xml tvsim_import tvsim_sim tvsim_render tvsim_io tvsim_physics tvsim_analytic
          tvsim::controllers CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tvsim_warnings fmt::fmt)
 set_property(GLOBAL APPEND PROPERTY TVSIM_LIBTVSIM_PARTS tvsim_app)

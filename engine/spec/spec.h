@@ -273,6 +273,9 @@ struct SceneSpec {
   std::vector<CameraSpec> cameras;
   std::vector<PlotSpec> plots;
   std::vector<ElementSpec> elements;
+  // Canonical directories the scene's files may come from (LoadOptions::allowed_roots);
+  // empty = any. Mesh side files (a glTF's buffers, an OBJ's materials) are held to them.
+  std::vector<std::string> allowed_roots;
   std::vector<ImportSpec> imports;           // models imported into bodies (their files are in files too)
 
   const MultibodySpec* body(const std::string& name) const {

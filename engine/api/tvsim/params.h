@@ -22,6 +22,7 @@
 // the whole run and never changes). Values are SI (see each declaration's unit).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -178,9 +179,16 @@ class ParamMap {
   mutable std::set<std::string> asked_;
 };
 
-// Parse helpers shared with the scene reader: strict, whole-string, finite numbers only.
-std::optional<double> parse_number(const std::string& text);
-std::optional<std::vector<double>> parse_numbers(const std::string& text);
+// The one number parser of scene attributes, controller and effector parameters and sweep
+// files. A number is [+-]digits[.digits][e[+-]digits] (at least one digit before the
+// exponent), surrounding white space allowed; no hex ("0x10"), inf, nan, or a value that
+// overflows a double. Independent of the locale.
+std::optional<double> parse_number(std::string_view text);
+// Numbers separated by white space or single commas: "1 2 3", "1,2,3", "1, 2, 3"; not
+// "1,,2", a leading or a trailing comma. Empty text gives no numbers.
+std::optional<std::vector<double>> parse_numbers(std::string_view text);
+// Digits only (no sign), fitting in 64 bits: seeds and counts.
+std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 // Shortest text that reads back to the same double ("0.1", "1e-05", "120").
 std::string number_to_string(double v);
 
