@@ -28,7 +28,8 @@ std::string expect_error(const std::string& xml) {
 
 std::string physics_scene(const std::string& physics_attrs) {
   return "<tvsim>\n<physics dt=\"0.001\" integrator=\"bullet\" " + physics_attrs +
-         "/>\n<ground height=\"0\"/>\n</tvsim>\n";
+         "/>\n<ground height=\"0\"/>\n<multibody name=\"ball\" base=\"floating\"><base pos=\"0 0 1\">"
+         "<inertial mass=\"1\" diag=\"1 1 1\"/><collision type=\"sphere\" radius=\"0.1\"/></base></multibody>\n</tvsim>\n";
 }
 
 TEST(ContactSettings, ReaderTakesAndChecksTheSolverSettings) {
