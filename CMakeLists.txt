@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
+# RelWithDebInfo with line tables only (-g1): backtraces and sanitizer reports keep
+# file:line, and objects are a tenth of the size of -g's, so building and linking the
+# suite is much faster. (A build directory's first configure sets it; -D overrides it.)
+set(CMAKE_C_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
 project(tvsim VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -9,19 +9,16 @@ sanitize=${TVSIM_SANITIZE:-OFF}
 fuzz=${TVSIM_FUZZ:-OFF}
 jobs=$(nproc 2>/dev/null || echo 2)
 bench=ON
-# Line tables only (-g1): backtraces and sanitizer reports keep file:line, and objects are
-# a tenth of the size, so compiling and linking the suite is much faster than with -g.
-flags="-O2 -g1 -DNDEBUG"
+flags=()  # the build type's flags are CMakeLists.txt's (-O2 -g1)
 if [ "$sanitize" = ON ]; then
   bench=OFF  # benchmarks measure the normal build only
-  flags="-O1 -g1 -DNDEBUG"
+  flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG")
 fi
 launcher=()
 if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="$flags" -DTVSIM_SANITIZE="$sanitize" -DTVSIM_FUZZ="$fuzz" -DTVSIM_BUILD_BENCH="$bench" \
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${flags[@]}" -DTVSIM_SANITIZE="$sanitize" -DTVSIM_FUZZ="$fuzz" -DTVSIM_BUILD_BENCH="$bench" \
   "${launcher[@]}" >/dev/null
 cmake --build "$build" -j"$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}

@@ -6,12 +6,6 @@
 
 namespace tvsim {
 
-namespace {
-
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
-}  // namespace
-
 std::shared_ptr<RegressorRegistry> RegressorRegistry::with_builtin_models() {
   auto reg = std::make_shared<RegressorRegistry>();
   reg->add("single_link", [](const ParamMap& pm) -> std::unique_ptr<RegressorModel> {

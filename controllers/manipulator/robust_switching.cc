@@ -17,8 +17,6 @@ namespace tvsim {
 
 namespace {
 
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 class RobustSwitchingController : public Controller {
  public:
   void init(ControllerContext& ctx) override {

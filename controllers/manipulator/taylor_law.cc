@@ -7,7 +7,6 @@
 namespace tvsim {
 
 namespace {
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
 double ipow(double x, int k) {  // x^k for k >= 0, with 0^0 = 1
   double r = 1.0;
   for (int i = 0; i < k; ++i) r *= x;

@@ -6,10 +6,6 @@
 
 namespace tvsim {
 
-namespace {
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-}  // namespace
-
 // Planar 2R arm with link 2's COM at (a2, b2) in its frame (x along the link, z across):
 //   M11 = I1 + m1 lc1^2 + I2 + m2 (l1^2 + a2^2 + b2^2 + 2 l1 (a2 c2 - b2 s2))
 //   M12 = I2 + m2 (a2^2 + b2^2 + l1 (a2 c2 - b2 s2)),   M22 = I2 + m2 (a2^2 + b2^2)

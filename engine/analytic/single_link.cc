@@ -8,8 +8,6 @@
 namespace tvsim {
 
 namespace {
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 double poly(const VecX& c, double t) {  // sum c_k t^k (Horner)
   double s = 0.0;
   for (Eigen::Index k = c.size() - 1; k >= 0; --k) s = s * t + c[k];

@@ -7,10 +7,6 @@
 
 namespace tvsim {
 
-namespace {
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-}  // namespace
-
 Eigen::Matrix2d two_link_mass(const TwoLinkParams& p, const Eigen::Vector2d& q) {
   const double c2 = std::cos(q[1]);
   Eigen::Matrix2d M;

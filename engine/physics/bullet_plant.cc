@@ -64,8 +64,6 @@ struct BulletPlant::Scratch {
 
 namespace {
 
-double sgn(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
-
 // TimeFunction evaluated into out[0..n) without allocating.
 void eval_into(const TimeFunction& f, double t, double* out, int n) {
   switch (f.kind) {

@@ -9,8 +9,6 @@
 namespace tvsim {
 
 namespace {
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 // "link<k>.I" / "link<k>.d" -> k (1-based) and the letter; 0 when the key is not of that form.
 int link_key(std::string_view key, char& what) {
   if (key.size() < 7 || key.substr(0, 4) != "link") return 0;

@@ -15,6 +15,9 @@ using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
 using Quat = Eigen::Quaterniond;  // Hamilton, stored (x, y, z, w) by Eigen, written w,x,y,z in files
 
+// The sign of v: -1, 0 or 1 (sgn(0) = 0, as in the papers' friction and switching laws).
+inline double sgn(double v) { return double(v > 0.0) - double(v < 0.0); }
+
 // A rigid transform: position of the frame's origin and its orientation, both in the parent.
 struct Pose {
   Vec3 p = Vec3::Zero();        // [m]

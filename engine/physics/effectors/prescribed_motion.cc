@@ -13,8 +13,6 @@ namespace tvsim {
 
 namespace {
 
-double sgn(double v) { return (v > 0.0) - (v < 0.0); }
-
 class PrescribedMotion final : public Effector {
  public:
   PrescribedMotion(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant) {
