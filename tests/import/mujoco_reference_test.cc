@@ -333,22 +333,27 @@ Figures compare(const Case& c, int states = 10) {
   return f;
 }
 
+// M and the bias forces agree to round-off (measured at most 2.7e-13 relative, on the
+// 51-joint DRC-Hubo); trajectories over 2 s to 1e-8 rad, where the models' own
+// sensitivity allows it (see each model's note).
+void expect_agreement(const Figures& f) {
+  EXPECT_LT(f.M, 1e-12);
+  EXPECT_LT(f.bias, 1e-12);
+  EXPECT_LT(f.traj, 1e-8);
+}
+
 const std::string kModels = std::string(TVSIM_TEST_DIR) + "/import/models";
 
 TEST(MujocoReference, UrdfArmWithRotatedInertialsAndOffAxisJoints) {
   Case c{"arm.urdf", kModels + "/arm.urdf", "urdf"};
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 TEST(MujocoReference, UrdfFloatingBaseTree) {
   Case c{"tree.urdf", kModels + "/tree.urdf", "urdf", true};
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 const std::string kSamples = "/usr/share/mujoco/model";  // Debian's libmujoco-samples
@@ -357,9 +362,7 @@ const std::string kDart = "/usr/share/doc/dart/data/urdf";  // Debian's dart-doc
 TEST(MujocoReference, UrdfKukaKr5FromDartDoc) {
   Case c{"kr5.urdf", kDart + "/KR5/KR5 sixx R650.urdf", "urdf"};
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 TEST(MujocoReference, UrdfBarrettWamFromDartDoc) {
@@ -376,9 +379,7 @@ TEST(MujocoReference, UrdfBarrettWamFromDartDoc) {
   // 1.2e-9 rad.
   c.q_spread = 0.3;
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 TEST(MujocoReference, UrdfDrcHuboFloatingBaseFromDartDoc) {
@@ -386,26 +387,20 @@ TEST(MujocoReference, UrdfDrcHuboFloatingBaseFromDartDoc) {
   c.package_path = {kDart};
   c.q_spread = 0.5;
   const Figures f = compare(c, 4);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 TEST(MujocoReference, MjcfHumanoidFromMujocoSamples) {
   Case c{"humanoid.xml", kSamples + "/humanoid/humanoid.xml", "mjcf"};
   c.q_spread = 0.5;
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 TEST(MujocoReference, MjcfTendonArmFromMujocoSamples) {
   Case c{"arm26.xml", kSamples + "/tendon_arm/arm26.xml", "mjcf"};
   const Figures f = compare(c);
-  EXPECT_LT(f.M, 1e-9);
-  EXPECT_LT(f.bias, 1e-9);
-  EXPECT_LT(f.traj, 1e-8);
+  expect_agreement(f);
 }
 
 }  // namespace
