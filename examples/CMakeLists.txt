@@ -29,7 +29,7 @@ gtest_discover_tests(dob_tests)
 
 # The plugin as a scene uses it, through the installed command.
 add_test(NAME cli_check COMMAND tvsim::tvsim check ${CMAKE_CURRENT_SOURCE_DIR}/scenes/single_link_dob.xml
-         --set plugin=$<TARGET_FILE:dob_controller> --allow-root $<TARGET_FILE_DIR:dob_controller>)
+         --set plugin=$<TARGET_FILE:dob_controller> --allow-root $<TARGET_FILE_DIR:dob_controller> --load-plugins)
 add_test(NAME cli_run COMMAND tvsim::tvsim run ${CMAKE_CURRENT_SOURCE_DIR}/scenes/single_link_dob.xml
          --set plugin=$<TARGET_FILE:dob_controller> --allow-root $<TARGET_FILE_DIR:dob_controller>
          --out ${CMAKE_CURRENT_BINARY_DIR}/runs/single_link_dob --quiet --no-plots)

@@ -37,7 +37,7 @@ if [ -s "$work/other_headers" ]; then
   echo "error: the plugin API pulls in other headers:" >&2; cat "$work/other_headers" >&2; exit 1
 fi
 sed -e "s|\${plugin}|$work/libdamper.so|" "$src/tests/fixtures/scenes/e2e_plugin.xml" > "$work/damper.xml"
-(cd /tmp && "$prefix/bin/tvsim" check "$work/damper.xml")
+(cd /tmp && "$prefix/bin/tvsim" check --load-plugins "$work/damper.xml")
 
 step "the example project against the installed package only"
 cp -r "$prefix/share/tvsim/examples" "$work/example"
