@@ -9,6 +9,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <stdexcept>
+#include <utility>
+
 #include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/bullet_plant.h"
@@ -60,9 +64,24 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
 // as the margin exceeds that plus what two objects approach in one step.
 class DynamicsWorld final : public btMultiBodyDynamicsWorld {
  public:
+  // `capacity`: how many objects the broadphase can hold (0: unbounded); `extent`: the
+  // half-width of the cube a sweep-and-prune broadphase sorts in (0: unbounded).
   DynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btMultiBodyConstraintSolver* s, btCollisionConfiguration* c,
-                double margin)
-      : btMultiBodyDynamicsWorld(d, b, s, c), margin_(margin) {}
+                double margin, long capacity, double extent)
+      : btMultiBodyDynamicsWorld(d, b, s, c), margin_(margin), capacity_(capacity), extent_(extent) {}
+
+  // A sweep-and-prune broadphase has a fixed number of handles and no check of its own
+  // in a release build: refuse the object that would overflow it.
+  void addCollisionObject(btCollisionObject* o, int group, int mask) override {
+    if (capacity_ > 0 && getNumCollisionObjects() >= capacity_)
+      throw std::logic_error(fmt::format("the sweep broadphase was sized for {} objects; one more was added", capacity_));
+    btMultiBodyDynamicsWorld::addCollisionObject(o, group, mask);
+  }
+
+  // Whether a moving object's box has reached past the sweep broadphase's cube: its box
+  // is then clamped to the cube's faces (pairs stay correct, more of them reach the
+  // narrowphase). Read and cleared by the world, which reports it once.
+  bool take_left_extent() { return std::exchange(left_extent_, false); }
 
   void updateAabbs() override {
     const btVector3 grow(margin_, margin_, margin_);
@@ -81,6 +100,9 @@ class DynamicsWorld final : public btMultiBodyDynamicsWorld {
         lo.setMin(lo2 - grow);
         hi.setMax(hi2 + grow);
       }
+      if (extent_ > 0 && !o->isStaticObject() &&
+          (std::min({lo.x(), lo.y(), lo.z()}) < -extent_ || std::max({hi.x(), hi.y(), hi.z()}) > extent_))
+        left_extent_ = true;
       if (o->isStaticObject() || (hi - lo).length2() < btScalar(1e12)) {
         m_broadphasePairCache->setAabb(o->getBroadphaseHandle(), lo, hi, m_dispatcher1);
       } else {
@@ -91,7 +113,29 @@ class DynamicsWorld final : public btMultiBodyDynamicsWorld {
 
  private:
   double margin_;
+  long capacity_;
+  double extent_;
+  bool left_extent_ = false;
 };
+
+// Every collision object a scene can add: a collider per link and base, the statics, the
+// particles; and the sweep broadphase's own sentinel handle.
+long collision_object_bound(const SceneSpec& spec) {
+  long n = 2 + long(spec.statics.size());
+  for (const auto& b : spec.bodies) n += 1 + long(b.links.size());
+  for (const auto& e : spec.elements)
+    if (e.kind == "particles") n += std::max(0L, particle_count(e));
+  return n;
+}
+
+std::unique_ptr<btBroadphaseInterface> make_broadphase(const PhysicsSpec& ph, long capacity) {
+  if (ph.broadphase == Broadphase::Tree) return std::make_unique<btDbvtBroadphase>();
+  const btScalar e = ph.broadphase_extent;
+  // Exact boxes (no fattening), 32-bit quantisation of the cube: 2e/2^32 per step
+  // (0.47 um at the default 1 km); no ray-cast accelerator (tvsim casts no rays).
+  return std::make_unique<bt32BitAxisSweep3>(btVector3(-e, -e, -e), btVector3(e, e, e), (unsigned int)(capacity), nullptr,
+                                             true);
+}
 
 class BulletWorld final : public World, private OdeSystem {
  public:
@@ -100,10 +144,13 @@ class BulletWorld final : public World, private OdeSystem {
     const SceneSpec& spec = spec_;  // with the links that effectors declare (slosh modes)
     config_ = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
-    broadphase_ = std::make_unique<btDbvtBroadphase>();
+    const bool sweep = spec.physics.broadphase == Broadphase::Sweep;
+    const long capacity = sweep ? collision_object_bound(spec) : 0;
+    broadphase_ = make_broadphase(spec.physics, capacity);
     solver_ = std::make_unique<btMultiBodyConstraintSolver>();
     world_ = std::make_unique<DynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get(),
-                                             spec.physics.broadphase_margin);
+                                             spec.physics.broadphase_margin, sweep ? capacity - 1 : 0,
+                                             sweep ? spec.physics.broadphase_extent : 0.0);
     world_->getSolverInfo().m_numIterations = spec.physics.solver_iterations;
     world_->setGravity(tvsim::to_bt(spec.physics.gravity));
 
@@ -160,6 +207,14 @@ class BulletWorld final : public World, private OdeSystem {
         world_->stepSimulation(dt, 0, dt);
         for (auto& p : plants_) p->euler_effector_states(dt);
         check_velocity_clamp(t + dt);
+        if (world_->take_left_extent() && !extent_reported_) {
+          extent_reported_ = true;
+          pending_events_.push_back(fmt::format(
+              "{}: an object left the sweep broadphase's cube (broadphase_extent = {} m) by t = {} s; its box is clamped "
+              "to the cube (contacts stay correct, the broadphase passes more pairs)",
+              spec_.physics.loc.known() ? fmt::format("{}:{}", spec_.physics.loc.file, spec_.physics.loc.line) : std::string("scene"),
+              spec_.physics.broadphase_extent, t + dt));
+        }
         break;
       case Integrator::Dopri5:
         pack();
@@ -420,13 +475,14 @@ class BulletWorld final : public World, private OdeSystem {
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;
   std::unique_ptr<btMultiBodyConstraintSolver> solver_;
-  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<DynamicsWorld> world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;  // joint stops (Bullet stepping)
   std::unique_ptr<StopStepper> stops_;                                // joint stops (rk4, dopri5)
   std::vector<bool> clamp_reported_;
+  bool extent_reported_ = false;
   std::vector<std::string> pending_events_;
   std::vector<std::unique_ptr<BulletPlant>> plants_;
   std::vector<int> offsets_;

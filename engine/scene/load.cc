@@ -419,6 +419,10 @@ class Reader {
     ph.max_coordinate_velocity = el.positive("max_coordinate_velocity", ph.max_coordinate_velocity);
     ph.velocity_clamp_fails = el.choice("on_velocity_clamp", {"event", "fail"}, 0) == 1;
     ph.broadphase_margin = el.positive("broadphase_margin", ph.broadphase_margin);
+    ph.broadphase = el.choice("broadphase", {"tree", "sweep"}, 0) == 0 ? Broadphase::Tree : Broadphase::Sweep;
+    if (el.has("broadphase_extent") && ph.broadphase != Broadphase::Sweep)
+      el.fail(*el.get("broadphase_extent"), "needs broadphase=\"sweep\"");
+    ph.broadphase_extent = el.positive("broadphase_extent", ph.broadphase_extent);
     if (const long it = el.positive_integer("solver_iterations", ph.solver_iterations); it > 100000)
       el.fail(*el.get("solver_iterations"), fmt::format("expected at most 100000 iterations, got {}", it));
     else

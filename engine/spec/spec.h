@@ -23,6 +23,10 @@ enum class Integrator {
   Bullet,  // btMultiBodyDynamicsWorld::stepSimulation(dt, 0): semi-implicit Euler, contact
 };
 enum class PlantKind { Bullet, Analytic };
+// Bullet stepping's broadphase: a bounding-volume tree (btDbvtBroadphase, Bullet's default,
+// unbounded) or sweep and prune over a cube of half-width broadphase_extent
+// (bt32BitAxisSweep3: exact boxes, fastest for many small objects close together).
+enum class Broadphase { Tree, Sweep };
 
 struct PhysicsSpec {
   double dt = 1e-3;                          // [s] physics step
@@ -34,6 +38,8 @@ struct PhysicsSpec {
   double max_coordinate_velocity = 1e4;      // [rad/s or m/s] Bullet's per-coordinate clamp
   bool velocity_clamp_fails = false;         // reaching the clamp fails the run (else an event)
   double broadphase_margin = 0.02;           // [m] growth of bounding boxes for the broadphase (Bullet stepping)
+  Broadphase broadphase = Broadphase::Tree;   // Bullet stepping
+  double broadphase_extent = 1000.0;         // [m] Sweep: half-width of the cube about the origin it sorts in
   int solver_iterations = 10;                // contact solver iterations per step (Bullet stepping)
   PlantKind plant = PlantKind::Bullet;
   SourceLoc loc;

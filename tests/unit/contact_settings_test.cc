@@ -1,5 +1,6 @@
-// The contact solver settings of a scene under Bullet's stepping: <physics
-// broadphase_margin solver_iterations> and the particles' sleeping (scenes/README.md).
+// The contact solver settings of a scene under Bullet's stepping: <physics broadphase
+// broadphase_margin broadphase_extent solver_iterations> and the particles' sleeping
+// (scenes/README.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,8 +40,13 @@ TEST(ContactSettings, ReaderTakesAndChecksTheSolverSettings) {
   SceneSpec s = parse_scene_string(physics_scene("broadphase_margin=\"0.002\" solver_iterations=\"4\""), "contact.xml");
   EXPECT_EQ(s.physics.broadphase_margin, 0.002);
   EXPECT_EQ(s.physics.solver_iterations, 4);
+  EXPECT_EQ(d.physics.broadphase, Broadphase::Tree);  // Bullet's default, btDbvtBroadphase
+  SceneSpec w = parse_scene_string(physics_scene("broadphase=\"sweep\" broadphase_extent=\"50\""), "contact.xml");
+  EXPECT_EQ(w.physics.broadphase, Broadphase::Sweep);
+  EXPECT_EQ(w.physics.broadphase_extent, 50.0);
   for (const std::string bad : {"broadphase_margin=\"0\"", "broadphase_margin=\"-0.01\"", "solver_iterations=\"0\"",
-                                "solver_iterations=\"2.5\"", "solver_iterations=\"1e6\""}) {
+                                "solver_iterations=\"2.5\"", "solver_iterations=\"1e6\"", "broadphase=\"sap\"",
+                                "broadphase_extent=\"10\"", "broadphase=\"sweep\" broadphase_extent=\"0\""}) {
     const std::string e = expect_error(physics_scene(bad));
     EXPECT_NE(e.find("contact.xml:2:"), std::string::npos) << bad << ": " << e;
     EXPECT_NE(e.find(bad.substr(0, bad.find('='))), std::string::npos) << bad << ": " << e;
@@ -48,15 +54,15 @@ TEST(ContactSettings, ReaderTakesAndChecksTheSolverSettings) {
 }
 
 // A 0.1 kg ball (radius 0.05 m) dropped from 0.15 m onto the ground.
-std::string drop_scene(double margin) {
+std::string drop_scene(double margin, const std::string& more = "") {
   return "<tvsim>\n<physics dt=\"0.001\" integrator=\"bullet\" broadphase_margin=\"" + std::to_string(margin) +
-         "\"/>\n<ground height=\"0\"/>\n<multibody name=\"ball\" base=\"floating\">\n"
+         "\" " + more + "/>\n<ground height=\"0\"/>\n<multibody name=\"ball\" base=\"floating\">\n"
          "<base pos=\"0 0 0.15\"><inertial mass=\"0.1\" diag=\"1e-4 1e-4 1e-4\"/>"
          "<collision type=\"sphere\" radius=\"0.05\"/></base>\n</multibody>\n</tvsim>\n";
 }
 
-std::vector<double> drop_heights(double margin, long steps) {
-  SceneSpec s = parse_scene_string(drop_scene(margin), "drop.xml");
+std::vector<double> drop_heights(double margin, long steps, const std::string& more = "") {
+  SceneSpec s = parse_scene_string(drop_scene(margin, more), "drop.xml");
   auto w = build_world(s);
   std::vector<double> z;
   std::vector<LinkPose> poses;
@@ -93,6 +99,81 @@ TEST(ContactSettings, BroadphaseMarginKeepsTheContact) {
     std::printf("[ measured ] margin %g m: largest height difference to 0.02 m over %ld steps: %.3g m\n", m, steps,
                 worst);
     EXPECT_EQ(worst, 0.0) << "margin " << m;
+  }
+}
+
+// The sweep-and-prune broadphase finds the same pair (ball, ground) as the tree, so the
+// drop is the same bit for bit, with Bullet's default margin and with a small one.
+TEST(ContactSettings, SweepBroadphaseKeepsTheContact) {
+  const long steps = 400;
+  for (double m : {0.02, 0.003}) {
+    const auto tree = drop_heights(m, steps), sweep = drop_heights(m, steps, "broadphase=\"sweep\"");
+    double worst = 0;
+    for (long k = 0; k < steps; ++k) worst = std::max(worst, std::abs(sweep[size_t(k)] - tree[size_t(k)]));
+    EXPECT_EQ(worst, 0.0) << "margin " << m;
+    EXPECT_NEAR(sweep.back(), 0.05, 2e-3);  // at rest on the ground
+  }
+}
+
+// A ball that starts outside the sweep's cube (half-width 0.12 m, the ball's box reaches
+// 0.2 m) is still paired with the ground once it falls, and the world says once that an
+// object left the cube.
+TEST(ContactSettings, LeavingTheSweepCubeIsAnEventAndKeepsTheContact) {
+  const long steps = 400;
+  const auto tree = drop_heights(0.02, steps);
+  SceneSpec s = parse_scene_string(drop_scene(0.02, "broadphase=\"sweep\" broadphase_extent=\"0.12\""), "drop.xml");
+  auto w = build_world(s);
+  std::vector<std::string> events;
+  std::vector<LinkPose> poses;
+  double worst = 0;
+  for (long k = 0; k < steps; ++k) {
+    w->step(s.physics.dt);
+    for (auto& e : w->take_events()) events.push_back(e);
+    poses.clear();
+    w->link_poses(poses);
+    worst = std::max(worst, std::abs(poses.at(0).world_T_link.p.z() - tree[size_t(k)]));
+  }
+  EXPECT_EQ(worst, 0.0);
+  std::size_t left = 0;
+  for (const auto& e : events)
+    if (e.find("left the sweep broadphase's cube") != std::string::npos) {
+      ++left;
+      EXPECT_NE(e.find("drop.xml:2"), std::string::npos) << e;
+      EXPECT_NE(e.find("broadphase_extent = 0.12 m"), std::string::npos) << e;
+    }
+  EXPECT_EQ(left, 1u);
+}
+
+// 61 particles spawned in two layers (36 + 25, each upper one right above a lower one) and
+// dropped on the ground: if the broadphase missed a pair between particles, the upper
+// ones would fall through to the ground. Under either broadphase they end in columns at
+// rest: centres at r (lower) and 3r (upper).
+TEST(ContactSettings, ParticleStacksRestOnEachOtherUnderBothBroadphases) {
+  const double r = 0.008, upper = 3 * r;
+  for (const std::string bp : {"tree", "sweep"}) {
+    const std::string xml = "<tvsim>\n<physics dt=\"0.001\" integrator=\"bullet\" broadphase=\"" + bp +
+                            "\" broadphase_margin=\"0.002\"/>\n<ground height=\"0\"/>\n"
+                            "<multibody name=\"pad\" base=\"fixed\">\n<base pos=\"0 0 0\"/>\n"
+                            "<particles name=\"water\" count=\"61\" radius=\"0.008\" size=\"0.1 0.1 0.04\"/>\n"
+                            "</multibody>\n</tvsim>\n";
+    SceneSpec s = parse_scene_string(xml, "stack.xml");
+    auto w = build_world(s);
+    for (long k = 0; k < 1500; ++k) w->step(s.physics.dt);
+    Drawables d;
+    w->drawables(d);
+    ASSERT_EQ(d.spheres.size(), 1u);
+    long low = 0, high = 0;
+    double worst = 0;
+    for (const Vec3& c : d.spheres[0].centers) {
+      const bool is_low = c.z() < 2 * r;
+      (is_low ? low : high)++;
+      worst = std::max(worst, std::abs(c.z() - (is_low ? r : upper)));
+    }
+    std::printf("[ measured ] %s: %ld particles in the lower layer, %ld in the upper; largest height error %.3g m\n",
+                bp.c_str(), low, high, worst);
+    EXPECT_EQ(low, 36) << bp;
+    EXPECT_EQ(high, 25) << bp;
+    EXPECT_LT(worst, 1e-3) << bp;
   }
 }
 

@@ -14,6 +14,8 @@ namespace tvsim {
 
 namespace {
 
+constexpr long kDefaultParticles = 200, kMaxParticles = 100000;
+
 class Particles final : public Effector {
  public:
   Particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant, btMultiBodyDynamicsWorld& world)
@@ -22,8 +24,8 @@ class Particles final : public Effector {
     name_ = el.name.empty() ? "particles" : el.name;
     link_ = plant.link_index(el.link);
     if (link_ < -1) throw InputError(el.loc, "particles", "needs link= naming the container's link");
-    const long count = p.integer("count", 200);
-    if (count < 1 || count > 100000) p.fail("count", "expected 1 to 100000 particles");
+    const long count = particle_count(el);
+    if (count < 1 || count > kMaxParticles) p.fail("count", "expected 1 to 100000 particles");
     radius_ = p.positive("radius", 0.008);
     const double density = p.positive("density", 1000.0);
     pos_ = p.vec3("pos", Vec3::Zero());
@@ -147,6 +149,8 @@ class Particles final : public Effector {
 };
 
 }  // namespace
+
+long particle_count(const ElementSpec& el) { return el.params.integer("count", kDefaultParticles); }
 
 std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
                                          btMultiBodyDynamicsWorld& world) {

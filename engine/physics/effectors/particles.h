@@ -28,6 +28,10 @@ namespace tvsim {
 
 // The particle effector needs the dynamics world (to add its rigid bodies); the Bullet
 // world calls this for every <particles> element. The world must outlive the effector.
+// How many rigid bodies the element adds (its count, checked to be 1 to 100000 when the
+// effector is built).
+long particle_count(const ElementSpec& el);
+
 std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
                                          btMultiBodyDynamicsWorld& world);
 

@@ -165,17 +165,17 @@ struct Result {
 };
 
 // ------------------------------------------------------------------ raw Bullet
-bool g_raw_sap = false;  // --raw-sap: raw Bullet on a sweep-and-prune broadphase (exact boxes)
-
-std::unique_ptr<btBroadphaseInterface> make_broadphase() {
-  if (g_raw_sap) return std::make_unique<bt32BitAxisSweep3>(btVector3(-1e3, -1e3, -1e3), btVector3(1e3, 1e3, 1e3));
-  return std::make_unique<btDbvtBroadphase>();
+// The scene's broadphase (<physics broadphase>), or Bullet's default tree.
+std::unique_ptr<btBroadphaseInterface> make_broadphase(const PhysicsSpec& ph, bool defaults) {
+  if (defaults || ph.broadphase == Broadphase::Tree) return std::make_unique<btDbvtBroadphase>();
+  const btScalar e = ph.broadphase_extent;
+  return std::make_unique<bt32BitAxisSweep3>(btVector3(-e, -e, -e), btVector3(e, e, e), (unsigned int)(kCount) + 16, nullptr, true);
 }
 
 struct RawPour {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
-  std::unique_ptr<btBroadphaseInterface> broadphase = make_broadphase();
+  std::unique_ptr<btBroadphaseInterface> broadphase;
   btMultiBodyConstraintSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, broadphase.get(), &solver, &config};
   std::unique_ptr<btMultiBody> mb;
@@ -188,7 +188,8 @@ struct RawPour {
 
   // Bullet's own knobs for the scene's settings: the broadphase margin is the global
   // gContactBreakingThreshold (restored afterwards), the iterations the solver info's.
-  RawPour(const SceneSpec& spec, bool defaults) : saved_threshold(gContactBreakingThreshold) {
+  RawPour(const SceneSpec& spec, bool defaults)
+      : broadphase(make_broadphase(spec.physics, defaults)), saved_threshold(gContactBreakingThreshold) {
     const PhysicsSpec& ph = spec.physics;
     bool sleep = false;
     double sleep_speed = 0.01, sleep_rate = 1.0;
@@ -432,7 +433,6 @@ int main(int argc, char** argv) {
     else if (a == "--scene" && i + 1 < argc) scene = argv[++i];
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--spread" && i + 1 < argc) spread = std::atoi(argv[++i]);
-    else if (a == "--raw-sap") g_raw_sap = true;
     else {
       std::fprintf(stderr, "usage: tvsim_contact_bench [--duration S] [--scene FILE] [--spread N | --only tvsim|raw|mujoco]\n");
       return 2;
@@ -470,7 +470,8 @@ int main(int argc, char** argv) {
     rs.push_back(run_tvsim(scene, duration, 0.0, false));
     print(rs.back(), nullptr);
     const SceneSpec sc = load_scene(scene);
-    std::printf("  the scene's settings: broadphase_margin %g m, solver_iterations %d\n", sc.physics.broadphase_margin,
+    std::printf("  the scene's settings: broadphase %s, broadphase_margin %g m, solver_iterations %d\n",
+                sc.physics.broadphase == Broadphase::Sweep ? "sweep" : "tree", sc.physics.broadphase_margin,
                 sc.physics.solver_iterations);
     rs.push_back(run_raw(sc, false, duration, false));
     rs.push_back(run_raw(sc, true, duration, false));
