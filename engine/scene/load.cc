@@ -1150,6 +1150,20 @@ class Reader {
     } else if (ph.plant == PlantKind::Analytic) {
       throw InputError(plant_loc_, "physics", "attribute 'plant': 'analytic' needs an <analytic model=\"...\"> element");
     }
+    // Bullet's multibody allocates a dense n x n matrix of scratch for its n joint degrees
+    // of freedom when it is built (8 n^2 bytes: 800 MB for a 10,000-joint chain, before any
+    // step); refuse what would take more than kMaxJointDofs (134 MB).
+    for (const MultibodySpec& b : spec_.bodies) {
+      long dofs = 0;
+      for (const LinkSpec& l : b.links)
+        dofs += l.joint.type == JointType::Spherical ? 3 : l.joint.type == JointType::Fixed ? 0 : 1;
+      if (dofs > kMaxJointDofs)
+        throw InputError(b.loc, "multibody",
+                         fmt::format("multibody '{}' has {} joint degrees of freedom; Bullet's multibody keeps a dense "
+                                     "{} x {} scratch matrix ({:.0f} MB), tvsim takes at most {} per multibody ({:.0f} MB)",
+                                     b.name, dofs, dofs, dofs, 8e-6 * double(dofs) * double(dofs), kMaxJointDofs,
+                                     8e-6 * double(kMaxJointDofs) * double(kMaxJointDofs)));
+    }
     for (size_t i = 0; i < spec_.controllers.size(); ++i) {
       const ControllerSpec& c = spec_.controllers[i];
       if (period_steps(c.period, ph.dt) < 1)

@@ -104,6 +104,10 @@ struct LinkSpec {
   SourceLoc loc;
 };
 
+// The most joint degrees of freedom a multibody may have (the scene reader refuses more):
+// Bullet keeps a dense dofs x dofs matrix of scratch per multibody (8 dofs^2 bytes).
+inline constexpr long kMaxJointDofs = 4096;
+
 struct MultibodySpec {
   std::string name;
   bool fixed_base = true;

@@ -108,6 +108,32 @@ TEST(SceneRobustness, ByteFlipsOfAFullScene) {
   }
 }
 
+// A chain of n revolute links, each 0.1 m below the last.
+std::string chain_scene(int n) {
+  std::string xml = "<tvsim>\n<physics dt=\"0.001\" duration=\"0.002\"/>\n<multibody name=\"chain\">\n";
+  for (int i = 0; i < n; ++i)
+    xml += "<link name=\"l" + std::to_string(i) + "\" parent=\"" + (i == 0 ? std::string("base") : "l" + std::to_string(i - 1)) +
+           "\"><joint name=\"j" + std::to_string(i) + "\" type=\"revolute\" axis=\"0 1 0\" pos=\"0 0 -0.1\"/><inertial mass=\"1\" diag=\"1e-3 1e-3 1e-3\"/></link>\n";
+  return xml + "</multibody>\n</tvsim>\n";
+}
+
+// Bullet's multibody allocates 8 n^2 bytes for n joint degrees of freedom when it is
+// built (a 10,000-link chain took 920 MB for two steps): the reader refuses more than
+// kMaxJointDofs, at the multibody's line, saying what it would cost, and takes the limit.
+TEST(SceneRobustness, AChainTooLongForBulletsDenseScratchIsRefusedAtItsLine) {
+  try {
+    parse_scene_string(chain_scene(10000), "chain.xml");
+    ADD_FAILURE() << "a 10,000-link chain was accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("chain.xml:3: error: <multibody>:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("10000 joint degrees of freedom"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(800 MB)"), std::string::npos) << msg;  // 8 bytes x 10^8
+  }
+  EXPECT_EQ(parse_scene_string(chain_scene(int(kMaxJointDofs)), "chain.xml").bodies.at(0).links.size(),
+            std::size_t(kMaxJointDofs));
+}
+
 TEST(Sha256, StandardTestVectors) {
   // FIPS 180-2 appendix B examples
   EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
