@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "engine/analytic/models.h"
+#include "engine/core/inertia.h"
 #include "tvsim/attitude.h"
 #include "engine/spec/spec.h"
 #include "tvsim/params.h"
@@ -101,10 +102,7 @@ void RigidBodyModel::declare_channels(Channels& ch) {
 // ---------------------------------------------------------------- parameter helpers
 Mat3 read_inertia_param(const ParamMap& p, const std::string& name) {
   const Mat3 H = p.mat3(name);
-  if ((H - H.transpose()).cwiseAbs().maxCoeff() > 1e-12 * H.cwiseAbs().maxCoeff())
-    p.fail(name, "the inertia tensor must be symmetric");
-  Eigen::LLT<Mat3> llt(H);
-  if (llt.info() != Eigen::Success) p.fail(name, "the inertia tensor must be positive definite");
+  if (const InertiaCheck c = check_inertia(H); !c.ok) p.fail(name, c.why);
   return H;
 }
 

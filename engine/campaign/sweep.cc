@@ -1,3 +1,4 @@
+#include "engine/core/inertia.h"
 #include "engine/campaign/sweep.h"
 
 #include <algorithm>
@@ -122,15 +123,7 @@ class Elem {
   tvsim::xml::Fields f_;
 };
 
-bool is_positive_inertia(const Mat3& I) {
-  if (!I.allFinite() || (I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, I.cwiseAbs().maxCoeff()))
-    return false;
-  Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-  Vec3 m = es.eigenvalues();
-  if (!(m.minCoeff() > 0)) return false;
-  const double tol = 1e-9 * m.sum();
-  return m[0] + m[1] >= m[2] - tol && m[0] + m[2] >= m[1] - tol && m[1] + m[2] >= m[0] - tol;
-}
+bool is_positive_inertia(const Mat3& I) { return check_inertia(I).ok; }  // engine/core/inertia.h
 
 class Parser {
  public:

@@ -1,5 +1,7 @@
 #include "engine/import/common.h"
 
+#include "engine/core/inertia.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -175,17 +177,7 @@ void check_inertial(const InertialSpec& in, const std::string& what, const std::
     throw InputError(in.loc, element, fmt::format("{}: mass must be >= 0 kg, got {}", what, in.mass));
   if (in.mass == 0.0) return;
   const Mat3& I = in.inertia;
-  if (!I.allFinite()) throw InputError(in.loc, element, fmt::format("{}: the inertia is not finite", what));
-  Eigen::SelfAdjointEigenSolver<Mat3> es(0.5 * (I + I.transpose()), Eigen::EigenvaluesOnly);
-  const Vec3 l = es.eigenvalues();
-  if (!(l[0] > 0.0))
-    throw InputError(in.loc, element,
-                     fmt::format("{}: the inertia tensor is not positive definite (principal moments {:.6g} {:.6g} "
-                                 "{:.6g} kg m^2)", what, l[0], l[1], l[2]));
-  if (l[0] + l[1] < l[2] * (1.0 - 1e-9))
-    throw InputError(in.loc, element,
-                     fmt::format("{}: the principal moments {:.6g} {:.6g} {:.6g} kg m^2 violate the triangle "
-                                 "inequality (I1 + I2 >= I3); no rigid body has this inertia", what, l[0], l[1], l[2]));
+  if (const InertiaCheck c = check_inertia(I); !c.ok) throw InputError(in.loc, element, what + ": " + c.why);
 }
 
 void check_masses(const MultibodySpec& mb) {

@@ -13,8 +13,7 @@ struct PrincipalAxes {
 };
 
 // I = R diag(moments) R^T. A diagonal I keeps R = identity (no axis permutation). Returns
-// false (with the reason) when I is not symmetric, not positive definite or violates the
-// triangle inequality of principal moments.
+// false (with the reason) when I breaks the rule of engine/core/inertia.h.
 bool principal_axes(const Mat3& I, PrincipalAxes& out, std::string* why = nullptr);
 
 }  // namespace tvsim

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
+#include "engine/core/inertia.h"
 #include "engine/scene/element_kinds.h"
 #include "engine/scene/sha256.h"
 #include "engine/spec/steps.h"
@@ -36,7 +37,6 @@ using xml::join;
 constexpr int kMaxIncludes = 256;         // total included files per scene
 constexpr int kMaxElementDepth = 16;      // nesting of effector elements
 constexpr double kQuatNormTolerance = 1e-3;
-constexpr double kTriangleTolerance = 1e-9; // relative, I1 + I2 >= I3
 constexpr int kMinImageSide = 16;           // [px] a camera's frames (what the renderer takes)
 constexpr int kMaxImageSide = 8192;
 constexpr double kMaxFovy = 3.1;            // [rad] vertical field of view, below pi
@@ -458,22 +458,11 @@ class Reader {
         in.inertia << n[0], n[1], n[2], n[1], n[3], n[4], n[2], n[4], n[5];
       } else if (n.size() == 9) {
         in.inertia << n[0], n[1], n[2], n[3], n[4], n[5], n[6], n[7], n[8];
-        double scale = in.inertia.cwiseAbs().maxCoeff();
-        if ((in.inertia - in.inertia.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale)
-          el.fail(src, "the inertia tensor is not symmetric");
       } else {
         el.fail(src, fmt::format("expected 6 numbers (ixx ixy ixz iyy iyz izz) or 9 (row-major), got {}", n.size()));
       }
     }
-    Eigen::SelfAdjointEigenSolver<Mat3> es(in.inertia, Eigen::EigenvaluesOnly);
-    Vec3 l = es.eigenvalues();  // ascending
-    if (es.info() != Eigen::Success || !(l[0] > 0.0))
-      el.fail(src, fmt::format("the inertia tensor is not positive definite (principal moments "
-                               "{:.6g} {:.6g} {:.6g})", l[0], l[1], l[2]));
-    if (l[0] + l[1] < l[2] * (1.0 - kTriangleTolerance))
-      el.fail(src, fmt::format("the principal moments {:.6g} {:.6g} {:.6g} violate the triangle "
-                               "inequality (I1 + I2 >= I3); no rigid body has this inertia",
-                               l[0], l[1], l[2]));
+    if (const InertiaCheck c = check_inertia(in.inertia); !c.ok) el.fail(src, c.why);
     el.finish();
     no_children(el);
     return in;
