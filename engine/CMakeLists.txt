@@ -4,7 +4,7 @@
 #   api       the plugin API, self-contained: Eigen and the standard library only (installed)
 #   core      interfaces every engine module shares: World, LinkPose, seeded RNG, shared laws
 #   spec      SceneSpec, plain data
-#   xml       the XML reader core: documents, attributes and typed values with file:line (expat)
+#   xml       the XML reader core: documents, attributes and typed values with file:line (tinyxml2)
 #   scene     XML -> SceneSpec
 #   import    URDF (urdfdom) and MJCF (MuJoCo, optional) -> MultibodySpec
 #   analytic  the papers' plants as ODEs
@@ -56,13 +56,13 @@ target_link_libraries(tvsim_api PUBLIC Eigen3::Eigen PRIVATE tvsim_warnings)
 
 tvsim_module(core PUBLIC tvsim_api)
 tvsim_module(spec PUBLIC tvsim_core)
-tvsim_module(xml PUBLIC tvsim_core PRIVATE EXPAT::EXPAT fmt::fmt)
+tvsim_module(xml PUBLIC tvsim_core PRIVATE tinyxml2::tinyxml2 fmt::fmt)
 tvsim_module(scene PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt)
 if(mujoco_FOUND)
-  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model mujoco::mujoco)
+  tvsim_module(import EXTRA_DIRS mujoco PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt urdfdom::urdfdom_model mujoco::mujoco)
   target_compile_definitions(tvsim_import PRIVATE TVSIM_HAVE_MUJOCO=1)
 else()
-  tvsim_module(import PUBLIC tvsim_spec PRIVATE tinyxml2::tinyxml2 fmt::fmt urdfdom::urdfdom_model)
+  tvsim_module(import PUBLIC tvsim_spec PRIVATE tvsim_xml fmt::fmt urdfdom::urdfdom_model)
 endif()
 tvsim_module(analytic PUBLIC tvsim_spec PRIVATE fmt::fmt)
 tvsim_module(physics EXTRA_DIRS effectors PUBLIC tvsim_spec PRIVATE tvsim::bullet fmt::fmt)

@@ -4,7 +4,7 @@
 The build already keeps a module from including another engine module it does not link
 (each module's headers are reachable only through its own include tree). This script
 checks the same rules from the sources, and adds what include paths cannot enforce:
-third-party headers that live in the compiler's default paths (expat.h, nlohmann/,
+third-party headers that live in the compiler's default paths (tinyxml2.h, nlohmann/,
 fmt/, ...) may be included only by the module that owns that library.
 
 Usage: check_layering.py [REPO_ROOT]      exit 0 when clean, 1 with one line per violation
@@ -39,8 +39,8 @@ MODULES = {
 THIRD_PARTY = [
     (r"^(btBulletDynamicsCommon|btBulletCollisionCommon)\.h$|^(BulletDynamics|BulletCollision|LinearMath|Bullet3Common)/",
      {"physics"}),
-    (r"^expat(_external)?\.h$", {"xml"}),
-    (r"^tinyxml2?\.h$", {"import"}),  # the importers' line finding; scenes and sweeps read XML through engine/xml
+    (r"^tinyxml2?\.h$", {"xml"}),  # engine/xml parses all XML: scenes, sweeps, URDF and MJCF line finding
+    (r"^expat(_external)?\.h$", set()),  # not used: one XML library
     (r"^(GL|EGL|GLES\d?)/|^osmesa\.h$", {"render"}),
     (r"^assimp/", {"render"}),
     (r"^png\.h$|^zlib\.h$", {"render"}),

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git python3
-  libbullet-dev libbullet-extras-dev libeigen3-dev libexpat1-dev
+  libbullet-dev libbullet-extras-dev libeigen3-dev libtinyxml2-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo

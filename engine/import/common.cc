@@ -10,7 +10,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
-#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 
@@ -66,19 +65,7 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-void parse_xml(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& file) {
-  if (text.find('\0') != std::string::npos)
-    throw InputError({file, 1}, "xml", "the file contains a NUL byte; expected XML text");
-  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-    std::string detail = doc.ErrorStr() ? doc.ErrorStr() : "";
-    size_t p = detail.find(": ");
-    if (p != std::string::npos && detail.rfind("Error=", 0) == 0) detail = detail.substr(p + 2);
-    throw InputError({file, std::max(1, doc.ErrorLineNum())}, "xml",
-                     fmt::format("malformed XML ({}){}", tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID()),
-                                 detail.empty() ? "" : ": " + detail));
-  }
-  if (!doc.RootElement()) throw InputError({file, 1}, "xml", "no root element");
-}
+xml::Document parse_xml(const std::string& text, const std::string& file) { return xml::Document::parse(text, file); }
 
 namespace {
 

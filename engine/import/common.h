@@ -7,7 +7,7 @@
 #include "engine/spec/model_import.h"
 #include "engine/spec/spec.h"
 
-namespace tinyxml2 { class XMLDocument; class XMLElement; }
+#include "engine/xml/document.h"
 
 namespace tvsim::import_detail {
 
@@ -52,8 +52,8 @@ std::string resolve_asset(const std::string& uri, const std::string& model_file,
 // Reads a whole file; throws InputError naming the file when it cannot.
 std::string read_text(const std::string& path);
 
-// Parses XML text with line numbers; throws "file:line: error: xml: malformed XML ...".
-void parse_xml(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& file);
+// Parses XML text with line numbers (engine/xml); throws "file:line: error: <xml>: ...".
+xml::Document parse_xml(const std::string& text, const std::string& file);
 
 // Checks a link's or base's inertia (positive definite, triangle inequality) when the mass
 // is > 0; throws InputError at in.loc naming element.

@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 #include "engine/import/common.h"

@@ -1,6 +1,6 @@
 // URDF -> MultibodySpec with urdfdom. urdfdom gives the model but no line numbers and
 // ignores what it does not know (transmissions, gazebo extensions, ...): a pass over the
-// same text with tinyxml2 finds every element's line, checks what urdfdom would refuse
+// same text with engine/xml finds every element's line, checks what urdfdom would refuse
 // with a vague message (so the error names the line), and reports what urdfdom or tvsim
 // leave out. Mapping (scenes/README.md, "Imported models"):
 //   root link                  the base (a massless root "world" with one fixed or floating
@@ -25,7 +25,6 @@
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
-#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "tvsim/error.h"
@@ -37,7 +36,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace import_detail;
-using tinyxml2::XMLElement;
+using XMLElement = xml::Element;
 
 // ------------------------------------------------------------------ lines of the text
 struct GeomLines {
@@ -66,8 +65,8 @@ struct UrdfText {
 };
 
 std::string attr(const XMLElement* e, const char* name) {
-  const char* v = e->Attribute(name);
-  return v ? v : "";
+  const xml::Attribute* a = e->attribute(name);
+  return a ? a->value : "";
 }
 
 std::optional<std::vector<double>> numbers(const std::string& text) {
@@ -86,22 +85,22 @@ std::optional<std::vector<double>> numbers(const std::string& text) {
 
 // Checks a numeric attribute urdfdom would read (count numbers, or 1); absent is fine.
 void check_number(const XMLElement* e, const std::string& file, const char* name, int count = 1) {
-  const tinyxml2::XMLAttribute* a = e->FindAttribute(name);
+  const xml::Attribute* a = e->attribute(name);
   if (!a) return;
-  auto n = numbers(a->Value() ? a->Value() : "");
+  auto n = numbers(a->value);
   if (!n || int(n->size()) != count)
-    throw InputError({file, a->GetLineNum()}, e->Name(),
-                     count == 1 ? fmt::format("attribute '{}': expected a finite number, got '{}'", name, a->Value())
-                                : fmt::format("attribute '{}': expected {} numbers, got '{}'", name, count, a->Value()));
+    throw InputError({file, a->line}, e->name(),
+                     count == 1 ? fmt::format("attribute '{}': expected a finite number, got '{}'", name, a->value)
+                                : fmt::format("attribute '{}': expected {} numbers, got '{}'", name, count, a->value));
 }
 
 void require_attr(const XMLElement* e, const std::string& file, const char* name, const std::string& why = "") {
-  if (!e->Attribute(name))
-    throw InputError({file, e->GetLineNum()}, e->Name(), fmt::format("missing attribute '{}'{}", name, why));
+  if (!e->attribute(name))
+    throw InputError({file, e->line()}, e->name(), fmt::format("missing attribute '{}'{}", name, why));
 }
 
 void check_origin(const XMLElement* parent, const std::string& file) {
-  if (const XMLElement* o = parent->FirstChildElement("origin")) {
+  if (const XMLElement* o = parent->child("origin")) {
     check_number(o, file, "xyz", 3);
     check_number(o, file, "rpy", 3);
   }
@@ -109,14 +108,14 @@ void check_origin(const XMLElement* parent, const std::string& file) {
 
 GeomLines geometry_lines(const XMLElement* g, const std::string& file, Diagnostics& d, bool visual) {
   GeomLines out;
-  out.line = g->GetLineNum();
+  out.line = g->line();
   check_origin(g, file);
-  const XMLElement* geo = g->FirstChildElement("geometry");
-  if (!geo) throw InputError({file, g->GetLineNum()}, g->Name(), "missing <geometry>");
-  const XMLElement* shape = geo->FirstChildElement();
-  if (!shape) throw InputError({file, geo->GetLineNum()}, "geometry", "expected <box>, <cylinder>, <sphere> or <mesh>");
-  const std::string k = shape->Name();
-  const SourceLoc at{file, shape->GetLineNum()};
+  const XMLElement* geo = g->child("geometry");
+  if (!geo) throw InputError({file, g->line()}, g->name(), "missing <geometry>");
+  const XMLElement* shape = geo->child();
+  if (!shape) throw InputError({file, geo->line()}, "geometry", "expected <box>, <cylinder>, <sphere> or <mesh>");
+  const std::string k = shape->name();
+  const SourceLoc at{file, shape->line()};
   if (k == "box") {
     require_attr(shape, file, "size");
     check_number(shape, file, "size", 3);
@@ -131,22 +130,22 @@ GeomLines geometry_lines(const XMLElement* g, const std::string& file, Diagnosti
   } else if (k == "mesh") {
     require_attr(shape, file, "filename");
     check_number(shape, file, "scale", 3);
-    out.mesh = shape->GetLineNum();
+    out.mesh = shape->line();
   } else {
     throw InputError(at, k, "unknown geometry (URDF has box, cylinder, sphere and mesh)");
   }
-  if (shape->NextSiblingElement())
-    d.warn("geometry", shape->NextSiblingElement()->Name(), {file, shape->NextSiblingElement()->GetLineNum()},
+  if (shape->next())
+    d.warn("geometry", shape->next()->name(), {file, shape->next()->line()},
            "a second shape in one <geometry>: only the first is used");
-  for (const XMLElement* c = g->FirstChildElement(); c; c = c->NextSiblingElement()) {
-    const std::string t = c->Name();
+  for (const XMLElement* c = g->child(); c; c = c->next()) {
+    const std::string t = c->name();
     if (t == "origin" || t == "geometry") continue;
     if (t == "material" && visual) {
-      out.material = c->GetLineNum();
-      if (const XMLElement* col = c->FirstChildElement("color")) check_number(col, file, "rgba", 4);
+      out.material = c->line();
+      if (const XMLElement* col = c->child("color")) check_number(col, file, "rgba", 4);
       continue;
     }
-    d.warn("unknown-element", t, {file, c->GetLineNum()}, fmt::format("not part of URDF's <{}>; ignored", g->Name()));
+    d.warn("unknown-element", t, {file, c->line()}, fmt::format("not part of URDF's <{}>; ignored", g->name()));
   }
   return out;
 }
@@ -181,18 +180,18 @@ void check_attributes(const XMLElement* root, const std::string& file, Diagnosti
       {"texture", {"filename"}},
   };
   std::function<void(const XMLElement*)> walk = [&](const XMLElement* e) {
-    const std::string tag = e->Name();
+    const std::string tag = e->name();
     if (tag == "gazebo" || tag == "transmission") return;  // reported whole
     auto it = known.find(tag);
     if (it != known.end()) {
-      for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
-        const std::string n = a->Name();
+      for (const xml::Attribute& a : e->attributes()) {
+        const std::string& n = a.name;
         if (it->second.count(n) || n.rfind("xmlns", 0) == 0 || n.find(':') != std::string::npos) continue;
-        d.warn("unknown-attribute", tag, {file, a->GetLineNum()},
+        d.warn("unknown-attribute", tag, {file, a.line},
                fmt::format("attribute '{}' is not part of URDF's <{}>; ignored", n, tag));
       }
     }
-    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) walk(c);
+    for (const XMLElement* c = e->child(); c; c = c->next()) walk(c);
   };
   walk(root);
 }
@@ -201,42 +200,42 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
   check_attributes(robot, file, d);
   UrdfText t;
   t.file = file;
-  t.robot = robot->GetLineNum();
+  t.robot = robot->line();
   require_attr(robot, file, "name");
-  for (const XMLElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
-    const std::string tag = e->Name();
-    const SourceLoc at{file, e->GetLineNum()};
+  for (const XMLElement* e = robot->child(); e; e = e->next()) {
+    const std::string tag = e->name();
+    const SourceLoc at{file, e->line()};
     if (tag == "link") {
       require_attr(e, file, "name");
       const std::string name = attr(e, "name");
       if (t.links.count(name))
         throw InputError(at, "link", fmt::format("a second link named '{}' (first at line {})", name, t.links[name].line));
       LinkLines L;
-      L.line = e->GetLineNum();
-      for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-        const std::string ct = c->Name();
+      L.line = e->line();
+      for (const XMLElement* c = e->child(); c; c = c->next()) {
+        const std::string ct = c->name();
         if (ct == "inertial") {
           if (L.inertial)
-            d.warn("inertial", "inertial", {file, c->GetLineNum()}, "a second <inertial> in one link: only the first is used");
-          L.inertial = c->GetLineNum();
+            d.warn("inertial", "inertial", {file, c->line()}, "a second <inertial> in one link: only the first is used");
+          L.inertial = c->line();
           check_origin(c, file);
-          const XMLElement* m = c->FirstChildElement("mass");
-          if (!m) throw InputError({file, c->GetLineNum()}, "inertial", "missing <mass value=\"...\"/>");
+          const XMLElement* m = c->child("mass");
+          if (!m) throw InputError({file, c->line()}, "inertial", "missing <mass value=\"...\"/>");
           require_attr(m, file, "value");
           check_number(m, file, "value");
-          const XMLElement* in = c->FirstChildElement("inertia");
-          if (!in) throw InputError({file, c->GetLineNum()}, "inertial", "missing <inertia ixx= ixy= ixz= iyy= iyz= izz=/>");
+          const XMLElement* in = c->child("inertia");
+          if (!in) throw InputError({file, c->line()}, "inertial", "missing <inertia ixx= ixy= ixz= iyy= iyz= izz=/>");
           for (const char* a : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
             require_attr(in, file, a);
             check_number(in, file, a);
           }
-          L.inertia = in->GetLineNum();
+          L.inertia = in->line();
         } else if (ct == "visual") {
           L.visuals.push_back(geometry_lines(c, file, d, true));
         } else if (ct == "collision") {
           L.collisions.push_back(geometry_lines(c, file, d, false));
         } else {
-          d.warn("unknown-element", ct, {file, c->GetLineNum()}, "not part of URDF's <link>; ignored");
+          d.warn("unknown-element", ct, {file, c->line()}, "not part of URDF's <link>; ignored");
         }
       }
       t.links[name] = L;
@@ -248,27 +247,27 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
       if (t.joints.count(name))
         throw InputError(at, "joint", fmt::format("a second joint named '{}' (first at line {})", name, t.joints[name].line));
       JointLines J;
-      J.line = e->GetLineNum();
+      J.line = e->line();
       J.type = attr(e, "type");
       static const std::set<std::string> types{"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
       if (!types.count(J.type))
-        throw InputError({file, e->FindAttribute("type")->GetLineNum()}, "joint",
+        throw InputError({file, e->attribute("type")->line}, "joint",
                          fmt::format("attribute 'type': unknown joint type '{}' (expected revolute, continuous, "
                                      "prismatic, fixed, floating or planar)", J.type));
       if (J.type == "planar")
         throw InputError(at, "joint",
                          fmt::format("joint '{}': planar joints are not supported (tvsim's joints are revolute, "
                                      "prismatic, spherical, fixed and a floating base)", name));
-      for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-        const std::string ct = c->Name();
-        if (!J.children.count(ct)) J.children[ct] = c->GetLineNum();
+      for (const XMLElement* c = e->child(); c; c = c->next()) {
+        const std::string ct = c->name();
+        if (!J.children.count(ct)) J.children[ct] = c->line();
         if (ct == "parent") { require_attr(c, file, "link"); J.parent = attr(c, "link"); }
         else if (ct == "child") { require_attr(c, file, "link"); J.child = attr(c, "link"); }
         else if (ct == "origin") { check_number(c, file, "xyz", 3); check_number(c, file, "rpy", 3); }
         else if (ct == "axis") {
           check_number(c, file, "xyz", 3);
           if (auto n = numbers(attr(c, "xyz")); n && n->size() == 3 && (*n)[0] == 0 && (*n)[1] == 0 && (*n)[2] == 0)
-            throw InputError({file, c->GetLineNum()}, "axis", "the joint axis has zero length");
+            throw InputError({file, c->line()}, "axis", "the joint axis has zero length");
         } else if (ct == "limit") {
           for (const char* a : {"lower", "upper", "effort", "velocity"}) check_number(c, file, a);
         } else if (ct == "dynamics") {
@@ -280,7 +279,7 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
           require_attr(c, file, "k_velocity");
         } else if (ct == "calibration") {
         } else {
-          d.warn("unknown-element", ct, {file, c->GetLineNum()}, "not part of URDF's <joint>; ignored");
+          d.warn("unknown-element", ct, {file, c->line()}, "not part of URDF's <joint>; ignored");
         }
       }
       if (!J.children.count("parent")) throw InputError(at, "joint", fmt::format("joint '{}': missing <parent link=\"...\"/>", name));
@@ -291,7 +290,7 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
                                      "velocity=\"...\"/> (use type=\"continuous\" for an unlimited revolute joint)",
                                      name, J.type));
       if (J.children.count("limit")) {
-        const XMLElement* lim = e->FirstChildElement("limit");
+        const XMLElement* lim = e->child("limit");
         if (J.type == "revolute" || J.type == "prismatic" || J.type == "continuous") {
           require_attr(lim, file, "effort");
           require_attr(lim, file, "velocity");
@@ -301,7 +300,7 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
       t.joint_order.push_back(name);
     } else if (tag == "material") {
       require_attr(e, file, "name");
-      if (const XMLElement* col = e->FirstChildElement("color")) check_number(col, file, "rgba", 4);
+      if (const XMLElement* col = e->child("color")) check_number(col, file, "rgba", 4);
     } else if (tag == "transmission") {
       d.warn("transmission", tag, at,
              fmt::format("transmission '{}' is not represented: every joint takes a torque directly (no gear "
@@ -643,11 +642,10 @@ ModelImportResult import_urdf(const ModelImportRequest& rq) {
   out.record.files.push_back(rq.file);
   out.record.bodies.push_back(rq.name);
   const std::string text = read_text(rq.file);
-  tinyxml2::XMLDocument doc;
-  parse_xml(doc, text, rq.file);
-  const XMLElement* robot = doc.RootElement();
-  if (std::string(robot->Name()) != "robot")
-    throw InputError({rq.file, robot->GetLineNum()}, robot->Name(), "the root element of a URDF must be <robot>");
+  const xml::Document doc = parse_xml(text, rq.file);
+  const XMLElement* robot = &doc.root();
+  if (robot->name() != "robot")
+    throw InputError({rq.file, robot->line()}, robot->name(), "the root element of a URDF must be <robot>");
   Diagnostics d(out.record);
   const UrdfText t = scan(robot, rq.file, d);
   std::vector<std::string> messages;

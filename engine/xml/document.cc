@@ -1,12 +1,11 @@
 #include "engine/xml/document.h"
 
-#include <expat.h>
-
 #include <algorithm>
 #include <cctype>
 #include <climits>
 
 #include <fmt/format.h>
+#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 
@@ -30,6 +29,20 @@ std::vector<const Element*> Element::elements() const {
   for (const auto& i : content_)
     if (i.element) out.push_back(i.element);
   return out;
+}
+
+const Element* Element::child(std::string_view name) const {
+  for (const auto& c : children_)
+    if (name.empty() || c->name_ == name) return c.get();
+  return nullptr;
+}
+
+const Element* Element::next(std::string_view name) const {
+  if (!parent_) return nullptr;
+  const auto& sib = parent_->children_;
+  for (std::size_t i = sibling_ + 1; i < sib.size(); ++i)
+    if (name.empty() || sib[i]->name_ == name) return sib[i].get();
+  return nullptr;
 }
 
 std::string Element::text() const {
@@ -85,10 +98,191 @@ int line_at(const std::string& text, std::size_t offset) {
   return 1 + int(std::count(text.begin(), text.begin() + long(std::min(offset, text.size())), '\n'));
 }
 
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+bool name_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':' || c == '.' ||
+         static_cast<unsigned char>(c) >= 0x80;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void append_utf8(std::string& out, unsigned long cp) {
+  if (cp < 0x80) {
+    out += char(cp);
+  } else if (cp < 0x800) {
+    out += char(0xC0 | (cp >> 6));
+    out += char(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += char(0xE0 | (cp >> 12));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  } else {
+    out += char(0xF0 | (cp >> 18));
+    out += char(0x80 | ((cp >> 12) & 0x3F));
+    out += char(0x80 | ((cp >> 6) & 0x3F));
+    out += char(0x80 | (cp & 0x3F));
+  }
+}
+
+// A pass over the bytes before the parser: the structure of the markup (elements opened and
+// closed, one root, no text outside it, no DOCTYPE or processing instruction) and the bounds
+// (attributes per element, depth), each failure at its own line. Linear in the text.
+class Scan {
+ public:
+  Scan(const std::string& t, const std::string& file) : t_(t), file_(file) {}
+
+  void run() {
+    const std::size_t n = t_.size();
+    if (t_.rfind("\xEF\xBB\xBF", 0) == 0) i_ = start_ = 3;
+    while (i_ < n) {
+      const char c = t_[i_];
+      if (c != '<') {
+        if (c == '\n') ++line_;
+        else if (open_.empty() && !is_space(c))
+          fail(line_, root_.empty() ? "text before the root element"
+                                     : fmt::format("text outside the <{}> root element", root_));
+        ++i_;
+        continue;
+      }
+      const int at = line_;
+      if (starts("<!--")) {
+        if (!skip_past("-->")) fail(at, "malformed XML: a comment <!-- opened here is not closed");
+      } else if (starts("<![CDATA[")) {
+        if (open_.empty()) fail(at, "malformed XML: CDATA outside the root element");
+        if (!skip_past("]]>")) fail(at, "malformed XML: <![CDATA[ opened here is not closed");
+      } else if (starts("<?")) {
+        std::size_t k = i_ + 2;
+        while (k < n && name_char(t_[k])) ++k;
+        const std::string target = t_.substr(i_ + 2, k - i_ - 2);
+        if (!(target == "xml" && i_ == start_ && k < n && is_space(t_[k])))
+          fail(at, target == "xml" ? "malformed XML: the XML declaration <?xml ...?> must come first"
+                                   : fmt::format("a processing instruction <?{} ...?> is not allowed here", target));
+        if (!skip_past("?>")) fail(at, "malformed XML: the XML declaration is not closed");
+      } else if (starts("<!DOCTYPE")) {
+        std::size_t k = i_ + 9;
+        while (k < n && is_space(t_[k])) ++k;
+        std::size_t e = k;
+        while (e < n && name_char(t_[e])) ++e;
+        fail(at, fmt::format("a document type declaration (<!DOCTYPE {}>) is not allowed: no entities or external "
+                             "files are read",
+                             t_.substr(k, e - k)));
+      } else if (starts("<!")) {
+        fail(at, "malformed XML: a markup declaration <!...> is not allowed");
+      } else if (starts("</")) {
+        const std::string name = name_at(i_ + 2);
+        if (open_.empty()) fail(at, fmt::format("malformed XML: </{}> closes an element that is not open", name));
+        if (open_.back().first != name)
+          fail(open_.back().second, fmt::format("malformed XML: <{}> opened here is not closed (line {} closes "
+                                                "another element)",
+                                                open_.back().first, at));
+        open_.pop_back();
+        if (!skip_past(">")) fail(at, fmt::format("malformed XML: </{}> is not closed (the file ends first)", name));
+      } else {
+        start_tag(at);
+      }
+    }
+    if (!open_.empty())
+      fail(open_.back().second, fmt::format("malformed XML: <{}> opened here is not closed (the file ends first)",
+                                            open_.back().first));
+    if (root_.empty()) fail(1, "no root element");
+  }
+
+ private:
+  struct Name {
+    std::string_view name;
+    int line;
+  };
+
+  [[noreturn]] void fail(int line, const std::string& what) const { throw InputError({file_, line}, "xml", what); }
+
+  bool starts(std::string_view s) const { return t_.compare(i_, s.size(), s) == 0; }
+
+  std::string name_at(std::size_t k) const {
+    std::size_t e = k;
+    while (e < t_.size() && name_char(t_[e])) ++e;
+    return t_.substr(k, e - k);
+  }
+
+  // Moves past the next `end`, counting lines; false when there is none.
+  bool skip_past(std::string_view end) {
+    const std::size_t k = t_.find(end, i_);
+    if (k == std::string::npos) return false;
+    line_ += int(std::count(t_.begin() + long(i_), t_.begin() + long(k + end.size()), '\n'));
+    i_ = k + end.size();
+    return true;
+  }
+
+  void start_tag(int at) {
+    const std::size_t n = t_.size();
+    const std::string name = name_at(i_ + 1);
+    if (name.empty()) fail(at, "malformed XML: '<' not followed by an element name (write &lt; in text)");
+    if (open_.empty() && !root_.empty())
+      fail(at, fmt::format("a second root element; everything must be inside one <{}>", root_));
+    std::vector<Name>& names = names_;
+    names.clear();
+    char q = 0;
+    bool self_closing = false, closed = false;
+    std::size_t k = i_ + 1 + name.size();
+    for (; k < n; ++k) {
+      const char d = t_[k];
+      if (d == '\n') ++line_;
+      if (q) {
+        if (d == q) q = 0;
+        else if (d == '<') fail(line_, fmt::format("malformed XML: '<' in an attribute value of <{}> (write &lt;)", name));
+        continue;
+      }
+      if (d == '"' || d == '\'') {
+        q = d;
+      } else if (d == '=') {
+        std::size_t e = k;
+        int l = line_;
+        while (e > i_ && is_space(t_[e - 1])) l -= t_[--e] == '\n';
+        std::size_t b = e;
+        while (b > i_ && name_char(t_[b - 1])) --b;
+        if (names.size() == kMaxAttributes)
+          fail(at, fmt::format("<{}> has more than {} attributes", name, kMaxAttributes));
+        names.push_back({std::string_view(t_).substr(b, e - b), l});
+      } else if (d == '>') {
+        self_closing = t_[k - 1] == '/';
+        closed = true;
+        break;
+      } else if (d == '<') {
+        fail(at, fmt::format("malformed XML: the start tag <{}> is not closed", name));
+      }
+    }
+    if (!closed) fail(at, fmt::format("malformed XML: the start tag <{}> is not closed (the file ends first)", name));
+    i_ = k + 1;
+    if (names.size() > 1) {
+      std::vector<Name> sorted = names;
+      std::stable_sort(sorted.begin(), sorted.end(), [](const Name& a, const Name& b) { return a.name < b.name; });
+      for (std::size_t j = 1; j < sorted.size(); ++j)
+        if (sorted[j].name == sorted[j - 1].name)
+          fail(std::max(sorted[j].line, sorted[j - 1].line),
+               fmt::format("malformed XML: duplicate attribute '{}' in <{}>", sorted[j].name, name));
+    }
+    if (root_.empty()) root_ = name;
+    if (!self_closing) {
+      open_.emplace_back(name, at);
+      if (open_.size() > kMaxDepth) fail(at, fmt::format("elements are nested more than {} deep", kMaxDepth));
+    }
+  }
+
+  const std::string& t_;
+  const std::string& file_;
+  std::size_t i_ = 0, start_ = 0;
+  int line_ = 1;
+  std::string root_;
+  std::vector<std::pair<std::string, int>> open_;
+  std::vector<Name> names_;  // the attributes of the current start tag
+};
+
 }  // namespace
 
-// Builds the tree from expat's callbacks. Lines of elements come from expat; lines of
-// attributes from a scan of the start tag's bytes (expat gives the tag's offset and length).
+// Builds the tree from tinyxml2's, resolving entities itself (strictly: the five predefined
+// ones and character references; anything else is an error at its line).
 class Builder {
  public:
   Builder(const std::string& text, const std::string& file) : text_(text) {
@@ -100,222 +294,172 @@ class Builder {
     if (auto nul = text_.find('\0'); nul != std::string::npos)
       throw InputError({file, line_at(text_, nul)}, "xml", "the file contains a NUL byte; expected XML text");
     if (text_.size() > std::size_t(INT_MAX)) throw InputError({file, 1}, "xml", "the file is larger than 2 GB");
-    check_encoding();
-    parser_ = XML_ParserCreate(nullptr);  // the document's declaration decides; UTF-8 without one
-    if (!parser_) throw std::bad_alloc();
-    struct Free {
-      XML_Parser p;
-      ~Free() { XML_ParserFree(p); }
-    } free_parser{parser_};
-    XML_SetUserData(parser_, this);
-    XML_SetElementHandler(parser_, &Builder::on_start, &Builder::on_end);
-    XML_SetCharacterDataHandler(parser_, &Builder::on_text);
-    XML_SetProcessingInstructionHandler(parser_, &Builder::on_pi);
-    XML_SetStartDoctypeDeclHandler(parser_, &Builder::on_doctype);
-    XML_SetCommentHandler(parser_, &Builder::on_comment);
-    XML_SetParamEntityParsing(parser_, XML_PARAM_ENTITY_PARSING_NEVER);
-    const XML_Status st = XML_Parse(parser_, text_.data(), int(text_.size()), XML_TRUE);
-    if (!error_.empty()) throw InputError({file, error_line_}, "xml", error_);
-    if (st != XML_STATUS_OK) fail_parse();
-    if (!doc_.root_) throw InputError({file, 1}, "xml", "no root element");
+    const std::string* text = &text_;
+    std::string converted;
+    if (convert_encoding(converted)) text = &converted;
+    for (std::size_t i = 0; i < text->size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>((*text)[i]);
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F)
+        throw InputError({file, line_at(*text, i)}, "xml",
+                         fmt::format("a control character (byte 0x{:02X}) is not allowed in XML text", c));
+    }
+    Scan(*text, file).run();
+    tinyxml2::XMLDocument doc(/*processEntities=*/false, tinyxml2::PRESERVE_WHITESPACE);
+    if (doc.Parse(text->data(), text->size()) != tinyxml2::XML_SUCCESS) {
+      std::string detail = doc.ErrorStr() ? doc.ErrorStr() : "";
+      if (auto p = detail.find(": "); p != std::string::npos && detail.rfind("Error=", 0) == 0) detail = detail.substr(p + 2);
+      throw InputError({file, std::max(1, doc.ErrorLineNum())}, "xml",
+                       fmt::format("malformed XML ({}){}", tinyxml2::XMLDocument::ErrorIDToName(doc.ErrorID()),
+                                   detail.empty() ? "" : ": " + detail));
+    }
+    const tinyxml2::XMLElement* root = doc.RootElement();
+    if (!root) throw InputError({file, 1}, "xml", "no root element");
+    doc_.root_ = std::make_unique<Element>();
+    build(*root, *doc_.root_);
     return std::move(doc_);
   }
 
  private:
-  [[noreturn]] void fail_parse() {
-    const std::string& file = *doc_.file_;
-    const XML_Error code = XML_GetErrorCode(parser_);
-    int line = int(XML_GetErrorLineNumber(parser_));
-    const long offset = long(XML_GetErrorByteIndex(parser_));
-    std::string what = XML_ErrorString(code) ? XML_ErrorString(code) : "error";
-    if (code == XML_ERROR_JUNK_AFTER_DOC_ELEMENT && doc_.root_ && offset >= 0 && std::size_t(offset) < text_.size()) {
-      const bool element = text_[std::size_t(offset)] == '<';
-      throw InputError({file, std::max(1, line)}, "xml",
-                       element ? fmt::format("a second root element; everything must be inside one <{}>", doc_.root_->name_)
-                               : fmt::format("text outside the <{}> root element", doc_.root_->name_));
-    }
-    if (code == XML_ERROR_TAG_MISMATCH && !open_.empty()) {
-      const Element* e = open_.back();
-      throw InputError({file, e->line_}, "xml",
-                       fmt::format("malformed XML: <{}> opened here is not closed (line {} closes another element)",
-                                   e->name_, line));
-    }
-    if (code == XML_ERROR_NO_ELEMENTS && !open_.empty()) {
-      const Element* e = open_.back();
-      throw InputError({file, e->line_}, "xml",
-                       fmt::format("malformed XML: <{}> opened here is not closed (the file ends first)", e->name_));
-    }
-    if (code == XML_ERROR_NO_ELEMENTS && !doc_.root_) what = "no root element";
-    if (line < 1) line = 1;
-    throw InputError({file, line}, "xml", fmt::format("malformed XML: {}", what));
-  }
-
-  // UTF-8 unless the XML declaration names another (ASCII-compatible) encoding, which
-  // expat converts; invalid UTF-8 is reported at the line of its first bad byte.
-  void check_encoding() const {
+  // UTF-8 unless the XML declaration names ISO-8859-1 (converted here; lines stay) or
+  // US-ASCII; invalid UTF-8 is reported at the line of its first bad byte. True when the
+  // text was converted into `out`.
+  bool convert_encoding(std::string& out) const {
     const std::string& file = *doc_.file_;
     if (text_.size() >= 2 && ((text_[0] == '\xFE' && text_[1] == '\xFF') || (text_[0] == '\xFF' && text_[1] == '\xFE')))
       throw InputError({file, 1}, "xml", "the file is UTF-16 text; save it as UTF-8");
+    std::string name = "utf-8";
     if (text_.rfind("<?xml", 0) == 0) {
       const std::size_t close = text_.find("?>");
       const std::string decl = text_.substr(0, close == std::string::npos ? 0 : close);
       const std::size_t enc = decl.find("encoding");
       if (enc != std::string::npos) {
-        std::size_t q = decl.find_first_of("\"'", enc);
-        std::size_t q2 = q == std::string::npos ? q : decl.find(decl[q], q + 1);
-        if (q2 != std::string::npos) {
-          std::string name = decl.substr(q + 1, q2 - q - 1);
-          for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
-          if (name != "utf-8" && name != "utf8") return;  // expat reads and converts it
-        }
+        const std::size_t q = decl.find_first_of("\"'", enc);
+        const std::size_t q2 = q == std::string::npos ? q : decl.find(decl[q], q + 1);
+        if (q2 != std::string::npos) name = lower(decl.substr(q + 1, q2 - q - 1));
       }
     }
+    if (name == "iso-8859-1" || name == "latin1" || name == "latin-1" || name == "iso8859-1" || name == "l1") {
+      out.reserve(text_.size() + text_.size() / 8);
+      for (const char c : text_) append_utf8(out, static_cast<unsigned char>(c));
+      return true;
+    }
+    if (name == "us-ascii" || name == "ascii") {
+      for (std::size_t i = 0; i < text_.size(); ++i)
+        if (static_cast<unsigned char>(text_[i]) >= 0x80)
+          throw InputError({file, line_at(text_, i)}, "xml",
+                           fmt::format("byte 0x{:02X} in a file declared US-ASCII",
+                                       static_cast<unsigned char>(text_[i])));
+      return false;
+    }
+    if (name != "utf-8" && name != "utf8")
+      throw InputError({file, 1}, "xml",
+                       fmt::format("encoding '{}' is not supported; save the file as UTF-8 (or declare ISO-8859-1 "
+                                   "or US-ASCII)",
+                                   name));
     std::size_t bad = 0;
     if (!valid_utf8(text_, &bad))
       throw InputError({file, line_at(text_, bad)}, "xml",
                        fmt::format("invalid UTF-8 (byte 0x{:02X}); the file must be UTF-8 text, or declare its "
                                    "encoding (<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>)",
                                    static_cast<unsigned char>(text_[bad])));
+    return false;
   }
 
-  void stop(const std::string& what, int line) {
-    if (error_.empty()) {
-      error_ = what;
-      error_line_ = std::max(1, line);
-    }
-    XML_StopParser(parser_, XML_FALSE);
-  }
-
-  int current_line() const { return int(XML_GetCurrentLineNumber(parser_)); }
-
-  // Lines of a start tag's attributes, in document order, from its bytes.
-  void attribute_lines(long offset, int count, int first_line, std::vector<int>& lines) const {
-    lines.clear();
-    if (offset < 0 || count <= 0) return;
-    const char* p = text_.data() + offset;
-    const char* end = text_.data() + offset + count;
-    int line = first_line;
-    auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-    ++p;  // '<'
-    while (p < end && !is_space(*p) && *p != '>' && *p != '/') ++p;  // the element name
-    for (;;) {
-      while (p < end && is_space(*p)) line += *p++ == '\n';
-      if (p >= end || *p == '>' || *p == '/') return;
-      lines.push_back(line);
-      while (p < end && *p != '=') line += *p++ == '\n';
-      ++p;
-      while (p < end && is_space(*p)) line += *p++ == '\n';
-      if (p >= end) return;
-      const char q = *p++;
-      while (p < end && *p != q) line += *p++ == '\n';
-      ++p;
-    }
-  }
-
-  static void on_start(void* self, const XML_Char* name, const XML_Char** atts) {
-    auto& b = *static_cast<Builder*>(self);
-    if (!b.error_.empty()) return;
-    const int line = b.current_line();
-    if (b.open_.empty() && b.doc_.root_) {
-      b.stop("a second root element; everything must be inside one root element", line);
-      return;
-    }
-    auto e = std::make_unique<Element>();
-    e->name_ = name;
-    e->line_ = line;
-    e->file_ = b.doc_.file_.get();
-    std::size_t n = 0;
-    while (atts[2 * n]) ++n;
-    e->attributes_.reserve(n);
-    b.attribute_lines(long(XML_GetCurrentByteIndex(b.parser_)), XML_GetCurrentByteCount(b.parser_), line, b.lines_);
-    for (std::size_t i = 0; i < n; ++i)
-      e->attributes_.push_back({atts[2 * i], atts[2 * i + 1], i < b.lines_.size() ? b.lines_[i] : line});
-    if (n >= kIndexFrom) {
-      e->index_.reserve(n);
-      for (std::size_t i = 0; i < n; ++i) e->index_.emplace(e->attributes_[i].name, i);
-    }
-    Element* raw = e.get();
-    if (b.open_.empty()) {
-      b.doc_.root_ = std::move(e);
-    } else {
-      Element* parent = b.open_.back();
-      parent->content_.push_back({raw, {}, line});
-      parent->children_.push_back(std::move(e));
-    }
-    b.open_.push_back(raw);
-    b.in_text_ = false;
-  }
-
-  static void on_end(void* self, const XML_Char*) {
-    auto& b = *static_cast<Builder*>(self);
-    if (!b.open_.empty()) b.open_.pop_back();
-    b.in_text_ = false;
-  }
-
-  static void on_text(void* self, const XML_Char* s, int len) {
-    auto& b = *static_cast<Builder*>(self);
-    if (!b.error_.empty()) return;
-    if (b.open_.empty()) {
-      // Outside the root: only white space is allowed.
-      for (int i = 0; i < len; ++i)
-        if (!(s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\n')) {
-          b.stop("text outside the root element", b.current_line());
-          return;
+  // Resolves entities and character references; in attribute values, tabs and line breaks
+  // become spaces (XML's attribute-value normalisation).
+  std::string decode(const char* s, int line, bool attribute) const {
+    std::string out;
+    if (!s) return out;
+    int l = line;
+    for (const char* p = s; *p; ++p) {
+      const char c = *p;
+      if (c == '\n') ++l;
+      if (c != '&') {
+        out += attribute && (c == '\t' || c == '\n' || c == '\r') ? ' ' : c;
+        continue;
+      }
+      const char* semi = p + 1;
+      while (*semi && *semi != ';' && semi - p < 12 && !is_space(*semi) && *semi != '&') ++semi;
+      if (*semi != ';') fail(l, "malformed XML: a bare '&' (write &amp;)");
+      const std::string ent(p + 1, semi);
+      if (ent == "lt") out += '<';
+      else if (ent == "gt") out += '>';
+      else if (ent == "amp") out += '&';
+      else if (ent == "quot") out += '"';
+      else if (ent == "apos") out += '\'';
+      else if (ent.size() > 1 && ent[0] == '#') {
+        const bool hex = ent[1] == 'x';
+        const std::string digits = ent.substr(hex ? 2 : 1);
+        unsigned long cp = 0;
+        bool ok = !digits.empty() && digits.size() <= 8;
+        for (const char d : digits) {
+          const bool dig = hex ? std::isxdigit(static_cast<unsigned char>(d)) : std::isdigit(static_cast<unsigned char>(d));
+          if (!dig) ok = false;
+          if (ok) cp = cp * (hex ? 16 : 10) + unsigned(std::isdigit(static_cast<unsigned char>(d)) ? d - '0' : (std::tolower(d) - 'a' + 10));
         }
-      return;
+        ok = ok && (cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0xD7FF) ||
+                    (cp >= 0xE000 && cp <= 0xFFFD) || (cp >= 0x10000 && cp <= 0x10FFFF));
+        if (!ok) fail(l, fmt::format("malformed XML: '&{};' is not a character XML allows", ent));
+        append_utf8(out, cp);
+      } else {
+        fail(l, fmt::format("malformed XML: undefined entity '&{};' (only &lt; &gt; &amp; &quot; &apos; and "
+                            "character references)",
+                            ent));
+      }
+      p = semi;
     }
-    Element* e = b.open_.back();
-    const int line = b.current_line();
-    if (!(b.in_text_ && !e->content_.empty() && !e->content_.back().element)) {
-      e->content_.push_back({nullptr, std::string(), line});
-      b.in_text_ = true;
-      b.text_blank_ = true;
+    return out;
+  }
+
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw InputError({*doc_.file_, std::max(1, line)}, "xml", what);
+  }
+
+  void build(const tinyxml2::XMLElement& x, Element& e) {
+    e.name_ = x.Name();
+    e.line_ = x.GetLineNum();
+    e.file_ = doc_.file_.get();
+    for (const tinyxml2::XMLAttribute* a = x.FirstAttribute(); a; a = a->Next())
+      e.attributes_.push_back({a->Name(), decode(a->Value(), a->GetLineNum(), true), a->GetLineNum()});
+    if (e.attributes_.size() >= kIndexFrom) {
+      e.index_.reserve(e.attributes_.size());
+      for (std::size_t i = 0; i < e.attributes_.size(); ++i) e.index_.emplace(e.attributes_[i].name, i);
     }
-    Item& item = e->content_.back();
-    // The text's line is that of its first character that is not white space.
-    if (b.text_blank_) {
-      int l = line;
-      for (int i = 0; i < len; ++i) {
-        if (s[i] == '\n') {
-          ++l;
-        } else if (!(s[i] == ' ' || s[i] == '\t' || s[i] == '\r')) {
-          item.line = l;
-          b.text_blank_ = false;
-          break;
+    bool blank = true;  // the current text run is white space so far
+    for (const tinyxml2::XMLNode* n = x.FirstChild(); n; n = n->NextSibling()) {
+      if (const tinyxml2::XMLElement* c = n->ToElement()) {
+        auto child = std::make_unique<Element>();
+        child->parent_ = &e;
+        child->sibling_ = e.children_.size();
+        build(*c, *child);
+        e.content_.push_back({child.get(), {}, child->line_});
+        e.children_.push_back(std::move(child));
+      } else if (const tinyxml2::XMLText* t = n->ToText()) {
+        std::string s = t->CData() ? std::string(t->Value() ? t->Value() : "") : decode(t->Value(), t->GetLineNum(), false);
+        // Comments split no text: "a<!-- -->b" is the text "ab".
+        if (e.content_.empty() || e.content_.back().element) {
+          e.content_.push_back({nullptr, std::string(), t->GetLineNum()});
+          blank = true;
         }
+        Item& item = e.content_.back();
+        // The text's line is that of its first character that is not white space.
+        if (blank && s.find_first_not_of(" \t\r\n") != std::string::npos) {
+          item.line = t->GetLineNum();
+          blank = false;
+        }
+        item.text += s;
+      } else if (n->ToComment()) {
+        continue;
+      } else {
+        fail(n->GetLineNum(), "malformed XML: unexpected markup");  // the scan refuses these first
       }
     }
-    item.text.append(s, std::size_t(len));
-  }
-
-  static void on_comment(void* self, const XML_Char*) {
-    // Comments split no text: "a<!-- -->b" is the text "ab".
-    (void)self;
-  }
-
-  static void on_pi(void* self, const XML_Char* target, const XML_Char*) {
-    auto& b = *static_cast<Builder*>(self);
-    b.stop(fmt::format("a processing instruction <?{} ...?> is not allowed here", target), b.current_line());
-  }
-
-  static void on_doctype(void* self, const XML_Char* name, const XML_Char*, const XML_Char*, int) {
-    auto& b = *static_cast<Builder*>(self);
-    b.stop(fmt::format("a document type declaration (<!DOCTYPE {}>) is not allowed: no entities or external "
-                       "files are read",
-                       name ? name : ""),
-           b.current_line());
   }
 
   const std::string& text_;
   Document doc_;
-  XML_Parser parser_ = nullptr;
-  std::vector<Element*> open_;
-  std::vector<int> lines_;
-  bool in_text_ = false;
-  bool text_blank_ = true;  // the current text run is white space so far
-  std::string error_;
-  int error_line_ = 1;
 };
+
 
 Document Document::parse(const std::string& text, const std::string& file) { return Builder(text, file).run(); }
 

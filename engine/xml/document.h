@@ -1,11 +1,22 @@
-// The XML reader core that scene files, sweep files and importers share: a document tree
-// of elements, attributes and text, each with its file and line, read in linear time
-// (expat). Every failure is an InputError "file:line: error: <xml>: ...": malformed XML
-// (naming the element left open), invalid UTF-8 (the byte and its line), a NUL byte, a
-// DOCTYPE or processing instruction (not allowed: no entities, no external files), no
-// root element, text outside the root.
+// The XML reader core that scene files, sweep files and model importers share: a
+// document tree of elements, attributes and text, each with its file and line. It is the
+// only module that parses XML (with tinyxml2). Every failure is an InputError
+// "file:line: error: <xml>: ...": malformed XML (naming the element left open), invalid
+// UTF-8 (the byte and its line), a NUL byte or other control character, a DOCTYPE or
+// processing instruction (not allowed: no entities, no external files), an undefined
+// entity or bare '&', a duplicate attribute, no root element, text outside the root.
+//
+// Bounds (each refused with its line before the parser runs): at most kMaxAttributes
+// attributes on one element and elements nested at most kMaxDepth deep. The parser looks
+// every new attribute up among the element's earlier ones, so reading an element with k
+// attributes costs k^2/2 name comparisons; with k <= kMaxAttributes a document costs at most
+// kMaxAttributes/2 comparisons per attribute: linear in its size. (An element with 20 000
+// attributes is refused at once instead of taking seconds; tests/bench/reader_bench.cc.)
+//
+// White space between elements is not kept as text; text keeps its white space.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -15,6 +26,9 @@
 #include "tvsim/source.h"
 
 namespace tvsim::xml {
+
+constexpr std::size_t kMaxAttributes = 256;
+constexpr std::size_t kMaxDepth = 90;
 
 struct Attribute {
   std::string name, value;
@@ -44,12 +58,19 @@ class Element {
   const std::vector<Item>& content() const { return content_; }
   std::vector<const Element*> elements() const;  // the child elements
   std::string text() const;                      // all text content, concatenated
+  // The first child element (named `name`, if given), and the next sibling element after
+  // this one (named `name`, if given); null when there is none.
+  const Element* child(std::string_view name = {}) const;
+  const Element* next(std::string_view name = {}) const;
+  const Element* parent() const { return parent_; }
 
  private:
   friend class Builder;
   std::string name_;
   int line_ = 0;
   const std::string* file_ = nullptr;
+  const Element* parent_ = nullptr;
+  std::size_t sibling_ = 0;  // index in parent_->children_
   std::vector<Attribute> attributes_;
   std::unordered_map<std::string_view, std::size_t> index_;  // name -> attributes_ index (when many)
   std::vector<Item> content_;

@@ -1,14 +1,23 @@
-// The scene reader on elements with many attributes: the time to read a controller with
-// N attributes (a parameter each). Linear in N: 40 000 take twice as long as 20 000 (the
-// reader looked every attribute up among the earlier ones, as tinyxml2 does, and took
-// seconds for 20 000).
+// The XML reader on elements with many attributes. The parser looks every new attribute up
+// among the element's earlier ones (k^2/2 comparisons for k attributes), so engine/xml
+// bounds the attributes of one element (xml::kMaxAttributes) and refuses a longer start tag
+// in its linear pre-scan, before the parser runs (a controller with 20 000 attributes took
+// seconds to read). Then:
+//   - BM_XmlWideElements: M elements, each with the most attributes allowed: the time per
+//     attribute stays constant as M grows (Complexity reports O(N) in the attributes).
+//   - BM_XmlRefusesHugeElement: an element with N > kMaxAttributes attributes is refused
+//     in time linear in N (20 000 and 40 000).
+//   - BM_SceneAttributes: a scene whose controller has the most parameters allowed, through
+//     the scene reader.
 //
-//   build/tests/bench/tvsim_bench --benchmark_filter=SceneAttributes
+//   build/tests/bench/tvsim_bench --benchmark_filter='Xml|SceneAttributes'
 #include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "engine/scene/load.h"
+#include "engine/xml/document.h"
+#include "tvsim/error.h"
 
 namespace {
 
@@ -19,14 +28,49 @@ std::string scene_with_attributes(int n) {
   return text + "/>\n</tvsim>\n";
 }
 
+std::string wide_elements(int m, int k) {
+  std::string text = "<doc>\n";
+  for (int e = 0; e < m; ++e) {
+    text += "<e";
+    for (int i = 0; i < k; ++i) text += " attribute" + std::to_string(i) + "=\"" + std::to_string(i) + "\"";
+    text += "/>\n";
+  }
+  return text + "</doc>\n";
+}
+
+void BM_XmlWideElements(benchmark::State& state) {
+  const int m = int(state.range(0)), k = int(tvsim::xml::kMaxAttributes);
+  const std::string text = wide_elements(m, k);
+  for (auto _ : state) {
+    auto doc = tvsim::xml::Document::parse(text, "bench.xml");
+    benchmark::DoNotOptimize(doc.root().elements().size());
+  }
+  state.SetComplexityN(std::int64_t(m) * k);
+  state.counters["attributes"] = double(m) * k;
+}
+BENCHMARK(BM_XmlWideElements)->Arg(16)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond)->Complexity();
+
+void BM_XmlRefusesHugeElement(benchmark::State& state) {
+  const std::string text = scene_with_attributes(int(state.range(0)));
+  for (auto _ : state) {
+    try {
+      (void)tvsim::xml::Document::parse(text, "bench.xml");
+      state.SkipWithError("an element over the bound was accepted");
+    } catch (const tvsim::InputError& e) {
+      benchmark::DoNotOptimize(e.what());
+    }
+  }
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK(BM_XmlRefusesHugeElement)->Arg(20000)->Arg(40000)->Unit(benchmark::kMicrosecond)->Complexity();
+
 void BM_SceneAttributes(benchmark::State& state) {
   const std::string text = scene_with_attributes(int(state.range(0)));
   for (auto _ : state) {
     tvsim::SceneSpec spec = tvsim::parse_scene_string(text, "bench.xml");
     benchmark::DoNotOptimize(spec.controllers.front().params.values().size());
   }
-  state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_SceneAttributes)->Arg(5000)->Arg(20000)->Arg(40000)->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK(BM_SceneAttributes)->Arg(int(tvsim::xml::kMaxAttributes) - 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -1,7 +1,9 @@
-// The XML reader core (engine/xml) that scenes and sweeps share: lines of elements,
-// attributes and text, errors with file:line, encodings, and attributes by the thousand.
+// The XML reader core (engine/xml) that scenes, sweeps and importers share: lines of elements,
+// attributes and text, errors with file:line, encodings, entities, and the bounds on
+// attributes and nesting.
 #include <string>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -38,8 +40,11 @@ TEST(XmlReader, ElementsAttributesAndTextKeepTheirLines) {
   EXPECT_EQ(a.attribute("z"), nullptr);
   ASSERT_EQ(a.elements().size(), 1u);
   EXPECT_EQ(a.elements()[0]->line(), 4);
-  // Text runs: a comment does not split one, CDATA is text.
-  EXPECT_EQ(a.text(), "\n  \n  hello world\n<raw>");
+  // Text runs: a comment does not split one, CDATA is text; white space between elements
+  // alone is not text.
+  EXPECT_EQ(a.text(), "\n  hello world\n<raw>");
+  ASSERT_EQ(a.content().size(), 2u);
+  EXPECT_EQ(a.content()[1].line, 5);  // the text's first character that is not white space
   EXPECT_EQ(a.loc_of(a.attributes()[1]).file, "doc.xml");
 }
 
@@ -52,6 +57,39 @@ TEST(XmlReader, MalformedDocumentsNameTheirLine) {
   EXPECT_THAT(error_of("<a/>\ntext"), HasSubstr("doc.xml:2: error: <xml>: text outside the <a> root element"));
   EXPECT_THAT(error_of("<a x=\"1\" x=\"2\"/>"), HasSubstr("doc.xml:1: error: <xml>: malformed XML: duplicate attribute"));
   EXPECT_THAT(error_of(std::string("<a>\n\0</a>", 9)), HasSubstr("doc.xml:2: error: <xml>: the file contains a NUL byte"));
+  EXPECT_THAT(error_of("<a>\n\x01</a>"), HasSubstr("doc.xml:2: error: <xml>: a control character (byte 0x01)"));
+  EXPECT_THAT(error_of("<a\n x=\"1\"\n y=\"2\"\n x=\"3\"/>"),
+              HasSubstr("doc.xml:4: error: <xml>: malformed XML: duplicate attribute 'x' in <a>"));
+  EXPECT_THAT(error_of("<a>\n<b x=\"1 < 2\"/></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: '<' in an attribute value"));
+  EXPECT_THAT(error_of("<a>\n<b/>\n</c>"), HasSubstr("doc.xml:1: error: <xml>: malformed XML: <a> opened here is not closed (line 3"));
+  EXPECT_THAT(error_of("x<a/>"), HasSubstr("doc.xml:1: error: <xml>: text before the root element"));
+  EXPECT_THAT(error_of("<a>\n<!-- open"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: a comment"));
+  EXPECT_THAT(error_of("<a>\n<b x=\"1\"</a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML"));
+}
+
+TEST(XmlReader, EntitiesAreStrict) {
+  EXPECT_THAT(error_of("<a>\n fish & chips</a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: a bare '&'"));
+  EXPECT_THAT(error_of("<a v=\"&nbsp;\"/>"), HasSubstr("doc.xml:1: error: <xml>: malformed XML: undefined entity '&nbsp;'"));
+  EXPECT_THAT(error_of("<a>&#0;</a>"), HasSubstr("'&#0;' is not a character XML allows"));
+  EXPECT_THAT(error_of("<a>&#xD800;</a>"), HasSubstr("'&#xD800;' is not a character XML allows"));
+  // References resolve; CDATA keeps its text as written; attribute values are normalised.
+  const auto doc = xml::Document::parse("<a v=\"x&#10;y\tz\nw\">&#x1F642;&quot;<![CDATA[&amp;]]></a>", "d");
+  EXPECT_EQ(doc.root().attribute("v")->value, "x\ny z w");
+  EXPECT_EQ(doc.root().text(), "\xf0\x9f\x99\x82\"&amp;");
+}
+
+TEST(XmlReader, ChildrenAndSiblingsByName) {
+  const auto doc = xml::Document::parse("<a><b i=\"0\"/><c/><b i=\"1\"/><b i=\"2\"/></a>", "d");
+  const xml::Element* b = doc.root().child("b");
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->parent(), &doc.root());
+  EXPECT_EQ(doc.root().child()->name(), "b");
+  EXPECT_EQ(b->next()->name(), "c");
+  EXPECT_EQ(b->next("b")->attribute("i")->value, "1");
+  EXPECT_EQ(b->next("b")->next("b")->attribute("i")->value, "2");
+  EXPECT_EQ(b->next("b")->next("b")->next(), nullptr);
+  EXPECT_EQ(doc.root().child("d"), nullptr);
+  EXPECT_EQ(doc.root().next(), nullptr);
 }
 
 TEST(XmlReader, NoDoctypesEntitiesOrProcessingInstructions) {
@@ -66,6 +104,9 @@ TEST(XmlReader, InvalidUtf8IsReportedAtItsLineAndDeclaredEncodingsAreConverted) 
   EXPECT_THAT(error_of("<a t=\"\xed\xa0\x80\"/>"), HasSubstr("invalid UTF-8"));  // a surrogate
   EXPECT_THAT(error_of("<a t=\"\xc0\xaf\"/>"), HasSubstr("invalid UTF-8"));      // an overlong '/'
   EXPECT_THAT(error_of("\xff\xfe<\0a\0/\0>\0"), HasSubstr("UTF-16"));
+  EXPECT_THAT(error_of("<?xml version=\"1.0\" encoding=\"Shift_JIS\"?><a/>"), HasSubstr("encoding 'shift_jis' is not supported"));
+  EXPECT_THAT(error_of("<?xml version=\"1.0\" encoding=\"US-ASCII\"?>\n<a t=\"caf\xc3\xa9\"/>"),
+              HasSubstr("doc.xml:2: error: <xml>: byte 0xC3 in a file declared US-ASCII"));
   // A Latin-1 file that says so is read, and its text arrives as UTF-8.
   const auto doc = xml::Document::parse("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><a t=\"caf\xe9\"/>", "d");
   EXPECT_EQ(doc.root().attribute("t")->value, "caf\xc3\xa9");
@@ -95,35 +136,66 @@ TEST(XmlReader, FieldsReportUnknownAttributesAndBadNumbersAtTheirLines) {
 }
 
 // Failure 15 of the trust review: a controller with 20 000 attributes took seconds to read
-// (tinyxml2 looks up every new attribute among the earlier ones, and the reader did the same;
-// the time is measured in tests/bench/reader_bench.cc). Here: all of them arrive, in order,
-// with their lines, and the unknown one is named.
-TEST(XmlReader, TwentyThousandAttributesArriveInOrderWithTheirLines) {
-  constexpr int n = 20000;
+// (the parser looks up every new attribute among the earlier ones). The attributes of one
+// element are bounded (xml::kMaxAttributes): a longer start tag is refused at its line by
+// the linear pre-scan, before the parser runs (the time is measured in
+// tests/bench/reader_bench.cc). Up to the bound, all of them arrive, in order, with their
+// lines, and the unknown one is named.
+std::string scene_with_params(int n) {
   std::string text = "<tvsim>\n<physics dt=\"0.001\" duration=\"0.01\" plant=\"analytic\"/>\n"
                      "<analytic model=\"single_link\" name=\"arm\"/>\n<controller name=\"ctl\" type=\"pd\" body=\"arm\"";
   for (int i = 0; i < n; ++i) text += "\n p" + std::to_string(i) + "=\"" + std::to_string(i) + "\"";
-  text += "/>\n</tvsim>\n";
+  return text + "/>\n</tvsim>\n";
+}
+
+TEST(XmlReader, TwentyThousandAttributesAreRefusedAtTheirElement) {
+  EXPECT_THAT(error_of(scene_with_params(20000)),
+              HasSubstr(fmt::format("doc.xml:4: error: <xml>: <controller> has more than {} attributes", xml::kMaxAttributes)));
+  try {
+    (void)parse_scene_string(scene_with_params(20000), "big.xml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("big.xml:4: error: <xml>: <controller> has more than"));
+  }
+}
+
+TEST(XmlReader, AttributesUpToTheBoundArriveInOrderWithTheirLines) {
+  const int n = int(xml::kMaxAttributes) - 3;  // name, type and body are the other three
+  const std::string text = scene_with_params(n);
   const auto doc = xml::Document::parse(text, "big.xml");
   const xml::Element* c = doc.root().elements()[2];
-  ASSERT_EQ(c->attributes().size(), size_t(n) + 3);
-  EXPECT_EQ(c->attribute("p12345")->value, "12345");
-  EXPECT_EQ(c->attribute("p12345")->line, 4 + 1 + 12345);
+  ASSERT_EQ(c->attributes().size(), xml::kMaxAttributes);
+  EXPECT_EQ(c->attribute("p123")->value, "123");
+  EXPECT_EQ(c->attribute("p123")->line, 4 + 1 + 123);
   xml::Fields f(*c);
   (void)f.get("name"), (void)f.get("type"), (void)f.get("body");
   auto rest = f.rest();
   ASSERT_EQ(rest.size(), size_t(n));
-  for (int i = 0; i < n; i += 997) EXPECT_EQ(rest[size_t(i)].attr, "p" + std::to_string(i));
-  // Through the scene reader: the parameters reach the controller, which names the first
-  // one it does not know at its own line.
+  for (int i = 0; i < n; i += 17) EXPECT_EQ(rest[size_t(i)].attr, "p" + std::to_string(i));
+  // Through the scene reader: the parameters reach the controller with their own lines.
   try {
     SceneSpec spec = parse_scene_string(text, "big.xml");
     ASSERT_EQ(spec.controllers.size(), 1u);
     EXPECT_EQ(spec.controllers[0].params.values().size(), size_t(n));
-    EXPECT_EQ(spec.controllers[0].params.loc_of("p19999").line, 4 + 1 + 19999);
+    EXPECT_EQ(spec.controllers[0].params.loc_of("p" + std::to_string(n - 1)).line, 4 + 1 + n - 1);
   } catch (const InputError& e) {
     FAIL() << e.what();
   }
+  // One more is refused.
+  EXPECT_THAT(error_of(scene_with_params(n + 1)), HasSubstr("<controller> has more than"));
+}
+
+TEST(XmlReader, NestingIsBounded) {
+  auto nested = [](std::size_t depth) {
+    std::string t;
+    for (std::size_t i = 0; i < depth; ++i) t += "<e>\n";
+    for (std::size_t i = 0; i < depth; ++i) t += "</e>";
+    return t;
+  };
+  EXPECT_NO_THROW((void)xml::Document::parse(nested(xml::kMaxDepth), "d"));
+  EXPECT_THAT(error_of(nested(xml::kMaxDepth + 1)),
+              HasSubstr(fmt::format("doc.xml:{}: error: <xml>: elements are nested more than {} deep", xml::kMaxDepth + 1,
+                                    xml::kMaxDepth)));
 }
 
 }  // namespace

@@ -30,7 +30,6 @@
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
-#include <tinyxml2.h>
 
 #include "tvsim/error.h"
 #include "engine/import/common.h"
@@ -41,7 +40,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace import_detail;
-using tinyxml2::XMLElement;
+using XMLElement = xml::Element;
 
 // ------------------------------------------------------------------ lines of the text
 struct ElemLine {
@@ -73,28 +72,26 @@ class TextScanner {
 
   void file(const std::string& path, int depth) {
     if (depth > 32) throw InputError({path, 1}, "include", "includes nested deeper than 32");
-    docs_.push_back(std::make_unique<tinyxml2::XMLDocument>());
-    tinyxml2::XMLDocument& doc = *docs_.back();
     const std::string text = read_text(path);
-    parse_xml(doc, text, path);
+    docs_.push_back(std::make_unique<xml::Document>(parse_xml(text, path)));
     t_.files.push_back(path);
-    const XMLElement* root = doc.RootElement();
-    if (std::string(root->Name()) != "mujoco")
-      throw InputError({path, root->GetLineNum()}, root->Name(), "the root element of an MJCF file must be <mujoco>");
+    const XMLElement* root = &docs_.back()->root();
+    if (root->name() != "mujoco")
+      throw InputError({path, root->line()}, root->name(), "the root element of an MJCF file must be <mujoco>");
     section_children(root, path, depth);
   }
 
  private:
   // children of <mujoco> (or of an included file's root)
   void section_children(const XMLElement* root, const std::string& path, int depth) {
-    for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string tag = e->Name();
+    for (const XMLElement* e = root->child(); e; e = e->next()) {
+      const std::string tag = e->name();
       if (tag == "include") include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { section_children(r, p, d); });
       else if (tag == "worldbody") body_children(e, path, 0, depth);
-      else if (tag == "option") { if (!t_.option) t_.option = ElemLine{path, e->GetLineNum(), tag}; }
+      else if (tag == "option") { if (!t_.option) t_.option = ElemLine{path, e->line(), tag}; }
       else if (tag == "compiler") {
-        if (const char* md = e->Attribute("meshdir")) meshdir_ = md;
-        if (const char* ad = e->Attribute("assetdir")) { if (meshdir_.empty()) meshdir_ = ad; }
+        if (const xml::Attribute* md = e->attribute("meshdir")) meshdir_ = md->value;
+        if (const xml::Attribute* ad = e->attribute("assetdir")) { if (meshdir_.empty()) meshdir_ = ad->value; }
       } else if (tag == "asset") assets(e, path, depth);
       else if (tag == "tendon") list(e, path, depth, t_.tendons);
       else if (tag == "actuator") list(e, path, depth, t_.actuators);
@@ -111,14 +108,14 @@ class TextScanner {
 
   // Files of meshes, height fields and textures (read by MuJoCo: they count as read files).
   void assets(const XMLElement* sec, const std::string& path, int depth) {
-    for (const XMLElement* e = sec->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      if (std::string(e->Name()) == "include") {
+    for (const XMLElement* e = sec->child(); e; e = e->next()) {
+      if (e->name() == "include") {
         include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { assets(r, p, d); });
         continue;
       }
-      const char* f = e->Attribute("file");
+      const xml::Attribute* f = e->attribute("file");
       if (!f) continue;
-      fs::path p(f);
+      fs::path p(f->value);
       if (p.is_relative()) p = fs::path(dir_) / meshdir_ / p;
       std::error_code ec;
       if (fs::is_regular_file(p, ec)) {
@@ -129,24 +126,24 @@ class TextScanner {
   }
 
   void list(const XMLElement* sec, const std::string& path, int depth, std::vector<ElemLine>& out) {
-    for (const XMLElement* e = sec->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      if (std::string(e->Name()) == "include") {
+    for (const XMLElement* e = sec->child(); e; e = e->next()) {
+      if (e->name() == "include") {
         include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { list(r, p, d, out); });
         continue;
       }
-      out.push_back({path, e->GetLineNum(), e->Name()});
+      out.push_back({path, e->line(), e->name()});
     }
   }
 
   void body_children(const XMLElement* parent, const std::string& path, int body, int depth) {
     if (t_.bodies.empty()) {
       BodyLines w;
-      w.self = {path, parent->GetLineNum(), "worldbody"};
+      w.self = {path, parent->line(), "worldbody"};
       t_.bodies.push_back(w);
     }
-    for (const XMLElement* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const std::string tag = e->Name();
-      const ElemLine here{path, e->GetLineNum(), tag};
+    for (const XMLElement* e = parent->child(); e; e = e->next()) {
+      const std::string tag = e->name();
+      const ElemLine here{path, e->line(), tag};
       if (tag == "include") {
         include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { body_children(r, p, body, d); });
       } else if (tag == "body") {
@@ -171,7 +168,7 @@ class TextScanner {
     mine.swap(pending_);
     for (const auto& p : mine) {
       BodyLines b;
-      b.self = {p.path, p.e->GetLineNum(), "body"};
+      b.self = {p.path, p.e->line(), "body"};
       t_.bodies.push_back(b);
       const int id = int(t_.bodies.size()) - 1;
       t_.bodies[size_t(p.parent)].children.push_back(id);
@@ -181,19 +178,17 @@ class TextScanner {
 
   using Fn = std::function<void(const XMLElement*, const std::string&, int)>;
   void include(const XMLElement* e, const std::string& path, int depth, const Fn& fn) {
-    const char* f = e->Attribute("file");
-    if (!f) throw InputError({path, e->GetLineNum()}, "include", "missing attribute 'file'");
-    fs::path p(f);
+    const xml::Attribute* f = e->attribute("file");
+    if (!f) throw InputError({path, e->line()}, "include", "missing attribute 'file'");
+    fs::path p(f->value);
     if (p.is_relative()) p = fs::path(dir_) / p;
     const std::string inc = p.lexically_normal().string();
-    docs_.push_back(std::make_unique<tinyxml2::XMLDocument>());
-    tinyxml2::XMLDocument& doc = *docs_.back();
     std::error_code ec;
     if (!fs::is_regular_file(inc, ec))
-      throw InputError({path, e->GetLineNum()}, "include", fmt::format("file '{}' does not exist", inc));
-    parse_xml(doc, read_text(inc), inc);
+      throw InputError({path, e->line()}, "include", fmt::format("file '{}' does not exist", inc));
+    docs_.push_back(std::make_unique<xml::Document>(parse_xml(read_text(inc), inc)));
     if (std::find(t_.files.begin(), t_.files.end(), inc) == t_.files.end()) t_.files.push_back(inc);
-    fn(doc.RootElement(), inc, depth + 1);
+    fn(&docs_.back()->root(), inc, depth + 1);
   }
 
   struct Pending {
@@ -203,7 +198,7 @@ class TextScanner {
   };
   MjcfText& t_;
   std::string dir_, meshdir_;
-  std::vector<std::unique_ptr<tinyxml2::XMLDocument>> docs_;
+  std::vector<std::unique_ptr<xml::Document>> docs_;
   std::vector<Pending> pending_;
 };
 
