@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
+# RelWithDebInfo with line tables only (-g1): backtraces and sanitizer reports keep
+# file:line, and objects are a tenth of the size of -g's, so building and linking the
+# suite is much faster. (A build directory's first configure sets it; -D overrides it.)
+set(CMAKE_C_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO_INIT "-O2 -g1 -DNDEBUG")
 project(tvsim VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -12,6 +17,7 @@ endif()
 option(TVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TVSIM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(TVSIM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+include(GNUInstallDirs)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
 add_library(tvsim_warnings INTERFACE)
@@ -55,6 +61,8 @@ target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)
+# libtvsim.so, install rules, the CMake package (find_package(tvsim)) and the .deb.
+include(cmake/tvsim_install.cmake)
 
 if(TVSIM_BUILD_TESTS)
   enable_testing()

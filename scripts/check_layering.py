@@ -28,7 +28,7 @@ MODULES = {
     "render": {"api", "core", "spec", "io"},
     "sim": {"api", "core", "spec", "io", "analytic", "physics"},
     "campaign": {"api", "core", "spec", "xml", "scene", "io", "sim"},
-    "testing": {"api", "core", "spec", "xml", "scene", "import", "io", "analytic", "physics", "sim"},
+    "testing": {"api", "core", "spec", "xml", "scene", "import", "io", "analytic", "physics", "sim", "controllers"},
     "app": {"api", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render",
             "sim", "campaign", "testing", "controllers"},
     "controllers": {"api"},
@@ -45,15 +45,15 @@ THIRD_PARTY = [
     (r"^assimp/", {"render"}),
     (r"^png\.h$|^zlib\.h$", {"render"}),
     (r"^plplot/|^plplot\.h$", {"render"}),
-    (r"^ft2build\.h$|^freetype/", {"render"}),
+    (r"^ft2build\.h$|^freetype/|^fontconfig/", {"render"}),
     (r"^hdf5(_hl)?\.h$|^H5[A-Za-z]*\.h$", {"io"}),
     (r"^nlohmann/", {"io", "render", "sim", "campaign", "testing", "app"}),
-    (r"^fmt/", {"controllers", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",
+    (r"^fmt/", {"core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",
                 "campaign", "testing", "app"}),
     (r"^CLI/", {"app"}),
     (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
-    (r"^dlfcn\.h$", {"sim"}),
+    (r"^dlfcn\.h$", {"core", "sim"}),  # core/shared_library; sim's plugin loader until it uses it
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
 ]
 

@@ -44,6 +44,16 @@ else()
   tvsim_test_suite(tvsim_import_tests import tvsim::bullet tinyxml2::tinyxml2)
 endif()
 add_dependencies(tvsim_import_tests tvsim)
+# The plugin test kit as a plugin author uses it: <tvsim/testing.h> only (no engine/ path
+# on the include path), linked against libtvsim through tvsim::testing.
+add_executable(tvsim_kit_tests kit/kit_test.cc)
+target_link_libraries(tvsim_kit_tests PRIVATE tvsim::testing GTest::gtest_main GTest::gmock tvsim_warnings)
+target_compile_definitions(tvsim_kit_tests PRIVATE
+  TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  TVSIM_EXAMPLE_PLUGIN="$<TARGET_FILE:tvsim_example_plugin>")
+add_dependencies(tvsim_kit_tests tvsim_example_plugin)
+gtest_discover_tests(tvsim_kit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS kit)
+
 if(TARGET tvsim_e2e_tests)
   add_dependencies(tvsim_e2e_tests tvsim tvsim_example_plugin tvsim_wrong_version_plugin tvsim_hostile_plugin
                    tvsim_shadow_plugin)
@@ -63,7 +73,7 @@ foreach(probe physics_includes_sim:tvsim_physics controllers_include_physics:tvs
   add_test(NAME layering_enforced_by_build.${src}
            COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_probe_${src})
   set_tests_properties(layering_enforced_by_build.${src} PROPERTIES
-                       PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file")
+                       PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file|'engine/[a-z]+/[a-z_]+\\.h' file not found")  # gcc, clang
 endforeach()
 # Logs and reports as tools and people open them: pandas, numpy and h5py read the logs
 # (Debian's python3 with python3-pandas, -numpy, -h5py), headless chromium loads the reports.

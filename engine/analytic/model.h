@@ -10,6 +10,7 @@
 #include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
+#include "engine/core/integrators.h"
 
 namespace tvsim {
 
@@ -37,8 +38,28 @@ using AnalyticFactory =
 // Every analytic model by name ("two_link", "rigid_body", ...). Built explicitly in
 // registry.cc (no static-initialisation tricks, which static libraries drop).
 const std::map<std::string, AnalyticFactory>& analytic_models();
+// Their parameter declarations, by the same names (build_world checks a scene's
+// <analytic> parameters against them before the factory reads them).
+const std::map<std::string, std::shared_ptr<const ParamDecls>>& analytic_model_params();
 
-// Classical RK4 step of an AnalyticModel by h [s] from its current state.
+// An AnalyticModel as an ODE for the integrators of engine/core: y is the model's state
+// vector; derivative() leaves the model's visible state alone. Allocation-free after
+// construction (two scratch vectors).
+class AnalyticOde final : public OdeSystem {
+ public:
+  explicit AnalyticOde(AnalyticModel& model)
+      : model_(model), x_(model.state_size()), dx_(model.state_size()) {}
+  int size() const override { return model_.state_size(); }
+  void derivative(double t, const double* y, double* dy) override;
+  void normalize(double* y) override;
+
+ private:
+  AnalyticModel& model_;
+  VecX x_, dx_;
+};
+
+// One classical RK4 step (engine/core's Rk4) of an AnalyticModel by h [s] from its
+// current state; the model is left at t + h.
 void rk4_step(AnalyticModel& model, double t, double h);
 
 }  // namespace tvsim

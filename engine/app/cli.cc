@@ -16,6 +16,7 @@
 #include "engine/app/compare_cmd.h"
 #include "engine/app/import_cmd.h"
 #include "engine/import/import.h"
+#include "engine/app/describe_cmd.h"
 #include "engine/app/report.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
@@ -23,6 +24,7 @@
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
+#include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 #include "engine/xml/document.h"
 
@@ -90,10 +92,10 @@ LoadOptions load_options(const SceneArgs& a) {
   std::error_code ec;
   fs::path scene_dir = fs::weakly_canonical(fs::absolute(a.scene), ec).parent_path();
   o.allowed_roots.push_back(scene_dir.string());
-#ifdef TVSIM_SOURCE_DIR
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/assets");
-  o.allowed_roots.push_back(std::string(TVSIM_SOURCE_DIR) + "/scenes");
-#endif
+  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
+    o.allowed_roots.push_back(data + "/assets");
+    o.allowed_roots.push_back(data + "/scenes");
+  }
   for (const auto& r : a.allow_roots) {
     require_utf8("--allow-root", r);
     o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
@@ -171,6 +173,10 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
                  status_name(r.status), r.steps, r.time, r.wall_time,
                  r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, r.reason.empty() ? "" : ": ",
                  r.reason.c_str());
+    // What the frames could not show (a subject out of view, a glyph the font lacks, ...).
+    if (r.summary.contains("frames") && r.summary["frames"].contains("warnings"))
+      for (const auto& w : r.summary["frames"]["warnings"])
+        std::fprintf(stderr, "%s: warning: %s\n", ra.out.c_str(), w.get<std::string>().c_str());
   }
   return exit_code(r.status);
 }
@@ -243,9 +249,10 @@ int tvsim_main(int argc, char** argv) {
   report->add_option("rundirs", report_dirs, "run directories")->required();
   report->add_option("--out,-o", report_out, "the page (default RUNDIR/report.html, or report.html for several runs)");
 
-  CLI::App* list = app.add_subcommand("list", "list built-in controllers and analytic models");
+  CLI::App* list = app.add_subcommand("list", "list built-in controllers, analytic models and effectors");
+  CLI::App* describe = add_describe_command(app);
   SweepCommand sweep = add_sweep_command(app);
-  CompareCommand compare = add_compare_command(app);
+  CLI::App* compare = add_compare_command(app);
 
   try {
     app.parse(argc, argv);
@@ -258,7 +265,7 @@ int tvsim_main(int argc, char** argv) {
     if (*run) return cmd_run(run_args, ra, args);
     if (*check) return cmd_check(check_args, load_plugins);
     if (*sweep.cmd) return run_sweep_command(*sweep.args, args);
-    if (*compare.cmd) return run_compare_command(*compare.options);
+    if (*compare) return run_compare_command(*compare);
     if (*plot) {
       PlotRequest req = plot_req;
       req.out_dir = plot_out;
@@ -277,14 +284,8 @@ int tvsim_main(int argc, char** argv) {
       std::printf("%s\n", write_run_report(report_dirs, ro).c_str());
       return kExitOk;
     }
-    if (*list) {
-      std::printf("controllers:\n");
-      ControllerRegistry reg = builtin_registry();
-      for (const auto& [name, f] : reg.all()) std::printf("  %s\n", name.c_str());
-      std::printf("analytic models:\n");
-      for (const auto& [name, f] : analytic_models()) std::printf("  %s\n", name.c_str());
-      return kExitOk;
-    }
+    if (*list) return run_list_command();
+    if (*describe) return run_describe_command();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

@@ -1,4 +1,7 @@
-// `tvsim compare`: every manipulator controller on every seed-001 plant, one table.
+// `tvsim compare`: the manipulator laws on the seed-001 plants, as markdown tables:
+//   --table seed001 (default): every manipulator controller on every seed-001 plant;
+//   --table taylor-window: the Taylor window T over 1, 5, 10, 20 control periods;
+//   --table friction: link 1's friction known, adapted (seed eq. 27) or ignored.
 // Runs each (plant, controller) pair in memory (no files): the plant comes from a scene
 // (scenes/single_link_*.xml, twolink_experiment.xml, pouring_outflow.xml, with --set
 // plant=analytic|bullet), the controller from a preset (the scenes' own controllers where
@@ -6,7 +9,6 @@
 // metrics of controllers/basic/tracking.h as a markdown table.
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,21 +18,8 @@ class App;
 
 namespace tvsim {
 
-// The command's options, filled by the parser (owned by the caller, not a global).
-struct CompareOptions {
-  std::string root;                  // repository root (scenes/)
-  std::vector<std::string> plants;   // filter: single_link, twolink, pouring
-  std::vector<std::string> controllers;
-  double duration = 0.0;             // 0 = the scenes' own
-  std::string out;                   // also write the table here
-};
-
-struct CompareCommand {
-  CLI::App* cmd = nullptr;
-  std::unique_ptr<CompareOptions> options;  // stable address for the parser
-};
-
-CompareCommand add_compare_command(CLI::App& app);
-int run_compare_command(const CompareOptions& options);
+CLI::App* add_compare_command(CLI::App& app);
+// Runs what the parsed subcommand `cmd` (from add_compare_command) asks for.
+int run_compare_command(const CLI::App& cmd);
 
 }  // namespace tvsim

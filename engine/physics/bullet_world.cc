@@ -16,7 +16,7 @@
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/particles.h"
-#include "engine/physics/integrators.h"
+#include "engine/core/integrators.h"
 #include "engine/physics/joint_stops.h"
 
 namespace tvsim {
@@ -50,6 +50,49 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
   return nullptr;
 }
 
+// Bullet's collision world grows every active object's bounding box by the global
+// gContactBreakingThreshold (0.02 m) before the broadphase sees it. This world grows the
+// boxes by PhysicsSpec::broadphase_margin instead (the same 0.02 m by default, and then
+// the same boxes as Bullet's). (btDbvtBroadphase fattens its leaves by a further 0.05 m:
+// for 8 mm particles packed in a box nearly every pair overlaps whatever this margin is.) The narrowphase
+// keeps contact points only closer than the manifold's breaking distance (0.02 m times
+// the smaller shape's size: 0.16 mm for an 8 mm sphere), so contacts are unchanged as long
+// as the margin exceeds that plus what two objects approach in one step.
+class DynamicsWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  DynamicsWorld(btDispatcher* d, btBroadphaseInterface* b, btMultiBodyConstraintSolver* s, btCollisionConfiguration* c,
+                double margin)
+      : btMultiBodyDynamicsWorld(d, b, s, c), margin_(margin) {}
+
+  void updateAabbs() override {
+    const btVector3 grow(margin_, margin_, margin_);
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      if (!(m_forceUpdateAllAabbs || o->isActive())) continue;
+      btVector3 lo, hi;
+      o->getCollisionShape()->getAabb(o->getWorldTransform(), lo, hi);
+      lo -= grow;
+      hi += grow;
+      // As Bullet does: a moving rigid body's box also covers its interpolation transform.
+      if (getDispatchInfo().m_useContinuous && o->getInternalType() == btCollisionObject::CO_RIGID_BODY &&
+          !o->isStaticOrKinematicObject()) {
+        btVector3 lo2, hi2;
+        o->getCollisionShape()->getAabb(o->getInterpolationWorldTransform(), lo2, hi2);
+        lo.setMin(lo2 - grow);
+        hi.setMax(hi2 + grow);
+      }
+      if (o->isStaticObject() || (hi - lo).length2() < btScalar(1e12)) {
+        m_broadphasePairCache->setAabb(o->getBroadphaseHandle(), lo, hi, m_dispatcher1);
+      } else {
+        o->setActivationState(DISABLE_SIMULATION);  // Bullet's own answer to an overflowing box
+      }
+    }
+  }
+
+ private:
+  double margin_;
+};
+
 class BulletWorld final : public World, private OdeSystem {
  public:
   explicit BulletWorld(const SceneSpec& scene)
@@ -59,14 +102,16 @@ class BulletWorld final : public World, private OdeSystem {
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
     solver_ = std::make_unique<btMultiBodyConstraintSolver>();
-    world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                                        config_.get());
+    world_ = std::make_unique<DynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get(),
+                                             spec.physics.broadphase_margin);
+    world_->getSolverInfo().m_numIterations = spec.physics.solver_iterations;
     world_->setGravity(tvsim::to_bt(spec.physics.gravity));
 
     for (const auto& b : spec.bodies) {
       for (const auto& o : plants_)
         if (o->name() == b.name) throw InputError(b.loc, "multibody", "duplicate body name '" + b.name + "'");
       plants_.push_back(std::make_unique<BulletPlant>(b, spec.physics));
+      plants_.back()->set_clock(&clock_);
       world_->addMultiBody(plants_.back()->multibody());
     }
     if (integrator_ == Integrator::Bullet) {
@@ -108,45 +153,46 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   void step(double dt) override {
+    const double t = clock_.time();
     switch (integrator_) {
       case Integrator::Bullet:
-        for (auto& p : plants_) p->add_loads_for_bullet_step(t_);
+        for (auto& p : plants_) p->add_loads_for_bullet_step(t);
         world_->stepSimulation(dt, 0, dt);
         for (auto& p : plants_) p->euler_effector_states(dt);
-        check_velocity_clamp(t_ + dt);
+        check_velocity_clamp(t + dt);
         break;
       case Integrator::Dopri5:
         pack();
         for (auto& p : plants_)
           if (p->masses_changed()) dopri_->reset();  // FSAL's f(t, y) was for the old masses
         if (stops_->active()) {
-          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) {
+          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) {
             dopri_->reset();  // each trial starts from a state of its own
-            dopri_->advance(*this, t, h, y);
+            dopri_->advance(*this, ts, h, y);
           });
         } else {
-          dopri_->advance(*this, t_, dt, y_.data());
+          dopri_->advance(*this, t, dt, y_.data());
         }
-        unpack(t_ + dt);
+        unpack();
         break;
       default:
         pack();
         if (stops_->active())
-          stops_->step(t_, dt, y_.data(), [this](double t, double h, double* y) { rk4_->step(*this, t, h, y); });
+          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) { rk4_->step(*this, ts, h, y); });
         else
-          rk4_->step(*this, t_, dt, y_.data());
-        unpack(t_ + dt);
+          rk4_->step(*this, t, dt, y_.data());
+        unpack();
         break;
     }
-    t_ += dt;
-    ++steps_;
+    clock_.advance(dt);
+    const double t1 = clock_.time();
     for (auto& p : plants_) {
-      p->finish_step(t_, dt);
-      p->check_actuator_limits(t_, dt);
+      p->finish_step(t1, dt);
+      p->check_actuator_limits(t1, dt);
     }
   }
 
-  double time() const override { return t_; }
+  double time() const override { return clock_.time(); }
 
   // Reaching Bullet's coordinate-velocity clamp hides a divergence: an event (once per
   // body), or a failure when the scene asks for it.
@@ -183,6 +229,11 @@ class BulletWorld final : public World, private OdeSystem {
 
   void link_poses(std::vector<LinkPose>& out) const override {
     for (auto& p : plants_) p->link_poses(out);
+  }
+
+  void drawables(Drawables& out) override {
+    World::drawables(out);
+    for (auto& p : plants_) p->drawables(out);
   }
 
   std::vector<std::string> take_events() override {
@@ -222,8 +273,8 @@ class BulletWorld final : public World, private OdeSystem {
   void pack() {
     for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->get_state(y_.data() + offsets_[i]);
   }
-  void unpack(double t) {
-    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(t, y_.data() + offsets_[i]);
+  void unpack() {
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(y_.data() + offsets_[i]);
   }
 
   BulletPlant& plant_for(const std::string& body, const SourceLoc& loc, const std::string& element) {
@@ -383,8 +434,7 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<double> y_;
   std::unique_ptr<Rk4> rk4_;
   std::unique_ptr<Dopri5> dopri_;
-  double t_ = 0.0;
-  long steps_ = 0;
+  StepClock clock_;  // the world's one clock; the plants read it
 };
 
 }  // namespace

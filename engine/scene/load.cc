@@ -418,6 +418,11 @@ class Reader {
     ph.atol = el.positive("atol", ph.atol);
     ph.max_coordinate_velocity = el.positive("max_coordinate_velocity", ph.max_coordinate_velocity);
     ph.velocity_clamp_fails = el.choice("on_velocity_clamp", {"event", "fail"}, 0) == 1;
+    ph.broadphase_margin = el.positive("broadphase_margin", ph.broadphase_margin);
+    if (const long it = el.positive_integer("solver_iterations", ph.solver_iterations); it > 100000)
+      el.fail(*el.get("solver_iterations"), fmt::format("expected at most 100000 iterations, got {}", it));
+    else
+      ph.solver_iterations = int(it);
     if (el.has("plant")) {
       plant_given_ = true;
       plant_loc_ = el.get("plant")->loc;
@@ -1000,6 +1005,15 @@ class Reader {
     }
     c.body = el.str("body", "");
     c.link = el.str("link", "");
+    c.track = CameraSpec::Track(el.choice("track", {"origin", "com"}, 0));
+    if (auto v = el.get("fit")) {
+      c.fit = el.number(*v);
+      if (!(c.fit > 0.0 && c.fit <= 1.0)) el.fail(*v, fmt::format("expected a fraction of the image height in (0, 1], got {}", v->text));
+    }
+    if (c.mode == CameraSpec::Mode::Fixed) {
+      el.forbid("track", "a fixed camera tracks nothing; use mode=\"look_at\" or \"follow\"");
+      el.forbid("fit", "a fixed camera frames nothing; use mode=\"look_at\" or \"follow\"");
+    }
     if (c.mode != CameraSpec::Mode::Fixed && c.body.empty())
       el.fail("missing attribute 'body' (the body a look_at or follow camera tracks)");
     if (c.mode == CameraSpec::Mode::Fixed && !c.body.empty())

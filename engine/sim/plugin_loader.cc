@@ -47,10 +47,8 @@ void PluginLibraries::load(const std::string& path, const SourceLoc& where, Cont
     dlclose(h);
     throw InputError(where, "plugin", what);
   }
-  for (const auto& [name, f] : scratch.all()) {
-    registry.add(name, f);
-    registered_[name] = path;
-  }
+  registry.merge(scratch);  // with the types' parameter declarations
+  for (const auto& [name, f] : scratch.all()) registered_[name] = path;
   handles_.push_back(h);
 }
 

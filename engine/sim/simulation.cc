@@ -132,7 +132,10 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     slot.plant = plant;
     slot.ctx.name = cs.name;
     slot.ctx.plant = plant;
-    slot.ctx.params = &cs.params;
+    // The scene's values, checked against the type's declarations when it has them.
+    slot.params = std::make_unique<ParamMap>(cs.params);
+    slot.params->declare(registry_.params(cs.type));
+    slot.ctx.params = slot.params.get();
     slot.ctx.channels = &channels_;
     slot.ctx.dt = spec.physics.dt;
     slot.ctx.period = double(every) * spec.physics.dt;
@@ -274,7 +277,9 @@ void Simulation::start_outputs(const std::string& dir) {
 void Simulation::capture_frames(double t) {
   if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
   world_->link_poses(poses_);
-  recorder_->capture(t, poses_, [this](const std::string& name, double& v) {
+  drawables_.clear();
+  world_->drawables(drawables_);
+  recorder_->capture(t, poses_, drawables_, [this](const std::string& name, double& v) {
     const Channel* c = channels_.find(name);
     if (!c) return false;
     v = c->get();

@@ -115,6 +115,7 @@ class Simulation {
     std::string name;
     std::unique_ptr<Controller> ctl;
     Plant* plant = nullptr;
+    std::unique_ptr<ParamMap> params;  // the scene's, with the type's declarations
     ControllerContext ctx;
   };
   std::vector<ControllerSlot> controllers_;
@@ -125,6 +126,7 @@ class Simulation {
   nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
+  Drawables drawables_;
   std::vector<std::string> events_;
   long dropped_events_ = 0;
   nlohmann::json frames_, plots_;

@@ -33,6 +33,8 @@ struct PhysicsSpec {
   double rtol = 1e-10, atol = 1e-12;         // Dopri5 tolerances
   double max_coordinate_velocity = 1e4;      // [rad/s or m/s] Bullet's per-coordinate clamp
   bool velocity_clamp_fails = false;         // reaching the clamp fails the run (else an event)
+  double broadphase_margin = 0.02;           // [m] growth of bounding boxes for the broadphase (Bullet stepping)
+  int solver_iterations = 10;                // contact solver iterations per step (Bullet stepping)
   PlantKind plant = PlantKind::Bullet;
   SourceLoc loc;
 };
@@ -183,6 +185,10 @@ struct CameraSpec {
   Vec3 target = Vec3::Zero();             // [m] Fixed: world point looked at
   Vec3 up{0.0, 0.0, 1.0};
   std::string body, link;                 // LookAt/Follow target
+  enum class Track { Origin, Com };
+  Track track = Track::Origin;            // LookAt/Follow: the link's origin or the body's centre of mass
+  double fit = 0.0;                       // > 0: the subject's bounding sphere kept at this fraction of the
+                                          // image height (follow: by distance along `eye`; look_at: by zoom)
   Vec4 background{0.12, 0.13, 0.16, 1.0};
   bool depth = false, segmentation = false;
   bool video = false;                     // also encode frames to video.mp4 (ffmpeg)

@@ -7,14 +7,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <thread>
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -299,6 +303,11 @@ TEST(Signals, SigkillLeavesARunningSummaryAndWholeRows) {
 }
 
 TEST(Signals, ACrashInAPluginLeavesACrashedSummary) {
+  // In a sanitizer build AddressSanitizer would take the SIGSEGV first and abort: the
+  // child leaves it to tvsim's own handler, which is what this test is about.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string opts = asan && *asan ? std::string(asan) + ":handle_segv=0" : std::string("handle_segv=0");
+  setenv("ASAN_OPTIONS", opts.c_str(), 1);
   for (const char* how : {"abort", "segv"}) {
     auto root = fresh_dir(std::string("crash_") + how);
     auto out = root / "run";
@@ -405,11 +414,14 @@ std::string disagreement(const fs::path& scene_path, const std::string& tag) {
 
 TEST(CheckAndRun, AgreeOnEveryFixtureAndEveryShippedScene) {
   std::vector<fs::path> all;
+  // Scenes, sweep files (refused by both), and the URDF and MJCF models of the importer's
+  // tests (run and check take a bare model too).
   for (const std::string& dir : std::vector<std::string>{fixture("scenes"), fixture("malformed"), fixture("startup"), fixture("sweeps"),
-                                fixture("soak"), scene("scenes")})
+                                fixture("soak"), scene("scenes"), scene("tests/import/models"), scene("tests/import/malformed")})
     for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".xml") all.push_back(e.path());
-  ASSERT_GT(all.size(), 80u);
+      if (e.path().extension() == ".xml" || e.path().extension() == ".urdf") all.push_back(e.path());
+  std::sort(all.begin(), all.end());
+  ASSERT_GT(all.size(), 100u);
   std::vector<std::string> problems(all.size());
   // Two at a time (the machine has two cores).
   std::vector<std::thread> workers;

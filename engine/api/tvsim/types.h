@@ -1,4 +1,5 @@
-// Math types shared by every part of tvsim. SI units, radians, quaternions (w, x, y, z),
+// Math types shared by every part of tvsim and its plugins (Eigen, double precision).
+// SI units, radians, quaternions (w, x, y, z in files; Eigen stores x, y, z, w),
 // right-handed frames with z up unless a scene says otherwise.
 #pragma once
 
@@ -13,6 +14,9 @@ using Mat3 = Eigen::Matrix3d;
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
 using Quat = Eigen::Quaterniond;  // Hamilton, stored (x, y, z, w) by Eigen, written w,x,y,z in files
+
+// The sign of v: -1, 0 or 1 (sgn(0) = 0, as in the papers' friction and switching laws).
+inline double sgn(double v) { return double(v > 0.0) - double(v < 0.0); }
 
 // A rigid transform: position of the frame's origin and its orientation, both in the parent.
 struct Pose {

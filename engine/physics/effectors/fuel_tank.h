@@ -88,6 +88,8 @@ class FuelTank final : public Effector {
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
   double potential_energy() const override { return slosh_potential(); }
+  // The tank and its fuel settled along settle_axis, and each slosh mode's mass.
+  void drawables(Drawables& out) const override;
 
   // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
   double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
@@ -154,9 +156,7 @@ class FuelTank final : public Effector {
   double m_applied_ = 0.0, burnt_applied_ = 0.0, x_last_ = 0.0;
   const double* stage_x_ = nullptr;
   double* stage_dx_ = nullptr;
-  double dummy_dx_[2] = {0, 0};
   Vec3 gravity_ = Vec3::Zero();
-  double dt_ = 0.0;
 };
 
 // The tank named `name` on `plant`, or an InputError at loc (declared after, or missing).
