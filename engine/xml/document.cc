@@ -243,7 +243,9 @@ class Scan {
         std::size_t b = e;
         while (b > i_ && name_char(t_[b - 1])) --b;
         if (names.size() == kMaxAttributes)
-          fail(at, fmt::format("<{}> has more than {} attributes", name, kMaxAttributes));
+          throw InputError({file_, at}, name,
+                           fmt::format("more than {0} attributes; the XML reader takes at most {0} on one element",
+                                       kMaxAttributes));
         names.push_back({std::string_view(t_).substr(b, e - b), l});
       } else if (d == '>') {
         self_closing = t_[k - 1] == '/';
@@ -266,7 +268,10 @@ class Scan {
     if (root_.empty()) root_ = name;
     if (!self_closing) {
       open_.emplace_back(name, at);
-      if (open_.size() > kMaxDepth) fail(at, fmt::format("elements are nested more than {} deep", kMaxDepth));
+      if (open_.size() > kMaxDepth)
+        throw InputError({file_, at}, name,
+                         fmt::format("nested more than {0} elements deep; the XML reader takes at most {0} levels",
+                                     kMaxDepth));
     }
   }
 
@@ -435,7 +440,12 @@ class Builder {
         e.content_.push_back({child.get(), {}, child->line_});
         e.children_.push_back(std::move(child));
       } else if (const tinyxml2::XMLText* t = n->ToText()) {
-        std::string s = t->CData() ? std::string(t->Value() ? t->Value() : "") : decode(t->Value(), t->GetLineNum(), false);
+        // tinyxml2 gives a text's line as that of its first character that is not white
+        // space; decoding counts lines from the text's first character.
+        const char* raw = t->Value() ? t->Value() : "";
+        int start = t->GetLineNum();
+        for (const char* p = raw; is_space(*p); ++p) start -= *p == '\n';
+        std::string s = t->CData() ? std::string(raw) : decode(raw, start, false);
         // Comments split no text: "a<!-- -->b" is the text "ab".
         if (e.content_.empty() || e.content_.back().element) {
           e.content_.push_back({nullptr, std::string(), t->GetLineNum()});

@@ -70,6 +70,9 @@ TEST(XmlReader, MalformedDocumentsNameTheirLine) {
 TEST(XmlReader, EntitiesAreStrict) {
   EXPECT_THAT(error_of("<a>\n fish & chips</a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: a bare '&'"));
   EXPECT_THAT(error_of("<a v=\"&nbsp;\"/>"), HasSubstr("doc.xml:1: error: <xml>: malformed XML: undefined entity '&nbsp;'"));
+  // At the line of the attribute, and of the text's own line (after an element and blank lines).
+  EXPECT_THAT(error_of("<a>\n<b\n v=\"&nbsp;\"/></a>"), HasSubstr("doc.xml:3: error: <xml>: malformed XML: undefined entity"));
+  EXPECT_THAT(error_of("<a>\n<b/>\n\n  x\n &bad; </a>"), HasSubstr("doc.xml:5: error: <xml>: malformed XML: undefined entity '&bad;'"));
   EXPECT_THAT(error_of("<a>&#0;</a>"), HasSubstr("'&#0;' is not a character XML allows"));
   EXPECT_THAT(error_of("<a>&#xD800;</a>"), HasSubstr("'&#xD800;' is not a character XML allows"));
   // References resolve; CDATA keeps its text as written; attribute values are normalised.
@@ -150,12 +153,14 @@ std::string scene_with_params(int n) {
 
 TEST(XmlReader, TwentyThousandAttributesAreRefusedAtTheirElement) {
   EXPECT_THAT(error_of(scene_with_params(20000)),
-              HasSubstr(fmt::format("doc.xml:4: error: <xml>: <controller> has more than {} attributes", xml::kMaxAttributes)));
+              HasSubstr(fmt::format("doc.xml:4: error: <controller>: more than {0} attributes; the XML reader takes at "
+                                    "most {0} on one element",
+                                    xml::kMaxAttributes)));
   try {
     (void)parse_scene_string(scene_with_params(20000), "big.xml");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("big.xml:4: error: <xml>: <controller> has more than"));
+    EXPECT_THAT(e.what(), HasSubstr("big.xml:4: error: <controller>: more than"));
   }
 }
 
@@ -182,7 +187,7 @@ TEST(XmlReader, AttributesUpToTheBoundArriveInOrderWithTheirLines) {
     FAIL() << e.what();
   }
   // One more is refused.
-  EXPECT_THAT(error_of(scene_with_params(n + 1)), HasSubstr("<controller> has more than"));
+  EXPECT_THAT(error_of(scene_with_params(n + 1)), HasSubstr("<controller>: more than"));
 }
 
 TEST(XmlReader, NestingIsBounded) {
@@ -194,7 +199,7 @@ TEST(XmlReader, NestingIsBounded) {
   };
   EXPECT_NO_THROW((void)xml::Document::parse(nested(xml::kMaxDepth), "d"));
   EXPECT_THAT(error_of(nested(xml::kMaxDepth + 1)),
-              HasSubstr(fmt::format("doc.xml:{}: error: <xml>: elements are nested more than {} deep", xml::kMaxDepth + 1,
+              HasSubstr(fmt::format("doc.xml:{}: error: <e>: nested more than {} elements deep", xml::kMaxDepth + 1,
                                     xml::kMaxDepth)));
 }
 
