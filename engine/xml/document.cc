@@ -99,6 +99,9 @@ int line_at(const std::string& text, std::size_t offset) {
 }
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+bool name_start(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == ':' || static_cast<unsigned char>(c) >= 0x80;
+}
 bool name_char(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == ':' || c == '.' ||
          static_cast<unsigned char>(c) >= 0x80;
@@ -144,12 +147,18 @@ class Scan {
         else if (open_.empty() && !is_space(c))
           fail(line_, root_.empty() ? "text before the root element"
                                      : fmt::format("text outside the <{}> root element", root_));
+        else if (c == ']' && starts("]]>"))
+          fail(line_, "malformed XML: ']]>' is not allowed in text (write ]]&gt;)");
         ++i_;
         continue;
       }
       const int at = line_;
       if (starts("<!--")) {
-        if (!skip_past("-->")) fail(at, "malformed XML: a comment <!-- opened here is not closed");
+        const std::size_t body = i_ + 4, end = t_.find("-->", body);
+        if (end == std::string::npos) fail(at, "malformed XML: a comment <!-- opened here is not closed");
+        if (t_.find("--", body) < end) fail(at, "malformed XML: '--' inside a comment <!-- ... --> (XML does not allow it)");
+        i_ = body;
+        skip_past("-->");
       } else if (starts("<![CDATA[")) {
         if (open_.empty()) fail(at, "malformed XML: CDATA outside the root element");
         if (!skip_past("]]>")) fail(at, "malformed XML: <![CDATA[ opened here is not closed");
@@ -160,7 +169,9 @@ class Scan {
         if (!(target == "xml" && i_ == start_ && k < n && is_space(t_[k])))
           fail(at, target == "xml" ? "malformed XML: the XML declaration <?xml ...?> must come first"
                                    : fmt::format("a processing instruction <?{} ...?> is not allowed here", target));
+        const std::size_t decl = i_;
         if (!skip_past("?>")) fail(at, "malformed XML: the XML declaration is not closed");
+        check_declaration(std::string_view(t_).substr(decl + 5, i_ - 2 - decl - 5), at);
       } else if (starts("<!DOCTYPE")) {
         std::size_t k = i_ + 9;
         while (k < n && is_space(t_[k])) ++k;
@@ -179,7 +190,11 @@ class Scan {
                                                 "another element)",
                                                 open_.back().first, at));
         open_.pop_back();
-        if (!skip_past(">")) fail(at, fmt::format("malformed XML: </{}> is not closed (the file ends first)", name));
+        std::size_t k = i_ + 2 + name.size();
+        while (k < t_.size() && is_space(t_[k])) ++k;
+        if (k >= t_.size()) fail(at, fmt::format("malformed XML: </{}> is not closed (the file ends first)", name));
+        if (t_[k] != '>') fail(at, fmt::format("malformed XML: the end tag </{}> takes nothing but its name", name));
+        skip_past(">");
       } else {
         start_tag(at);
       }
@@ -198,9 +213,52 @@ class Scan {
 
   [[noreturn]] void fail(int line, const std::string& what) const { throw InputError({file_, line}, "xml", what); }
 
+  // The pseudo-attributes of <?xml ...?>: version="1.x", then optionally encoding and
+  // standalone, in that order.
+  void check_declaration(std::string_view d, int at) const {
+    static constexpr const char* kNames[] = {"version", "encoding", "standalone"};
+    std::size_t k = 0, next = 0;
+    auto bad = [&](const std::string& why) {
+      fail(at, "malformed XML: the XML declaration must read <?xml version=\"1.0\" encoding=\"...\"?> (" + why + ")");
+    };
+    for (;;) {
+      const std::size_t from = k;
+      while (k < d.size() && is_space(d[k])) ++k;
+      if (k == d.size()) break;
+      if (k == from) bad("no white space before a pseudo-attribute");
+      const std::size_t b = k;
+      while (k < d.size() && std::isalpha(static_cast<unsigned char>(d[k]))) ++k;
+      const std::string_view attr = d.substr(b, k - b);
+      std::size_t which = next;
+      while (which < 3 && attr != kNames[which]) ++which;
+      if (which == 3) bad(fmt::format("unexpected '{}'", attr.empty() ? d.substr(b, 1) : attr));
+      if (next == 0 && which != 0) bad("version comes first");
+      next = which + 1;
+      while (k < d.size() && is_space(d[k])) ++k;
+      if (k == d.size() || d[k] != '=') bad(fmt::format("'{}' has no value", attr));
+      ++k;
+      while (k < d.size() && is_space(d[k])) ++k;
+      if (k == d.size() || (d[k] != '"' && d[k] != '\'')) bad(fmt::format("the value of '{}' is not in quotes", attr));
+      const std::size_t e = d.find(d[k], k + 1);
+      if (e == std::string_view::npos) bad(fmt::format("the value of '{}' is not closed", attr));
+      const std::string_view v = d.substr(k + 1, e - k - 1);
+      k = e + 1;
+      bool ok = !v.empty();
+      constexpr std::string_view kNameChars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._:-";
+      if (which == 0) ok = ok && v.find_first_not_of(kNameChars) == std::string_view::npos;
+      else if (which == 1) ok = ok && std::isalpha(static_cast<unsigned char>(v[0])) && v.find_first_not_of(kNameChars) == std::string_view::npos;
+      else ok = v == "yes" || v == "no";
+      if (!ok) bad(fmt::format("{}=\"{}\"", attr, v));
+    }
+    if (next == 0) bad("no version");
+  }
+
   bool starts(std::string_view s) const { return t_.compare(i_, s.size(), s) == 0; }
 
+  // The name at k ("" when there is none: a name starts with a letter, '_', ':' or a
+  // non-ASCII character).
   std::string name_at(std::size_t k) const {
+    if (k >= t_.size() || !name_start(t_[k])) return "";
     std::size_t e = k;
     while (e < t_.size() && name_char(t_[e])) ++e;
     return t_.substr(k, e - k);
@@ -215,6 +273,7 @@ class Scan {
     return true;
   }
 
+  // One start tag: Name (S Name S? '=' S? quoted-value)* S? '/'? '>', each mistake at its line.
   void start_tag(int at) {
     const std::size_t n = t_.size();
     const std::string name = name_at(i_ + 1);
@@ -223,39 +282,63 @@ class Scan {
       fail(at, fmt::format("a second root element; everything must be inside one <{}>", root_));
     std::vector<Name>& names = names_;
     names.clear();
-    char q = 0;
-    bool self_closing = false, closed = false;
+    bool self_closing = false;
     std::size_t k = i_ + 1 + name.size();
-    for (; k < n; ++k) {
+    auto skip_space = [&] {
+      const std::size_t from = k;
+      for (; k < n && is_space(t_[k]); ++k) line_ += t_[k] == '\n';
+      return k > from;
+    };
+    auto unclosed = [&] {
+      fail(at, fmt::format("malformed XML: the start tag <{}> is not closed (the file ends first)", name));
+    };
+    for (;;) {
+      const bool space = skip_space();
+      if (k >= n) unclosed();
       const char d = t_[k];
-      if (d == '\n') ++line_;
-      if (q) {
-        if (d == q) q = 0;
-        else if (d == '<') fail(line_, fmt::format("malformed XML: '<' in an attribute value of <{}> (write &lt;)", name));
-        continue;
-      }
-      if (d == '"' || d == '\'') {
-        q = d;
-      } else if (d == '=') {
-        std::size_t e = k;
-        int l = line_;
-        while (e > i_ && is_space(t_[e - 1])) l -= t_[--e] == '\n';
-        std::size_t b = e;
-        while (b > i_ && name_char(t_[b - 1])) --b;
-        if (names.size() == kMaxAttributes)
-          throw InputError({file_, at}, name,
-                           fmt::format("more than {0} attributes; the XML reader takes at most {0} on one element",
-                                       kMaxAttributes));
-        names.push_back({std::string_view(t_).substr(b, e - b), l});
-      } else if (d == '>') {
-        self_closing = t_[k - 1] == '/';
-        closed = true;
+      if (d == '>') break;
+      if (d == '/') {
+        if (k + 1 >= n || t_[k + 1] != '>')
+          fail(line_, fmt::format("malformed XML: '/' not followed by '>' in the start tag <{}>", name));
+        self_closing = true;
+        ++k;
         break;
-      } else if (d == '<') {
-        fail(at, fmt::format("malformed XML: the start tag <{}> is not closed", name));
       }
+      if (d == '<') fail(at, fmt::format("malformed XML: the start tag <{}> is not closed", name));
+      if (!name_start(d))
+        fail(line_, fmt::format("malformed XML: unexpected '{}' in the start tag <{}> (an attribute name must start "
+                                "with a letter, '_' or ':')",
+                                d, name));
+      if (!space) fail(line_, fmt::format("malformed XML: no white space before an attribute of <{}>", name));
+      const std::size_t b = k;
+      while (k < n && name_char(t_[k])) ++k;
+      const Name attr{std::string_view(t_).substr(b, k - b), line_};
+      skip_space();
+      if (k >= n) unclosed();
+      if (t_[k] != '=')
+        fail(attr.line, fmt::format("malformed XML: attribute '{}' of <{}> has no value (write {}=\"...\")", attr.name,
+                                    name, attr.name));
+      ++k;
+      skip_space();
+      if (k >= n) unclosed();
+      const char q = t_[k];
+      if (q != '"' && q != '\'')
+        fail(line_, fmt::format("malformed XML: the value of attribute '{}' of <{}> is not in quotes", attr.name, name));
+      for (++k; k < n && t_[k] != q; ++k) {
+        if (t_[k] == '\n') ++line_;
+        else if (t_[k] == '<')
+          fail(line_, fmt::format("malformed XML: '<' in an attribute value of <{}> (write &lt;)", name));
+      }
+      if (k >= n) unclosed();
+      ++k;
+      if (names.size() == kMaxAttributes)
+        throw InputError({file_, at}, name,
+                         fmt::format("more than {0} attributes; the XML reader takes at most {0} on one element",
+                                     kMaxAttributes));
+      names.push_back(attr);
+      if (k < n && !is_space(t_[k]) && t_[k] != '/' && t_[k] != '>')
+        fail(line_, fmt::format("malformed XML: no white space after an attribute value in <{}>", name));
     }
-    if (!closed) fail(at, fmt::format("malformed XML: the start tag <{}> is not closed (the file ends first)", name));
     i_ = k + 1;
     if (names.size() > 1) {
       std::vector<Name> sorted = names;
@@ -471,6 +554,17 @@ class Builder {
 };
 
 
-Document Document::parse(const std::string& text, const std::string& file) { return Builder(text, file).run(); }
+Document Document::parse(const std::string& text, const std::string& file) {
+  if (text.find('\r') == std::string::npos) return Builder(text, file).run();
+  // XML's end-of-line handling: "\r\n" and a lone "\r" are line breaks, read as "\n" (the
+  // parser and the line count then agree, also for a file with old Mac line ends).
+  std::string normalized;
+  normalized.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\r') normalized += text[i];
+    else if (i + 1 == text.size() || text[i + 1] != '\n') normalized += '\n';
+  }
+  return Builder(normalized, file).run();
+}
 
 }  // namespace tvsim::xml

@@ -65,6 +65,38 @@ TEST(XmlReader, MalformedDocumentsNameTheirLine) {
   EXPECT_THAT(error_of("x<a/>"), HasSubstr("doc.xml:1: error: <xml>: text before the root element"));
   EXPECT_THAT(error_of("<a>\n<!-- open"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: a comment"));
   EXPECT_THAT(error_of("<a>\n<b x=\"1\"</a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML"));
+  EXPECT_THAT(error_of("<a>\n<b x=\"1\"y=\"2\"/></a>"),
+              HasSubstr("doc.xml:2: error: <xml>: malformed XML: no white space after an attribute value in <b>"));
+  EXPECT_THAT(error_of("<a>\n\n x ]]> y</a>"), HasSubstr("doc.xml:3: error: <xml>: malformed XML: ']]>' is not allowed in text"));
+  // The markup XML requires, each at its line, before the parser sees the text.
+  EXPECT_THAT(error_of("<a>\n<b\n x/></a>"), HasSubstr("doc.xml:3: error: <xml>: malformed XML: attribute 'x' of <b> has no value"));
+  EXPECT_THAT(error_of("<a>\n<b x=1/></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: the value of attribute 'x' of <b> is not in quotes"));
+  EXPECT_THAT(error_of("<a>\n<b 1x=\"1\"/></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: unexpected '1' in the start tag <b>"));
+  EXPECT_THAT(error_of("<a>\n<b x=\"1\" / ></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: '/' not followed by '>'"));
+  EXPECT_THAT(error_of("<a>\n<1b/></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: '<' not followed by an element name"));
+  EXPECT_THAT(error_of("<a>\n<b></b x></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: the end tag </b> takes nothing but its name"));
+  EXPECT_NO_THROW((void)xml::Document::parse("<a>\n<b ></b >\n<!---->\n<!-- - -->\n</a>", "d"));
+  EXPECT_THAT(error_of("<a>\n<!-- a -- b --></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: '--' inside a comment"));
+  EXPECT_THAT(error_of("<a>\n<!-- a ---></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: '--' inside a comment"));
+  EXPECT_THAT(error_of("<a>\n<!--></a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: a comment <!-- opened here is not closed"));
+  EXPECT_THAT(error_of("<?xml version=\"1.</0>\"?><a/>"), HasSubstr("doc.xml:1: error: <xml>: malformed XML: the XML declaration must read"));
+  EXPECT_THAT(error_of("<?xml encoding=\"UTF-8\"?><a/>"), HasSubstr("the XML declaration must read <?xml version=\"1.0\" encoding=\"...\"?> (version comes first)"));
+  EXPECT_THAT(error_of("<?xml version=\"1.0\" standalone=\"maybe\"?><a/>"), HasSubstr("the XML declaration must read"));
+  EXPECT_NO_THROW((void)xml::Document::parse("<?xml version='1.0' encoding='UTF-8' standalone='yes' ?><a/>", "d"));
+}
+
+// XML's line ends: "\r\n" and a lone "\r" are line breaks (read as "\n"), so lines are
+// counted alike in files written on any system.
+TEST(XmlReader, CarriageReturnsEndLines) {
+  for (const std::string eol : {"\n", "\r\n", "\r"}) {
+    const auto doc = xml::Document::parse("<a" + eol + " x=\"1\">" + eol + "<b/>" + eol + " text" + eol + "</a>", "d");
+    EXPECT_EQ(doc.root().attribute("x")->line, 2);
+    EXPECT_EQ(doc.root().elements()[0]->line(), 3);
+    EXPECT_EQ(doc.root().content()[1].line, 4);
+    EXPECT_EQ(doc.root().text(), "\n text\n");
+    EXPECT_THAT(error_of("<a>" + eol + eol + "<b v=\"&nope;\"/></a>"), HasSubstr("doc.xml:3: error: <xml>: malformed XML: undefined entity"));
+    EXPECT_THAT(error_of("<a>" + eol + "<b>" + eol + "</a>"), HasSubstr("doc.xml:2: error: <xml>: malformed XML: <b> opened here is not closed"));
+  }
 }
 
 TEST(XmlReader, EntitiesAreStrict) {
