@@ -2,6 +2,7 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 if(bench_srcs)
   add_executable(tvsim_bench ${bench_srcs})
   target_link_libraries(tvsim_bench PRIVATE tvsim_app benchmark::benchmark tvsim::bullet tvsim_warnings)
+  target_compile_definitions(tvsim_bench PRIVATE TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # reader_bench's files
   find_package(mujoco CONFIG QUIET)
   if(mujoco_FOUND)
     target_link_libraries(tvsim_bench PRIVATE mujoco::mujoco)

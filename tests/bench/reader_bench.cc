@@ -9,8 +9,13 @@
 //     in time linear in N (20 000 and 40 000).
 //   - BM_SceneAttributes: a scene whose controller has the most parameters allowed, through
 //     the scene reader.
+//   - BM_XmlRefusesDeepNesting: 10 000 nested elements, refused at the 91st (xml::kMaxDepth)
+//     by the pre-scan (tinyxml2 and the tree are recursive).
+//   - BM_XmlShippedFile: files as they come, the default scene and an imported URDF.
 //
 //   build/tests/bench/tvsim_bench --benchmark_filter='Xml|SceneAttributes'
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -63,6 +68,35 @@ void BM_XmlRefusesHugeElement(benchmark::State& state) {
   state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_XmlRefusesHugeElement)->Arg(20000)->Arg(40000)->Unit(benchmark::kMicrosecond)->Complexity();
+
+void BM_XmlRefusesDeepNesting(benchmark::State& state) {
+  std::string text;
+  for (int i = 0; i < 10000; ++i) text += "<e>";
+  for (int i = 0; i < 10000; ++i) text += "</e>";
+  for (auto _ : state) {
+    try {
+      (void)tvsim::xml::Document::parse(text, "bench.xml");
+      state.SkipWithError("nesting over the bound was accepted");
+    } catch (const tvsim::InputError& e) {
+      benchmark::DoNotOptimize(e.what());
+    }
+  }
+}
+BENCHMARK(BM_XmlRefusesDeepNesting)->Unit(benchmark::kMicrosecond);
+
+void BM_XmlShippedFile(benchmark::State& state, const char* rel) {
+  std::ifstream in(std::string(TVSIM_SOURCE_DIR) + "/" + rel, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  for (auto _ : state) {
+    auto doc = tvsim::xml::Document::parse(text, rel);
+    benchmark::DoNotOptimize(doc.root().elements().size());
+  }
+  state.SetBytesProcessed(std::int64_t(state.iterations()) * std::int64_t(text.size()));
+}
+BENCHMARK_CAPTURE(BM_XmlShippedFile, spacecraft_slosh, "scenes/spacecraft_slosh.xml")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_XmlShippedFile, tree_urdf, "tests/import/models/tree.urdf")->Unit(benchmark::kMicrosecond);
 
 void BM_SceneAttributes(benchmark::State& state) {
   const std::string text = scene_with_attributes(int(state.range(0)));
