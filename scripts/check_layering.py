@@ -118,8 +118,8 @@ def main():
                         for pattern, owners in THIRD_PARTY:
                             if re.search(pattern, inc):
                                 if mod not in owners:
-                                    problems.append(f"{rel}:{lineno}: module '{mod}' may not include '{inc}' "
-                                                    f"(owned by {', '.join(sorted(owners))})")
+                                    owner = f"owned by {', '.join(sorted(owners))}" if owners else "tvsim does not use it"
+                                    problems.append(f"{rel}:{lineno}: module '{mod}' may not include '{inc}' ({owner})")
                                 break
                         else:
                             if m.group(1) == '"':
