@@ -385,6 +385,7 @@ Result run_tvsim(const std::string& scene, double duration, double dq0, bool ins
   o.quiet = true;
   o.frames = false;
   o.out_dir = (std::filesystem::temp_directory_path() / "tvsim_contact_bench").string();
+  o.overwrite = true;  // the previous figure's run (this benchmark's own directory)
   Result out{"tvsim (scene, controller, log)", 0, 0, {}};
   Simulation sim(spec, o, &reg);
   const Channel* inside = sim.channels().find(spec.bodies[0].name + ".water.inside");
