@@ -12,7 +12,12 @@
   </description>
   <param name="count" value="200" doc="number of particles"/>
 
-  <physics dt="0.001" duration="10" integrator="bullet"/>
+  <!-- Sweep and prune with 2 mm boxes: the spheres packed 0.4 mm apart make the default
+       bounding-volume tree (boxes fattened by 7 cm) pass ~20,000 pairs per step to the
+       narrowphase, of which ~600 touch. Same contacts, 3x less time per step; the spilled
+       mass stays within the spread that a 1e-9 rad change of the start gives
+       (tests/bench/README.md). -->
+  <physics dt="0.001" duration="10" integrator="bullet" broadphase="sweep" broadphase_margin="0.002"/>
   <ground height="0"/>
 
   <multibody name="arm_bt" base="fixed">
