@@ -212,9 +212,9 @@ struct FrameRecorder::Impl {
   const Drawables* drawables = nullptr;  // during capture()
   FrameImages images;
   std::unique_ptr<Font> font;
-  // Meshes of what the physics holds: unit spheres (coarse for small particles, fine),
-  // a unit cone (plumes), and per container shape its shell and its liquid.
-  int sphere_coarse = -1, sphere_fine = -1, unit_sphere_mesh = -1, unit_cone = -1;
+  // Meshes of what the physics holds: a unit sphere (slosh masses), a unit cone (plumes),
+  // and per container shape its shell and its liquid. Particles are the renderer's spheres.
+  int unit_sphere_mesh = -1, unit_cone = -1;
   std::map<std::string, std::pair<int, int>> container_meshes;  // shape key -> (shell, liquid)
   std::vector<int> stream_meshes;                                // replaced every frame
   std::map<std::string, int> drawable_seg;                       // drawable name -> segmentation index
@@ -501,24 +501,19 @@ struct FrameRecorder::Impl {
 
   // Items for what the physics holds (Drawables), appended to the scene's items.
   void drawable_items(const Camera& cam, const ViewSpec& view, std::vector<DrawItem>& items,
-                      std::vector<DrawInstances>& inst, std::vector<DrawLine>& lines) {
+                      std::vector<DrawSpheres>& spheres, std::vector<DrawLine>& lines) {
     if (!drawables) return;
     const Drawables& D = *drawables;
     static const Eigen::Vector4f water(0.22f, 0.52f, 0.95f, 1.0f);
     const double f_px = (view.height / 2.0) / std::tan(view.fovy / 2);
     for (const auto& sp : D.spheres) {
-      DrawInstances d;
-      // Coarse spheres when the nearest is a few pixels across, else fine ones.
-      double nearest = 1e300;
-      for (const auto& c : sp.centers) nearest = std::min(nearest, (c - view.eye).norm());
-      const double px = f_px * sp.radius / std::max(nearest, 1e-9);
-      d.mesh = px < 6.0 ? sphere_coarse : sphere_fine;
+      DrawSpheres d;
       d.at.reserve(sp.centers.size());
       for (const auto& c : sp.centers)
         if (c.allFinite()) d.at.emplace_back(float(c.x()), float(c.y()), float(c.z()), float(sp.radius));
       d.color = Eigen::Vector4f(0.25f, 0.58f, 1.0f, 1.0f);
       d.seg_color = seg_of(sp.name);
-      inst.push_back(std::move(d));
+      spheres.push_back(std::move(d));
     }
     for (const auto& c : D.containers) {
       const auto [shell_mesh, liquid_mesh] = container_mesh(c);
@@ -715,8 +710,8 @@ struct FrameRecorder::Impl {
     }
     const std::size_t scene_items = items.size();
     std::vector<DrawLine> lines;
-    std::vector<DrawInstances> inst;
-    drawable_items(cam, view, items, inst, lines);
+    std::vector<DrawSpheres> spheres;
+    drawable_items(cam, view, items, spheres, lines);
     const std::size_t physics_items = items.size();
     // Trails: append this frame's point, draw the history.
     for (auto& tr : cam.trails) {
@@ -764,7 +759,7 @@ struct FrameRecorder::Impl {
     }
 
     const auto t0 = std::chrono::steady_clock::now();
-    renderer->render(view, items, inst, lines, cs.depth, cs.segmentation, images);
+    renderer->render(view, items, spheres, lines, cs.depth, cs.segmentation, images);
     const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
     const double f = (cs.height / 2.0) / std::tan(view.fovy / 2);
     // Should anything be in view? Any scene item whose centre projects inside the image.
@@ -965,8 +960,6 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
     TriMesh shaft = make_cylinder(1.0f, 1.0f, 12);
     I.arrow_shaft = I.renderer->upload(shaft);
     I.arrow_head = I.renderer->upload(make_cone(1.0f, 1.0f, 16));
-    I.sphere_coarse = I.renderer->upload(make_sphere(1.0f, 8));
-    I.sphere_fine = I.renderer->upload(make_sphere(1.0f, 16));
     I.unit_sphere_mesh = I.renderer->upload(make_sphere(1.0f, 24));
     I.unit_cone = I.renderer->upload(make_cone(1.0f, 1.0f, 20));
   }

@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -54,31 +55,33 @@ const char* kMainVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColor;
-layout(location = 3) in vec4 aInst;
 uniform mat4 uModel, uViewProj, uLightVP;
 uniform mat3 uNormalMat;
 uniform vec4 uColor, uClip;
-uniform int uVertexColors, uInstanced;
+uniform int uVertexColors;
 out vec3 vN; out vec3 vW; out vec4 vC; out vec4 vL;
 void main() {
-  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
+  vec4 w = uModel * vec4(aPos, 1.0);
   vW = w.xyz;
-  vN = uInstanced == 1 ? aNormal : uNormalMat * aNormal;
+  vN = uNormalMat * aNormal;
   vC = uVertexColors == 1 ? aColor : uColor;
   vL = uLightVP * w;
   gl_ClipDistance[0] = dot(uClip, w);
   gl_Position = uViewProj * w;
 })";
 
-const char* kMainFs = R"(#version 330 core
-in vec3 vN; in vec3 vW; in vec4 vC; in vec4 vL;
-uniform vec3 uLightDir, uEye, uCapN;
-uniform int uChecker, uShadows, uLit, uCap;
-uniform float uTexel, uBias, uGlow;
+// Fragment shaders are put together from these pieces (kVersion first).
+const char* kVersion = "#version 330 core\n";
+const char* kEyeFs = "uniform vec3 uEye;\n";
+
+// The lighting of every lit surface (meshes and spheres).
+const char* kShadeFs = R"(
+uniform vec3 uLightDir;
+uniform int uShadows;
+uniform float uTexel, uBias;
 uniform sampler2DShadow uShadowMap;
-out vec4 frag;
-float shadow(float ndl) {
-  vec3 p = vL.xyz / vL.w * 0.5 + 0.5;
+float shadow(vec4 l, float ndl) {
+  vec3 p = l.xyz / l.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0 || p.z >= 1.0) return 1.0;
   float bias = uBias * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
   // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
@@ -89,6 +92,28 @@ float shadow(float ndl) {
             texture(uShadowMap, vec3(p.xy + vec2(0.5, 0.5) * uTexel, z));
   return 0.25 * s;
 }
+// Colour `base` at world point w with unit normal n; l = the point in the light's clip
+// space; `shadowed`: whether the shadow map applies.
+vec3 shade(vec3 base, vec3 n, vec3 w, vec4 l, bool shadowed, float glow) {
+  float ndl = max(dot(n, uLightDir), 0.0);
+  float sh = (uShadows == 1 && ndl > 0.0 && shadowed) ? shadow(l, ndl) : 1.0;
+  vec3 v = normalize(uEye - w);
+  vec3 h = normalize(uLightDir + v);
+  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
+  vec3 ambient = base * (0.22 + 0.10 * n.z);
+  // A weak fill light from the eye keeps faces turned away from the sun readable.
+  float fill = 0.2 * max(dot(n, v), 0.0);
+  vec3 col = ambient + base * (0.78 * ndl * sh + fill + glow) + vec3(spec);
+  return min(col, vec3(1.0));
+}
+)";
+
+const char* kMainFs = R"(
+in vec3 vN; in vec3 vW; in vec4 vC; in vec4 vL;
+uniform vec3 uCapN;
+uniform int uChecker, uLit, uCap;
+uniform float uGlow;
+out vec4 frag;
 void main() {
   vec3 base = vC.rgb;
   if (uLit == 0) { frag = vec4(base, vC.a); return; }
@@ -102,38 +127,153 @@ void main() {
     float c = mod(floor(vW.x) + floor(vW.y), 2.0);
     base *= mix(0.78, 1.0, c);
   }
-  float ndl = max(dot(n, uLightDir), 0.0);
-  float sh = (uShadows == 1 && ndl > 0.0 && !cut_face) ? shadow(ndl) : 1.0;
-  vec3 v = normalize(uEye - vW);
-  vec3 h = normalize(uLightDir + v);
-  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
-  vec3 ambient = base * (0.22 + 0.10 * n.z);
-  // A weak fill light from the eye keeps faces turned away from the sun readable.
-  float fill = 0.2 * max(dot(n, v), 0.0);
-  vec3 col = ambient + base * (0.78 * ndl * sh + fill + uGlow) + vec3(spec);
-  frag = vec4(min(col, vec3(1.0)), vC.a);
+  frag = vec4(shade(base, n, vW, vL, !cut_face, uGlow), vC.a);
 })";
 
-// Depth (shadow map) and flat colour (segmentation, lines): model or instance, clip plane.
+// Depth (shadow map) and flat colour (segmentation, lines): model, clip plane.
 const char* kFlatVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
-layout(location = 3) in vec4 aInst;
 uniform mat4 uModel, uViewProj;
 uniform vec4 uClip;
-uniform int uInstanced;
 void main() {
-  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
+  vec4 w = uModel * vec4(aPos, 1.0);
   gl_ClipDistance[0] = dot(uClip, w);
   gl_Position = uViewProj * w;
 })";
-const char* kFlatFs = R"(#version 330 core
+const char* kFlatFs = R"(
 uniform vec4 uColor;
 out vec4 frag;
 void main() { frag = uColor; })";
 
-GLuint compile(GLenum type, const char* src) {
+// Sphere impostors (renderer.h). One quad per sphere (instance attribute: centre and
+// radius), corners (+-1, +-1). Perspective (uOrtho = 0): the quad is the square around
+// the cone of rays from the eye that touch the sphere, in the sphere's front tangent
+// plane (normal along eye -> centre), widened by the angle uPad; orthographic (the light;
+// uOrtho = 1, rays along uViewDir): the square around the sphere's outline, widened by
+// the length uPad, in the plane through its centre (kSphereShadowFs). An eye inside a
+// sphere draws nothing of it.
+const char* kSphereVs = R"(#version 330 core
+layout(location = 0) in vec2 aCorner;
+layout(location = 3) in vec4 aSphere;
+uniform mat4 uViewProj;
+uniform vec3 uEye, uViewDir, uRight, uUp;
+uniform int uOrtho;
+uniform float uPad;
+out vec3 vW;
+flat out vec4 vS;
+void main() {
+  vec3 c = aSphere.xyz;
+  float r = aSphere.w;
+  vS = aSphere;
+  vec3 o, u, v;
+  float s;
+  if (uOrtho == 1) {
+    o = c;
+    u = uRight;
+    v = uUp;
+    s = r + uPad;
+  } else {
+    vec3 e = c - uEye;
+    float d = length(e);
+    if (!(d > 1.0001 * r)) {
+      vW = c;
+      gl_Position = vec4(0.0, 0.0, -2.0, 1.0);
+      return;
+    }
+    vec3 a = e / d;
+    u = cross(a, uUp);
+    if (dot(u, u) < 1e-12) u = cross(a, uRight);
+    u = normalize(u);
+    v = cross(u, a);
+    float p = d - r;  // the front tangent plane's distance from the eye
+    s = p * tan(min(asin(r / d) + uPad, 1.55));
+    o = uEye + a * p;
+  }
+  vW = o + s * (aCorner.x * u + aCorner.y * v);
+  gl_Position = uViewProj * vec4(vW, 1.0);
+})";
+
+// The ray through this fragment against the sphere vS.
+const char* kSphereHitFs = R"(
+in vec3 vW;
+flat in vec4 vS;
+uniform mat4 uViewProj;
+uniform vec3 uViewDir;
+uniform int uOrtho;
+uniform float uPixel;  // a pixel's size: perspective, its angle [rad]; orthographic [m]
+// Returns the signed distance of the ray from the sphere's outline [px] (< 0: it hits) and
+// in p the point it hits (on a miss, the ray's closest approach: the anti-aliased fringe).
+float hit_sphere(out vec3 p) {
+  vec3 rd = uOrtho == 1 ? uViewDir : normalize(vW - uEye);
+  vec3 oc = vW - vS.xyz;
+  vec3 x = cross(oc, rd);
+  float q = dot(x, x);  // the ray's squared distance from the centre
+  float r = vS.w;
+  p = vW + (-dot(oc, rd) - sqrt(max(r * r - q, 0.0))) * rd;
+  float px = uOrtho == 1 ? uPixel : uPixel * length(vS.xyz - uEye);
+  return (sqrt(q) - r) / px;
+}
+void set_depth(vec3 p) {
+  vec4 c = uViewProj * vec4(p, 1.0);
+  gl_FragDepth = 0.5 + 0.5 * c.z / c.w;
+}
+)";
+
+// Shaded spheres. The samples of the pixel (uSamplePos, the target's sample positions in
+// the pixel) that lie inside the outline make the sample mask, as the rasteriser's
+// coverage does for a mesh: the distance from the outline at each sample is that at the
+// centre plus its screen gradient times the sample's offset. One sample at the centre for
+// a single-sampled target.
+const char* kSampleShading = "#extension GL_ARB_sample_shading : require\n";
+const char* kSphereFs = R"(
+uniform mat4 uLightVP;
+uniform vec4 uColor;
+uniform int uSamples;
+uniform vec2 uSamplePos[4];
+out vec4 frag;
+void main() {
+  vec3 p;
+  float e = hit_sphere(p);
+  vec2 g = vec2(dFdx(e), dFdy(e));
+  int mask = 0;
+  for (int i = 0; i < uSamples; ++i)
+    if (e + dot(g, uSamplePos[i] - vec2(0.5)) < 0.0) mask |= 1 << i;
+  if (mask == 0) discard;
+  gl_SampleMask[0] = mask;
+  set_depth(p);
+  vec3 col = shade(uColor.rgb, normalize(p - vS.xyz), p, uLightVP * vec4(p, 1.0), true, 0.0);
+  frag = vec4(col, uColor.a);
+})";
+
+// Spheres in the shadow map: the disc of the outline at the centre's depth. For a
+// receiver outside the sphere this is exact: within the outline, a point nearer the light
+// than the centre plane and not inside the sphere is nearer than its surface (lit), one
+// beyond it is behind the whole sphere (shadowed); the sphere's own lit half lies in front
+// of the plane. Without a written depth the depth test comes before the shader, and the
+// spheres are drawn nearest the light first, so those hidden under others cost little.
+const char* kSphereShadowFs = R"(
+out vec4 frag;
+void main() {
+  vec3 p;
+  if (hit_sphere(p) > 0.0) discard;
+  frag = vec4(1.0);
+})";
+
+// Spheres in the segmentation and depth images: cut at the pixel's
+// centre, true depth.
+const char* kSphereFlatFs = R"(
+uniform vec4 uColor;
+out vec4 frag;
+void main() {
+  vec3 p;
+  if (hit_sphere(p) > 0.0) discard;
+  set_depth(p);
+  frag = uColor;
+})";
+
+GLuint compile(GLenum type, const std::vector<const char*>& src) {
   GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  glShaderSource(s, GLsizei(src.size()), src.data(), nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -145,9 +285,9 @@ GLuint compile(GLenum type, const char* src) {
   return s;
 }
 
-GLuint program(const char* vs, const char* fs) {
+GLuint program(const char* vs, const std::vector<const char*>& fs) {
   GLuint p = glCreateProgram();
-  GLuint a = compile(GL_VERTEX_SHADER, vs), b = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint a = compile(GL_VERTEX_SHADER, {vs}), b = compile(GL_FRAGMENT_SHADER, fs);
   glAttachShader(p, a);
   glAttachShader(p, b);
   glLinkProgram(p);
@@ -171,6 +311,7 @@ struct GpuMesh {
 
 struct Target {
   int w = 0, h = 0, samples = 0;
+  std::vector<float> sample_pos;  // x, y in the pixel of each sample of ms_fbo
   GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;  // multisample (or single when samples = 1)
   GLuint fbo = 0, color = 0, depth = 0;           // resolve and segmentation/depth pass
 };
@@ -189,12 +330,13 @@ Eigen::AlignedBox3f world_box(const Eigen::AlignedBox3f& b, const Eigen::Matrix4
 }  // namespace
 
 struct Renderer::Impl {
-  GLuint main_prog = 0, flat_prog = 0;
+  GLuint main_prog = 0, flat_prog = 0, sphere_prog = 0, sphere_flat_prog = 0, sphere_shadow_prog = 0;
+  std::vector<Eigen::Vector4f> sorted_spheres;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   int shadow_size = 2048;  // [px] the light's box: what the camera sees
   std::vector<std::uint8_t> flip_buf;
   GLuint line_vao = 0, line_vbo = 0;
-  GLuint inst_vbo = 0;
+  GLuint quad_vao = 0, quad_vbo = 0, sphere_vbo = 0;  // the impostors' corners, their spheres
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
@@ -231,8 +373,13 @@ struct Renderer::Impl {
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.ms_depth);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("GL: incomplete multisample framebuffer");
+      GLint n = 0;
+      glGetIntegerv(GL_SAMPLES, &n);
+      t.sample_pos.resize(2 * std::size_t(std::clamp(n, 1, 4)));
+      for (GLint i = 0; i < std::clamp(n, 1, 4); ++i) glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(i), &t.sample_pos[2 * std::size_t(i)]);
     } else {
       t.ms_fbo = t.fbo;
+      t.sample_pos = {0.5f, 0.5f};
     }
     return t;
   }
@@ -257,20 +404,26 @@ struct Renderer::Impl {
       throw std::runtime_error("GL: incomplete shadow framebuffer");
   }
 
-  // Per-instance attribute 3 (x, y, z, scale) of a mesh's VAO from `at`.
-  void bind_instances(const GpuMesh& g, const std::vector<Eigen::Vector4f>& at) {
-    glBindVertexArray(g.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, inst_vbo);
+  // Draws a set of spheres with program `prog` (kSphereVs): the view's axes are the rows
+  // of `view_m` (camera_T_world), `ortho` for the light; `pad` and `pixel` as in the
+  // shaders (an angle, or a length when orthographic).
+  void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m, bool ortho,
+                    const Eigen::Vector3f& eye, float pad, float pixel) {
+    if (at.empty()) return;
+    const Eigen::Vector3f right = view_m.block<1, 3>(0, 0).transpose(), up = view_m.block<1, 3>(1, 0).transpose(),
+                          dir = -view_m.block<1, 3>(2, 0).transpose();
+    glUniform3fv(loc(prog, "uEye"), 1, eye.data());
+    glUniform3fv(loc(prog, "uRight"), 1, right.data());
+    glUniform3fv(loc(prog, "uUp"), 1, up.data());
+    glUniform3fv(loc(prog, "uViewDir"), 1, dir.data());
+    glUniform1i(loc(prog, "uOrtho"), ortho ? 1 : 0);
+    glUniform1f(loc(prog, "uPad"), pad);
+    glUniform1f(loc(prog, "uPixel"), pixel);
+    glBindVertexArray(quad_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(at.size() * sizeof(Eigen::Vector4f)), at.data(), GL_STREAM_DRAW);
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-    glVertexAttribDivisor(3, 1);
-  }
-  void unbind_instances(const GpuMesh& g) {
-    glBindVertexArray(g.vao);
-    glDisableVertexAttribArray(3);
-    glVertexAttribDivisor(3, 0);
-    glVertexAttrib4f(3, 0, 0, 0, 1);
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(at.size()));
+    glBindVertexArray(0);
   }
 
   // Clip plane state for one item (a plane that keeps everything when unused).
@@ -285,7 +438,6 @@ struct Renderer::Impl {
     const Eigen::Matrix4f I = Eigen::Matrix4f::Identity();
     glUniformMatrix4fv(loc(flat_prog, "uViewProj"), 1, GL_FALSE, vp.data());
     glUniformMatrix4fv(loc(flat_prog, "uModel"), 1, GL_FALSE, I.data());
-    glUniform1i(loc(flat_prog, "uInstanced"), 0);
     set_clip(flat_prog, false, {});
     glBindVertexArray(line_vao);
     glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
@@ -300,17 +452,34 @@ struct Renderer::Impl {
   }
 
   // The light's orthographic box (see the header): light view LV and ortho bounds.
-  bool fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+  bool fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
                       const Eigen::Vector3f& light_dir, float far_d, Eigen::Matrix4f& light_vp, float& texel_world,
                       float& depth_range);
 };
 
 Renderer::Renderer() : impl_(new Impl) {
-  impl_->main_prog = program(kMainVs, kMainFs);
-  impl_->flat_prog = program(kFlatVs, kFlatFs);
+  impl_->main_prog = program(kMainVs, {kVersion, kEyeFs, kShadeFs, kMainFs});
+  impl_->flat_prog = program(kFlatVs, {kVersion, kFlatFs});
+  impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+  impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
+  impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
   glGenVertexArrays(1, &impl_->line_vao);
   glGenBuffers(1, &impl_->line_vbo);
-  glGenBuffers(1, &impl_->inst_vbo);
+  glGenVertexArrays(1, &impl_->quad_vao);
+  glGenBuffers(1, &impl_->quad_vbo);
+  glGenBuffers(1, &impl_->sphere_vbo);
+  {
+    static const float corners[8] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
+    glBindVertexArray(impl_->quad_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->quad_vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->sphere_vbo);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glVertexAttribDivisor(3, 1);
+  }
   glBindVertexArray(impl_->line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, impl_->line_vbo);
   glEnableVertexAttribArray(0);
@@ -340,9 +509,13 @@ Renderer::~Renderer() {
   }
   glDeleteVertexArrays(1, &impl_->line_vao);
   glDeleteBuffers(1, &impl_->line_vbo);
-  glDeleteBuffers(1, &impl_->inst_vbo);
+  glDeleteVertexArrays(1, &impl_->quad_vao);
+  glDeleteBuffers(1, &impl_->quad_vbo);
+  glDeleteBuffers(1, &impl_->sphere_vbo);
   glDeleteProgram(impl_->main_prog);
   glDeleteProgram(impl_->flat_prog);
+  glDeleteProgram(impl_->sphere_prog);
+  glDeleteProgram(impl_->sphere_flat_prog);
   delete impl_;
 }
 
@@ -369,7 +542,6 @@ void fill_mesh(GpuMesh& g, const TriMesh& m, GLenum usage) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
-  glVertexAttrib4f(3, 0, 0, 0, 1);
   glBindVertexArray(0);
   g.count = GLsizei(m.indices.size());
 }
@@ -410,19 +582,18 @@ void read_rgb(Renderer::Impl& I, int w, int h, std::vector<std::uint8_t>& out) {
   }
 }
 
-Eigen::AlignedBox3f instances_box(const DrawInstances& d, const Eigen::AlignedBox3f& mesh) {
+Eigen::AlignedBox3f spheres_box(const DrawSpheres& d) {
   Eigen::AlignedBox3f out;
-  const float r = std::max(mesh.min().cwiseAbs().maxCoeff(), mesh.max().cwiseAbs().maxCoeff());
   for (const auto& a : d.at) {
-    out.extend(a.head<3>() - Eigen::Vector3f::Constant(r * a.w()));
-    out.extend(a.head<3>() + Eigen::Vector3f::Constant(r * a.w()));
+    out.extend(a.head<3>() - Eigen::Vector3f::Constant(a.w()));
+    out.extend(a.head<3>() + Eigen::Vector3f::Constant(a.w()));
   }
   return out;
 }
 }  // namespace
 
 bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items,
-                                    const std::vector<DrawInstances>& inst, const Eigen::Vector3f& light_dir,
+                                    const std::vector<DrawSpheres>& spheres, const Eigen::Vector3f& light_dir,
                                     float far_d, Eigen::Matrix4f& light_vp, float& texel_world, float& depth_range) {
   const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
   const float ty = float(std::tan(view.fovy / 2)), tx = ty * float(view.width) / float(view.height);
@@ -443,9 +614,9 @@ bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<Draw
     scene.extend(b);
     if (!it.checker && it.casts_shadow && !it.wire) caster_boxes.push_back(b);
   }
-  for (const auto& d : inst) {
+  for (const auto& d : spheres) {
     if (d.at.empty()) continue;
-    const Eigen::AlignedBox3f b = instances_box(d, meshes.at(std::size_t(d.mesh)).bounds);
+    const Eigen::AlignedBox3f b = spheres_box(d);
     scene.extend(b);
     if (d.casts_shadow) caster_boxes.push_back(b);
   }
@@ -502,7 +673,7 @@ bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<Draw
   return true;
 }
 
-void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
                       const std::vector<DrawLine>& lines, bool want_depth, bool want_seg, FrameImages& out) {
   Impl& I = *impl_;
   const int w = view.width, h = view.height;
@@ -515,10 +686,8 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     const float r = b.diagonal().norm() / 2 * it.model.block<3, 3>(0, 0).colwise().norm().maxCoeff();
     far_d = std::max(far_d, (c - eye).norm() + r);
   }
-  for (const auto& d : inst) {
-    const float r = I.meshes.at(std::size_t(d.mesh)).bounds.diagonal().norm() / 2;
-    for (const auto& a : d.at) far_d = std::max(far_d, (a.head<3>() - eye).norm() + r * a.w());
-  }
+  for (const auto& d : spheres)
+    for (const auto& a : d.at) far_d = std::max(far_d, (a.head<3>() - eye).norm() + a.w());
   for (const auto& l : lines)
     for (const auto& p : l.points) far_d = std::max(far_d, (p - eye).norm());
   far_d *= 1.05f;
@@ -533,10 +702,12 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glDisable(GL_BLEND);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 
-  // Draws one item or instanced set with program `prog` (uModel/uInstanced/uClip set here).
+  // A pixel's angle at the image centre [rad].
+  const float pixel_angle = float(2 * std::tan(view.fovy / 2) / h);
+
+  // Draws one item with program `prog` (uModel/uClip set here).
   auto draw_item = [&](GLuint prog, const DrawItem& it) {
     glUniformMatrix4fv(I.loc(prog, "uModel"), 1, GL_FALSE, it.model.data());
-    glUniform1i(I.loc(prog, "uInstanced"), 0);
     I.set_clip(prog, it.clipped, it.clip);
     if (it.clipped) glEnable(GL_CLIP_DISTANCE0);
     if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
@@ -546,21 +717,11 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     if (it.clipped) glDisable(GL_CLIP_DISTANCE0);
   };
-  auto draw_instances = [&](GLuint prog, const DrawInstances& d) {
-    if (d.at.empty()) return;
-    glUniform1i(I.loc(prog, "uInstanced"), 1);
-    I.set_clip(prog, false, {});
-    const auto& g = I.meshes[std::size_t(d.mesh)];
-    I.bind_instances(g, d.at);
-    glDrawElementsInstanced(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr, GLsizei(d.at.size()));
-    I.unbind_instances(g);
-    glUniform1i(I.loc(prog, "uInstanced"), 0);
-  };
-
   // ---- shadow map
   Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();
   float texel_world = 1.0f, depth_range = 1.0f;
-  const bool shadows = view.shadows && I.fit_shadow_box(view, items, inst, light_dir, far_d, light_vp, texel_world, depth_range);
+  const bool shadows =
+      view.shadows && I.fit_shadow_box(view, items, spheres, light_dir, far_d, light_vp, texel_world, depth_range);
   if (shadows) {
     I.ensure_shadow_map();
     glBindFramebuffer(GL_FRAMEBUFFER, I.shadow_fbo);
@@ -572,8 +733,18 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       if (it.checker || !it.casts_shadow || it.wire) continue;
       draw_item(I.flat_prog, it);
     }
-    for (const auto& d : inst)
-      if (d.casts_shadow) draw_instances(I.flat_prog, d);
+    const GLuint sp = I.sphere_shadow_prog;
+    glUseProgram(sp);
+    glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, light_vp.data());
+    for (const auto& d : spheres) {
+      if (!d.casts_shadow) continue;
+      auto& at = I.sorted_spheres;
+      at = d.at;
+      std::sort(at.begin(), at.end(), [&](const Eigen::Vector4f& a, const Eigen::Vector4f& b) {
+        return a.head<3>().dot(light_dir) > b.head<3>().dot(light_dir);
+      });
+      I.draw_spheres(sp, at, I.shadow_box.view, true, eye, 0.5f * texel_world, texel_world);
+    }
   }
 
   // ---- colour pass (multisampled)
@@ -583,16 +754,19 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glClearColor(view.background.x(), view.background.y(), view.background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const GLuint mp = I.main_prog;
-  glUseProgram(mp);
-  glUniformMatrix4fv(I.loc(mp, "uViewProj"), 1, GL_FALSE, VP.data());
-  glUniformMatrix4fv(I.loc(mp, "uLightVP"), 1, GL_FALSE, light_vp.data());
-  glUniform3fv(I.loc(mp, "uLightDir"), 1, light_dir.data());
-  glUniform3fv(I.loc(mp, "uEye"), 1, eye.data());
-  glUniform1i(I.loc(mp, "uShadows"), shadows ? 1 : 0);
-  glUniform1f(I.loc(mp, "uTexel"), 1.0f / float(I.shadow_size));
-  // Depth bias: about one texel's world size, in the light's depth units.
-  glUniform1f(I.loc(mp, "uBias"), texel_world / depth_range);
-  glUniform1i(I.loc(mp, "uShadowMap"), 0);
+  // The view and the light, for the meshes' and the spheres' programs.
+  for (const GLuint p : {I.sphere_prog, mp}) {
+    glUseProgram(p);
+    glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, VP.data());
+    glUniformMatrix4fv(I.loc(p, "uLightVP"), 1, GL_FALSE, light_vp.data());
+    glUniform3fv(I.loc(p, "uLightDir"), 1, light_dir.data());
+    glUniform3fv(I.loc(p, "uEye"), 1, eye.data());
+    glUniform1i(I.loc(p, "uShadows"), shadows ? 1 : 0);
+    glUniform1f(I.loc(p, "uTexel"), 1.0f / float(I.shadow_size));
+    // Depth bias: about one texel's world size, in the light's depth units.
+    glUniform1f(I.loc(p, "uBias"), texel_world / depth_range);
+    glUniform1i(I.loc(p, "uShadowMap"), 0);
+  }
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, shadows ? I.shadow_tex : 0);
   const GLint u_nm = I.loc(mp, "uNormalMat"), u_color = I.loc(mp, "uColor"), u_vc = I.loc(mp, "uVertexColors"),
@@ -622,16 +796,15 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform3fv(u_capn, 1, capn.data());
       draw_item(mp, it);
     }
-    for (const auto& d : inst) {
-      if ((d.color.w() < 0.999f) != (pass == 1)) continue;
-      glUniform4fv(u_color, 1, d.color.data());
-      glUniform1i(u_vc, 0);
-      glUniform1i(u_check, 0);
-      glUniform1i(u_lit, 1);
-      glUniform1i(u_cap, 0);
-      glUniform1f(u_glow, 0.0f);
-      draw_instances(mp, d);
+    glUseProgram(I.sphere_prog);
+    glUniform1i(I.loc(I.sphere_prog, "uSamples"), GLint(T.sample_pos.size() / 2));
+    glUniform2fv(I.loc(I.sphere_prog, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
+    for (const auto& d : spheres) {
+      if ((d.color.w() < 0.999f) != (pass == 1) || d.at.empty()) continue;
+      glUniform4fv(I.loc(I.sphere_prog, "uColor"), 1, d.color.data());
+      I.draw_spheres(I.sphere_prog, d.at, V, false, eye, 0.75f * pixel_angle, pixel_angle);
     }
+    glUseProgram(mp);
   }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
@@ -676,10 +849,13 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform4fv(col, 1, c.data());
       draw_item(I.flat_prog, it);
     }
-    for (const auto& d : inst) {
+    const GLuint sp = I.sphere_flat_prog;
+    glUseProgram(sp);
+    glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, VP.data());
+    for (const auto& d : spheres) {
       const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
-      glUniform4fv(col, 1, c.data());
-      draw_instances(I.flat_prog, d);
+      glUniform4fv(I.loc(sp, "uColor"), 1, c.data());
+      I.draw_spheres(sp, d.at, V, false, eye, 0.25f * pixel_angle, pixel_angle);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);

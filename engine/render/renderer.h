@@ -3,8 +3,17 @@
 // bilinear PCF fitted to what the camera sees, multisample anti-aliasing, a checker
 // pattern on ground planes, unlit lines for trails and arrows; optional depth and
 // segmentation passes. Meshes are uploaded once (or replaced, for shapes that change:
-// streams); a frame is a list of (mesh, pose, colour), instanced sets of one mesh at
-// many places (particles), and lines.
+// streams); a frame is a list of (mesh, pose, colour), sets of spheres (particles), and
+// lines.
+//
+// Spheres are impostors: each is one quad, facing the eye (the light, in the shadow
+// pass), on which the fragment shader intersects each pixel's ray with the true sphere.
+// The quad lies in the sphere's front tangent plane, perpendicular to the line from the
+// eye to the centre, and is the square around the cone of rays that touch the sphere (so
+// it holds the exact perspective silhouette, an ellipse off the image centre, plus a
+// margin of a pixel and a half for the anti-aliased edge); a ray that hits gives the true
+// normal and depth (spheres cut each other and other geometry where the surfaces meet),
+// and the edge's coverage of the pixel goes to the multisample mask.
 //
 // Shadows: the light's orthographic box covers what the camera sees of the scene (its
 // view frustum, out to the farthest object in view, cut to the scene's bounds: the
@@ -41,10 +50,9 @@ struct DrawItem {
   float glow = 0.0f;                                  // share of the colour added unlit (liquids)
 };
 
-// One mesh drawn at many places with a uniform scale each (particles: a unit sphere).
-struct DrawInstances {
-  int mesh = -1;
-  std::vector<Eigen::Vector4f> at;                    // world x, y, z and scale
+// Spheres of one colour (particles), drawn as impostors (see above).
+struct DrawSpheres {
+  std::vector<Eigen::Vector4f> at;                    // world centre x, y, z and radius [m]
   Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.0f};
   bool casts_shadow = true;
   Eigen::Vector3f seg_color = Eigen::Vector3f::Zero();
@@ -94,7 +102,7 @@ class Renderer {
               bool want_depth, bool want_segmentation, FrameImages& out) {
     render(view, items, {}, lines, want_depth, want_segmentation, out);
   }
-  void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& instanced,
+  void render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
               const std::vector<DrawLine>& lines, bool want_depth, bool want_segmentation, FrameImages& out);
 
   // The light's box of the last frame with shadows: world_T_light (light looking along

@@ -22,7 +22,11 @@ SceneSpec empty_scene(const CameraSpec& cam) {
 }
 
 TEST(RenderPhysics, ParticlesAreDrawnWhereThePhysicsPutsThem) {
-  const CameraSpec cam = plain_camera(320, 240, Vec3(-5, 0, 0), Vec3::Zero());
+  // One sample a pixel, at its centre, so that counting drawn pixels measures the area
+  // (with 4x MSAA a pixel any sample of which a disc of 3 px covers is drawn, some 20 %
+  // more than the disc).
+  CameraSpec cam = plain_camera(320, 240, Vec3(-5, 0, 0), Vec3::Zero());
+  cam.overlays.set("msaa", {"1", {}});
   Drawables d;
   Drawables::Spheres sp;
   sp.name = "arm.water";
@@ -32,7 +36,7 @@ TEST(RenderPhysics, ParticlesAreDrawnWhereThePhysicsPutsThem) {
   d.spheres.push_back(sp);
   const Frame f = render_frame(empty_scene(cam), {}, d, fresh_dir("particles"));
   // Each sphere's centre pixel is drawn, and the area is 25 discs of the pinhole radius
-  // f tan(asin(r / D)) (D from the eye; the coarse tessellation loses up to ~10 %).
+  // f tan(asin(r / D)) (D from the eye).
   const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2);
   double expected = 0;
   for (const auto& c : sp.centers) {

@@ -1,0 +1,225 @@
+// Particles are true spheres on screen (renderer.h, sphere impostors), checked against
+// references independent of the renderer: the closed-form outline of a sphere under
+// perspective (an ellipse off the image centre: the cone of rays from the eye that touch
+// the sphere, cut by the image plane), and rays cast per pixel centre in double precision
+// against the spheres and the ground (which surface each pixel sees first). The
+// segmentation image is single-sampled at pixel centres, so it is compared pixel by pixel.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/unit/render_helpers.h"
+
+namespace tvsim {
+namespace {
+
+using namespace render_test;
+
+struct Ball {
+  std::string name;
+  Vec3 c;
+  double r;
+};
+
+SceneSpec scene_of(const CameraSpec& cam, bool ground) {
+  SceneSpec s;
+  if (ground) {
+    GeometrySpec g;
+    g.kind = GeometrySpec::Kind::Plane;
+    s.statics.push_back(g);
+  }
+  s.cameras.push_back(cam);
+  return s;
+}
+
+Drawables drawables_of(const std::vector<Ball>& balls) {
+  Drawables d;
+  for (const auto& b : balls) {
+    Drawables::Spheres sp;
+    sp.name = b.name;
+    sp.radius = b.r;
+    sp.centers.push_back(b.c);
+    d.spheres.push_back(sp);
+  }
+  return d;
+}
+
+// World direction of the ray through the centre of pixel (x, y) (renderer.h's pinhole).
+Vec3 pixel_ray(const CameraSpec& cam, int x, int y) {
+  const Eigen::Matrix3d R = look_at(cam.eye, cam.target, cam.up).block<3, 3>(0, 0).cast<double>();
+  const double f = (cam.height / 2.0) / std::tan(cam.fovy / 2);
+  const Vec3 d((x + 0.5 - cam.width / 2.0) / f, -(y + 0.5 - cam.height / 2.0) / f, -1.0);
+  return (R.transpose() * d).normalized();
+}
+
+// Nearest hit of ray (o, d) with the sphere, or infinity.
+double hit(const Vec3& o, const Vec3& d, const Ball& b) {
+  const Vec3 oc = o - b.c;
+  const double p = oc.dot(d), q = oc.squaredNorm() - b.r * b.r, disc = p * p - q;
+  if (disc < 0) return INFINITY;
+  const double t = -p - std::sqrt(disc);
+  return t > 0 ? t : INFINITY;
+}
+
+// Per pixel: the index of the ball seen first, -1 for none (or the ground z = 0 first).
+std::vector<int> cast(const CameraSpec& cam, const std::vector<Ball>& balls, bool ground) {
+  std::vector<int> out(std::size_t(cam.width) * std::size_t(cam.height), -1);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Vec3 d = pixel_ray(cam, x, y);
+      double best = ground && d.z() < 0 ? -cam.eye.z() / d.z() : INFINITY;
+      for (std::size_t i = 0; i < balls.size(); ++i) {
+        const double t = hit(cam.eye, d, balls[i]);
+        if (t < best) {
+          best = t;
+          out[std::size_t(y) * std::size_t(cam.width) + std::size_t(x)] = int(i);
+        }
+      }
+    }
+  return out;
+}
+
+// Per pixel of the segmentation image: the index of the ball whose colour it has, or -1.
+std::vector<int> labels(const Frame& f, const std::vector<Ball>& balls) {
+  std::vector<std::vector<int>> col;
+  for (const auto& b : balls) col.push_back(f.summary["segmentation"][b.name].get<std::vector<int>>());
+  std::vector<int> out(std::size_t(f.seg.width) * std::size_t(f.seg.height), -1);
+  for (int y = 0; y < f.seg.height; ++y)
+    for (int x = 0; x < f.seg.width; ++x) {
+      const std::uint8_t* p = px(f.seg, x, y);
+      for (std::size_t i = 0; i < col.size(); ++i)
+        if (p[0] == col[i][0] && p[1] == col[i][1] && p[2] == col[i][2])
+          out[std::size_t(y) * std::size_t(f.seg.width) + std::size_t(x)] = int(i);
+    }
+  return out;
+}
+
+CameraSpec seg_camera(int w, int h, const Vec3& eye, const Vec3& target) {
+  CameraSpec c = plain_camera(w, h, eye, target);
+  c.segmentation = true;
+  return c;
+}
+
+// One sphere off the image centre: its outline is the ellipse of the cone of rays that
+// touch it (half angle a, asin a = r / D, its axis at angle th from the optical axis) cut
+// by the image plane at focal length f [px]: along the radial direction from tan(th - a)
+// to tan(th + a) (times f), across it the half width f sin a / sqrt(cos^2 th - sin^2 a),
+// area pi f^2 sin^2 a cos a / (cos^2 th - sin^2 a)^(3/2). The naive disc of radius
+// f tan a (what a sphere at the centre would show) is 26 % smaller in area here.
+TEST(RenderSpheres, OutlineIsThePerspectiveEllipseOfTheSphere) {
+  const CameraSpec cam = seg_camera(480, 320, Vec3::Zero(), Vec3(1, 0, 0));
+  const double th = 0.42, D = 4.0, r = 0.4;  // [rad], [m], [m]
+  // To the right of the centre in the image: the camera looks along +x, its right is -y.
+  const std::vector<Ball> balls{{"grain.a", D * Vec3(std::cos(th), -std::sin(th), 0.0), r}};
+  const Frame f = render_frame(scene_of(cam, false), {}, drawables_of(balls), fresh_dir("sphere_outline"));
+  const std::vector<int> got = labels(f, balls);
+  const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2);
+  const double a = std::asin(r / D), k = std::cos(th) * std::cos(th) - std::sin(a) * std::sin(a);
+  const double u0 = cam.width / 2.0 + fpx * std::tan(th - a), u1 = cam.width / 2.0 + fpx * std::tan(th + a);
+  const double half_h = fpx * std::sin(a) / std::sqrt(k);
+  const double area = M_PI * fpx * fpx * std::sin(a) * std::sin(a) * std::cos(a) / std::pow(k, 1.5);
+  long n = 0;
+  int xmin = cam.width, xmax = -1, ymin = cam.height, ymax = -1;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x)
+      if (got[std::size_t(y) * std::size_t(cam.width) + std::size_t(x)] == 0) {
+        ++n;
+        xmin = std::min(xmin, x);
+        xmax = std::max(xmax, x);
+        ymin = std::min(ymin, y);
+        ymax = std::max(ymax, y);
+      }
+  // Pixel centres inside the ellipse: the extent to within a pixel, the area to within the
+  // sampling of its outline (well under 1 %; 26 % separates it from the naive disc).
+  EXPECT_NEAR(xmin + 0.5, u0, 1.0);
+  EXPECT_NEAR(xmax + 0.5, u1, 1.0);
+  EXPECT_NEAR(ymin + 0.5, cam.height / 2.0 - half_h, 1.0);
+  EXPECT_NEAR(ymax + 0.5, cam.height / 2.0 + half_h, 1.0);
+  EXPECT_NEAR(double(n), area, 0.006 * area) << "naive disc " << M_PI * std::pow(fpx * std::tan(a), 2);
+  // And pixel for pixel the rays cast against the sphere.
+  const std::vector<int> ref = cast(cam, balls, false);
+  long differ = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) differ += ref[i] != got[i];
+  EXPECT_LE(differ, 4);
+}
+
+// A particle half sunk into the ground is cut where the ground is: the pixels that show
+// it are those whose ray meets the sphere before the plane z = 0.
+TEST(RenderSpheres, ParticleInTheGroundIsCutByIt) {
+  const CameraSpec cam = seg_camera(400, 300, Vec3(-2.2, -1.1, 0.9), Vec3(0, 0, 0.05));
+  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, 0.0, 0.05), 0.35}};
+  const Frame f = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir("sphere_ground"));
+  const std::vector<int> got = labels(f, balls), ref = cast(cam, balls, true), whole = cast(cam, balls, false);
+  long shown = 0, full = 0, differ = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    shown += ref[i] == 0;
+    full += whole[i] == 0;
+    differ += ref[i] != got[i];
+  }
+  ASSERT_LT(shown, full * 8 / 10);  // the ground hides a good part of the outline
+  EXPECT_GT(shown, full / 3);
+  EXPECT_LE(differ, 6) << shown << " pixels show the particle";
+}
+
+// Two overlapping particles cut each other along their circle of intersection: each pixel
+// shows the one its ray meets first, seen from the side and from an oblique view.
+TEST(RenderSpheres, OverlappingParticlesMeetInTheirIntersection) {
+  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, -0.15, 0.0), 0.3}, {"grain.b", Vec3(0.05, 0.2, 0.05), 0.25}};
+  for (const Vec3& eye : {Vec3(-2.0, 0.0, 0.0), Vec3(-1.6, -0.9, 0.8), Vec3(-1.2, 1.3, -0.5)}) {
+    const CameraSpec cam = seg_camera(400, 300, eye, Vec3(0, 0.02, 0));
+    const Frame f = render_frame(scene_of(cam, false), {}, drawables_of(balls), fresh_dir("sphere_pair"));
+    const std::vector<int> got = labels(f, balls), ref = cast(cam, balls, false);
+    long seen[2] = {0, 0}, differ = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      if (ref[i] >= 0) ++seen[ref[i]];
+      differ += ref[i] != got[i];
+    }
+    ASSERT_GT(seen[0], 1000) << eye.transpose();
+    ASSERT_GT(seen[1], 1000) << eye.transpose();
+    EXPECT_LE(differ, 6) << eye.transpose();
+  }
+}
+
+// A particle's shadow on the ground is the sphere's outline along the light, an ellipse of
+// semi-axes r and r / l_z (l the direction towards the light, renderer.cc), centred where
+// the light's ray through the centre meets the ground. Seen from straight above, the
+// ground's pixel scale is f / H; shadowed pixels are those darker than halfway between
+// the lit and the shadowed brightness of the same pixel without the particle.
+TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
+  CameraSpec cam = plain_camera(400, 400, Vec3(-0.5, -0.35, 4.0), Vec3(-0.5, -0.35, 0.0));
+  cam.up = Vec3(0, 1, 0);
+  cam.overlays.set("shadows", {"true", {}});
+  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, 0.0, 1.5), 0.2}};
+  const Frame with = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir("sphere_shadow"));
+  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir("sphere_shadow_none"));
+  const Vec3 l = Vec3(0.35, 0.25, 1.0).normalized();
+  const Vec3 foot = balls[0].c - l * (balls[0].c.z() / l.z());  // the shadow's centre
+  const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2), scale = fpx / cam.eye.z();
+  const double r = balls[0].r;
+  long dark = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      // Ground point of this pixel; skip what the particle itself covers (seen from height
+      // H, a sphere at height z looks like a disc H / (H - z) times larger, as far from
+      // the eye's foot).
+      const Eigen::Vector2d g(cam.eye.x() + (x + 0.5 - cam.width / 2.0) / scale, cam.eye.y() - (y + 0.5 - cam.height / 2.0) / scale);
+      const double zoom = cam.eye.z() / (cam.eye.z() - balls[0].c.z());
+      const Eigen::Vector2d image = cam.eye.head<2>() + zoom * (balls[0].c.head<2>() - cam.eye.head<2>());
+      if ((g - image).norm() < 1.2 * r * zoom) continue;
+      const double a = px(with.rgb, x, y)[0], b = px(without.rgb, x, y)[0];
+      // Ground: shaded 0.32 + 0.2 (ambient, fill) plus 0.78 l_z in the light.
+      const double shade_ratio = 0.52 / (0.52 + 0.78 * l.z());
+      if (a < b * (1.0 + shade_ratio) / 2.0) ++dark;
+    }
+  const double area = M_PI * r * (r / l.z()) * scale * scale;
+  EXPECT_NEAR(double(dark), area, 0.06 * area);
+  // Where it is: the shadow's centre pixel is dark.
+  const double u = cam.width / 2.0 + (foot.x() - cam.eye.x()) * scale, v = cam.height / 2.0 - (foot.y() - cam.eye.y()) * scale;
+  EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
+}
+
+}  // namespace
+}  // namespace tvsim
