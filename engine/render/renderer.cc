@@ -145,26 +145,50 @@ uniform vec4 uColor;
 out vec4 frag;
 void main() { frag = uColor; })";
 
-// Sphere impostors (renderer.h). One quad per sphere (instance attribute: centre and
-// radius), corners (+-1, +-1). Perspective (uOrtho = 0): the quad is the square around
-// the cone of rays from the eye that touch the sphere, in the sphere's front tangent
-// plane (normal along eye -> centre), widened by the angle uPad; orthographic (the light;
-// uOrtho = 1, rays along uViewDir): the square around the sphere's outline, widened by
-// the length uPad, in the plane through its centre (kSphereShadowFs). An eye inside a
-// sphere draws nothing of it.
+// Sphere impostors (renderer.h): a point sprite per sphere (uPoint = 1; attribute 3:
+// centre and radius) or, for spheres whose sprite would be dropped (Impl::draw_spheres), a
+// quad (an instance, corners (+-1, +-1)). Perspective (uOrtho = 0): the quad is the
+// square around the cone of rays from the eye that touch the sphere, in the sphere's
+// front tangent plane (normal along eye -> centre), widened by uPad pixels; orthographic
+// (the light; uOrtho = 1, rays along uViewDir): the square around the sphere's outline,
+// widened by the length uPad, in the plane through its centre (kSphereShadowFs). An eye
+// inside a sphere draws nothing of it.
 const char* kSphereVs = R"(#version 330 core
 layout(location = 0) in vec2 aCorner;
 layout(location = 3) in vec4 aSphere;
 uniform mat4 uViewProj;
 uniform vec3 uEye, uViewDir, uRight, uUp;
-uniform int uOrtho;
-uniform float uPad;
+uniform int uOrtho, uPoint;
+uniform float uPad, uPixel;
 out vec3 vW;
 flat out vec4 vS;
 void main() {
   vec3 c = aSphere.xyz;
   float r = aSphere.w;
   vS = aSphere;
+  if (uPoint == 1) {
+    // A point sprite: the square around the outline, centred on it. Orthographic: the
+    // outline is the circle of radius r about the centre. Perspective: the cone of half
+    // angle a about the direction at angle th from the view axis meets the image plane in
+    // an ellipse from tan(th - a) to tan(th + a) along the radial direction, its
+    // semi-major axis the larger.
+    vW = c;
+    if (uOrtho == 1) {
+      gl_Position = uViewProj * vec4(c, 1.0);
+      gl_PointSize = 2.0 * (r + uPad) / uPixel;
+    } else {
+      vec3 e = c - uEye;
+      float d = length(e);
+      float z = dot(e, uViewDir);
+      vec3 lat = e - z * uViewDir;
+      float t = length(lat) / z, a = asin(min(r / d, 1.0));
+      float th = atan(t), t0 = tan(th - a), t1 = tan(th + a);
+      vec3 rad = length(lat) > 1e-9 * d ? lat / length(lat) : uRight;
+      gl_Position = uViewProj * vec4(uEye + z * (uViewDir + 0.5 * (t0 + t1) * rad), 1.0);
+      gl_PointSize = 2.0 * (0.5 * (t1 - t0) / uPixel + uPad);
+    }
+    return;
+  }
   vec3 o, u, v;
   float s;
   if (uOrtho == 1) {
@@ -186,30 +210,44 @@ void main() {
     u = normalize(u);
     v = cross(u, a);
     float p = d - r;  // the front tangent plane's distance from the eye
-    s = p * tan(min(asin(r / d) + uPad, 1.55));
+    s = p * tan(min(asin(r / d) + uPad * uPixel, 1.55));
     o = uEye + a * p;
   }
   vW = o + s * (aCorner.x * u + aCorner.y * v);
   gl_Position = uViewProj * vec4(vW, 1.0);
 })";
 
-// The ray through this fragment against the sphere vS.
+// The ray through this fragment against the sphere vS. A quad's fragment has its point
+// vW; a point sprite's ray is that of the pixel under gl_FragCoord (perspective: from the
+// eye; orthographic: from the point of the plane z = 0 of the light's clip space).
 const char* kSphereHitFs = R"(
 in vec3 vW;
 flat in vec4 vS;
-uniform mat4 uViewProj;
-uniform vec3 uViewDir;
-uniform int uOrtho;
+uniform mat4 uViewProj, uInvViewProj;
+uniform vec2 uViewport;  // [px]
+uniform vec3 uViewDir, uRight, uUp;
+uniform int uOrtho, uPoint;
 uniform float uPixel;  // a pixel's size: perspective, its angle [rad]; orthographic [m]
 // Returns the signed distance of the ray from the sphere's outline [px] (< 0: it hits) and
 // in p the point it hits (on a miss, the ray's closest approach: the anti-aliased fringe).
 float hit_sphere(out vec3 p) {
-  vec3 rd = uOrtho == 1 ? uViewDir : normalize(vW - uEye);
-  vec3 oc = vW - vS.xyz;
+  vec3 ro = vW, rd;
+  if (uPoint == 1 && uOrtho == 1) {
+    vec4 n = uInvViewProj * vec4(gl_FragCoord.xy / uViewport * 2.0 - 1.0, 0.0, 1.0);
+    ro = n.xyz / n.w;
+    rd = uViewDir;
+  } else if (uPoint == 1) {
+    vec2 k = (gl_FragCoord.xy - 0.5 * uViewport) * uPixel;
+    ro = uEye;
+    rd = normalize(uViewDir + k.x * uRight + k.y * uUp);
+  } else {
+    rd = uOrtho == 1 ? uViewDir : normalize(vW - uEye);
+  }
+  vec3 oc = ro - vS.xyz;
   vec3 x = cross(oc, rd);
   float q = dot(x, x);  // the ray's squared distance from the centre
   float r = vS.w;
-  p = vW + (-dot(oc, rd) - sqrt(max(r * r - q, 0.0))) * rd;
+  p = ro + (-dot(oc, rd) - sqrt(max(r * r - q, 0.0))) * rd;
   float px = uOrtho == 1 ? uPixel : uPixel * length(vS.xyz - uEye);
   return (sqrt(q) - r) / px;
 }
@@ -337,6 +375,9 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> flip_buf;
   GLuint line_vao = 0, line_vbo = 0;
   GLuint quad_vao = 0, quad_vbo = 0, sphere_vbo = 0;  // the impostors' corners, their spheres
+  GLuint point_vao = 0, point_vbo = 0;                // spheres as point sprites
+  float max_point_size = 0;                           // [px]
+  std::vector<Eigen::Vector4f> points, quads;
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
@@ -404,25 +445,74 @@ struct Renderer::Impl {
       throw std::runtime_error("GL: incomplete shadow framebuffer");
   }
 
-  // Draws a set of spheres with program `prog` (kSphereVs): the view's axes are the rows
-  // of `view_m` (camera_T_world), `ortho` for the light; `pad` and `pixel` as in the
-  // shaders (an angle, or a length when orthographic).
-  void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m, bool ortho,
-                    const Eigen::Vector3f& eye, float pad, float pixel) {
+  // Draws a set of spheres with program `prog` (kSphereVs, whose uViewProj = vp is set):
+  // the view's axes are the rows of `view_m` (camera_T_world), `ortho` for the light,
+  // (w, h) the viewport [px]; `pad` [px] (a length [m] when orthographic) widens each
+  // sphere's square, `pixel` as in the shaders. A sphere is a point sprite (one vertex)
+  // when the centre of its square is in view and its size within the points' limit: a
+  // point whose centre is out of view is dropped whole, so those spheres are quads.
+  void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m,
+                    const Eigen::Matrix4f& vp, bool ortho, const Eigen::Vector3f& eye, int w, int h, float pad,
+                    float pixel) {
     if (at.empty()) return;
     const Eigen::Vector3f right = view_m.block<1, 3>(0, 0).transpose(), up = view_m.block<1, 3>(1, 0).transpose(),
                           dir = -view_m.block<1, 3>(2, 0).transpose();
+    const Eigen::Matrix4f inv = vp.inverse();
     glUniform3fv(loc(prog, "uEye"), 1, eye.data());
     glUniform3fv(loc(prog, "uRight"), 1, right.data());
     glUniform3fv(loc(prog, "uUp"), 1, up.data());
     glUniform3fv(loc(prog, "uViewDir"), 1, dir.data());
+    glUniformMatrix4fv(loc(prog, "uInvViewProj"), 1, GL_FALSE, inv.data());
+    const Eigen::Vector2f viewport{float(w), float(h)};
+    glUniform2fv(loc(prog, "uViewport"), 1, viewport.data());
     glUniform1i(loc(prog, "uOrtho"), ortho ? 1 : 0);
     glUniform1f(loc(prog, "uPad"), pad);
     glUniform1f(loc(prog, "uPixel"), pixel);
-    glBindVertexArray(quad_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(at.size() * sizeof(Eigen::Vector4f)), at.data(), GL_STREAM_DRAW);
-    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(at.size()));
+    // The same square as kSphereVs: its centre (world) and size [px].
+    points.clear();
+    quads.clear();
+    for (const auto& a : at) {
+      const Eigen::Vector3f c = a.head<3>();
+      const float r = a.w();
+      Eigen::Vector3f centre = c;
+      float size = 0;
+      bool ok = true;
+      if (ortho) {
+        size = 2 * (r + pad) / pixel;
+      } else {
+        const Eigen::Vector3f e = c - eye;
+        const float d = e.norm(), z = e.dot(dir);
+        const Eigen::Vector3f lat = e - z * dir;
+        const float th = std::atan2(lat.norm(), z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
+        ok = d > 1.0001f * r && th + al < 1.4f;
+        if (ok) {
+          const float t0 = std::tan(th - al), t1 = std::tan(th + al);
+          const Eigen::Vector3f rad = lat.norm() > 1e-9f * d ? Eigen::Vector3f(lat.normalized()) : right;
+          centre = eye + z * (dir + 0.5f * (t0 + t1) * rad);
+          size = 2 * (0.5f * (t1 - t0) / pixel + pad);
+        }
+      }
+      const Eigen::Vector4f q = vp * centre.homogeneous();
+      ok = ok && q.w() > 0 && std::abs(q.x()) < 0.999f * q.w() && std::abs(q.y()) < 0.999f * q.w() &&
+           std::abs(q.z()) < q.w() && size < max_point_size;
+      (ok ? points : quads).push_back(a);
+    }
+    glUniform1i(loc(prog, "uPoint"), 1);
+    if (!points.empty()) {
+      glEnable(GL_PROGRAM_POINT_SIZE);
+      glBindVertexArray(point_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, point_vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(Eigen::Vector4f)), points.data(), GL_STREAM_DRAW);
+      glDrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+      glDisable(GL_PROGRAM_POINT_SIZE);
+    }
+    glUniform1i(loc(prog, "uPoint"), 0);
+    if (!quads.empty()) {
+      glBindVertexArray(quad_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(Eigen::Vector4f)), quads.data(), GL_STREAM_DRAW);
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size()));
+    }
     glBindVertexArray(0);
   }
 
@@ -479,6 +569,17 @@ Renderer::Renderer() : impl_(new Impl) {
     glEnableVertexAttribArray(3);
     glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
     glVertexAttribDivisor(3, 1);
+    glGenVertexArrays(1, &impl_->point_vao);
+    glGenBuffers(1, &impl_->point_vbo);
+    glBindVertexArray(impl_->point_vao);
+    glVertexAttrib2f(0, 0, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->point_vbo);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glBindVertexArray(0);
+    GLfloat range[2] = {0, 0};
+    glGetFloatv(GL_POINT_SIZE_RANGE, range);
+    impl_->max_point_size = range[1];
   }
   glBindVertexArray(impl_->line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, impl_->line_vbo);
@@ -512,6 +613,8 @@ Renderer::~Renderer() {
   glDeleteVertexArrays(1, &impl_->quad_vao);
   glDeleteBuffers(1, &impl_->quad_vbo);
   glDeleteBuffers(1, &impl_->sphere_vbo);
+  glDeleteVertexArrays(1, &impl_->point_vao);
+  glDeleteBuffers(1, &impl_->point_vbo);
   glDeleteProgram(impl_->main_prog);
   glDeleteProgram(impl_->flat_prog);
   glDeleteProgram(impl_->sphere_prog);
@@ -743,7 +846,8 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       std::sort(at.begin(), at.end(), [&](const Eigen::Vector4f& a, const Eigen::Vector4f& b) {
         return a.head<3>().dot(light_dir) > b.head<3>().dot(light_dir);
       });
-      I.draw_spheres(sp, at, I.shadow_box.view, true, eye, 0.5f * texel_world, texel_world);
+      I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size, 0.5f * texel_world,
+                     texel_world);
     }
   }
 
@@ -802,7 +906,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     for (const auto& d : spheres) {
       if ((d.color.w() < 0.999f) != (pass == 1) || d.at.empty()) continue;
       glUniform4fv(I.loc(I.sphere_prog, "uColor"), 1, d.color.data());
-      I.draw_spheres(I.sphere_prog, d.at, V, false, eye, 0.75f * pixel_angle, pixel_angle);
+      I.draw_spheres(I.sphere_prog, d.at, V, VP, false, eye, w, h, 0.75f, pixel_angle);
     }
     glUseProgram(mp);
   }
@@ -855,7 +959,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     for (const auto& d : spheres) {
       const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
       glUniform4fv(I.loc(sp, "uColor"), 1, c.data());
-      I.draw_spheres(sp, d.at, V, false, eye, 0.25f * pixel_angle, pixel_angle);
+      I.draw_spheres(sp, d.at, V, VP, false, eye, w, h, 0.25f, pixel_angle);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);
