@@ -378,6 +378,9 @@ struct Renderer::Impl {
   GLuint point_vao = 0, point_vbo = 0;                // spheres as point sprites
   float max_point_size = 0;                           // [px]
   std::vector<Eigen::Vector4f> points, quads;
+  std::vector<float> occluder;                        // cull_hidden: per pixel, the nearest covering centre [m]
+  std::vector<std::pair<float, std::size_t>> order;
+  std::vector<std::vector<Eigen::Vector4f>> visible;  // cull_hidden's result
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
@@ -514,6 +517,73 @@ struct Renderer::Impl {
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size()));
     }
     glBindVertexArray(0);
+  }
+
+  // The spheres of each set that opaque spheres nearer the eye do not hide entirely
+  // (visible[k] for sets[k]), for the camera V with a pixel angle `pixel` and a w x h
+  // image. In order of distance from the eye, a sphere (centre at distance D) is hidden
+  // when every pixel a sample of which its outline can cover lies wholly inside the
+  // outline of a sphere whose centre is nearer than D - r: along any ray through its
+  // outline a sphere's surface is no farther than its centre (the ray's closest approach
+  // to the centre is), and no point of the hidden sphere is nearer than D - r. A sphere
+  // drawn marks the pixels wholly inside the disc of radius f sin(a) about its outline's
+  // centre (inside the outline: the ellipse's semi-axes are at least that) with its
+  // centre's distance. Conservative: what it drops could not show a single sample.
+  // Spheres out of view are dropped too.
+  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, int w, int h, float pixel) {
+    occluder.assign(std::size_t(w) * std::size_t(h), INFINITY);
+    visible.resize(sets.size());
+    const float f = 1.0f / pixel;
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      const auto& at = sets[k].at;
+      auto& out = visible[k];
+      out.clear();
+      const bool opaque = sets[k].color.w() >= 0.999f;
+      order.clear();
+      for (std::size_t i = 0; i < at.size(); ++i) order.emplace_back((V * at[i].head<3>().homogeneous()).head<3>().norm(), i);
+      std::sort(order.begin(), order.end());
+      for (const auto& [d, i] : order) {
+        const Eigen::Vector4f& a = at[i];
+        const float r = a.w();
+        const Eigen::Vector3f cv = (V * a.head<3>().homogeneous()).head<3>();
+        const float lat = cv.head<2>().norm(), z = -cv.z();
+        const float th = std::atan2(lat, z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
+        if (!(z - r > 0) || th + al >= 1.4f) {  // reaching behind the eye, or far off the axis
+          out.push_back(a);
+          continue;
+        }
+        const float t0 = std::tan(th - al), t1 = std::tan(th + al), tc = 0.5f * (t0 + t1);
+        const Eigen::Vector2f dir = lat > 1e-9f * d ? Eigen::Vector2f(cv.head<2>() / lat) : Eigen::Vector2f(1, 0);
+        const float u = 0.5f * float(w) + f * tc * dir.x(), v = 0.5f * float(h) + f * tc * dir.y();
+        // Pixels a sample of which the outline can cover: their centre within the
+        // semi-major axis plus half a pixel's diagonal of the outline's centre.
+        const float reach = 0.5f * f * (t1 - t0) + 0.71f;
+        const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(w - 1, int(std::floor(u + reach)));
+        const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(h - 1, int(std::floor(v + reach)));
+        bool hidden = true;
+        for (int y = y0; y <= y1 && hidden; ++y)
+          for (int x = x0; x <= x1 && hidden; ++x) {
+            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+            hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)] < d - r;
+          }
+        if (hidden) continue;
+        out.push_back(a);
+        if (!opaque) continue;
+        // Pixels wholly inside the disc: their centre within its radius less half a
+        // pixel's diagonal.
+        const float in = f * std::sin(al) - 0.71f;
+        if (in <= 0) continue;
+        const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(w - 1, int(std::floor(u + in)));
+        const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(h - 1, int(std::floor(v + in)));
+        for (int y = j0; y <= j1; ++y)
+          for (int x = i0; x <= i1; ++x) {
+            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+            if (dx * dx + dy * dy > in * in) continue;
+            float& o = occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+            o = std::min(o, d);
+          }
+      }
+    }
   }
 
   // Clip plane state for one item (a plane that keeps everything when unused).
@@ -900,13 +970,15 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform3fv(u_capn, 1, capn.data());
       draw_item(mp, it);
     }
+    if (pass == 0) I.cull_hidden(spheres, V, w, h, pixel_angle);
     glUseProgram(I.sphere_prog);
     glUniform1i(I.loc(I.sphere_prog, "uSamples"), GLint(T.sample_pos.size() / 2));
     glUniform2fv(I.loc(I.sphere_prog, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
-    for (const auto& d : spheres) {
-      if ((d.color.w() < 0.999f) != (pass == 1) || d.at.empty()) continue;
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const auto& d = spheres[k];
+      if ((d.color.w() < 0.999f) != (pass == 1) || I.visible[k].empty()) continue;
       glUniform4fv(I.loc(I.sphere_prog, "uColor"), 1, d.color.data());
-      I.draw_spheres(I.sphere_prog, d.at, V, VP, false, eye, w, h, 0.75f, pixel_angle);
+      I.draw_spheres(I.sphere_prog, I.visible[k], V, VP, false, eye, w, h, 0.75f, pixel_angle);
     }
     glUseProgram(mp);
   }
@@ -956,10 +1028,11 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     const GLuint sp = I.sphere_flat_prog;
     glUseProgram(sp);
     glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, VP.data());
-    for (const auto& d : spheres) {
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const auto& d = spheres[k];
       const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
       glUniform4fv(I.loc(sp, "uColor"), 1, c.data());
-      I.draw_spheres(sp, d.at, V, VP, false, eye, w, h, 0.25f, pixel_angle);
+      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, 0.25f, pixel_angle);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);

@@ -6,6 +6,7 @@
 // segmentation image is single-sampled at pixel centres, so it is compared pixel by pixel.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -181,6 +182,46 @@ TEST(RenderSpheres, OverlappingParticlesMeetInTheirIntersection) {
     ASSERT_GT(seen[1], 1000) << eye.transpose();
     EXPECT_LE(differ, 6) << eye.transpose();
   }
+}
+
+// A heap of particles (a lattice of 512 touching spheres, a few pixels across, most of
+// them hidden behind others: the renderer leaves out those it finds hidden) shows, pixel
+// for pixel, the depth of the sphere each pixel's ray meets first.
+TEST(RenderSpheres, HeapShowsTheNearestSurfaceAtEveryPixel) {
+  CameraSpec cam = seg_camera(320, 240, Vec3(-1.9, -1.3, 1.1), Vec3(0.36, 0.36, 0.2));
+  cam.depth = true;
+  std::vector<Ball> balls;
+  Drawables d;
+  Drawables::Spheres heap;
+  heap.name = "heap.grains";
+  heap.radius = 0.05;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 c(0.102 * i, 0.102 * j + 0.01 * k, 0.05 + 0.102 * k);
+        heap.centers.push_back(c);
+        balls.push_back({heap.name, c, heap.radius});
+      }
+  d.spheres.push_back(heap);
+  const std::string dir = fresh_dir("sphere_heap");
+  render_frame(scene_of(cam, false), {}, d, dir);
+  const PngImage depth = read_png(dir + "/frames/cam/depth_000000.png");
+  ASSERT_EQ(depth.bit_depth, 16);
+  const Eigen::Vector3d axis = (cam.target - cam.eye).normalized();
+  long hits = 0, differ = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Vec3 ray = pixel_ray(cam, x, y);
+      double best = INFINITY;
+      for (const auto& b : balls) best = std::min(best, hit(cam.eye, ray, b));
+      std::uint16_t mm = 0;
+      std::memcpy(&mm, depth.data.data() + 2 * (std::size_t(y) * std::size_t(cam.width) + std::size_t(x)), 2);
+      const double want = std::isfinite(best) ? 1000.0 * best * ray.dot(axis) : 0.0;  // along the view axis [mm]
+      hits += want > 0;
+      differ += std::abs(double(mm) - want) > 2.0;
+    }
+  ASSERT_GT(hits, 5000);
+  EXPECT_LE(differ, hits / 500) << hits << " pixels show a particle";
 }
 
 // A particle's shadow on the ground is the sphere's outline along the light, an ellipse of
