@@ -520,20 +520,24 @@ struct Renderer::Impl {
   }
 
   // The spheres of each set that opaque spheres nearer the eye do not hide entirely
-  // (visible[k] for sets[k]), for the camera V with a pixel angle `pixel` and a w x h
-  // image. In order of distance from the eye, a sphere (centre at distance D) is hidden
-  // when every pixel a sample of which its outline can cover lies wholly inside the
-  // outline of a sphere whose centre is nearer than D - r: along any ray through its
-  // outline a sphere's surface is no farther than its centre (the ray's closest approach
-  // to the centre is), and no point of the hidden sphere is nearer than D - r. A sphere
-  // drawn marks the pixels wholly inside the disc of radius f sin(a) about its outline's
-  // centre (inside the outline: the ellipse's semi-axes are at least that) with its
-  // centre's distance. Conservative: what it drops could not show a single sample.
-  // Spheres out of view are dropped too.
-  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, int w, int h, float pixel) {
+  // (visible[k] for sets[k]), for the camera V with a pixel angle `pixel` and an
+  // image_w x image_h image, on a grid of half-pixel cells. In order of distance from the
+  // eye, a sphere (centre at distance D) is hidden when every cell that meets the disc
+  // about its outline's centre out to the semi-major axis (which holds the outline) lies
+  // wholly inside the outline of a sphere whose centre is nearer than D - r: along any
+  // ray through its outline a sphere's surface is no farther than its centre (the ray's
+  // closest approach to the centre is), and no point of the hidden sphere is nearer than
+  // D - r. A sphere drawn marks the cells wholly inside the disc of radius f sin(a) about
+  // its outline's centre (inside the outline: the ellipse's semi-axes are at least that)
+  // with its centre's distance. Conservative: what it drops could not show a single
+  // sample. Spheres out of view are dropped too.
+  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, int image_w, int image_h,
+                   float pixel) {
+    // The cells: half pixels.
+    const int w = 2 * image_w, h = 2 * image_h;
+    const float f = 2.0f / pixel;  // [cells]
     occluder.assign(std::size_t(w) * std::size_t(h), INFINITY);
     visible.resize(sets.size());
-    const float f = 1.0f / pixel;
     for (std::size_t k = 0; k < sets.size(); ++k) {
       const auto& at = sets[k].at;
       auto& out = visible[k];
@@ -555,9 +559,10 @@ struct Renderer::Impl {
         const float t0 = std::tan(th - al), t1 = std::tan(th + al), tc = 0.5f * (t0 + t1);
         const Eigen::Vector2f dir = lat > 1e-9f * d ? Eigen::Vector2f(cv.head<2>() / lat) : Eigen::Vector2f(1, 0);
         const float u = 0.5f * float(w) + f * tc * dir.x(), v = 0.5f * float(h) + f * tc * dir.y();
-        // Pixels a sample of which the outline can cover: their centre within the
-        // semi-major axis plus half a pixel's diagonal of the outline's centre.
-        const float reach = 0.5f * f * (t1 - t0) + 0.71f;
+        // Cells a sample of which the outline can cover: their centre within the
+        // semi-major axis (and a tenth of a pixel) plus half a cell's diagonal of the
+        // outline's centre.
+        const float reach = 0.5f * f * (t1 - t0) + 0.2f + 0.71f;
         const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(w - 1, int(std::floor(u + reach)));
         const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(h - 1, int(std::floor(v + reach)));
         bool hidden = true;
@@ -569,8 +574,8 @@ struct Renderer::Impl {
         if (hidden) continue;
         out.push_back(a);
         if (!opaque) continue;
-        // Pixels wholly inside the disc: their centre within its radius less half a
-        // pixel's diagonal.
+        // Cells wholly inside the disc: their centre within its radius less half a
+        // cell's diagonal.
         const float in = f * std::sin(al) - 0.71f;
         if (in <= 0) continue;
         const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(w - 1, int(std::floor(u + in)));
