@@ -591,6 +591,49 @@ struct Renderer::Impl {
     }
   }
 
+  // Leaves out of `at` (sorted nearest the light first) the spheres that would not change
+  // the shadow map: each writes the depth of its centre within its outline (a disc of
+  // radius r), so one whose disc lies wholly on texels already nearer the light adds
+  // nothing. On a grid of cells of two texels (light_vp: the light's clip space, `texel`
+  // [m]), a sphere drawn marks the cells wholly inside its disc with its centre's height
+  // along the light; a sphere is dropped when every cell that meets its disc is marked
+  // nearer than its centre. Cells beyond the map hold nothing to draw.
+  void cull_shadowed(std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& light_vp, const Eigen::Vector3f& light_dir,
+                     float texel) {
+    const int n = shadow_size / 2;
+    const float cell = 2 * texel;
+    occluder.assign(std::size_t(n) * std::size_t(n), -INFINITY);
+    std::size_t kept = 0;
+    for (const auto& a : at) {
+      const Eigen::Vector4f q = light_vp * a.head<3>().homogeneous();
+      const float u = (0.5f * q.x() + 0.5f) * float(n), v = (0.5f * q.y() + 0.5f) * float(n);
+      const float key = a.head<3>().dot(light_dir), rc = a.w() / cell;
+      const float reach = rc + 0.71f;
+      const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(n - 1, int(std::floor(u + reach)));
+      const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(n - 1, int(std::floor(v + reach)));
+      bool hidden = true;
+      for (int y = y0; y <= y1 && hidden; ++y)
+        for (int x = x0; x <= x1 && hidden; ++x) {
+          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+          hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)] > key;
+        }
+      if (hidden) continue;
+      at[kept++] = a;
+      const float in = rc - 0.71f;
+      if (in <= 0) continue;
+      const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(n - 1, int(std::floor(u + in)));
+      const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(n - 1, int(std::floor(v + in)));
+      for (int y = j0; y <= j1; ++y)
+        for (int x = i0; x <= i1; ++x) {
+          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+          if (dx * dx + dy * dy > in * in) continue;
+          float& o = occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)];
+          o = std::max(o, key);
+        }
+    }
+    at.resize(kept);
+  }
+
   // Clip plane state for one item (a plane that keeps everything when unused).
   void set_clip(GLuint prog, bool clipped, const Eigen::Vector4f& plane) {
     static const Eigen::Vector4f keep(0, 0, 0, 1);
@@ -921,6 +964,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       std::sort(at.begin(), at.end(), [&](const Eigen::Vector4f& a, const Eigen::Vector4f& b) {
         return a.head<3>().dot(light_dir) > b.head<3>().dot(light_dir);
       });
+      I.cull_shadowed(at, light_vp, light_dir, texel_world);
       I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size, 0.5f * texel_world,
                      texel_world);
     }

@@ -262,5 +262,63 @@ TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
   EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
 }
 
+// A block of 125 particles above the ground (the renderer leaves out of the shadow map
+// those hidden from the light by others) throws the shadow of all of them: a ground point
+// is in it when its ray towards the light meets a sphere. Away from the shadow's edge
+// (pixels whose neighbours agree), every pixel agrees with the rays.
+TEST(RenderSpheres, BlockOfParticlesCastsTheShadowOfAllOfThem) {
+  CameraSpec cam = plain_camera(320, 320, Vec3(-0.3, -0.2, 4.0), Vec3(-0.3, -0.2, 0.0));
+  cam.up = Vec3(0, 1, 0);
+  cam.segmentation = true;
+  cam.overlays.set("shadows", {"true", {}});
+  std::vector<Ball> balls;
+  Drawables d;
+  Drawables::Spheres block;
+  block.name = "block.grains";
+  block.radius = 0.05;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) {
+        const Vec3 c(0.102 * i, 0.102 * j, 0.9 + 0.102 * k);
+        block.centers.push_back(c);
+        balls.push_back({block.name, c, block.radius});
+      }
+  d.spheres.push_back(block);
+  const Frame with = render_frame(scene_of(cam, true), {}, d, fresh_dir("sphere_block"));
+  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir("sphere_block_none"));
+  const std::vector<int> seen = labels(with, {balls[0]});
+  const Vec3 l = Vec3(0.35, 0.25, 1.0).normalized();
+  const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2), scale = fpx / cam.eye.z();
+  const double shade_ratio = 0.52 / (0.52 + 0.78 * l.z());
+  std::vector<int> ref(std::size_t(cam.width) * std::size_t(cam.height)), got(ref.size());
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const Vec3 g(cam.eye.x() + (x + 0.5 - cam.width / 2.0) / scale, cam.eye.y() - (y + 0.5 - cam.height / 2.0) / scale, 0.0);
+      bool lit = true;
+      for (std::size_t b = 0; b < balls.size() && lit; ++b) lit = !std::isfinite(hit(g, l, balls[b]));
+      const std::size_t i = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
+      ref[i] = lit ? 0 : 1;
+      got[i] = px(with.rgb, x, y)[0] < px(without.rgb, x, y)[0] * (1.0 + shade_ratio) / 2.0 ? 1 : 0;
+    }
+  long shadowed = 0, interior = 0, differ = 0;
+  for (int y = 1; y + 1 < cam.height; ++y)
+    for (int x = 1; x + 1 < cam.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(cam.width) + std::size_t(x);
+      shadowed += ref[i];
+      bool uniform = true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t j = std::size_t(y + dy) * std::size_t(cam.width) + std::size_t(x + dx);
+          uniform = uniform && ref[j] == ref[i] && seen[j] < 0;  // the block itself hides the ground
+        }
+      if (!uniform) continue;
+      ++interior;
+      differ += got[i] != ref[i];
+    }
+  ASSERT_GT(shadowed, 2000);
+  ASSERT_GT(interior, 50000);
+  EXPECT_LE(differ, 2) << shadowed << " pixels in the shadow";
+}
+
 }  // namespace
 }  // namespace tvsim
