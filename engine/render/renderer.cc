@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -54,31 +55,33 @@ const char* kMainVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec4 aColor;
-layout(location = 3) in vec4 aInst;
 uniform mat4 uModel, uViewProj, uLightVP;
 uniform mat3 uNormalMat;
 uniform vec4 uColor, uClip;
-uniform int uVertexColors, uInstanced;
+uniform int uVertexColors;
 out vec3 vN; out vec3 vW; out vec4 vC; out vec4 vL;
 void main() {
-  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
+  vec4 w = uModel * vec4(aPos, 1.0);
   vW = w.xyz;
-  vN = uInstanced == 1 ? aNormal : uNormalMat * aNormal;
+  vN = uNormalMat * aNormal;
   vC = uVertexColors == 1 ? aColor : uColor;
   vL = uLightVP * w;
   gl_ClipDistance[0] = dot(uClip, w);
   gl_Position = uViewProj * w;
 })";
 
-const char* kMainFs = R"(#version 330 core
-in vec3 vN; in vec3 vW; in vec4 vC; in vec4 vL;
-uniform vec3 uLightDir, uEye, uCapN;
-uniform int uChecker, uShadows, uLit, uCap;
-uniform float uTexel, uBias, uGlow;
+// Fragment shaders are put together from these pieces (kVersion first).
+const char* kVersion = "#version 330 core\n";
+const char* kEyeFs = "uniform vec3 uEye;\n";
+
+// The lighting of every lit surface (meshes and spheres).
+const char* kShadeFs = R"(
+uniform vec3 uLightDir;
+uniform int uShadows;
+uniform float uTexel, uBias;
 uniform sampler2DShadow uShadowMap;
-out vec4 frag;
-float shadow(float ndl) {
-  vec3 p = vL.xyz / vL.w * 0.5 + 0.5;
+float shadow(vec4 l, float ndl) {
+  vec3 p = l.xyz / l.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0 || p.z >= 1.0) return 1.0;
   float bias = uBias * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
   // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
@@ -89,6 +92,28 @@ float shadow(float ndl) {
             texture(uShadowMap, vec3(p.xy + vec2(0.5, 0.5) * uTexel, z));
   return 0.25 * s;
 }
+// Colour `base` at world point w with unit normal n; l = the point in the light's clip
+// space; `shadowed`: whether the shadow map applies.
+vec3 shade(vec3 base, vec3 n, vec3 w, vec4 l, bool shadowed, float glow) {
+  float ndl = max(dot(n, uLightDir), 0.0);
+  float sh = (uShadows == 1 && ndl > 0.0 && shadowed) ? shadow(l, ndl) : 1.0;
+  vec3 v = normalize(uEye - w);
+  vec3 h = normalize(uLightDir + v);
+  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
+  vec3 ambient = base * (0.22 + 0.10 * n.z);
+  // A weak fill light from the eye keeps faces turned away from the sun readable.
+  float fill = 0.2 * max(dot(n, v), 0.0);
+  vec3 col = ambient + base * (0.78 * ndl * sh + fill + glow) + vec3(spec);
+  return min(col, vec3(1.0));
+}
+)";
+
+const char* kMainFs = R"(
+in vec3 vN; in vec3 vW; in vec4 vC; in vec4 vL;
+uniform vec3 uCapN;
+uniform int uChecker, uLit, uCap;
+uniform float uGlow;
+out vec4 frag;
 void main() {
   vec3 base = vC.rgb;
   if (uLit == 0) { frag = vec4(base, vC.a); return; }
@@ -102,38 +127,191 @@ void main() {
     float c = mod(floor(vW.x) + floor(vW.y), 2.0);
     base *= mix(0.78, 1.0, c);
   }
-  float ndl = max(dot(n, uLightDir), 0.0);
-  float sh = (uShadows == 1 && ndl > 0.0 && !cut_face) ? shadow(ndl) : 1.0;
-  vec3 v = normalize(uEye - vW);
-  vec3 h = normalize(uLightDir + v);
-  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
-  vec3 ambient = base * (0.22 + 0.10 * n.z);
-  // A weak fill light from the eye keeps faces turned away from the sun readable.
-  float fill = 0.2 * max(dot(n, v), 0.0);
-  vec3 col = ambient + base * (0.78 * ndl * sh + fill + uGlow) + vec3(spec);
-  frag = vec4(min(col, vec3(1.0)), vC.a);
+  frag = vec4(shade(base, n, vW, vL, !cut_face, uGlow), vC.a);
 })";
 
-// Depth (shadow map) and flat colour (segmentation, lines): model or instance, clip plane.
+// Depth (shadow map) and flat colour (segmentation, lines): model, clip plane.
 const char* kFlatVs = R"(#version 330 core
 layout(location = 0) in vec3 aPos;
-layout(location = 3) in vec4 aInst;
 uniform mat4 uModel, uViewProj;
 uniform vec4 uClip;
-uniform int uInstanced;
 void main() {
-  vec4 w = uInstanced == 1 ? vec4(aInst.xyz + aInst.w * aPos, 1.0) : uModel * vec4(aPos, 1.0);
+  vec4 w = uModel * vec4(aPos, 1.0);
   gl_ClipDistance[0] = dot(uClip, w);
   gl_Position = uViewProj * w;
 })";
-const char* kFlatFs = R"(#version 330 core
+const char* kFlatFs = R"(
 uniform vec4 uColor;
 out vec4 frag;
 void main() { frag = uColor; })";
 
-GLuint compile(GLenum type, const char* src) {
+// Sphere impostors (renderer.h): a point sprite per sphere (uPoint = 1; attribute 3:
+// centre and radius) or, for spheres whose sprite would be dropped (Impl::draw_spheres), a
+// quad (an instance, corners (+-1, +-1)). Perspective (uOrtho = 0): the quad is the
+// square around the cone of rays from the eye that touch the sphere, in the sphere's
+// front tangent plane (normal along eye -> centre), widened by uPad pixels; orthographic
+// (the light; uOrtho = 1, rays along uViewDir): the square around the sphere's outline,
+// widened by the length uPad, in the plane through its centre (kSphereShadowFs). An eye
+// inside a sphere draws nothing of it.
+const char* kSphereVs = R"(#version 330 core
+layout(location = 0) in vec2 aCorner;
+layout(location = 3) in vec4 aSphere;
+uniform mat4 uViewProj;
+uniform vec3 uEye, uViewDir, uRight, uUp;
+uniform int uOrtho, uPoint;
+uniform float uPad, uPixel;
+out vec3 vW;
+flat out vec4 vS;
+void main() {
+  vec3 c = aSphere.xyz;
+  float r = aSphere.w;
+  vS = aSphere;
+  if (uPoint == 1) {
+    // A point sprite: the square around the outline, centred on it. Orthographic: the
+    // outline is the circle of radius r about the centre. Perspective: the cone of half
+    // angle a about the direction at angle th from the view axis meets the image plane in
+    // an ellipse from tan(th - a) to tan(th + a) along the radial direction, its
+    // semi-major axis the larger.
+    vW = c;
+    if (uOrtho == 1) {
+      gl_Position = uViewProj * vec4(c, 1.0);
+      gl_PointSize = 2.0 * (r + uPad) / uPixel;
+    } else {
+      vec3 e = c - uEye;
+      float d = length(e);
+      float z = dot(e, uViewDir);
+      vec3 lat = e - z * uViewDir;
+      float t = length(lat) / z, a = asin(min(r / d, 1.0));
+      float th = atan(t), t0 = tan(th - a), t1 = tan(th + a);
+      vec3 rad = length(lat) > 1e-9 * d ? lat / length(lat) : uRight;
+      gl_Position = uViewProj * vec4(uEye + z * (uViewDir + 0.5 * (t0 + t1) * rad), 1.0);
+      gl_PointSize = 2.0 * (0.5 * (t1 - t0) / uPixel + uPad);
+    }
+    return;
+  }
+  vec3 o, u, v;
+  float s;
+  if (uOrtho == 1) {
+    o = c;
+    u = uRight;
+    v = uUp;
+    s = r + uPad;
+  } else {
+    vec3 e = c - uEye;
+    float d = length(e);
+    if (!(d > 1.0001 * r)) {
+      vW = c;
+      gl_Position = vec4(0.0, 0.0, -2.0, 1.0);
+      return;
+    }
+    vec3 a = e / d;
+    u = cross(a, uUp);
+    if (dot(u, u) < 1e-12) u = cross(a, uRight);
+    u = normalize(u);
+    v = cross(u, a);
+    float p = d - r;  // the front tangent plane's distance from the eye
+    s = p * tan(min(asin(r / d) + uPad * uPixel, 1.55));
+    o = uEye + a * p;
+  }
+  vW = o + s * (aCorner.x * u + aCorner.y * v);
+  gl_Position = uViewProj * vec4(vW, 1.0);
+})";
+
+// The ray through this fragment against the sphere vS. A quad's fragment has its point
+// vW; a point sprite's ray is that of the pixel under gl_FragCoord (perspective: from the
+// eye; orthographic: from the point of the plane z = 0 of the light's clip space).
+const char* kSphereHitFs = R"(
+in vec3 vW;
+flat in vec4 vS;
+uniform mat4 uViewProj, uInvViewProj;
+uniform vec2 uViewport;  // [px]
+uniform vec3 uViewDir, uRight, uUp;
+uniform int uOrtho, uPoint;
+uniform float uPixel;  // a pixel's size: perspective, its angle [rad]; orthographic [m]
+// Returns the signed distance of the ray from the sphere's outline [px] (< 0: it hits) and
+// in p the point it hits (on a miss, the ray's closest approach: the anti-aliased fringe).
+float hit_sphere(out vec3 p) {
+  vec3 ro = vW, rd;
+  if (uPoint == 1 && uOrtho == 1) {
+    vec4 n = uInvViewProj * vec4(gl_FragCoord.xy / uViewport * 2.0 - 1.0, 0.0, 1.0);
+    ro = n.xyz / n.w;
+    rd = uViewDir;
+  } else if (uPoint == 1) {
+    vec2 k = (gl_FragCoord.xy - 0.5 * uViewport) * uPixel;
+    ro = uEye;
+    rd = normalize(uViewDir + k.x * uRight + k.y * uUp);
+  } else {
+    rd = uOrtho == 1 ? uViewDir : normalize(vW - uEye);
+  }
+  vec3 oc = ro - vS.xyz;
+  vec3 x = cross(oc, rd);
+  float q = dot(x, x);  // the ray's squared distance from the centre
+  float r = vS.w;
+  p = ro + (-dot(oc, rd) - sqrt(max(r * r - q, 0.0))) * rd;
+  float px = uOrtho == 1 ? uPixel : uPixel * length(vS.xyz - uEye);
+  return (sqrt(q) - r) / px;
+}
+void set_depth(vec3 p) {
+  vec4 c = uViewProj * vec4(p, 1.0);
+  gl_FragDepth = 0.5 + 0.5 * c.z / c.w;
+}
+)";
+
+// Shaded spheres. The samples of the pixel (uSamplePos, the target's sample positions in
+// the pixel) that lie inside the outline make the sample mask, as the rasteriser's
+// coverage does for a mesh: the distance from the outline at each sample is that at the
+// centre plus its screen gradient times the sample's offset. One sample at the centre for
+// a single-sampled target.
+const char* kSampleShading = "#extension GL_ARB_sample_shading : require\n";
+const char* kSphereFs = R"(
+uniform mat4 uLightVP;
+uniform vec4 uColor;
+uniform int uSamples;
+uniform vec2 uSamplePos[4];
+out vec4 frag;
+void main() {
+  vec3 p;
+  float e = hit_sphere(p);
+  vec2 g = vec2(dFdx(e), dFdy(e));
+  int mask = 0;
+  for (int i = 0; i < uSamples; ++i)
+    if (e + dot(g, uSamplePos[i] - vec2(0.5)) < 0.0) mask |= 1 << i;
+  if (mask == 0) discard;
+  gl_SampleMask[0] = mask;
+  set_depth(p);
+  vec3 col = shade(uColor.rgb, normalize(p - vS.xyz), p, uLightVP * vec4(p, 1.0), true, 0.0);
+  frag = vec4(col, uColor.a);
+})";
+
+// Spheres in the shadow map: the disc of the outline at the centre's depth. For a
+// receiver outside the sphere this is exact: within the outline, a point nearer the light
+// than the centre plane and not inside the sphere is nearer than its surface (lit), one
+// beyond it is behind the whole sphere (shadowed); the sphere's own lit half lies in front
+// of the plane. Without a written depth the depth test comes before the shader, and the
+// spheres are drawn nearest the light first, so those hidden under others cost little.
+const char* kSphereShadowFs = R"(
+out vec4 frag;
+void main() {
+  vec3 p;
+  if (hit_sphere(p) > 0.0) discard;
+  frag = vec4(1.0);
+})";
+
+// Spheres in the segmentation and depth images: cut at the pixel's
+// centre, true depth.
+const char* kSphereFlatFs = R"(
+uniform vec4 uColor;
+out vec4 frag;
+void main() {
+  vec3 p;
+  if (hit_sphere(p) > 0.0) discard;
+  set_depth(p);
+  frag = uColor;
+})";
+
+GLuint compile(GLenum type, const std::vector<const char*>& src) {
   GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
+  glShaderSource(s, GLsizei(src.size()), src.data(), nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -145,9 +323,9 @@ GLuint compile(GLenum type, const char* src) {
   return s;
 }
 
-GLuint program(const char* vs, const char* fs) {
+GLuint program(const char* vs, const std::vector<const char*>& fs) {
   GLuint p = glCreateProgram();
-  GLuint a = compile(GL_VERTEX_SHADER, vs), b = compile(GL_FRAGMENT_SHADER, fs);
+  GLuint a = compile(GL_VERTEX_SHADER, {vs}), b = compile(GL_FRAGMENT_SHADER, fs);
   glAttachShader(p, a);
   glAttachShader(p, b);
   glLinkProgram(p);
@@ -171,6 +349,7 @@ struct GpuMesh {
 
 struct Target {
   int w = 0, h = 0, samples = 0;
+  std::vector<float> sample_pos;  // x, y in the pixel of each sample of ms_fbo
   GLuint ms_fbo = 0, ms_color = 0, ms_depth = 0;  // multisample (or single when samples = 1)
   GLuint fbo = 0, color = 0, depth = 0;           // resolve and segmentation/depth pass
 };
@@ -189,12 +368,19 @@ Eigen::AlignedBox3f world_box(const Eigen::AlignedBox3f& b, const Eigen::Matrix4
 }  // namespace
 
 struct Renderer::Impl {
-  GLuint main_prog = 0, flat_prog = 0;
+  GLuint main_prog = 0, flat_prog = 0, sphere_prog = 0, sphere_flat_prog = 0, sphere_shadow_prog = 0;
+  std::vector<Eigen::Vector4f> sorted_spheres;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   int shadow_size = 2048;  // [px] the light's box: what the camera sees
   std::vector<std::uint8_t> flip_buf;
   GLuint line_vao = 0, line_vbo = 0;
-  GLuint inst_vbo = 0;
+  GLuint quad_vao = 0, quad_vbo = 0, sphere_vbo = 0;  // the impostors' corners, their spheres
+  GLuint point_vao = 0, point_vbo = 0;                // spheres as point sprites
+  float max_point_size = 0;                           // [px]
+  std::vector<Eigen::Vector4f> points, quads;
+  std::vector<float> occluder;                        // cull_hidden: per pixel, the nearest covering centre [m]
+  std::vector<std::pair<float, std::size_t>> order;
+  std::vector<std::vector<Eigen::Vector4f>> visible;  // cull_hidden's result
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
@@ -231,8 +417,13 @@ struct Renderer::Impl {
       glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.ms_depth);
       if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         throw std::runtime_error("GL: incomplete multisample framebuffer");
+      GLint n = 0;
+      glGetIntegerv(GL_SAMPLES, &n);
+      t.sample_pos.resize(2 * std::size_t(std::clamp(n, 1, 4)));
+      for (GLint i = 0; i < std::clamp(n, 1, 4); ++i) glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(i), &t.sample_pos[2 * std::size_t(i)]);
     } else {
       t.ms_fbo = t.fbo;
+      t.sample_pos = {0.5f, 0.5f};
     }
     return t;
   }
@@ -257,20 +448,190 @@ struct Renderer::Impl {
       throw std::runtime_error("GL: incomplete shadow framebuffer");
   }
 
-  // Per-instance attribute 3 (x, y, z, scale) of a mesh's VAO from `at`.
-  void bind_instances(const GpuMesh& g, const std::vector<Eigen::Vector4f>& at) {
-    glBindVertexArray(g.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, inst_vbo);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(at.size() * sizeof(Eigen::Vector4f)), at.data(), GL_STREAM_DRAW);
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
-    glVertexAttribDivisor(3, 1);
+  // Draws a set of spheres with program `prog` (kSphereVs, whose uViewProj = vp is set):
+  // the view's axes are the rows of `view_m` (camera_T_world), `ortho` for the light,
+  // (w, h) the viewport [px]; `pad` [px] (a length [m] when orthographic) widens each
+  // sphere's square, `pixel` as in the shaders. A sphere is a point sprite (one vertex)
+  // when the centre of its square is in view and its size within the points' limit: a
+  // point whose centre is out of view is dropped whole, so those spheres are quads.
+  void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m,
+                    const Eigen::Matrix4f& vp, bool ortho, const Eigen::Vector3f& eye, int w, int h, float pad,
+                    float pixel) {
+    if (at.empty()) return;
+    const Eigen::Vector3f right = view_m.block<1, 3>(0, 0).transpose(), up = view_m.block<1, 3>(1, 0).transpose(),
+                          dir = -view_m.block<1, 3>(2, 0).transpose();
+    const Eigen::Matrix4f inv = vp.inverse();
+    glUniform3fv(loc(prog, "uEye"), 1, eye.data());
+    glUniform3fv(loc(prog, "uRight"), 1, right.data());
+    glUniform3fv(loc(prog, "uUp"), 1, up.data());
+    glUniform3fv(loc(prog, "uViewDir"), 1, dir.data());
+    glUniformMatrix4fv(loc(prog, "uInvViewProj"), 1, GL_FALSE, inv.data());
+    const Eigen::Vector2f viewport{float(w), float(h)};
+    glUniform2fv(loc(prog, "uViewport"), 1, viewport.data());
+    glUniform1i(loc(prog, "uOrtho"), ortho ? 1 : 0);
+    glUniform1f(loc(prog, "uPad"), pad);
+    glUniform1f(loc(prog, "uPixel"), pixel);
+    // The same square as kSphereVs: its centre (world) and size [px].
+    points.clear();
+    quads.clear();
+    for (const auto& a : at) {
+      const Eigen::Vector3f c = a.head<3>();
+      const float r = a.w();
+      Eigen::Vector3f centre = c;
+      float size = 0;
+      bool ok = true;
+      if (ortho) {
+        size = 2 * (r + pad) / pixel;
+      } else {
+        const Eigen::Vector3f e = c - eye;
+        const float d = e.norm(), z = e.dot(dir);
+        const Eigen::Vector3f lat = e - z * dir;
+        const float th = std::atan2(lat.norm(), z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
+        ok = d > 1.0001f * r && th + al < 1.4f;
+        if (ok) {
+          const float t0 = std::tan(th - al), t1 = std::tan(th + al);
+          const Eigen::Vector3f rad = lat.norm() > 1e-9f * d ? Eigen::Vector3f(lat.normalized()) : right;
+          centre = eye + z * (dir + 0.5f * (t0 + t1) * rad);
+          size = 2 * (0.5f * (t1 - t0) / pixel + pad);
+        }
+      }
+      const Eigen::Vector4f q = vp * centre.homogeneous();
+      ok = ok && q.w() > 0 && std::abs(q.x()) < 0.999f * q.w() && std::abs(q.y()) < 0.999f * q.w() &&
+           std::abs(q.z()) < q.w() && size < max_point_size;
+      (ok ? points : quads).push_back(a);
+    }
+    glUniform1i(loc(prog, "uPoint"), 1);
+    if (!points.empty()) {
+      glEnable(GL_PROGRAM_POINT_SIZE);
+      glBindVertexArray(point_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, point_vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(Eigen::Vector4f)), points.data(), GL_STREAM_DRAW);
+      glDrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+      glDisable(GL_PROGRAM_POINT_SIZE);
+    }
+    glUniform1i(loc(prog, "uPoint"), 0);
+    if (!quads.empty()) {
+      glBindVertexArray(quad_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(Eigen::Vector4f)), quads.data(), GL_STREAM_DRAW);
+      glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size()));
+    }
+    glBindVertexArray(0);
   }
-  void unbind_instances(const GpuMesh& g) {
-    glBindVertexArray(g.vao);
-    glDisableVertexAttribArray(3);
-    glVertexAttribDivisor(3, 0);
-    glVertexAttrib4f(3, 0, 0, 0, 1);
+
+  // The spheres of each set that opaque spheres nearer the eye do not hide entirely
+  // (visible[k] for sets[k]), for the camera V with a pixel angle `pixel` and an
+  // image_w x image_h image, on a grid of half-pixel cells. In order of distance from the
+  // eye, a sphere (centre at distance D) is hidden when every cell that meets the disc
+  // about its outline's centre out to the semi-major axis (which holds the outline) lies
+  // wholly inside the outline of a sphere whose centre is nearer than D - r: along any
+  // ray through its outline a sphere's surface is no farther than its centre (the ray's
+  // closest approach to the centre is), and no point of the hidden sphere is nearer than
+  // D - r. A sphere drawn marks the cells wholly inside the disc of radius f sin(a) about
+  // its outline's centre (inside the outline: the ellipse's semi-axes are at least that)
+  // with its centre's distance. Conservative: what it drops could not show a single
+  // sample. Spheres out of view are dropped too.
+  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, int image_w, int image_h,
+                   float pixel) {
+    // The cells: half pixels.
+    const int w = 2 * image_w, h = 2 * image_h;
+    const float f = 2.0f / pixel;  // [cells]
+    occluder.assign(std::size_t(w) * std::size_t(h), INFINITY);
+    visible.resize(sets.size());
+    for (std::size_t k = 0; k < sets.size(); ++k) {
+      const auto& at = sets[k].at;
+      auto& out = visible[k];
+      out.clear();
+      const bool opaque = sets[k].color.w() >= 0.999f;
+      order.clear();
+      for (std::size_t i = 0; i < at.size(); ++i) order.emplace_back((V * at[i].head<3>().homogeneous()).head<3>().norm(), i);
+      std::sort(order.begin(), order.end());
+      for (const auto& [d, i] : order) {
+        const Eigen::Vector4f& a = at[i];
+        const float r = a.w();
+        const Eigen::Vector3f cv = (V * a.head<3>().homogeneous()).head<3>();
+        const float lat = cv.head<2>().norm(), z = -cv.z();
+        const float th = std::atan2(lat, z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
+        if (!(z - r > 0) || th + al >= 1.4f) {  // reaching behind the eye, or far off the axis
+          out.push_back(a);
+          continue;
+        }
+        const float t0 = std::tan(th - al), t1 = std::tan(th + al), tc = 0.5f * (t0 + t1);
+        const Eigen::Vector2f dir = lat > 1e-9f * d ? Eigen::Vector2f(cv.head<2>() / lat) : Eigen::Vector2f(1, 0);
+        const float u = 0.5f * float(w) + f * tc * dir.x(), v = 0.5f * float(h) + f * tc * dir.y();
+        // Cells a sample of which the outline can cover: their centre within the
+        // semi-major axis (and a tenth of a pixel) plus half a cell's diagonal of the
+        // outline's centre.
+        const float reach = 0.5f * f * (t1 - t0) + 0.2f + 0.71f;
+        const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(w - 1, int(std::floor(u + reach)));
+        const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(h - 1, int(std::floor(v + reach)));
+        bool hidden = true;
+        for (int y = y0; y <= y1 && hidden; ++y)
+          for (int x = x0; x <= x1 && hidden; ++x) {
+            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+            hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)] < d - r;
+          }
+        if (hidden) continue;
+        out.push_back(a);
+        if (!opaque) continue;
+        // Cells wholly inside the disc: their centre within its radius less half a
+        // cell's diagonal.
+        const float in = f * std::sin(al) - 0.71f;
+        if (in <= 0) continue;
+        const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(w - 1, int(std::floor(u + in)));
+        const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(h - 1, int(std::floor(v + in)));
+        for (int y = j0; y <= j1; ++y)
+          for (int x = i0; x <= i1; ++x) {
+            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+            if (dx * dx + dy * dy > in * in) continue;
+            float& o = occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+            o = std::min(o, d);
+          }
+      }
+    }
+  }
+
+  // Leaves out of `at` (sorted nearest the light first) the spheres that would not change
+  // the shadow map: each writes the depth of its centre within its outline (a disc of
+  // radius r), so one whose disc lies wholly on texels already nearer the light adds
+  // nothing. On a grid of cells of two texels (light_vp: the light's clip space, `texel`
+  // [m]), a sphere drawn marks the cells wholly inside its disc with its centre's height
+  // along the light; a sphere is dropped when every cell that meets its disc is marked
+  // nearer than its centre. Cells beyond the map hold nothing to draw.
+  void cull_shadowed(std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& light_vp, const Eigen::Vector3f& light_dir,
+                     float texel) {
+    const int n = shadow_size / 2;
+    const float cell = 2 * texel;
+    occluder.assign(std::size_t(n) * std::size_t(n), -INFINITY);
+    std::size_t kept = 0;
+    for (const auto& a : at) {
+      const Eigen::Vector4f q = light_vp * a.head<3>().homogeneous();
+      const float u = (0.5f * q.x() + 0.5f) * float(n), v = (0.5f * q.y() + 0.5f) * float(n);
+      const float key = a.head<3>().dot(light_dir), rc = a.w() / cell;
+      const float reach = rc + 0.71f;
+      const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(n - 1, int(std::floor(u + reach)));
+      const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(n - 1, int(std::floor(v + reach)));
+      bool hidden = true;
+      for (int y = y0; y <= y1 && hidden; ++y)
+        for (int x = x0; x <= x1 && hidden; ++x) {
+          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+          hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)] > key;
+        }
+      if (hidden) continue;
+      at[kept++] = a;
+      const float in = rc - 0.71f;
+      if (in <= 0) continue;
+      const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(n - 1, int(std::floor(u + in)));
+      const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(n - 1, int(std::floor(v + in)));
+      for (int y = j0; y <= j1; ++y)
+        for (int x = i0; x <= i1; ++x) {
+          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+          if (dx * dx + dy * dy > in * in) continue;
+          float& o = occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)];
+          o = std::max(o, key);
+        }
+    }
+    at.resize(kept);
   }
 
   // Clip plane state for one item (a plane that keeps everything when unused).
@@ -285,7 +646,6 @@ struct Renderer::Impl {
     const Eigen::Matrix4f I = Eigen::Matrix4f::Identity();
     glUniformMatrix4fv(loc(flat_prog, "uViewProj"), 1, GL_FALSE, vp.data());
     glUniformMatrix4fv(loc(flat_prog, "uModel"), 1, GL_FALSE, I.data());
-    glUniform1i(loc(flat_prog, "uInstanced"), 0);
     set_clip(flat_prog, false, {});
     glBindVertexArray(line_vao);
     glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
@@ -300,17 +660,45 @@ struct Renderer::Impl {
   }
 
   // The light's orthographic box (see the header): light view LV and ortho bounds.
-  bool fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+  bool fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
                       const Eigen::Vector3f& light_dir, float far_d, Eigen::Matrix4f& light_vp, float& texel_world,
                       float& depth_range);
 };
 
 Renderer::Renderer() : impl_(new Impl) {
-  impl_->main_prog = program(kMainVs, kMainFs);
-  impl_->flat_prog = program(kFlatVs, kFlatFs);
+  impl_->main_prog = program(kMainVs, {kVersion, kEyeFs, kShadeFs, kMainFs});
+  impl_->flat_prog = program(kFlatVs, {kVersion, kFlatFs});
+  impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+  impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
+  impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
   glGenVertexArrays(1, &impl_->line_vao);
   glGenBuffers(1, &impl_->line_vbo);
-  glGenBuffers(1, &impl_->inst_vbo);
+  glGenVertexArrays(1, &impl_->quad_vao);
+  glGenBuffers(1, &impl_->quad_vbo);
+  glGenBuffers(1, &impl_->sphere_vbo);
+  {
+    static const float corners[8] = {-1, -1, 1, -1, -1, 1, 1, 1};  // a triangle strip
+    glBindVertexArray(impl_->quad_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->quad_vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof corners, corners, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->sphere_vbo);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glVertexAttribDivisor(3, 1);
+    glGenVertexArrays(1, &impl_->point_vao);
+    glGenBuffers(1, &impl_->point_vbo);
+    glBindVertexArray(impl_->point_vao);
+    glVertexAttrib2f(0, 0, 0);
+    glBindBuffer(GL_ARRAY_BUFFER, impl_->point_vbo);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    glBindVertexArray(0);
+    GLfloat range[2] = {0, 0};
+    glGetFloatv(GL_POINT_SIZE_RANGE, range);
+    impl_->max_point_size = range[1];
+  }
   glBindVertexArray(impl_->line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, impl_->line_vbo);
   glEnableVertexAttribArray(0);
@@ -340,9 +728,15 @@ Renderer::~Renderer() {
   }
   glDeleteVertexArrays(1, &impl_->line_vao);
   glDeleteBuffers(1, &impl_->line_vbo);
-  glDeleteBuffers(1, &impl_->inst_vbo);
+  glDeleteVertexArrays(1, &impl_->quad_vao);
+  glDeleteBuffers(1, &impl_->quad_vbo);
+  glDeleteBuffers(1, &impl_->sphere_vbo);
+  glDeleteVertexArrays(1, &impl_->point_vao);
+  glDeleteBuffers(1, &impl_->point_vbo);
   glDeleteProgram(impl_->main_prog);
   glDeleteProgram(impl_->flat_prog);
+  glDeleteProgram(impl_->sphere_prog);
+  glDeleteProgram(impl_->sphere_flat_prog);
   delete impl_;
 }
 
@@ -369,7 +763,6 @@ void fill_mesh(GpuMesh& g, const TriMesh& m, GLenum usage) {
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(6 * sizeof(float)));
-  glVertexAttrib4f(3, 0, 0, 0, 1);
   glBindVertexArray(0);
   g.count = GLsizei(m.indices.size());
 }
@@ -410,19 +803,18 @@ void read_rgb(Renderer::Impl& I, int w, int h, std::vector<std::uint8_t>& out) {
   }
 }
 
-Eigen::AlignedBox3f instances_box(const DrawInstances& d, const Eigen::AlignedBox3f& mesh) {
+Eigen::AlignedBox3f spheres_box(const DrawSpheres& d) {
   Eigen::AlignedBox3f out;
-  const float r = std::max(mesh.min().cwiseAbs().maxCoeff(), mesh.max().cwiseAbs().maxCoeff());
   for (const auto& a : d.at) {
-    out.extend(a.head<3>() - Eigen::Vector3f::Constant(r * a.w()));
-    out.extend(a.head<3>() + Eigen::Vector3f::Constant(r * a.w()));
+    out.extend(a.head<3>() - Eigen::Vector3f::Constant(a.w()));
+    out.extend(a.head<3>() + Eigen::Vector3f::Constant(a.w()));
   }
   return out;
 }
 }  // namespace
 
 bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<DrawItem>& items,
-                                    const std::vector<DrawInstances>& inst, const Eigen::Vector3f& light_dir,
+                                    const std::vector<DrawSpheres>& spheres, const Eigen::Vector3f& light_dir,
                                     float far_d, Eigen::Matrix4f& light_vp, float& texel_world, float& depth_range) {
   const Eigen::Matrix4f V = look_at(view.eye, view.target, view.up);
   const float ty = float(std::tan(view.fovy / 2)), tx = ty * float(view.width) / float(view.height);
@@ -443,9 +835,9 @@ bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<Draw
     scene.extend(b);
     if (!it.checker && it.casts_shadow && !it.wire) caster_boxes.push_back(b);
   }
-  for (const auto& d : inst) {
+  for (const auto& d : spheres) {
     if (d.at.empty()) continue;
-    const Eigen::AlignedBox3f b = instances_box(d, meshes.at(std::size_t(d.mesh)).bounds);
+    const Eigen::AlignedBox3f b = spheres_box(d);
     scene.extend(b);
     if (d.casts_shadow) caster_boxes.push_back(b);
   }
@@ -502,7 +894,7 @@ bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<Draw
   return true;
 }
 
-void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawInstances>& inst,
+void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
                       const std::vector<DrawLine>& lines, bool want_depth, bool want_seg, FrameImages& out) {
   Impl& I = *impl_;
   const int w = view.width, h = view.height;
@@ -515,10 +907,8 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     const float r = b.diagonal().norm() / 2 * it.model.block<3, 3>(0, 0).colwise().norm().maxCoeff();
     far_d = std::max(far_d, (c - eye).norm() + r);
   }
-  for (const auto& d : inst) {
-    const float r = I.meshes.at(std::size_t(d.mesh)).bounds.diagonal().norm() / 2;
-    for (const auto& a : d.at) far_d = std::max(far_d, (a.head<3>() - eye).norm() + r * a.w());
-  }
+  for (const auto& d : spheres)
+    for (const auto& a : d.at) far_d = std::max(far_d, (a.head<3>() - eye).norm() + a.w());
   for (const auto& l : lines)
     for (const auto& p : l.points) far_d = std::max(far_d, (p - eye).norm());
   far_d *= 1.05f;
@@ -533,10 +923,12 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glDisable(GL_BLEND);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 
-  // Draws one item or instanced set with program `prog` (uModel/uInstanced/uClip set here).
+  // A pixel's angle at the image centre [rad].
+  const float pixel_angle = float(2 * std::tan(view.fovy / 2) / h);
+
+  // Draws one item with program `prog` (uModel/uClip set here).
   auto draw_item = [&](GLuint prog, const DrawItem& it) {
     glUniformMatrix4fv(I.loc(prog, "uModel"), 1, GL_FALSE, it.model.data());
-    glUniform1i(I.loc(prog, "uInstanced"), 0);
     I.set_clip(prog, it.clipped, it.clip);
     if (it.clipped) glEnable(GL_CLIP_DISTANCE0);
     if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
@@ -546,21 +938,11 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     if (it.wire) glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     if (it.clipped) glDisable(GL_CLIP_DISTANCE0);
   };
-  auto draw_instances = [&](GLuint prog, const DrawInstances& d) {
-    if (d.at.empty()) return;
-    glUniform1i(I.loc(prog, "uInstanced"), 1);
-    I.set_clip(prog, false, {});
-    const auto& g = I.meshes[std::size_t(d.mesh)];
-    I.bind_instances(g, d.at);
-    glDrawElementsInstanced(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr, GLsizei(d.at.size()));
-    I.unbind_instances(g);
-    glUniform1i(I.loc(prog, "uInstanced"), 0);
-  };
-
   // ---- shadow map
   Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();
   float texel_world = 1.0f, depth_range = 1.0f;
-  const bool shadows = view.shadows && I.fit_shadow_box(view, items, inst, light_dir, far_d, light_vp, texel_world, depth_range);
+  const bool shadows =
+      view.shadows && I.fit_shadow_box(view, items, spheres, light_dir, far_d, light_vp, texel_world, depth_range);
   if (shadows) {
     I.ensure_shadow_map();
     glBindFramebuffer(GL_FRAMEBUFFER, I.shadow_fbo);
@@ -572,8 +954,20 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       if (it.checker || !it.casts_shadow || it.wire) continue;
       draw_item(I.flat_prog, it);
     }
-    for (const auto& d : inst)
-      if (d.casts_shadow) draw_instances(I.flat_prog, d);
+    const GLuint sp = I.sphere_shadow_prog;
+    glUseProgram(sp);
+    glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, light_vp.data());
+    for (const auto& d : spheres) {
+      if (!d.casts_shadow) continue;
+      auto& at = I.sorted_spheres;
+      at = d.at;
+      std::sort(at.begin(), at.end(), [&](const Eigen::Vector4f& a, const Eigen::Vector4f& b) {
+        return a.head<3>().dot(light_dir) > b.head<3>().dot(light_dir);
+      });
+      I.cull_shadowed(at, light_vp, light_dir, texel_world);
+      I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size, 0.5f * texel_world,
+                     texel_world);
+    }
   }
 
   // ---- colour pass (multisampled)
@@ -583,16 +977,19 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glClearColor(view.background.x(), view.background.y(), view.background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const GLuint mp = I.main_prog;
-  glUseProgram(mp);
-  glUniformMatrix4fv(I.loc(mp, "uViewProj"), 1, GL_FALSE, VP.data());
-  glUniformMatrix4fv(I.loc(mp, "uLightVP"), 1, GL_FALSE, light_vp.data());
-  glUniform3fv(I.loc(mp, "uLightDir"), 1, light_dir.data());
-  glUniform3fv(I.loc(mp, "uEye"), 1, eye.data());
-  glUniform1i(I.loc(mp, "uShadows"), shadows ? 1 : 0);
-  glUniform1f(I.loc(mp, "uTexel"), 1.0f / float(I.shadow_size));
-  // Depth bias: about one texel's world size, in the light's depth units.
-  glUniform1f(I.loc(mp, "uBias"), texel_world / depth_range);
-  glUniform1i(I.loc(mp, "uShadowMap"), 0);
+  // The view and the light, for the meshes' and the spheres' programs.
+  for (const GLuint p : {I.sphere_prog, mp}) {
+    glUseProgram(p);
+    glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, VP.data());
+    glUniformMatrix4fv(I.loc(p, "uLightVP"), 1, GL_FALSE, light_vp.data());
+    glUniform3fv(I.loc(p, "uLightDir"), 1, light_dir.data());
+    glUniform3fv(I.loc(p, "uEye"), 1, eye.data());
+    glUniform1i(I.loc(p, "uShadows"), shadows ? 1 : 0);
+    glUniform1f(I.loc(p, "uTexel"), 1.0f / float(I.shadow_size));
+    // Depth bias: about one texel's world size, in the light's depth units.
+    glUniform1f(I.loc(p, "uBias"), texel_world / depth_range);
+    glUniform1i(I.loc(p, "uShadowMap"), 0);
+  }
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, shadows ? I.shadow_tex : 0);
   const GLint u_nm = I.loc(mp, "uNormalMat"), u_color = I.loc(mp, "uColor"), u_vc = I.loc(mp, "uVertexColors"),
@@ -622,16 +1019,17 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform3fv(u_capn, 1, capn.data());
       draw_item(mp, it);
     }
-    for (const auto& d : inst) {
-      if ((d.color.w() < 0.999f) != (pass == 1)) continue;
-      glUniform4fv(u_color, 1, d.color.data());
-      glUniform1i(u_vc, 0);
-      glUniform1i(u_check, 0);
-      glUniform1i(u_lit, 1);
-      glUniform1i(u_cap, 0);
-      glUniform1f(u_glow, 0.0f);
-      draw_instances(mp, d);
+    if (pass == 0) I.cull_hidden(spheres, V, w, h, pixel_angle);
+    glUseProgram(I.sphere_prog);
+    glUniform1i(I.loc(I.sphere_prog, "uSamples"), GLint(T.sample_pos.size() / 2));
+    glUniform2fv(I.loc(I.sphere_prog, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const auto& d = spheres[k];
+      if ((d.color.w() < 0.999f) != (pass == 1) || I.visible[k].empty()) continue;
+      glUniform4fv(I.loc(I.sphere_prog, "uColor"), 1, d.color.data());
+      I.draw_spheres(I.sphere_prog, I.visible[k], V, VP, false, eye, w, h, 0.75f, pixel_angle);
     }
+    glUseProgram(mp);
   }
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
@@ -676,10 +1074,14 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform4fv(col, 1, c.data());
       draw_item(I.flat_prog, it);
     }
-    for (const auto& d : inst) {
+    const GLuint sp = I.sphere_flat_prog;
+    glUseProgram(sp);
+    glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, VP.data());
+    for (std::size_t k = 0; k < spheres.size(); ++k) {
+      const auto& d = spheres[k];
       const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
-      glUniform4fv(col, 1, c.data());
-      draw_instances(I.flat_prog, d);
+      glUniform4fv(I.loc(sp, "uColor"), 1, c.data());
+      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, 0.25f, pixel_angle);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);
