@@ -8,6 +8,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -346,7 +348,8 @@ void BulletPlant::configure_link(int i) {
   bl.updateCacheMultiDof();
 }
 
-void BulletPlant::add_effector(std::unique_ptr<Effector> e) {
+void BulletPlant::add_effector(std::unique_ptr<Effector> e, SourceLoc loc, std::string kind) {
+  effector_elements_.emplace_back(std::move(loc), std::move(kind));
   const int m = e->state_size();
   std::vector<double> x0(size_t(std::max(m, 0)), 0.0);
   if (m > 0) e->initial_state(x0.data());
@@ -1012,7 +1015,14 @@ void BulletPlant::declare_channels(Channels& ch) {
   ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
   for (size_t e = 0; e < effectors_.size(); ++e) {
     const size_t off = size_t(effector_offset_[e]);
-    effectors_[e]->declare_channels(ch, [this, off] { return effector_state_.data() + off; });
+    try {
+      effectors_[e]->declare_channels(ch, [this, off] { return effector_state_.data() + off; });
+    } catch (const std::invalid_argument& x) {  // a channel name taken already
+      const auto& [loc, kind] = effector_elements_[e];
+      throw InputError(loc, kind.empty() ? "element" : kind,
+                       fmt::format("{} (an element's channels are named after it: give each element of body '{}' a "
+                                   "name of its own)", x.what(), name_));
+    }
   }
 }
 

@@ -109,7 +109,8 @@ class BulletPlant final : public Plant, public EffectorHost {
   btMultiBody* multibody() { mb_holds_written_ = false; return mb_.get(); }
 
   // Effectors add loads per stage; loads from the scene are added once at build.
-  void add_effector(std::unique_ptr<Effector> e);
+  // `loc` and `kind`: the scene element it came from (named in errors about it).
+  void add_effector(std::unique_ptr<Effector> e, SourceLoc loc = {}, std::string kind = {});
   const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
   struct Load {
     LoadSpec::Kind kind;
@@ -254,6 +255,7 @@ class BulletPlant final : public Plant, public EffectorHost {
   Vec3 base_force_cmd_ = Vec3::Zero();   // world
   std::vector<Load> loads_;
   std::vector<std::unique_ptr<Effector>> effectors_;
+  std::vector<std::pair<SourceLoc, std::string>> effector_elements_;  // (line, kind) of each
   std::vector<std::string> events_;
   std::unique_ptr<Kin> stage_kin_;       // scratch for stages
   mutable std::unique_ptr<Kin> kin_;     // cache of the current state

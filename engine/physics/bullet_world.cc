@@ -365,13 +365,13 @@ class BulletWorld final : public World, private OdeSystem {
     if (it == reg.end()) {
       if (el.kind == "particles") {  // rigid spheres in this dynamics world (Bullet stepping)
         BulletPlant& p = plant_for(el.body, el.loc, el.kind);
-        p.add_effector(make_particles(el, spec_, p, *world_));
+        p.add_effector(make_particles(el, spec_, p, *world_), el.loc, el.kind);
         return;
       }
       throw InputError(el.loc, el.kind, "unknown element kind '" + el.kind + "'");
     }
     BulletPlant& p = plant_for(el.body, el.loc, el.kind);
-    p.add_effector(it->second(el, spec_, p));
+    p.add_effector(it->second(el, spec_, p), el.loc, el.kind);
   }
 
   // The first element that needs contact, and where it is.

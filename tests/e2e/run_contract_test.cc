@@ -453,6 +453,7 @@ TEST(CheckAndRun, CheckRefusesWhatRunRefusesAtStartUp) {
       {"plot_matches_nothing", 12, "plot", "matches no logged channel"},
       {"controller_hex_parameter", 11, "controller", "'0x10'"},
       {"controller_double_comma", 11, "controller", "'1,,2'"},
+      {"element_name_twice", 10, "sensor", "give each element of body 'pendulum' a name of its own"},
   };
   for (const auto& c : cases) {
     const std::string path = fixture(std::string("startup/") + c.fixture + ".xml");

@@ -1,14 +1,19 @@
-// Inputs the parser fuzzers (tests/fuzz) found crashing or hanging, fed to the parsers
-// again: each must now parse or fail with an InputError naming a file and line. Files in
-// tests/fuzz/regressions/ named scene-* go to the scene reader, sweep-* to the sweep reader
+// Inputs the fuzzers (tests/fuzz) found crashing or hanging, fed to the same code again:
+// each must now parse (and run) or fail with an InputError naming a file and line. Files
+// in tests/fuzz/regressions/ named scene-* go to the scene reader, sweep-* to the sweep
+// reader, world-* through a simulation of a few steps as fuzz_world runs them
 // (scripts/fuzz.sh names its artifacts this way).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "controllers/builtin.h"
 #include "engine/campaign/sweep.h"
+#include "engine/render/recorder.h"
+#include "engine/sim/simulation.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
 
@@ -33,6 +38,31 @@ std::string feed_scene(const std::string& text) {
     (void)scene_hash(s);
   } catch (const InputError& e) {
     if (!e.where().known()) return std::string("an InputError without file:line: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "";
+}
+
+// As tests/fuzz/fuzz_world.cc: read, build, at most 20 steps, no files, no plugins; a
+// failed run (RunError) is a result.
+std::string feed_world(const std::string& text) {
+  ControllerRegistry builtins;
+  register_builtin_controllers(builtins);
+  LoadOptions opt;
+  opt.allowed_roots.push_back("/nonexistent-tvsim-fuzz-root");
+  try {
+    SceneSpec spec = parse_scene_string(text, "/nonexistent-tvsim-fuzz-root/fuzz.xml", opt);
+    spec.physics.duration = std::min(spec.physics.duration, 20 * spec.physics.dt);
+    RunOptions ro;
+    ro.quiet = true;
+    ro.load_plugins = false;
+    ro.frame_check = FrameRecorder::checker();
+    Simulation sim(spec, ro, &builtins);
+    (void)sim.run();
+  } catch (const InputError& e) {
+    if (!e.where().known()) return std::string("an InputError without file:line: ") + e.what();
+  } catch (const RunError&) {
   } catch (const std::exception& e) {
     return std::string("not an InputError: ") + e.what();
   }
@@ -66,11 +96,14 @@ TEST(FuzzRegressions, EveryStoredInputParsesOrFailsWithFileLine) {
       if (name.rfind("scene-", 0) == 0) {
         EXPECT_EQ(feed_scene(text), "") << name;
         ++n;
+      } else if (name.rfind("world-", 0) == 0) {
+        EXPECT_EQ(feed_world(text), "") << name;
+        ++n;
       } else if (name.rfind("sweep-", 0) == 0) {
         EXPECT_EQ(feed_sweep(text), "") << name;
         ++n;
       } else {
-        ADD_FAILURE() << name << ": regression inputs are named scene-* or sweep-*";
+        ADD_FAILURE() << name << ": regression inputs are named scene-*, sweep-* or world-*";
       }
     }
   }
