@@ -220,8 +220,7 @@ std::string import_report(const SceneSpec& spec) {
       if (!mb) continue;
       double total = mb->base_inertial.mass;
       for (const auto& l : mb->links) total += l.inertial.mass;
-      int dof = 0;
-      for (const auto& l : mb->links) dof += l.joint.type == JointType::Spherical ? 3 : l.joint.type == JointType::Fixed ? 0 : 1;
+      const long dof = mb->joint_dofs();
       out += fmt::format("  body '{}': {} base, {} links, {} joint dof{}, total mass {:.6g} kg\n", mb->name,
                          mb->fixed_base ? "fixed" : "floating", mb->links.size(), dof, mb->fixed_base ? "" : " + 6",
                          total);

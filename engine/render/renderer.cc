@@ -519,6 +519,22 @@ struct Renderer::Impl {
     glBindVertexArray(0);
   }
 
+  // The cells of a w x h grid (cell (x, y) centred at (x + 0.5, y + 0.5), index y w + x)
+  // whose centres lie within `radius` of (u, v), in rows: calls f(index) on each until it
+  // returns false. Returns whether f held on every one.
+  template <class F>
+  static bool each_cell_in_disc(float u, float v, float radius, int w, int h, F&& f) {
+    const int x0 = std::max(0, int(std::floor(u - radius))), x1 = std::min(w - 1, int(std::floor(u + radius)));
+    const int y0 = std::max(0, int(std::floor(v - radius))), y1 = std::min(h - 1, int(std::floor(v + radius)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
+        if (dx * dx + dy * dy > radius * radius) continue;
+        if (!f(std::size_t(y) * std::size_t(w) + std::size_t(x))) return false;
+      }
+    return true;
+  }
+
   // The spheres of each set that opaque spheres nearer the eye do not hide entirely
   // (visible[k] for sets[k]), for the camera V with a pixel angle `pixel` and an
   // image_w x image_h image, on a grid of half-pixel cells. In order of distance from the
@@ -563,14 +579,7 @@ struct Renderer::Impl {
         // semi-major axis (and a tenth of a pixel) plus half a cell's diagonal of the
         // outline's centre.
         const float reach = 0.5f * f * (t1 - t0) + 0.2f + 0.71f;
-        const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(w - 1, int(std::floor(u + reach)));
-        const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(h - 1, int(std::floor(v + reach)));
-        bool hidden = true;
-        for (int y = y0; y <= y1 && hidden; ++y)
-          for (int x = x0; x <= x1 && hidden; ++x) {
-            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
-            hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)] < d - r;
-          }
+        const bool hidden = each_cell_in_disc(u, v, reach, w, h, [&](std::size_t c) { return occluder[c] < d - r; });
         if (hidden) continue;
         out.push_back(a);
         if (!opaque) continue;
@@ -578,15 +587,10 @@ struct Renderer::Impl {
         // cell's diagonal.
         const float in = f * std::sin(al) - 0.71f;
         if (in <= 0) continue;
-        const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(w - 1, int(std::floor(u + in)));
-        const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(h - 1, int(std::floor(v + in)));
-        for (int y = j0; y <= j1; ++y)
-          for (int x = i0; x <= i1; ++x) {
-            const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
-            if (dx * dx + dy * dy > in * in) continue;
-            float& o = occluder[std::size_t(y) * std::size_t(w) + std::size_t(x)];
-            o = std::min(o, d);
-          }
+        each_cell_in_disc(u, v, in, w, h, [&](std::size_t c) {
+          occluder[c] = std::min(occluder[c], d);
+          return true;
+        });
       }
     }
   }
@@ -609,27 +613,15 @@ struct Renderer::Impl {
       const float u = (0.5f * q.x() + 0.5f) * float(n), v = (0.5f * q.y() + 0.5f) * float(n);
       const float key = a.head<3>().dot(light_dir), rc = a.w() / cell;
       const float reach = rc + 0.71f;
-      const int x0 = std::max(0, int(std::floor(u - reach))), x1 = std::min(n - 1, int(std::floor(u + reach)));
-      const int y0 = std::max(0, int(std::floor(v - reach))), y1 = std::min(n - 1, int(std::floor(v + reach)));
-      bool hidden = true;
-      for (int y = y0; y <= y1 && hidden; ++y)
-        for (int x = x0; x <= x1 && hidden; ++x) {
-          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
-          hidden = dx * dx + dy * dy > reach * reach || occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)] > key;
-        }
+      const bool hidden = each_cell_in_disc(u, v, reach, n, n, [&](std::size_t c) { return occluder[c] > key; });
       if (hidden) continue;
       at[kept++] = a;
       const float in = rc - 0.71f;
       if (in <= 0) continue;
-      const int i0 = std::max(0, int(std::floor(u - in))), i1 = std::min(n - 1, int(std::floor(u + in)));
-      const int j0 = std::max(0, int(std::floor(v - in))), j1 = std::min(n - 1, int(std::floor(v + in)));
-      for (int y = j0; y <= j1; ++y)
-        for (int x = i0; x <= i1; ++x) {
-          const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
-          if (dx * dx + dy * dy > in * in) continue;
-          float& o = occluder[std::size_t(y) * std::size_t(n) + std::size_t(x)];
-          o = std::max(o, key);
-        }
+      each_cell_in_disc(u, v, in, n, n, [&](std::size_t c) {
+        occluder[c] = std::max(occluder[c], key);
+        return true;
+      });
     }
     at.resize(kept);
   }

@@ -1143,9 +1143,7 @@ class Reader {
     // of freedom when it is built (8 n^2 bytes: 800 MB for a 10,000-joint chain, before any
     // step); refuse what would take more than kMaxJointDofs (134 MB).
     for (const MultibodySpec& b : spec_.bodies) {
-      long dofs = 0;
-      for (const LinkSpec& l : b.links)
-        dofs += l.joint.type == JointType::Spherical ? 3 : l.joint.type == JointType::Fixed ? 0 : 1;
+      const long dofs = b.joint_dofs();
       if (dofs > kMaxJointDofs)
         throw InputError(b.loc, "multibody",
                          fmt::format("multibody '{}' has {} joint degrees of freedom; Bullet's multibody keeps a dense "

@@ -121,6 +121,12 @@ struct MultibodySpec {
   std::string source;                  // the model file it was imported from (URDF, MJCF), "" = the scene
   SourceLoc loc;
 
+  long joint_dofs() const {  // the links' joint degrees of freedom (revolute, prismatic 1; spherical 3; fixed 0)
+    long n = 0;
+    for (const auto& l : links) n += l.joint.type == JointType::Spherical ? 3 : l.joint.type == JointType::Fixed ? 0 : 1;
+    return n;
+  }
+
   int link_index(const std::string& link) const {  // -1 = base, -2 = not found
     if (link.empty() || link == "base") return -1;
     for (size_t i = 0; i < links.size(); ++i) if (links[i].name == link) return int(i);

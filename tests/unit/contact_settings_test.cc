@@ -173,7 +173,7 @@ TEST(ContactSettings, ParticleStacksRestOnEachOtherUnderBothBroadphases) {
                 bp.c_str(), low, high, worst);
     EXPECT_EQ(low, 36) << bp;
     EXPECT_EQ(high, 25) << bp;
-    EXPECT_LT(worst, 1e-3) << bp;
+    EXPECT_LT(worst, 1e-6) << bp;  // measured 4.8e-8 m (resting penetration); a missed pair is off by 2r
   }
 }
 
