@@ -12,19 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/read_file.h"
+
 namespace tvsim::testing {
 
 struct CommandResult {
   int exit_code = -1;
   std::string out, err;
 };
-
-inline std::string read_file(const std::filesystem::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
 
 inline std::filesystem::path fresh_dir(const std::string& name) {
   auto d = std::filesystem::temp_directory_path() / ("tvsim_e2e_" + std::to_string(::getpid())) / name;

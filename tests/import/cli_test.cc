@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/scene/sha256.h"
+#include "tests/read_file.h"
 
 namespace tvsim {
 namespace {
@@ -51,12 +52,7 @@ Result sh_env(const std::string& env, const std::string& args) { return sh_cmd(e
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 TEST(ImportCli, CheckPrintsTheTreeMassesAndLimits) {
   const Result r = sh("check " + q(kModels + "/arm.urdf"));
@@ -83,11 +79,11 @@ TEST(ImportCli, RunsAUrdfFromOutsideTheRepository) {
   fs::remove_all(out);
   const Result r = sh("run " + q(kKr5) + " --quiet --no-frames --out " + q(out.string()));
   ASSERT_EQ(r.rc, 0) << r.out;
-  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(summary["status"], "done");
   EXPECT_TRUE(fs::exists(out / "log.csv"));
   EXPECT_TRUE(fs::exists(out / "plots"));
-  const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));
+  const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
   ASSERT_EQ(manifest["imports"].size(), 1u);
   const auto& im = manifest["imports"][0];
   EXPECT_EQ(im["format"], "urdf");
@@ -95,7 +91,7 @@ TEST(ImportCli, RunsAUrdfFromOutsideTheRepository) {
   ASSERT_EQ(im["files"].size(), 8u);
   for (const auto& f : im["files"]) {
     const std::string path = f["file"];
-    EXPECT_EQ(f["sha256"], sha256_hex(slurp(path))) << path;
+    EXPECT_EQ(f["sha256"], sha256_hex(read_file(path))) << path;
   }
 }
 
@@ -106,9 +102,9 @@ TEST(ImportCli, RunsAnMjcfFromOutsideTheRepository) {
   ASSERT_EQ(r.rc, 0) << r.out;
   // the warnings are printed at the start
   EXPECT_NE(r.out.find(kHumanoid + ":65: warning: <camera>: [camera]"), std::string::npos) << r.out;
-  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(summary["status"], "done");
-  const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));
+  const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
   EXPECT_NE(std::string(manifest["stepper"]).find("rk4"), std::string::npos);
   EXPECT_DOUBLE_EQ(double(manifest["dt"]), 0.005);  // the MJCF's <option timestep>
   ASSERT_EQ(manifest["imports"].size(), 1u);
@@ -148,7 +144,7 @@ TEST(ImportCli, ASceneHoldingAUrdf) {
   fs::remove_all(out);
   const Result r = sh("run " + q((dir / "scene.xml").string()) + " --quiet --no-frames --out " + q(out.string()));
   ASSERT_EQ(r.rc, 0) << r.out;
-  const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));
+  const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
   EXPECT_EQ(manifest["imports"].size(), 2u);
 }
 

@@ -14,6 +14,7 @@
 #include "controllers/builtin.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
+#include "tests/read_file.h"
 
 namespace fs = std::filesystem;
 using // gcc says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
@@ -38,12 +39,7 @@ long resident_bytes() {
   return resident * sysconf(_SC_PAGESIZE);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 TEST(Soak, MillionsOfStepsWithFlatMemoryAndCompleteOutput) {
   const std::string scene = std::string(TVSIM_TEST_DIR) + "/fixtures/soak/single_link_long.xml";
@@ -88,14 +84,14 @@ TEST(Soak, MillionsOfStepsWithFlatMemoryAndCompleteOutput) {
               r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0, rss[warm] / 1024, rss.back() / 1024);
 
   // Complete output: the log holds every 10 000th step from t = 0 to the end, each row whole.
-  std::string log = slurp(out / "log.csv");
+  std::string log = read_file(out / "log.csv");
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log.back(), '\n');
   const long rows = long(std::count(log.begin(), log.end(), '\n')) - 1;
   EXPECT_EQ(rows, n / spec.log.decimation + 1);
   size_t last = log.rfind('\n', log.size() - 2);
   EXPECT_NEAR(std::stod(log.substr(last + 1)), spec.physics.duration, 1e-9 * spec.physics.duration);
-  auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(summary["status"], "done");
   EXPECT_EQ(summary["steps"], n);
   EXPECT_EQ(summary["log"]["rows"], rows);

@@ -16,18 +16,14 @@
 #include "engine/sim/simulation.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
+#include "tests/read_file.h"
 
 namespace fs = std::filesystem;
 using namespace tvsim;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 // "" when the input parsed or was rejected with an InputError; else what went wrong.
 std::string feed_scene(const std::string& text) {
@@ -92,7 +88,7 @@ TEST(FuzzRegressions, EveryStoredInputParsesOrFailsWithFileLine) {
   {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
-      const std::string text = slurp(e.path());
+      const std::string text = read_file(e.path());
       if (name.rfind("scene-", 0) == 0) {
         EXPECT_EQ(feed_scene(text), "") << name;
         ++n;
@@ -118,7 +114,7 @@ TEST(FuzzRegressions, TheSeedCorpusParsesOrFailsWithFileLine) {
   int n = 0;
   for (const char* t : {"scene", "sweep", "world"})
     for (const auto& e : fs::directory_iterator(root / t)) {
-      const std::string text = slurp(e.path());
+      const std::string text = read_file(e.path());
       EXPECT_EQ(std::string(t) == "sweep" ? feed_sweep(text) : feed_scene(text), "") << e.path();
       ++n;
     }

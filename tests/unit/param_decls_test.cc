@@ -11,6 +11,7 @@
 #include "engine/app/describe_cmd.h"
 #include "tvsim/controller.h"
 #include "tvsim/params.h"
+#include "tests/read_file.h"
 
 namespace tvsim {
 namespace {
@@ -193,12 +194,7 @@ TEST(BuiltinDeclarations, AreWellFormedAndTheirDefaultsAreValidValues) {
 namespace tvsim {
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 // docs/parameters.md is what `tvsim describe --markdown` prints.
 TEST(ParametersDoc, IsGeneratedFromTheDeclarations) {

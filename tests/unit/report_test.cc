@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/app/report.h"
+#include "tests/read_file.h"
 
 namespace tvsim {
 namespace {
@@ -17,10 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using tvsim::testing::read_file;
 
 TEST(Report, Base64MatchesRfc4648) {
   EXPECT_EQ(base64(""), "");
@@ -56,7 +54,7 @@ TEST(Report, CampaignPagePlotsEveryMetricAgainstEverySweptParameter) {
   std::ofstream(d / "results.json") << table.dump();
   const std::string page_path = write_campaign_report(d.string());
   EXPECT_EQ(page_path, (d / "report.html").string());
-  const std::string page = slurp(page_path);
+  const std::string page = read_file(page_path);
   // e_rms against kp and against eta; tau_peak has no numbers, so no plot.
   std::size_t images = 0;
   for (std::size_t p = page.find("<img"); p != std::string::npos; p = page.find("<img", p + 1)) ++images;

@@ -20,6 +20,7 @@
 #include "engine/sim/simulation.h"
 #include "tvsim/error.h"
 #include "tvsim/params.h"
+#include "tests/read_file.h"
 
 namespace fs = std::filesystem;
 
@@ -35,12 +36,7 @@ fs::path fresh(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 // Failure 2: fflush results were ignored; a full device gave a silently cut log.
 TEST(CsvLogOnAFullDevice, ThrowsIoErrorNamingTheFileAndTheReason) {
@@ -70,7 +66,7 @@ TEST(JsonFile, AFailedWriteNamesTheFileNotItsTemporaryAndLeavesNothing) {
   // Invalid UTF-8 in a string is replaced, not an exception from the JSON library.
   fs::create_directories(dir);
   write_json_file((dir / "x.json").string(), nlohmann::json{{"path", std::string("r\xe9sultat")}});
-  EXPECT_THAT(slurp(dir / "x.json"), HasSubstr("r\xef\xbf\xbdsultat"));
+  EXPECT_THAT(read_file(dir / "x.json"), HasSubstr("r\xef\xbf\xbdsultat"));
 }
 
 TEST(RunDirectoryLock, ASecondClaimOfTheSameDirectoryIsRefused) {

@@ -10,18 +10,14 @@
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
 #include "engine/scene/sha256.h"
+#include "tests/read_file.h"
 
 namespace tvsim {
 namespace {
 
 const std::string kScenes = std::string(TVSIM_TEST_DIR) + "/fixtures/scenes";
 
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 // Loads or throws InputError; anything else fails the test.
 void survives(const std::string& xml) {
@@ -36,7 +32,7 @@ void survives(const std::string& xml) {
 }
 
 TEST(SceneRobustness, EveryTruncationOfAFullScene) {
-  std::string full = read(kScenes + "/full.xml");
+  std::string full = read_file(kScenes + "/full.xml");
   ASSERT_FALSE(full.empty());
   for (size_t n = 0; n < full.size(); n += 7) survives(full.substr(0, n));
 }
@@ -94,7 +90,7 @@ TEST(SceneRobustness, GarbledInputs) {
 }
 
 TEST(SceneRobustness, ByteFlipsOfAFullScene) {
-  std::string full = read(kScenes + "/full.xml");
+  std::string full = read_file(kScenes + "/full.xml");
   const char replacements[] = {'<', '>', '"', '$', '{', '}', '/', ' ', 'x', '\0', '9', '-'};
   std::uint64_t state = 12345;  // a fixed LCG: the same inputs every run
   for (int i = 0; i < 300; ++i) {

@@ -17,6 +17,7 @@
 #include "engine/campaign/campaign.h"
 #include "tvsim/error.h"
 #include "engine/io/json_file.h"
+#include "tests/read_file.h"
 
 namespace fs = std::filesystem;
 using namespace tvsim;
@@ -27,12 +28,7 @@ namespace {
 
 std::string fixture(const std::string& rel) { return std::string(TVSIM_TEST_DIR) + "/fixtures/sweeps/" + rel; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using tvsim::testing::read_file;
 
 fs::path fresh(const std::string& name) {
   auto d = fs::temp_directory_path() / ("tvsim_sweep_unit_" + std::to_string(::getpid())) / name;
@@ -105,7 +101,7 @@ TEST(SweepCampaign, RunsEveryCaseWritesTheTableAndARerunSkipsThem) {
   }
   // Higher gain, smaller tracking error: the table is the physics, not noise.
   EXPECT_LT(t["rows"][2]["metrics"]["ctl.e1_rms"].get<double>(), t["rows"][0]["metrics"]["ctl.e1_rms"].get<double>());
-  std::string csv = slurp(out / "results.csv");
+  std::string csv = read_file(out / "results.csv");
   EXPECT_THAT(csv, ::testing::StartsWith("case,seed,kp,I0,status,reason,steps,simulated_time[s],ctl.e1_rms[rad],"
                                          "ctl.tau1_peak[N m]\n"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);
@@ -113,7 +109,7 @@ TEST(SweepCampaign, RunsEveryCaseWritesTheTableAndARerunSkipsThem) {
   CampaignReport again = run_campaign(s, options(out), &reg);
   EXPECT_EQ(again.ran, 0);
   EXPECT_EQ(again.skipped, 4);
-  EXPECT_EQ(slurp(out / "results.csv"), csv);
+  EXPECT_EQ(read_file(out / "results.csv"), csv);
 }
 
 TEST(SweepCampaign, OneJobAndTwoJobsGiveTheSameTable) {
@@ -122,8 +118,8 @@ TEST(SweepCampaign, OneJobAndTwoJobsGiveTheSameTable) {
   ControllerRegistry reg = registry();
   run_campaign(s, options(a, 1), &reg);
   run_campaign(s, options(b, 2), &reg);
-  EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
-  EXPECT_EQ(slurp(a / "results.json"), slurp(b / "results.json"));
+  EXPECT_EQ(read_file(a / "results.csv"), read_file(b / "results.csv"));
+  EXPECT_EQ(read_file(a / "results.json"), read_file(b / "results.json"));
 }
 
 TEST(SweepCampaign, DivergedBadAndCrashedCasesAreRecordedAndNeverStopTheCampaign) {
@@ -184,7 +180,7 @@ TEST(SweepCampaign, OneCaseAloneMatchesItsRowAndCollectGathersTheTable) {
   EXPECT_EQ(tp["rows"][3], results(full)["rows"][3]);
   for (long i : {0, 1, 2}) run_single_case(s, i, options(parts), &reg);
   collect_results(s, parts.string());
-  EXPECT_EQ(slurp(parts / "results.csv"), slurp(full / "results.csv"));
+  EXPECT_EQ(read_file(parts / "results.csv"), read_file(full / "results.csv"));
   EXPECT_THROW(run_single_case(s, 4, options(parts), &reg), InputError);
 }
 
@@ -195,7 +191,7 @@ TEST(SweepCampaign, KeepLogsKeepsEachCasesLog) {
   CampaignOptions o = options(out);
   o.keep = Keep::Logs;
   run_single_case(s, 0, o, &reg);
-  std::string log = slurp(case_dir(out.string(), 0, 4) + "/log.csv");
+  std::string log = read_file(case_dir(out.string(), 0, 4) + "/log.csv");
   // 0.5 s at dt 1 ms, every 10th step: 51 rows and the header.
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 52);
 }
@@ -304,7 +300,7 @@ TEST(SweepCampaign, TheSlurmScriptRefusesWhatItCannotWriteSafelyAndQuotesPaths) 
   CampaignOptions nl = options(fresh("slurm") / "line\nbreak");
   EXPECT_THROW(emit_slurm(s, nl, so), InputError);
   ControllerRegistry reg = registry();
-  std::string sc = slurp(emit_slurm(s, o, so, &reg));
+  std::string sc = read_file(emit_slurm(s, o, so, &reg));
   const std::string abs = fs::absolute(out).lexically_normal().string();
   EXPECT_THAT(sc, HasSubstr("#SBATCH --output=\"" + abs + "/slurm/%A_%a.out\"\n"));
   EXPECT_THAT(sc, HasSubstr("--out '" + abs + "'"));
@@ -344,7 +340,7 @@ TEST(SweepCampaign, SlurmScriptIsAJobArrayOverChunksOfCases) {
   so.tvsim_binary = "/opt/tvsim/bin/tvsim";
   so.sweep_file = "/data/gains.xml";
   std::string path = emit_slurm(s, o, so);
-  std::string sc = slurp(path);
+  std::string sc = read_file(path);
   EXPECT_THAT(sc, ::testing::StartsWith("#!/bin/bash\n"));
   EXPECT_THAT(sc, HasSubstr("#SBATCH --array=0-1\n"));  // 4 cases in chunks of 3: 2 tasks
   EXPECT_THAT(sc, HasSubstr("#SBATCH --time=00:05:00\n"));
