@@ -3,19 +3,16 @@
 // in tests/fuzz/regressions/ named scene-* go to the scene reader, sweep-* to the sweep
 // reader, world-* through a simulation of a few steps as fuzz_world runs them
 // (scripts/fuzz.sh names its artifacts this way).
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
-#include "controllers/builtin.h"
 #include "engine/campaign/sweep.h"
-#include "engine/render/recorder.h"
-#include "engine/sim/simulation.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
+#include "tests/fuzz/world_input.h"
 #include "tests/read_file.h"
 
 namespace fs = std::filesystem;
@@ -40,22 +37,10 @@ std::string feed_scene(const std::string& text) {
   return "";
 }
 
-// As tests/fuzz/fuzz_world.cc: read, build, at most 20 steps, no files, no plugins; a
-// failed run (RunError) is a result.
+// As fuzz_world runs it (tests/fuzz/world_input.h); a failed run (RunError) is a result.
 std::string feed_world(const std::string& text) {
-  ControllerRegistry builtins;
-  register_builtin_controllers(builtins);
-  LoadOptions opt;
-  opt.allowed_roots.push_back("/nonexistent-tvsim-fuzz-root");
   try {
-    SceneSpec spec = parse_scene_string(text, "/nonexistent-tvsim-fuzz-root/fuzz.xml", opt);
-    spec.physics.duration = std::min(spec.physics.duration, 20 * spec.physics.dt);
-    RunOptions ro;
-    ro.quiet = true;
-    ro.load_plugins = false;
-    ro.frame_check = FrameRecorder::checker();
-    Simulation sim(spec, ro, &builtins);
-    (void)sim.run();
+    fuzzing::run_world_input(text);
   } catch (const InputError& e) {
     if (!e.where().known()) return std::string("an InputError without file:line: ") + e.what();
   } catch (const RunError&) {
