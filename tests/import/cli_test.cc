@@ -75,7 +75,7 @@ TEST(ImportCli, CheckPrintsEveryWarning) {
 }
 
 TEST(ImportCli, RunsAUrdfFromOutsideTheRepository) {
-  const fs::path out = fs::path(testing::TempDir()) / "tvsim_run_kr5";
+  const fs::path out = fs::path(::testing::TempDir()) / "tvsim_run_kr5";
   fs::remove_all(out);
   const Result r = sh("run " + q(kKr5) + " --quiet --no-frames --out " + q(out.string()));
   ASSERT_EQ(r.rc, 0) << r.out;
@@ -96,7 +96,7 @@ TEST(ImportCli, RunsAUrdfFromOutsideTheRepository) {
 }
 
 TEST(ImportCli, RunsAnMjcfFromOutsideTheRepository) {
-  const fs::path out = fs::path(testing::TempDir()) / "tvsim_run_humanoid";
+  const fs::path out = fs::path(::testing::TempDir()) / "tvsim_run_humanoid";
   fs::remove_all(out);
   const Result r = sh("run " + q(kHumanoid) + " --no-frames --out " + q(out.string()));
   ASSERT_EQ(r.rc, 0) << r.out;
@@ -128,7 +128,7 @@ TEST(ImportCli, MujocoIsLoadedOnlyForMjcf) {
 }
 
 TEST(ImportCli, ASceneHoldingAUrdf) {
-  const fs::path dir = fs::path(testing::TempDir()) / "tvsim_scene_urdf";
+  const fs::path dir = fs::path(::testing::TempDir()) / "tvsim_scene_urdf";
   fs::create_directories(dir);
   fs::copy_file(kModels + "/arm.urdf", dir / "arm.urdf", fs::copy_options::overwrite_existing);
   std::ofstream(dir / "scene.xml") << "<tvsim>\n  <physics dt=\"0.001\" duration=\"0.2\"/>\n"
