@@ -562,8 +562,9 @@ struct Renderer::Impl {
       order.clear();
       for (std::size_t i = 0; i < at.size(); ++i) order.emplace_back((V * at[i].head<3>().homogeneous()).head<3>().norm(), i);
       std::sort(order.begin(), order.end());
-      for (const auto& [d, i] : order) {
-        const Eigen::Vector4f& a = at[i];
+      for (const auto& entry : order) {
+        const float d = entry.first;  // a plain variable: the cell walks' lambdas capture it
+        const Eigen::Vector4f& a = at[entry.second];
         const float r = a.w();
         const Eigen::Vector3f cv = (V * a.head<3>().homogeneous()).head<3>();
         const float lat = cv.head<2>().norm(), z = -cv.z();
