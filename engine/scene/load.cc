@@ -1153,10 +1153,7 @@ class Reader {
     }
     for (size_t i = 0; i < spec_.controllers.size(); ++i) {
       const ControllerSpec& c = spec_.controllers[i];
-      if (period_steps(c.period, ph.dt) < 1)
-        throw InputError(period_loc_[i], "controller",
-                         fmt::format("attribute 'period': {} s is not a positive integer multiple of the "
-                                     "time step dt = {} s ({} steps)", c.period, ph.dt, c.period / ph.dt));
+      controller_period_steps(c.period, ph.dt, period_loc_[i]);
     }
     // loads without a body act on the only multibody
     for (size_t i = 0; i < spec_.loads.size(); ++i) {

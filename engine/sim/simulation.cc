@@ -96,13 +96,17 @@ std::string join(const std::vector<std::string>& v) {
 }  // namespace
 
 Simulation::Simulation(const SceneSpec& spec, RunOptions options, const ControllerRegistry* builtins)
-    : spec_(spec), opt_(std::move(options)), bus_(spec.physics.dt) {
+    : Simulation(spec, nullptr, std::move(options), builtins) {}
+
+Simulation::Simulation(const SceneSpec& spec, std::unique_ptr<World> world, RunOptions options,
+                       const ControllerRegistry* builtins)
+    : spec_(spec), opt_(std::move(options)), world_(std::move(world)), bus_(spec.physics.dt) {
   if (builtins) registry_ = *builtins;
   const bool plugins_skipped = !opt_.load_plugins && !spec.plugins.empty();
   if (opt_.load_plugins)
     for (const auto& p : spec.plugins) libraries_.load(p.path, p.loc, registry_);
 
-  world_ = build_world(spec);
+  if (!world_) world_ = build_world(spec);
   world_->declare_channels(channels_);
 
   // Controllers, in scene order (the order of the step bus).
@@ -121,11 +125,8 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     }
     Plant* plant = cs.body.empty() ? (plants.empty() ? nullptr : plants.front()) : world_->plant(cs.body);
     if (!plant) throw InputError(cs.loc, "controller", fmt::format("no plant named '{}' in the scene", cs.body));
-    long every = period_steps(cs.period, spec.physics.dt);
-    if (every < 1)
-      throw InputError(cs.loc, "controller",
-                       fmt::format("period {} s is not a positive whole multiple of the time step {} s",
-                                   cs.period, spec.physics.dt));
+    // A spec built in code has not met the reader: the same check, at the controller's line.
+    const long every = controller_period_steps(cs.period, spec.physics.dt, cs.loc);
     ControllerSlot slot;
     slot.name = cs.name;
     slot.ctl = registry_.create(cs.type);
@@ -138,6 +139,7 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     slot.ctx.params = slot.params.get();
     slot.ctx.channels = &channels_;
     slot.ctx.dt = spec.physics.dt;
+    slot.every = every;
     slot.ctx.period = double(every) * spec.physics.dt;
     slot.ctx.duration = spec.physics.duration;
     slot.ctx.seed = stream_seed(spec.physics.seed, "controller:" + cs.name);
@@ -156,7 +158,7 @@ Simulation::Simulation(const SceneSpec& spec, RunOptions options, const Controll
     slot.ctl->reset();
     Controller* c = slot.ctl.get();
     Plant* p = slot.plant;
-    bus_.subscribe(slot.name, Phase::PreStep, slot.ctx.period, [c, p](const StepInfo& s) { c->update(s.t, *p); });
+    bus_.subscribe_every(slot.name, Phase::PreStep, slot.every, [c, p](const StepInfo& s) { c->update(s.t, *p); });
   }
 
   try {
@@ -254,7 +256,7 @@ void Simulation::start_outputs(const std::string& dir) {
   write_manifest(dir);
   LogWriter* log = log_.get();
   if (log_schedule_.every_steps() > 0) {
-    bus_.subscribe("log", Phase::PreStep, double(log_schedule_.every_steps()) * spec_.physics.dt,
+    bus_.subscribe_every("log", Phase::PreStep, log_schedule_.every_steps(),
                    [log](const StepInfo& s) { log->sample(s.t); });
   } else {
     bus_.subscribe("log", Phase::PreStep, 0.0, [log, sched = log_schedule_](const StepInfo& s) {

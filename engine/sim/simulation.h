@@ -78,6 +78,12 @@ class Simulation {
   // outputs' requests (log patterns, plot channels, cameras). Writes nothing.
   // Throws InputError (bad input, with file:line).
   Simulation(const SceneSpec& spec, RunOptions options, const ControllerRegistry* builtins = nullptr);
+  // The same around a world built in code (for instance an AnalyticWorld around a model
+  // made and set up by a test): the spec gives the physics step and duration, the
+  // controllers (each on the world's plant its `body` names), the log and the outputs;
+  // its plant descriptions are not used.
+  Simulation(const SceneSpec& spec, std::unique_ptr<World> world, RunOptions options,
+             const ControllerRegistry* builtins = nullptr);
   ~Simulation();
 
   // Runs to the end. Throws InputError when the run directory is refused or bad input
@@ -115,6 +121,7 @@ class Simulation {
     std::string name;
     std::unique_ptr<Controller> ctl;
     Plant* plant = nullptr;
+    long every = 1;  // steps per call
     std::unique_ptr<ParamMap> params;  // the scene's, with the type's declarations
     ControllerContext ctx;
   };

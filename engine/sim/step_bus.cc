@@ -16,6 +16,11 @@ void StepBus::subscribe(const std::string& name, Phase phase, double period, Cal
   if (every < 1)
     throw std::invalid_argument(fmt::format(
         "'{}': period {} s is not a positive whole multiple of the time step {} s", name, period, dt_));
+  subscribe_every(name, phase, every, std::move(cb));
+}
+
+void StepBus::subscribe_every(const std::string& name, Phase phase, long every, Callback cb) {
+  if (every < 1) throw std::invalid_argument(fmt::format("'{}': every {} steps: must be at least 1", name, every));
   subs_.push_back({name, phase, every, std::move(cb)});
 }
 

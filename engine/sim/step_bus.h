@@ -30,6 +30,9 @@ class StepBus {
   // period [s] must be a positive whole multiple of dt (0 means every step); else throws
   // std::invalid_argument naming the subscriber.
   void subscribe(const std::string& name, Phase phase, double period, Callback cb);
+  // Every `every` steps (>= 1; else std::invalid_argument): for periods already counted in
+  // steps (controllers, whose period the scene's check turned into steps; the log).
+  void subscribe_every(const std::string& name, Phase phase, long every, Callback cb);
   void run(Phase phase, long step, double t) const;
 
   // -1 when not a whole multiple (the rule of engine/spec/steps.h)

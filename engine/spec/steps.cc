@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "tvsim/error.h"
+
 namespace tvsim {
 
 long period_steps(double period, double dt) {
@@ -12,6 +16,15 @@ long period_steps(double period, double dt) {
   const double k = std::round(n);
   if (k < 1.0 || std::fabs(n - k) > kStepMultipleTolerance * k) return -1;
   return long(k);
+}
+
+long controller_period_steps(double period, double dt, const SourceLoc& where) {
+  const long every = period_steps(period, dt);
+  if (every < 1)
+    throw InputError(where, "controller",
+                     fmt::format("attribute 'period': {} s is not a positive integer multiple of the time step dt = "
+                                 "{} s ({} steps)", period, dt, period / dt));
+  return every;
 }
 
 long step_count(double duration, double dt) {

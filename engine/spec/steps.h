@@ -4,6 +4,8 @@
 // loop applies the same function to what it is given.
 #pragma once
 
+#include "tvsim/source.h"
+
 namespace tvsim {
 
 // A period is a whole multiple of dt when period / dt is within this relative distance of
@@ -15,6 +17,12 @@ constexpr double kMaxSteps = 1e12;
 // Steps per period: 1 for period == 0 (every step); -1 when the period is not a positive
 // whole multiple of dt (or dt is not positive, or the ratio is not finite or too large).
 long period_steps(double period, double dt);
+
+// Steps per period of a controller: period_steps(), or an InputError at `where` (the line
+// of the period attribute when a scene gives one, else the controller's) when the period
+// is not a positive whole multiple of dt. The one check of a controller's period: the
+// scene reader and the run loop (for specs built in code) both call it.
+long controller_period_steps(double period, double dt, const SourceLoc& where);
 
 // Steps of a run: round(duration / dt); -1 when that is not finite or above kMaxSteps.
 // 0 is possible (a duration below half a step): callers refuse it.

@@ -301,7 +301,7 @@ RunResult Scenario::run() const {
                             : spec.log.rate > 0 ? LogSchedule::at_rate(spec.log.rate, spec.physics.dt)
                                                 : LogSchedule::every(std::max(1L, spec.log.decimation));
   if (sched.every_steps() > 0)
-    sim.bus().subscribe("tvsim::testing", Phase::PreStep, double(sched.every_steps()) * spec.physics.dt,
+    sim.bus().subscribe_every("tvsim::testing", Phase::PreStep, sched.every_steps(),
                         [sample](const StepInfo& s) { sample(s.t); });
   else
     sim.bus().subscribe("tvsim::testing", Phase::PreStep, 0.0, [sample, sched](const StepInfo& s) {

@@ -1,7 +1,6 @@
-// A small closed loop for unit tests: an AnalyticModel advanced with rk4_step at the
-// physics step dt, a controller called every `period` (a whole number of steps) with its
-// torques held in between (zero-order hold), channels and metrics kept in memory. The real
-// run loop (engine/sim) does the same with logs and callbacks; this one has no I/O.
+// Closed loops for unit tests on the real run loop (engine/sim's Simulation) without files:
+// an analytic model made and set up by the test, one controller, channels and metrics in
+// memory (see Loop below).
 #pragma once
 
 #include <cmath>
@@ -14,8 +13,15 @@
 #include <utility>
 #include <vector>
 
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
+#include "engine/io/channel_table.h"
+#include "engine/sim/analytic_world.h"
+#include "engine/sim/simulation.h"
 #include "engine/spec/spec.h"
 #include "tvsim/controller.h"
 
@@ -75,54 +81,75 @@ class MemoryMetrics : public Metrics {
   std::map<std::string, std::string> units;
 };
 
-// One plant, one controller, in memory.
+// One plant, one controller, in memory, on the real run loop: a Simulation (engine/sim)
+// around an AnalyticWorld that holds the model (RK4 at the physics step dt), the controller
+// on the step bus every `period` (a whole number of steps; the scene's check), its commands
+// held in between, no files. As in every run, the controller is also called at the final
+// time (its outputs then describe the final state; that command is never applied).
 struct Loop {
-  std::unique_ptr<AnalyticModel> plant;
-  std::unique_ptr<Controller> controller;
+  // What the controller and the test read: the run's channel table, by name.
+  struct ChannelView {
+    const ChannelTable* table = nullptr;
+    bool has(const std::string& name) const { return table->find(name) != nullptr; }
+    double get(const std::string& name) const {
+      const Channel* c = table->find(name);
+      if (!c) throw std::runtime_error("no channel " + name);
+      return c->get();
+    }
+  };
+
+  std::unique_ptr<SceneSpec> spec;  // the Simulation refers to it: kept at one address
   ParamMap params;
-  MemoryChannels channels;
+  AnalyticModel* plant = nullptr;   // owned by the simulation's world
+  std::unique_ptr<Simulation> sim;
+  Controller* controller = nullptr;
+  ChannelView channels;
   MemoryMetrics metrics;
   double dt = 1e-4, period = 1e-3, duration = 1.0;
-  bool stopped = false;
+  bool stopped = false;  // the run ended before its duration (a controller asked it to stop)
 
   Loop(std::unique_ptr<AnalyticModel> p, const std::string& type, ParamMap pm, double dt_, double period_,
        double duration_)
-      : plant(std::move(p)), params(std::move(pm)), dt(dt_), period(period_), duration(duration_) {
+      : spec(std::make_unique<SceneSpec>()), params(std::move(pm)), dt(dt_), period(period_), duration(duration_) {
+    plant = p.get();
+    spec->physics.dt = dt;
+    spec->physics.duration = duration;
+    spec->physics.plant = PlantKind::Analytic;
+    ControllerSpec cs;
+    cs.name = "ctl";
+    cs.type = type;
+    cs.body = plant->name();
+    cs.period = period;
+    cs.params = params;
+    cs.loc = params.loc();
+    spec->controllers.push_back(std::move(cs));
     ControllerRegistry reg;
     register_builtin_controllers(reg);
-    controller = reg.create(type);
-    if (!controller) throw std::runtime_error("no controller " + type);
-    plant->declare_channels(channels);
-    ControllerContext ctx;
-    ctx.name = "ctl";
-    ctx.plant = plant.get();
-    ctx.params = &params;
-    ctx.channels = &channels;
-    ctx.dt = dt;
-    ctx.period = period;
-    ctx.duration = duration;
-    ctx.stop = [this](RunStatus, const std::string&) { stopped = true; };
-    controller->init(ctx);
-    controller->reset();
+    RunOptions opt;
+    opt.quiet = true;
+    opt.frames = false;
+    opt.plots = false;
+    sim = std::make_unique<Simulation>(*spec, std::make_unique<AnalyticWorld>(std::move(p)), opt, &reg);
+    controller = sim->controller("ctl");
+    channels.table = &sim->channels();
   }
 
   // Runs to `duration`; `on_update(t)` runs right after each controller call, `on_step(t)`
   // after each physics step (t is the new time).
   void run(const std::function<void(double)>& on_update = {}, const std::function<void(double)>& on_step = {}) {
-    const long every = std::lround(period / dt);
-    if (every < 1 || std::fabs(double(every) * dt - period) > 1e-9 * period)
-      throw std::runtime_error("period must be a whole multiple of dt");
-    const long steps = std::lround(duration / dt);
-    for (long k = 0; k < steps && !stopped; ++k) {
-      const double t = double(k) * dt;
-      if (k % every == 0) {
-        controller->update(t, *plant);
-        if (on_update) on_update(t);
-      }
-      rk4_step(*plant, t, dt);
-      if (on_step) on_step(double(k + 1) * dt);
+    if (on_update)
+      sim->bus().subscribe("test:on_update", Phase::PreStep, period, [on_update](const StepInfo& s) { on_update(s.t); });
+    if (on_step) sim->bus().subscribe_every("test:on_step", Phase::PostStep, 1, [on_step](const StepInfo& s) { on_step(s.t); });
+    const tvsim::RunResult r = sim->run();
+    stopped = r.status != RunStatus::Done;
+    const auto all = r.summary.find("metrics");
+    if (all == r.summary.end()) return;
+    for (auto m = all->begin(); m != all->end(); ++m) {
+      const auto value = m->find("value"), unit = m->find("unit");
+      metrics.set(m.key(), value != m->end() && value->is_number() ? value->get<double>()
+                                                                    : std::numeric_limits<double>::quiet_NaN(),
+                  unit != m->end() && unit->is_string() ? unit->get<std::string>() : std::string());
     }
-    controller->finish(metrics);
   }
 };
 

@@ -83,7 +83,8 @@ TEST(JointFriction, BadSettingsNameTheirLine) {
   EXPECT_NE(a.find("give their initial estimates in khat0"), std::string::npos) << a;
   const std::string b = init_error({{"model", "single_link"}, {"friction", "estimated"}, {"Kv", "1"}, {"Lambda", "1"}});
   EXPECT_NE(b.find("test.xml:3"), std::string::npos) << b;
-  EXPECT_NE(b.find("expected 'known' or 'adapted'"), std::string::npos) << b;
+  // The run loop checks the type's declared parameters before the controller's own init.
+  EXPECT_NE(b.find("expected one of known, adapted"), std::string::npos) << b;
   // a friction entry of a rate block is constant: its gain must be 0
   const std::string c = init_error({{"model", "single_link"}, {"friction", "adapted"}, {"Kv", "1"}, {"Lambda", "1"},
                                     {"p", "2"}, {"khat1_gamma", "100 1 1"}});

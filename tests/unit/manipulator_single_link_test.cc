@@ -85,7 +85,8 @@ TEST(ManipulatorSingleLink, ComputedTorqueOracleBeatsPd) {
 TEST(ManipulatorSingleLink, BadParametersNameTheLine) {
   try {
     Loop l(make_model("single_link", {}, "link"), "taylor_adaptive",
-           make_params("controller", {{"model", "no_such_model"}, {"Kv", "1"}}), 1e-4, 1e-3, 0.1);
+           make_params("controller", {{"model", "no_such_model"}, {"Kv", "1"}, {"Lambda", "1"}}), 1e-4, 1e-3,
+           0.1);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("test.xml:2"), std::string::npos) << e.what();

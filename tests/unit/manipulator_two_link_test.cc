@@ -73,7 +73,7 @@ TEST(TwoLinkExperiment, Link1PeakErrorBelowSeedsBound) {
 // The experiment's reset at t = 15.968 s (update 7984) was once lost to round-off in an
 // accumulated interval start, after which every update ran at s = T. With T = the 2 ms
 // period, every update must start an interval (s = 0) and every update after the first
-// is a reset: checked at each of the 8,250 updates up to 16.5 s, on the real closed loop.
+// is a reset: checked at each of the 8,251 updates from 0 to 16.5 s, on the real run loop.
 TEST(TwoLinkExperiment, NoResetIsLostAndEveryUpdateStartsAnInterval) {
   testing::Loop loop(
       testing::make_model("two_link", {{"fv", "0.01 0.2"}, {"fc", "3 0"}, {"u2", "4"}, {"resolver_counts", "156400"}}),

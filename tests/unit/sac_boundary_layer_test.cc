@@ -155,36 +155,13 @@ TEST(Sac, BoundaryLayerLawKeepsVdotNonPositiveOutsideTheLayer) {
 TEST(Sac, BoundaryLayerGainStaysNonNegativeInClosedLoop) {
   const std::vector<std::pair<std::string, std::string>> g = {
       {"Lambda", "1"}, {"P", "30"}, {"Gamma", "200"}, {"ahat0", kHalfAhat}, {"law", "sat"}, {"phi", "0.01"}};
-  AnalyticSpec spec;
-  spec.model = "spacecraft_paper";
-  spec.name = "sc";
-  spec.params = make_params("analytic", paper_plant(0.08));
-  SceneSpec scene;
-  auto plant = analytic_models().at("spacecraft_paper")(spec, scene);
-  ControllerRegistry reg;
-  register_attitude_controllers(reg);
-  auto ctl = reg.create("sac");
-  auto* att = dynamic_cast<AttitudeController*>(ctl.get());
-  const ParamMap cp = make_params("controller", g);
-  NullChannels ch;
-  ControllerContext ctx;
-  ctx.name = "ctl";
-  ctx.plant = plant.get();
-  ctx.params = &cp;
-  ctx.channels = &ch;
-  ctx.dt = ctx.period = 1e-3;
-  ctl->init(ctx);
-  ctl->reset();
   long negative = 0, n = 0;
   double kmin = 0.0;
-  for (long k = 0; k <= 40000; ++k) {
-    const double t = double(k) * 1e-3;
-    ctl->update(t, *plant);
+  run_loop("spacecraft_paper", paper_plant(0.08), "sac", g, 40.0, 1e-3, 1, [&](const AttitudeController& att) {
     ++n;
-    if (att->kappa() < 0.0) ++negative;
-    kmin = std::min(kmin, att->kappa());
-    rk4_step(*plant, t, 1e-3);
-  }
+    if (att.kappa() < 0.0) ++negative;
+    kmin = std::min(kmin, att.kappa());
+  });
   std::printf("closed loop: kappa < 0 at %ld of %ld updates (smallest %.3e N m s)\n", negative, n, kmin);
   EXPECT_EQ(negative, 0);
 }

@@ -1,9 +1,11 @@
-// A small closed loop for the attitude controller tests: an analytic plant stepped with
-// rk4_step, a controller called every `every` steps (zero-order hold in between).
+// The closed loop of the attitude controller tests: an analytic spacecraft and one attitude
+// controller on the real run loop (testing::Loop), sampled at every controller call.
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <map>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <utility>
@@ -14,6 +16,7 @@
 #include "engine/analytic/model.h"
 #include "engine/analytic/models.h"
 #include "engine/spec/spec.h"
+#include "tests/unit/analytic_loop.h"
 
 namespace tvsim::sac_test {
 
@@ -45,54 +48,38 @@ struct LoopResult {
   std::map<std::string, double> metrics;
 };
 
+// The closed loop on the real run loop (tests/unit/analytic_loop.h): the controller every
+// `every` steps of dt, samples after each call (t = 0, every dt ... up to the duration);
+// `each_update`, when given, also sees the controller after each call.
 inline LoopResult run_loop(const std::string& model, const std::vector<std::pair<std::string, std::string>>& plant_kv,
                            const std::string& controller, const std::vector<std::pair<std::string, std::string>>& ctl_kv,
-                           double duration, double dt, int every) {
+                           double duration, double dt, int every,
+                           const std::function<void(const AttitudeController&)>& each_update = {}) {
   AnalyticSpec spec;
   spec.model = model;
   spec.name = "sc";
   spec.params = make_params("analytic", plant_kv);
   SceneSpec scene;
   std::unique_ptr<AnalyticModel> plant = analytic_models().at(model)(spec, scene);
-
-  ControllerRegistry reg;
-  register_attitude_controllers(reg);
-  std::unique_ptr<Controller> ctl = reg.create(controller);
-  auto* att = dynamic_cast<AttitudeController*>(ctl.get());
-  const ParamMap cp = make_params("controller", ctl_kv);
-  NullChannels ch;
-  ControllerContext ctx;
-  ctx.name = "ctl";
-  ctx.plant = plant.get();
-  ctx.params = &cp;
-  ctx.channels = &ch;
-  ctx.dt = dt;
-  ctx.period = dt * every;
-  ctx.duration = duration;
-  ctl->init(ctx);
-  ctl->reset();
+  const AnalyticModel& p = *plant;
+  testing::Loop loop(std::move(plant), controller, make_params("controller", ctl_kv), dt, dt * every, duration);
+  const auto* att = dynamic_cast<const AttitudeController*>(loop.controller);
+  if (!att) throw std::runtime_error(controller + " is not an attitude controller");
 
   LoopResult r;
   VecX H;
-  plant->truth("H", H);
-  const long n = std::lround(duration / dt);
-  for (long k = 0; k <= n; ++k) {
-    const double t = double(k) * dt;
-    if (k % every == 0) {
-      ctl->update(t, *plant);
-      r.t.push_back(t);
-      r.V.push_back(att->lyapunov());
-      r.err.push_back(att->error_angle());
-      Eigen::Matrix<double, 6, 1> a;
-      a << H[0], H[1], H[2], H[4], H[5], H[8];
-      r.aerr.push_back((att->ahat() - a).norm());
-      r.tau_peak.push_back(att->torque().cwiseAbs().maxCoeff());
-    }
-    if (k < n) rk4_step(*plant, t, dt);
-  }
-  MapMetrics m;
-  ctl->finish(m);
-  r.metrics = m.values;
+  p.truth("H", H);
+  loop.run([&](double t) {
+    r.t.push_back(t);
+    r.V.push_back(att->lyapunov());
+    r.err.push_back(att->error_angle());
+    Eigen::Matrix<double, 6, 1> a;
+    a << H[0], H[1], H[2], H[4], H[5], H[8];
+    r.aerr.push_back((att->ahat() - a).norm());
+    r.tau_peak.push_back(att->torque().cwiseAbs().maxCoeff());
+    if (each_update) each_update(*att);
+  });
+  r.metrics = loop.metrics.values;
   return r;
 }
 

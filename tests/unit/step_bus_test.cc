@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/analytic_loop.h"
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,6 +44,27 @@ TEST(StepBus, TheMessageNamesTheSubscriber) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'sac'"), std::string::npos);
   }
+}
+
+// A controller spec built in code meets the same check as a scene's, in the run loop: the
+// one rule and message of engine/spec/steps.h, at the controller's line.
+TEST(ControllerPeriod, ASpecBuiltInCodeIsCheckedByTheRunLoopAtTheControllersLine) {
+  for (double period : {1.5e-4, -1e-3, 5e-5}) {
+    try {
+      testing::Loop loop(testing::make_model("single_link", {}, "link"), "pd",
+                         testing::make_params("controller", {{"Kp", "1"}, {"Kd", "1"}}), 1e-4, period, 0.01);
+      FAIL() << "period " << period << " s was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("test.xml:1: error: <controller>: attribute 'period'"), std::string::npos) << what;
+      EXPECT_NE(what.find("not a positive integer multiple of the time step dt = 0.0001 s"), std::string::npos) << what;
+    }
+  }
+  testing::Loop ok(testing::make_model("single_link", {}, "link"), "pd",
+                   testing::make_params("controller", {{"Kp", "1"}, {"Kd", "1"}}), 1e-4, 3e-4, 0.01);
+  long calls = 0;
+  ok.run([&](double) { ++calls; });
+  EXPECT_EQ(calls, 34);  // t = 0, 0.3 ms, ..., 9.9 ms: every third of the 100 steps, and not at 10 ms
 }
 
 }  // namespace

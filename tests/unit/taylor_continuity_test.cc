@@ -60,7 +60,7 @@ TEST(TaylorAdaptive, EstimatedFunctionsContinuousAtEveryReset) {
   loop.run();
   const auto& ctl = dynamic_cast<const TaylorAdaptiveController&>(*loop.controller);
   std::printf("resets %ld, largest jump of an estimated function at a reset %.3e\n", ctl.resets(), ctl.reset_jump_max());
-  EXPECT_EQ(loop.metrics.at("ctl.resets"), 2499.0);
+  EXPECT_EQ(loop.metrics.at("ctl.resets"), 2500.0);  // calls at t = 0, 1 ms, ..., 5 s: a reset at every 2 ms
   EXPECT_LT(ctl.reset_jump_max(), 1e-12 * 200.0);
   // ...while a re-basing that only kept khat_0 (no shift) would jump by |khat_1| T: show the
   // estimates did move enough for that to be visible.
