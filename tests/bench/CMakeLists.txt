@@ -12,7 +12,7 @@ endif()
 
 # The physics benchmark: a plain command that prints its figures (see its header).
 add_executable(tvsim_physics_bench physics/physics_bench.cc)
-target_link_libraries(tvsim_physics_bench PRIVATE tvsim_app tvsim::bullet tvsim_warnings)
+target_link_libraries(tvsim_physics_bench PRIVATE tvsim_app tvsim::bullet tvsim_warnings fmt::fmt)
 find_package(mujoco CONFIG QUIET)
 if(mujoco_FOUND)
   target_link_libraries(tvsim_physics_bench PRIVATE mujoco::mujoco)

@@ -5,7 +5,8 @@
 //     the ratio is tvsim's overhead;
 //   - tvsim's accurate integrators (RK4, Dopri5) per step cost and error against a
 //     reference (closed-form ODE, RK4 at 1e-5 s);
-//   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed).
+//   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed), and on a
+//     spacecraft with a pendulum and a spring slosh mode built the same in both.
 // Each figure is the best of several repetitions.
 //
 // Usage: tvsim_physics_bench [--quick]
@@ -39,6 +40,8 @@
 #ifdef TVSIM_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
 #endif
+
+#include <fmt/format.h>
 
 #include "controllers/builtin.h"
 #include "engine/render/recorder.h"
@@ -157,6 +160,69 @@ SceneSpec body_scene(Integrator integ, double dt, double duration) {
   return s;
 }
 
+// Spacecraft with two slosh modes, torque-free, no gravity, 10 s: a 150 kg hub (I =
+// diag(30, 35, 25) kg m^2) tumbling at w0 = (0.05, 0.2, 0.1) rad/s (body axes); on it a
+// pendulum slosh mode (spherical joint at (0, 0.45, 0) m, a 4.5 kg bob 0.1 m along -x,
+// started 0.3 rad about z) and a spring slosh mode (prismatic along x at (0, -0.45, 0) m,
+// 5 kg, k = 200 N/m, started 0.02 m out). No damping: energy and momentum are conserved,
+// so the state after 10 s of a run is compared with a fine-step run.
+constexpr double kScTime = 10.0, kBobMass = 4.5, kBobLength = 0.1, kSpringMass = 5.0, kSpringK = 200.0,
+                 kSpringQ0 = 0.02, kBobAngle0 = 0.3, kBobInertia = 4e-5;
+const Vec3 kScI(30, 35, 25), kScW0(0.05, 0.2, 0.1);
+
+SceneSpec slosh_scene(Integrator integ, double dt, double duration) {
+  SceneSpec s;
+  s.file = "<bench:spacecraft_slosh>";
+  s.physics.dt = dt;
+  s.physics.duration = duration;
+  s.physics.gravity = Vec3::Zero();
+  s.physics.integrator = integ;
+  MultibodySpec b;
+  b.name = "sc";
+  b.fixed_base = false;
+  b.base_inertial.mass = 150.0;
+  b.base_inertial.inertia = kScI.asDiagonal();
+  b.base_angular_velocity = kScW0;
+  LinkSpec p;
+  p.name = "p";
+  p.joint.name = "p";
+  p.joint.type = JointType::Spherical;
+  p.joint.actuated = false;
+  p.joint.origin.p = Vec3(0, 0.45, 0);
+  p.joint.q0_spherical = Quat(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
+  p.inertial.mass = kBobMass;
+  p.inertial.com = Vec3(-kBobLength, 0, 0);
+  p.inertial.inertia = Mat3::Identity() * kBobInertia;
+  LinkSpec k;
+  k.name = "s";
+  k.joint.name = "s";
+  k.joint.type = JointType::Prismatic;
+  k.joint.actuated = false;
+  k.joint.axis = Vec3::UnitX();
+  k.joint.origin.p = Vec3(0, -0.45, 0);
+  k.joint.stiffness = kSpringK;
+  k.joint.q0 = kSpringQ0;
+  k.inertial.mass = kSpringMass;
+  k.inertial.inertia = Mat3::Identity() * kBobInertia;
+  b.links = {p, k};
+  s.bodies.push_back(b);
+  return s;
+}
+
+// The state compared: base position [m] and attitude, the pendulum's joint rotation, the
+// spring's extension [m].
+struct SloshState {
+  Vec3 x = Vec3::Zero();
+  Quat base = Quat::Identity(), bob = Quat::Identity();
+  double spring = 0.0;
+};
+// Largest difference: rotation angles [rad] and lengths [m] side by side.
+struct SloshError { double angle = 0.0, length = 0.0; };
+SloshError slosh_error(const SloshState& a, const SloshState& b) {
+  return {std::max(a.base.angularDistance(b.base), a.bob.angularDistance(b.bob)),
+          std::max((a.x - b.x).cwiseAbs().maxCoeff(), std::fabs(a.spring - b.spring))};
+}
+
 template <class F>
 double best_seconds(int reps, F&& f) {
   double best = 1e300;
@@ -247,6 +313,42 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool inst
     out.steps = r.steps;
     out.q = p->q();
     out.L1 = p->angular_momentum();
+  });
+  return out;
+}
+
+struct SloshRun {
+  double seconds = 0;
+  long steps = 0;
+  SloshState state;
+};
+
+SloshRun run_tvsim_slosh(const SceneSpec& spec, bool with_outputs, int reps) {
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  SloshRun out;
+  const std::string dir = (std::filesystem::temp_directory_path() / "tvsim_physics_bench").string();
+  out.seconds = best_seconds(reps, [&] {
+    RunOptions o;
+    o.quiet = true;
+    o.frames = false;
+    if (with_outputs) o.out_dir = dir;
+    o.overwrite = true;
+    Simulation sim(spec, o, &reg);
+    const RunResult r = sim.run();
+    out.steps = r.steps;
+    auto ch = [&](const char* name) {
+      const Channel* c = sim.channels().find(name);
+      if (!c) {
+        std::fprintf(stderr, "no channel %s\n", name);
+        std::exit(1);
+      }
+      return c->get();
+    };
+    out.state.x = Vec3(ch("sc.base.x"), ch("sc.base.y"), ch("sc.base.z"));
+    out.state.base = Quat(ch("sc.base.qw"), ch("sc.base.qx"), ch("sc.base.qy"), ch("sc.base.qz"));
+    out.state.bob = Quat(ch("sc.p.qw"), ch("sc.p.qx"), ch("sc.p.qy"), ch("sc.p.qz"));
+    out.state.spring = ch("sc.s.q");
   });
   return out;
 }
@@ -502,6 +604,77 @@ int main(int argc, char** argv) {
                     us / raw_us);
       row("MuJoCo 2.2.2 RK4", us, buf);
       mj_deleteModel(m);
+    }
+  }
+#endif
+
+  // ---------------- spacecraft with slosh modes
+  std::printf("\nspacecraft with a pendulum and a spring slosh mode, 10 s, torque-free (the state after 10 s against\n"
+              "tvsim RK4 at dt = 1e-5 s; angles: largest rotation error of the hub and of the pendulum joint)\n");
+  const SloshRun ref = run_tvsim_slosh(slosh_scene(Integrator::Rk4, 1e-5, kScTime), false, 1);
+  const long sc_steps = std::lround(kScTime / dt);
+  for (bool outputs : {true, false}) {
+    SceneSpec sc = slosh_scene(Integrator::Rk4, dt, kScTime);
+    sc.log.decimation = 10;
+    const SloshRun t = run_tvsim_slosh(sc, outputs, reps);
+    const SloshError e = slosh_error(t.state, ref.state);
+    std::snprintf(buf, sizeof buf, "error %.3e rad, %.3e m", e.angle, e.length);
+    row(outputs ? "tvsim RK4, log every 10th" : "tvsim RK4, no outputs", t.seconds / double(t.steps) * 1e6, buf);
+  }
+#ifdef TVSIM_HAVE_MUJOCO
+  {
+    const std::string xml = fmt::format(
+        R"(<mujoco><option timestep="{}" integrator="RK4" gravity="0 0 0"><flag contact="disable"/></option>
+      <worldbody><body name="hub"><freejoint/><inertial pos="0 0 0" mass="150" diaginertia="{} {} {}"/>
+      <body name="p" pos="0 0.45 0"><joint name="p" type="ball"/><inertial pos="{} 0 0" mass="{}" diaginertia="{} {} {}"/></body>
+      <body name="s" pos="0 -0.45 0"><joint name="s" type="slide" axis="1 0 0" stiffness="{}"/>
+      <inertial pos="0 0 0" mass="{}" diaginertia="{} {} {}"/></body></body></worldbody></mujoco>)",
+        dt, kScI.x(), kScI.y(), kScI.z(), -kBobLength, kBobMass, kBobInertia, kBobInertia, kBobInertia, kSpringK,
+        kSpringMass, kBobInertia, kBobInertia, kBobInertia);
+    mjModel* m = mujoco_model(xml);
+    if (m) {
+      SloshState ms;
+      const double s = best_seconds(reps, [&] {
+        mjData* d = mj_makeData(m);
+        // qpos: hub position, hub quaternion (w x y z), the ball joint's quaternion, the slide
+        const Quat q0(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
+        d->qpos[7] = q0.w(), d->qpos[8] = q0.x(), d->qpos[9] = q0.y(), d->qpos[10] = q0.z();
+        d->qpos[11] = kSpringQ0;
+        d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();  // body axes
+        for (long k = 0; k < sc_steps; ++k) mj_step(m, d);
+        ms.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
+        ms.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+        ms.bob = Quat(d->qpos[7], d->qpos[8], d->qpos[9], d->qpos[10]);
+        ms.spring = d->qpos[11];
+        mj_deleteData(d);
+      });
+      const SloshError e = slosh_error(ms, ref.state);
+      std::snprintf(buf, sizeof buf, "error %.3e rad, %.3e m", e.angle, e.length);
+      row("MuJoCo 2.2.2 RK4", s / double(sc_steps) * 1e6, buf);
+      mj_deleteModel(m);
+    }
+    // The same model in both: MuJoCo at the reference's step against the reference.
+    const std::string fine = fmt::format(R"(timestep="{}")", 1e-5);
+    std::string xml_fine = xml;
+    xml_fine.replace(xml_fine.find(fmt::format(R"(timestep="{}")", dt)), fmt::format(R"(timestep="{}")", dt).size(), fine);
+    if (mjModel* mf = mujoco_model(xml_fine)) {
+      mjData* d = mj_makeData(mf);
+      const Quat q0(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
+      d->qpos[7] = q0.w(), d->qpos[8] = q0.x(), d->qpos[9] = q0.y(), d->qpos[10] = q0.z();
+      d->qpos[11] = kSpringQ0;
+      d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();
+      const long n = std::lround(kScTime / 1e-5);
+      for (long k = 0; k < n; ++k) mj_step(mf, d);
+      SloshState ms;
+      ms.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
+      ms.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+      ms.bob = Quat(d->qpos[7], d->qpos[8], d->qpos[9], d->qpos[10]);
+      ms.spring = d->qpos[11];
+      const SloshError e = slosh_error(ms, ref.state);
+      std::printf("  (MuJoCo RK4 at 1e-5 s against the reference: %.3e rad, %.3e m: the two models are the same)\n",
+                  e.angle, e.length);
+      mj_deleteData(d);
+      mj_deleteModel(mf);
     }
   }
 #endif
