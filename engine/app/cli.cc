@@ -285,7 +285,7 @@ int tvsim_main(int argc, char** argv) {
       return kExitOk;
     }
     if (*list) return run_list_command();
-    if (*describe) return run_describe_command();
+    if (*describe) return run_describe_command(*describe);
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;

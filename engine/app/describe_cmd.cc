@@ -14,11 +14,6 @@ namespace tvsim {
 
 namespace {
 
-struct Options {
-  std::string name;
-  bool markdown = false;
-  std::vector<std::string> plugins;
-} g_describe;
 
 std::string type_text(const ParamDecl& d) {
   std::string t = to_string(d.type);
@@ -131,14 +126,20 @@ std::string parameters_markdown() {
 
 CLI::App* add_describe_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("describe", "parameters of a built-in controller, analytic model or effector");
-  cmd->add_option("name", g_describe.name, "a controller type, analytic model or effector (default: all)");
-  cmd->add_flag("--markdown", g_describe.markdown, "all of them as markdown (docs/parameters.md)");
-  cmd->add_option("--plugin", g_describe.plugins, "also the controllers of this plugin library (repeatable)");
+  cmd->add_option("name", "a controller type, analytic model or effector (default: all)");
+  cmd->add_flag("--markdown")->description("all of them as markdown (docs/parameters.md)");
+  cmd->add_option("--plugin", "also the controllers of this plugin library (repeatable)")->expected(1)->multi_option_policy(
+      CLI::MultiOptionPolicy::TakeAll);
   return cmd;
 }
 
-int run_describe_command() {
-  if (g_describe.markdown) {
+int run_describe_command(const CLI::App& cmd) {
+  // What the parsed subcommand holds (no process-wide options).
+  const std::string name = cmd.get_option("name")->count() ? cmd.get_option("name")->as<std::string>() : "";
+  const std::vector<std::string> plugins = cmd.get_option("--plugin")->count()
+                                               ? cmd.get_option("--plugin")->as<std::vector<std::string>>()
+                                               : std::vector<std::string>{};
+  if (cmd.get_option("--markdown")->count()) {
     std::fputs(parameters_markdown().c_str(), stdout);
     return 0;
   }
@@ -149,18 +150,18 @@ int run_describe_command() {
   PluginLibraries libraries;
   ControllerRegistry from_plugins;
   std::vector<DescribedType> types = builtin_types();
-  for (const auto& p : g_describe.plugins) libraries.load(p, {}, from_plugins);
+  for (const auto& p : plugins) libraries.load(p, {}, from_plugins);
   for (const auto& [name, f] : from_plugins.all()) types.push_back({"controller", name, from_plugins.params(name)});
   for (const DescribedType& t : types) {
     known += (known.empty() ? "" : ", ") + t.name;
-    if (!g_describe.name.empty() && t.name != g_describe.name) continue;
+    if (!name.empty() && t.name != name) continue;
     if (found) std::fputs("\n", stdout);
     std::fputs(describe_text(t).c_str(), stdout);
     found = true;
   }
   if (!found) {
     std::fprintf(stderr, "error: describe: no controller, analytic model or effector named '%s' (known: %s)\n",
-                 g_describe.name.c_str(), known.c_str());
+                 name.c_str(), known.c_str());
     return 2;
   }
   return 0;

@@ -31,7 +31,8 @@ std::string describe_text(const DescribedType& t);
 std::string parameters_markdown();
 
 CLI::App* add_describe_command(CLI::App& app);
-int run_describe_command();
+// Runs what the parsed subcommand `cmd` (from add_describe_command) asks for.
+int run_describe_command(const CLI::App& cmd);
 int run_list_command();
 
 }  // namespace tvsim
