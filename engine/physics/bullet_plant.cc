@@ -614,7 +614,38 @@ Pose BulletPlant::bullet_frame_in_link(int link) const {
 void BulletPlant::finish_step(double t, double dt) {
   kin_valid_ = false;
   inertia_rate_effectors_.setZero();
+  mass_changed_ = false;
   if (effectors_.empty()) return;
+  changes_.clear();
+  for (size_t e = 0; e < effectors_.size(); ++e)
+    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], changes_);
+  for (std::string& m : changes_.events) events_.push_back(std::move(m));
+  apply_changes(changes_, dt);
+  for (auto& e : effectors_) e->observe(t);
+}
+
+void BulletPlant::apply_changes(const StepChanges& c, double dt) {
+  // Exhaust at the state the step ended in (mass properties do not move the scene frames,
+  // so this is also where it was while the other changes were said): mass, sum of m x,
+  // momentum, angular momentum about the world origin (world axes).
+  double ex_mass = 0.0;
+  Vec3 ex_mx = Vec3::Zero(), ex_linear = Vec3::Zero(), ex_angular = Vec3::Zero();
+  for (const StepChanges::Exhaust& e : c.exhausts) {
+    if (!(e.mass > 0.0)) continue;
+    const Pose X = link_pose(e.link);
+    const Vec3 x = X.apply(e.point);
+    const Vec3 v = link_point_velocity(e.link, e.point);
+    const Mat3 R = X.q.toRotationMatrix();
+    const Vec3 H = e.mass * x.cross(v) + R * e.inertia * R.transpose() * link_angular_velocity(e.link);
+    ex_mass += e.mass;
+    ex_mx += e.mass * x;
+    ex_linear += e.mass * v;
+    ex_angular += H;
+  }
+  exhaust_total_.mass += ex_mass;
+  exhaust_total_.linear += ex_linear;
+  exhaust_total_.angular += ex_angular;
+  if (c.masses.empty()) return;
   const Mat3 before = composite().inertia;
   // Momentum bookkeeping of the mass changes (floating bases; a fixed base takes any
   // reaction): what remains keeps the momentum before the changes less the exhaust's,
@@ -622,20 +653,23 @@ void BulletPlant::finish_step(double t, double dt) {
   Momentum m0;
   double M0 = 0.0;
   if (floating_) { m0 = momentum(); M0 = composite().mass; }
-  exhaust_step_ = {};
-  mass_changed_ = false;
-  for (size_t e = 0; e < effectors_.size(); ++e)
-    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], *this);
+  // The last entry of each link is what it takes (set_link_mass_properties keeps the
+  // scene frames, so the earlier ones would leave nothing behind).
+  for (size_t i = 0; i < c.masses.size(); ++i) {
+    bool later = false;
+    for (size_t j = i + 1; j < c.masses.size() && !later; ++j) later = c.masses[j].link == c.masses[i].link;
+    if (!later) set_link_mass_properties(c.masses[i].link, c.masses[i].mp);
+  }
   kin_valid_ = false;
   if (floating_ && mass_changed_) {
     const double M1 = composite().mass;
     // Mass that vanished without being declared as exhaust: keep the old behaviour
     // (velocities kept) rather than guess where it went.
-    if (std::abs(M0 - exhaust_step_.mass - M1) <= 1e-9 * M0) {
+    if (std::abs(M0 - ex_mass - M1) <= 1e-9 * M0) {
       Momentum target;
-      target.linear = m0.linear - exhaust_step_.linear;
-      target.com = (M0 * m0.com - exhaust_step_.mx) / M1;
-      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - exhaust_step_.angular;
+      target.linear = m0.linear - ex_linear;
+      target.com = (M0 * m0.com - ex_mx) / M1;
+      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - ex_angular;
       target.angular = H_origin - target.com.cross(target.linear);
       restore_momentum(target);
     }
@@ -925,7 +959,7 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
   return joint_space_truth(const_cast<BulletPlant&>(*this), key, value);
 }
 
-EffectorHost::Momentum BulletPlant::momentum() const {
+BulletPlant::Momentum BulletPlant::momentum() const {
   Momentum m;
   VecX P;
   truth("linear_momentum", P);
@@ -1225,7 +1259,7 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
       s.effort_time += dt;
       if (!s.effort_reported) {
         s.effort_reported = true;
-        event(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
+        events_.push_back(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
                           name_, L.joint, tau_cmd_[k], L.effort_limit, t));
       }
     }
@@ -1236,7 +1270,7 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
         s.velocity_time += dt;
         if (!s.velocity_reported) {
           s.velocity_reported = true;
-          event(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
+          events_.push_back(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
                             name_, L.joint, r * L.velocity_limit, L.velocity_limit, t));
         }
       }
@@ -1268,22 +1302,6 @@ Vec3 BulletPlant::link_point_velocity(int link, const Vec3& point) const {
 }
 
 Vec3 BulletPlant::link_angular_velocity(int link) const { return kin().w.at(size_t(link + 1)); }
-
-void BulletPlant::exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
-  if (!(mass > 0.0)) return;
-  const Pose X = link_pose(link);
-  const Vec3 x = X.apply(point);
-  const Vec3 v = link_point_velocity(link, point);
-  const Mat3 R = X.q.toRotationMatrix();
-  const Vec3 H = mass * x.cross(v) + R * inertia * R.transpose() * link_angular_velocity(link);
-  exhaust_step_.mass += mass;
-  exhaust_step_.mx += mass * x;
-  exhaust_step_.linear += mass * v;
-  exhaust_step_.angular += H;
-  exhaust_total_.mass += mass;
-  exhaust_total_.linear += mass * v;
-  exhaust_total_.angular += H;
-}
 
 }  // namespace tvsim
 

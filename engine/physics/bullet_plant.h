@@ -38,7 +38,7 @@ class btMultiBodyConstraint;
 
 namespace tvsim {
 
-class BulletPlant final : public Plant, public EffectorHost {
+class BulletPlant final : public Plant {
  public:
   // Builds the btMultiBody (not yet in any dynamics world). Throws InputError at the
   // offending element's line.
@@ -81,23 +81,28 @@ class BulletPlant final : public Plant, public EffectorHost {
   // "friction", "link<k>.I", "link<k>.d").
   bool truth(std::string_view key, VecX& value) const override;
 
-  // ------------------------------------------------------------------ EffectorHost
-  void set_link_mass_properties(int link, const MassProperties& mp) override;
-  MassProperties link_mass_properties(int link) const override;
-  void event(const std::string& message) override { events_.push_back(message); }
-  void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) override;
+  // ------------------------------------------------------------------ mass properties
+  // Mass, centre of mass (scene link frame) and inertia about it (scene link axes) of link
+  // (-1 base). Setting them keeps the positions and velocities of the scene frames (no
+  // momentum bookkeeping: for building the plant and for tests; between steps effectors
+  // hand their changes to finish_step through StepChanges).
+  void set_link_mass_properties(int link, const MassProperties& mp);
+  MassProperties link_mass_properties(int link) const;
   // Velocity [m/s] (world) of a point given in the scene frame of link (-1 base).
   Vec3 link_point_velocity(int link, const Vec3& point_in_link) const;
   // Angular velocity [rad/s] (world axes) of link (-1 base).
   Vec3 link_angular_velocity(int link) const;
-  // Mass that left through exhaust() since the start: linear momentum [kg m/s] and angular
-  // momentum about the world origin [kg m^2/s] it took (world axes) at the time it left.
+  // Mass that left as exhaust (StepChanges::exhaust) since the start: linear momentum
+  // [kg m/s] and angular momentum about the world origin [kg m^2/s] it took (world axes)
+  // at the time it left.
   struct ExhaustTotal { double mass = 0.0; Vec3 linear = Vec3::Zero(), angular = Vec3::Zero(); };
   const ExhaustTotal& exhaust_total() const { return exhaust_total_; }
   // The last finish_step changed mass properties (an integrator's carried derivative is stale).
   bool masses_changed() const { return mass_changed_; }
-  Momentum momentum() const override;
-  void restore_momentum(const Momentum& m) override;
+  // Momentum of the whole plant: system COM [m] world, linear momentum [kg m/s] and
+  // angular momentum about the COM [kg m^2/s], world axes.
+  struct Momentum { Vec3 com = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
+  Momentum momentum() const;
 
   // ------------------------------------------------------------------ for the world
   const MultibodySpec& spec() const { return spec_; }
@@ -137,7 +142,9 @@ class BulletPlant final : public Plant, public EffectorHost {
   // Bullet stepping: advance the effectors' states by explicit Euler with the rates of
   // the loads added at the start of the step.
   void euler_effector_states(double dt);
-  // After a step of either kind, at the world's new time t: effectors' after_step, caches.
+  // After a step of either kind, at the world's new time t: the effectors' after_step, then
+  // their changes applied together with the momentum bookkeeping (apply_changes), then
+  // their observe.
   void finish_step(double t, double dt);
   // Bullet's frame of link (-1 base) in the scene link frame: (com, principal axes).
   Pose bullet_frame_in_link(int link) const;
@@ -215,6 +222,12 @@ class BulletPlant final : public Plant, public EffectorHost {
   void prepare_armature();
   double joint_spring_potential() const;
   void base_twist() const;   // fills derived_.base_v, base_w for the current state
+  // One step's changes of every effector: exhaust evaluated at the state the step ended
+  // in, then the mass properties, then (floating base) the velocities and base position set
+  // so that the momentum and the centre of mass are those physics says.
+  void apply_changes(const StepChanges& c, double dt);
+  // Moves the base and changes its twist (joint rates kept) so that the plant has momentum m.
+  void restore_momentum(const Momentum& m);
   void energies() const;     // fills derived_.kinetic, potential, linear_momentum
 
   std::string name_;
@@ -244,10 +257,7 @@ class BulletPlant final : public Plant, public EffectorHost {
     bool effort_reported = false, velocity_reported = false;
   };
   std::vector<LimitStats> limit_stats_;
-  // Exhaust of the current after_step pass: mass, sum of m x, momentum, angular momentum
-  // about the world origin (world axes).
-  struct ExhaustSum { double mass = 0.0; Vec3 mx = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
-  ExhaustSum exhaust_step_;
+  StepChanges changes_;                   // the effectors' changes of the current step
   ExhaustTotal exhaust_total_;
   bool mass_changed_ = false;
   Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded

@@ -8,9 +8,11 @@
 //                            state through s, add forces through s, write the derivative
 //                            of the effector's own states into s.dx. Must not change
 //                            anything else: a stage may be rejected (Dopri5).
-//   after_step(t + dt, dt, x, host)
-//                            once the step is accepted: change mass properties through
-//                            host (set_link_mass_properties), emit events.
+//   after_step(t + dt, dt, x, out)
+//                            once the step is accepted: say which mass properties change,
+//                            which mass leaves, which events happened (StepChanges); the
+//                            engine applies them all and keeps the momentum.
+//   observe(t + dt)          after that: read the plant as the next step starts from it.
 //
 // Effectors are built from the scene's <element> entries by kind (effector_registry());
 // an unknown kind is an InputError at the element's line. Add a kind with one line in
@@ -22,6 +24,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "tvsim/types.h"
@@ -57,37 +60,34 @@ class StageState {
   double* dx = nullptr;
 };
 
-// What an effector may change between steps. The engine does the momentum bookkeeping:
-// effectors say what the mass properties become and which mass leaves the plant, from
-// where; after every effector's after_step of a step the engine sets the velocities so
-// that what remains has the momentum that physics says (see BulletPlant::finish_step).
-class EffectorHost {
- public:
-  virtual ~EffectorHost() = default;
-  // Mass, centre of mass (scene link frame) and inertia about it (scene link axes, full
-  // symmetric). Positions and joint coordinates of the scene frames are kept; on a
-  // floating base the velocities are then corrected so that the plant's linear momentum,
-  // angular momentum and centre of mass are those of before the step's changes, less what
-  // left through exhaust() (mass moved inside the plant, or a model whose COM moves with
-  // the fill, keeps the momentum; mass that leaves takes its share with it).
-  virtual void set_link_mass_properties(int link, const MassProperties& mp) = 0;
-  // Mass [kg] that leaves the plant at this step's end from `link`: its centre of mass is
-  // at point (scene link frame) and it moves with the link there; inertia [kg m^2] about
-  // that point (link axes) for the spin it takes along. Declare it before changing the
-  // link's mass properties, in the same after_step.
-  virtual void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
-    (void)link; (void)mass; (void)point; (void)inertia;
-  }
-  virtual MassProperties link_mass_properties(int link) const = 0;
-  virtual void event(const std::string& message) = 0;  // lands in the run's event log
+// What an effector changes when a step is accepted, handed back to the engine. The
+// engine applies every effector's changes of one step together, after all of them have
+// spoken, and does the momentum bookkeeping (BulletPlant::finish_step): on a floating base
+// it sets the velocities so that what remains has the linear momentum, the angular
+// momentum and the centre of mass of before the step's changes, less what left as
+// exhaust. Mass moved inside the plant (a pump between tanks, a model whose COM moves with
+// the fill) therefore keeps the momentum; mass that leaves takes its share with it.
+struct StepChanges {
+  // Mass [kg], centre of mass (scene link frame) and inertia about it (scene link axes,
+  // full symmetric) that link (-1 base) takes. Positions and joint coordinates of the
+  // scene frames are kept. A later entry for the same link replaces an earlier one.
+  struct Mass { int link; MassProperties mp; };
+  // Mass [kg] that leaves the plant from `link`: its centre of mass at `point` (scene link
+  // frame), moving with the link there, with `inertia` [kg m^2] about that point (link
+  // axes) for the spin it takes along. Evaluated at the state the step ended in.
+  struct Exhaust { int link; double mass; Vec3 point; Mat3 inertia; };
 
-  // Momentum of the whole plant: system COM [m] world, linear momentum [kg m/s] and
-  // angular momentum about the COM [kg m^2/s], world axes. For mass moved inside the
-  // system (a pump between tanks): read it, change the mass properties, restore it
-  // (restore_momentum moves the base and changes its twist, joint rates kept).
-  struct Momentum { Vec3 com = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
-  virtual Momentum momentum() const { return {}; }
-  virtual void restore_momentum(const Momentum& m) { (void)m; }
+  void set_mass_properties(int link, const MassProperties& mp) { masses.push_back({link, mp}); }
+  void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
+    exhausts.push_back({link, mass, point, inertia});
+  }
+  void event(std::string message) { events.push_back(std::move(message)); }  // the run's event log
+  void clear() { masses.clear(); exhausts.clear(); events.clear(); }
+  bool empty() const { return masses.empty() && exhausts.empty() && events.empty(); }
+
+  std::vector<Mass> masses;
+  std::vector<Exhaust> exhausts;
+  std::vector<std::string> events;
 };
 
 class Effector {
@@ -102,10 +102,16 @@ class Effector {
   // Add loads at a stage; write dx when state_size() > 0. Called often: do not allocate.
   virtual void apply(StageState& s) = 0;
 
-  // Once per accepted step, at the new time t [s], with the effector's states x.
-  virtual void after_step(double t, double dt, const double* x, EffectorHost& host) {
-    (void)t; (void)dt; (void)x; (void)host;
+  // Once per accepted step, at the new time t [s], with the effector's states x: say what
+  // changes (mass properties, exhaust, events) into `out`. The plant still holds the state
+  // and the mass properties the step ended with; nothing is applied before every effector
+  // has spoken, so the order of effectors does not change what they read.
+  virtual void after_step(double t, double dt, const double* x, StepChanges& out) {
+    (void)t; (void)dt; (void)x; (void)out;
   }
+  // Once the step's changes are applied and the momentum kept: a read-only look at the
+  // plant as the next step starts from it (records for metrics).
+  virtual void observe(double t) { (void)t; }
 
   // Intercepts the base torque a controller commands (body axes) before it is applied
   // (attitude actuators that saturate or quantise). Return false when not an actuator.

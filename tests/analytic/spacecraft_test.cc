@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "tests/analytic/spacecraft_helpers.h"
@@ -202,6 +204,39 @@ TEST(SpacecraftTransfer, SpinRateChangesAsInertiaTimesRateStaysConstant) {
   // The fuel moved out: the rates fell (Iyy, Izz grew by 2 * 10 kg * 0.64 m^2 = 12.8 kg m^2).
   EXPECT_LT(p.base_angular_velocity().norm(), 0.85 * w0.norm());
   RecordProperty("transfer_Hw_rel_error", std::to_string(worst));
+}
+
+// Two pumps fill two tanks at +-x from a central one at the same first-order rate. The
+// tanks' inertia is linear in their masses and the COM stays at the centre, so the
+// composite inertia is exactly H(t) = Hinf (1 - m exp(-eta t)) with the pumps' eta: the
+// first pump's fit must find it, which it does only if it sees the step's changes of both
+// pumps (every effector's changes are applied together, before observe).
+TEST(SpacecraftTransfer, PumpFitSeesEveryPumpsChangesOfTheStep) {
+  struct Record final : Metrics {
+    std::map<std::string, double> v;
+    void set(const std::string& name, double value, const std::string&) override { v[name] = value; }
+  };
+  SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.1, 0.2));
+  const std::string sphere = "constant_volume_sphere";
+  s.elements.push_back(element("tank", "c", {{"radius", "0.3"}, {"density", "1000"}, {"fill_mass", "20"}, {"model", sphere}}));
+  s.elements.push_back(element("tank", "px", {{"radius", "0.2"}, {"density", "1000"}, {"fill_mass", "0"}, {"pos", "0.8 0 0"}, {"model", sphere}}));
+  s.elements.push_back(element("tank", "mx", {{"radius", "0.2"}, {"density", "1000"}, {"fill_mass", "0"}, {"pos", "-0.8 0 0"}, {"model", sphere}}));
+  s.elements.push_back(element("pump", "p1", {{"from", "c"}, {"to", "px"}, {"eta", "0.2"}, {"target", "8"}, {"fit", "true"}}));
+  s.elements.push_back(element("pump", "p2", {{"from", "c"}, {"to", "mx"}, {"eta", "0.2"}, {"target", "8"}}));
+  auto w = make_bullet_world(s);
+  for (int k = 0; k < 3000; ++k) w->step(0.01);
+  Record m;
+  w->finish(m);
+  for (const char* which : {"xx", "yy", "zz", "trace"}) {
+    const std::string b = std::string("p1.fit.") + which + ".";
+    ASSERT_TRUE(m.v.count(b + "eta")) << b;
+    // RK4 on the tanks' exponential fill (eta dt = 2e-3) and round-off: ~1e-14.
+    EXPECT_NEAR(m.v[b + "eta"], 0.2, 1e-10) << which;
+    EXPECT_LT(m.v[b + "rel_rms"], 1e-12) << which;
+  }
+  // xx: only the central tank's own inertia changes (0.4 m R^2 per sphere); yy and zz also
+  // take the two tanks' 2 * 8 kg * 0.64 m^2 at the end.
+  EXPECT_GT(m.v["p1.fit.yy.m"], m.v["p1.fit.xx.m"]);
 }
 
 // ---------------------------------------------------------------- slosh

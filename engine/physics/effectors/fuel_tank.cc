@@ -290,20 +290,20 @@ void FuelTank::update_slosh_parameters(double m, double accel) {
   }
 }
 
-void FuelTank::write_mass(double m, EffectorHost& host) {
+void FuelTank::write_mass(double m, StepChanges& out) {
   double slosh = 0.0;
   for (SloshMode& s : modes_) {
     const double ms = std::max(s.mass, kMinLinkMass);
     slosh += ms;
-    MassProperties mp = host.link_mass_properties(s.link);
+    MassProperties mp = plant_.link_mass_properties(s.link);
     const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? s.length : radius_);
     mp.mass = ms;
     if (s.type == SloshMode::Type::Pendulum) mp.com = s.length * settle_;
     mp.inertia = Mat3::Identity() * (0.4 * ms * rb * rb);
-    host.set_link_mass_properties(s.link, mp);
+    out.set_mass_properties(s.link, mp);
   }
   book_->set(part_, rigid_fuel(m - slosh));
-  book_->apply(host);
+  book_->apply(out);
   m_applied_ = m;
 }
 
@@ -328,7 +328,7 @@ void FuelTank::apply(StageState& s) {
   }
 }
 
-void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& host) {
+void FuelTank::after_step(double t, double dt, const double* x, StepChanges& out) {
   // Acceleration that is not gravity, of the system's centre of mass (for derived modes).
   VecX P;
   plant_.truth("linear_momentum", P);
@@ -340,13 +340,13 @@ void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& ho
   const double burnt = x[1] - burnt_applied_;
   burnt_applied_ = x[1];
   // Burnt mass leaves now; transfers are written by the pump's sync().
-  if (burnt > 0.0) declare_exhaust(burnt, host);
+  if (burnt > 0.0) declare_exhaust(burnt, out);
   const double m = has_transfer_ ? m_applied_ - burnt : x[0];
   update_slosh_parameters(std::max(m, 0.0), std::max(accel_, min_accel_));
-  write_mass(std::max(m, 0.0), host);
+  write_mass(std::max(m, 0.0), out);
   if (!dry_reported_ && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
     dry_reported_ = true;
-    host.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
+    out.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
   }
 }
 
@@ -357,26 +357,26 @@ void FuelTank::after_step(double t, double dt, const double* x, EffectorHost& ho
 // fraction this is exactly the mass each part loses, and the engine's momentum
 // bookkeeping changes nothing; for derived modes (whose mass fraction and length follow
 // the fill) the rest of the change is internal and the engine keeps the momentum.
-void FuelTank::declare_exhaust(double burnt, EffectorHost& host) {
+void FuelTank::declare_exhaust(double burnt, StepChanges& out) {
   const double m_old = m_applied_;
   if (!(m_old > 0.0)) return;
   const double f = std::min(burnt / m_old, 1.0);
   double slosh = 0.0;
   for (const SloshMode& s : modes_) {
-    const MassProperties mp = host.link_mass_properties(s.link);
+    const MassProperties mp = plant_.link_mass_properties(s.link);
     slosh += mp.mass;
-    host.exhaust(s.link, f * mp.mass, mp.com, f * mp.inertia);
+    out.exhaust(s.link, f * mp.mass, mp.com, f * mp.inertia);
   }
   const double rigid_old = std::max(m_old - slosh, 0.0);
   const double rigid_out = f * rigid_old;
   const Mat3 dI = rigid_fuel(rigid_old).inertia - rigid_fuel(rigid_old - rigid_out).inertia;
-  host.exhaust(link_, rigid_out, T_.p, dI);
+  out.exhaust(link_, rigid_out, T_.p, dI);
 }
 
-void FuelTank::sync(EffectorHost& host) {
+void FuelTank::sync(StepChanges& out) {
   const double m = std::max(x_last_, 0.0);
   update_slosh_parameters(m, std::max(accel_, min_accel_));
-  write_mass(m, host);
+  write_mass(m, out);
 }
 
 double FuelTank::fixed_hub_frequency(const SloshMode& s) const {

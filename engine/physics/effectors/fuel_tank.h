@@ -7,18 +7,18 @@
 // add_outflow / add_inflow; consumers must be declared after the tank so that the tank's
 // apply() (which zeroes the stage derivative) runs first.
 //
-// Mass properties (between steps, through EffectorHost): the rigid fuel's mass, COM and
+// Mass properties (between steps, through StepChanges): the rigid fuel's mass, COM and
 // inertia are added to the owning link's dry mass properties (a MassBook shared by every
 // tank on that link); each slosh mode's mass is written into its own link.
 //
 // Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
 //   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
-//     to the parts (rigid fuel, each slosh bob), declared through EffectorHost::exhaust;
+//     to the parts (rigid fuel, each slosh bob), declared through StepChanges::exhaust;
 //     what remains keeps the rest of the momentum, also when a derived mode's bob moves
 //     with the fill (the velocities change so that it does);
-//   * transferred mass stays in the craft: the pump restores the total linear momentum,
-//     the angular momentum about the system COM and the COM itself after the tanks have
-//     taken their new masses (EffectorHost::restore_momentum), so the rates change as
+//   * transferred mass stays in the craft: no exhaust is declared for it, so the engine
+//     keeps the total linear momentum, the angular momentum about the system COM and the
+//     COM itself when the tanks take their new masses, and the rates change as
 //     H_before w_before = H_after w_after.
 #pragma once
 
@@ -41,7 +41,7 @@ class MassBook {
   int add_contributor() { parts_.push_back({}); return int(parts_.size()) - 1; }
   void set(int i, const MassProperties& mp) { parts_[size_t(i)] = mp; }
   MassProperties total() const;       // link frame, inertia about the total COM
-  void apply(EffectorHost& host) const { host.set_link_mass_properties(link_, total()); }
+  void apply(StepChanges& out) const { out.set_mass_properties(link_, total()); }
 
  private:
   int link_;
@@ -84,7 +84,7 @@ class FuelTank final : public Effector {
   int state_size() const override { return 2; }
   void initial_state(double* x) const override { x[0] = m0_; x[1] = 0.0; }
   void apply(StageState& s) override;
-  void after_step(double t, double dt, const double* x, EffectorHost& host) override;
+  void after_step(double t, double dt, const double* x, StepChanges& out) override;
   void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
   std::string check_finite(const double* x) const override;
   double potential_energy() const override { return slosh_potential(); }
@@ -105,11 +105,11 @@ class FuelTank final : public Effector {
 
   // Mass properties of the rigid fuel of mass m in the link frame (COM, inertia about it).
   MassProperties rigid_fuel(double m) const;
-  // Writes the mass properties for fuel mass m (rigid part and slosh links).
-  void write_mass(double m, EffectorHost& host);
+  // The mass properties for fuel mass m (rigid part and slosh links), into out.
+  void write_mass(double m, StepChanges& out);
   // Pumps: the tank then defers the transferred part of its mass change to sync().
   void set_has_transfer() { has_transfer_ = true; }
-  void sync(EffectorHost& host);
+  void sync(StepChanges& out);
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const;
   // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
@@ -132,7 +132,7 @@ class FuelTank final : public Effector {
 
  private:
   void update_slosh_parameters(double m, double accel);
-  void declare_exhaust(double burnt, EffectorHost& host);
+  void declare_exhaust(double burnt, StepChanges& out);
 
   std::string name_;
   BulletPlant& plant_;

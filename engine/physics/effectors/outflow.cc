@@ -6,7 +6,7 @@
 // of the container's bottom and `axis` its axis (towards the open top), link frame.
 // State: the fill height h [m], integrated with the multibody (RK4 stages see the stage's
 // tilt). After every step the link's mass, centre of mass and inertia become the dry
-// link's (as in the scene) plus the liquid's (EffectorHost::set_link_mass_properties).
+// link's (as in the scene) plus the liquid's (StepChanges::set_mass_properties).
 // Channels: <body>.<name>.mass [kg], .h [m], .head [m], .flow [m^3/s]. Truth:
 // "payload.mass", "payload.h". Metrics: <name>.poured [kg], <name>.mass_final [kg].
 #include <algorithm>
@@ -57,10 +57,10 @@ class Outflow final : public Effector {
     s.dx[0] = c_.dh_dt(s.x[0], ct, g_);
   }
 
-  void after_step(double, double, const double* x, EffectorHost& host) override {
+  void after_step(double, double, const double* x, StepChanges& out) override {
     h_ = x[0];
     cos_tilt_ = (plant_.link_pose(link_).q * axis_).dot(up_);
-    host.set_link_mass_properties(link_, with_liquid(h_));
+    out.set_mass_properties(link_, with_liquid(h_));
   }
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {

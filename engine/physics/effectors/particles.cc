@@ -81,7 +81,7 @@ class Particles final : public Effector {
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
 
-  void after_step(double, double, const double*, EffectorHost&) override { inside_ = count_inside(); }
+  void after_step(double, double, const double*, StepChanges&) override { inside_ = count_inside(); }
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";

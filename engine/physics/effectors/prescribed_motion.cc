@@ -103,7 +103,7 @@ class PrescribedMotion final : public Effector {
     s.add_joint_torque(link_, force_);
   }
 
-  void after_step(double t, double, const double*, EffectorHost&) override {
+  void after_step(double t, double, const double*, StepChanges&) override {
     double rd_des, rdd;
     eval(t, r_des_, rd_des, rdd);
     const btMultiBody* mb = plant_.multibody();

@@ -5,12 +5,12 @@
 //   law="first_order"  mdot = eta (target - m_B)      (time constant 1/eta [s]; `target`
 //                      defaults to m_B + m_A at the start: everything moves)
 // The flow is part of the ODE (the tanks' masses are integrated with the multibody).
-// After each step the two tanks take their new masses and the pump restores the system's
-// COM, linear momentum and angular momentum about the COM (EffectorHost::restore_momentum):
-// moving mass changes the rates, H_before w_before = H_after w_after.
+// After each step the two tanks take their new masses; the moved mass declares no exhaust,
+// so the engine keeps the system's COM, linear momentum and angular momentum about the COM
+// (BulletPlant::finish_step): moving mass changes the rates, H_before w_before = H_after w_after.
 //
 // fit="true": the pump records the composite inertia about the COM (body axes) after
-// every step and, at the end of the run, fits H(t) = Hinf (1 - m exp(-eta t)) by least
+// every step's changes (observe) and, at the end of the run, fits H(t) = Hinf (1 - m exp(-eta t)) by least
 // squares to its trace and to each diagonal entry, publishing "<pump>.fit.<which>.m",
 // ".eta", ".Hinf" and ".rel_rms" (RMS residual over the mean of H).
 #include <algorithm>
@@ -106,11 +106,12 @@ class Pump final : public Effector {
     mdot_ = mdot;
   }
 
-  void after_step(double t, double, const double*, EffectorHost& host) override {
-    const EffectorHost::Momentum before = host.momentum();
-    a_->sync(host);
-    b_->sync(host);
-    host.restore_momentum(before);
+  void after_step(double, double, const double*, StepChanges& out) override {
+    a_->sync(out);
+    b_->sync(out);
+  }
+
+  void observe(double t) override {
     if (fit_) {
       const Mat3 I = plant_.composite().inertia;
       t_.push_back(t);

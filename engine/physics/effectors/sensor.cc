@@ -43,7 +43,9 @@ class Sensor final : public Effector {
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
 
-  void after_step(double t, double, const double*, EffectorHost&) override {
+  // Samples the state the next step starts from: after the step's mass changes and the
+  // momentum kept with them (a transfer changes the rates).
+  void observe(double t) override {
     // Samples at n * period (a product, like the world's clock k * dt, so that the two
     // stay comparable over long runs; a running sum drifts off by round-off).
     if (t + 1e-9 * period_ < double(next_) * period_) return;

@@ -119,7 +119,7 @@ class Thruster final : public Effector {
   }
 
   // Decides the throttle of the step [t, t + dt].
-  void after_step(double t, double, const double*, EffectorHost& host) override {
+  void after_step(double t, double, const double*, StepChanges& out) override {
     double on = 0.0;
     for (const auto& w : on_) on += std::max(0.0, std::min(w.second, t + dt_) - std::max(w.first, t));
     double u = throttle_ * std::min(1.0, on / dt_);
@@ -129,7 +129,7 @@ class Thruster final : public Effector {
       u *= got / need;
       if (!dry_reported_) {
         dry_reported_ = true;
-        host.event(fmt::format("thruster '{}': its tanks run dry at t = {:.6f} s", name_, t + dt_ * got / need));
+        out.event(fmt::format("thruster '{}': its tanks run dry at t = {:.6f} s", name_, t + dt_ * got / need));
       }
     }
     u_ = u;
