@@ -7,7 +7,8 @@
 //     container, ground and spheres built by hand, the same computed-torque law on the
 //     dry arm's closed-form dynamics, no outputs);
 //   - by MuJoCo 2.2.2 (the same model written in MJCF, the same law, its defaults:
-//     Euler, Newton solver, pyramidal cones), when libmujoco-dev is installed.
+//     Euler, Newton solver, pyramidal cones; and with its CG solver), when libmujoco-dev
+//     is installed.
 // It prints the cost per step of each, tvsim's ratio to each, and the spilled mass over
 // time (the particles counted outside the box's inner region every second).
 // The spheres' contact parameters: Bullet multiplies the two friction coefficients
@@ -20,8 +21,9 @@
 //        tvsim_contact_bench --spread N [--duration S] [--scene FILE]
 //            the spill of N tvsim runs whose initial joint-1 angle differs by k * 1e-9 rad
 //            (k = 0..N-1): the spread that the smallest perturbations give
-//        tvsim_contact_bench --only tvsim|raw|raw-defaults|mujoco [--duration S] [--scene FILE]
-//            one engine only (raw: with the scene's solver settings; raw-defaults: Bullet's),
+//        tvsim_contact_bench --only tvsim|raw|raw-defaults|mujoco|mujoco-cg|mujoco-pgs [--duration S] [--scene FILE]
+//            one engine only (raw: with the scene's solver settings; raw-defaults: Bullet's;
+//            mujoco-cg, mujoco-pgs: MuJoCo with its CG or PGS solver instead of Newton),
 //            for profilers: under valgrind --tool=callgrind --instr-atstart=no only the
 //            stepping loop is counted (Ir / steps is the cost of a step)
 #include <array>
@@ -313,10 +315,10 @@ Result run_raw(const SceneSpec& ph, bool defaults, double duration, bool instrum
 
 // ------------------------------------------------------------------ MuJoCo
 #ifdef TVSIM_HAVE_MUJOCO
-std::string mjcf() {
+std::string mjcf(const std::string& solver) {
   std::ostringstream x;
   x.precision(17);
-  x << "<mujoco model='pour'><option timestep='" << kDt << "' gravity='0 0 " << -kG << "'/>\n"
+  x << "<mujoco model='pour'><option timestep='" << kDt << "' gravity='0 0 " << -kG << "' solver='" << solver << "'/>\n"
     << "<size nconmax='1000' njmax='4000'/>\n<default><geom friction='" << kFriction << " 0.005 0.0001'/></default>\n<worldbody>\n"
     << "<geom name='ground' type='plane' size='5 5 0.1'/>\n"
     << "<body name='l1' pos='0 0 1'><joint name='joint1' type='hinge' axis='0 -1 0' damping='" << kVisc << "'/>\n"
@@ -335,10 +337,11 @@ std::string mjcf() {
   return x.str();
 }
 
-Result run_mujoco(double duration, bool instrument) {
-  Result out{"MuJoCo 2.2.2 mj_step (Euler, Newton)", 0, std::lround(duration / kDt), {}};
+// solver: MuJoCo's constraint solver, Newton (its default), CG or PGS.
+Result run_mujoco(double duration, bool instrument, const std::string& solver = "Newton") {
+  Result out{"MuJoCo 2.2.2 mj_step (Euler, " + solver + ")", 0, std::lround(duration / kDt), {}};
   const auto path = std::filesystem::temp_directory_path() / "tvsim_contact_bench.xml";
-  std::ofstream(path) << mjcf();
+  std::ofstream(path) << mjcf(solver);
   char err[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   if (!m) {
@@ -435,7 +438,8 @@ int main(int argc, char** argv) {
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--spread" && i + 1 < argc) spread = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: tvsim_contact_bench [--duration S] [--scene FILE] [--spread N | --only tvsim|raw|mujoco]\n");
+      std::fprintf(stderr, "usage: tvsim_contact_bench [--duration S] [--scene FILE] [--spread N | --only "
+                           "tvsim|raw|raw-defaults|mujoco|mujoco-cg|mujoco-pgs]\n");
       return 2;
     }
   }
@@ -447,9 +451,12 @@ int main(int argc, char** argv) {
       else if (only == "raw-defaults") r = run_raw(load_scene(scene), true, duration, true);
 #ifdef TVSIM_HAVE_MUJOCO
       else if (only == "mujoco") r = run_mujoco(duration, true);
+      else if (only == "mujoco-cg") r = run_mujoco(duration, true, "CG");
+      else if (only == "mujoco-pgs") r = run_mujoco(duration, true, "PGS");
 #endif
       else {
-        std::fprintf(stderr, "--only: expected tvsim, raw, raw-defaults or mujoco, got '%s'\n", only.c_str());
+        std::fprintf(stderr, "--only: expected tvsim, raw, raw-defaults, mujoco, mujoco-cg or mujoco-pgs, got '%s'\n",
+                     only.c_str());
         return 2;
       }
       print(r, nullptr);
@@ -478,6 +485,7 @@ int main(int argc, char** argv) {
     rs.push_back(run_raw(sc, true, duration, false));
 #ifdef TVSIM_HAVE_MUJOCO
     rs.push_back(run_mujoco(duration, false));
+    rs.push_back(run_mujoco(duration, false, "CG"));  // the fastest of its solvers on this model (PGS: 3x slower)
 #endif
     for (const auto& r : rs) print(r, &rs[0]);
     std::printf("  spilled [g] at 1, 2, ... s:\n");
