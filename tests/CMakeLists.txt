@@ -6,7 +6,7 @@ function(tvsim_test_suite name dir)
   if(NOT srcs)
     return()
   endif()
-  add_executable(${name} ${srcs})
+  add_executable(${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/common/temp_root.cc)
   target_link_libraries(${name} PRIVATE tvsim_app GTest::gtest_main GTest::gmock tvsim_warnings fmt::fmt ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/...
   target_compile_definitions(${name} PRIVATE
@@ -46,7 +46,7 @@ endif()
 add_dependencies(tvsim_import_tests tvsim)
 # The plugin test kit as a plugin author uses it: <tvsim/testing.h> only (no engine/ path
 # on the include path), linked against libtvsim through tvsim::testing.
-add_executable(tvsim_kit_tests kit/kit_test.cc)
+add_executable(tvsim_kit_tests kit/kit_test.cc common/temp_root.cc)
 target_link_libraries(tvsim_kit_tests PRIVATE tvsim::testing GTest::gtest_main GTest::gmock tvsim_warnings)
 target_compile_definitions(tvsim_kit_tests PRIVATE
   TVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

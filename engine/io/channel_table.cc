@@ -7,13 +7,14 @@ namespace tvsim {
 void ChannelTable::add(const std::string& name, const std::string& unit, std::function<double()> get) {
   if (name.empty() || name.find_first_of(",\"\n[]") != std::string::npos)
     throw std::invalid_argument("log channel name '" + name + "' is empty or has , \" [ ] or a newline");
-  if (find(name)) throw std::invalid_argument("log channel '" + name + "' is declared twice");
+  if (!index_.emplace(name, channels_.size()).second)
+    throw std::invalid_argument("log channel '" + name + "' is declared twice");
   channels_.push_back({name, unit, std::move(get)});
 }
 
 const Channel* ChannelTable::find(const std::string& name) const {
-  for (const auto& c : channels_) if (c.name == name) return &c;
-  return nullptr;
+  const auto it = index_.find(name);
+  return it == index_.end() ? nullptr : &channels_[it->second];
 }
 
 bool glob_match(const std::string& p, const std::string& s) {

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "tvsim/controller.h"
@@ -26,6 +27,7 @@ class ChannelTable : public Channels {
 
  private:
   std::vector<Channel> channels_;
+  std::unordered_map<std::string, size_t> index_;  // name -> position in channels_
 };
 
 bool glob_match(const std::string& pattern, const std::string& text);

@@ -170,7 +170,7 @@ TEST(XmlReader, FieldsReportUnknownAttributesAndBadNumbersAtTheirLines) {
   }
 }
 
-// Failure 15 of the trust review: a controller with 20 000 attributes took seconds to read
+// A controller with 20 000 attributes used to take seconds to read
 // (the parser looks up every new attribute among the earlier ones). The attributes of one
 // element are bounded (xml::kMaxAttributes): a longer start tag is refused at its line by
 // the linear pre-scan, before the parser runs (the time is measured in
