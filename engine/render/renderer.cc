@@ -73,6 +73,17 @@ void main() {
 // Fragment shaders are put together from these pieces (kVersion first).
 const char* kVersion = "#version 330 core\n";
 const char* kEyeFs = "uniform vec3 uEye;\n";
+const char* kFineShadowMap = "#define FINE_SHADOW_MAP\n";
+
+// How far a sphere's sprite or quad reaches beyond its outline (DrawSpheres): a tenth of a
+// pixel (of a texel in the shadow map), for round-off only. Every sample the outline
+// covers lies inside the square around it; the fragments in the fringe beyond it would
+// only be discarded.
+constexpr float kSpherePad = 0.1f;
+
+// tan(1.4): spheres reaching farther off the view axis than 1.4 rad are drawn as quads and
+// never culled.
+constexpr float kTanFarOffAxis = 5.7978837f;
 
 // The lighting of every lit surface (meshes and spheres).
 const char* kShadeFs = R"(
@@ -84,13 +95,20 @@ float shadow(vec4 l, float ndl) {
   vec3 p = l.xyz / l.w * 0.5 + 0.5;
   if (p.x <= 0.0 || p.x >= 1.0 || p.y <= 0.0 || p.y >= 1.0 || p.z >= 1.0) return 1.0;
   float bias = uBias * (1.5 + 3.0 * sqrt(1.0 - ndl * ndl) / max(ndl, 0.1));
-  // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
   float z = p.z - bias;
+#ifdef FINE_SHADOW_MAP
+  // One bilinear comparison tap (a 2x2 PCF with GL_LINEAR), for spheres where every pixel
+  // spans at least two texels (Renderer::render decides per set): texel steps are then
+  // under half a pixel, which the four taps' wider filter would not change visibly.
+  return texture(uShadowMap, vec3(p.xy, z));
+#else
+  // Four bilinear comparison taps (each a 2x2 PCF with GL_LINEAR) cover a 3x3 texel area.
   float s = texture(uShadowMap, vec3(p.xy + vec2(-0.5, -0.5) * uTexel, z)) +
             texture(uShadowMap, vec3(p.xy + vec2(0.5, -0.5) * uTexel, z)) +
             texture(uShadowMap, vec3(p.xy + vec2(-0.5, 0.5) * uTexel, z)) +
             texture(uShadowMap, vec3(p.xy + vec2(0.5, 0.5) * uTexel, z));
   return 0.25 * s;
+#endif
 }
 // Colour `base` at world point w with unit normal n; l = the point in the light's clip
 // space; `shadowed`: whether the shadow map applies.
@@ -99,7 +117,14 @@ vec3 shade(vec3 base, vec3 n, vec3 w, vec4 l, bool shadowed, float glow) {
   float sh = (uShadows == 1 && ndl > 0.0 && shadowed) ? shadow(l, ndl) : 1.0;
   vec3 v = normalize(uEye - w);
   vec3 h = normalize(uLightDir + v);
-  float spec = pow(max(dot(n, h), 0.0), 48.0) * 0.3 * sh * step(0.0, ndl);
+  // (n . h)^48 by squaring: ((x^3)^2)^2)^2)^2.
+  float x = max(dot(n, h), 0.0);
+  x *= x * x;
+  x *= x;
+  x *= x;
+  x *= x;
+  x *= x;
+  float spec = x * 0.3 * sh * step(0.0, ndl);
   vec3 ambient = base * (0.22 + 0.10 * n.z);
   // A weak fill light from the eye keeps faces turned away from the sun readable.
   float fill = 0.2 * max(dot(n, v), 0.0);
@@ -162,10 +187,12 @@ uniform int uOrtho, uPoint;
 uniform float uPad, uPixel;
 out vec3 vW;
 flat out vec4 vS;
+flat out float vPx;
 void main() {
   vec3 c = aSphere.xyz;
   float r = aSphere.w;
   vS = aSphere;
+  vPx = uOrtho == 1 ? uPixel : uPixel * length(c - uEye);
   if (uPoint == 1) {
     // A point sprite: the square around the outline, centred on it. Orthographic: the
     // outline is the circle of radius r about the centre. Perspective: the cone of half
@@ -223,6 +250,7 @@ void main() {
 const char* kSphereHitFs = R"(
 in vec3 vW;
 flat in vec4 vS;
+flat in float vPx;  // a pixel's size at the sphere's centre [m]
 uniform mat4 uViewProj, uInvViewProj;
 uniform vec2 uViewport;  // [px]
 uniform vec3 uViewDir, uRight, uUp;
@@ -248,8 +276,7 @@ float hit_sphere(out vec3 p) {
   float q = dot(x, x);  // the ray's squared distance from the centre
   float r = vS.w;
   p = ro + (-dot(oc, rd) - sqrt(max(r * r - q, 0.0))) * rd;
-  float px = uOrtho == 1 ? uPixel : uPixel * length(vS.xyz - uEye);
-  return (sqrt(q) - r) / px;
+  return (sqrt(q) - r) / vPx;
 }
 void set_depth(vec3 p) {
   vec4 c = uViewProj * vec4(p, 1.0);
@@ -347,6 +374,43 @@ struct GpuMesh {
   Eigen::AlignedBox3f bounds;
 };
 
+// The cullings' grid of w x h cells (index y w + x), all `empty` after reset(). A reset
+// refills only the box of the cells written since the last one (touch), not the whole grid.
+struct CellGrid {
+  std::vector<float> v;
+  int w = 0, h = 0;
+  float empty = 0;
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // the box written since the last reset (none: x0 > x1)
+  void reset(int width, int height, float value) {
+    if (width != w || height != h || !(value == empty)) {
+      w = width;
+      h = height;
+      empty = value;
+      v.assign(std::size_t(w) * std::size_t(h), empty);
+    } else {
+      for (int y = y0; y <= y1; ++y)
+        std::fill(v.begin() + std::ptrdiff_t(y) * w + x0, v.begin() + std::ptrdiff_t(y) * w + x1 + 1, empty);
+    }
+    x0 = y0 = 0;
+    x1 = y1 = -1;
+  }
+  // Cells c0 ... c1 (of one row).
+  Eigen::Map<Eigen::ArrayXf> row(std::size_t c0, std::size_t c1) {
+    return Eigen::Map<Eigen::ArrayXf>(v.data() + c0, Eigen::Index(c1 - c0 + 1));
+  }
+  // Cells with centres within `radius` of (u, v) may have been written.
+  void touch(float u, float v_, float radius) {
+    const int ax = std::max(0, int(std::floor(u - radius - 1))), bx = std::min(w - 1, int(std::ceil(u + radius + 1)));
+    const int ay = std::max(0, int(std::floor(v_ - radius - 1))), by = std::min(h - 1, int(std::ceil(v_ + radius + 1)));
+    if (ax > bx || ay > by) return;
+    if (x0 > x1) {
+      x0 = ax; x1 = bx; y0 = ay; y1 = by;
+    } else {
+      x0 = std::min(x0, ax); x1 = std::max(x1, bx); y0 = std::min(y0, ay); y1 = std::max(y1, by);
+    }
+  }
+};
+
 struct Target {
   int w = 0, h = 0, samples = 0;
   std::vector<float> sample_pos;  // x, y in the pixel of each sample of ms_fbo
@@ -369,6 +433,7 @@ Eigen::AlignedBox3f world_box(const Eigen::AlignedBox3f& b, const Eigen::Matrix4
 
 struct Renderer::Impl {
   GLuint main_prog = 0, flat_prog = 0, sphere_prog = 0, sphere_flat_prog = 0, sphere_shadow_prog = 0;
+  GLuint sphere_fine_prog = 0;  // sphere_prog with one shadow tap (fine_map)
   std::vector<Eigen::Vector4f> sorted_spheres;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   int shadow_size = 2048;  // [px] the light's box: what the camera sees
@@ -378,9 +443,12 @@ struct Renderer::Impl {
   GLuint point_vao = 0, point_vbo = 0;                // spheres as point sprites
   float max_point_size = 0;                           // [px]
   std::vector<Eigen::Vector4f> points, quads;
-  std::vector<float> occluder;                        // cull_hidden: per pixel, the nearest covering centre [m]
+  CellGrid occluder;        // cull_hidden: per half-pixel cell, the nearest covering centre [m]
+  CellGrid light_occluder;  // cull_shadowed: per cell, the highest covering centre along the light [m]
   std::vector<std::pair<float, std::size_t>> order;
+  std::vector<Eigen::Vector3f> cam;                   // cull_hidden: the centres in camera space
   std::vector<std::vector<Eigen::Vector4f>> visible;  // cull_hidden's result
+  std::vector<float> nearest;                         // per set, the least view depth of a visible sphere [m]
   std::vector<GpuMesh> meshes;
   std::map<std::tuple<int, int, int>, Target> targets;
   std::vector<float> depth_buf;
@@ -486,10 +554,16 @@ struct Renderer::Impl {
         const Eigen::Vector3f e = c - eye;
         const float d = e.norm(), z = e.dot(dir);
         const Eigen::Vector3f lat = e - z * dir;
-        const float th = std::atan2(lat.norm(), z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
-        ok = d > 1.0001f * r && th + al < 1.4f;
+        // As in cull_hidden: t0, t1 = tan(th -+ al); ok when th + al < 1.4.
+        float t0 = 0, t1 = 0;
+        ok = d > 1.0001f * r && z > 0;
         if (ok) {
-          const float t0 = std::tan(th - al), t1 = std::tan(th + al);
+          const float tt = lat.norm() / z, ta = r / std::sqrt(d * d - r * r), den = 1 - tt * ta;
+          t1 = (tt + ta) / std::max(den, 1e-30f);
+          t0 = (tt - ta) / (1 + tt * ta);
+          ok = den > 0 && t1 < kTanFarOffAxis;
+        }
+        if (ok) {
           const Eigen::Vector3f rad = lat.norm() > 1e-9f * d ? Eigen::Vector3f(lat.normalized()) : right;
           centre = eye + z * (dir + 0.5f * (t0 + t1) * rad);
           size = 2 * (0.5f * (t1 - t0) / pixel + pad);
@@ -520,18 +594,22 @@ struct Renderer::Impl {
   }
 
   // The cells of a w x h grid (cell (x, y) centred at (x + 0.5, y + 0.5), index y w + x)
-  // whose centres lie within `radius` of (u, v), in rows: calls f(index) on each until it
-  // returns false. Returns whether f held on every one.
+  // whose centres lie within `radius` of (u, v), row by row: calls f(first, last) with
+  // the indices of a row's first and last such cell until it returns false. Returns
+  // whether f held on every row.
   template <class F>
-  static bool each_cell_in_disc(float u, float v, float radius, int w, int h, F&& f) {
-    const int x0 = std::max(0, int(std::floor(u - radius))), x1 = std::min(w - 1, int(std::floor(u + radius)));
-    const int y0 = std::max(0, int(std::floor(v - radius))), y1 = std::min(h - 1, int(std::floor(v + radius)));
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const float dx = float(x) + 0.5f - u, dy = float(y) + 0.5f - v;
-        if (dx * dx + dy * dy > radius * radius) continue;
-        if (!f(std::size_t(y) * std::size_t(w) + std::size_t(x))) return false;
-      }
+  static bool each_row_in_disc(float u, float v, float radius, int w, int h, F&& f) {
+    if (!(radius >= 0)) return true;
+    const int y0 = std::max(0, int(std::ceil(v - radius - 0.5f))), y1 = std::min(h - 1, int(std::floor(v + radius - 0.5f)));
+    for (int y = y0; y <= y1; ++y) {
+      const float dy = float(y) + 0.5f - v, s2 = radius * radius - dy * dy;
+      if (s2 < 0) continue;
+      const float s = std::sqrt(s2);
+      const int x0 = std::max(0, int(std::ceil(u - s - 0.5f))), x1 = std::min(w - 1, int(std::floor(u + s - 0.5f)));
+      if (x0 > x1) continue;
+      const std::size_t row = std::size_t(y) * std::size_t(w);
+      if (!f(row + std::size_t(x0), row + std::size_t(x1))) return false;
+    }
     return true;
   }
 
@@ -552,77 +630,105 @@ struct Renderer::Impl {
     // The cells: half pixels.
     const int w = 2 * image_w, h = 2 * image_h;
     const float f = 2.0f / pixel;  // [cells]
-    occluder.assign(std::size_t(w) * std::size_t(h), INFINITY);
+    occluder.reset(w, h, INFINITY);
     visible.resize(sets.size());
+    nearest.assign(sets.size(), INFINITY);
     for (std::size_t k = 0; k < sets.size(); ++k) {
       const auto& at = sets[k].at;
       auto& out = visible[k];
       out.clear();
       const bool opaque = sets[k].color.w() >= 0.999f;
       order.clear();
-      for (std::size_t i = 0; i < at.size(); ++i) order.emplace_back((V * at[i].head<3>().homogeneous()).head<3>().norm(), i);
+      cam.resize(at.size());
+      for (std::size_t i = 0; i < at.size(); ++i) {
+        cam[i] = (V * at[i].head<3>().homogeneous()).head<3>();
+        order.emplace_back(cam[i].norm(), i);
+      }
       std::sort(order.begin(), order.end());
       for (const auto& entry : order) {
         const float d = entry.first;  // a plain variable: the cell walks' lambdas capture it
         const Eigen::Vector4f& a = at[entry.second];
         const float r = a.w();
-        const Eigen::Vector3f cv = (V * a.head<3>().homogeneous()).head<3>();
+        const Eigen::Vector3f& cv = cam[entry.second];
         const float lat = cv.head<2>().norm(), z = -cv.z();
-        const float th = std::atan2(lat, z), al = std::asin(std::min(r / std::max(d, 1e-30f), 1.0f));
-        if (!(z - r > 0) || th + al >= 1.4f) {  // reaching behind the eye, or far off the axis
+        // The centre at angle th off the axis, the cone's half angle al: t0, t1 =
+        // tan(th -+ al), from tan th = lat / z and tan al = r / sqrt(d^2 - r^2).
+        float t0 = 0, t1 = 0;
+        bool near_axis = false;  // th + al < 1.4
+        if (z - r > 0) {
+          const float tt = lat / z, ta = r / std::sqrt(d * d - r * r), den = 1 - tt * ta;
+          if (den > 0) {
+            t1 = (tt + ta) / den;
+            t0 = (tt - ta) / (1 + tt * ta);
+            near_axis = t1 < kTanFarOffAxis;
+          }
+        }
+        if (!near_axis) {  // reaching behind the eye, or far off the axis
           out.push_back(a);
+          nearest[k] = std::min(nearest[k], z - r > 0 ? z - r : 0.0f);
           continue;
         }
-        const float t0 = std::tan(th - al), t1 = std::tan(th + al), tc = 0.5f * (t0 + t1);
+        const float tc = 0.5f * (t0 + t1);
         const Eigen::Vector2f dir = lat > 1e-9f * d ? Eigen::Vector2f(cv.head<2>() / lat) : Eigen::Vector2f(1, 0);
         const float u = 0.5f * float(w) + f * tc * dir.x(), v = 0.5f * float(h) + f * tc * dir.y();
         // Cells a sample of which the outline can cover: their centre within the
         // semi-major axis (and a tenth of a pixel) plus half a cell's diagonal of the
         // outline's centre.
         const float reach = 0.5f * f * (t1 - t0) + 0.2f + 0.71f;
-        const bool hidden = each_cell_in_disc(u, v, reach, w, h, [&](std::size_t c) { return occluder[c] < d - r; });
+        const float behind = d - r;
+        const bool hidden = each_row_in_disc(u, v, reach, w, h, [&](std::size_t c0, std::size_t c1) {
+          return occluder.row(c0, c1).maxCoeff() < behind;
+        });
         if (hidden) continue;
         out.push_back(a);
+        nearest[k] = std::min(nearest[k], z - r);
         if (!opaque) continue;
         // Cells wholly inside the disc: their centre within its radius less half a
         // cell's diagonal.
-        const float in = f * std::sin(al) - 0.71f;
+        const float in = f * r / d - 0.71f;
         if (in <= 0) continue;
-        each_cell_in_disc(u, v, in, w, h, [&](std::size_t c) {
-          occluder[c] = std::min(occluder[c], d);
+        each_row_in_disc(u, v, in, w, h, [&](std::size_t c0, std::size_t c1) {
+          occluder.row(c0, c1) = occluder.row(c0, c1).min(d);
           return true;
         });
+        occluder.touch(u, v, in);
       }
     }
   }
 
   // Leaves out of `at` (sorted nearest the light first) the spheres that would not change
-  // the shadow map: each writes the depth of its centre within its outline (a disc of
-  // radius r), so one whose disc lies wholly on texels already nearer the light adds
-  // nothing. On a grid of cells of two texels (light_vp: the light's clip space, `texel`
-  // [m]), a sphere drawn marks the cells wholly inside its disc with its centre's height
-  // along the light; a sphere is dropped when every cell that meets its disc is marked
-  // nearer than its centre. Cells beyond the map hold nothing to draw.
+  // the shadow map: each writes the depth of its centre on the texels whose centres lie
+  // within its outline (a disc of radius r: kSphereShadowFs), so one whose texels all hold
+  // depths nearer the light adds nothing. On the map's texels (light_vp: the light's clip
+  // space, `texel` [m]), a sphere drawn marks those whose centres lie within r less a
+  // margin of its centre with the centre's height along the light; a sphere is dropped
+  // when every texel within r plus the margin is marked nearer than its centre. The
+  // margin, a twentieth of a texel, is for round-off: the shader tests the same centres.
+  // Texels beyond the map hold nothing to draw.
   void cull_shadowed(std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& light_vp, const Eigen::Vector3f& light_dir,
                      float texel) {
-    const int n = shadow_size / 2;
-    const float cell = 2 * texel;
-    occluder.assign(std::size_t(n) * std::size_t(n), -INFINITY);
+    const int n = shadow_size;
+    const float cell = texel, margin = 0.05f;
+    CellGrid& occluder = light_occluder;
+    occluder.reset(n, n, -INFINITY);
     std::size_t kept = 0;
     for (const auto& a : at) {
       const Eigen::Vector4f q = light_vp * a.head<3>().homogeneous();
       const float u = (0.5f * q.x() + 0.5f) * float(n), v = (0.5f * q.y() + 0.5f) * float(n);
       const float key = a.head<3>().dot(light_dir), rc = a.w() / cell;
-      const float reach = rc + 0.71f;
-      const bool hidden = each_cell_in_disc(u, v, reach, n, n, [&](std::size_t c) { return occluder[c] > key; });
+      const float reach = rc + margin;
+      const bool hidden = each_row_in_disc(u, v, reach, n, n, [&](std::size_t c0, std::size_t c1) {
+        return occluder.row(c0, c1).minCoeff() > key;
+      });
       if (hidden) continue;
       at[kept++] = a;
-      const float in = rc - 0.71f;
+      const float in = rc - margin;
       if (in <= 0) continue;
-      each_cell_in_disc(u, v, in, n, n, [&](std::size_t c) {
-        occluder[c] = std::max(occluder[c], key);
+      each_row_in_disc(u, v, in, n, n, [&](std::size_t c0, std::size_t c1) {
+        occluder.row(c0, c1) = occluder.row(c0, c1).max(key);
         return true;
       });
+      occluder.touch(u, v, in);
     }
     at.resize(kept);
   }
@@ -662,6 +768,8 @@ Renderer::Renderer() : impl_(new Impl) {
   impl_->main_prog = program(kMainVs, {kVersion, kEyeFs, kShadeFs, kMainFs});
   impl_->flat_prog = program(kFlatVs, {kVersion, kFlatFs});
   impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+  impl_->sphere_fine_prog =
+      program(kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
   impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
   impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
   glGenVertexArrays(1, &impl_->line_vao);
@@ -729,7 +837,9 @@ Renderer::~Renderer() {
   glDeleteProgram(impl_->main_prog);
   glDeleteProgram(impl_->flat_prog);
   glDeleteProgram(impl_->sphere_prog);
+  glDeleteProgram(impl_->sphere_fine_prog);
   glDeleteProgram(impl_->sphere_flat_prog);
+  glDeleteProgram(impl_->sphere_shadow_prog);
   delete impl_;
 }
 
@@ -916,8 +1026,13 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glDisable(GL_BLEND);
   glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 
-  // A pixel's angle at the image centre [rad].
+  // A pixel's angle at the image centre [rad]; the cosine of the angle between the view
+  // axis and the image's corners.
   const float pixel_angle = float(2 * std::tan(view.fovy / 2) / h);
+  const float cos_corner = [&] {
+    const double ty = std::tan(view.fovy / 2), tx = ty * double(w) / double(h);
+    return float(1 / std::sqrt(1 + tx * tx + ty * ty));
+  }();
 
   // Draws one item with program `prog` (uModel/uClip set here).
   auto draw_item = [&](GLuint prog, const DrawItem& it) {
@@ -958,8 +1073,8 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
         return a.head<3>().dot(light_dir) > b.head<3>().dot(light_dir);
       });
       I.cull_shadowed(at, light_vp, light_dir, texel_world);
-      I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size, 0.5f * texel_world,
-                     texel_world);
+      I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size,
+                     kSpherePad * texel_world, texel_world);
     }
   }
 
@@ -971,7 +1086,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const GLuint mp = I.main_prog;
   // The view and the light, for the meshes' and the spheres' programs.
-  for (const GLuint p : {I.sphere_prog, mp}) {
+  for (const GLuint p : {I.sphere_prog, I.sphere_fine_prog, mp}) {
     glUseProgram(p);
     glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, VP.data());
     glUniformMatrix4fv(I.loc(p, "uLightVP"), 1, GL_FALSE, light_vp.data());
@@ -1013,14 +1128,19 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       draw_item(mp, it);
     }
     if (pass == 0) I.cull_hidden(spheres, V, w, h, pixel_angle);
-    glUseProgram(I.sphere_prog);
-    glUniform1i(I.loc(I.sphere_prog, "uSamples"), GLint(T.sample_pos.size() / 2));
-    glUniform2fv(I.loc(I.sphere_prog, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
     for (std::size_t k = 0; k < spheres.size(); ++k) {
       const auto& d = spheres[k];
       if ((d.color.w() < 0.999f) != (pass == 1) || I.visible[k].empty()) continue;
-      glUniform4fv(I.loc(I.sphere_prog, "uColor"), 1, d.color.data());
-      I.draw_spheres(I.sphere_prog, I.visible[k], V, VP, false, eye, w, h, 0.75f, pixel_angle);
+      // A shadow map whose texels are at most half the pixels' width at every sphere of
+      // the set (a pixel at view depth z spans z * pixel_angle across the view axis, at
+      // least that times cos(corner) across its ray) is read with one tap (kShadeFs).
+      const bool fine = shadows && 2 * texel_world <= I.nearest[k] * pixel_angle * cos_corner;
+      const GLuint sp = fine ? I.sphere_fine_prog : I.sphere_prog;
+      glUseProgram(sp);
+      glUniform1i(I.loc(sp, "uSamples"), GLint(T.sample_pos.size() / 2));
+      glUniform2fv(I.loc(sp, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
+      glUniform4fv(I.loc(sp, "uColor"), 1, d.color.data());
+      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, kSpherePad, pixel_angle);
     }
     glUseProgram(mp);
   }
@@ -1074,7 +1194,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       const auto& d = spheres[k];
       const Eigen::Vector4f c(d.seg_color.x(), d.seg_color.y(), d.seg_color.z(), 1.0f);
       glUniform4fv(I.loc(sp, "uColor"), 1, c.data());
-      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, 0.25f, pixel_angle);
+      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, kSpherePad, pixel_angle);
     }
     if (want_seg) {
       read_rgb(I, w, h, out.seg_rgb);

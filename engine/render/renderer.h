@@ -11,9 +11,13 @@
 // The quad lies in the sphere's front tangent plane, perpendicular to the line from the
 // eye to the centre, and is the square around the cone of rays that touch the sphere (so
 // it holds the exact perspective silhouette, an ellipse off the image centre, plus a
-// margin of a pixel and a half for the anti-aliased edge); a ray that hits gives the true
+// tenth of a pixel for round-off: every sample the outline covers lies inside the
+// square, and the edge's anti-aliasing is the sample mask); a ray that hits gives the true
 // normal and depth (spheres cut each other and other geometry where the surfaces meet),
-// and the edge's coverage of the pixel goes to the multisample mask.
+// and the edge's coverage of the pixel goes to the multisample mask. Spheres are lit as
+// meshes are, except that where the shadow map's texels are at most half a pixel wide at
+// every sphere of a set, one bilinear tap (2x2 texels) replaces the four (3x3): the
+// four-tap filter smooths texel steps, and steps under half a pixel do not show.
 //
 // Shadows: the light's orthographic box covers what the camera sees of the scene (its
 // view frustum, out to the farthest object in view, cut to the scene's bounds: the

@@ -235,6 +235,9 @@ void BM_Particles(benchmark::State& state) {
   state.counters["ratio_200"] = render_ms[1] / render_ms[0];
   state.counters["ratio_10000"] = render_ms[2] / render_ms[0];
   state.counters["cpu_ratio_200"] = cpu[1] / cpu[0];
+  state.counters["cpu_ms_0"] = 1e3 * cpu[0] / double(frames);
+  state.counters["cpu_ms_200"] = 1e3 * cpu[1] / double(frames);
+  state.counters["cpu_ms_10000"] = 1e3 * cpu[2] / double(frames);
   state.counters["cpu_ratio_10000"] = cpu[2] / cpu[0];
 }
 BENCHMARK(BM_Particles)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
