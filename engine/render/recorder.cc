@@ -212,9 +212,9 @@ struct FrameRecorder::Impl {
   const Drawables* drawables = nullptr;  // during capture()
   FrameImages images;
   std::unique_ptr<Font> font;
-  // Meshes of what the physics holds: a unit sphere (slosh masses), a unit cone (plumes),
-  // and per container shape its shell and its liquid. Particles are the renderer's spheres.
-  int unit_sphere_mesh = -1, unit_cone = -1;
+  // Meshes of what the physics holds: a unit cone (plumes), and per container shape its
+  // shell and its liquid. Particles and slosh masses are the renderer's spheres.
+  int unit_cone = -1;
   std::map<std::string, std::pair<int, int>> container_meshes;  // shape key -> (shell, liquid)
   std::vector<int> stream_meshes;                                // replaced every frame
   std::map<std::string, int> drawable_seg;                       // drawable name -> segmentation index
@@ -544,16 +544,16 @@ struct FrameRecorder::Impl {
       }
       items.push_back(liq);
     }
+    // A slosh mass is a true sphere (an impostor, as the particles are), a set of its own
+    // for its own label in the segmentation image.
     for (const auto& m : D.masses) {
       if (!m.position.allFinite()) continue;
-      DrawItem b;
-      b.mesh = unit_sphere_mesh;
-      const float r = float(std::max(m.radius, 0.01));
-      Eigen::Affine3f T = Eigen::Translation3f(m.position.cast<float>()) * Eigen::Scaling(r);
-      b.model = T.matrix();
+      DrawSpheres b;
+      b.at.emplace_back(float(m.position.x()), float(m.position.y()), float(m.position.z()),
+                        float(std::max(m.radius, 0.01)));
       b.color = Eigen::Vector4f(1.0f, 0.55f, 0.12f, 1.0f);
       b.seg_color = seg_of(m.name);
-      items.push_back(b);
+      spheres.push_back(std::move(b));
       lines.push_back({{m.anchor.cast<float>(), m.position.cast<float>()}, Eigen::Vector4f(1.0f, 0.8f, 0.4f, 1.0f), 2.0f});
     }
     std::size_t si = 0;
@@ -960,7 +960,6 @@ std::unique_ptr<FrameRecorder> FrameRecorder::create(const SceneSpec& spec, cons
     TriMesh shaft = make_cylinder(1.0f, 1.0f, 12);
     I.arrow_shaft = I.renderer->upload(shaft);
     I.arrow_head = I.renderer->upload(make_cone(1.0f, 1.0f, 16));
-    I.unit_sphere_mesh = I.renderer->upload(make_sphere(1.0f, 24));
     I.unit_cone = I.renderer->upload(make_cone(1.0f, 1.0f, 20));
   }
   I.writer = std::make_unique<PngWriterQueue>(6, 1);

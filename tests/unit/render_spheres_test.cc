@@ -147,6 +147,35 @@ TEST(RenderSpheres, OutlineIsThePerspectiveEllipseOfTheSphere) {
   EXPECT_LE(differ, 4);
 }
 
+// Slosh masses (Drawables::Mass) are drawn as true spheres too: two of them, each with its
+// own label, match the rays cast against the spheres pixel for pixel (a mesh of 24
+// segments, 0.9 % inside the sphere between its vertices, misses a band along the outline
+// of some 40 pixels each at this size).
+TEST(RenderSpheres, SloshMassesAreTrueSpheres) {
+  const CameraSpec cam = seg_camera(480, 320, Vec3::Zero(), Vec3(1, 0, 0));
+  const std::vector<Ball> balls{{"sc.t1.p", Vec3(4.0, 1.1, 0.3), 0.45}, {"sc.t2.s", Vec3(5.0, -1.4, -0.2), 0.5}};
+  Drawables d;
+  for (const auto& b : balls) {
+    Drawables::Mass m;
+    m.name = b.name;
+    m.position = b.c;
+    m.anchor = b.c + Vec3(0, 0, 0.6);
+    m.mass = 4.0;
+    m.radius = b.r;
+    d.masses.push_back(m);
+  }
+  const Frame f = render_frame(scene_of(cam, false), {}, d, fresh_dir("slosh_masses"));
+  const std::vector<int> got = labels(f, balls), ref = cast(cam, balls, false);
+  long seen[2] = {0, 0}, differ = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    if (ref[i] >= 0) ++seen[ref[i]];
+    differ += ref[i] != got[i];
+  }
+  ASSERT_GT(seen[0], 3000);
+  ASSERT_GT(seen[1], 3000);
+  EXPECT_LE(differ, 8) << seen[0] << " and " << seen[1] << " pixels show the masses";
+}
+
 // A particle half sunk into the ground is cut where the ground is: the pixels that show
 // it are those whose ray meets the sphere before the plane z = 0.
 TEST(RenderSpheres, ParticleInTheGroundIsCutByIt) {
