@@ -43,11 +43,7 @@ struct BulletPlant::LinkData {
 
 // Kinematics of every Bullet frame (index 0 = base, i + 1 = link i): COM position and
 // velocity, attitude and angular velocity, all world.
-struct BulletPlant::Kin {
-  std::vector<Mat3> R;
-  std::vector<Vec3> p, v, w;
-  void resize(int n) { R.resize(n); p.resize(n); v.resize(n); w.resize(n); }
-};
+struct BulletPlant::Kin : TreeKinematics {};
 
 struct BulletPlant::Scratch {
   btAlignedObjectArray<btScalar> r;
@@ -220,6 +216,8 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   };
   principal(*base_, "the base of '" + name_ + "'", !floating_);
   for (auto& L : links_) principal(L, "link '" + L.name + "'", true);
+  masses_.push_back({base_->mp.mass, base_->Id});
+  for (const auto& L : links_) masses_.push_back({L.mp.mass, L.Id});
   for (Stop& st : stops_) {
     const LinkData& L = links_[size_t(st.link)];
     st.qi = L.qi;
@@ -742,6 +740,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   const Vec3 c_old = L.mp.com;
   mb_holds_written_ = false;  // new link geometry: the state is written again
   L.mp = mp; L.P = pa.R; L.Id = pa.moments;
+  masses_[size_t(link + 1)] = {mp.mass, pa.moments};
   mass_changed_ = true;
   if (link < 0) {
     configure_base();
@@ -849,25 +848,9 @@ void BulletPlant::set_base_force(const Vec3& force_world) { base_force_cmd_ = fo
 Vec3 BulletPlant::applied_base_torque() const { return base_torque_applied_; }
 
 MassProperties BulletPlant::composite_of(const Kin& k) const {
-  MassProperties out;
-  Vec3 mc = Vec3::Zero();
-  const size_t n = links_.size() + 1;
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    out.mass += L.mp.mass;
-    mc += L.mp.mass * k.p[b];
-  }
-  out.com = mc / out.mass;
-  Mat3 Iw = Mat3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    const Vec3 d = k.p[b] - out.com;
-    Iw += k.R[b] * L.Id.asDiagonal() * k.R[b].transpose() +
-          L.mp.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-  }
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
-  out.inertia = Rs.transpose() * Iw * Rs;
-  return out;
+  const MassProperties w = composite_world(masses_, k);  // world axes
+  const Mat3 Rs = k.R[0] * base_->P.transpose();          // world_R_scene base
+  return {w.mass, w.com, Rs.transpose() * w.inertia * Rs};
 }
 
 MassProperties BulletPlant::composite() const {
@@ -876,25 +859,11 @@ MassProperties BulletPlant::composite() const {
   return derived_.composite;
 }
 
+// The base axes turn with the base (angular velocity W): d/dt (Rs^T Iw Rs) =
+// Rs^T (dIw - [W]x Iw + Iw [W]x) Rs.
 Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
-  const size_t n = links_.size() + 1;
-  double M = 0.0;
-  Vec3 mc = Vec3::Zero(), mv = Vec3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    M += L.mp.mass; mc += L.mp.mass * k.p[b]; mv += L.mp.mass * k.v[b];
-  }
-  const Vec3 c = mc / M, vc = mv / M;
-  Mat3 Iw = Mat3::Zero(), dIw = Mat3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    const Mat3 J = k.R[b] * L.Id.asDiagonal() * k.R[b].transpose();
-    const Vec3 d = k.p[b] - c, dd = k.v[b] - vc;
-    const double m = L.mp.mass;
-    Iw += J + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-    dIw += skew(k.w[b]) * J - J * skew(k.w[b]) +
-           m * (2.0 * d.dot(dd) * Mat3::Identity() - dd * d.transpose() - d * dd.transpose());
-  }
+  const Mat3 Iw = composite_world(masses_, k).inertia;
+  const Mat3 dIw = composite_inertia_rate_world(masses_, k);
   const Mat3 Rs = k.R[0] * base_->P.transpose();
   const Mat3 W = skew(k.w[0]);
   return Rs.transpose() * (dIw - W * Iw + Iw * W) * Rs;
@@ -907,13 +876,7 @@ Mat3 BulletPlant::composite_inertia_rate() const {
 Vec3 BulletPlant::angular_momentum() const {
   const Kin& k = kin();
   if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
-  const Vec3 c = composite().com;
-  Vec3 H = Vec3::Zero();
-  for (size_t b = 0; b < links_.size() + 1; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    H += L.mp.mass * (k.p[b] - c).cross(k.v[b]) +
-         k.R[b] * (L.Id.asDiagonal() * (k.R[b].transpose() * k.w[b]));
-  }
+  const Vec3 H = tvsim::angular_momentum(masses_, k, composite().com);
   derived_.angular_momentum = H;
   derived_.momentum_gen = kin_gen_;
   return H;
@@ -922,15 +885,9 @@ Vec3 BulletPlant::angular_momentum() const {
 void BulletPlant::energies() const {
   const Kin& k = kin();
   if (derived_.energy_gen != kin_gen_) {
-    double T = 0.0, U = 0.0;
-    Vec3 P = Vec3::Zero();
-    for (size_t b = 0; b < links_.size() + 1; ++b) {
-      const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-      const Vec3 wb = k.R[b].transpose() * k.w[b];
-      T += 0.5 * L.mp.mass * k.v[b].squaredNorm() + 0.5 * wb.dot(L.Id.asDiagonal() * wb);
-      U -= L.mp.mass * gravity_.dot(k.p[b]);
-      P += L.mp.mass * k.v[b];
-    }
+    double T = kinetic_energy(masses_, k), U = 0.0;
+    const Vec3 P = linear_momentum(masses_, k);
+    for (size_t b = 0; b < masses_.size(); ++b) U -= masses_[b].mass * gravity_.dot(k.p[b]);
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
     for (size_t i = 0; i < links_.size(); ++i) {
       const LinkData& L = links_[i];

@@ -29,6 +29,7 @@
 #include "tvsim/types.h"
 #include "engine/core/clock.h"
 #include "engine/physics/effector.h"
+#include "engine/physics/mass_state.h"
 #include "engine/spec/spec.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
@@ -238,6 +239,9 @@ class BulletPlant final : public Plant {
   std::unique_ptr<btMultiBody> mb_;
   std::vector<LinkData> links_;
   std::unique_ptr<LinkData> base_;
+  // Mass and principal moments per body (0 base, i + 1 link i): what the free functions of
+  // mass_state.h take; kept equal to the links' mass properties.
+  std::vector<BodyMass> masses_;
   std::vector<int> actuated_;            // link index of each actuated 1-dof joint
   int nq_ = 0, nv_ = 0, ne_ = 0;
   std::vector<int> effector_offset_;     // into the effector part of y
