@@ -43,11 +43,7 @@ struct BulletPlant::LinkData {
 
 // Kinematics of every Bullet frame (index 0 = base, i + 1 = link i): COM position and
 // velocity, attitude and angular velocity, all world.
-struct BulletPlant::Kin {
-  std::vector<Mat3> R;
-  std::vector<Vec3> p, v, w;
-  void resize(int n) { R.resize(n); p.resize(n); v.resize(n); w.resize(n); }
-};
+struct BulletPlant::Kin : TreeKinematics {};
 
 struct BulletPlant::Scratch {
   btAlignedObjectArray<btScalar> r;
@@ -220,6 +216,8 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   };
   principal(*base_, "the base of '" + name_ + "'", !floating_);
   for (auto& L : links_) principal(L, "link '" + L.name + "'", true);
+  masses_.push_back({base_->mp.mass, base_->Id});
+  for (const auto& L : links_) masses_.push_back({L.mp.mass, L.Id});
   for (Stop& st : stops_) {
     const LinkData& L = links_[size_t(st.link)];
     st.qi = L.qi;
@@ -614,7 +612,38 @@ Pose BulletPlant::bullet_frame_in_link(int link) const {
 void BulletPlant::finish_step(double t, double dt) {
   kin_valid_ = false;
   inertia_rate_effectors_.setZero();
+  mass_changed_ = false;
   if (effectors_.empty()) return;
+  changes_.clear();
+  for (size_t e = 0; e < effectors_.size(); ++e)
+    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], changes_);
+  for (std::string& m : changes_.events) events_.push_back(std::move(m));
+  apply_changes(changes_, dt);
+  for (auto& e : effectors_) e->observe(t);
+}
+
+void BulletPlant::apply_changes(const StepChanges& c, double dt) {
+  // Exhaust at the state the step ended in (mass properties do not move the scene frames,
+  // so this is also where it was while the other changes were said): mass, sum of m x,
+  // momentum, angular momentum about the world origin (world axes).
+  double ex_mass = 0.0;
+  Vec3 ex_mx = Vec3::Zero(), ex_linear = Vec3::Zero(), ex_angular = Vec3::Zero();
+  for (const StepChanges::Exhaust& e : c.exhausts) {
+    if (!(e.mass > 0.0)) continue;
+    const Pose X = link_pose(e.link);
+    const Vec3 x = X.apply(e.point);
+    const Vec3 v = link_point_velocity(e.link, e.point);
+    const Mat3 R = X.q.toRotationMatrix();
+    const Vec3 H = e.mass * x.cross(v) + R * e.inertia * R.transpose() * link_angular_velocity(e.link);
+    ex_mass += e.mass;
+    ex_mx += e.mass * x;
+    ex_linear += e.mass * v;
+    ex_angular += H;
+  }
+  exhaust_total_.mass += ex_mass;
+  exhaust_total_.linear += ex_linear;
+  exhaust_total_.angular += ex_angular;
+  if (c.masses.empty()) return;
   const Mat3 before = composite().inertia;
   // Momentum bookkeeping of the mass changes (floating bases; a fixed base takes any
   // reaction): what remains keeps the momentum before the changes less the exhaust's,
@@ -622,20 +651,23 @@ void BulletPlant::finish_step(double t, double dt) {
   Momentum m0;
   double M0 = 0.0;
   if (floating_) { m0 = momentum(); M0 = composite().mass; }
-  exhaust_step_ = {};
-  mass_changed_ = false;
-  for (size_t e = 0; e < effectors_.size(); ++e)
-    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], *this);
+  // The last entry of each link is what it takes (set_link_mass_properties keeps the
+  // scene frames, so the earlier ones would leave nothing behind).
+  for (size_t i = 0; i < c.masses.size(); ++i) {
+    bool later = false;
+    for (size_t j = i + 1; j < c.masses.size() && !later; ++j) later = c.masses[j].link == c.masses[i].link;
+    if (!later) set_link_mass_properties(c.masses[i].link, c.masses[i].mp);
+  }
   kin_valid_ = false;
   if (floating_ && mass_changed_) {
     const double M1 = composite().mass;
     // Mass that vanished without being declared as exhaust: keep the old behaviour
     // (velocities kept) rather than guess where it went.
-    if (std::abs(M0 - exhaust_step_.mass - M1) <= 1e-9 * M0) {
+    if (std::abs(M0 - ex_mass - M1) <= 1e-9 * M0) {
       Momentum target;
-      target.linear = m0.linear - exhaust_step_.linear;
-      target.com = (M0 * m0.com - exhaust_step_.mx) / M1;
-      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - exhaust_step_.angular;
+      target.linear = m0.linear - ex_linear;
+      target.com = (M0 * m0.com - ex_mx) / M1;
+      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - ex_angular;
       target.angular = H_origin - target.com.cross(target.linear);
       restore_momentum(target);
     }
@@ -708,6 +740,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   const Vec3 c_old = L.mp.com;
   mb_holds_written_ = false;  // new link geometry: the state is written again
   L.mp = mp; L.P = pa.R; L.Id = pa.moments;
+  masses_[size_t(link + 1)] = {mp.mass, pa.moments};
   mass_changed_ = true;
   if (link < 0) {
     configure_base();
@@ -815,25 +848,9 @@ void BulletPlant::set_base_force(const Vec3& force_world) { base_force_cmd_ = fo
 Vec3 BulletPlant::applied_base_torque() const { return base_torque_applied_; }
 
 MassProperties BulletPlant::composite_of(const Kin& k) const {
-  MassProperties out;
-  Vec3 mc = Vec3::Zero();
-  const size_t n = links_.size() + 1;
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    out.mass += L.mp.mass;
-    mc += L.mp.mass * k.p[b];
-  }
-  out.com = mc / out.mass;
-  Mat3 Iw = Mat3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    const Vec3 d = k.p[b] - out.com;
-    Iw += k.R[b] * L.Id.asDiagonal() * k.R[b].transpose() +
-          L.mp.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-  }
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
-  out.inertia = Rs.transpose() * Iw * Rs;
-  return out;
+  const MassProperties w = composite_world(masses_, k);  // world axes
+  const Mat3 Rs = k.R[0] * base_->P.transpose();          // world_R_scene base
+  return {w.mass, w.com, Rs.transpose() * w.inertia * Rs};
 }
 
 MassProperties BulletPlant::composite() const {
@@ -842,25 +859,11 @@ MassProperties BulletPlant::composite() const {
   return derived_.composite;
 }
 
+// The base axes turn with the base (angular velocity W): d/dt (Rs^T Iw Rs) =
+// Rs^T (dIw - [W]x Iw + Iw [W]x) Rs.
 Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
-  const size_t n = links_.size() + 1;
-  double M = 0.0;
-  Vec3 mc = Vec3::Zero(), mv = Vec3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    M += L.mp.mass; mc += L.mp.mass * k.p[b]; mv += L.mp.mass * k.v[b];
-  }
-  const Vec3 c = mc / M, vc = mv / M;
-  Mat3 Iw = Mat3::Zero(), dIw = Mat3::Zero();
-  for (size_t b = 0; b < n; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    const Mat3 J = k.R[b] * L.Id.asDiagonal() * k.R[b].transpose();
-    const Vec3 d = k.p[b] - c, dd = k.v[b] - vc;
-    const double m = L.mp.mass;
-    Iw += J + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
-    dIw += skew(k.w[b]) * J - J * skew(k.w[b]) +
-           m * (2.0 * d.dot(dd) * Mat3::Identity() - dd * d.transpose() - d * dd.transpose());
-  }
+  const Mat3 Iw = composite_world(masses_, k).inertia;
+  const Mat3 dIw = composite_inertia_rate_world(masses_, k);
   const Mat3 Rs = k.R[0] * base_->P.transpose();
   const Mat3 W = skew(k.w[0]);
   return Rs.transpose() * (dIw - W * Iw + Iw * W) * Rs;
@@ -873,13 +876,7 @@ Mat3 BulletPlant::composite_inertia_rate() const {
 Vec3 BulletPlant::angular_momentum() const {
   const Kin& k = kin();
   if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
-  const Vec3 c = composite().com;
-  Vec3 H = Vec3::Zero();
-  for (size_t b = 0; b < links_.size() + 1; ++b) {
-    const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-    H += L.mp.mass * (k.p[b] - c).cross(k.v[b]) +
-         k.R[b] * (L.Id.asDiagonal() * (k.R[b].transpose() * k.w[b]));
-  }
+  const Vec3 H = tvsim::angular_momentum(masses_, k, composite().com);
   derived_.angular_momentum = H;
   derived_.momentum_gen = kin_gen_;
   return H;
@@ -888,15 +885,9 @@ Vec3 BulletPlant::angular_momentum() const {
 void BulletPlant::energies() const {
   const Kin& k = kin();
   if (derived_.energy_gen != kin_gen_) {
-    double T = 0.0, U = 0.0;
-    Vec3 P = Vec3::Zero();
-    for (size_t b = 0; b < links_.size() + 1; ++b) {
-      const LinkData& L = b == 0 ? *base_ : links_[b - 1];
-      const Vec3 wb = k.R[b].transpose() * k.w[b];
-      T += 0.5 * L.mp.mass * k.v[b].squaredNorm() + 0.5 * wb.dot(L.Id.asDiagonal() * wb);
-      U -= L.mp.mass * gravity_.dot(k.p[b]);
-      P += L.mp.mass * k.v[b];
-    }
+    double T = kinetic_energy(masses_, k), U = 0.0;
+    const Vec3 P = linear_momentum(masses_, k);
+    for (size_t b = 0; b < masses_.size(); ++b) U -= masses_[b].mass * gravity_.dot(k.p[b]);
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
     for (size_t i = 0; i < links_.size(); ++i) {
       const LinkData& L = links_[i];
@@ -925,7 +916,7 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
   return joint_space_truth(const_cast<BulletPlant&>(*this), key, value);
 }
 
-EffectorHost::Momentum BulletPlant::momentum() const {
+BulletPlant::Momentum BulletPlant::momentum() const {
   Momentum m;
   VecX P;
   truth("linear_momentum", P);
@@ -1225,7 +1216,7 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
       s.effort_time += dt;
       if (!s.effort_reported) {
         s.effort_reported = true;
-        event(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
+        events_.push_back(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
                           name_, L.joint, tau_cmd_[k], L.effort_limit, t));
       }
     }
@@ -1236,7 +1227,7 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
         s.velocity_time += dt;
         if (!s.velocity_reported) {
           s.velocity_reported = true;
-          event(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
+          events_.push_back(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
                             name_, L.joint, r * L.velocity_limit, L.velocity_limit, t));
         }
       }
@@ -1268,22 +1259,6 @@ Vec3 BulletPlant::link_point_velocity(int link, const Vec3& point) const {
 }
 
 Vec3 BulletPlant::link_angular_velocity(int link) const { return kin().w.at(size_t(link + 1)); }
-
-void BulletPlant::exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
-  if (!(mass > 0.0)) return;
-  const Pose X = link_pose(link);
-  const Vec3 x = X.apply(point);
-  const Vec3 v = link_point_velocity(link, point);
-  const Mat3 R = X.q.toRotationMatrix();
-  const Vec3 H = mass * x.cross(v) + R * inertia * R.transpose() * link_angular_velocity(link);
-  exhaust_step_.mass += mass;
-  exhaust_step_.mx += mass * x;
-  exhaust_step_.linear += mass * v;
-  exhaust_step_.angular += H;
-  exhaust_total_.mass += mass;
-  exhaust_total_.linear += mass * v;
-  exhaust_total_.angular += H;
-}
 
 }  // namespace tvsim
 
