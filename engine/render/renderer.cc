@@ -75,6 +75,14 @@ const char* kVersion = "#version 330 core\n";
 const char* kEyeFs = "uniform vec3 uEye;\n";
 const char* kFineShadowMap = "#define FINE_SHADOW_MAP\n";
 
+// Spheres whose outline's semi-major axis is under this many pixels are drawn at one depth
+// per sprite (its nearest point's along the view axis) instead of the ray's: a shader
+// that writes no depth lets the rasteriser reject the samples a nearer surface already
+// holds before shading them. The depth is off by at most the radius, so only where such a
+// sphere meets another surface (cuts into it, or touches it) may the parting line move,
+// by no more than the outline's size.
+constexpr float kSmallSpherePx = 3.0f;
+
 // How far a sphere's sprite or quad reaches beyond its outline (DrawSpheres): a tenth of a
 // pixel (of a texel in the shadow map), for round-off only. Every sample the outline
 // covers lies inside the square around it; the fragments in the fringe beyond it would
@@ -183,11 +191,17 @@ layout(location = 0) in vec2 aCorner;
 layout(location = 3) in vec4 aSphere;
 uniform mat4 uViewProj;
 uniform vec3 uEye, uViewDir, uRight, uUp;
-uniform int uOrtho, uPoint;
+uniform int uOrtho, uPoint, uSpriteDepth;
 uniform float uPad, uPixel;
+uniform vec2 uViewport;
 out vec3 vW;
 flat out vec4 vS;
 flat out float vPx;
+// Small spheres (uSpriteDepth = 1; kSmallSphereFs): the outline's centre [px, window],
+// its major axis's direction in the image, its semi-axes [px]; the world directions of
+// the two axes and from the centre towards the eye.
+flat out vec2 vCen, vAxis, vAB;
+flat out vec3 vR, vU, vA;
 void main() {
   vec3 c = aSphere.xyz;
   float r = aSphere.w;
@@ -213,6 +227,22 @@ void main() {
       vec3 rad = length(lat) > 1e-9 * d ? lat / length(lat) : uRight;
       gl_Position = uViewProj * vec4(uEye + z * (uViewDir + 0.5 * (t0 + t1) * rad), 1.0);
       gl_PointSize = 2.0 * (0.5 * (t1 - t0) / uPixel + uPad);
+      if (uSpriteDepth == 1) {
+        // The outline, an ellipse: along the radial direction from tan(th - a) to
+        // tan(th + a), across it the semi-axis sin a / sqrt(cos^2 th - sin^2 a) (in units
+        // of the focal length, 1 / uPixel pixels). The whole sprite at the depth of the
+        // sphere's nearest point along the view axis.
+        vec4 n = uViewProj * vec4(c - r * uViewDir, 1.0);
+        gl_Position.z = clamp(n.z / n.w, -1.0, 1.0) * gl_Position.w;
+        vCen = (gl_Position.xy / gl_Position.w * 0.5 + 0.5) * uViewport;
+        vAxis = normalize(vec2(dot(rad, uRight), dot(rad, uUp)));
+        float sa = r / d, ct = cos(th);
+        vAB = vec2(0.5 * (t1 - t0), sa / sqrt(max(ct * ct - sa * sa, 1e-12))) / uPixel;
+        vA = -e / d;
+        vR = normalize(rad - dot(rad, vA) * vA);
+        vec3 across = -vAxis.y * uRight + vAxis.x * uUp;
+        vU = normalize(across - dot(across, vA) * vA);
+      }
     }
     return;
   }
@@ -308,6 +338,44 @@ void main() {
   set_depth(p);
   vec3 col = shade(uColor.rgb, normalize(p - vS.xyz), p, uLightVP * vec4(p, 1.0), true, 0.0);
   frag = vec4(col, uColor.a);
+})";
+
+// Small spheres (kSmallSpherePx), from the point sprite's coordinates instead of a ray:
+// the samples inside the outline's ellipse make the sample mask (exactly: the ellipse's
+// coordinates are linear in the image), the normal is that of the orthographic view of
+// the sphere at the pixel centre's ellipse coordinates (s, t): s and t along the axes'
+// world directions, sqrt(1 - s^2 - t^2) towards the eye. Writes no depth (the sprite's,
+// kSphereVs), so the depth test can come first.
+const char* kSmallSphereFs = R"(
+flat in vec4 vS;
+flat in vec2 vCen, vAxis, vAB;
+flat in vec3 vR, vU, vA;
+uniform mat4 uLightVP;
+uniform vec4 uColor;
+uniform int uSamples;
+uniform vec2 uSamplePos[4];
+out vec4 frag;
+void main() {
+  vec2 across = vec2(-vAxis.y, vAxis.x);
+  vec2 ds = vAxis / vAB.x, dt = across / vAB.y;  // (s, t) per pixel along x and y
+  vec2 d = gl_FragCoord.xy - vCen;
+  vec2 st = vec2(dot(d, ds), dot(d, dt));
+  int mask = 0;
+  for (int i = 0; i < uSamples; ++i) {
+    vec2 o = uSamplePos[i] - vec2(0.5);
+    vec2 q = st + vec2(dot(ds, o), dot(dt, o));
+    if (dot(q, q) < 1.0) mask |= 1 << i;
+  }
+  if (mask == 0) discard;
+  gl_SampleMask[0] = mask;
+  float k = dot(st, st);
+  if (k > 1.0) {  // an edge pixel whose centre is outside: shaded at the outline
+    st *= inversesqrt(k);
+    k = 1.0;
+  }
+  vec3 n = normalize(st.x * vR + st.y * vU + sqrt(1.0 - k) * vA);
+  vec3 p = vS.xyz + vS.w * n;
+  frag = vec4(shade(uColor.rgb, n, p, uLightVP * vec4(p, 1.0), true, 0.0), uColor.a);
 })";
 
 // Spheres in the shadow map: the disc of the outline at the centre's depth. For a
@@ -434,6 +502,9 @@ Eigen::AlignedBox3f world_box(const Eigen::AlignedBox3f& b, const Eigen::Matrix4
 struct Renderer::Impl {
   GLuint main_prog = 0, flat_prog = 0, sphere_prog = 0, sphere_flat_prog = 0, sphere_shadow_prog = 0;
   GLuint sphere_fine_prog = 0;  // sphere_prog with one shadow tap (fine_map)
+  // sphere_prog and sphere_fine_prog for small spheres: the sprite's depth, not the ray's
+  // (kSmallSpherePx).
+  GLuint sphere_small_prog = 0, sphere_small_fine_prog = 0;
   std::vector<Eigen::Vector4f> sorted_spheres;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   int shadow_size = 2048;  // [px] the light's box: what the camera sees
@@ -442,8 +513,11 @@ struct Renderer::Impl {
   GLuint quad_vao = 0, quad_vbo = 0, sphere_vbo = 0;  // the impostors' corners, their spheres
   GLuint point_vao = 0, point_vbo = 0;                // spheres as point sprites
   float max_point_size = 0;                           // [px]
-  std::vector<Eigen::Vector4f> points, quads;
+  std::vector<Eigen::Vector4f> points, quads, small_points;
   CellGrid occluder;        // cull_hidden: per half-pixel cell, the nearest covering centre [m]
+  // cull_hidden: per sample of the target (grid s: sample s of every pixel), the least depth
+  // along the view axis of a small sphere's sprite covering it [m].
+  CellGrid sample_occluder[4];
   CellGrid light_occluder;  // cull_shadowed: per cell, the highest covering centre along the light [m]
   std::vector<std::pair<float, std::size_t>> order;
   std::vector<Eigen::Vector3f> cam;                   // cull_hidden: the centres in camera space
@@ -516,63 +590,90 @@ struct Renderer::Impl {
       throw std::runtime_error("GL: incomplete shadow framebuffer");
   }
 
+  // How draw_spheres draws a sphere a: as a point sprite of `size` [px] (the square
+  // around its outline), or as a quad (point = false). The arguments as draw_spheres's;
+  // dir and right the view's axes.
+  struct Sprite {
+    bool point = false;
+    float size = 0;
+  };
+  Sprite sprite(const Eigen::Vector4f& a, const Eigen::Vector3f& eye, const Eigen::Vector3f& dir,
+                const Eigen::Vector3f& right, const Eigen::Matrix4f& vp, bool ortho, float pad, float pixel) const {
+    const Eigen::Vector3f c = a.head<3>();
+    const float r = a.w();
+    Eigen::Vector3f centre = c;
+    float size = 0;
+    bool ok = true;
+    if (ortho) {
+      size = 2 * (r + pad) / pixel;
+    } else {
+      const Eigen::Vector3f e = c - eye;
+      const float d = e.norm(), z = e.dot(dir);
+      const Eigen::Vector3f lat = e - z * dir;
+      // As in cull_hidden: t0, t1 = tan(th -+ al); ok when th + al < 1.4.
+      float t0 = 0, t1 = 0;
+      ok = d > 1.0001f * r && z > 0;
+      if (ok) {
+        const float tt = lat.norm() / z, ta = r / std::sqrt(d * d - r * r), den = 1 - tt * ta;
+        t1 = (tt + ta) / std::max(den, 1e-30f);
+        t0 = (tt - ta) / (1 + tt * ta);
+        ok = den > 0 && t1 < kTanFarOffAxis;
+      }
+      if (ok) {
+        const Eigen::Vector3f rad = lat.norm() > 1e-9f * d ? Eigen::Vector3f(lat.normalized()) : right;
+        centre = eye + z * (dir + 0.5f * (t0 + t1) * rad);
+        size = 2 * (0.5f * (t1 - t0) / pixel + pad);
+      }
+    }
+    const Eigen::Vector4f q = vp * centre.homogeneous();
+    ok = ok && q.w() > 0 && std::abs(q.x()) < 0.999f * q.w() && std::abs(q.y()) < 0.999f * q.w() &&
+         std::abs(q.z()) < q.w() && size < max_point_size;
+    return {ok, size};
+  }
+
   // Draws a set of spheres with program `prog` (kSphereVs, whose uViewProj = vp is set):
   // the view's axes are the rows of `view_m` (camera_T_world), `ortho` for the light,
   // (w, h) the viewport [px]; `pad` [px] (a length [m] when orthographic) widens each
   // sphere's square, `pixel` as in the shaders. A sphere is a point sprite (one vertex)
   // when the centre of its square is in view and its size within the points' limit: a
   // point whose centre is out of view is dropped whole, so those spheres are quads.
+  // With a `small_prog` (perspective only), the point sprites whose outline's semi-major
+  // axis is under kSmallSpherePx are drawn with it (uSpriteDepth = 1), after the others;
+  // its uniforms are set here as prog's are.
   void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m,
                     const Eigen::Matrix4f& vp, bool ortho, const Eigen::Vector3f& eye, int w, int h, float pad,
-                    float pixel) {
+                    float pixel, GLuint small_prog = 0) {
     if (at.empty()) return;
     const Eigen::Vector3f right = view_m.block<1, 3>(0, 0).transpose(), up = view_m.block<1, 3>(1, 0).transpose(),
                           dir = -view_m.block<1, 3>(2, 0).transpose();
     const Eigen::Matrix4f inv = vp.inverse();
-    glUniform3fv(loc(prog, "uEye"), 1, eye.data());
-    glUniform3fv(loc(prog, "uRight"), 1, right.data());
-    glUniform3fv(loc(prog, "uUp"), 1, up.data());
-    glUniform3fv(loc(prog, "uViewDir"), 1, dir.data());
-    glUniformMatrix4fv(loc(prog, "uInvViewProj"), 1, GL_FALSE, inv.data());
     const Eigen::Vector2f viewport{float(w), float(h)};
-    glUniform2fv(loc(prog, "uViewport"), 1, viewport.data());
-    glUniform1i(loc(prog, "uOrtho"), ortho ? 1 : 0);
-    glUniform1f(loc(prog, "uPad"), pad);
-    glUniform1f(loc(prog, "uPixel"), pixel);
+    for (const GLuint p : {prog, small_prog}) {
+      if (!p) continue;
+      glUseProgram(p);
+      glUniform3fv(loc(p, "uEye"), 1, eye.data());
+      glUniform3fv(loc(p, "uRight"), 1, right.data());
+      glUniform3fv(loc(p, "uUp"), 1, up.data());
+      glUniform3fv(loc(p, "uViewDir"), 1, dir.data());
+      glUniformMatrix4fv(loc(p, "uInvViewProj"), 1, GL_FALSE, inv.data());
+      glUniform2fv(loc(p, "uViewport"), 1, viewport.data());
+      glUniform1i(loc(p, "uOrtho"), ortho ? 1 : 0);
+      glUniform1f(loc(p, "uPad"), pad);
+      glUniform1f(loc(p, "uPixel"), pixel);
+      glUniform1i(loc(p, "uSpriteDepth"), p == small_prog ? 1 : 0);
+    }
+    glUseProgram(prog);
     // The same square as kSphereVs: its centre (world) and size [px].
     points.clear();
     quads.clear();
+    small_points.clear();
+    const bool lod = small_prog && !ortho;
     for (const auto& a : at) {
-      const Eigen::Vector3f c = a.head<3>();
-      const float r = a.w();
-      Eigen::Vector3f centre = c;
-      float size = 0;
-      bool ok = true;
-      if (ortho) {
-        size = 2 * (r + pad) / pixel;
-      } else {
-        const Eigen::Vector3f e = c - eye;
-        const float d = e.norm(), z = e.dot(dir);
-        const Eigen::Vector3f lat = e - z * dir;
-        // As in cull_hidden: t0, t1 = tan(th -+ al); ok when th + al < 1.4.
-        float t0 = 0, t1 = 0;
-        ok = d > 1.0001f * r && z > 0;
-        if (ok) {
-          const float tt = lat.norm() / z, ta = r / std::sqrt(d * d - r * r), den = 1 - tt * ta;
-          t1 = (tt + ta) / std::max(den, 1e-30f);
-          t0 = (tt - ta) / (1 + tt * ta);
-          ok = den > 0 && t1 < kTanFarOffAxis;
-        }
-        if (ok) {
-          const Eigen::Vector3f rad = lat.norm() > 1e-9f * d ? Eigen::Vector3f(lat.normalized()) : right;
-          centre = eye + z * (dir + 0.5f * (t0 + t1) * rad);
-          size = 2 * (0.5f * (t1 - t0) / pixel + pad);
-        }
-      }
-      const Eigen::Vector4f q = vp * centre.homogeneous();
-      ok = ok && q.w() > 0 && std::abs(q.x()) < 0.999f * q.w() && std::abs(q.y()) < 0.999f * q.w() &&
-           std::abs(q.z()) < q.w() && size < max_point_size;
-      (ok ? points : quads).push_back(a);
+      const Sprite k = sprite(a, eye, dir, right, vp, ortho, pad, pixel);
+      if (k.point && lod && k.size < 2 * (kSmallSpherePx + pad))
+        small_points.push_back(a);
+      else
+        (k.point ? points : quads).push_back(a);
     }
     glUniform1i(loc(prog, "uPoint"), 1);
     if (!points.empty()) {
@@ -589,6 +690,18 @@ struct Renderer::Impl {
       glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
       glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(quads.size() * sizeof(Eigen::Vector4f)), quads.data(), GL_STREAM_DRAW);
       glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(quads.size()));
+    }
+    if (!small_points.empty()) {
+      glUseProgram(small_prog);
+      glUniform1i(loc(small_prog, "uPoint"), 1);
+      glEnable(GL_PROGRAM_POINT_SIZE);
+      glBindVertexArray(point_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, point_vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(small_points.size() * sizeof(Eigen::Vector4f)), small_points.data(),
+                   GL_STREAM_DRAW);
+      glDrawArrays(GL_POINTS, 0, GLsizei(small_points.size()));
+      glDisable(GL_PROGRAM_POINT_SIZE);
+      glUseProgram(prog);
     }
     glBindVertexArray(0);
   }
@@ -625,8 +738,21 @@ struct Renderer::Impl {
   // its outline's centre (inside the outline: the ellipse's semi-axes are at least that)
   // with its centre's distance. Conservative: what it drops could not show a single
   // sample. Spheres out of view are dropped too.
-  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, int image_w, int image_h,
-                   float pixel) {
+  //
+  // Small spheres (drawn by the colour pass's small program, draw_spheres; VP the view
+  // projection, `samples` the n sample positions in the pixel) are drawn at one depth,
+  // their nearest point's along the view axis, and cover exactly the samples inside the
+  // outline's ellipse: per sample, the least such depth of those drawn so far is kept (for
+  // the samples inside the disc of the semi-minor axis about the outline's centre), and a
+  // small sphere whose samples within its semi-major axis all hold a lesser depth fails
+  // the depth test at every one of them. The half-pixel cells' test holds for them with
+  // their least depth along the view axis, z - r, in place of D - r (a sprite point at view
+  // depth z - r is at least that far from the eye).
+  void cull_hidden(const std::vector<DrawSpheres>& sets, const Eigen::Matrix4f& V, const Eigen::Matrix4f& VP,
+                   const Eigen::Vector3f& eye, int image_w, int image_h, float pixel, const std::vector<float>& samples) {
+    const Eigen::Vector3f vright = V.block<1, 3>(0, 0).transpose(), vdir = -V.block<1, 3>(2, 0).transpose();
+    const int n_samples = std::min(4, int(samples.size() / 2));
+    for (int s = 0; s < n_samples; ++s) sample_occluder[s].reset(image_w, image_h, INFINITY);
     // The cells: half pixels.
     const int w = 2 * image_w, h = 2 * image_h;
     const float f = 2.0f / pixel;  // [cells]
@@ -675,14 +801,42 @@ struct Renderer::Impl {
         // semi-major axis (and a tenth of a pixel) plus half a cell's diagonal of the
         // outline's centre.
         const float reach = 0.5f * f * (t1 - t0) + 0.2f + 0.71f;
-        const float behind = d - r;
-        const bool hidden = each_row_in_disc(u, v, reach, w, h, [&](std::size_t c0, std::size_t c1) {
+        const Sprite sp = sprite(a, eye, vdir, vright, VP, false, kSpherePad, pixel);
+        const bool small = sp.point && sp.size < 2 * (kSmallSpherePx + kSpherePad);
+        const float key = z - r;  // a small sphere's depth
+        const float behind = small ? key : d - r;
+        bool hidden = each_row_in_disc(u, v, reach, w, h, [&](std::size_t c0, std::size_t c1) {
           return occluder.row(c0, c1).maxCoeff() < behind;
         });
+        // The outline's semi-axes [px] (the minor one: sin a / sqrt(cos^2 th - sin^2 a) in
+        // focal lengths) and centre [px], less and more a hundredth of a pixel and a
+        // ten-thousandth of the size for round-off.
+        const float major = 0.5f * (t1 - t0) / pixel, sa = r / d, ct = z / d;
+        const float minor = sa / std::sqrt(std::max(ct * ct - sa * sa, 1e-12f)) / pixel;
+        const float pu = 0.5f * u, pv = 0.5f * v, eps = 0.01f + 1e-4f * major;
+        if (small && !hidden && n_samples > 0) {
+          hidden = true;
+          for (int s = 0; s < n_samples && hidden; ++s) {
+            CellGrid& g = sample_occluder[s];
+            hidden = each_row_in_disc(pu - samples[2 * s] + 0.5f, pv - samples[2 * s + 1] + 0.5f, major + eps, image_w,
+                                      image_h, [&](std::size_t c0, std::size_t c1) { return g.row(c0, c1).maxCoeff() < key; });
+          }
+        }
         if (hidden) continue;
         out.push_back(a);
         nearest[k] = std::min(nearest[k], z - r);
         if (!opaque) continue;
+        if (small && minor > eps) {
+          for (int s = 0; s < n_samples; ++s) {
+            CellGrid& g = sample_occluder[s];
+            const float su = pu - samples[2 * s] + 0.5f, sv = pv - samples[2 * s + 1] + 0.5f;
+            each_row_in_disc(su, sv, minor - eps, image_w, image_h, [&](std::size_t c0, std::size_t c1) {
+              g.row(c0, c1) = g.row(c0, c1).min(key);
+              return true;
+            });
+            g.touch(su, sv, minor);
+          }
+        }
         // Cells wholly inside the disc: their centre within its radius less half a
         // cell's diagonal.
         const float in = f * r / d - 0.71f;
@@ -770,6 +924,10 @@ Renderer::Renderer() : impl_(new Impl) {
   impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
   impl_->sphere_fine_prog =
       program(kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+  impl_->sphere_small_prog =
+      program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSmallSphereFs});
+  impl_->sphere_small_fine_prog = program(
+      kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSmallSphereFs});
   impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
   impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
   glGenVertexArrays(1, &impl_->line_vao);
@@ -838,6 +996,8 @@ Renderer::~Renderer() {
   glDeleteProgram(impl_->flat_prog);
   glDeleteProgram(impl_->sphere_prog);
   glDeleteProgram(impl_->sphere_fine_prog);
+  glDeleteProgram(impl_->sphere_small_prog);
+  glDeleteProgram(impl_->sphere_small_fine_prog);
   glDeleteProgram(impl_->sphere_flat_prog);
   glDeleteProgram(impl_->sphere_shadow_prog);
   delete impl_;
@@ -1086,7 +1246,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const GLuint mp = I.main_prog;
   // The view and the light, for the meshes' and the spheres' programs.
-  for (const GLuint p : {I.sphere_prog, I.sphere_fine_prog, mp}) {
+  for (const GLuint p : {I.sphere_prog, I.sphere_fine_prog, I.sphere_small_prog, I.sphere_small_fine_prog, mp}) {
     glUseProgram(p);
     glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, VP.data());
     glUniformMatrix4fv(I.loc(p, "uLightVP"), 1, GL_FALSE, light_vp.data());
@@ -1127,7 +1287,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       glUniform3fv(u_capn, 1, capn.data());
       draw_item(mp, it);
     }
-    if (pass == 0) I.cull_hidden(spheres, V, w, h, pixel_angle);
+    if (pass == 0) I.cull_hidden(spheres, V, VP, eye, w, h, pixel_angle, T.sample_pos);
     for (std::size_t k = 0; k < spheres.size(); ++k) {
       const auto& d = spheres[k];
       if ((d.color.w() < 0.999f) != (pass == 1) || I.visible[k].empty()) continue;
@@ -1136,11 +1296,14 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       // least that times cos(corner) across its ray) is read with one tap (kShadeFs).
       const bool fine = shadows && 2 * texel_world <= I.nearest[k] * pixel_angle * cos_corner;
       const GLuint sp = fine ? I.sphere_fine_prog : I.sphere_prog;
-      glUseProgram(sp);
-      glUniform1i(I.loc(sp, "uSamples"), GLint(T.sample_pos.size() / 2));
-      glUniform2fv(I.loc(sp, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
-      glUniform4fv(I.loc(sp, "uColor"), 1, d.color.data());
-      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, kSpherePad, pixel_angle);
+      const GLuint small = fine ? I.sphere_small_fine_prog : I.sphere_small_prog;
+      for (const GLuint p : {sp, small}) {
+        glUseProgram(p);
+        glUniform1i(I.loc(p, "uSamples"), GLint(T.sample_pos.size() / 2));
+        glUniform2fv(I.loc(p, "uSamplePos"), GLsizei(T.sample_pos.size() / 2), T.sample_pos.data());
+        glUniform4fv(I.loc(p, "uColor"), 1, d.color.data());
+      }
+      I.draw_spheres(sp, I.visible[k], V, VP, false, eye, w, h, kSpherePad, pixel_angle, small);
     }
     glUseProgram(mp);
   }

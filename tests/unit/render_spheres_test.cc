@@ -7,11 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "engine/render/gl_context.h"
+#include "engine/render/mesh.h"
+#include "engine/render/renderer.h"
 #include "tests/unit/render_helpers.h"
 
 namespace tvsim {
@@ -347,6 +351,101 @@ TEST(RenderSpheres, BlockOfParticlesCastsTheShadowOfAllOfThem) {
   ASSERT_GT(shadowed, 2000);
   ASSERT_GT(interior, 50000);
   EXPECT_LE(differ, 2) << shadowed << " pixels in the shadow";
+}
+
+// Particles a few pixels across (under 3 px in radius: renderer.cc draws them from the
+// point sprite's coordinates, each at one depth, that of its nearest point along the view
+// axis) show, at every pixel centre, the surface the ray meets first: 600 spheres of two
+// sizes and colours, overlapping each other, many sunk into the ground, against rays cast
+// in double precision (one sample a pixel, at its centre). A sprite's depth is off from
+// the surface's by up to the radius, so where spheres meet each other or the ground the
+// parting line moves by up to a pixel: 3.0 % of the pixels that show a sphere differ here
+// (0.8 % with the ray-cast impostors for all), 5.5 % with the sprites at their centres'
+// depth and 12 % at their far side.
+// Renders spheres of two colours (balls: set 0 red, set 1 green) over the ground z = 0
+// from `eye`, one sample a pixel, and compares each pixel centre with the rays: returns
+// the pixels whose colour is not that of what the ray meets first, `shown` those whose
+// ray meets a sphere first. Every sphere must be under 2.9 px in radius.
+long small_spheres_differ(const std::vector<std::pair<int, Ball>>& balls, const Vec3& eye, long& shown) {
+  const int w = 320, h = 240;
+  ViewSpec view;
+  view.width = w;
+  view.height = h;
+  view.eye = eye;
+  view.target = Eigen::Vector3d(0.0, 0.0, 0.02);
+  view.samples = 1;
+  view.shadows = false;
+  view.background = Eigen::Vector4f(0, 0, 0, 1);
+  const CameraSpec cam = plain_camera(w, h, view.eye, view.target);  // for pixel_ray
+  view.fovy = cam.fovy;
+  auto gl = GlContext::create();
+  Renderer renderer;
+  std::vector<DrawItem> items(1);
+  items[0].mesh = renderer.upload(make_box(Eigen::Vector3f(6.0f, 6.0f, 0.02f)));
+  items[0].model(2, 3) = -0.01f;  // its top face is the plane z = 0
+  items[0].color = Eigen::Vector4f(0.5f, 0.5f, 0.5f, 1.0f);
+  std::vector<DrawSpheres> sets(2);
+  sets[0].color = Eigen::Vector4f(1.0f, 0.1f, 0.1f, 1.0f);
+  sets[1].color = Eigen::Vector4f(0.1f, 1.0f, 0.1f, 1.0f);
+  const double fpx = (h / 2.0) / std::tan(view.fovy / 2);
+  for (const auto& [k, b] : balls) {
+    EXPECT_LT(fpx * b.r / (b.c - view.eye).norm(), 2.9);  // all of them small
+    sets[std::size_t(k)].at.emplace_back(float(b.c.x()), float(b.c.y()), float(b.c.z()), float(b.r));
+  }
+  FrameImages out;
+  renderer.render(view, items, sets, {}, false, false, out);
+  long differ = 0;
+  shown = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3 d = pixel_ray(cam, x, y);
+      double best = d.z() < 0 ? -view.eye.z() / d.z() : INFINITY;
+      int want = -1;
+      for (const auto& [k, b] : balls) {
+        const double t = hit(view.eye, d, b);
+        if (t < best) {
+          best = t;
+          want = k;
+        }
+      }
+      // Red, green, or neither (the grey ground, the black background).
+      const std::uint8_t* p = out.rgb.data() + 3 * (std::size_t(y) * std::size_t(w) + std::size_t(x));
+      const int got = p[0] > p[1] + 40 && p[0] > p[2] + 40 ? 0 : p[1] > p[0] + 40 && p[1] > p[2] + 40 ? 1 : -1;
+      shown += want >= 0;
+      differ += got != want;
+    }
+  return differ;
+}
+
+TEST(RenderSpheres, SmallParticlesShowTheNearestSurfaceAtEveryPixel) {
+  const double radius[2] = {0.025, 0.018};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> xy(-0.45, 0.45), up(-0.6, 4.0);
+  std::vector<std::pair<int, Ball>> balls;
+  for (int i = 0; i < 600; ++i) {
+    const int k = i % 2;
+    balls.push_back({k, {"", Vec3(xy(rng), xy(rng), up(rng) * radius[k]), radius[k]}});
+  }
+  long shown = 0;
+  const long differ = small_spheres_differ(balls, Vec3(-2.4, -1.5, 1.3), shown);
+  ASSERT_GT(shown, 2000);
+  EXPECT_LE(differ, shown * 4 / 100) << shown << " pixels show a particle";
+}
+
+// A heap of small particles (a lattice of 1,000 spheres 2.3 px in radius, layers of
+// alternating colour; the renderer leaves out those it finds hidden, for these at the
+// level of the target's samples) shows the nearest surface at every pixel centre as well.
+TEST(RenderSpheres, HeapOfSmallParticlesShowsTheNearestSurfaceAtEveryPixel) {
+  const double r = 0.018, a = 2.05 * r;
+  std::vector<std::pair<int, Ball>> balls;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k)
+        balls.push_back({(i + j + k) % 2, {"", Vec3(a * (i - 4.5), a * (j - 4.5), r + a * k), r}});
+  long shown = 0;
+  const long differ = small_spheres_differ(balls, Vec3(-1.9, -1.3, 1.1), shown);
+  ASSERT_GT(shown, 2000);
+  EXPECT_LE(differ, shown * 2 / 100) << shown << " pixels show a particle";
 }
 
 }  // namespace
