@@ -18,6 +18,12 @@
 // meshes are, except that where the shadow map's texels are at most half a pixel wide at
 // every sphere of a set, one bilinear tap (2x2 texels) replaces the four (3x3): the
 // four-tap filter smooths texel steps, and steps under half a pixel do not show.
+// Spheres under 3 px across their outline's semi-major axis (particles seen from afar)
+// are point sprites shaded from the sprite's coordinates: the outline's ellipse gives the
+// sample mask, the normal is the orthographic view's, and the sprite carries the depth of
+// the sphere's nearest point along the view axis (off by at most the radius, so where such
+// a sphere meets another surface the parting line may move by up to a pixel). The depth
+// and segmentation images draw every sphere ray-cast.
 //
 // Shadows: the light's orthographic box covers what the camera sees of the scene (its
 // view frustum, out to the farthest object in view, cut to the scene's bounds: the
