@@ -278,10 +278,8 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
     y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
     for (int k = 0; k < 3; ++k) { y[size_t(nq_ + k)] = v[k]; y[size_t(nq_ + 3 + k)] = wW[k]; }
   } else {
-    const Pose& X = spec.base_pose;
-    const Mat3 Rs = X.q.normalized().toRotationMatrix();
-    mb_->setBasePos(to_bt(Vec3(X.p + Rs * base_->mp.com)));
-    mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+    fixed_base_pose_ = spec.base_pose;
+    fixed_base_pose_.q.normalize();
   }
   for (int i = 0; i < n; ++i) {
     const LinkData& L = links_[size_t(i)];
@@ -296,7 +294,9 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
       for (int k = 0; k < 3; ++k) yv[k] = wb[k];
     }
   }
-  write_bullet_state(y.data());
+  own_y_ = std::move(y);
+  y_ = own_y_.data();
+  write_bullet_state(y_);
 }
 
 BulletPlant::~BulletPlant() = default;
@@ -351,8 +351,10 @@ void BulletPlant::add_effector(std::unique_ptr<Effector> e, SourceLoc loc, std::
   const int m = e->state_size();
   std::vector<double> x0(size_t(std::max(m, 0)), 0.0);
   if (m > 0) e->initial_state(x0.data());
+  if (y_ != own_y_.data()) throw std::logic_error("BulletPlant::add_effector after the state was bound to a world");
   effector_offset_.push_back(ne_);
-  effector_state_.insert(effector_state_.end(), x0.begin(), x0.end());
+  own_y_.insert(own_y_.end(), x0.begin(), x0.end());
+  y_ = own_y_.data();
   ne_ += m;
   effectors_.push_back(std::move(e));
   scratch_->effector_dx.assign(size_t(ne_), 0.0);
@@ -387,7 +389,11 @@ void BulletPlant::write_bullet_state(const double* y) {
   // state): setting the joints again would only redo the link caches (sin, cos).
   const size_t nqv = size_t(nq_ + nv_);
   if (mb_holds_written_ && std::equal(y, y + nqv, written_.begin())) return;
-  if (floating_) {
+  if (!floating_) {
+    const Mat3 Rs = fixed_base_pose_.q.toRotationMatrix();
+    mb_->setBasePos(to_bt(Vec3(fixed_base_pose_.p + Rs * base_->mp.com)));
+    mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+  } else {
     mb_->setBasePos(btVector3(y[0], y[1], y[2]));
     const double n = std::sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]);
     mb_->setWorldToBaseRot(btQuaternion(-y[4] / n, -y[5] / n, -y[6] / n, y[3] / n));
@@ -409,18 +415,44 @@ void BulletPlant::write_bullet_state(const double* y) {
   }
   written_.assign(y, y + nqv);
   mb_holds_written_ = true;
-  kin_valid_ = false;
 }
 
+void BulletPlant::sync_bullet() const { const_cast<BulletPlant&>(*this).write_bullet_state(y_); }
+
 void BulletPlant::get_state(double* y) const {
-  read_bullet_state(y);
-  std::copy(effector_state_.begin(), effector_state_.end(), y + nq_ + nv_);
+  if (y != y_) std::copy(y_, y_ + state_size(), y);
 }
 
 void BulletPlant::set_state(const double* y) {
-  write_bullet_state(y);
-  std::copy(y + nq_ + nv_, y + nq_ + nv_ + ne_, effector_state_.begin());
-  kin_valid_ = false;  // a new state (the effectors' part may have changed alone)
+  if (y != y_) std::copy(y, y + state_size(), y_);
+  kin_valid_ = false;  // a new state
+}
+
+void BulletPlant::bind_state(double* y) {
+  std::copy(y_, y_ + state_size(), y);
+  y_ = y;
+  kin_valid_ = false;
+}
+
+void BulletPlant::read_back_after_bullet_step() {
+  read_bullet_state(y_);
+  written_.assign(y_, y_ + nq_ + nv_);
+  mb_holds_written_ = true;
+  kin_valid_ = false;
+}
+
+double BulletPlant::joint_position(int link) const { return y_[links_.at(size_t(link)).qi]; }
+
+double BulletPlant::joint_rate(int link) const {
+  return y_[nq_ + (floating_ ? 6 : 0) + links_.at(size_t(link)).vi];
+}
+
+void BulletPlant::set_joint(int link, double q, double qd) {
+  const LinkData& L = links_.at(size_t(link));
+  if (L.nqv != 1) throw std::logic_error("BulletPlant::set_joint: link '" + L.name + "' has no 1-dof joint");
+  y_[L.qi] = q;
+  y_[nq_ + (floating_ ? 6 : 0) + L.vi] = qd;
+  kin_valid_ = false;
 }
 
 void BulletPlant::normalize(double* y) const {
@@ -457,7 +489,7 @@ void BulletPlant::update_kinematics(Kin& k) const {
 }
 
 const BulletPlant::Kin& BulletPlant::kin() const {
-  if (!kin_valid_) { update_kinematics(*kin_); kin_valid_ = true; ++kin_gen_; }
+  if (!kin_valid_) { sync_bullet(); update_kinematics(*kin_); kin_valid_ = true; ++kin_gen_; }
   return *kin_;
 }
 
@@ -468,7 +500,7 @@ Pose BulletPlant::link_pose(int link) const {
 }
 
 // ------------------------------------------------------------------ loads and dynamics
-void BulletPlant::apply_loads(double t, Kin* k) {
+void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
   btMultiBody& mb = *mb_;
   mb.clearForcesAndTorques();
   const VecX& tau = clip_efforts_ ? tau_applied_ : tau_cmd_;
@@ -517,7 +549,7 @@ void BulletPlant::apply_loads(double t, Kin* k) {
       else s.add_force(ld.link, F, s.link_pose(ld.link).apply(ld.point));
     }
     for (size_t e = 0; e < effectors_.size(); ++e) {
-      s.x = effector_state_.data() + effector_offset_[e];
+      s.x = ex + effector_offset_[e];
       s.dx = scratch_->effector_dx.data() + effector_offset_[e];
       effectors_[e]->apply(s);
     }
@@ -526,9 +558,7 @@ void BulletPlant::apply_loads(double t, Kin* k) {
 
 void BulletPlant::derivative(double t, const double* y, double* dy) {
   write_bullet_state(y);
-  // Effectors read their stage states from effector_state_: point it at y's copy.
-  if (ne_ > 0) std::copy(y + nq_ + nv_, y + nq_ + nv_ + ne_, effector_state_.begin());
-  apply_loads(t, nullptr);
+  apply_loads(t, nullptr, y + nq_ + nv_);  // effectors read their stage states from y
   btMultiBody& mb = *mb_;
   mb.addBaseForce(to_bt(Vec3(base_->mp.mass * gravity_)));
   for (size_t i = 0; i < links_.size(); ++i) mb.addLinkForce(int(i), to_bt(Vec3(links_[i].mp.mass * gravity_)));
@@ -569,9 +599,10 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
 }
 
 void BulletPlant::add_loads_for_bullet_step(double t) {
-  mb_holds_written_ = false;  // Bullet's step moves the multibody
+  sync_bullet();  // the step starts from the plant's state
   if (armature_dofs_.empty()) {
-    apply_loads(t, nullptr);  // gravity comes from the dynamics world
+    apply_loads(t, nullptr, y_ + nq_ + nv_);  // gravity comes from the dynamics world
+    mb_holds_written_ = false;  // Bullet's step moves the multibody
     return;
   }
   // Armature under Bullet's stepping: the step integrates the articulated-body
@@ -587,7 +618,7 @@ void BulletPlant::add_loads_for_bullet_step(double t) {
   std::vector<double> qdd(armature_dofs_.size());
   const int vj = nq_ + (floating_ ? 6 : 0);
   for (size_t k = 0; k < armature_dofs_.size(); ++k) qdd[k] = scratch_->dy[size_t(vj + armature_dofs_[k])];
-  apply_loads(t, nullptr);
+  apply_loads(t, nullptr, y_ + nq_ + nv_);
   for (size_t k = 0; k < armature_dofs_.size(); ++k) {
     const int link = armature_link_[k];
     mb_->addJointTorqueMultiDof(link, armature_dofs_[k] - links_[size_t(link)].vi, -armature_[k] * qdd[k]);
@@ -601,7 +632,9 @@ void BulletPlant::make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyC
 }
 
 void BulletPlant::euler_effector_states(double dt) {
-  for (int k = 0; k < ne_; ++k) effector_state_[size_t(k)] += dt * scratch_->effector_dx[size_t(k)];
+  double* x = y_ + nq_ + nv_;
+  for (int k = 0; k < ne_; ++k) x[k] += dt * scratch_->effector_dx[size_t(k)];
+  kin_valid_ = false;
 }
 
 Pose BulletPlant::bullet_frame_in_link(int link) const {
@@ -616,7 +649,7 @@ void BulletPlant::finish_step(double t, double dt) {
   if (effectors_.empty()) return;
   changes_.clear();
   for (size_t e = 0; e < effectors_.size(); ++e)
-    effectors_[e]->after_step(t, dt, effector_state_.data() + effector_offset_[e], changes_);
+    effectors_[e]->after_step(t, dt, y_ + nq_ + nv_ + effector_offset_[e], changes_);
   for (std::string& m : changes_.events) events_.push_back(std::move(m));
   apply_changes(changes_, dt);
   for (auto& e : effectors_) e->observe(t);
@@ -698,27 +731,25 @@ VecX BulletPlant::joint_accelerations(double t) {
 }
 
 void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
-  mb_holds_written_ = false;
-  for (int j = 0; j < dof() && j < q.size(); ++j) {
-    double v = q[j];
-    mb_->setJointPosMultiDof(actuated_[size_t(j)], &v);
-  }
-  for (int j = 0; j < dof() && j < qd.size(); ++j) {
-    double v = qd[j];
-    mb_->setJointVelMultiDof(actuated_[size_t(j)], &v);
-  }
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (int j = 0; j < dof() && j < q.size(); ++j) y_[links_[size_t(actuated_[size_t(j)])].qi] = q[j];
+  for (int j = 0; j < dof() && j < qd.size(); ++j) y_[vj + links_[size_t(actuated_[size_t(j)])].vi] = qd[j];
   kin_valid_ = false;
 }
 
 void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3& w_body) {
-  mb_holds_written_ = false;
   const Mat3 Rs = X.q.normalized().toRotationMatrix();
   const Vec3 wW = Rs * w_body;
-  mb_->setBasePos(to_bt(Vec3(X.p + Rs * base_->mp.com)));
-  mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
   if (floating_) {
-    mb_->setBaseVel(to_bt(Vec3(v_origin + wW.cross(Rs * base_->mp.com))));
-    mb_->setBaseOmega(to_bt(wW));
+    const Vec3 p = X.p + Rs * base_->mp.com;
+    const Quat Q(Mat3(Rs * base_->P));
+    const Vec3 v = v_origin + wW.cross(Rs * base_->mp.com);
+    y_[0] = p.x(); y_[1] = p.y(); y_[2] = p.z();
+    y_[3] = Q.w(); y_[4] = Q.x(); y_[5] = Q.y(); y_[6] = Q.z();
+    for (int k = 0; k < 3; ++k) { y_[nq_ + k] = v[k]; y_[nq_ + 3 + k] = wW[k]; }
+  } else {
+    fixed_base_pose_ = {X.p, X.q.normalized()};
+    mb_holds_written_ = false;  // the base pose is not part of y
   }
   kin_valid_ = false;
 }
@@ -734,8 +765,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   std::string why;
   if (!(mp.mass > 0.0) || !principal_axes(mp.inertia, pa, &why))
     throw RunError("body '" + name_ + "' link '" + L.name + "': invalid mass properties " + why);
-  std::vector<double> y(static_cast<size_t>(state_size()));
-  get_state(y.data());
+  double* y = y_;
   const Mat3 P_old = L.P;
   const Vec3 c_old = L.mp.com;
   mb_holds_written_ = false;  // new link geometry: the state is written again
@@ -744,48 +774,48 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   mass_changed_ = true;
   if (link < 0) {
     configure_base();
-    const Mat3 Rs = from_bt(mb_->getWorldToBaseRot()).conjugate().toRotationMatrix() * P_old.transpose();
-    const Vec3 shift = Rs * (mp.com - c_old);
+    // A fixed base keeps its scene pose (not part of y); write_bullet_state places
+    // Bullet's base frame from it and the new (com, P).
     if (floating_) {
-      const Vec3 w(y[size_t(nq_ + 3)], y[size_t(nq_ + 4)], y[size_t(nq_ + 5)]);
-      for (int k = 0; k < 3; ++k) y[size_t(k)] += shift[k];
+      const Mat3 Rs = Quat(y[3], y[4], y[5], y[6]).normalized().toRotationMatrix() * P_old.transpose();
+      const Vec3 shift = Rs * (mp.com - c_old);
+      const Vec3 w(y[nq_ + 3], y[nq_ + 4], y[nq_ + 5]);
+      for (int k = 0; k < 3; ++k) y[k] += shift[k];
       const Quat Q(Mat3(Rs * L.P));
       y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
       const Vec3 dv = w.cross(shift);
-      for (int k = 0; k < 3; ++k) y[size_t(nq_ + k)] += dv[k];
-    } else {
-      mb_->setBasePos(mb_->getBasePos() + to_bt(shift));
-      mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * L.P)).conjugate()));
+      for (int k = 0; k < 3; ++k) y[nq_ + k] += dv[k];
     }
   } else {
     configure_link(link);
     if (L.type == JointType::Spherical) {
       // Keep the scene-frame joint rotation Qs = P qb P^T and the rate w_L = P w_B.
-      double* q = y.data() + L.qi;
+      double* q = y + L.qi;
       const Mat3 Qs = P_old * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P_old.transpose();
       const Quat qb(Mat3(L.P.transpose() * Qs * L.P));
       q[0] = qb.w(); q[1] = qb.x(); q[2] = qb.y(); q[3] = qb.z();
-      double* v = y.data() + nq_ + (floating_ ? 6 : 0) + L.vi;
+      double* v = y + nq_ + (floating_ ? 6 : 0) + L.vi;
       const Vec3 wb = L.P.transpose() * (P_old * Vec3(v[0], v[1], v[2]));
       for (int k = 0; k < 3; ++k) v[k] = wb[k];
     }
   }
   for (size_t i = 0; i < links_.size(); ++i)
     if (links_[i].parent == link) configure_link(int(i));
-  set_state(y.data());
+  kin_valid_ = false;
 }
 
 // ------------------------------------------------------------------ Plant
 VecX BulletPlant::q() const {
   VecX out(dof());
-  for (int j = 0; j < dof(); ++j) out[j] = mb_->getJointPosMultiDof(actuated_[size_t(j)])[0];
+  for (int j = 0; j < dof(); ++j) out[j] = y_[links_[size_t(actuated_[size_t(j)])].qi];
   for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
   return out;
 }
 
 VecX BulletPlant::qd() const {
   VecX out(dof());
-  for (int j = 0; j < dof(); ++j) out[j] = mb_->getJointVelMultiDof(actuated_[size_t(j)])[0];
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (int j = 0; j < dof(); ++j) out[j] = y_[vj + links_[size_t(actuated_[size_t(j)])].vi];
   return out;
 }
 
@@ -891,7 +921,7 @@ void BulletPlant::energies() const {
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
     for (size_t i = 0; i < links_.size(); ++i) {
       const LinkData& L = links_[i];
-      const btScalar* qd = mb_->getJointVelMultiDof(int(i));
+      const double* qd = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
       for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
     }
     U += joint_spring_potential();
@@ -931,9 +961,8 @@ BulletPlant::Momentum BulletPlant::momentum() const {
 // dP = M (dv + dw x (c - p_base)) and, about the COM c, dL = I_c dw.
 void BulletPlant::restore_momentum(const Momentum& target) {
   if (!floating_) return;
-  mb_holds_written_ = false;
   const Momentum now = momentum();
-  mb_->setBasePos(mb_->getBasePos() + to_bt(Vec3(target.com - now.com)));
+  for (int c = 0; c < 3; ++c) y_[c] += target.com[c] - now.com[c];
   kin_valid_ = false;
   const Kin& k = kin();
   const MassProperties c = composite_of(k);
@@ -941,8 +970,7 @@ void BulletPlant::restore_momentum(const Momentum& target) {
   const Mat3 Iw = Rs * c.inertia * Rs.transpose();
   const Vec3 dw = Iw.ldlt().solve(Vec3(target.angular - now.angular));
   const Vec3 dv = (target.linear - now.linear) / c.mass - dw.cross(c.com - k.p[0]);
-  mb_->setBaseVel(mb_->getBaseVel() + to_bt(dv));
-  mb_->setBaseOmega(mb_->getBaseOmega() + to_bt(dw));
+  for (int c = 0; c < 3; ++c) { y_[nq_ + c] += dv[c]; y_[nq_ + 3 + c] += dw[c]; }
   kin_valid_ = false;
 }
 
@@ -953,11 +981,10 @@ void BulletPlant::declare_channels(Channels& ch) {
     const LinkData& L = links_[i];
     const int li = int(i);
     const std::string j = b + L.joint + ".";
-    btMultiBody* mb = mb_.get();
     if (L.nqv == 1) {
       const bool lin = L.type == JointType::Prismatic;
-      ch.add(j + "q", lin ? "m" : "rad", [mb, li] { return mb->getJointPosMultiDof(li)[0]; });
-      ch.add(j + "qd", lin ? "m/s" : "rad/s", [mb, li] { return mb->getJointVelMultiDof(li)[0]; });
+      ch.add(j + "q", lin ? "m" : "rad", [this, li] { return joint_position(li); });
+      ch.add(j + "qd", lin ? "m/s" : "rad/s", [this, li] { return joint_rate(li); });
       if (L.actuated >= 0) {
         const int a = L.actuated;
         ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_applied_[a]; });
@@ -968,15 +995,16 @@ void BulletPlant::declare_channels(Channels& ch) {
       for (int c = 0; c < 4; ++c)
         ch.add(j + qn[c], "", [this, li, c] {
           const LinkData& L = links_[size_t(li)];
-          const btScalar* q = mb_->getJointPosMultiDof(li);
-          const Quat qs(Mat3(L.P * Quat(q[3], q[0], q[1], q[2]).toRotationMatrix() * L.P.transpose()));
+          const double* q = y_ + L.qi;  // w x y z
+          const Quat qs(Mat3(L.P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * L.P.transpose()));
           return c == 0 ? qs.w() : qs.vec()[c - 1];
         });
       const char* wn[3] = {"wx", "wy", "wz"};
       for (int c = 0; c < 3; ++c)
         ch.add(j + wn[c], "rad/s", [this, li, c] {
-          const btScalar* v = mb_->getJointVelMultiDof(li);
-          return (links_[size_t(li)].P * Vec3(v[0], v[1], v[2]))[c];
+          const LinkData& L = links_[size_t(li)];
+          const double* v = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
+          return (L.P * Vec3(v[0], v[1], v[2]))[c];
         });
     }
   }
@@ -1007,7 +1035,7 @@ void BulletPlant::declare_channels(Channels& ch) {
   for (size_t e = 0; e < effectors_.size(); ++e) {
     const size_t off = size_t(effector_offset_[e]);
     try {
-      effectors_[e]->declare_channels(ch, [this, off] { return effector_state_.data() + off; });
+      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + nq_ + nv_ + off); });
     } catch (const std::invalid_argument& x) {  // a channel name taken already
       const auto& [loc, kind] = effector_elements_[e];
       throw InputError(loc, kind.empty() ? "element" : kind,
@@ -1018,32 +1046,27 @@ void BulletPlant::declare_channels(Channels& ch) {
 }
 
 std::string BulletPlant::check_finite() const {
-  // Straight from the multibody (the state the next step starts from): no copy.
+  // Straight from the state the next step starts from: no copy.
   auto bad = [&](const std::string& where, const std::string& what) {
     return "body '" + name_ + "' " + where + ": " + what + " is not finite";
   };
-  auto fin = [](const btScalar* v, int n) {
+  auto fin = [](const double* v, int n) {
     for (int k = 0; k < n; ++k) if (!std::isfinite(v[k])) return false;
     return true;
   };
   if (floating_) {
-    const btVector3& p = mb_->getBasePos();
-    const btQuaternion& q = mb_->getWorldToBaseRot();
-    const btVector3& v = mb_->getBaseVel();
-    const btVector3& w = mb_->getBaseOmega();
-    if (!fin(&p[0], 3)) return bad("base", "position");
-    const double qa[4] = {q.x(), q.y(), q.z(), q.w()};
-    if (!fin(qa, 4)) return bad("base", "attitude quaternion");
-    if (!fin(&v[0], 3)) return bad("base", "linear velocity");
-    if (!fin(&w[0], 3)) return bad("base", "angular velocity");
+    if (!fin(y_, 3)) return bad("base", "position");
+    if (!fin(y_ + 3, 4)) return bad("base", "attitude quaternion");
+    if (!fin(y_ + nq_, 3)) return bad("base", "linear velocity");
+    if (!fin(y_ + nq_ + 3, 3)) return bad("base", "angular velocity");
   }
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
-    if (!fin(mb_->getJointPosMultiDof(int(i)), L.nqv)) return bad("link '" + L.name + "'", "joint position q");
-    if (!fin(mb_->getJointVelMultiDof(int(i)), L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (const LinkData& L : links_) {
+    if (!fin(y_ + L.qi, L.nqv)) return bad("link '" + L.name + "'", "joint position q");
+    if (!fin(y_ + vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
   }
   for (size_t e = 0; e < effectors_.size(); ++e) {
-    std::string s = effectors_[e]->check_finite(effector_state_.data() + effector_offset_[e]);
+    std::string s = effectors_[e]->check_finite(y_ + nq_ + nv_ + effector_offset_[e]);
     if (!s.empty()) return "body '" + name_ + "' effector '" + effectors_[e]->name() + "': " + s;
   }
   return {};
@@ -1201,7 +1224,7 @@ double BulletPlant::joint_spring_potential() const {
   for (size_t i = 0; i < links_.size(); ++i) {
     const LinkData& L = links_[i];
     if (L.stiffness <= 0.0) continue;
-    const double e = mb_->getJointPos(int(i)) - L.spring_ref;
+    const double e = joint_position(int(i)) - L.spring_ref;
     U += 0.5 * L.stiffness * e * e;
   }
   return U;
@@ -1221,7 +1244,7 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
       }
     }
     if (L.velocity_limit > 0.0) {
-      const double r = std::abs(mb_->getJointVel(actuated_[j])) / L.velocity_limit;
+      const double r = std::abs(joint_rate(actuated_[j])) / L.velocity_limit;
       s.peak_speed_ratio = std::max(s.peak_speed_ratio, r);
       if (r > 1.0) {
         s.velocity_time += dt;

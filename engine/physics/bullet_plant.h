@@ -112,7 +112,10 @@ class BulletPlant final : public Plant {
   // Whoever writes through this pointer changes the state behind the plant's back: the
   // plant then writes its next stage state in full.
   void set_clock(const StepClock* clock) { clock_ = clock; }
-  btMultiBody* multibody() { mb_holds_written_ = false; return mb_.get(); }
+  // Bullet's multibody holding the plant's current state (for the dynamics world and
+  // for reading Bullet's own view in tests). What is written through it is not the
+  // plant's state: the plant writes its state again before the next evaluation.
+  btMultiBody* multibody() { sync_bullet(); mb_holds_written_ = false; return mb_.get(); }
 
   // Effectors add loads per stage; loads from the scene are added once at build.
   // `loc` and `kind`: the scene element it came from (named in errors about it).
@@ -127,13 +130,25 @@ class BulletPlant final : public Plant {
   };
   void add_load(const Load& load) { loads_.push_back(load); }
 
-  // State vector (see the header comment).
+  // State vector (see the header comment). The plant's state y is the only owner of its
+  // dynamic state: every accessor reads it. It lives in the plant until a world binds it
+  // to its part of the world's one vector (bind_state); Bullet's multibody is written from
+  // it only where Bullet evaluates something (forward dynamics, link kinematics, its own
+  // step), and skipped when it already holds it.
   int state_size() const { return nq_ + nv_ + ne_; }
   int position_size() const { return nq_; }
   int velocity_size() const { return nv_; }
-  void get_state(double* y) const;
-  // Writes y into the btMultiBody (quaternions normalised), and the effectors' states.
-  void set_state(const double* y);
+  const double* state() const { return y_; }
+  void get_state(double* y) const;   // copies the state out (nothing when y is the state)
+  void set_state(const double* y);   // copies y in (nothing when y is the state); caches dropped
+  // From now on the state lives at y[0, state_size()) (copied there first).
+  void bind_state(double* y);
+  // Bullet's stepping: the multibody moved; its positions and rates become the state.
+  void read_back_after_bullet_step();
+  // Position [rad or m] and rate of the 1-dof joint of link, from the state; and both set.
+  double joint_position(int link) const;
+  double joint_rate(int link) const;
+  void set_joint(int link, double q, double qd);
   void derivative(double t, const double* y, double* dy);
   // Renormalise the quaternions of y in place (after an accepted step).
   void normalize(double* y) const;
@@ -209,7 +224,9 @@ class BulletPlant final : public Plant {
   void configure_base();
   void update_kinematics(Kin& k) const;   // from the btMultiBody's current state
   const Kin& kin() const;                 // cached kinematics of the current state
-  void apply_loads(double t, Kin* k);     // to the btMultiBody, world axes
+  // To the btMultiBody, world axes; ex: the effectors' states of the stage.
+  void apply_loads(double t, Kin* k, const double* ex);
+  void sync_bullet() const;               // the multibody holds y_ (skipped when it does)
   MassProperties composite_of(const Kin& k) const;
   Mat3 composite_rate_kinematic(const Kin& k) const;
   void read_bullet_state(double* y) const;
@@ -245,7 +262,9 @@ class BulletPlant final : public Plant {
   std::vector<int> actuated_;            // link index of each actuated 1-dof joint
   int nq_ = 0, nv_ = 0, ne_ = 0;
   std::vector<int> effector_offset_;     // into the effector part of y
-  std::vector<double> effector_state_;   // current effector states
+  std::vector<double> own_y_;            // the state until a world binds it
+  double* y_ = nullptr;                  // the state (own_y_ or the world's vector)
+  Pose fixed_base_pose_;                 // fixed base: the scene base pose (not part of y)
   VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
   VecX tau_applied_;                      // the same, clipped to the joints' effort limits
   std::vector<Stop> stops_;

@@ -181,7 +181,10 @@ class BulletWorld final : public World, private OdeSystem {
     }
     n_ = 0;
     for (auto& p : plants_) { offsets_.push_back(n_); n_ += p->state_size(); }
+    // The world's one state vector: every plant's state lives in its part of it from now
+    // on, so the integrators advance the plants' own states (no copies in and out).
     y_.assign(size_t(n_), 0.0);
+    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->bind_state(y_.data() + offsets_[i]);
     if (integrator_ == Integrator::Rk4) rk4_ = std::make_unique<Rk4>(n_);
     if (integrator_ == Integrator::Dopri5) dopri_ = std::make_unique<Dopri5>(n_, spec.physics.rtol, spec.physics.atol);
     if (integrator_ != Integrator::Bullet) {
@@ -205,7 +208,7 @@ class BulletWorld final : public World, private OdeSystem {
       case Integrator::Bullet:
         for (auto& p : plants_) p->add_loads_for_bullet_step(t);
         world_->stepSimulation(dt, 0, dt);
-        for (auto& p : plants_) p->euler_effector_states(dt);
+        for (auto& p : plants_) { p->read_back_after_bullet_step(); p->euler_effector_states(dt); }
         check_velocity_clamp(t + dt);
         if (world_->take_left_extent() && !extent_reported_) {
           extent_reported_ = true;
@@ -217,7 +220,6 @@ class BulletWorld final : public World, private OdeSystem {
         }
         break;
       case Integrator::Dopri5:
-        pack();
         for (auto& p : plants_)
           if (p->masses_changed()) dopri_->reset();  // FSAL's f(t, y) was for the old masses
         if (stops_->active()) {
@@ -231,7 +233,6 @@ class BulletWorld final : public World, private OdeSystem {
         unpack();
         break;
       default:
-        pack();
         if (stops_->active())
           stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) { rk4_->step(*this, ts, h, y); });
         else
@@ -325,9 +326,7 @@ class BulletWorld final : public World, private OdeSystem {
   void normalize(double* y) override {
     for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->normalize(y + offsets_[i]);
   }
-  void pack() {
-    for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->get_state(y_.data() + offsets_[i]);
-  }
+  // The integrator changed the plants' states in place: their caches are stale.
   void unpack() {
     for (size_t i = 0; i < plants_.size(); ++i) plants_[i]->set_state(y_.data() + offsets_[i]);
   }

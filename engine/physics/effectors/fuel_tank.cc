@@ -422,7 +422,7 @@ double FuelTank::slosh_potential() const {
   double e = 0.0;
   for (const SloshMode& s : modes_)
     if (s.type == SloshMode::Type::Spring) {
-      const double q = plant_.multibody()->getJointPos(s.link);
+      const double q = plant_.joint_position(s.link);
       e += 0.5 * s.stiffness * q * q;
     }
   return e;

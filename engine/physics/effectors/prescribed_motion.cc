@@ -62,8 +62,7 @@ class PrescribedMotion final : public Effector {
     // Put the joint on the path.
     double r, rd, rdd;
     eval(0.0, r, rd, rdd);
-    plant.multibody()->setJointPos(link_, r);
-    plant.multibody()->setJointVel(link_, rd);
+    plant.set_joint(link_, r, rd);
   }
 
   const std::string& name() const override { return name_; }
@@ -106,10 +105,9 @@ class PrescribedMotion final : public Effector {
   void after_step(double t, double, const double*, StepChanges&) override {
     double rd_des, rdd;
     eval(t, r_des_, rd_des, rdd);
-    const btMultiBody* mb = plant_.multibody();
-    r_err_ = mb->getJointPos(link_) - r_des_;
+    r_err_ = plant_.joint_position(link_) - r_des_;
     path_err_max_ = std::max(path_err_max_, std::fabs(r_err_));
-    rate_err_max_ = std::max(rate_err_max_, std::fabs(mb->getJointVel(link_) - rd_des));
+    rate_err_max_ = std::max(rate_err_max_, std::fabs(plant_.joint_rate(link_) - rd_des));
   }
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
