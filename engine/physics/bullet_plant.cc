@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -296,6 +297,9 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   }
   own_y_ = std::move(y);
   y_ = own_y_.data();
+  written_.assign(size_t(nq_ + nv_), 0.0);
+  clamp_ = physics.max_coordinate_velocity * (1.0 - 1e-12);
+  for (const LinkData& L : links_) has_limits_ |= L.effort_limit > 0.0 || L.velocity_limit > 0.0;
   write_bullet_state(y_);
 }
 
@@ -387,12 +391,15 @@ void BulletPlant::read_bullet_state(double* y) const {
 void BulletPlant::write_bullet_state(const double* y) {
   // The multibody already holds y (the first stage of a step, probes at the current
   // state): setting the joints again would only redo the link caches (sin, cos).
-  const size_t nqv = size_t(nq_ + nv_);
-  if (mb_holds_written_ && std::equal(y, y + nqv, written_.begin())) return;
+  const size_t bytes = size_t(nq_ + nv_) * sizeof(double);
+  if (mb_holds_written_ && std::memcmp(y, written_.data(), bytes) == 0) return;
   if (!floating_) {
-    const Mat3 Rs = fixed_base_pose_.q.toRotationMatrix();
-    mb_->setBasePos(to_bt(Vec3(fixed_base_pose_.p + Rs * base_->mp.com)));
-    mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+    if (fixed_base_dirty_) {  // the scene pose or the base's (com, P) changed
+      const Mat3 Rs = fixed_base_pose_.q.toRotationMatrix();
+      mb_->setBasePos(to_bt(Vec3(fixed_base_pose_.p + Rs * base_->mp.com)));
+      mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+      fixed_base_dirty_ = false;
+    }
   } else {
     mb_->setBasePos(btVector3(y[0], y[1], y[2]));
     const double n = std::sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]);
@@ -413,7 +420,7 @@ void BulletPlant::write_bullet_state(const double* y) {
     }
     if (L.ndof > 0) mb_->setJointVelMultiDof(int(i), y + vj + L.vi);
   }
-  written_.assign(y, y + nqv);
+  std::memcpy(written_.data(), y, bytes);
   mb_holds_written_ = true;
 }
 
@@ -436,7 +443,7 @@ void BulletPlant::bind_state(double* y) {
 
 void BulletPlant::read_back_after_bullet_step() {
   read_bullet_state(y_);
-  written_.assign(y_, y_ + nq_ + nv_);
+  std::memcpy(written_.data(), y_, size_t(nq_ + nv_) * sizeof(double));
   mb_holds_written_ = true;
   kin_valid_ = false;
 }
@@ -749,6 +756,7 @@ void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3
     for (int k = 0; k < 3; ++k) { y_[nq_ + k] = v[k]; y_[nq_ + 3 + k] = wW[k]; }
   } else {
     fixed_base_pose_ = {X.p, X.q.normalized()};
+    fixed_base_dirty_ = true;
     mb_holds_written_ = false;  // the base pose is not part of y
   }
   kin_valid_ = false;
@@ -774,6 +782,7 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   mass_changed_ = true;
   if (link < 0) {
     configure_base();
+    fixed_base_dirty_ = true;
     // A fixed base keeps its scene pose (not part of y); write_bullet_state places
     // Bullet's base frame from it and the new (com, P).
     if (floating_) {
@@ -826,6 +835,13 @@ std::vector<std::string> BulletPlant::joint_names() const {
 }
 
 Pose BulletPlant::base_pose() const {
+  if (floating_) {
+    // From the state: world_R_B from its quaternion (as the multibody holds it), then the
+    // scene frame L = B (com, P)^-1.
+    const double n = std::sqrt(y_[3] * y_[3] + y_[4] * y_[4] + y_[5] * y_[5] + y_[6] * y_[6]);
+    const Mat3 RL = Quat(y_[3] / n, y_[4] / n, y_[5] / n, y_[6] / n).toRotationMatrix() * base_->P.transpose();
+    return {Vec3(Vec3(y_[0], y_[1], y_[2]) - RL * base_->mp.com), Quat(RL).normalized()};
+  }
   kin();
   if (derived_.base_pose_gen != kin_gen_) { derived_.base_pose = link_pose(-1); derived_.base_pose_gen = kin_gen_; }
   return derived_.base_pose;
@@ -843,6 +859,14 @@ Vec3 BulletPlant::base_angular_velocity() const {
 
 // Base origin velocity (world) and angular velocity (body axes), once per state.
 void BulletPlant::base_twist() const {
+  if (floating_) {  // from the state: COM velocity and angular velocity (world)
+    const double n = std::sqrt(y_[3] * y_[3] + y_[4] * y_[4] + y_[5] * y_[5] + y_[6] * y_[6]);
+    const Mat3 R = Quat(y_[3] / n, y_[4] / n, y_[5] / n, y_[6] / n).toRotationMatrix();
+    const Vec3 v(y_[nq_], y_[nq_ + 1], y_[nq_ + 2]), w(y_[nq_ + 3], y_[nq_ + 4], y_[nq_ + 5]);
+    derived_.base_v = v - w.cross(R * (base_->P.transpose() * base_->mp.com));
+    derived_.base_w = base_->P * (R.transpose() * w);
+    return;
+  }
   const Kin& k = kin();
   if (derived_.base_twist_gen == kin_gen_) return;
   const Mat3 Rs = k.R[0] * base_->P.transpose();
@@ -1045,7 +1069,14 @@ void BulletPlant::declare_channels(Channels& ch) {
   }
 }
 
+bool BulletPlant::finite() const {
+  const int n = state_size();
+  for (int k = 0; k < n; ++k) if (!std::isfinite(y_[k])) return false;
+  return true;
+}
+
 std::string BulletPlant::check_finite() const {
+  if (effectors_.empty() && finite()) return {};  // effectors may also refuse finite states
   // Straight from the state the next step starts from: no copy.
   auto bad = [&](const std::string& where, const std::string& what) {
     return "body '" + name_ + "' " + where + ": " + what + " is not finite";
@@ -1231,6 +1262,7 @@ double BulletPlant::joint_spring_potential() const {
 }
 
 void BulletPlant::check_actuator_limits(double t, double dt) {
+  if (!has_limits_) return;
   for (size_t j = 0; j < actuated_.size(); ++j) {
     const LinkData& L = links_[size_t(actuated_[j])];
     LimitStats& s = limit_stats_[j];
@@ -1288,7 +1320,10 @@ Vec3 BulletPlant::link_angular_velocity(int link) const { return kin().w.at(size
 namespace tvsim {
 
 std::string BulletPlant::velocity_at_clamp() const {
-  const double c = mb_->getMaxCoordinateVelocity() * (1.0 - 1e-12);
+  bool any = false;  // the rates of the state (read back from the step) first
+  for (int k = 0; k < nv_ && !any; ++k) any = std::abs(y_[nq_ + k]) >= clamp_;
+  if (!any) return {};
+  const double c = clamp_;
   const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
   if (floating_)
     for (int k = 0; k < 6; ++k)

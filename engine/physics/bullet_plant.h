@@ -208,10 +208,12 @@ class BulletPlant final : public Plant {
 
   void declare_channels(Channels& channels);
   std::string check_finite() const;
+  bool finite() const;  // every number of the state is finite (check_finite without the words)
   void link_poses(std::vector<struct LinkPose>& out) const;
   // The effectors' drawables (Effector::drawables), in the order they were added.
   void drawables(Drawables& out) const;
   std::vector<std::string> take_events() { return std::move(events_); }
+  bool has_events() const { return !events_.empty(); }
 
   // Scene link frame of link (-1 base) in the world, at the current state.
   Pose link_pose(int link) const;
@@ -265,6 +267,9 @@ class BulletPlant final : public Plant {
   std::vector<double> own_y_;            // the state until a world binds it
   double* y_ = nullptr;                  // the state (own_y_ or the world's vector)
   Pose fixed_base_pose_;                 // fixed base: the scene base pose (not part of y)
+  bool fixed_base_dirty_ = true;         // ... not yet written into the multibody
+  double clamp_ = 0.0;                   // Bullet's coordinate-velocity clamp, less 1e-12 of it
+  bool has_limits_ = false;              // some joint has an effort or velocity limit
   VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
   VecX tau_applied_;                      // the same, clipped to the joints' effort limits
   std::vector<Stop> stops_;

@@ -293,6 +293,9 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   std::vector<std::string> take_events() override {
+    bool none = pending_events_.empty();
+    for (auto& p : plants_) none = none && !p->has_events();
+    if (none) return {};
     std::vector<std::string> out = std::move(pending_events_);
     pending_events_.clear();
     for (auto& p : plants_) for (auto& e : p->take_events()) out.push_back(std::move(e));
