@@ -115,7 +115,7 @@ class BulletPlant final : public Plant {
   // Bullet's multibody holding the plant's current state (for the dynamics world and
   // for reading Bullet's own view in tests). What is written through it is not the
   // plant's state: the plant writes its state again before the next evaluation.
-  btMultiBody* multibody() { sync_bullet(); mb_holds_written_ = false; return mb_.get(); }
+  btMultiBody* multibody() { sync_bullet(); mb_holds_written_ = mb_holds_y_ = false; return mb_.get(); }
 
   // Effectors add loads per stage; loads from the scene are added once at build.
   // `loc` and `kind`: the scene element it came from (named in errors about it).
@@ -316,6 +316,13 @@ class BulletPlant final : public Plant {
   // The positions and rates last written into the multibody, while nothing else changed it.
   std::vector<double> written_;
   bool mb_holds_written_ = false;
+  bool mb_holds_y_ = false;               // ... and what it holds is the state y_ as it is
+  // Counts the changes of y_ (caches of quantities computed from y_ directly).
+  long state_gen_ = 0;
+  // y_ changed: caches and the multibody's copy are stale; or only the caches (a change
+  // of the effector states, which the multibody does not hold).
+  void invalidate() { kin_valid_ = false; mb_holds_y_ = false; ++state_gen_; }
+  void invalidate_caches() { kin_valid_ = false; ++state_gen_; }
   Mat3 inertia_rate_effectors_ = Mat3::Zero();
   // Scratch buffers of Bullet's forward dynamics (kept to avoid allocation per stage).
   struct Scratch;

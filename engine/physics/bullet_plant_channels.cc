@@ -1,0 +1,185 @@
+// BulletPlant, what the run reads: log channels, finiteness checks, link poses,
+// drawables, actuator-limit and velocity-clamp events, metrics.
+#include "engine/physics/bullet_plant_internal.h"
+
+namespace tvsim {
+
+// ------------------------------------------------------------------ logs, checks, poses
+void BulletPlant::declare_channels(Channels& ch) {
+  const std::string b = name_ + ".";
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    const int li = int(i);
+    const std::string j = b + L.joint + ".";
+    if (L.nqv == 1) {
+      const bool lin = L.type == JointType::Prismatic;
+      ch.add(j + "q", lin ? "m" : "rad", [this, li] { return joint_position(li); });
+      ch.add(j + "qd", lin ? "m/s" : "rad/s", [this, li] { return joint_rate(li); });
+      if (L.actuated >= 0) {
+        const int a = L.actuated;
+        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_applied_[a]; });
+      }
+    } else if (L.nqv == 4) {
+      // Joint rotation and rate in the scene's link frame.
+      const char* qn[4] = {"qw", "qx", "qy", "qz"};
+      for (int c = 0; c < 4; ++c)
+        ch.add(j + qn[c], "", [this, li, c] {
+          const LinkData& L = links_[size_t(li)];
+          const double* q = y_ + L.qi;  // w x y z
+          const Quat qs(Mat3(L.P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * L.P.transpose()));
+          return c == 0 ? qs.w() : qs.vec()[c - 1];
+        });
+      const char* wn[3] = {"wx", "wy", "wz"};
+      for (int c = 0; c < 3; ++c)
+        ch.add(j + wn[c], "rad/s", [this, li, c] {
+          const LinkData& L = links_[size_t(li)];
+          const double* v = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
+          return (L.P * Vec3(v[0], v[1], v[2]))[c];
+        });
+    }
+  }
+  if (floating_) {
+    const char* xyz[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose().p[c]; });
+    const char* qn[4] = {"qw", "qx", "qy", "qz"};
+    for (int c = 0; c < 4; ++c)
+      ch.add(b + "base." + qn[c], "", [this, c] { const Quat q = base_pose().q; return c == 0 ? q.w() : q.vec()[c - 1]; });
+    const char* vn[3] = {"vx", "vy", "vz"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + vn[c], "m/s", [this, c] { return base_linear_velocity()[c]; });
+    const char* wn[3] = {"wx", "wy", "wz"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { return base_angular_velocity()[c]; });
+    const char* tn[3] = {"tau_x", "tau_y", "tau_z"};
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_applied_[c]; });
+  }
+  ch.add(b + "mass", "kg", [this] { return composite().mass; });
+  const char* xyz[3] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) ch.add(b + "com." + xyz[c], "m", [this, c] { return composite().com[c]; });
+  const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  const char* in[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (int c = 0; c < 6; ++c) {
+    const int r = ij[c][0], s = ij[c][1];
+    ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite().inertia(r, s); });
+  }
+  for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum()[c]; });
+  ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    const size_t off = size_t(effector_offset_[e]);
+    try {
+      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + nq_ + nv_ + off); });
+    } catch (const std::invalid_argument& x) {  // a channel name taken already
+      const auto& [loc, kind] = effector_elements_[e];
+      throw InputError(loc, kind.empty() ? "element" : kind,
+                       fmt::format("{} (an element's channels are named after it: give each element of body '{}' a "
+                                   "name of its own)", x.what(), name_));
+    }
+  }
+}
+
+bool BulletPlant::finite() const {
+  // x * 0 is 0 for every finite x and NaN for an infinity or a NaN: one pass, no branches.
+  const int n = state_size();
+  double z = 0.0;
+  for (int k = 0; k < n; ++k) z += y_[k] * 0.0;
+  return z == 0.0;
+}
+
+std::string BulletPlant::check_finite() const {
+  if (effectors_.empty() && finite()) return {};  // effectors may also refuse finite states
+  // Straight from the state the next step starts from: no copy.
+  auto bad = [&](const std::string& where, const std::string& what) {
+    return "body '" + name_ + "' " + where + ": " + what + " is not finite";
+  };
+  auto fin = [](const double* v, int n) {
+    for (int k = 0; k < n; ++k) if (!std::isfinite(v[k])) return false;
+    return true;
+  };
+  if (floating_) {
+    if (!fin(y_, 3)) return bad("base", "position");
+    if (!fin(y_ + 3, 4)) return bad("base", "attitude quaternion");
+    if (!fin(y_ + nq_, 3)) return bad("base", "linear velocity");
+    if (!fin(y_ + nq_ + 3, 3)) return bad("base", "angular velocity");
+  }
+  const int vj = nq_ + (floating_ ? 6 : 0);
+  for (const LinkData& L : links_) {
+    if (!fin(y_ + L.qi, L.nqv)) return bad("link '" + L.name + "'", "joint position q");
+    if (!fin(y_ + vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
+  }
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    std::string s = effectors_[e]->check_finite(y_ + nq_ + nv_ + effector_offset_[e]);
+    if (!s.empty()) return "body '" + name_ + "' effector '" + effectors_[e]->name() + "': " + s;
+  }
+  return {};
+}
+
+void BulletPlant::drawables(Drawables& out) const {
+  for (const auto& e : effectors_) e->drawables(out);
+}
+
+void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
+  out.push_back({name_, -1, link_pose(-1)});
+  for (int i = 0; i < num_links(); ++i) out.push_back({name_, i, link_pose(i)});
+}
+
+void BulletPlant::check_actuator_limits(double t, double dt) {
+  if (!has_limits_) return;
+  for (size_t j = 0; j < actuated_.size(); ++j) {
+    const LinkData& L = links_[size_t(actuated_[j])];
+    LimitStats& s = limit_stats_[j];
+    const Eigen::Index k = Eigen::Index(j);
+    if (L.effort_limit > 0.0 && std::abs(tau_cmd_[k]) > L.effort_limit) {
+      s.effort_time += dt;
+      if (!s.effort_reported) {
+        s.effort_reported = true;
+        events_.push_back(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
+                          name_, L.joint, tau_cmd_[k], L.effort_limit, t));
+      }
+    }
+    if (L.velocity_limit > 0.0) {
+      const double r = std::abs(joint_rate(actuated_[j])) / L.velocity_limit;
+      s.peak_speed_ratio = std::max(s.peak_speed_ratio, r);
+      if (r > 1.0) {
+        s.velocity_time += dt;
+        if (!s.velocity_reported) {
+          s.velocity_reported = true;
+          events_.push_back(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
+                            name_, L.joint, r * L.velocity_limit, L.velocity_limit, t));
+        }
+      }
+    }
+  }
+}
+
+void BulletPlant::finish(Metrics& metrics) {
+  for (size_t j = 0; j < actuated_.size(); ++j) {
+    const LinkData& L = links_[size_t(actuated_[j])];
+    const LimitStats& s = limit_stats_[j];
+    const std::string b = name_ + "." + L.joint + ".";
+    if (L.effort_limit > 0.0) metrics.set(b + "effort_limited_time", s.effort_time, "s");
+    if (L.velocity_limit > 0.0) {
+      metrics.set(b + "over_velocity_limit_time", s.velocity_time, "s");
+      metrics.set(b + "peak_speed_over_velocity_limit", s.peak_speed_ratio, "");
+    }
+  }
+}
+
+std::string BulletPlant::velocity_at_clamp() const {
+  bool any = false;  // the rates of the state (read back from the step) first
+  for (int k = 0; k < nv_ && !any; ++k) any = std::abs(y_[nq_ + k]) >= clamp_;
+  if (!any) return {};
+  const double c = clamp_;
+  const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
+  if (floating_)
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(v[k]) >= c)
+        return fmt::format("body '{}': base {} velocity component {} = {:.6g}", name_, k < 3 ? "angular" : "linear",
+                           "xyz"[k % 3], v[k]);
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    for (int d = 0; d < L.ndof; ++d)
+      if (std::abs(v[6 + L.vi + d]) >= c)
+        return fmt::format("body '{}' joint '{}': rate {:.6g}", name_, L.joint, v[6 + L.vi + d]);
+  }
+  return {};
+}
+
+}  // namespace tvsim

@@ -1,0 +1,145 @@
+// BulletPlant's private parts shared by its source files (bullet_plant*.cc): the link
+// data of the model, the kinematics cache, scratch buffers of Bullet's forward dynamics
+// and the StageState face effectors see at a stage. Not for use outside the plant.
+#pragma once
+
+#include "engine/physics/bullet_plant.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLink.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraint.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "tvsim/error.h"
+#include "engine/physics/bt_convert.h"
+#include "engine/physics/joint_stops.h"
+#include "engine/physics/joint_space.h"
+#include "engine/physics/mass_properties.h"
+#include "engine/core/world.h"
+
+namespace tvsim {
+
+struct BulletPlant::LinkData {
+  std::string name, joint;
+  int parent = -1;
+  JointType type = JointType::Fixed;
+  Pose origin;                 // parent scene frame -> this scene frame at q = 0
+  Vec3 axis = Vec3::UnitZ();   // scene link frame
+  double viscous = 0.0, coulomb = 0.0;
+  double stiffness = 0.0, spring_ref = 0.0;       // joint spring (1-dof joints)
+  double armature = 0.0;                          // added joint-space inertia, every dof
+  double effort_limit = 0.0, velocity_limit = 0.0;  // actuator limits, 0 = none
+  MassProperties mp;           // scene link frame
+  Mat3 P = Mat3::Identity();   // principal axes (columns) in the scene link frame
+  Vec3 Id = Vec3::Ones();      // principal moments
+  int qi = 0, vi = 0;          // offsets into the position / rate parts of y
+  int nqv = 0, ndof = 0;
+  int actuated = -1;           // index in q(), or -1
+  SourceLoc loc;
+};
+
+// Kinematics of every Bullet frame (index 0 = base, i + 1 = link i): COM position and
+// velocity, attitude and angular velocity, all world.
+struct BulletPlant::Kin : TreeKinematics {};
+
+struct BulletPlant::Scratch {
+  btAlignedObjectArray<btScalar> r;
+  btAlignedObjectArray<btVector3> v;
+  btAlignedObjectArray<btMatrix3x3> m;
+  std::vector<double> effector_dx;
+  // M^-1 columns (calcAccelerationDeltasMultiDof) for armature and held stops.
+  btAlignedObjectArray<btScalar> r2;
+  btAlignedObjectArray<btVector3> v2;
+  std::vector<double> unit, col, dy;
+  MatX Ga, B, S;       // N x r (M^-1 at the armature dofs), N x h, h x h
+  VecX z, lambda;
+  Eigen::LLT<MatX> K;  // diag(1/armature) + U^T M^-1 U
+  std::vector<int> held_dofs, held_stops;
+};
+
+namespace plant_detail {
+
+// TimeFunction evaluated into out[0..n) without allocating.
+inline void eval_into(const TimeFunction& f, double t, double* out, int n) {
+  switch (f.kind) {
+    case TimeFunction::Kind::Constant:
+      for (int k = 0; k < n; ++k) out[k] = f.offset[k];
+      return;
+    case TimeFunction::Kind::Sine: {
+      const double s = std::sin(2.0 * M_PI * f.frequency * t + f.phase);
+      for (int k = 0; k < n; ++k)
+        out[k] = (f.offset.size() ? f.offset[k] : 0.0) + (f.amplitude.size() ? f.amplitude[k] : 0.0) * s;
+      return;
+    }
+    case TimeFunction::Kind::Table: {
+      if (t <= f.times.front()) { for (int k = 0; k < n; ++k) out[k] = f.values.front()[k]; return; }
+      if (t >= f.times.back()) { for (int k = 0; k < n; ++k) out[k] = f.values.back()[k]; return; }
+      auto it = std::upper_bound(f.times.begin(), f.times.end(), t);
+      const size_t i = size_t(it - f.times.begin());
+      const double a = (t - f.times[i - 1]) / (f.times[i] - f.times[i - 1]);
+      for (int k = 0; k < n; ++k) out[k] = (1.0 - a) * f.values[i - 1][k] + a * f.values[i][k];
+      return;
+    }
+  }
+}
+
+inline Mat3 skew(const Vec3& a) {
+  Mat3 m;
+  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return m;
+}
+
+}  // namespace plant_detail
+
+using plant_detail::eval_into;
+using plant_detail::skew;
+
+// ------------------------------------------------------------------ the stage face
+class BulletPlant::Stage final : public StageState {
+ public:
+  Stage(BulletPlant& p, const Kin& k, double t) : p_(p), k_(k), t_(t) {}
+  double time() const override { return t_; }
+  Pose link_pose(int link) const override {
+    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
+    const Mat3 RL = k_.R[size_t(link + 1)] * L.P.transpose();
+    Pose out;
+    out.q = Quat(RL).normalized();
+    out.p = k_.p[size_t(link + 1)] - RL * L.mp.com;
+    return out;
+  }
+  Vec3 link_point_velocity(int link, const Vec3& point) const override {
+    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
+    const size_t b = size_t(link + 1);
+    const Mat3 RL = k_.R[b] * L.P.transpose();
+    return k_.v[b] + k_.w[b].cross(RL * (point - L.mp.com));
+  }
+  Vec3 link_angular_velocity(int link) const override { return k_.w[size_t(link + 1)]; }
+  double joint_position(int link) const override { return p_.mb_->getJointPosMultiDof(link)[0]; }
+  double joint_rate(int link) const override { return p_.mb_->getJointVelMultiDof(link)[0]; }
+  void add_force(int link, const Vec3& f, const Vec3& point) override {
+    const Vec3 tq = (point - k_.p[size_t(link + 1)]).cross(f);
+    if (link < 0) { p_.mb_->addBaseForce(to_bt(f)); p_.mb_->addBaseTorque(to_bt(tq)); }
+    else { p_.mb_->addLinkForce(link, to_bt(f)); p_.mb_->addLinkTorque(link, to_bt(tq)); }
+  }
+  void add_torque(int link, const Vec3& tq) override {
+    if (link < 0) p_.mb_->addBaseTorque(to_bt(tq));
+    else p_.mb_->addLinkTorque(link, to_bt(tq));
+  }
+  void add_joint_torque(int link, double tau) override { p_.mb_->addJointTorque(link, tau); }
+
+ private:
+  BulletPlant& p_;
+  const Kin& k_;
+  double t_;
+};
+
+}  // namespace tvsim

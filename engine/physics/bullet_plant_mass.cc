@@ -1,0 +1,235 @@
+// BulletPlant, mass and momentum: the effectors' changes of a step and their momentum
+// bookkeeping, link mass properties, and the composite, momentum and energy through the
+// free functions of mass_state.h (mapped to the scene's base axes here).
+#include "engine/physics/bullet_plant_internal.h"
+
+namespace tvsim {
+
+void BulletPlant::finish_step(double t, double dt) {
+  invalidate_caches();
+  inertia_rate_effectors_.setZero();
+  mass_changed_ = false;
+  if (effectors_.empty()) return;
+  changes_.clear();
+  for (size_t e = 0; e < effectors_.size(); ++e)
+    effectors_[e]->after_step(t, dt, y_ + nq_ + nv_ + effector_offset_[e], changes_);
+  for (std::string& m : changes_.events) events_.push_back(std::move(m));
+  apply_changes(changes_, dt);
+  for (auto& e : effectors_) e->observe(t);
+}
+
+void BulletPlant::apply_changes(const StepChanges& c, double dt) {
+  // Exhaust at the state the step ended in (mass properties do not move the scene frames,
+  // so this is also where it was while the other changes were said): mass, sum of m x,
+  // momentum, angular momentum about the world origin (world axes).
+  double ex_mass = 0.0;
+  Vec3 ex_mx = Vec3::Zero(), ex_linear = Vec3::Zero(), ex_angular = Vec3::Zero();
+  for (const StepChanges::Exhaust& e : c.exhausts) {
+    if (!(e.mass > 0.0)) continue;
+    const Pose X = link_pose(e.link);
+    const Vec3 x = X.apply(e.point);
+    const Vec3 v = link_point_velocity(e.link, e.point);
+    const Mat3 R = X.q.toRotationMatrix();
+    const Vec3 H = e.mass * x.cross(v) + R * e.inertia * R.transpose() * link_angular_velocity(e.link);
+    ex_mass += e.mass;
+    ex_mx += e.mass * x;
+    ex_linear += e.mass * v;
+    ex_angular += H;
+  }
+  exhaust_total_.mass += ex_mass;
+  exhaust_total_.linear += ex_linear;
+  exhaust_total_.angular += ex_angular;
+  if (c.masses.empty()) return;
+  const Mat3 before = composite().inertia;
+  // Momentum bookkeeping of the mass changes (floating bases; a fixed base takes any
+  // reaction): what remains keeps the momentum before the changes less the exhaust's,
+  // and the centre of mass of what remains is where the mass was.
+  Momentum m0;
+  double M0 = 0.0;
+  if (floating_) { m0 = momentum(); M0 = composite().mass; }
+  // The last entry of each link is what it takes (set_link_mass_properties keeps the
+  // scene frames, so the earlier ones would leave nothing behind).
+  for (size_t i = 0; i < c.masses.size(); ++i) {
+    bool later = false;
+    for (size_t j = i + 1; j < c.masses.size() && !later; ++j) later = c.masses[j].link == c.masses[i].link;
+    if (!later) set_link_mass_properties(c.masses[i].link, c.masses[i].mp);
+  }
+  invalidate();
+  if (floating_ && mass_changed_) {
+    const double M1 = composite().mass;
+    // Mass that vanished without being declared as exhaust: keep the old behaviour
+    // (velocities kept) rather than guess where it went.
+    if (std::abs(M0 - ex_mass - M1) <= 1e-9 * M0) {
+      Momentum target;
+      target.linear = m0.linear - ex_linear;
+      target.com = (M0 * m0.com - ex_mx) / M1;
+      const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - ex_angular;
+      target.angular = H_origin - target.com.cross(target.linear);
+      restore_momentum(target);
+    }
+  }
+  invalidate();
+  if (dt > 0) inertia_rate_effectors_ = (composite().inertia - before) / dt;
+}
+
+// ------------------------------------------------------------------ mass properties
+MassProperties BulletPlant::link_mass_properties(int link) const {
+  return link < 0 ? base_->mp : links_.at(size_t(link)).mp;
+}
+
+void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
+  LinkData& L = link < 0 ? *base_ : links_.at(size_t(link));
+  PrincipalAxes pa;
+  std::string why;
+  if (!(mp.mass > 0.0) || !principal_axes(mp.inertia, pa, &why))
+    throw RunError("body '" + name_ + "' link '" + L.name + "': invalid mass properties " + why);
+  double* y = y_;
+  const Mat3 P_old = L.P;
+  const Vec3 c_old = L.mp.com;
+  mb_holds_written_ = mb_holds_y_ = false;  // new link geometry: the state is written again
+  L.mp = mp; L.P = pa.R; L.Id = pa.moments;
+  masses_[size_t(link + 1)] = {mp.mass, pa.moments};
+  mass_changed_ = true;
+  if (link < 0) {
+    configure_base();
+    fixed_base_dirty_ = true;
+    // A fixed base keeps its scene pose (not part of y); write_bullet_state places
+    // Bullet's base frame from it and the new (com, P).
+    if (floating_) {
+      const Mat3 Rs = Quat(y[3], y[4], y[5], y[6]).normalized().toRotationMatrix() * P_old.transpose();
+      const Vec3 shift = Rs * (mp.com - c_old);
+      const Vec3 w(y[nq_ + 3], y[nq_ + 4], y[nq_ + 5]);
+      for (int k = 0; k < 3; ++k) y[k] += shift[k];
+      const Quat Q(Mat3(Rs * L.P));
+      y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
+      const Vec3 dv = w.cross(shift);
+      for (int k = 0; k < 3; ++k) y[nq_ + k] += dv[k];
+    }
+  } else {
+    configure_link(link);
+    if (L.type == JointType::Spherical) {
+      // Keep the scene-frame joint rotation Qs = P qb P^T and the rate w_L = P w_B.
+      double* q = y + L.qi;
+      const Mat3 Qs = P_old * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P_old.transpose();
+      const Quat qb(Mat3(L.P.transpose() * Qs * L.P));
+      q[0] = qb.w(); q[1] = qb.x(); q[2] = qb.y(); q[3] = qb.z();
+      double* v = y + nq_ + (floating_ ? 6 : 0) + L.vi;
+      const Vec3 wb = L.P.transpose() * (P_old * Vec3(v[0], v[1], v[2]));
+      for (int k = 0; k < 3; ++k) v[k] = wb[k];
+    }
+  }
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].parent == link) configure_link(int(i));
+  invalidate();
+}
+
+MassProperties BulletPlant::composite_of(const Kin& k) const {
+  const MassProperties w = composite_world(masses_, k);  // world axes
+  const Mat3 Rs = k.R[0] * base_->P.transpose();          // world_R_scene base
+  return {w.mass, w.com, Rs.transpose() * w.inertia * Rs};
+}
+
+MassProperties BulletPlant::composite() const {
+  const Kin& k = kin();
+  if (derived_.composite_gen != kin_gen_) { derived_.composite = composite_of(k); derived_.composite_gen = kin_gen_; }
+  return derived_.composite;
+}
+
+// The base axes turn with the base (angular velocity W): d/dt (Rs^T Iw Rs) =
+// Rs^T (dIw - [W]x Iw + Iw [W]x) Rs.
+Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
+  const Mat3 Iw = composite_world(masses_, k).inertia;
+  const Mat3 dIw = composite_inertia_rate_world(masses_, k);
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 W = skew(k.w[0]);
+  return Rs.transpose() * (dIw - W * Iw + Iw * W) * Rs;
+}
+
+Mat3 BulletPlant::composite_inertia_rate() const {
+  return composite_rate_kinematic(kin()) + inertia_rate_effectors_;
+}
+
+Vec3 BulletPlant::angular_momentum() const {
+  const Kin& k = kin();
+  if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
+  const Vec3 H = tvsim::angular_momentum(masses_, k, composite().com);
+  derived_.angular_momentum = H;
+  derived_.momentum_gen = kin_gen_;
+  return H;
+}
+
+void BulletPlant::energies() const {
+  const Kin& k = kin();
+  if (derived_.energy_gen != kin_gen_) {
+    double T = kinetic_energy(masses_, k), U = 0.0;
+    const Vec3 P = linear_momentum(masses_, k);
+    for (size_t b = 0; b < masses_.size(); ++b) U -= masses_[b].mass * gravity_.dot(k.p[b]);
+    // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
+    for (size_t i = 0; i < links_.size(); ++i) {
+      const LinkData& L = links_[i];
+      const double* qd = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
+      for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
+    }
+    U += joint_spring_potential();
+    for (const auto& e : effectors_) U += e->potential_energy();
+    derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
+    derived_.energy_gen = kin_gen_;
+  }
+}
+
+bool BulletPlant::truth(std::string_view key, VecX& value) const {
+  energies();
+  const double T = derived_.kinetic, U = derived_.potential;
+  const Vec3& P = derived_.linear_momentum;
+  if (key == "energy") { value = VecX::Constant(1, T + U); return true; }
+  if (key == "kinetic") { value = VecX::Constant(1, T); return true; }
+  if (key == "potential") { value = VecX::Constant(1, U); return true; }
+  if (key == "linear_momentum") { value = P; return true; }
+  if (key == "angular_momentum") { value = angular_momentum(); return true; }
+  for (const auto& e : effectors_) if (e->truth(key, value)) return true;
+  // "M", "bias", "friction", "link<k>.I", "link<k>.d" (joint_space.h): probes the forward
+  // dynamics and restores the state, hence the const_cast.
+  return joint_space_truth(const_cast<BulletPlant&>(*this), key, value);
+}
+
+BulletPlant::Momentum BulletPlant::momentum() const {
+  Momentum m;
+  VecX P;
+  truth("linear_momentum", P);
+  m.linear = P;
+  m.angular = angular_momentum();
+  m.com = composite().com;
+  return m;
+}
+
+// A change (dv, dw) of the base COM velocity and angular velocity (joint rates kept)
+// changes every body's velocity by dv + dw x (p - p_base): the momentum by
+// dP = M (dv + dw x (c - p_base)) and, about the COM c, dL = I_c dw.
+void BulletPlant::restore_momentum(const Momentum& target) {
+  if (!floating_) return;
+  const Momentum now = momentum();
+  for (int c = 0; c < 3; ++c) y_[c] += target.com[c] - now.com[c];
+  invalidate();
+  const Kin& k = kin();
+  const MassProperties c = composite_of(k);
+  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 Iw = Rs * c.inertia * Rs.transpose();
+  const Vec3 dw = Iw.ldlt().solve(Vec3(target.angular - now.angular));
+  const Vec3 dv = (target.linear - now.linear) / c.mass - dw.cross(c.com - k.p[0]);
+  for (int c = 0; c < 3; ++c) { y_[nq_ + c] += dv[c]; y_[nq_ + 3 + c] += dw[c]; }
+  invalidate();
+}
+
+double BulletPlant::joint_spring_potential() const {
+  if (!has_springs_) return 0.0;
+  double U = 0.0;
+  for (size_t i = 0; i < links_.size(); ++i) {
+    const LinkData& L = links_[i];
+    if (L.stiffness <= 0.0) continue;
+    const double e = joint_position(int(i)) - L.spring_ref;
+    U += 0.5 * L.stiffness * e * e;
+  }
+  return U;
+}
+
+}  // namespace tvsim
