@@ -2,8 +2,9 @@
 // from one scene switch (plant=analytic|bullet): a scene holds both twins, the paper's plant
 // with m = 0 (constant inertia H, scenes/paper_sac.xml's numbers) and a rigid Bullet
 // spacecraft with the same inertia, mass and torque limit. One controller object is run on
-// the analytic plant, reset, re-initialised on the Bullet plant and run again; the two
-// attitude-error and torque histories are compared at every control update.
+// the analytic plant, reset, re-initialised on the Bullet plant and run again, each time
+// by the run loop (Simulation); the two attitude-error and torque histories are compared
+// at every control update.
 //
 // Both plants are integrated by tvsim's RK4 at the same dt with the same zero-order-held
 // torque, and the ODE is the same (H w_dot = tau - w x H w, q_dot = 1/2 q (x) w), so the
@@ -30,19 +31,11 @@
 #include "tvsim/attitude.h"
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
-#include "engine/sim/build_world.h"
+#include "engine/sim/simulation.h"
 #include "engine/core/world.h"
 
 namespace tvsim {
 namespace {
-
-struct NullChannels : Channels {
-  void add(const std::string&, const std::string&, std::function<double()>) override {}
-};
-struct MapMetrics : Metrics {
-  std::map<std::string, double> values;
-  void set(const std::string& name, double value, const std::string&) override { values[name] = value; }
-};
 
 // The paper's H and initial Gibbs vector; the Bullet base starts at the same attitude.
 std::string twin_scene() {
@@ -83,7 +76,22 @@ struct History {
   std::map<std::string, double> metrics;
 };
 
-// Runs `ctl` (already created) on the scene's plant for `plant` = analytic | bullet.
+// Drives the test's controller object from the run loop: the registry's type for it
+// hands the loop this proxy, so one object can run on both twins in turn.
+class Borrowed : public Controller {
+ public:
+  explicit Borrowed(Controller& c) : c_(c) {}
+  void init(ControllerContext& ctx) override { c_.init(ctx); }
+  void reset() override { c_.reset(); }
+  void update(double t, Plant& plant) override { c_.update(t, plant); }
+  void finish(Metrics& metrics) override { c_.finish(metrics); }
+
+ private:
+  Controller& c_;
+};
+
+// Runs `ctl` (already created) on the scene's plant for `plant` = analytic | bullet, on the
+// real run loop (Simulation, no files); the history is taken right after each update.
 History run(Controller& ctl, const std::string& plant, const std::string& controller,
             const std::map<std::string, std::string>& extra = {}) {
   LoadOptions o;
@@ -91,42 +99,38 @@ History run(Controller& ctl, const std::string& plant, const std::string& contro
   o.overrides["plant"] = plant;
   o.overrides["controller"] = controller;
   const SceneSpec spec = parse_scene_string(twin_scene(), "sac_twin.xml", o);
-  auto world = build_world(spec);
+  ControllerRegistry builtins, reg;
+  register_attitude_controllers(builtins);
+  auto borrow = [&ctl]() -> std::unique_ptr<Controller> { return std::make_unique<Borrowed>(ctl); };
+  if (auto decls = builtins.params(controller)) reg.add(controller, borrow, *decls);
+  else reg.add(controller, borrow);
+  RunOptions opt;
+  opt.quiet = true;
+  opt.frames = false;
+  opt.plots = false;
+  Simulation sim(spec, opt, &reg);
   // The controller has no body: it controls the first plant of the world, the analytic
   // "sc" or the Bullet "sc_bullet" (a plant="bullet" world holds only the multibodies).
-  EXPECT_EQ(world->plants().size(), 1u);
-  Plant* p = world->plants().front();
-  EXPECT_EQ(p->name(), plant == "analytic" ? "sc" : "sc_bullet");
+  EXPECT_EQ(sim.world().plants().size(), 1u);
+  EXPECT_EQ(sim.world().plants().front()->name(), plant == "analytic" ? "sc" : "sc_bullet");
   const ControllerSpec& cs = spec.controllers.at(0);
-  NullChannels ch;
-  ControllerContext ctx;
-  ctx.name = cs.name;
-  ctx.plant = p;
-  ctx.params = &cs.params;
-  ctx.channels = &ch;
-  ctx.dt = spec.physics.dt;
-  ctx.period = cs.period;
-  ctx.duration = spec.physics.duration;
-  ctl.init(ctx);
-  ctl.reset();
   auto& att = dynamic_cast<AttitudeController&>(ctl);
-  const double dt = spec.physics.dt;
-  const long every = std::lround(cs.period / dt), n = std::lround(spec.physics.duration / dt);
   History h;
-  for (long k = 0; k <= n; ++k) {
-    if (k % every == 0) {
-      ctl.update(double(k) * dt, *p);
-      h.err.push_back(att.error_angle());
-      h.tau.push_back(att.torque());
-      h.ahat.push_back(att.ahat());
-      h.s_norm.push_back(att.tracking().s.norm());
-      h.kappa.push_back(att.kappa());
+  sim.bus().subscribe("test:history", Phase::PreStep, cs.period, [&](const StepInfo&) {
+    h.err.push_back(att.error_angle());
+    h.tau.push_back(att.torque());
+    h.ahat.push_back(att.ahat());
+    h.s_norm.push_back(att.tracking().s.norm());
+    h.kappa.push_back(att.kappa());
+  });
+  const RunResult r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::Done) << r.reason;
+  const auto metrics = r.summary.find("metrics");
+  if (metrics != r.summary.end())
+    for (auto m = metrics->begin(); m != metrics->end(); ++m) {
+      const auto v = m->find("value");
+      if (v != m->end() && v->is_number()) h.metrics[m.key()] = v->get<double>();
     }
-    if (k < n) world->step(dt);
-  }
-  MapMetrics m;
-  ctl.finish(m);
-  h.metrics = m.values;
   return h;
 }
 
