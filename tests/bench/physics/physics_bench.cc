@@ -10,7 +10,8 @@
 // Each figure is the best of several repetitions.
 //
 // Usage: tvsim_physics_bench [--quick]
-//        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4
+//        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4|
+//                                   tvsim-arm-rk4-bare|tvsim-slosh-rk4|mujoco-arm|mujoco-body|mujoco-slosh
 //            one run only, for profilers: under
 //            valgrind --tool=callgrind --instr-atstart=no only the stepping loop (raw) or
 //            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step;
@@ -354,6 +355,37 @@ SloshRun run_tvsim_slosh(const SceneSpec& spec, bool with_outputs, int reps) {
 }
 
 #ifdef TVSIM_HAVE_MUJOCO
+// The arm and the tumbling body in MJCF, RK4 at 1 ms.
+const char* const kMujocoArm = R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
+      <flag contact="disable"/></option><worldbody><body name="l1"><joint name="q1" type="hinge" axis="0 0 1"/>
+      <inertial pos="0.5 0 0" mass="2" diaginertia="1 1 1.5"/><body name="l2" pos="1 0 0">
+      <joint name="q2" type="hinge" axis="0 0 1" damping="0.2"/><inertial pos="0.3 0 0" mass="1"
+      diaginertia="0.2 0.2 0.31"/></body></body></worldbody><actuator><motor joint="q2"/></actuator></mujoco>)";
+const char* const kMujocoBody = R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
+      <flag contact="disable"/></option><worldbody><body name="b"><freejoint/>
+      <inertial pos="0 0 0" mass="1" diaginertia="10 15 20"/></body></worldbody></mujoco>)";
+
+// The spacecraft with slosh modes (slosh_scene) in MJCF, RK4 at dt.
+std::string slosh_mjcf(double dt) {
+  return fmt::format(
+        R"(<mujoco><option timestep="{}" integrator="RK4" gravity="0 0 0"><flag contact="disable"/></option>
+      <worldbody><body name="hub"><freejoint/><inertial pos="0 0 0" mass="150" diaginertia="{} {} {}"/>
+      <body name="p" pos="0 0.45 0"><joint name="p" type="ball"/><inertial pos="{} 0 0" mass="{}" diaginertia="{} {} {}"/></body>
+      <body name="s" pos="0 -0.45 0"><joint name="s" type="slide" axis="1 0 0" stiffness="{}"/>
+      <inertial pos="0 0 0" mass="{}" diaginertia="{} {} {}"/></body></body></worldbody></mujoco>)",
+        dt, kScI.x(), kScI.y(), kScI.z(), -kBobLength, kBobMass, kBobInertia, kBobInertia, kBobInertia, kSpringK,
+        kSpringMass, kBobInertia, kBobInertia, kBobInertia);
+}
+
+// Its initial state: qpos = hub position, hub quaternion (w x y z), the ball joint's
+// quaternion, the slide; qvel[3..5] = the hub's angular velocity in body axes.
+void slosh_mujoco_start(mjData* d) {
+  const Quat q0(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
+  d->qpos[7] = q0.w(), d->qpos[8] = q0.x(), d->qpos[9] = q0.y(), d->qpos[10] = q0.z();
+  d->qpos[11] = kSpringQ0;
+  d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();
+}
+
 mjModel* mujoco_model(const std::string& xml) {
   auto path = std::filesystem::temp_directory_path() / "tvsim_bench_model.xml";
   std::ofstream(path) << xml;
@@ -401,12 +433,34 @@ int only(const std::string& what) {
     if (arm) add_controller(s);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
+  } else if (what == "tvsim-arm-rk4-bare") {  // as MuJoCo's: no controller, no outputs
+    steps = run_tvsim(arm_scene(Integrator::Rk4, dt, kArmTime), false, 1, true).steps;
+  } else if (what == "tvsim-slosh-rk4") {
+    steps = run_tvsim(slosh_scene(Integrator::Rk4, dt, kScTime), false, 1, true).steps;
   } else if (what == "tvsim-body") {
     SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
+#ifdef TVSIM_HAVE_MUJOCO
+  } else if (what == "mujoco-arm" || what == "mujoco-body" || what == "mujoco-slosh") {
+    const bool arm = what == "mujoco-arm", slosh = what == "mujoco-slosh";
+    mjModel* m = mujoco_model(arm ? kMujocoArm : slosh ? slosh_mjcf(dt) : kMujocoBody);
+    if (!m) return 1;
+    mjData* d = mj_makeData(m);
+    if (arm) d->ctrl[0] = kU2;
+    else if (slosh) slosh_mujoco_start(d);
+    else d->qvel[3] = kBodyW0.x(), d->qvel[4] = kBodyW0.y(), d->qvel[5] = kBodyW0.z();
+    steps = std::lround((arm ? kArmTime : slosh ? kScTime : kBodyTime) / dt);
+    t0 = Clock::now();
+    CALLGRIND_START_INSTRUMENTATION;
+    for (long k = 0; k < steps; ++k) mj_step(m, d);
+    CALLGRIND_STOP_INSTRUMENTATION;
+    mj_deleteData(d);
+    mj_deleteModel(m);
+#endif
   } else {
-    std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, tvsim-arm-rk4, raw-body, tvsim-body or tvsim-body-rk4, got '%s'\n", what.c_str());
+    std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, tvsim-arm-rk4, raw-body, tvsim-body, tvsim-body-rk4, "
+                 "tvsim-arm-rk4-bare, tvsim-slosh-rk4, mujoco-arm, mujoco-body or mujoco-slosh, got '%s'\n", what.c_str());
     return 2;
   }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -530,11 +584,7 @@ int main(int argc, char** argv) {
   }
 #ifdef TVSIM_HAVE_MUJOCO
   {
-    mjModel* m = mujoco_model(R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
-      <flag contact="disable"/></option><worldbody><body name="l1"><joint name="q1" type="hinge" axis="0 0 1"/>
-      <inertial pos="0.5 0 0" mass="2" diaginertia="1 1 1.5"/><body name="l2" pos="1 0 0">
-      <joint name="q2" type="hinge" axis="0 0 1" damping="0.2"/><inertial pos="0.3 0 0" mass="1"
-      diaginertia="0.2 0.2 0.31"/></body></body></worldbody><actuator><motor joint="q2"/></actuator></mujoco>)");
+    mjModel* m = mujoco_model(kMujocoArm);
     if (m) {
       Eigen::Vector2d mq;
       double s = best_seconds(reps, [&] {
@@ -585,9 +635,7 @@ int main(int argc, char** argv) {
   }
 #ifdef TVSIM_HAVE_MUJOCO
   {
-    mjModel* m = mujoco_model(R"(<mujoco><option timestep="0.001" integrator="RK4" gravity="0 0 0">
-      <flag contact="disable"/></option><worldbody><body name="b"><freejoint/>
-      <inertial pos="0 0 0" mass="1" diaginertia="10 15 20"/></body></worldbody></mujoco>)");
+    mjModel* m = mujoco_model(kMujocoBody);
     if (m) {
       Vec3 Lm;
       double s = best_seconds(quick ? 1 : 3, [&] {
@@ -623,24 +671,14 @@ int main(int argc, char** argv) {
   }
 #ifdef TVSIM_HAVE_MUJOCO
   {
-    const std::string xml = fmt::format(
-        R"(<mujoco><option timestep="{}" integrator="RK4" gravity="0 0 0"><flag contact="disable"/></option>
-      <worldbody><body name="hub"><freejoint/><inertial pos="0 0 0" mass="150" diaginertia="{} {} {}"/>
-      <body name="p" pos="0 0.45 0"><joint name="p" type="ball"/><inertial pos="{} 0 0" mass="{}" diaginertia="{} {} {}"/></body>
-      <body name="s" pos="0 -0.45 0"><joint name="s" type="slide" axis="1 0 0" stiffness="{}"/>
-      <inertial pos="0 0 0" mass="{}" diaginertia="{} {} {}"/></body></body></worldbody></mujoco>)",
-        dt, kScI.x(), kScI.y(), kScI.z(), -kBobLength, kBobMass, kBobInertia, kBobInertia, kBobInertia, kSpringK,
-        kSpringMass, kBobInertia, kBobInertia, kBobInertia);
+    const std::string xml = slosh_mjcf(dt);
     mjModel* m = mujoco_model(xml);
     if (m) {
       SloshState ms;
       const double s = best_seconds(reps, [&] {
         mjData* d = mj_makeData(m);
         // qpos: hub position, hub quaternion (w x y z), the ball joint's quaternion, the slide
-        const Quat q0(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
-        d->qpos[7] = q0.w(), d->qpos[8] = q0.x(), d->qpos[9] = q0.y(), d->qpos[10] = q0.z();
-        d->qpos[11] = kSpringQ0;
-        d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();  // body axes
+        slosh_mujoco_start(d);
         for (long k = 0; k < sc_steps; ++k) mj_step(m, d);
         ms.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
         ms.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
@@ -659,10 +697,7 @@ int main(int argc, char** argv) {
     xml_fine.replace(xml_fine.find(fmt::format(R"(timestep="{}")", dt)), fmt::format(R"(timestep="{}")", dt).size(), fine);
     if (mjModel* mf = mujoco_model(xml_fine)) {
       mjData* d = mj_makeData(mf);
-      const Quat q0(Eigen::AngleAxisd(kBobAngle0, Vec3::UnitZ()));
-      d->qpos[7] = q0.w(), d->qpos[8] = q0.x(), d->qpos[9] = q0.y(), d->qpos[10] = q0.z();
-      d->qpos[11] = kSpringQ0;
-      d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();
+      slosh_mujoco_start(d);
       const long n = std::lround(kScTime / 1e-5);
       for (long k = 0; k < n; ++k) mj_step(mf, d);
       SloshState ms;
