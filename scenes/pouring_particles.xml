@@ -50,7 +50,7 @@
        particles falling out of it and the ground where they land. The box's walls are
        collision shapes without visuals (drawn muted and translucent, so the particles
        inside show); the particles are drawn where Bullet has them. -->
-  <camera name="side" mode="fixed" eye="0.8 -2.1 0.95" target="0.8 0 0.85" width="640" height="480" period="0.1">
+  <camera name="side" mode="fixed" eye="0.75 -2.5 0.85" target="0.7 0 0.62" width="640" height="480" period="0.1">
     <overlay name="time" value="true"/>
     <overlay name="particles" value="true"/>
     <overlay name="payload" value="true"/>
