@@ -163,9 +163,8 @@ void BulletPlant::finish(Metrics& metrics) {
 }
 
 std::string BulletPlant::velocity_at_clamp() const {
-  bool any = false;  // the rates of the state (read back from the step) first
-  for (int k = 0; k < nv_ && !any; ++k) any = std::abs(y_[nq_ + k]) >= clamp_;
-  if (!any) return {};
+  // The rates of the state (read back from the step) first, in one packet-wise pass.
+  if (nv_ == 0 || Eigen::Map<const VecX>(y_ + nq_, nv_).cwiseAbs().maxCoeff() < clamp_) return {};
   const double c = clamp_;
   const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
   if (floating_)
