@@ -392,6 +392,19 @@ void main() {
   frag = vec4(1.0);
 })";
 
+// The same for point sprites (draw_spheres): the sprite spans 2 (r + uPad) [m] about the
+// centre, so the outline is the disc of radius r / (2 (r + uPad)) about the sprite's
+// centre in its coordinates, tested at the texel centres as kSphereShadowFs does.
+const char* kSphereShadowPointFs = R"(
+flat in vec4 vS;
+uniform float uPad;
+out vec4 frag;
+void main() {
+  vec2 q = (gl_PointCoord - vec2(0.5)) * (2.0 * (vS.w + uPad));
+  if (dot(q, q) > vS.w * vS.w) discard;
+  frag = vec4(1.0);
+})";
+
 // Spheres in the segmentation and depth images: cut at the pixel's
 // centre, true depth.
 const char* kSphereFlatFs = R"(
@@ -505,6 +518,7 @@ struct Renderer::Impl {
   // sphere_prog and sphere_fine_prog for small spheres: the sprite's depth, not the ray's
   // (kSmallSpherePx).
   GLuint sphere_small_prog = 0, sphere_small_fine_prog = 0;
+  GLuint sphere_shadow_point_prog = 0;  // sphere_shadow_prog for point sprites
   std::vector<Eigen::Vector4f> sorted_spheres;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   int shadow_size = 2048;  // [px] the light's box: what the camera sees
@@ -637,9 +651,9 @@ struct Renderer::Impl {
   // sphere's square, `pixel` as in the shaders. A sphere is a point sprite (one vertex)
   // when the centre of its square is in view and its size within the points' limit: a
   // point whose centre is out of view is dropped whole, so those spheres are quads.
-  // With a `small_prog` (perspective only), the point sprites whose outline's semi-major
-  // axis is under kSmallSpherePx are drawn with it (uSpriteDepth = 1), after the others;
-  // its uniforms are set here as prog's are.
+  // With a `small_prog`, the point sprites whose outline's semi-major axis is under
+  // kSmallSpherePx (orthographic: every point sprite) are drawn with it (uSpriteDepth =
+  // 1), after the others; its uniforms are set here as prog's are.
   void draw_spheres(GLuint prog, const std::vector<Eigen::Vector4f>& at, const Eigen::Matrix4f& view_m,
                     const Eigen::Matrix4f& vp, bool ortho, const Eigen::Vector3f& eye, int w, int h, float pad,
                     float pixel, GLuint small_prog = 0) {
@@ -667,10 +681,10 @@ struct Renderer::Impl {
     points.clear();
     quads.clear();
     small_points.clear();
-    const bool lod = small_prog && !ortho;
+    const bool lod = small_prog != 0;
     for (const auto& a : at) {
       const Sprite k = sprite(a, eye, dir, right, vp, ortho, pad, pixel);
-      if (k.point && lod && k.size < 2 * (kSmallSpherePx + pad))
+      if (k.point && lod && (ortho || k.size < 2 * (kSmallSpherePx + pad)))
         small_points.push_back(a);
       else
         (k.point ? points : quads).push_back(a);
@@ -930,6 +944,7 @@ Renderer::Renderer() : impl_(new Impl) {
       kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSmallSphereFs});
   impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
   impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
+  impl_->sphere_shadow_point_prog = program(kSphereVs, {kVersion, kSphereShadowPointFs});
   glGenVertexArrays(1, &impl_->line_vao);
   glGenBuffers(1, &impl_->line_vbo);
   glGenVertexArrays(1, &impl_->quad_vao);
@@ -1000,6 +1015,7 @@ Renderer::~Renderer() {
   glDeleteProgram(impl_->sphere_small_fine_prog);
   glDeleteProgram(impl_->sphere_flat_prog);
   glDeleteProgram(impl_->sphere_shadow_prog);
+  glDeleteProgram(impl_->sphere_shadow_point_prog);
   delete impl_;
 }
 
@@ -1223,8 +1239,10 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       draw_item(I.flat_prog, it);
     }
     const GLuint sp = I.sphere_shadow_prog;
-    glUseProgram(sp);
-    glUniformMatrix4fv(I.loc(sp, "uViewProj"), 1, GL_FALSE, light_vp.data());
+    for (const GLuint p : {I.sphere_shadow_point_prog, sp}) {
+      glUseProgram(p);
+      glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, light_vp.data());
+    }
     for (const auto& d : spheres) {
       if (!d.casts_shadow) continue;
       auto& at = I.sorted_spheres;
@@ -1234,7 +1252,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
       });
       I.cull_shadowed(at, light_vp, light_dir, texel_world);
       I.draw_spheres(sp, at, I.shadow_box.view, light_vp, true, eye, I.shadow_size, I.shadow_size,
-                     kSpherePad * texel_world, texel_world);
+                     kSpherePad * texel_world, texel_world, I.sphere_shadow_point_prog);
     }
   }
 

@@ -295,6 +295,41 @@ TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
   EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
 }
 
+// The same for a small particle high above the ground, a point sprite in the shadow map
+// (the sphere above is too many texels across for a point and is drawn as a quad there).
+TEST(RenderSpheres, SmallParticleCastsItsRoundShadow) {
+  CameraSpec cam = plain_camera(800, 800, Vec3(-0.2, -0.15, 1.6), Vec3(-0.2, -0.15, 0.0));
+  cam.up = Vec3(0, 1, 0);
+  cam.overlays.set("shadows", {"true", {}});
+  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, 0.0, 1.0), 0.02}};
+  const Frame with = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir("small_sphere_shadow"));
+  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir("small_sphere_shadow_none"));
+  const Vec3 l = Vec3(0.35, 0.25, 1.0).normalized();
+  const Vec3 foot = balls[0].c - l * (balls[0].c.z() / l.z());  // the shadow's centre
+  const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2), scale = fpx / cam.eye.z();
+  const double r = balls[0].r;
+  long dark = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      // Ground point of this pixel; skip what the particle itself covers (seen from height
+      // H, a sphere at height z looks like a disc H / (H - z) times larger, as far from
+      // the eye's foot).
+      const Eigen::Vector2d g(cam.eye.x() + (x + 0.5 - cam.width / 2.0) / scale, cam.eye.y() - (y + 0.5 - cam.height / 2.0) / scale);
+      const double zoom = cam.eye.z() / (cam.eye.z() - balls[0].c.z());
+      const Eigen::Vector2d image = cam.eye.head<2>() + zoom * (balls[0].c.head<2>() - cam.eye.head<2>());
+      if ((g - image).norm() < 1.2 * r * zoom) continue;
+      const double a = px(with.rgb, x, y)[0], b = px(without.rgb, x, y)[0];
+      // Ground: shaded 0.32 + 0.2 (ambient, fill) plus 0.78 l_z in the light.
+      const double shade_ratio = 0.52 / (0.52 + 0.78 * l.z());
+      if (a < b * (1.0 + shade_ratio) / 2.0) ++dark;
+    }
+  const double area = M_PI * r * (r / l.z()) * scale * scale;
+  EXPECT_NEAR(double(dark), area, 0.06 * area);
+  // Where it is: the shadow's centre pixel is dark.
+  const double u = cam.width / 2.0 + (foot.x() - cam.eye.x()) * scale, v = cam.height / 2.0 - (foot.y() - cam.eye.y()) * scale;
+  EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
+}
+
 // A block of 125 particles above the ground (the renderer leaves out of the shadow map
 // those hidden from the light by others) throws the shadow of all of them: a ground point
 // is in it when its ray towards the light meets a sphere. Away from the shadow's edge
