@@ -257,18 +257,13 @@ TEST(RenderSpheres, HeapShowsTheNearestSurfaceAtEveryPixel) {
   EXPECT_LE(differ, hits / 500) << hits << " pixels show a particle";
 }
 
-// A particle's shadow on the ground is the sphere's outline along the light, an ellipse of
-// semi-axes r and r / l_z (l the direction towards the light, renderer.cc), centred where
-// the light's ray through the centre meets the ground. Seen from straight above, the
-// ground's pixel scale is f / H; shadowed pixels are those darker than halfway between
-// the lit and the shadowed brightness of the same pixel without the particle.
-TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
-  CameraSpec cam = plain_camera(400, 400, Vec3(-0.5, -0.35, 4.0), Vec3(-0.5, -0.35, 0.0));
-  cam.up = Vec3(0, 1, 0);
-  cam.overlays.set("shadows", {"true", {}});
-  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, 0.0, 1.5), 0.2}};
-  const Frame with = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir("sphere_shadow"));
-  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir("sphere_shadow_none"));
+// The check of the two shadow tests below: the shadow on the ground of one ball seen from
+// straight above by `cam` (shadows on) is the ellipse of semi-axes r and r / l_z within 6 %
+// of its area, and is dark at its centre.
+void expect_round_shadow(const CameraSpec& cam, const Ball& ball, const std::string& name) {
+  const std::vector<Ball> balls{ball};
+  const Frame with = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir(name));
+  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir(name + "_none"));
   const Vec3 l = Vec3(0.35, 0.25, 1.0).normalized();
   const Vec3 foot = balls[0].c - l * (balls[0].c.z() / l.z());  // the shadow's centre
   const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2), scale = fpx / cam.eye.z();
@@ -295,39 +290,25 @@ TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
   EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
 }
 
+// A particle's shadow on the ground is the sphere's outline along the light, an ellipse of
+// semi-axes r and r / l_z (l the direction towards the light, renderer.cc), centred where
+// the light's ray through the centre meets the ground. Seen from straight above, the
+// ground's pixel scale is f / H; shadowed pixels are those darker than halfway between
+// the lit and the shadowed brightness of the same pixel without the particle.
+TEST(RenderSpheres, ParticleCastsItsRoundShadow) {
+  CameraSpec cam = plain_camera(400, 400, Vec3(-0.5, -0.35, 4.0), Vec3(-0.5, -0.35, 0.0));
+  cam.up = Vec3(0, 1, 0);
+  cam.overlays.set("shadows", {"true", {}});
+  expect_round_shadow(cam, {"grain.a", Vec3(0.0, 0.0, 1.5), 0.2}, "sphere_shadow");
+}
+
 // The same for a small particle high above the ground, a point sprite in the shadow map
 // (the sphere above is too many texels across for a point and is drawn as a quad there).
 TEST(RenderSpheres, SmallParticleCastsItsRoundShadow) {
   CameraSpec cam = plain_camera(800, 800, Vec3(-0.2, -0.15, 1.6), Vec3(-0.2, -0.15, 0.0));
   cam.up = Vec3(0, 1, 0);
   cam.overlays.set("shadows", {"true", {}});
-  const std::vector<Ball> balls{{"grain.a", Vec3(0.0, 0.0, 1.0), 0.02}};
-  const Frame with = render_frame(scene_of(cam, true), {}, drawables_of(balls), fresh_dir("small_sphere_shadow"));
-  const Frame without = render_frame(scene_of(cam, true), {}, Drawables{}, fresh_dir("small_sphere_shadow_none"));
-  const Vec3 l = Vec3(0.35, 0.25, 1.0).normalized();
-  const Vec3 foot = balls[0].c - l * (balls[0].c.z() / l.z());  // the shadow's centre
-  const double fpx = (cam.height / 2.0) / std::tan(cam.fovy / 2), scale = fpx / cam.eye.z();
-  const double r = balls[0].r;
-  long dark = 0;
-  for (int y = 0; y < cam.height; ++y)
-    for (int x = 0; x < cam.width; ++x) {
-      // Ground point of this pixel; skip what the particle itself covers (seen from height
-      // H, a sphere at height z looks like a disc H / (H - z) times larger, as far from
-      // the eye's foot).
-      const Eigen::Vector2d g(cam.eye.x() + (x + 0.5 - cam.width / 2.0) / scale, cam.eye.y() - (y + 0.5 - cam.height / 2.0) / scale);
-      const double zoom = cam.eye.z() / (cam.eye.z() - balls[0].c.z());
-      const Eigen::Vector2d image = cam.eye.head<2>() + zoom * (balls[0].c.head<2>() - cam.eye.head<2>());
-      if ((g - image).norm() < 1.2 * r * zoom) continue;
-      const double a = px(with.rgb, x, y)[0], b = px(without.rgb, x, y)[0];
-      // Ground: shaded 0.32 + 0.2 (ambient, fill) plus 0.78 l_z in the light.
-      const double shade_ratio = 0.52 / (0.52 + 0.78 * l.z());
-      if (a < b * (1.0 + shade_ratio) / 2.0) ++dark;
-    }
-  const double area = M_PI * r * (r / l.z()) * scale * scale;
-  EXPECT_NEAR(double(dark), area, 0.06 * area);
-  // Where it is: the shadow's centre pixel is dark.
-  const double u = cam.width / 2.0 + (foot.x() - cam.eye.x()) * scale, v = cam.height / 2.0 - (foot.y() - cam.eye.y()) * scale;
-  EXPECT_LT(px(with.rgb, int(u), int(v))[0], 0.75 * px(without.rgb, int(u), int(v))[0]);
+  expect_round_shadow(cam, {"grain.a", Vec3(0.0, 0.0, 1.0), 0.02}, "small_sphere_shadow");
 }
 
 // A block of 125 particles above the ground (the renderer leaves out of the shadow map
