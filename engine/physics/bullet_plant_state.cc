@@ -33,7 +33,8 @@ void BulletPlant::write_bullet_state(const double* y) {
   // The multibody already holds y (the first stage of a step, probes at the current
   // state): setting the joints again would only redo the link caches (sin, cos).
   const size_t bytes = size_t(nq_ + nv_) * sizeof(double);
-  if (mb_holds_written_ && std::memcmp(y, written_.data(), bytes) == 0) {
+  // (memcmp and memcpy only with bytes > 0: a body without state has no buffer, a null data()).
+  if (mb_holds_written_ && (bytes == 0 || std::memcmp(y, written_.data(), bytes) == 0)) {
     if (y == y_) mb_holds_y_ = true;
     return;
   }
@@ -64,7 +65,7 @@ void BulletPlant::write_bullet_state(const double* y) {
     }
     if (L.ndof > 0) mb_->setJointVelMultiDof(int(i), y + vj + L.vi);
   }
-  std::memcpy(written_.data(), y, bytes);
+  if (bytes > 0) std::memcpy(written_.data(), y, bytes);
   mb_holds_written_ = true;
   mb_holds_y_ = y == y_;
 }
@@ -93,7 +94,7 @@ void BulletPlant::bind_state(double* y) {
 
 void BulletPlant::read_back_after_bullet_step() {
   read_bullet_state(y_);
-  std::memcpy(written_.data(), y_, size_t(nq_ + nv_) * sizeof(double));
+  if (const size_t bytes = size_t(nq_ + nv_) * sizeof(double); bytes > 0) std::memcpy(written_.data(), y_, bytes);
   mb_holds_written_ = true;
   invalidate_caches();
   mb_holds_y_ = true;
