@@ -320,12 +320,15 @@ void set_depth(vec3 p) {
 // centre plus its screen gradient times the sample's offset. One sample at the centre for
 // a single-sampled target.
 const char* kSampleShading = "#extension GL_ARB_sample_shading : require\n";
-const char* kSphereFs = R"(
+// What both sphere programs (kSphereFs, kSmallSphereFs) take and write.
+const char* kSphereOutputsFs = R"(
 uniform mat4 uLightVP;
 uniform vec4 uColor;
 uniform int uSamples;
 uniform vec2 uSamplePos[4];
 out vec4 frag;
+)";
+const char* kSphereFs = R"(
 void main() {
   vec3 p;
   float e = hit_sphere(p);
@@ -350,11 +353,6 @@ const char* kSmallSphereFs = R"(
 flat in vec4 vS;
 flat in vec2 vCen, vAxis, vAB;
 flat in vec3 vR, vU, vA;
-uniform mat4 uLightVP;
-uniform vec4 uColor;
-uniform int uSamples;
-uniform vec2 uSamplePos[4];
-out vec4 frag;
 void main() {
   vec2 across = vec2(-vAxis.y, vAxis.x);
   vec2 ds = vAxis / vAB.x, dt = across / vAB.y;  // (s, t) per pixel along x and y
@@ -935,13 +933,13 @@ struct Renderer::Impl {
 Renderer::Renderer() : impl_(new Impl) {
   impl_->main_prog = program(kMainVs, {kVersion, kEyeFs, kShadeFs, kMainFs});
   impl_->flat_prog = program(kFlatVs, {kVersion, kFlatFs});
-  impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+  impl_->sphere_prog = program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereHitFs, kSphereOutputsFs, kSphereFs});
   impl_->sphere_fine_prog =
-      program(kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSphereHitFs, kSphereFs});
+      program(kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSphereHitFs, kSphereOutputsFs, kSphereFs});
   impl_->sphere_small_prog =
-      program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSmallSphereFs});
+      program(kSphereVs, {kVersion, kSampleShading, kEyeFs, kShadeFs, kSphereOutputsFs, kSmallSphereFs});
   impl_->sphere_small_fine_prog = program(
-      kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSmallSphereFs});
+      kSphereVs, {kVersion, kSampleShading, kFineShadowMap, kEyeFs, kShadeFs, kSphereOutputsFs, kSmallSphereFs});
   impl_->sphere_flat_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereFlatFs});
   impl_->sphere_shadow_prog = program(kSphereVs, {kVersion, kEyeFs, kSphereHitFs, kSphereShadowFs});
   impl_->sphere_shadow_point_prog = program(kSphereVs, {kVersion, kSphereShadowPointFs});

@@ -32,6 +32,7 @@
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
+#include "tests/unit/analytic_loop.h"
 #include "engine/core/world.h"
 
 namespace tvsim {
@@ -125,12 +126,7 @@ History run(Controller& ctl, const std::string& plant, const std::string& contro
   });
   const RunResult r = sim.run();
   EXPECT_EQ(r.status, RunStatus::Done) << r.reason;
-  const auto metrics = r.summary.find("metrics");
-  if (metrics != r.summary.end())
-    for (auto m = metrics->begin(); m != metrics->end(); ++m) {
-      const auto v = m->find("value");
-      if (v != m->end() && v->is_number()) h.metrics[m.key()] = v->get<double>();
-    }
+  h.metrics = testing::summary_metrics(r.summary).values;
   return h;
 }
 

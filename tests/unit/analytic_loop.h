@@ -81,6 +81,20 @@ class MemoryMetrics : public Metrics {
   std::map<std::string, std::string> units;
 };
 
+// The metrics of a run's summary (summary.json's "metrics"); NaN where a metric has no value.
+inline MemoryMetrics summary_metrics(const nlohmann::json& summary) {
+  MemoryMetrics out;
+  const auto all = summary.find("metrics");
+  if (all == summary.end()) return out;
+  for (auto m = all->begin(); m != all->end(); ++m) {
+    const auto value = m->find("value"), unit = m->find("unit");
+    out.set(m.key(), value != m->end() && value->is_number() ? value->get<double>()
+                                                              : std::numeric_limits<double>::quiet_NaN(),
+            unit != m->end() && unit->is_string() ? unit->get<std::string>() : std::string());
+  }
+  return out;
+}
+
 // One plant, one controller, in memory, on the real run loop: a Simulation (engine/sim)
 // around an AnalyticWorld that holds the model (RK4 at the physics step dt), the controller
 // on the step bus every `period` (a whole number of steps; the scene's check), its commands
@@ -142,14 +156,7 @@ struct Loop {
     if (on_step) sim->bus().subscribe_every("test:on_step", Phase::PostStep, 1, [on_step](const StepInfo& s) { on_step(s.t); });
     const tvsim::RunResult r = sim->run();
     stopped = r.status != RunStatus::Done;
-    const auto all = r.summary.find("metrics");
-    if (all == r.summary.end()) return;
-    for (auto m = all->begin(); m != all->end(); ++m) {
-      const auto value = m->find("value"), unit = m->find("unit");
-      metrics.set(m.key(), value != m->end() && value->is_number() ? value->get<double>()
-                                                                    : std::numeric_limits<double>::quiet_NaN(),
-                  unit != m->end() && unit->is_string() ? unit->get<std::string>() : std::string());
-    }
+    metrics = summary_metrics(r.summary);
   }
 };
 

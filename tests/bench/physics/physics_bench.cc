@@ -386,6 +386,20 @@ void slosh_mujoco_start(mjData* d) {
   d->qvel[3] = kScW0.x(), d->qvel[4] = kScW0.y(), d->qvel[5] = kScW0.z();
 }
 
+// `steps` steps of the slosh model from its initial state; the state compared.
+SloshState run_mujoco_slosh(const mjModel* m, long steps) {
+  mjData* d = mj_makeData(m);
+  slosh_mujoco_start(d);
+  for (long k = 0; k < steps; ++k) mj_step(m, d);
+  SloshState out;
+  out.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
+  out.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+  out.bob = Quat(d->qpos[7], d->qpos[8], d->qpos[9], d->qpos[10]);
+  out.spring = d->qpos[11];
+  mj_deleteData(d);
+  return out;
+}
+
 mjModel* mujoco_model(const std::string& xml) {
   auto path = std::filesystem::temp_directory_path() / "tvsim_bench_model.xml";
   std::ofstream(path) << xml;
@@ -675,40 +689,17 @@ int main(int argc, char** argv) {
     mjModel* m = mujoco_model(xml);
     if (m) {
       SloshState ms;
-      const double s = best_seconds(reps, [&] {
-        mjData* d = mj_makeData(m);
-        // qpos: hub position, hub quaternion (w x y z), the ball joint's quaternion, the slide
-        slosh_mujoco_start(d);
-        for (long k = 0; k < sc_steps; ++k) mj_step(m, d);
-        ms.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
-        ms.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
-        ms.bob = Quat(d->qpos[7], d->qpos[8], d->qpos[9], d->qpos[10]);
-        ms.spring = d->qpos[11];
-        mj_deleteData(d);
-      });
+      const double s = best_seconds(reps, [&] { ms = run_mujoco_slosh(m, sc_steps); });
       const SloshError e = slosh_error(ms, ref.state);
       std::snprintf(buf, sizeof buf, "error %.3e rad, %.3e m", e.angle, e.length);
       row("MuJoCo 2.2.2 RK4", s / double(sc_steps) * 1e6, buf);
       mj_deleteModel(m);
     }
     // The same model in both: MuJoCo at the reference's step against the reference.
-    const std::string fine = fmt::format(R"(timestep="{}")", 1e-5);
-    std::string xml_fine = xml;
-    xml_fine.replace(xml_fine.find(fmt::format(R"(timestep="{}")", dt)), fmt::format(R"(timestep="{}")", dt).size(), fine);
-    if (mjModel* mf = mujoco_model(xml_fine)) {
-      mjData* d = mj_makeData(mf);
-      slosh_mujoco_start(d);
-      const long n = std::lround(kScTime / 1e-5);
-      for (long k = 0; k < n; ++k) mj_step(mf, d);
-      SloshState ms;
-      ms.x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
-      ms.base = Quat(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
-      ms.bob = Quat(d->qpos[7], d->qpos[8], d->qpos[9], d->qpos[10]);
-      ms.spring = d->qpos[11];
-      const SloshError e = slosh_error(ms, ref.state);
+    if (mjModel* mf = mujoco_model(slosh_mjcf(1e-5))) {
+      const SloshError e = slosh_error(run_mujoco_slosh(mf, std::lround(kScTime / 1e-5)), ref.state);
       std::printf("  (MuJoCo RK4 at 1e-5 s against the reference: %.3e rad, %.3e m: the two models are the same)\n",
                   e.angle, e.length);
-      mj_deleteData(d);
       mj_deleteModel(mf);
     }
   }
