@@ -1,119 +1,50 @@
-// BulletPlant, the model: links and joints from the scene, their Bullet geometry, the
-// effectors and loads attached, the held commands.
+// BulletPlant, the build: the const model (PlantModel, from the scene's links and joints)
+// and the initial mass state, their Bullet geometry, the effectors and loads that complete
+// the model, the held commands.
 #include "engine/physics/bullet_plant_internal.h"
 
 namespace tvsim {
 
 // ------------------------------------------------------------------ construction
 BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
-    : name_(spec.name), spec_(spec), gravity_(physics.gravity), floating_(!spec.fixed_base),
-      stage_kin_(std::make_unique<Kin>()), kin_(std::make_unique<Kin>()),
-      scratch_(std::make_unique<Scratch>()) {
-  const int n = int(spec.links.size());
-  base_ = std::make_unique<LinkData>();
-  base_->name = "base";
-  base_->mp = {spec.base_inertial.mass, spec.base_inertial.com, spec.base_inertial.inertia};
-  base_->loc = spec.base_inertial.loc.known() ? spec.base_inertial.loc : spec.loc;
-  if (floating_) { nq_ = 7; nv_ = 6; }
-  links_.resize(size_t(n));
-  for (int i = 0; i < n; ++i) {
-    const LinkSpec& ls = spec.links[size_t(i)];
-    LinkData& L = links_[size_t(i)];
-    L.name = ls.name;
-    L.joint = ls.joint.name.empty() ? ls.name : ls.joint.name;
-    L.parent = ls.parent;
-    L.type = ls.joint.type;
-    L.origin = ls.joint.origin;
-    L.viscous = ls.joint.viscous;
-    L.coulomb = ls.joint.coulomb;
-    L.stiffness = ls.joint.stiffness;
-    L.spring_ref = ls.joint.spring_ref;
-    L.armature = ls.joint.armature;
-    L.effort_limit = ls.joint.effort_limit;
-    L.velocity_limit = ls.joint.velocity_limit;
-    L.mp = {ls.inertial.mass, ls.inertial.com, ls.inertial.inertia};
-    L.loc = ls.loc;
-    if (ls.parent < -1 || ls.parent >= i)
-      throw InputError(ls.loc, "link", "parent of link '" + ls.name + "' must come before it");
-    if (L.type == JointType::Revolute || L.type == JointType::Prismatic) {
-      const double an = ls.joint.axis.norm();
-      if (!(an > 1e-12)) throw InputError(ls.joint.loc, "joint", "axis of joint '" + L.joint + "' must not be zero");
-      L.axis = ls.joint.axis / an;
-      L.nqv = 1; L.ndof = 1;
-      if (ls.joint.actuated) { L.actuated = int(actuated_.size()); actuated_.push_back(i); }
-    } else if (L.type == JointType::Spherical) {
-      L.nqv = 4; L.ndof = 3;
-    }
-    if (ls.joint.viscous < 0 || ls.joint.coulomb < 0)
-      throw InputError(ls.joint.loc, "joint", "friction of joint '" + L.joint + "' must be >= 0");
-    const JointSpec& js = ls.joint;
-    auto refuse = [&](const std::string& what) {
-      throw InputError(js.loc, "joint", "joint '" + L.joint + "': " + what);
-    };
-    const bool one_dof = L.type == JointType::Revolute || L.type == JointType::Prismatic;
-    if (js.limited && !one_dof) refuse("limits need a revolute or prismatic joint");
-    if (js.limited && !(js.lower <= js.upper)) refuse("lower must not exceed upper");
-    if (js.limited && (js.q0 < js.lower || js.q0 > js.upper)) refuse("q0 is outside [lower, upper]");
-    if (!(js.restitution >= 0.0 && js.restitution <= 1.0)) refuse("restitution must be in [0, 1]");
-    if (!(js.stiffness >= 0.0)) refuse("stiffness must be >= 0");
-    if (js.stiffness > 0.0 && !one_dof) refuse("a joint spring needs a revolute or prismatic joint");
-    if (!(js.armature >= 0.0)) refuse("armature must be >= 0");
-    if (js.armature > 0.0 && L.type == JointType::Fixed) refuse("a fixed joint has no armature");
-    if (!(js.effort_limit >= 0.0) || !(js.velocity_limit >= 0.0)) refuse("actuator limits must be >= 0");
-    if (js.stiffness > 0.0) has_springs_ = true;
-    if (js.limited) {
-      Stop st;
-      st.link = i;
-      st.lower = js.lower; st.upper = js.upper; st.restitution = js.restitution;
-      stops_.push_back(st);
-    }
-    L.qi = nq_; L.vi = nv_ - (floating_ ? 6 : 0);
-    nq_ += L.nqv; nv_ += L.ndof;
-  }
-  auto principal = [](LinkData& L, const std::string& what, bool may_be_massless) {
+    : building_(std::make_shared<PlantModel>(spec, physics)), model_(building_),
+      stage_kin_(std::make_unique<Kin>()), kin_(std::make_unique<Kin>()), scratch_(std::make_unique<Scratch>()) {
+  const PlantModel& pm = *model_;
+  const int n = int(pm.links.size());
+  const int nq = pm.nq;
+  // The mass state: each body's mass properties from the scene, with principal axes.
+  auto principal = [&](const InertialSpec& in, const PlantLink& L, const std::string& what, bool may_be_massless) {
+    const MassProperties mp{in.mass, in.com, in.inertia};
     // A massless frame (a link between two joints of one imported body, a fixed base
     // without an inertial): no inertia, Bullet's articulated inertia comes from beyond it.
-    if (may_be_massless && L.mp.mass == 0.0 && L.mp.inertia.isZero(0.0)) {
-      L.P.setIdentity();
-      L.Id.setZero();
+    if (may_be_massless && mp.mass == 0.0 && mp.inertia.isZero(0.0)) {
+      masses_.push_back(mp, Mat3::Identity(), Vec3::Zero());
       return;
     }
-    if (!(L.mp.mass > 0.0)) throw InputError(L.loc, "inertial", "mass of " + what + " must be > 0");
+    if (!(mp.mass > 0.0)) throw InputError(L.loc, "inertial", "mass of " + what + " must be > 0");
     PrincipalAxes pa;
     std::string why;
-    if (!principal_axes(L.mp.inertia, pa, &why))
+    if (!principal_axes(mp.inertia, pa, &why))
       throw InputError(L.loc, "inertial", "inertia of " + what + ": " + why);
-    L.P = pa.R; L.Id = pa.moments;
+    masses_.push_back(mp, pa.R, pa.moments);
   };
-  principal(*base_, "the base of '" + name_ + "'", !floating_);
-  for (auto& L : links_) principal(L, "link '" + L.name + "'", true);
-  masses_.push_back({base_->mp.mass, base_->Id});
-  for (const auto& L : links_) masses_.push_back({L.mp.mass, L.Id});
-  for (Stop& st : stops_) {
-    const LinkData& L = links_[size_t(st.link)];
-    st.qi = L.qi;
-    st.vi = nq_ + (floating_ ? 6 : 0) + L.vi;
-  }
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
-    if (L.armature > 0.0)
-      for (int d = 0; d < L.ndof; ++d) {
-        armature_dofs_.push_back(L.vi + d);
-        armature_.push_back(L.armature);
-        armature_link_.push_back(int(i));
-      }
-  }
+  principal(spec.base_inertial, pm.base, "the base of '" + pm.name + "'", !pm.floating);
+  for (int i = 0; i < n; ++i)
+    principal(spec.links[size_t(i)].inertial, pm.links[size_t(i)], "link '" + pm.links[size_t(i)].name + "'", true);
+  stop_hold_.resize(pm.stops.size());
 
-  mb_ = std::make_unique<btMultiBody>(n, base_->mp.mass, to_bt(base_->Id), !floating_, false);
+  const std::vector<BodyMass>& bm = masses_.body;
+  mb_ = std::make_unique<btMultiBody>(n, bm[0].mass, to_bt(bm[0].moments), !pm.floating, false);
   for (int i = 0; i < n; ++i) {
-    const LinkData& L = links_[size_t(i)];
+    const PlantLink& L = pm.links[size_t(i)];
+    const BodyMass& b = bm[size_t(i + 1)];
     const btQuaternion qi(0, 0, 0, 1);
     const btVector3 z(0, 0, 0), ax(0, 0, 1);
     switch (L.type) {
-      case JointType::Revolute: mb_->setupRevolute(i, L.mp.mass, to_bt(L.Id), L.parent, qi, ax, z, z, true); break;
-      case JointType::Prismatic: mb_->setupPrismatic(i, L.mp.mass, to_bt(L.Id), L.parent, qi, ax, z, z, true); break;
-      case JointType::Spherical: mb_->setupSpherical(i, L.mp.mass, to_bt(L.Id), L.parent, qi, z, z, true); break;
-      case JointType::Fixed: mb_->setupFixed(i, L.mp.mass, to_bt(L.Id), L.parent, qi, z, z); break;
+      case JointType::Revolute: mb_->setupRevolute(i, b.mass, to_bt(b.moments), L.parent, qi, ax, z, z, true); break;
+      case JointType::Prismatic: mb_->setupPrismatic(i, b.mass, to_bt(b.moments), L.parent, qi, ax, z, z, true); break;
+      case JointType::Spherical: mb_->setupSpherical(i, b.mass, to_bt(b.moments), L.parent, qi, z, z, true); break;
+      case JointType::Fixed: mb_->setupFixed(i, b.mass, to_bt(b.moments), L.parent, qi, z, z); break;
     }
   }
   mb_->finalizeMultiDof();
@@ -130,72 +61,78 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   mb_->setHasSelfCollision(false);
   configure_base();
   for (int i = 0; i < n; ++i) configure_link(i);
-  tau_cmd_ = VecX::Zero(int(actuated_.size()));
+  tau_cmd_ = VecX::Zero(int(pm.actuated.size()));
   tau_applied_ = tau_cmd_;
-  limit_stats_.resize(actuated_.size());
-  kin_->resize(n + 1);
-  stage_kin_->resize(n + 1);
+  limit_stats_.resize(pm.actuated.size());
+  kin_->resize(size_t(n + 1));
+  stage_kin_->resize(size_t(n + 1));
 
   // Initial state from the scene.
   std::vector<double> y(size_t(state_size()), 0.0);
-  if (floating_) {
+  if (pm.floating) {
     const Pose& X = spec.base_pose;
     const Mat3 Rs = X.q.normalized().toRotationMatrix();
     const Vec3 wW = Rs * spec.base_angular_velocity;
-    const Vec3 p = X.p + Rs * base_->mp.com;
-    const Quat Q(Mat3(Rs * base_->P));
-    const Vec3 v = spec.base_linear_velocity + wW.cross(Rs * base_->mp.com);
+    const Vec3 p = X.p + Rs * masses_.com[0];
+    const Quat Q(Mat3(Rs * masses_.axes[0]));
+    const Vec3 v = spec.base_linear_velocity + wW.cross(Rs * masses_.com[0]);
     y[0] = p.x(); y[1] = p.y(); y[2] = p.z();
     y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
-    for (int k = 0; k < 3; ++k) { y[size_t(nq_ + k)] = v[k]; y[size_t(nq_ + 3 + k)] = wW[k]; }
+    for (int k = 0; k < 3; ++k) { y[size_t(nq + k)] = v[k]; y[size_t(nq + 3 + k)] = wW[k]; }
   } else {
     fixed_base_pose_ = spec.base_pose;
     fixed_base_pose_.q.normalize();
   }
   for (int i = 0; i < n; ++i) {
-    const LinkData& L = links_[size_t(i)];
+    const PlantLink& L = pm.links[size_t(i)];
+    const Mat3& P = masses_.axes[size_t(i + 1)];
     const JointSpec& js = spec.links[size_t(i)].joint;
     double* yq = y.data() + L.qi;
-    double* yv = y.data() + nq_ + (floating_ ? 6 : 0) + L.vi;
+    double* yv = y.data() + pm.joint_rate_offset() + L.vi;
     if (L.nqv == 1) { yq[0] = js.q0; yv[0] = js.qd0; }
     if (L.type == JointType::Spherical) {
-      const Quat qb(Mat3(L.P.transpose() * js.q0_spherical.normalized().toRotationMatrix() * L.P));
+      const Quat qb(Mat3(P.transpose() * js.q0_spherical.normalized().toRotationMatrix() * P));
       yq[0] = qb.w(); yq[1] = qb.x(); yq[2] = qb.y(); yq[3] = qb.z();
-      const Vec3 wb = L.P.transpose() * js.w0_spherical;
+      const Vec3 wb = P.transpose() * js.w0_spherical;
       for (int k = 0; k < 3; ++k) yv[k] = wb[k];
     }
   }
   own_y_ = std::move(y);
   y_ = own_y_.data();
-  written_.assign(size_t(nq_ + nv_), 0.0);
-  clamp_ = physics.max_coordinate_velocity * (1.0 - 1e-12);
-  for (const LinkData& L : links_) has_limits_ |= L.effort_limit > 0.0 || L.velocity_limit > 0.0;
+  written_.assign(size_t(pm.nq + pm.nv), 0.0);
   write_bullet_state(y_);
 }
 
 BulletPlant::~BulletPlant() = default;
 
-int BulletPlant::num_links() const { return int(links_.size()); }
+PlantModel& BulletPlant::building(const char* what) {
+  if (!building_)
+    throw std::logic_error(std::string("BulletPlant::") + what + " after the model was complete (the state was bound "
+                           "to a world or a step finished)");
+  return *building_;
+}
 
 void BulletPlant::configure_base() {
-  mb_->setBaseMass(base_->mp.mass);
-  mb_->setBaseInertia(to_bt(base_->Id));
+  mb_->setBaseMass(masses_.body[0].mass);
+  mb_->setBaseInertia(to_bt(masses_.body[0].moments));
 }
 
 // Bullet's geometry of link i from the scene (see the header: B = L * (com, P)).
 void BulletPlant::configure_link(int i) {
-  LinkData& L = links_[size_t(i)];
-  const LinkData& Pa = L.parent < 0 ? *base_ : links_[size_t(L.parent)];
+  const PlantLink& L = model_->links[size_t(i)];
+  const size_t b = size_t(i + 1), pb = size_t(L.parent + 1);
+  const Mat3& P = masses_.axes[b];
+  const Mat3& Pp = masses_.axes[pb];
   btMultibodyLink& bl = mb_->getLink(i);
   const Mat3 Rj = L.origin.q.normalized().toRotationMatrix();
-  const Mat3 zero_R = L.P.transpose() * Rj.transpose() * Pa.P;  // this_R_parent at q = 0 (B frames)
-  bl.m_mass = L.mp.mass;
-  bl.m_inertiaLocal = to_bt(L.Id);
+  const Mat3 zero_R = P.transpose() * Rj.transpose() * Pp;  // this_R_parent at q = 0 (B frames)
+  bl.m_mass = masses_.body[b].mass;
+  bl.m_inertiaLocal = to_bt(masses_.body[b].moments);
   bl.m_zeroRotParentToThis = to_bt(Quat(zero_R).normalized());
-  bl.m_eVector = to_bt(Vec3(Pa.P.transpose() * (L.origin.p - Pa.mp.com)));  // parent COM -> pivot, parent B
-  const Vec3 d = L.P.transpose() * L.mp.com;                                // pivot -> COM, this B
+  bl.m_eVector = to_bt(Vec3(Pp.transpose() * (L.origin.p - masses_.com[pb])));  // parent COM -> pivot, parent B
+  const Vec3 d = P.transpose() * masses_.com[b];                                // pivot -> COM, this B
   bl.m_dVector = to_bt(d);
-  const Vec3 a = L.P.transpose() * L.axis;
+  const Vec3 a = P.transpose() * L.axis;
   switch (L.type) {
     case JointType::Revolute:
       bl.setAxisTop(0, to_bt(a));
@@ -221,27 +158,30 @@ void BulletPlant::configure_link(int i) {
 }
 
 void BulletPlant::add_effector(std::unique_ptr<Effector> e, SourceLoc loc, std::string kind) {
-  effector_elements_.emplace_back(std::move(loc), std::move(kind));
+  PlantModel& pm = building("add_effector");
+  pm.effector_elements.emplace_back(std::move(loc), std::move(kind));
   const int m = e->state_size();
   std::vector<double> x0(size_t(std::max(m, 0)), 0.0);
   if (m > 0) e->initial_state(x0.data());
-  if (y_ != own_y_.data()) throw std::logic_error("BulletPlant::add_effector after the state was bound to a world");
-  effector_offset_.push_back(ne_);
+  pm.effector_offset.push_back(pm.ne);
   own_y_.insert(own_y_.end(), x0.begin(), x0.end());
   y_ = own_y_.data();
-  ne_ += m;
+  pm.ne += m;
   effectors_.push_back(std::move(e));
-  scratch_->effector_dx.assign(size_t(ne_), 0.0);
+  scratch_->effector_dx.assign(size_t(pm.ne), 0.0);
 }
 
+void BulletPlant::add_load(const Load& load) { building("add_load").loads.push_back(load); }
+
 void BulletPlant::make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out) {
-  for (const Stop& st : stops_)
+  for (const Stop& st : model_->stops)
     out.push_back(make_joint_stop_constraint(mb_.get(), st.link, st.lower, st.upper, st.restitution));
 }
 
 Pose BulletPlant::bullet_frame_in_link(int link) const {
-  const LinkData& L = link < 0 ? *base_ : links_.at(size_t(link));
-  return {L.mp.com, Quat(L.P).normalized()};
+  (void)model_->link(link);  // checks the index
+  const size_t b = size_t(link + 1);
+  return {masses_.com[b], Quat(masses_.axes[b]).normalized()};
 }
 
 }  // namespace tvsim

@@ -19,6 +19,18 @@
 // held commands, the scene's loads at t, joint friction at the stage rates, gravity and
 // the effectors' loads applied freshly; quaternion rates are 1/2 w (x) q (world w, base)
 // and 1/2 q (x) w (local w, spherical joints).
+//
+// Model, mass state, run data. What the plant holds falls in three parts (the private
+// members below are in the same three blocks):
+//   the model (PlantModel, plant_model.h): everything static, built once from the spec in
+//     the constructor, completed by add_load and add_effector while the world is built,
+//     and const from bind_state (or the first finish_step) on (model());
+//   the mass state (PlantMasses, mass_state.h): every body's mass properties, state of
+//     the run (fuel burns and moves), written only by set_link_mass_properties: while the
+//     plant is built, by tests, and by finish_step with the effectors' changes;
+//   run data: held commands, held stops, actuator-limit statistics, exhaust totals,
+//     events, Bullet's multibody, caches and scratch.
+// The dynamic state itself is the state vector y (above), owned by the world.
 #pragma once
 
 #include <functional>
@@ -30,6 +42,7 @@
 #include "engine/core/clock.h"
 #include "engine/physics/effector.h"
 #include "engine/physics/mass_state.h"
+#include "engine/physics/plant_model.h"
 #include "engine/spec/spec.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
@@ -49,14 +62,14 @@ class BulletPlant final : public Plant {
   BulletPlant& operator=(const BulletPlant&) = delete;
 
   // ------------------------------------------------------------------ Plant
-  const std::string& name() const override { return name_; }
+  const std::string& name() const override { return model_->name; }
   // The world's clock (set_clock); 0 before the plant is in a world.
   double time() const override { return clock_ ? clock_->time() : 0.0; }
-  int dof() const override { return int(actuated_.size()); }
+  int dof() const override { return int(model_->actuated.size()); }
   VecX q() const override;
   VecX qd() const override;
   std::vector<std::string> joint_names() const override;
-  bool floating_base() const override { return floating_; }
+  bool floating_base() const override { return model_->floating; }
   Pose base_pose() const override;
   Vec3 base_linear_velocity() const override;   // world [m/s], of the scene base origin
   Vec3 base_angular_velocity() const override;  // body axes [rad/s]
@@ -82,7 +95,11 @@ class BulletPlant final : public Plant {
   // "friction", "link<k>.I", "link<k>.d").
   bool truth(std::string_view key, VecX& value) const override;
 
-  // ------------------------------------------------------------------ mass properties
+  // ------------------------------------------------------------------ model and mass state
+  // The static model (see the header comment): const once the plant is complete.
+  const PlantModel& model() const { return *model_; }
+  // Every body's mass properties now (index 0 base, i + 1 link i).
+  const PlantMasses& masses() const { return masses_; }
   // Mass, centre of mass (scene link frame) and inertia about it (scene link axes) of link
   // (-1 base). Setting them keeps the positions and velocities of the scene frames (no
   // momentum bookkeeping: for building the plant and for tests; between steps effectors
@@ -106,9 +123,9 @@ class BulletPlant final : public Plant {
   Momentum momentum() const;
 
   // ------------------------------------------------------------------ for the world
-  const MultibodySpec& spec() const { return spec_; }
-  int num_links() const;
-  int link_index(const std::string& link) const { return spec_.link_index(link); }
+  const MultibodySpec& spec() const { return model_->spec; }
+  int num_links() const { return int(model_->links.size()); }
+  int link_index(const std::string& link) const { return model_->spec.link_index(link); }
   // Whoever writes through this pointer changes the state behind the plant's back: the
   // plant then writes its next stage state in full.
   void set_clock(const StepClock* clock) { clock_ = clock; }
@@ -118,30 +135,27 @@ class BulletPlant final : public Plant {
   btMultiBody* multibody() { sync_bullet(); mb_holds_written_ = mb_holds_y_ = false; return mb_.get(); }
 
   // Effectors add loads per stage; loads from the scene are added once at build.
-  // `loc` and `kind`: the scene element it came from (named in errors about it).
+  // `loc` and `kind`: the scene element it came from (named in errors about it). Both
+  // complete the model: they throw std::logic_error once it is const (after bind_state or
+  // finish_step).
   void add_effector(std::unique_ptr<Effector> e, SourceLoc loc = {}, std::string kind = {});
   const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
-  struct Load {
-    LoadSpec::Kind kind;
-    LoadSpec::Frame frame;
-    int link;          // -1 base
-    Vec3 point;        // scene link frame
-    TimeFunction f;
-  };
-  void add_load(const Load& load) { loads_.push_back(load); }
+  using Load = PlantLoad;
+  void add_load(const Load& load);
 
   // State vector (see the header comment). The plant's state y is the only owner of its
   // dynamic state: every accessor reads it. It lives in the plant until a world binds it
   // to its part of the world's one vector (bind_state); Bullet's multibody is written from
   // it only where Bullet evaluates something (forward dynamics, link kinematics, its own
   // step), and skipped when it already holds it.
-  int state_size() const { return nq_ + nv_ + ne_; }
-  int position_size() const { return nq_; }
-  int velocity_size() const { return nv_; }
+  int state_size() const { return model_->state_size(); }
+  int position_size() const { return model_->nq; }
+  int velocity_size() const { return model_->nv; }
   const double* state() const { return y_; }
   void get_state(double* y) const;   // copies the state out (nothing when y is the state)
   void set_state(const double* y);   // copies y in (nothing when y is the state); caches dropped
-  // From now on the state lives at y[0, state_size()) (copied there first).
+  // From now on the state lives at y[0, state_size()) (copied there first); the model is
+  // complete and const from here on.
   void bind_state(double* y);
   // Bullet's stepping: the multibody moved; its positions and rates become the state.
   void read_back_after_bullet_step();
@@ -179,14 +193,11 @@ class BulletPlant final : public Plant {
   // the world locates the time the joint reaches a stop (engine/physics/joint_stops.h),
   // applies the impact impulse here, and may hold the joint at the stop (a unilateral
   // constraint applied inside derivative()) until the constraint force would pull.
-  struct Stop {
-    int link = -1;
-    int qi = 0, vi = 0;         // offsets of q and qd in the plant's state vector
-    double lower = 0.0, upper = 0.0, restitution = 0.0;
-    int held = 0;               // 0 free, -1 held at lower, +1 held at upper
-    double force = 0.0;         // constraint generalized force of the last held evaluation [N m or N]
-  };
-  const std::vector<Stop>& stops() const { return stops_; }
+  // The stops are the model's; whether each is held is run data.
+  using Stop = PlantStop;
+  const std::vector<Stop>& stops() const { return model_->stops; }
+  // Stop k: 0 free, -1 held at lower, +1 held at upper.
+  int stop_held(int k) const { return stop_hold_[size_t(k)].held; }
   // At state y (this plant's part), the joint of stop k reaches the stop on `side` (-1
   // lower, +1 upper) with rate qd-: q is set to the stop and the rates change by the
   // generalized impulse along the joint that makes qd+ = -e qd- (Newton's law, e = the
@@ -219,9 +230,12 @@ class BulletPlant final : public Plant {
   Pose link_pose(int link) const;
 
  private:
-  struct LinkData;
   struct Kin;
   class Stage;
+  // The model is complete: building_ is dropped, only the const model_ remains.
+  void finalize_model() { building_.reset(); }
+  // The model while the plant is built (add_load, add_effector); throws once it is const.
+  PlantModel& building(const char* what);
   void configure_link(int i);
   void configure_base();
   void update_kinematics(Kin& k) const;   // from the btMultiBody's current state
@@ -250,36 +264,37 @@ class BulletPlant final : public Plant {
   void restore_momentum(const Momentum& m);
   void energies() const;     // fills derived_.kinetic, potential, linear_momentum
 
-  std::string name_;
-  MultibodySpec spec_;
-  Vec3 gravity_;
-  bool floating_ = false;
+  // ================================================================ the model
+  // Static (plant_model.h). building_ is the only non-const way to it, held while the
+  // plant is built and dropped by finalize_model (bind_state, finish_step):
+  // from then on the compiler refuses every write to the model.
+  std::shared_ptr<PlantModel> building_;
+  std::shared_ptr<const PlantModel> model_;
+
+  // ================================================================ the mass state
+  // Every body's mass properties (mass_state.h), the only copy: written only by
+  // set_link_mass_properties (at build, by tests, and by finish_step's apply_changes
+  // with the effectors' StepChanges).
+  PlantMasses masses_;
+
+  // ================================================================ run data
+  // Everything else that changes during a run.
   const StepClock* clock_ = nullptr;
-  std::unique_ptr<btMultiBody> mb_;
-  std::vector<LinkData> links_;
-  std::unique_ptr<LinkData> base_;
-  // Mass and principal moments per body (0 base, i + 1 link i): what the free functions of
-  // mass_state.h take; kept equal to the links' mass properties.
-  std::vector<BodyMass> masses_;
-  std::vector<int> actuated_;            // link index of each actuated 1-dof joint
-  int nq_ = 0, nv_ = 0, ne_ = 0;
-  std::vector<int> effector_offset_;     // into the effector part of y
+  std::unique_ptr<btMultiBody> mb_;      // Bullet's copy of the model, mass state and state
   std::vector<double> own_y_;            // the state until a world binds it
   double* y_ = nullptr;                  // the state (own_y_ or the world's vector)
   Pose fixed_base_pose_;                 // fixed base: the scene base pose (not part of y)
   bool fixed_base_dirty_ = true;         // ... not yet written into the multibody
-  double clamp_ = 0.0;                   // Bullet's coordinate-velocity clamp, less 1e-12 of it
-  bool has_limits_ = false;              // some joint has an effort or velocity limit
   VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
   VecX tau_applied_;                      // the same, clipped to the joints' effort limits
-  std::vector<Stop> stops_;
+  struct StopHold {                       // per stop of the model
+    int held = 0;                         // 0 free, -1 held at lower, +1 held at upper
+    double force = 0.0;                   // constraint generalized force of the last held evaluation [N m or N]
+  };
+  std::vector<StopHold> stop_hold_;
   int held_count_ = 0;
   bool clip_efforts_ = true;
   bool probing_ = false;                  // accelerations(): the free dynamics, no held stops
-  std::vector<int> armature_dofs_;        // Bullet joint dof indices with armature
-  std::vector<double> armature_;          // [kg m^2 or kg], same order
-  std::vector<int> armature_link_;        // the link of each, same order
-  bool has_springs_ = false;
   struct LimitStats {                     // per actuated joint
     double effort_time = 0.0, velocity_time = 0.0, peak_speed_ratio = 0.0;
     bool effort_reported = false, velocity_reported = false;
@@ -291,9 +306,7 @@ class BulletPlant final : public Plant {
   Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded
   Vec3 base_torque_applied_ = Vec3::Zero();
   Vec3 base_force_cmd_ = Vec3::Zero();   // world
-  std::vector<Load> loads_;
   std::vector<std::unique_ptr<Effector>> effectors_;
-  std::vector<std::pair<SourceLoc, std::string>> effector_elements_;  // (line, kind) of each
   std::vector<std::string> events_;
   std::unique_ptr<Kin> stage_kin_;       // scratch for stages
   mutable std::unique_ptr<Kin> kin_;     // cache of the current state

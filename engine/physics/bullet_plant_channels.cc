@@ -6,9 +6,10 @@ namespace tvsim {
 
 // ------------------------------------------------------------------ logs, checks, poses
 void BulletPlant::declare_channels(Channels& ch) {
-  const std::string b = name_ + ".";
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  const PlantModel& pm = *model_;
+  const std::string b = pm.name + ".";
+  for (size_t i = 0; i < pm.links.size(); ++i) {
+    const PlantLink& L = pm.links[i];
     const int li = int(i);
     const std::string j = b + L.joint + ".";
     if (L.nqv == 1) {
@@ -24,21 +25,20 @@ void BulletPlant::declare_channels(Channels& ch) {
       const char* qn[4] = {"qw", "qx", "qy", "qz"};
       for (int c = 0; c < 4; ++c)
         ch.add(j + qn[c], "", [this, li, c] {
-          const LinkData& L = links_[size_t(li)];
-          const double* q = y_ + L.qi;  // w x y z
-          const Quat qs(Mat3(L.P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * L.P.transpose()));
+          const Mat3& P = masses_.axes[size_t(li + 1)];
+          const double* q = y_ + model_->links[size_t(li)].qi;  // w x y z
+          const Quat qs(Mat3(P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P.transpose()));
           return c == 0 ? qs.w() : qs.vec()[c - 1];
         });
       const char* wn[3] = {"wx", "wy", "wz"};
       for (int c = 0; c < 3; ++c)
         ch.add(j + wn[c], "rad/s", [this, li, c] {
-          const LinkData& L = links_[size_t(li)];
-          const double* v = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
-          return (L.P * Vec3(v[0], v[1], v[2]))[c];
+          const double* v = y_ + model_->joint_rate_offset() + model_->links[size_t(li)].vi;
+          return (masses_.axes[size_t(li + 1)] * Vec3(v[0], v[1], v[2]))[c];
         });
     }
   }
-  if (floating_) {
+  if (pm.floating) {
     const char* xyz[3] = {"x", "y", "z"};
     for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose().p[c]; });
     const char* qn[4] = {"qw", "qx", "qy", "qz"};
@@ -63,14 +63,14 @@ void BulletPlant::declare_channels(Channels& ch) {
   for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum()[c]; });
   ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
   for (size_t e = 0; e < effectors_.size(); ++e) {
-    const size_t off = size_t(effector_offset_[e]);
+    const size_t off = size_t(pm.nq + pm.nv + pm.effector_offset[e]);
     try {
-      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + nq_ + nv_ + off); });
+      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + off); });
     } catch (const std::invalid_argument& x) {  // a channel name taken already
-      const auto& [loc, kind] = effector_elements_[e];
+      const auto& [loc, kind] = pm.effector_elements[e];
       throw InputError(loc, kind.empty() ? "element" : kind,
                        fmt::format("{} (an element's channels are named after it: give each element of body '{}' a "
-                                   "name of its own)", x.what(), name_));
+                                   "name of its own)", x.what(), pm.name));
     }
   }
 }
@@ -84,29 +84,30 @@ bool BulletPlant::finite() const {
 }
 
 std::string BulletPlant::check_finite() const {
+  const PlantModel& pm = *model_;
   if (effectors_.empty() && finite()) return {};  // effectors may also refuse finite states
   // Straight from the state the next step starts from: no copy.
   auto bad = [&](const std::string& where, const std::string& what) {
-    return "body '" + name_ + "' " + where + ": " + what + " is not finite";
+    return "body '" + pm.name + "' " + where + ": " + what + " is not finite";
   };
   auto fin = [](const double* v, int n) {
     for (int k = 0; k < n; ++k) if (!std::isfinite(v[k])) return false;
     return true;
   };
-  if (floating_) {
+  if (pm.floating) {
     if (!fin(y_, 3)) return bad("base", "position");
     if (!fin(y_ + 3, 4)) return bad("base", "attitude quaternion");
-    if (!fin(y_ + nq_, 3)) return bad("base", "linear velocity");
-    if (!fin(y_ + nq_ + 3, 3)) return bad("base", "angular velocity");
+    if (!fin(y_ + pm.nq, 3)) return bad("base", "linear velocity");
+    if (!fin(y_ + pm.nq + 3, 3)) return bad("base", "angular velocity");
   }
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (const LinkData& L : links_) {
+  const int vj = pm.joint_rate_offset();
+  for (const PlantLink& L : pm.links) {
     if (!fin(y_ + L.qi, L.nqv)) return bad("link '" + L.name + "'", "joint position q");
     if (!fin(y_ + vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
   }
   for (size_t e = 0; e < effectors_.size(); ++e) {
-    std::string s = effectors_[e]->check_finite(y_ + nq_ + nv_ + effector_offset_[e]);
-    if (!s.empty()) return "body '" + name_ + "' effector '" + effectors_[e]->name() + "': " + s;
+    std::string s = effectors_[e]->check_finite(y_ + pm.nq + pm.nv + pm.effector_offset[e]);
+    if (!s.empty()) return "body '" + pm.name + "' effector '" + effectors_[e]->name() + "': " + s;
   }
   return {};
 }
@@ -116,14 +117,16 @@ void BulletPlant::drawables(Drawables& out) const {
 }
 
 void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
-  out.push_back({name_, -1, link_pose(-1)});
-  for (int i = 0; i < num_links(); ++i) out.push_back({name_, i, link_pose(i)});
+  const PlantModel& pm = *model_;
+  out.push_back({pm.name, -1, link_pose(-1)});
+  for (int i = 0; i < num_links(); ++i) out.push_back({pm.name, i, link_pose(i)});
 }
 
 void BulletPlant::check_actuator_limits(double t, double dt) {
-  if (!has_limits_) return;
-  for (size_t j = 0; j < actuated_.size(); ++j) {
-    const LinkData& L = links_[size_t(actuated_[j])];
+  const PlantModel& pm = *model_;
+  if (!pm.has_limits) return;
+  for (size_t j = 0; j < pm.actuated.size(); ++j) {
+    const PlantLink& L = pm.links[size_t(pm.actuated[j])];
     LimitStats& s = limit_stats_[j];
     const Eigen::Index k = Eigen::Index(j);
     if (L.effort_limit > 0.0 && std::abs(tau_cmd_[k]) > L.effort_limit) {
@@ -131,18 +134,18 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
       if (!s.effort_reported) {
         s.effort_reported = true;
         events_.push_back(fmt::format("body '{}' joint '{}': commanded torque {:.6g} clipped to the effort limit {:.6g} at t = {:.6g} s",
-                          name_, L.joint, tau_cmd_[k], L.effort_limit, t));
+                          pm.name, L.joint, tau_cmd_[k], L.effort_limit, t));
       }
     }
     if (L.velocity_limit > 0.0) {
-      const double r = std::abs(joint_rate(actuated_[j])) / L.velocity_limit;
+      const double r = std::abs(joint_rate(pm.actuated[j])) / L.velocity_limit;
       s.peak_speed_ratio = std::max(s.peak_speed_ratio, r);
       if (r > 1.0) {
         s.velocity_time += dt;
         if (!s.velocity_reported) {
           s.velocity_reported = true;
           events_.push_back(fmt::format("body '{}' joint '{}': joint speed {:.6g} exceeds the velocity limit {:.6g} at t = {:.6g} s",
-                            name_, L.joint, r * L.velocity_limit, L.velocity_limit, t));
+                            pm.name, L.joint, r * L.velocity_limit, L.velocity_limit, t));
         }
       }
     }
@@ -150,10 +153,11 @@ void BulletPlant::check_actuator_limits(double t, double dt) {
 }
 
 void BulletPlant::finish(Metrics& metrics) {
-  for (size_t j = 0; j < actuated_.size(); ++j) {
-    const LinkData& L = links_[size_t(actuated_[j])];
+  const PlantModel& pm = *model_;
+  for (size_t j = 0; j < pm.actuated.size(); ++j) {
+    const PlantLink& L = pm.links[size_t(pm.actuated[j])];
     const LimitStats& s = limit_stats_[j];
-    const std::string b = name_ + "." + L.joint + ".";
+    const std::string b = pm.name + "." + L.joint + ".";
     if (L.effort_limit > 0.0) metrics.set(b + "effort_limited_time", s.effort_time, "s");
     if (L.velocity_limit > 0.0) {
       metrics.set(b + "over_velocity_limit_time", s.velocity_time, "s");
@@ -163,20 +167,21 @@ void BulletPlant::finish(Metrics& metrics) {
 }
 
 std::string BulletPlant::velocity_at_clamp() const {
+  const PlantModel& pm = *model_;
   // The rates of the state (read back from the step) first, in one packet-wise pass.
-  if (nv_ == 0 || Eigen::Map<const VecX>(y_ + nq_, nv_).cwiseAbs().maxCoeff() < clamp_) return {};
-  const double c = clamp_;
+  if (pm.nv == 0 || Eigen::Map<const VecX>(y_ + pm.nq, pm.nv).cwiseAbs().maxCoeff() < pm.clamp) return {};
+  const double c = pm.clamp;
   const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
-  if (floating_)
+  if (pm.floating)
     for (int k = 0; k < 6; ++k)
       if (std::abs(v[k]) >= c)
-        return fmt::format("body '{}': base {} velocity component {} = {:.6g}", name_, k < 3 ? "angular" : "linear",
+        return fmt::format("body '{}': base {} velocity component {} = {:.6g}", pm.name, k < 3 ? "angular" : "linear",
                            "xyz"[k % 3], v[k]);
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  for (size_t i = 0; i < pm.links.size(); ++i) {
+    const PlantLink& L = pm.links[i];
     for (int d = 0; d < L.ndof; ++d)
       if (std::abs(v[6 + L.vi + d]) >= c)
-        return fmt::format("body '{}' joint '{}': rate {:.6g}", name_, L.joint, v[6 + L.vi + d]);
+        return fmt::format("body '{}' joint '{}': rate {:.6g}", pm.name, L.joint, v[6 + L.vi + d]);
   }
   return {};
 }

@@ -6,17 +6,18 @@ namespace tvsim {
 
 // ------------------------------------------------------------------ loads and dynamics
 void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
+  const PlantModel& pm = *model_;
   btMultiBody& mb = *mb_;
   mb.clearForcesAndTorques();
   const VecX& tau = clip_efforts_ ? tau_applied_ : tau_cmd_;
-  for (size_t j = 0; j < actuated_.size(); ++j) mb.addJointTorque(actuated_[j], tau[Eigen::Index(j)]);
-  if (has_springs_)
-    for (size_t i = 0; i < links_.size(); ++i) {
-      const LinkData& L = links_[i];
+  for (size_t j = 0; j < pm.actuated.size(); ++j) mb.addJointTorque(pm.actuated[j], tau[Eigen::Index(j)]);
+  if (pm.has_springs)
+    for (size_t i = 0; i < pm.links.size(); ++i) {
+      const PlantLink& L = pm.links[i];
       if (L.stiffness > 0.0) mb.addJointTorque(int(i), -L.stiffness * (mb.getJointPos(int(i)) - L.spring_ref));
     }
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  for (size_t i = 0; i < pm.links.size(); ++i) {
+    const PlantLink& L = pm.links[i];
     if (L.ndof == 0 || (L.viscous == 0.0 && L.coulomb == 0.0)) continue;
     const btScalar* qd = mb.getJointVelMultiDof(int(i));
     if (L.ndof == 1) {
@@ -27,15 +28,15 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
         mb.addJointTorqueMultiDof(int(i), d, -L.viscous * qd[d] - (wn > 0 ? L.coulomb * qd[d] / wn : 0.0));
     }
   }
-  if (floating_ && !base_torque_applied_.isZero(0.0)) {
-    const Mat3 Rs = from_bt(mb.getWorldToBaseRot()).conjugate().toRotationMatrix() * base_->P.transpose();
+  if (pm.floating && !base_torque_applied_.isZero(0.0)) {
+    const Mat3 Rs = from_bt(mb.getWorldToBaseRot()).conjugate().toRotationMatrix() * masses_.axes[0].transpose();
     mb.addBaseTorque(to_bt(Vec3(Rs * base_torque_applied_)));
   }
-  if (floating_ && !base_force_cmd_.isZero(0.0)) mb.addBaseForce(to_bt(base_force_cmd_));
+  if (pm.floating && !base_force_cmd_.isZero(0.0)) mb.addBaseForce(to_bt(base_force_cmd_));
   // Joint torques need no kinematics: the stage's kinematics are computed only for
   // loads in Cartesian space and for effectors.
   bool cartesian = !effectors_.empty();
-  for (const Load& ld : loads_) {
+  for (const Load& ld : pm.loads) {
     if (ld.kind != LoadSpec::Kind::JointTorque) { cartesian = true; continue; }
     double f = 0.0;
     eval_into(ld.f, t, &f, 1);
@@ -44,7 +45,7 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
   if (cartesian) {
     if (k == nullptr) { update_kinematics(*stage_kin_); k = stage_kin_.get(); }
     Stage s(*this, *k, t);
-    for (const Load& ld : loads_) {
+    for (const Load& ld : pm.loads) {
       if (ld.kind == LoadSpec::Kind::JointTorque) continue;
       double f[3] = {0, 0, 0};
       eval_into(ld.f, t, f, 3);
@@ -54,36 +55,38 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
       else s.add_force(ld.link, F, s.link_pose(ld.link).apply(ld.point));
     }
     for (size_t e = 0; e < effectors_.size(); ++e) {
-      s.x = ex + effector_offset_[e];
-      s.dx = scratch_->effector_dx.data() + effector_offset_[e];
+      s.x = ex + pm.effector_offset[e];
+      s.dx = scratch_->effector_dx.data() + pm.effector_offset[e];
       effectors_[e]->apply(s);
     }
   }
 }
 
 void BulletPlant::derivative(double t, const double* y, double* dy) {
+  const PlantModel& pm = *model_;
   write_bullet_state(y);
-  apply_loads(t, nullptr, y + nq_ + nv_);  // effectors read their stage states from y
+  apply_loads(t, nullptr, y + pm.nq + pm.nv);  // effectors read their stage states from y
   btMultiBody& mb = *mb_;
-  mb.addBaseForce(to_bt(Vec3(base_->mp.mass * gravity_)));
-  for (size_t i = 0; i < links_.size(); ++i) mb.addLinkForce(int(i), to_bt(Vec3(links_[i].mp.mass * gravity_)));
+  mb.addBaseForce(to_bt(Vec3(masses_.body[0].mass * pm.gravity)));
+  for (size_t i = 0; i < pm.links.size(); ++i)
+    mb.addLinkForce(int(i), to_bt(Vec3(masses_.body[i + 1].mass * pm.gravity)));
   mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_->r, scratch_->v, scratch_->m, false, false, false);
   btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
   const bool holds = held_count_ > 0 && !probing_;
-  if (!armature_dofs_.empty() || holds) correct_accelerations(acc, holds);
-  if (floating_) {
+  if (!pm.armature_dofs.empty() || holds) correct_accelerations(acc, holds);
+  if (pm.floating) {
     const double* q = y + 3;
-    const double* w = y + nq_ + 3;
-    dy[0] = y[nq_]; dy[1] = y[nq_ + 1]; dy[2] = y[nq_ + 2];
+    const double* w = y + pm.nq + 3;
+    dy[0] = y[pm.nq]; dy[1] = y[pm.nq + 1]; dy[2] = y[pm.nq + 2];
     // qdot = 1/2 (0, w_world) (x) q
     dy[3] = -0.5 * (w[0] * q[1] + w[1] * q[2] + w[2] * q[3]);
     dy[4] = 0.5 * (q[0] * w[0] + w[1] * q[3] - w[2] * q[2]);
     dy[5] = 0.5 * (q[0] * w[1] + w[2] * q[1] - w[0] * q[3]);
     dy[6] = 0.5 * (q[0] * w[2] + w[0] * q[2] - w[1] * q[1]);
-    for (int k = 0; k < 3; ++k) { dy[nq_ + k] = acc[3 + k]; dy[nq_ + 3 + k] = acc[k]; }
+    for (int k = 0; k < 3; ++k) { dy[pm.nq + k] = acc[3 + k]; dy[pm.nq + 3 + k] = acc[k]; }
   }
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (const LinkData& L : links_) {
+  const int vj = pm.joint_rate_offset();
+  for (const PlantLink& L : pm.links) {
     const double* v = y + vj + L.vi;
     if (L.nqv == 1) {
       dy[L.qi] = v[0];
@@ -98,15 +101,16 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
     for (int d = 0; d < L.ndof; ++d) dy[vj + L.vi + d] = acc[6 + L.vi + d];
   }
   if (holds)
-    for (const Stop& st : stops_)
-      if (st.held != 0) { dy[st.qi] = 0.0; dy[st.vi] = 0.0; }
-  if (ne_ > 0) std::copy(scratch_->effector_dx.begin(), scratch_->effector_dx.end(), dy + nq_ + nv_);
+    for (size_t k = 0; k < pm.stops.size(); ++k)
+      if (stop_hold_[k].held != 0) { dy[pm.stops[k].qi] = 0.0; dy[pm.stops[k].vi] = 0.0; }
+  if (pm.ne > 0) std::copy(scratch_->effector_dx.begin(), scratch_->effector_dx.end(), dy + pm.nq + pm.nv);
 }
 
 void BulletPlant::add_loads_for_bullet_step(double t) {
+  const PlantModel& pm = *model_;
   sync_bullet();  // the step starts from the plant's state
-  if (armature_dofs_.empty()) {
-    apply_loads(t, nullptr, y_ + nq_ + nv_);  // gravity comes from the dynamics world
+  if (pm.armature_dofs.empty()) {
+    apply_loads(t, nullptr, y_ + pm.nq + pm.nv);  // gravity comes from the dynamics world
     mb_holds_written_ = mb_holds_y_ = false;  // Bullet's step moves the multibody
     return;
   }
@@ -120,41 +124,44 @@ void BulletPlant::add_loads_for_bullet_step(double t) {
   scratch_->dy.resize(size_t(state_size()));
   get_state(y.data());
   derivative(t, y.data(), scratch_->dy.data());
-  std::vector<double> qdd(armature_dofs_.size());
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (size_t k = 0; k < armature_dofs_.size(); ++k) qdd[k] = scratch_->dy[size_t(vj + armature_dofs_[k])];
-  apply_loads(t, nullptr, y_ + nq_ + nv_);
-  for (size_t k = 0; k < armature_dofs_.size(); ++k) {
-    const int link = armature_link_[k];
-    mb_->addJointTorqueMultiDof(link, armature_dofs_[k] - links_[size_t(link)].vi, -armature_[k] * qdd[k]);
+  std::vector<double> qdd(pm.armature_dofs.size());
+  const int vj = pm.joint_rate_offset();
+  for (size_t k = 0; k < pm.armature_dofs.size(); ++k) qdd[k] = scratch_->dy[size_t(vj + pm.armature_dofs[k])];
+  apply_loads(t, nullptr, y_ + pm.nq + pm.nv);
+  for (size_t k = 0; k < pm.armature_dofs.size(); ++k) {
+    const int link = pm.armature_link[k];
+    mb_->addJointTorqueMultiDof(link, pm.armature_dofs[k] - pm.links[size_t(link)].vi, -pm.armature[k] * qdd[k]);
   }
   mb_holds_written_ = mb_holds_y_ = false;
 }
 
 void BulletPlant::euler_effector_states(double dt) {
-  double* x = y_ + nq_ + nv_;
-  for (int k = 0; k < ne_; ++k) x[k] += dt * scratch_->effector_dx[size_t(k)];
+  const PlantModel& pm = *model_;
+  double* x = y_ + pm.nq + pm.nv;
+  for (int k = 0; k < pm.ne; ++k) x[k] += dt * scratch_->effector_dx[size_t(k)];
   invalidate_caches();  // not in the multibody
 }
 
 VecX BulletPlant::accelerations(double t) {
+  const PlantModel& pm = *model_;
   std::vector<double> y(static_cast<size_t>(state_size())), dy(static_cast<size_t>(state_size()));
   get_state(y.data());
   probing_ = true;
   derivative(t, y.data(), dy.data());
   probing_ = false;
   write_bullet_state(y.data());
-  VecX a(nv_);
-  for (int k = 0; k < nv_; ++k) a[k] = dy[size_t(nq_ + k)];
-  if (floating_) { VecX b = a; a.head<3>() = b.segment<3>(3); a.segment<3>(3) = b.head<3>(); }
+  VecX a(pm.nv);
+  for (int k = 0; k < pm.nv; ++k) a[k] = dy[size_t(pm.nq + k)];
+  if (pm.floating) { VecX b = a; a.head<3>() = b.segment<3>(3); a.segment<3>(3) = b.head<3>(); }
   return a;
 }
 
 VecX BulletPlant::joint_accelerations(double t) {
+  const PlantModel& pm = *model_;
   VecX a = accelerations(t);
   VecX out(dof());
-  const int off = floating_ ? 6 : 0;
-  for (int j = 0; j < dof(); ++j) out[j] = a[off + links_[size_t(actuated_[size_t(j)])].vi];
+  const int off = pm.floating ? 6 : 0;
+  for (int j = 0; j < dof(); ++j) out[j] = a[off + pm.links[size_t(pm.actuated[size_t(j)])].vi];
   return out;
 }
 
@@ -168,36 +175,38 @@ VecX BulletPlant::joint_accelerations(double t) {
 // over the inertias that computeAccelerations cached). This is exact (round-off), which
 // is what MuJoCo's armature is: the joint-space mass matrix plus diag(armature).
 void BulletPlant::prepare_armature() {
-  const int r = int(armature_dofs_.size());
+  const PlantModel& pm = *model_;
+  const int r = int(pm.armature_dofs.size());
   if (r == 0) return;
   const int N = 6 + mb_->getNumDofs();
   Scratch& S = *scratch_;
   S.unit.assign(size_t(N), 0.0);
   S.Ga.resize(N, r);
   for (int k = 0; k < r; ++k) {
-    const int d = 6 + armature_dofs_[size_t(k)];
+    const int d = 6 + pm.armature_dofs[size_t(k)];
     S.unit[size_t(d)] = 1.0;
     mb_->calcAccelerationDeltasMultiDof(S.unit.data(), S.Ga.col(k).data(), S.r2, S.v2);
     S.unit[size_t(d)] = 0.0;
   }
   MatX K(r, r);
   for (int a = 0; a < r; ++a)
-    for (int b = 0; b < r; ++b) K(a, b) = S.Ga(6 + armature_dofs_[size_t(a)], b);
+    for (int b = 0; b < r; ++b) K(a, b) = S.Ga(6 + pm.armature_dofs[size_t(a)], b);
   K = 0.5 * (K + K.transpose());
-  for (int a = 0; a < r; ++a) K(a, a) += 1.0 / armature_[size_t(a)];
+  for (int a = 0; a < r; ++a) K(a, a) += 1.0 / pm.armature[size_t(a)];
   S.K.compute(K);
 }
 
 void BulletPlant::effective_inverse_column(int dof, double* out) {
+  const PlantModel& pm = *model_;
   const int N = 6 + mb_->getNumDofs();
   Scratch& S = *scratch_;
   S.unit.assign(size_t(N), 0.0);
   S.unit[size_t(dof)] = 1.0;
   mb_->calcAccelerationDeltasMultiDof(S.unit.data(), out, S.r2, S.v2);
-  const int r = int(armature_dofs_.size());
+  const int r = int(pm.armature_dofs.size());
   if (r == 0) return;
   VecX g(r);
-  for (int a = 0; a < r; ++a) g[a] = out[6 + armature_dofs_[size_t(a)]];
+  for (int a = 0; a < r; ++a) g[a] = out[6 + pm.armature_dofs[size_t(a)]];
   const VecX z = S.K.solve(g);
   Eigen::Map<VecX>(out, N) -= S.Ga * z;
 }
@@ -205,22 +214,23 @@ void BulletPlant::effective_inverse_column(int dof, double* out) {
 // Held stops: the joints h of H keep qdd_h = 0 through constraint forces lambda along
 // them: qdd = qdd_free + B lambda with B = (M + A)^-1 columns at H, B[H] lambda = -qdd_free[H].
 void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
+  const PlantModel& pm = *model_;
   const int N = 6 + mb_->getNumDofs();
   Scratch& S = *scratch_;
   Eigen::Map<VecX> a(acc, N);
-  const int r = int(armature_dofs_.size());
+  const int r = int(pm.armature_dofs.size());
   if (r > 0) {
     prepare_armature();
     VecX g(r);
-    for (int k = 0; k < r; ++k) g[k] = a[6 + armature_dofs_[size_t(k)]];
+    for (int k = 0; k < r; ++k) g[k] = a[6 + pm.armature_dofs[size_t(k)]];
     S.z = S.K.solve(g);
     a -= S.Ga * S.z;
   }
   if (!with_holds) return;
   S.held_dofs.clear(); S.held_stops.clear();
-  for (size_t k = 0; k < stops_.size(); ++k)
-    if (stops_[k].held != 0) {
-      S.held_dofs.push_back(6 + links_[size_t(stops_[k].link)].vi);
+  for (size_t k = 0; k < pm.stops.size(); ++k)
+    if (stop_hold_[k].held != 0) {
+      S.held_dofs.push_back(6 + pm.links[size_t(pm.stops[k].link)].vi);
       S.held_stops.push_back(int(k));
     }
   const int h = int(S.held_dofs.size());
@@ -234,13 +244,14 @@ void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
   }
   S.lambda = S.S.partialPivLu().solve(rhs);
   a += S.B * S.lambda;
-  for (int c = 0; c < h; ++c) stops_[size_t(S.held_stops[size_t(c)])].force = S.lambda[c];
+  for (int c = 0; c < h; ++c) stop_hold_[size_t(S.held_stops[size_t(c)])].force = S.lambda[c];
 }
 
 bool BulletPlant::stop_impact(double t, double* y, int k, int side, double hold_window) {
-  Stop& st = stops_.at(size_t(k));
+  const PlantModel& pm = *model_;
+  const Stop& st = pm.stops.at(size_t(k));
   const int N = 6 + mb_->getNumDofs();
-  const int vj = nq_ + (floating_ ? 6 : 0);
+  const int vj = pm.joint_rate_offset();
   Scratch& S = *scratch_;
   S.dy.resize(size_t(state_size()));
   y[st.qi] = side < 0 ? st.lower : st.upper;
@@ -253,11 +264,11 @@ bool BulletPlant::stop_impact(double t, double* y, int k, int side, double hold_
   };
   auto impulse_to = [&](double target) {
     S.col.assign(size_t(N), 0.0);
-    const int dof = 6 + links_[size_t(st.link)].vi;
+    const int dof = 6 + pm.links[size_t(st.link)].vi;
     effective_inverse_column(dof, S.col.data());
     const double lambda = (target - y[st.vi]) / S.col[size_t(dof)];
-    if (floating_)
-      for (int c = 0; c < 3; ++c) { y[nq_ + c] += lambda * S.col[size_t(3 + c)]; y[nq_ + 3 + c] += lambda * S.col[size_t(c)]; }
+    if (pm.floating)
+      for (int c = 0; c < 3; ++c) { y[pm.nq + c] += lambda * S.col[size_t(3 + c)]; y[pm.nq + 3 + c] += lambda * S.col[size_t(c)]; }
     for (int d = 0; d < mb_->getNumDofs(); ++d) y[vj + d] += lambda * S.col[size_t(6 + d)];
     y[st.vi] = target;
   };
@@ -270,7 +281,7 @@ bool BulletPlant::stop_impact(double t, double* y, int k, int side, double hold_
   const bool pressed = side < 0 ? a < 0.0 : a > 0.0;
   if (pressed && (v == 0.0 || 2.0 * std::abs(v) < std::abs(a) * hold_window)) {
     impulse_to(0.0);
-    st.held = side;
+    stop_hold_[size_t(k)].held = side;
     ++held_count_;
     return true;
   }
@@ -282,7 +293,7 @@ bool BulletPlant::release_stops(double t, double* y) {
   scratch_->dy.resize(size_t(state_size()));
   derivative(t, y, scratch_->dy.data());  // records the constraint forces
   bool changed = false;
-  for (Stop& st : stops_)
+  for (StopHold& st : stop_hold_)
     if (st.held != 0 && st.held * st.force > 0.0) {  // lower stop pushes up (force > 0)
       st.held = 0;
       --held_count_;

@@ -1,6 +1,7 @@
-// BulletPlant's private parts shared by its source files (bullet_plant*.cc): the link
-// data of the model, the kinematics cache, scratch buffers of Bullet's forward dynamics
-// and the StageState face effectors see at a stage. Not for use outside the plant.
+// BulletPlant's private parts shared by its source files (bullet_plant*.cc): the
+// kinematics cache, scratch buffers of Bullet's forward dynamics and the StageState face
+// effectors see at a stage. Not for use outside the plant. (The model's link data is
+// PlantLink, plant_model.h; the links' mass properties are PlantMasses, mass_state.h.)
 #pragma once
 
 #include "engine/physics/bullet_plant.h"
@@ -27,25 +28,6 @@
 #include "engine/core/world.h"
 
 namespace tvsim {
-
-struct BulletPlant::LinkData {
-  std::string name, joint;
-  int parent = -1;
-  JointType type = JointType::Fixed;
-  Pose origin;                 // parent scene frame -> this scene frame at q = 0
-  Vec3 axis = Vec3::UnitZ();   // scene link frame
-  double viscous = 0.0, coulomb = 0.0;
-  double stiffness = 0.0, spring_ref = 0.0;       // joint spring (1-dof joints)
-  double armature = 0.0;                          // added joint-space inertia, every dof
-  double effort_limit = 0.0, velocity_limit = 0.0;  // actuator limits, 0 = none
-  MassProperties mp;           // scene link frame
-  Mat3 P = Mat3::Identity();   // principal axes (columns) in the scene link frame
-  Vec3 Id = Vec3::Ones();      // principal moments
-  int qi = 0, vi = 0;          // offsets into the position / rate parts of y
-  int nqv = 0, ndof = 0;
-  int actuated = -1;           // index in q(), or -1
-  SourceLoc loc;
-};
 
 // Kinematics of every Bullet frame (index 0 = base, i + 1 = link i): COM position and
 // velocity, attitude and angular velocity, all world.
@@ -109,18 +91,17 @@ class BulletPlant::Stage final : public StageState {
   Stage(BulletPlant& p, const Kin& k, double t) : p_(p), k_(k), t_(t) {}
   double time() const override { return t_; }
   Pose link_pose(int link) const override {
-    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
-    const Mat3 RL = k_.R[size_t(link + 1)] * L.P.transpose();
+    const size_t b = size_t(link + 1);
+    const Mat3 RL = k_.R[b] * p_.masses_.axes[b].transpose();
     Pose out;
     out.q = Quat(RL).normalized();
-    out.p = k_.p[size_t(link + 1)] - RL * L.mp.com;
+    out.p = k_.p[b] - RL * p_.masses_.com[b];
     return out;
   }
   Vec3 link_point_velocity(int link, const Vec3& point) const override {
-    const LinkData& L = link < 0 ? *p_.base_ : p_.links_[size_t(link)];
     const size_t b = size_t(link + 1);
-    const Mat3 RL = k_.R[b] * L.P.transpose();
-    return k_.v[b] + k_.w[b].cross(RL * (point - L.mp.com));
+    const Mat3 RL = k_.R[b] * p_.masses_.axes[b].transpose();
+    return k_.v[b] + k_.w[b].cross(RL * (point - p_.masses_.com[b]));
   }
   Vec3 link_angular_velocity(int link) const override { return k_.w[size_t(link + 1)]; }
   double joint_position(int link) const override { return p_.mb_->getJointPosMultiDof(link)[0]; }

@@ -6,13 +6,14 @@
 namespace tvsim {
 
 void BulletPlant::finish_step(double t, double dt) {
+  if (building_) finalize_model();
   invalidate_caches();
   inertia_rate_effectors_.setZero();
   mass_changed_ = false;
   if (effectors_.empty()) return;
   changes_.clear();
   for (size_t e = 0; e < effectors_.size(); ++e)
-    effectors_[e]->after_step(t, dt, y_ + nq_ + nv_ + effector_offset_[e], changes_);
+    effectors_[e]->after_step(t, dt, y_ + model_->nq + model_->nv + model_->effector_offset[e], changes_);
   for (std::string& m : changes_.events) events_.push_back(std::move(m));
   apply_changes(changes_, dt);
   for (auto& e : effectors_) e->observe(t);
@@ -46,7 +47,7 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
   // and the centre of mass of what remains is where the mass was.
   Momentum m0;
   double M0 = 0.0;
-  if (floating_) { m0 = momentum(); M0 = composite().mass; }
+  if (model_->floating) { m0 = momentum(); M0 = composite().mass; }
   // The last entry of each link is what it takes (set_link_mass_properties keeps the
   // scene frames, so the earlier ones would leave nothing behind).
   for (size_t i = 0; i < c.masses.size(); ++i) {
@@ -55,7 +56,7 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
     if (!later) set_link_mass_properties(c.masses[i].link, c.masses[i].mp);
   }
   invalidate();
-  if (floating_ && mass_changed_) {
+  if (model_->floating && mass_changed_) {
     const double M1 = composite().mass;
     // Mass that vanished without being declared as exhaust: keep the old behaviour
     // (velocities kept) rather than guess where it went.
@@ -74,36 +75,40 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
 
 // ------------------------------------------------------------------ mass properties
 MassProperties BulletPlant::link_mass_properties(int link) const {
-  return link < 0 ? base_->mp : links_.at(size_t(link)).mp;
+  (void)model_->link(link);  // checks the index
+  return masses_.properties(size_t(link + 1));
 }
 
 void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
-  LinkData& L = link < 0 ? *base_ : links_.at(size_t(link));
+  const PlantModel& pm = *model_;
+  const PlantLink& L = pm.link(link);
+  const size_t b = size_t(link + 1);
   PrincipalAxes pa;
   std::string why;
   if (!(mp.mass > 0.0) || !principal_axes(mp.inertia, pa, &why))
-    throw RunError("body '" + name_ + "' link '" + L.name + "': invalid mass properties " + why);
+    throw RunError("body '" + pm.name + "' link '" + L.name + "': invalid mass properties " + why);
   double* y = y_;
-  const Mat3 P_old = L.P;
-  const Vec3 c_old = L.mp.com;
+  const int nq = pm.nq;
+  const Mat3 P_old = masses_.axes[b];
+  const Vec3 c_old = masses_.com[b];
   mb_holds_written_ = mb_holds_y_ = false;  // new link geometry: the state is written again
-  L.mp = mp; L.P = pa.R; L.Id = pa.moments;
-  masses_[size_t(link + 1)] = {mp.mass, pa.moments};
+  masses_.set(b, mp, pa.R, pa.moments);
+  const Mat3& P = masses_.axes[b];
   mass_changed_ = true;
   if (link < 0) {
     configure_base();
     fixed_base_dirty_ = true;
     // A fixed base keeps its scene pose (not part of y); write_bullet_state places
     // Bullet's base frame from it and the new (com, P).
-    if (floating_) {
+    if (pm.floating) {
       const Mat3 Rs = Quat(y[3], y[4], y[5], y[6]).normalized().toRotationMatrix() * P_old.transpose();
       const Vec3 shift = Rs * (mp.com - c_old);
-      const Vec3 w(y[nq_ + 3], y[nq_ + 4], y[nq_ + 5]);
+      const Vec3 w(y[nq + 3], y[nq + 4], y[nq + 5]);
       for (int k = 0; k < 3; ++k) y[k] += shift[k];
-      const Quat Q(Mat3(Rs * L.P));
+      const Quat Q(Mat3(Rs * P));
       y[3] = Q.w(); y[4] = Q.x(); y[5] = Q.y(); y[6] = Q.z();
       const Vec3 dv = w.cross(shift);
-      for (int k = 0; k < 3; ++k) y[nq_ + k] += dv[k];
+      for (int k = 0; k < 3; ++k) y[nq + k] += dv[k];
     }
   } else {
     configure_link(link);
@@ -111,21 +116,21 @@ void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
       // Keep the scene-frame joint rotation Qs = P qb P^T and the rate w_L = P w_B.
       double* q = y + L.qi;
       const Mat3 Qs = P_old * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P_old.transpose();
-      const Quat qb(Mat3(L.P.transpose() * Qs * L.P));
+      const Quat qb(Mat3(P.transpose() * Qs * P));
       q[0] = qb.w(); q[1] = qb.x(); q[2] = qb.y(); q[3] = qb.z();
-      double* v = y + nq_ + (floating_ ? 6 : 0) + L.vi;
-      const Vec3 wb = L.P.transpose() * (P_old * Vec3(v[0], v[1], v[2]));
+      double* v = y + pm.joint_rate_offset() + L.vi;
+      const Vec3 wb = P.transpose() * (P_old * Vec3(v[0], v[1], v[2]));
       for (int k = 0; k < 3; ++k) v[k] = wb[k];
     }
   }
-  for (size_t i = 0; i < links_.size(); ++i)
-    if (links_[i].parent == link) configure_link(int(i));
+  for (size_t i = 0; i < pm.links.size(); ++i)
+    if (pm.links[i].parent == link) configure_link(int(i));
   invalidate();
 }
 
 MassProperties BulletPlant::composite_of(const Kin& k) const {
-  const MassProperties w = composite_world(masses_, k);  // world axes
-  const Mat3 Rs = k.R[0] * base_->P.transpose();          // world_R_scene base
+  const MassProperties w = composite_world(masses_.body, k);  // world axes
+  const Mat3 Rs = k.R[0] * masses_.axes[0].transpose();        // world_R_scene base
   return {w.mass, w.com, Rs.transpose() * w.inertia * Rs};
 }
 
@@ -138,9 +143,9 @@ MassProperties BulletPlant::composite() const {
 // The base axes turn with the base (angular velocity W): d/dt (Rs^T Iw Rs) =
 // Rs^T (dIw - [W]x Iw + Iw [W]x) Rs.
 Mat3 BulletPlant::composite_rate_kinematic(const Kin& k) const {
-  const Mat3 Iw = composite_world(masses_, k).inertia;
-  const Mat3 dIw = composite_inertia_rate_world(masses_, k);
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 Iw = composite_world(masses_.body, k).inertia;
+  const Mat3 dIw = composite_inertia_rate_world(masses_.body, k);
+  const Mat3 Rs = k.R[0] * masses_.axes[0].transpose();
   const Mat3 W = skew(k.w[0]);
   return Rs.transpose() * (dIw - W * Iw + Iw * W) * Rs;
 }
@@ -152,7 +157,7 @@ Mat3 BulletPlant::composite_inertia_rate() const {
 Vec3 BulletPlant::angular_momentum() const {
   const Kin& k = kin();
   if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
-  const Vec3 H = tvsim::angular_momentum(masses_, k, composite().com);
+  const Vec3 H = tvsim::angular_momentum(masses_.body, k, composite().com);
   derived_.angular_momentum = H;
   derived_.momentum_gen = kin_gen_;
   return H;
@@ -161,13 +166,15 @@ Vec3 BulletPlant::angular_momentum() const {
 void BulletPlant::energies() const {
   const Kin& k = kin();
   if (derived_.energy_gen != kin_gen_) {
-    double T = kinetic_energy(masses_, k), U = 0.0;
-    const Vec3 P = linear_momentum(masses_, k);
-    for (size_t b = 0; b < masses_.size(); ++b) U -= masses_[b].mass * gravity_.dot(k.p[b]);
+    const PlantModel& pm = *model_;
+    const std::vector<BodyMass>& bm = masses_.body;
+    double T = kinetic_energy(bm, k), U = 0.0;
+    const Vec3 P = linear_momentum(bm, k);
+    for (size_t b = 0; b < bm.size(); ++b) U -= bm[b].mass * pm.gravity.dot(k.p[b]);
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
-    for (size_t i = 0; i < links_.size(); ++i) {
-      const LinkData& L = links_[i];
-      const double* qd = y_ + nq_ + (floating_ ? 6 : 0) + L.vi;
+    for (size_t i = 0; i < pm.links.size(); ++i) {
+      const PlantLink& L = pm.links[i];
+      const double* qd = y_ + pm.joint_rate_offset() + L.vi;
       for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
     }
     U += joint_spring_potential();
@@ -206,25 +213,26 @@ BulletPlant::Momentum BulletPlant::momentum() const {
 // changes every body's velocity by dv + dw x (p - p_base): the momentum by
 // dP = M (dv + dw x (c - p_base)) and, about the COM c, dL = I_c dw.
 void BulletPlant::restore_momentum(const Momentum& target) {
-  if (!floating_) return;
+  if (!model_->floating) return;
+  const int nq = model_->nq;
   const Momentum now = momentum();
   for (int c = 0; c < 3; ++c) y_[c] += target.com[c] - now.com[c];
   invalidate();
   const Kin& k = kin();
   const MassProperties c = composite_of(k);
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
+  const Mat3 Rs = k.R[0] * masses_.axes[0].transpose();
   const Mat3 Iw = Rs * c.inertia * Rs.transpose();
   const Vec3 dw = Iw.ldlt().solve(Vec3(target.angular - now.angular));
   const Vec3 dv = (target.linear - now.linear) / c.mass - dw.cross(c.com - k.p[0]);
-  for (int c = 0; c < 3; ++c) { y_[nq_ + c] += dv[c]; y_[nq_ + 3 + c] += dw[c]; }
+  for (int c = 0; c < 3; ++c) { y_[nq + c] += dv[c]; y_[nq + 3 + c] += dw[c]; }
   invalidate();
 }
 
 double BulletPlant::joint_spring_potential() const {
-  if (!has_springs_) return 0.0;
+  if (!model_->has_springs) return 0.0;
   double U = 0.0;
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  for (size_t i = 0; i < model_->links.size(); ++i) {
+    const PlantLink& L = model_->links[i];
     if (L.stiffness <= 0.0) continue;
     const double e = joint_position(int(i)) - L.spring_ref;
     U += 0.5 * L.stiffness * e * e;

@@ -7,20 +7,22 @@ namespace tvsim {
 
 // ------------------------------------------------------------------ state
 void BulletPlant::read_bullet_state(double* y) const {
-  if (floating_) {
+  const PlantModel& pm = *model_;
+  const bool floating = pm.floating;
+  if (floating) {
     const btVector3& p = mb_->getBasePos();
     const btQuaternion& qwb = mb_->getWorldToBaseRot();  // world -> base: conjugate of world_R_base
     y[0] = p.x(); y[1] = p.y(); y[2] = p.z();
     y[3] = qwb.w(); y[4] = -qwb.x(); y[5] = -qwb.y(); y[6] = -qwb.z();
   }
-  const int v0 = nq_;
-  if (floating_) {
+  const int v0 = pm.nq;
+  if (floating) {
     const btVector3 v = mb_->getBaseVel(), w = mb_->getBaseOmega();
     for (int k = 0; k < 3; ++k) { y[v0 + k] = v[k]; y[v0 + 3 + k] = w[k]; }
   }
-  const int vj = v0 + (floating_ ? 6 : 0);
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  const int vj = pm.joint_rate_offset();
+  for (size_t i = 0; i < pm.links.size(); ++i) {
+    const PlantLink& L = pm.links[i];
     const btScalar* q = mb_->getJointPosMultiDof(int(i));
     const btScalar* qd = mb_->getJointVelMultiDof(int(i));
     if (L.nqv == 1) y[L.qi] = q[0];
@@ -32,29 +34,31 @@ void BulletPlant::read_bullet_state(double* y) const {
 void BulletPlant::write_bullet_state(const double* y) {
   // The multibody already holds y (the first stage of a step, probes at the current
   // state): setting the joints again would only redo the link caches (sin, cos).
-  const size_t bytes = size_t(nq_ + nv_) * sizeof(double);
+  const PlantModel& pm = *model_;
+  const int nq = pm.nq;
+  const size_t bytes = size_t(nq + pm.nv) * sizeof(double);
   // (memcmp and memcpy only with bytes > 0: a body without state has no buffer, a null data()).
   if (mb_holds_written_ && (bytes == 0 || std::memcmp(y, written_.data(), bytes) == 0)) {
     if (y == y_) mb_holds_y_ = true;
     return;
   }
-  if (!floating_) {
+  if (!pm.floating) {
     if (fixed_base_dirty_) {  // the scene pose or the base's (com, P) changed
       const Mat3 Rs = fixed_base_pose_.q.toRotationMatrix();
-      mb_->setBasePos(to_bt(Vec3(fixed_base_pose_.p + Rs * base_->mp.com)));
-      mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * base_->P)).conjugate()));
+      mb_->setBasePos(to_bt(Vec3(fixed_base_pose_.p + Rs * masses_.com[0])));
+      mb_->setWorldToBaseRot(to_bt(Quat(Mat3(Rs * masses_.axes[0])).conjugate()));
       fixed_base_dirty_ = false;
     }
   } else {
     mb_->setBasePos(btVector3(y[0], y[1], y[2]));
     const double n = std::sqrt(y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]);
     mb_->setWorldToBaseRot(btQuaternion(-y[4] / n, -y[5] / n, -y[6] / n, y[3] / n));
-    mb_->setBaseVel(btVector3(y[nq_], y[nq_ + 1], y[nq_ + 2]));
-    mb_->setBaseOmega(btVector3(y[nq_ + 3], y[nq_ + 4], y[nq_ + 5]));
+    mb_->setBaseVel(btVector3(y[nq], y[nq + 1], y[nq + 2]));
+    mb_->setBaseOmega(btVector3(y[nq + 3], y[nq + 4], y[nq + 5]));
   }
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (size_t i = 0; i < links_.size(); ++i) {
-    const LinkData& L = links_[i];
+  const int vj = pm.joint_rate_offset();
+  for (size_t i = 0; i < pm.links.size(); ++i) {
+    const PlantLink& L = pm.links[i];
     if (L.nqv == 1) {
       mb_->setJointPosMultiDof(int(i), y + L.qi);
     } else if (L.nqv == 4) {
@@ -87,6 +91,7 @@ void BulletPlant::set_state(const double* y) {
 }
 
 void BulletPlant::bind_state(double* y) {
+  finalize_model();
   std::copy(y_, y_ + state_size(), y);
   y_ = y;
   invalidate();
@@ -94,23 +99,24 @@ void BulletPlant::bind_state(double* y) {
 
 void BulletPlant::read_back_after_bullet_step() {
   read_bullet_state(y_);
-  if (const size_t bytes = size_t(nq_ + nv_) * sizeof(double); bytes > 0) std::memcpy(written_.data(), y_, bytes);
+  if (const size_t bytes = size_t(model_->nq + model_->nv) * sizeof(double); bytes > 0)
+    std::memcpy(written_.data(), y_, bytes);
   mb_holds_written_ = true;
   invalidate_caches();
   mb_holds_y_ = true;
 }
 
-double BulletPlant::joint_position(int link) const { return y_[links_.at(size_t(link)).qi]; }
+double BulletPlant::joint_position(int link) const { return y_[model_->links.at(size_t(link)).qi]; }
 
 double BulletPlant::joint_rate(int link) const {
-  return y_[nq_ + (floating_ ? 6 : 0) + links_.at(size_t(link)).vi];
+  return y_[model_->joint_rate_offset() + model_->links.at(size_t(link)).vi];
 }
 
 void BulletPlant::set_joint(int link, double q, double qd) {
-  const LinkData& L = links_.at(size_t(link));
+  const PlantLink& L = model_->links.at(size_t(link));
   if (L.nqv != 1) throw std::logic_error("BulletPlant::set_joint: link '" + L.name + "' has no 1-dof joint");
   y_[L.qi] = q;
-  y_[nq_ + (floating_ ? 6 : 0) + L.vi] = qd;
+  y_[model_->joint_rate_offset() + L.vi] = qd;
   invalidate();
 }
 
@@ -119,8 +125,8 @@ void BulletPlant::normalize(double* y) const {
     const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (int k = 0; k < 4; ++k) q[k] /= n;
   };
-  if (floating_) norm4(y + 3);
-  for (const auto& L : links_) if (L.nqv == 4) norm4(y + L.qi);
+  if (model_->floating) norm4(y + 3);
+  for (const PlantLink& L : model_->links) if (L.nqv == 4) norm4(y + L.qi);
 }
 
 // ------------------------------------------------------------------ kinematics
@@ -130,9 +136,10 @@ void BulletPlant::update_kinematics(Kin& k) const {
   k.p[0] = from_bt(mb_->getBasePos());
   k.v[0] = from_bt(mb_->getBaseVel());
   k.w[0] = from_bt(mb_->getBaseOmega());
-  for (size_t i = 0; i < links_.size(); ++i) {
+  const std::vector<PlantLink>& links = model_->links;
+  for (size_t i = 0; i < links.size(); ++i) {
     const btMultibodyLink& bl = mb_->getLink(int(i));
-    const size_t b = i + 1, pb = size_t(links_[i].parent + 1);
+    const size_t b = i + 1, pb = size_t(links[i].parent + 1);
     const Mat3 C = from_bt(bl.m_cachedRotParentToThis).toRotationMatrix();  // this_R_parent
     k.R[b] = k.R[pb] * C.transpose();
     k.p[b] = k.p[pb] + k.R[b] * from_bt(bl.m_cachedRVector);
@@ -159,22 +166,24 @@ Pose BulletPlant::link_pose(int link) const {
 }
 
 void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (int j = 0; j < dof() && j < q.size(); ++j) y_[links_[size_t(actuated_[size_t(j)])].qi] = q[j];
-  for (int j = 0; j < dof() && j < qd.size(); ++j) y_[vj + links_[size_t(actuated_[size_t(j)])].vi] = qd[j];
+  const PlantModel& pm = *model_;
+  const int vj = pm.joint_rate_offset();
+  for (int j = 0; j < dof() && j < q.size(); ++j) y_[pm.links[size_t(pm.actuated[size_t(j)])].qi] = q[j];
+  for (int j = 0; j < dof() && j < qd.size(); ++j) y_[vj + pm.links[size_t(pm.actuated[size_t(j)])].vi] = qd[j];
   invalidate();
 }
 
 void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3& w_body) {
   const Mat3 Rs = X.q.normalized().toRotationMatrix();
   const Vec3 wW = Rs * w_body;
-  if (floating_) {
-    const Vec3 p = X.p + Rs * base_->mp.com;
-    const Quat Q(Mat3(Rs * base_->P));
-    const Vec3 v = v_origin + wW.cross(Rs * base_->mp.com);
+  if (model_->floating) {
+    const int nq = model_->nq;
+    const Vec3 p = X.p + Rs * masses_.com[0];
+    const Quat Q(Mat3(Rs * masses_.axes[0]));
+    const Vec3 v = v_origin + wW.cross(Rs * masses_.com[0]);
     y_[0] = p.x(); y_[1] = p.y(); y_[2] = p.z();
     y_[3] = Q.w(); y_[4] = Q.x(); y_[5] = Q.y(); y_[6] = Q.z();
-    for (int k = 0; k < 3; ++k) { y_[nq_ + k] = v[k]; y_[nq_ + 3 + k] = wW[k]; }
+    for (int k = 0; k < 3; ++k) { y_[nq + k] = v[k]; y_[nq + 3 + k] = wW[k]; }
   } else {
     fixed_base_pose_ = {X.p, X.q.normalized()};
     fixed_base_dirty_ = true;
@@ -185,33 +194,36 @@ void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3
 
 // ------------------------------------------------------------------ Plant
 VecX BulletPlant::q() const {
+  const PlantModel& pm = *model_;
   VecX out(dof());
-  for (int j = 0; j < dof(); ++j) out[j] = y_[links_[size_t(actuated_[size_t(j)])].qi];
+  for (int j = 0; j < dof(); ++j) out[j] = y_[pm.links[size_t(pm.actuated[size_t(j)])].qi];
   for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
   return out;
 }
 
 VecX BulletPlant::qd() const {
+  const PlantModel& pm = *model_;
   VecX out(dof());
-  const int vj = nq_ + (floating_ ? 6 : 0);
-  for (int j = 0; j < dof(); ++j) out[j] = y_[vj + links_[size_t(actuated_[size_t(j)])].vi];
+  const int vj = pm.joint_rate_offset();
+  for (int j = 0; j < dof(); ++j) out[j] = y_[vj + pm.links[size_t(pm.actuated[size_t(j)])].vi];
   return out;
 }
 
 std::vector<std::string> BulletPlant::joint_names() const {
   std::vector<std::string> out;
-  for (int i : actuated_) out.push_back(links_[size_t(i)].joint);
+  for (int i : model_->actuated) out.push_back(model_->links[size_t(i)].joint);
   return out;
 }
 
 Pose BulletPlant::base_pose() const {
-  if (floating_ && derived_.base_pose_gen == state_gen_) return derived_.base_pose;
-  if (floating_) {
+  const bool floating = model_->floating;
+  if (floating && derived_.base_pose_gen == state_gen_) return derived_.base_pose;
+  if (floating) {
     // From the state: world_R_B from its quaternion (as the multibody holds it), then the
     // scene frame L = B (com, P)^-1.
     const double n = std::sqrt(y_[3] * y_[3] + y_[4] * y_[4] + y_[5] * y_[5] + y_[6] * y_[6]);
-    const Mat3 RL = Quat(y_[3] / n, y_[4] / n, y_[5] / n, y_[6] / n).toRotationMatrix() * base_->P.transpose();
-    derived_.base_pose = {Vec3(Vec3(y_[0], y_[1], y_[2]) - RL * base_->mp.com), Quat(RL).normalized()};
+    const Mat3 RL = Quat(y_[3] / n, y_[4] / n, y_[5] / n, y_[6] / n).toRotationMatrix() * masses_.axes[0].transpose();
+    derived_.base_pose = {Vec3(Vec3(y_[0], y_[1], y_[2]) - RL * masses_.com[0]), Quat(RL).normalized()};
     derived_.base_pose_gen = state_gen_;
     return derived_.base_pose;
   }
@@ -232,32 +244,37 @@ Vec3 BulletPlant::base_angular_velocity() const {
 
 // Base origin velocity (world) and angular velocity (body axes), once per state.
 void BulletPlant::base_twist() const {
-  if (floating_ && derived_.base_twist_gen == state_gen_) return;
-  if (floating_) {  // from the state: COM velocity and angular velocity (world)
+  const bool floating = model_->floating;
+  const Mat3& P = masses_.axes[0];
+  const Vec3& com = masses_.com[0];
+  if (floating && derived_.base_twist_gen == state_gen_) return;
+  if (floating) {  // from the state: COM velocity and angular velocity (world)
+    const int nq = model_->nq;
     const double n = std::sqrt(y_[3] * y_[3] + y_[4] * y_[4] + y_[5] * y_[5] + y_[6] * y_[6]);
     const Mat3 R = Quat(y_[3] / n, y_[4] / n, y_[5] / n, y_[6] / n).toRotationMatrix();
-    const Vec3 v(y_[nq_], y_[nq_ + 1], y_[nq_ + 2]), w(y_[nq_ + 3], y_[nq_ + 4], y_[nq_ + 5]);
-    derived_.base_v = v - w.cross(R * (base_->P.transpose() * base_->mp.com));
-    derived_.base_w = base_->P * (R.transpose() * w);
+    const Vec3 v(y_[nq], y_[nq + 1], y_[nq + 2]), w(y_[nq + 3], y_[nq + 4], y_[nq + 5]);
+    derived_.base_v = v - w.cross(R * (P.transpose() * com));
+    derived_.base_w = P * (R.transpose() * w);
     derived_.base_twist_gen = state_gen_;
     return;
   }
   const Kin& k = kin();
   if (derived_.base_twist_gen == kin_gen_) return;
-  const Mat3 Rs = k.R[0] * base_->P.transpose();
-  derived_.base_v = k.v[0] - k.w[0].cross(Rs * base_->mp.com);
-  derived_.base_w = base_->P * (k.R[0].transpose() * k.w[0]);
+  const Mat3 Rs = k.R[0] * P.transpose();
+  derived_.base_v = k.v[0] - k.w[0].cross(Rs * com);
+  derived_.base_w = P * (k.R[0].transpose() * k.w[0]);
   derived_.base_twist_gen = kin_gen_;
 }
 
 void BulletPlant::set_joint_torques(const VecX& tau) {
   if (tau.size() != tau_cmd_.size())
-    throw RunError("body '" + name_ + "': set_joint_torques got " + std::to_string(tau.size()) +
+    throw RunError("body '" + name() + "': set_joint_torques got " + std::to_string(tau.size()) +
                    " torques, the plant has " + std::to_string(tau_cmd_.size()) + " actuated joints");
   tau_cmd_ = tau;
   tau_applied_ = tau;
-  for (size_t j = 0; j < actuated_.size(); ++j) {
-    const double lim = links_[size_t(actuated_[j])].effort_limit;
+  const PlantModel& pm = *model_;
+  for (size_t j = 0; j < pm.actuated.size(); ++j) {
+    const double lim = pm.links[size_t(pm.actuated[j])].effort_limit;
     const Eigen::Index k = Eigen::Index(j);
     if (lim > 0.0) tau_applied_[k] = std::clamp(tau[k], -lim, lim);
   }

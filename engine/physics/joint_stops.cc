@@ -88,8 +88,8 @@ bool StopStepper::collect_violations(const double* y) {
     const auto& stops = plants_[p].plant->stops();
     const double* yp = y + plants_[p].offset;
     for (size_t k = 0; k < stops.size(); ++k) {
+      if (plants_[p].plant->stop_held(int(k)) != 0) continue;
       const auto& s = stops[k];
-      if (s.held != 0) continue;
       const double q = yp[s.qi];
       if (q < s.lower) watch_.push_back({int(p), int(k), -1});
       else if (q > s.upper) watch_.push_back({int(p), int(k), +1});

@@ -1,6 +1,8 @@
-// Mass properties and momentum of a tree of rigid bodies at one state, as free functions
-// over the tree's masses (the model's part that effectors may change between steps) and
-// its kinematics (the state's part). BulletPlant computes its Plant quantities with these.
+// The mass state of a tree of rigid bodies (PlantMasses: what effectors change between
+// steps as fuel burns, moves or pours; not part of the const model, plant_model.h) and,
+// as free functions over its masses and the tree's kinematics (the state's part), the
+// mass properties and momentum at one state. BulletPlant computes its Plant quantities
+// with these.
 //
 // Frames and units. Body b (0 = the base, i + 1 = link i) has its frame B_b at its centre
 // of mass with principal axes. TreeKinematics holds, for every body and in world axes:
@@ -22,6 +24,31 @@ namespace tvsim {
 struct BodyMass {
   double mass = 0.0;             // [kg]
   Vec3 moments = Vec3::Zero();   // [kg m^2] principal, about the body's centre of mass
+};
+
+// Mass properties of every body of a plant, the only copy: index b as above (0 the base,
+// i + 1 link i). `body` is what the free functions below take; the rest says where each
+// body's frame B_b is in its scene link frame L: B_b = L (com[b], axes[b]).
+struct PlantMasses {
+  std::vector<BodyMass> body;  // mass [kg] and principal moments [kg m^2]
+  std::vector<Vec3> com;       // centre of mass [m], scene link frame
+  std::vector<Mat3> inertia;   // [kg m^2] about com, scene link axes (as given)
+  std::vector<Mat3> axes;      // principal axes (columns) in the scene link frame, a proper rotation
+  size_t size() const { return body.size(); }
+  MassProperties properties(size_t b) const { return {body[b].mass, com[b], inertia[b]}; }
+  // Body b takes mass properties mp with principal axes `principal` and moments `moments`.
+  void set(size_t b, const MassProperties& mp, const Mat3& principal, const Vec3& moments) {
+    body[b] = {mp.mass, moments};
+    com[b] = mp.com;
+    inertia[b] = mp.inertia;
+    axes[b] = principal;
+  }
+  void push_back(const MassProperties& mp, const Mat3& principal, const Vec3& moments) {
+    body.push_back({mp.mass, moments});
+    com.push_back(mp.com);
+    inertia.push_back(mp.inertia);
+    axes.push_back(principal);
+  }
 };
 
 struct TreeKinematics {

@@ -1,0 +1,151 @@
+// PlantModel: the static model of a multibody tree, from its spec.
+#include "engine/physics/plant_model.h"
+
+#include <fmt/format.h>
+
+#include "tvsim/error.h"
+
+namespace tvsim {
+
+PlantModel::PlantModel(const MultibodySpec& s, const PhysicsSpec& physics)
+    : name(s.name), spec(s), gravity(physics.gravity), floating(!s.fixed_base) {
+  const int n = int(s.links.size());
+  base.name = "base";
+  base.loc = s.base_inertial.loc.known() ? s.base_inertial.loc : s.loc;
+  if (floating) { nq = 7; nv = 6; }
+  links.resize(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const LinkSpec& ls = s.links[size_t(i)];
+    PlantLink& L = links[size_t(i)];
+    L.name = ls.name;
+    L.joint = ls.joint.name.empty() ? ls.name : ls.joint.name;
+    L.parent = ls.parent;
+    L.type = ls.joint.type;
+    L.origin = ls.joint.origin;
+    L.viscous = ls.joint.viscous;
+    L.coulomb = ls.joint.coulomb;
+    L.stiffness = ls.joint.stiffness;
+    L.spring_ref = ls.joint.spring_ref;
+    L.armature = ls.joint.armature;
+    L.effort_limit = ls.joint.effort_limit;
+    L.velocity_limit = ls.joint.velocity_limit;
+    L.loc = ls.loc;
+    if (ls.parent < -1 || ls.parent >= i)
+      throw InputError(ls.loc, "link", "parent of link '" + ls.name + "' must come before it");
+    if (L.type == JointType::Revolute || L.type == JointType::Prismatic) {
+      const double an = ls.joint.axis.norm();
+      if (!(an > 1e-12)) throw InputError(ls.joint.loc, "joint", "axis of joint '" + L.joint + "' must not be zero");
+      L.axis = ls.joint.axis / an;
+      L.nqv = 1; L.ndof = 1;
+      if (ls.joint.actuated) { L.actuated = int(actuated.size()); actuated.push_back(i); }
+    } else if (L.type == JointType::Spherical) {
+      L.nqv = 4; L.ndof = 3;
+    }
+    if (ls.joint.viscous < 0 || ls.joint.coulomb < 0)
+      throw InputError(ls.joint.loc, "joint", "friction of joint '" + L.joint + "' must be >= 0");
+    const JointSpec& js = ls.joint;
+    auto refuse = [&](const std::string& what) {
+      throw InputError(js.loc, "joint", "joint '" + L.joint + "': " + what);
+    };
+    const bool one_dof = L.type == JointType::Revolute || L.type == JointType::Prismatic;
+    if (js.limited && !one_dof) refuse("limits need a revolute or prismatic joint");
+    if (js.limited && !(js.lower <= js.upper)) refuse("lower must not exceed upper");
+    if (js.limited && (js.q0 < js.lower || js.q0 > js.upper)) refuse("q0 is outside [lower, upper]");
+    if (!(js.restitution >= 0.0 && js.restitution <= 1.0)) refuse("restitution must be in [0, 1]");
+    if (!(js.stiffness >= 0.0)) refuse("stiffness must be >= 0");
+    if (js.stiffness > 0.0 && !one_dof) refuse("a joint spring needs a revolute or prismatic joint");
+    if (!(js.armature >= 0.0)) refuse("armature must be >= 0");
+    if (js.armature > 0.0 && L.type == JointType::Fixed) refuse("a fixed joint has no armature");
+    if (!(js.effort_limit >= 0.0) || !(js.velocity_limit >= 0.0)) refuse("actuator limits must be >= 0");
+    if (js.stiffness > 0.0) has_springs = true;
+    if (js.limited) {
+      PlantStop st;
+      st.link = i;
+      st.lower = js.lower; st.upper = js.upper; st.restitution = js.restitution;
+      stops.push_back(st);
+    }
+    L.qi = nq; L.vi = nv - (floating ? 6 : 0);
+    nq += L.nqv; nv += L.ndof;
+  }
+  for (PlantStop& st : stops) {
+    const PlantLink& L = links[size_t(st.link)];
+    st.qi = L.qi;
+    st.vi = joint_rate_offset() + L.vi;
+  }
+  for (size_t i = 0; i < links.size(); ++i) {
+    const PlantLink& L = links[i];
+    if (L.armature > 0.0)
+      for (int d = 0; d < L.ndof; ++d) {
+        armature_dofs.push_back(L.vi + d);
+        armature.push_back(L.armature);
+        armature_link.push_back(int(i));
+      }
+  }
+  clamp = physics.max_coordinate_velocity * (1.0 - 1e-12);
+  for (const PlantLink& L : links) has_limits |= L.effort_limit > 0.0 || L.velocity_limit > 0.0;
+}
+
+namespace {
+
+std::string exact(double x) { return fmt::format("{:a}", x); }
+
+template <class M>
+std::string exact(const Eigen::MatrixBase<M>& v) {
+  std::string out = "[";
+  for (Eigen::Index k = 0; k < v.size(); ++k) out += (k ? " " : "") + exact(double(v.derived().data()[k]));
+  return out + "]";
+}
+
+std::string exact(const Pose& p) { return exact(p.p) + " " + exact(p.q.coeffs()); }
+
+std::string exact(const SourceLoc& loc) { return loc.file + ":" + std::to_string(loc.line); }
+
+std::string exact(const TimeFunction& f) {
+  std::string out = fmt::format("kind {} offset {} amplitude {} frequency {} phase {} at {} times", int(f.kind),
+                                exact(f.offset), exact(f.amplitude), exact(f.frequency), exact(f.phase), exact(f.loc));
+  for (double t : f.times) out += " " + exact(t);
+  out += " values";
+  for (const VecX& v : f.values) out += " " + exact(v);
+  return out;
+}
+
+template <class T>
+std::string exact(const std::vector<T>& v) {
+  std::string out = "[";
+  for (size_t k = 0; k < v.size(); ++k) {
+    if constexpr (std::is_floating_point_v<T>) out += (k ? " " : "") + exact(v[k]);
+    else out += (k ? " " : "") + std::to_string(v[k]);
+  }
+  return out + "]";
+}
+
+std::string exact(const PlantLink& L) {
+  return fmt::format("{} joint {} parent {} type {} origin {} axis {} viscous {} coulomb {} stiffness {} spring_ref {} "
+                     "armature {} effort_limit {} velocity_limit {} qi {} vi {} nqv {} ndof {} actuated {} at {}",
+                     L.name, L.joint, L.parent, int(L.type), exact(L.origin), exact(L.axis), exact(L.viscous),
+                     exact(L.coulomb), exact(L.stiffness), exact(L.spring_ref), exact(L.armature), exact(L.effort_limit),
+                     exact(L.velocity_limit), L.qi, L.vi, L.nqv, L.ndof, L.actuated, exact(L.loc));
+}
+
+}  // namespace
+
+std::string to_text(const PlantModel& m) {
+  std::string out = fmt::format("name {}\ngravity {}\nfloating {}\nnq {} nv {} ne {}\nbase {}\n", m.name,
+                                exact(m.gravity), m.floating, m.nq, m.nv, m.ne, exact(m.base));
+  for (size_t i = 0; i < m.links.size(); ++i) out += fmt::format("link {} {}\n", i, exact(m.links[i]));
+  out += "actuated " + exact(m.actuated) + "\n";
+  for (const PlantStop& s : m.stops)
+    out += fmt::format("stop link {} qi {} vi {} lower {} upper {} restitution {}\n", s.link, s.qi, s.vi,
+                       exact(s.lower), exact(s.upper), exact(s.restitution));
+  out += "armature_dofs " + exact(m.armature_dofs) + "\narmature " + exact(m.armature) + "\narmature_link " +
+         exact(m.armature_link) + "\n";
+  out += fmt::format("has_springs {} has_limits {} clamp {}\n", m.has_springs, m.has_limits, exact(m.clamp));
+  for (const PlantLoad& l : m.loads)
+    out += fmt::format("load kind {} frame {} link {} point {} f {}\n", int(l.kind), int(l.frame), l.link,
+                       exact(l.point), exact(l.f));
+  out += "effector_offset " + exact(m.effector_offset) + "\n";
+  for (const auto& [loc, kind] : m.effector_elements) out += "effector " + kind + " at " + exact(loc) + "\n";
+  return out;
+}
+
+}  // namespace tvsim
