@@ -41,10 +41,11 @@ class PdController : public Controller {
   // Works in preallocated vectors (sized in init): no allocation here but the Plant's q(), qd().
   void update(double t, Plant& plant) override {
     traj_.eval(t, qdes_, qddes_, qdddes_);
-    const VecX q = plant.q(), qd = plant.qd();
+    plant.read_q(q_all_);
+    plant.read_qd(qd_all_);
     for (int j = 0; j < sel_.size(); ++j) {
       const int i = sel_.index[size_t(j)];
-      q_[j] = q[i], qd_[j] = qd[i];
+      q_[j] = q_all_[i], qd_[j] = qd_all_[i];
     }
     e_ = q_ - qdes_;
     tau_ = -kp_.cwiseProduct(e_) - kd_.cwiseProduct(qd_ - qddes_) + inertia_.cwiseProduct(qdddes_) + ff_;
@@ -59,7 +60,7 @@ class PdController : public Controller {
   std::string name_;
   JointSelection sel_;
   VecX kp_, kd_, inertia_, ff_, e_, tau_;
-  VecX q_, qd_, qdes_, qddes_, qdddes_, tau_full_;  // scratch of update()
+  VecX q_all_, qd_all_, q_, qd_, qdes_, qddes_, qdddes_, tau_full_;  // scratch of update()
   SineTrajectory traj_;
   TrackingStats stats_;
 };

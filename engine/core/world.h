@@ -95,6 +95,9 @@ class World {
 
   // Empty when every state is finite, else e.g. "body 'arm' link 'l2': joint rate qd is nan".
   virtual std::string check_finite() const = 0;
+  // check_finite(...).empty(), which a world may answer faster: the run asks this after
+  // every step and calls check_finite for the words only when it says false.
+  virtual bool state_ok() const { return check_finite().empty(); }
 
   virtual void link_poses(std::vector<LinkPose>& out) const = 0;
 
@@ -106,6 +109,8 @@ class World {
 
   // Messages the world wants in the log of events (a tank ran dry at t = ...).
   virtual std::vector<std::string> take_events() { return {}; }
+  // False when take_events would give nothing (the run asks this after every step).
+  virtual bool has_events() const { return true; }
 
   // Summary metrics of the physics (effectors' fits and totals), at the end of the run.
   virtual void finish(Metrics& metrics) { (void)metrics; }

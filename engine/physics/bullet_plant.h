@@ -33,6 +33,7 @@
 // The dynamic state itself is the state vector y (above), owned by the world.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -68,6 +69,8 @@ class BulletPlant final : public Plant {
   int dof() const override { return int(model_->actuated.size()); }
   VecX q() const override;
   VecX qd() const override;
+  void read_q(VecX& out) const override;
+  void read_qd(VecX& out) const override;
   std::vector<std::string> joint_names() const override;
   bool floating_base() const override { return model_->floating; }
   Pose base_pose() const override;
@@ -213,6 +216,13 @@ class BulletPlant final : public Plant {
   // Bullet's stepping: the first coordinate (base or joint) whose rate sits at Bullet's
   // clamp (max_coordinate_velocity), described, or "" when none does.
   std::string velocity_at_clamp() const;
+  // Some rate of the state sits at the clamp (velocity_at_clamp then says which).
+  bool at_velocity_clamp() const {
+    const PlantModel& pm = *model_;
+    for (int k = pm.nq; k < pm.nq + pm.nv; ++k)
+      if (std::abs(y_[k]) >= pm.clamp) return true;
+    return false;
+  }
   // Events and metrics of actuator limits (effort clipping, velocity limit), per step.
   void check_actuator_limits(double t, double dt);
   void finish(Metrics& metrics);
@@ -220,6 +230,8 @@ class BulletPlant final : public Plant {
   void declare_channels(Channels& channels);
   std::string check_finite() const;
   bool finite() const;  // every number of the state is finite (check_finite without the words)
+  // check_finite().empty(): finite(), then the effectors' own checks.
+  bool state_ok() const { return finite() && (effectors_.empty() || check_finite().empty()); }
   void link_poses(std::vector<struct LinkPose>& out) const;
   // The effectors' drawables (Effector::drawables), in the order they were added.
   void drawables(Drawables& out) const;
@@ -228,6 +240,12 @@ class BulletPlant final : public Plant {
 
   // Scene link frame of link (-1 base) in the world, at the current state.
   Pose link_pose(int link) const;
+
+  // base_pose(), composite() and angular_momentum() as references to what the plant
+  // computed once for the current state (valid until the state or the masses change).
+  const Pose& base_pose_ref() const;
+  const MassProperties& composite_ref() const;
+  const Vec3& angular_momentum_ref() const;
 
  private:
   struct Kin;

@@ -40,27 +40,27 @@ void BulletPlant::declare_channels(Channels& ch) {
   }
   if (pm.floating) {
     const char* xyz[3] = {"x", "y", "z"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose().p[c]; });
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose_ref().p[c]; });
     const char* qn[4] = {"qw", "qx", "qy", "qz"};
     for (int c = 0; c < 4; ++c)
-      ch.add(b + "base." + qn[c], "", [this, c] { const Quat q = base_pose().q; return c == 0 ? q.w() : q.vec()[c - 1]; });
+      ch.add(b + "base." + qn[c], "", [this, c] { const Quat& q = base_pose_ref().q; return c == 0 ? q.w() : q.vec()[c - 1]; });
     const char* vn[3] = {"vx", "vy", "vz"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + vn[c], "m/s", [this, c] { return base_linear_velocity()[c]; });
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + vn[c], "m/s", [this, c] { base_twist(); return derived_.base_v[c]; });
     const char* wn[3] = {"wx", "wy", "wz"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { return base_angular_velocity()[c]; });
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { base_twist(); return derived_.base_w[c]; });
     const char* tn[3] = {"tau_x", "tau_y", "tau_z"};
     for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_applied_[c]; });
   }
-  ch.add(b + "mass", "kg", [this] { return composite().mass; });
+  ch.add(b + "mass", "kg", [this] { return composite_ref().mass; });
   const char* xyz[3] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) ch.add(b + "com." + xyz[c], "m", [this, c] { return composite().com[c]; });
+  for (int c = 0; c < 3; ++c) ch.add(b + "com." + xyz[c], "m", [this, c] { return composite_ref().com[c]; });
   const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
   const char* in[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
   for (int c = 0; c < 6; ++c) {
     const int r = ij[c][0], s = ij[c][1];
-    ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite().inertia(r, s); });
+    ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite_ref().inertia(r, s); });
   }
-  for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum()[c]; });
+  for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum_ref()[c]; });
   ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
   for (size_t e = 0; e < effectors_.size(); ++e) {
     const size_t off = size_t(pm.nq + pm.nv + pm.effector_offset[e]);
@@ -76,11 +76,9 @@ void BulletPlant::declare_channels(Channels& ch) {
 }
 
 bool BulletPlant::finite() const {
-  // x * 0 is 0 for every finite x and NaN for an infinity or a NaN: one pass, no branches.
-  const int n = state_size();
-  double z = 0.0;
-  for (int k = 0; k < n; ++k) z += y_[k] * 0.0;
-  return z == 0.0;
+  // x * 0 is 0 for every finite x and NaN for an infinity or a NaN, and a NaN stays in a
+  // sum: one pass, no branches, in Eigen's packets.
+  return (Eigen::Map<const Eigen::ArrayXd>(y_, state_size()) * 0.0).sum() == 0.0;
 }
 
 std::string BulletPlant::check_finite() const {
@@ -106,8 +104,14 @@ std::string BulletPlant::check_finite() const {
     if (!fin(y_ + vj + L.vi, L.ndof)) return bad("link '" + L.name + "'", "joint rate qd");
   }
   for (size_t e = 0; e < effectors_.size(); ++e) {
-    std::string s = effectors_[e]->check_finite(y_ + pm.nq + pm.nv + pm.effector_offset[e]);
+    const double* x = y_ + pm.nq + pm.nv + pm.effector_offset[e];
+    std::string s = effectors_[e]->check_finite(x);
     if (!s.empty()) return "body '" + pm.name + "' effector '" + effectors_[e]->name() + "': " + s;
+    // Whatever the effector's own check looks at, none of its states may be non-finite.
+    const int n = effectors_[e]->state_size();
+    for (int k = 0; k < n; ++k)
+      if (!std::isfinite(x[k]))
+        return fmt::format("body '{}' effector '{}': state {} of {} is not finite", pm.name, effectors_[e]->name(), k, n);
   }
   return {};
 }

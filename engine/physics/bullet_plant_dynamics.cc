@@ -16,16 +16,15 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
       const PlantLink& L = pm.links[i];
       if (L.stiffness > 0.0) mb.addJointTorque(int(i), -L.stiffness * (mb.getJointPos(int(i)) - L.spring_ref));
     }
-  for (size_t i = 0; i < pm.links.size(); ++i) {
-    const PlantLink& L = pm.links[i];
-    if (L.ndof == 0 || (L.viscous == 0.0 && L.coulomb == 0.0)) continue;
-    const btScalar* qd = mb.getJointVelMultiDof(int(i));
+  for (const int i : pm.friction_links) {
+    const PlantLink& L = pm.links[size_t(i)];
+    const btScalar* qd = mb.getJointVelMultiDof(i);
     if (L.ndof == 1) {
-      mb.addJointTorque(int(i), -L.viscous * qd[0] - L.coulomb * sgn(qd[0]));
+      mb.addJointTorque(i, -L.viscous * qd[0] - L.coulomb * sgn(qd[0]));
     } else {
       const double wn = std::sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2]);
       for (int d = 0; d < 3; ++d)
-        mb.addJointTorqueMultiDof(int(i), d, -L.viscous * qd[d] - (wn > 0 ? L.coulomb * qd[d] / wn : 0.0));
+        mb.addJointTorqueMultiDof(i, d, -L.viscous * qd[d] - (wn > 0 ? L.coulomb * qd[d] / wn : 0.0));
     }
   }
   if (pm.floating && !base_torque_applied_.isZero(0.0)) {

@@ -134,7 +134,9 @@ MassProperties BulletPlant::composite_of(const Kin& k) const {
   return {w.mass, w.com, Rs.transpose() * w.inertia * Rs};
 }
 
-MassProperties BulletPlant::composite() const {
+MassProperties BulletPlant::composite() const { return composite_ref(); }
+
+const MassProperties& BulletPlant::composite_ref() const {
   const Kin& k = kin();
   if (derived_.composite_gen != kin_gen_) { derived_.composite = composite_of(k); derived_.composite_gen = kin_gen_; }
   return derived_.composite;
@@ -154,13 +156,14 @@ Mat3 BulletPlant::composite_inertia_rate() const {
   return composite_rate_kinematic(kin()) + inertia_rate_effectors_;
 }
 
-Vec3 BulletPlant::angular_momentum() const {
+Vec3 BulletPlant::angular_momentum() const { return angular_momentum_ref(); }
+
+const Vec3& BulletPlant::angular_momentum_ref() const {
   const Kin& k = kin();
   if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
-  const Vec3 H = tvsim::angular_momentum(masses_.body, k, composite().com);
-  derived_.angular_momentum = H;
+  derived_.angular_momentum = tvsim::angular_momentum(masses_.body, k, composite_ref().com);
   derived_.momentum_gen = kin_gen_;
-  return H;
+  return derived_.angular_momentum;
 }
 
 void BulletPlant::energies() const {

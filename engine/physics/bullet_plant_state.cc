@@ -99,9 +99,9 @@ void BulletPlant::bind_state(double* y) {
 
 void BulletPlant::read_back_after_bullet_step() {
   read_bullet_state(y_);
-  if (const size_t bytes = size_t(model_->nq + model_->nv) * sizeof(double); bytes > 0)
-    std::memcpy(written_.data(), y_, bytes);
-  mb_holds_written_ = true;
+  // The multibody holds y_ (sync_bullet skips it); written_ is not kept up to date, so a
+  // derivative at another vector writes in full.
+  mb_holds_written_ = false;
   invalidate_caches();
   mb_holds_y_ = true;
 }
@@ -194,19 +194,29 @@ void BulletPlant::set_base_state(const Pose& X, const Vec3& v_origin, const Vec3
 
 // ------------------------------------------------------------------ Plant
 VecX BulletPlant::q() const {
-  const PlantModel& pm = *model_;
-  VecX out(dof());
-  for (int j = 0; j < dof(); ++j) out[j] = y_[pm.links[size_t(pm.actuated[size_t(j)])].qi];
-  for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
+  VecX out;
+  read_q(out);
   return out;
 }
 
 VecX BulletPlant::qd() const {
+  VecX out;
+  read_qd(out);
+  return out;
+}
+
+void BulletPlant::read_q(VecX& out) const {
   const PlantModel& pm = *model_;
-  VecX out(dof());
+  out.resize(dof());
+  for (int j = 0; j < dof(); ++j) out[j] = y_[pm.links[size_t(pm.actuated[size_t(j)])].qi];
+  for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
+}
+
+void BulletPlant::read_qd(VecX& out) const {
+  const PlantModel& pm = *model_;
+  out.resize(dof());
   const int vj = pm.joint_rate_offset();
   for (int j = 0; j < dof(); ++j) out[j] = y_[vj + pm.links[size_t(pm.actuated[size_t(j)])].vi];
-  return out;
 }
 
 std::vector<std::string> BulletPlant::joint_names() const {
@@ -215,7 +225,9 @@ std::vector<std::string> BulletPlant::joint_names() const {
   return out;
 }
 
-Pose BulletPlant::base_pose() const {
+Pose BulletPlant::base_pose() const { return base_pose_ref(); }
+
+const Pose& BulletPlant::base_pose_ref() const {
   const bool floating = model_->floating;
   if (floating && derived_.base_pose_gen == state_gen_) return derived_.base_pose;
   if (floating) {

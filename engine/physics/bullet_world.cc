@@ -254,7 +254,7 @@ class BulletWorld final : public World, private OdeSystem {
   // body), or a failure when the scene asks for it.
   void check_velocity_clamp(double t) {
     for (size_t i = 0; i < plants_.size(); ++i) {
-      if (clamp_reported_[i]) continue;
+      if (clamp_reported_[i] || !plants_[i]->at_velocity_clamp()) continue;
       const std::string what = plants_[i]->velocity_at_clamp();
       if (what.empty()) continue;
       const std::string msg = fmt::format("{} reached Bullet's coordinate-velocity clamp (max_coordinate_velocity = {}) at t = {} s",
@@ -292,10 +292,21 @@ class BulletWorld final : public World, private OdeSystem {
     for (auto& p : plants_) p->drawables(out);
   }
 
+  bool state_ok() const override {
+    for (auto& p : plants_)
+      if (!p->state_ok()) return false;
+    return true;
+  }
+
+  bool has_events() const override {
+    if (!pending_events_.empty()) return true;
+    for (auto& p : plants_)
+      if (p->has_events()) return true;
+    return false;
+  }
+
   std::vector<std::string> take_events() override {
-    bool none = pending_events_.empty();
-    for (auto& p : plants_) none = none && !p->has_events();
-    if (none) return {};
+    if (!has_events()) return {};
     std::vector<std::string> out = std::move(pending_events_);
     pending_events_.clear();
     for (auto& p : plants_) for (auto& e : p->take_events()) out.push_back(std::move(e));

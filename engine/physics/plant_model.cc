@@ -58,6 +58,7 @@ PlantModel::PlantModel(const MultibodySpec& s, const PhysicsSpec& physics)
     if (js.armature > 0.0 && L.type == JointType::Fixed) refuse("a fixed joint has no armature");
     if (!(js.effort_limit >= 0.0) || !(js.velocity_limit >= 0.0)) refuse("actuator limits must be >= 0");
     if (js.stiffness > 0.0) has_springs = true;
+    if (L.ndof > 0 && (js.viscous > 0.0 || js.coulomb > 0.0)) friction_links.push_back(i);
     if (js.limited) {
       PlantStop st;
       st.link = i;
@@ -140,6 +141,7 @@ std::string to_text(const PlantModel& m) {
   out += "armature_dofs " + exact(m.armature_dofs) + "\narmature " + exact(m.armature) + "\narmature_link " +
          exact(m.armature_link) + "\n";
   out += fmt::format("has_springs {} has_limits {} clamp {}\n", m.has_springs, m.has_limits, exact(m.clamp));
+  out += "friction_links " + exact(m.friction_links) + "\n";
   for (const PlantLoad& l : m.loads)
     out += fmt::format("load kind {} frame {} link {} point {} f {}\n", int(l.kind), int(l.frame), l.link,
                        exact(l.point), exact(l.f));

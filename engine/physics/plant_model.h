@@ -67,6 +67,7 @@ struct PlantModel {
   std::vector<double> armature;        // [kg m^2 or kg], same order
   std::vector<int> armature_link;      // the link of each, same order
   bool has_springs = false;            // some joint has a spring
+  std::vector<int> friction_links;     // links whose joint has viscous or Coulomb friction
   bool has_limits = false;             // some joint has an effort or velocity limit
   double clamp = 0.0;                  // Bullet's coordinate-velocity clamp, less 1e-12 of it
   std::vector<PlantLoad> loads;

@@ -370,17 +370,19 @@ RunResult Simulation::run() {
       world_->step(dt);
       time_ = double(k + 1) * dt;
       if (crash) crash->set_step(k + 1);
-      std::string bad = world_->check_finite();
-      if (!bad.empty()) {
+      if (!world_->state_ok()) {
+        std::string bad = world_->check_finite();
+        if (bad.empty()) bad = "a state is not finite";
         request_stop(RunStatus::Failed, fmt::format("non-finite state at t = {} s: {}", time_, bad));
         ++k;
         logged_last = false;  // the state that failed goes to the log too
         break;
       }
-      for (auto& e : world_->take_events()) {
-        if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_, e));
-        else ++dropped_events_;
-      }
+      if (world_->has_events())
+        for (auto& e : world_->take_events()) {
+          if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_, e));
+          else ++dropped_events_;
+        }
       bus_.run(Phase::PostStep, k + 1, time_);
       if (int sig = interrupt_signal().load())
         request_stop(RunStatus::Interrupted, fmt::format("signal {} ({})", sig, strsignal(sig)));

@@ -1,7 +1,9 @@
 // The logged energy is the true total (slosh springs included), and the physics' events.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,6 +46,43 @@ TEST(PhysicsEnergy, LoggedEnergyIncludesSloshSpringsAndIsConstant) {
   EXPECT_GT(swing, 1e-3) << "the spring's energy does go back and forth with the kinetic energy";
 }
 
+// The plant's one-pass finiteness check against std::isfinite entry by entry: every
+// special value at every place of a floating plant's state (base, the slosh pendulum's
+// spherical joint), and the world's quick answer against its worded one.
+TEST(PhysicsChecks, FiniteAgreesWithIsfiniteAtEveryEntryOfTheState) {
+  SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.08, 0.2));
+  s.elements.push_back(element(
+      "tank", "t1",
+      {{"shape", "cylinder"}, {"radius", "0.2"}, {"length", "0.4"}, {"density", "1000"}, {"fill_mass", "15"},
+       {"pos", "0.4 0.3 -0.1"}},
+      {element("slosh", "s", {{"type", "pendulum"}, {"mass_fraction", "0.3"}, {"length", "0.12"}})}));
+  auto w = make_bullet_world(s);
+  BulletPlant& p = plant_of(*w);
+  const int n = p.state_size();
+  ASSERT_GT(n, 13) << "base and slosh states";
+  std::vector<double> y0(static_cast<size_t>(n)), y(static_cast<size_t>(n));
+  p.get_state(y0.data());
+  ASSERT_TRUE(p.finite());
+  ASSERT_TRUE(w->state_ok());
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  const double specials[] = {nan, -nan, inf, -inf, std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::denorm_min(), -0.0, 1e300};
+  for (int k = 0; k < n; ++k)
+    for (double v : specials) {
+      y = y0;
+      y[size_t(k)] = v;
+      p.set_state(y.data());
+      const bool all_finite = std::all_of(y.begin(), y.end(), [](double x) { return std::isfinite(x); });
+      EXPECT_EQ(p.finite(), all_finite) << "entry " << k << " = " << v;
+      EXPECT_EQ(w->state_ok(), w->check_finite().empty()) << "entry " << k << " = " << v;
+      if (!all_finite) {
+        EXPECT_FALSE(w->check_finite().empty()) << "entry " << k << " = " << v;
+      }
+    }
+  p.set_state(y0.data());
+  EXPECT_TRUE(w->state_ok());
+}
+
 // A fixed-base link driven by a huge joint torque: under Bullet's stepping its rate
 // reaches the coordinate-velocity clamp and stays there.
 SceneSpec driven_link(Integrator integ, bool fail) {
@@ -67,6 +106,56 @@ SceneSpec driven_link(Integrator integ, bool fail) {
   ld.f.offset = VecX::Constant(1, 1e3);
   s.loads.push_back(ld);
   return s;
+}
+
+// Plant::read_q and read_qd fill the caller's vector with what q() and qd() give,
+// through the joint encoder's quantisation q = round(q / c) c, c = 2 pi / counts; the
+// default of the interface (a plant that does not override them) gives the same.
+TEST(PlantApi, ReadQIntoAVectorIsQThroughTheEncoder) {
+  SceneSpec s = driven_link(Integrator::Rk4, false);
+  ElementSpec enc = element("sensor", "enc", {{"type", "encoder"}, {"counts", "1000"}});
+  enc.body = "arm";
+  enc.link = "l1";
+  s.elements.push_back(enc);
+  auto w = make_bullet_world(s);
+  for (int k = 0; k < 40; ++k) w->step(1e-3);
+  Plant& p = *w->plant("arm");
+  const double c = 2.0 * M_PI / 1000.0;
+  const double q_true = static_cast<BulletPlant&>(p).joint_position(0);
+  ASSERT_GT(std::abs(q_true), 10 * c) << "the torque has turned the joint";
+  VecX q(7), qd;  // another size first: read_q resizes
+  p.read_q(q);
+  p.read_qd(qd);
+  ASSERT_EQ(q.size(), 1);
+  ASSERT_EQ(qd.size(), 1);
+  EXPECT_EQ(q[0], std::round(q_true / c) * c);
+  EXPECT_NE(q[0], q_true) << "quantised";
+  EXPECT_EQ(q, p.q());
+  EXPECT_EQ(qd, p.qd());
+  EXPECT_EQ(qd[0], static_cast<BulletPlant&>(p).joint_rate(0));
+  // The interface's own read_q, through a plant that only gives q() and qd().
+  struct Forward : Plant {
+    const Plant& p;
+    explicit Forward(const Plant& to) : p(to) {}
+    const std::string& name() const override { return p.name(); }
+    double time() const override { return p.time(); }
+    int dof() const override { return p.dof(); }
+    VecX q() const override { return p.q(); }
+    VecX qd() const override { return p.qd(); }
+    std::vector<std::string> joint_names() const override { return p.joint_names(); }
+    bool floating_base() const override { return false; }
+    Pose base_pose() const override { return p.base_pose(); }
+    Vec3 base_linear_velocity() const override { return Vec3::Zero(); }
+    Vec3 base_angular_velocity() const override { return Vec3::Zero(); }
+    void set_joint_torques(const VecX&) override {}
+    MassProperties composite() const override { return p.composite(); }
+    Vec3 angular_momentum() const override { return p.angular_momentum(); }
+  } f(p);
+  VecX q2, qd2;
+  static_cast<const Plant&>(f).read_q(q2);
+  static_cast<const Plant&>(f).read_qd(qd2);
+  EXPECT_EQ(q2, q);
+  EXPECT_EQ(qd2, qd);
 }
 
 TEST(PhysicsEvents, ReachingBulletsVelocityClampIsAnEvent) {

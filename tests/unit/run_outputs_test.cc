@@ -126,6 +126,36 @@ TEST(FrameWriteFailure, EndsTheRunWithStatusIoError) {
   EXPECT_EQ(s["status"], "io_error");
 }
 
+// A torque of 1e308 N m on a light rod: the first RK4 stage's acceleration overflows,
+// so the state after the first step holds infinities and NaNs. The run must stop at
+// that step as failed, name the body, and keep the log up to it.
+TEST(NonFiniteState, EndsTheRunAsFailedAtTheStepWithTheBodyNamed) {
+  const char* xml = R"(<tvsim>
+  <physics dt="0.001" duration="1" integrator="rk4"/>
+  <multibody name="p" base="fixed">
+    <link name="rod" parent="base">
+      <joint name="q" type="revolute" axis="0 1 0"/>
+      <inertial mass="1" com="0 0 -0.5" diag="0.08 0.08 1e-4"/>
+    </link>
+  </multibody>
+  <load name="kick" type="joint_torque" body="p" link="rod">
+    <constant value="1e308"/>
+  </load>
+</tvsim>)";
+  SceneSpec spec = parse_scene_string(xml, "kick.xml");
+  RunOptions opt;
+  opt.out_dir = fresh("nonfinite").string();
+  opt.quiet = true;
+  Simulation sim(spec, opt);
+  RunResult r = sim.run();
+  EXPECT_EQ(r.status, RunStatus::Failed);
+  EXPECT_THAT(r.reason, HasSubstr("non-finite state at t = 0.001 s: body 'p' link 'rod'"));
+  EXPECT_THAT(r.reason, HasSubstr("is not finite"));
+  EXPECT_NEAR(r.time, 0.001, 1e-15);
+  auto s = read_json_file(opt.out_dir + "/summary.json");
+  EXPECT_EQ(s["status"], "failed");
+}
+
 // Failure 4: tracking metrics without samples were published as 0.
 TEST(TrackingMetrics, WithoutSamplesTheyAreNullWithAReason) {
   struct Recorder : Metrics {

@@ -38,7 +38,8 @@
 // types.h, error.h, source.h, attitude.h). The host refuses a library built with another.
 //   1: first version
 //   2: parameter declarations (ParamDecls, ControllerRegistry::add with declarations)
-#define TVSIM_PLUGIN_API_VERSION 2
+//   3: Plant::read_q and read_qd (joint coordinates into the caller's vector)
+#define TVSIM_PLUGIN_API_VERSION 3
 
 namespace tvsim {
 

@@ -41,6 +41,10 @@ class Plant {
   virtual int dof() const = 0;
   virtual VecX q() const = 0;   // n; as the joint sensors report it (an encoder quantises it)
   virtual VecX qd() const = 0;  // n
+  // The same into out (resized to n): no allocation once out has its size, for
+  // controllers that run at every step.
+  virtual void read_q(VecX& out) const { out = q(); }
+  virtual void read_qd(VecX& out) const { out = qd(); }
   virtual std::vector<std::string> joint_names() const = 0;  // n
 
   virtual bool floating_base() const = 0;
