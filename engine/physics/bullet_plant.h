@@ -174,11 +174,16 @@ class BulletPlant final : public Plant {
   void add_loads_for_bullet_step(double t);
   // Bullet stepping: advance the effectors' states by explicit Euler with the rates of
   // the loads added at the start of the step.
-  void euler_effector_states(double dt);
+  void euler_effector_states(double dt) { if (model_->ne > 0) euler_effector_states_now(dt); }
   // After a step of either kind, at the world's new time t: the effectors' after_step, then
   // their changes applied together with the momentum bookkeeping (apply_changes), then
   // their observe.
-  void finish_step(double t, double dt);
+  void finish_step(double t, double dt) {
+    // Without effectors nothing changes the masses: the caches only.
+    if (building_ || !effectors_.empty()) { finish_step_now(t, dt); return; }
+    invalidate_caches();
+    mass_changed_ = false;
+  }
   // Bullet's frame of link (-1 base) in the scene link frame: (com, principal axes).
   Pose bullet_frame_in_link(int link) const;
 
@@ -224,7 +229,7 @@ class BulletPlant final : public Plant {
     return false;
   }
   // Events and metrics of actuator limits (effort clipping, velocity limit), per step.
-  void check_actuator_limits(double t, double dt);
+  void check_actuator_limits(double t, double dt) { if (model_->has_limits) check_actuator_limits_now(t, dt); }
   void finish(Metrics& metrics);
 
   void declare_channels(Channels& channels);
@@ -248,6 +253,9 @@ class BulletPlant final : public Plant {
   const Vec3& angular_momentum_ref() const;
 
  private:
+  void euler_effector_states_now(double dt);
+  void finish_step_now(double t, double dt);
+  void check_actuator_limits_now(double t, double dt);
   struct Kin;
   class Stage;
   // The model is complete: building_ is dropped, only the const model_ remains.

@@ -77,8 +77,14 @@ void BulletPlant::declare_channels(Channels& ch) {
 
 bool BulletPlant::finite() const {
   // x * 0 is 0 for every finite x and NaN for an infinity or a NaN, and a NaN stays in a
-  // sum: one pass, no branches, in Eigen's packets.
-  return (Eigen::Map<const Eigen::ArrayXd>(y_, state_size()) * 0.0).sum() == 0.0;
+  // sum: one pass, no branches; two sums, so that each add waits on every other one only.
+  const double* y = y_;
+  const int n = state_size();
+  double a = 0.0, b = 0.0;
+  int k = 0;
+  for (; k + 2 <= n; k += 2) { a += y[k] * 0.0; b += y[k + 1] * 0.0; }
+  if (k < n) a += y[k] * 0.0;
+  return a + b == 0.0;
 }
 
 std::string BulletPlant::check_finite() const {
@@ -126,9 +132,8 @@ void BulletPlant::link_poses(std::vector<LinkPose>& out) const {
   for (int i = 0; i < num_links(); ++i) out.push_back({pm.name, i, link_pose(i)});
 }
 
-void BulletPlant::check_actuator_limits(double t, double dt) {
+void BulletPlant::check_actuator_limits_now(double t, double dt) {
   const PlantModel& pm = *model_;
-  if (!pm.has_limits) return;
   for (size_t j = 0; j < pm.actuated.size(); ++j) {
     const PlantLink& L = pm.links[size_t(pm.actuated[j])];
     LimitStats& s = limit_stats_[j];

@@ -134,7 +134,7 @@ void BulletPlant::add_loads_for_bullet_step(double t) {
   mb_holds_written_ = mb_holds_y_ = false;
 }
 
-void BulletPlant::euler_effector_states(double dt) {
+void BulletPlant::euler_effector_states_now(double dt) {
   const PlantModel& pm = *model_;
   double* x = y_ + pm.nq + pm.nv;
   for (int k = 0; k < pm.ne; ++k) x[k] += dt * scratch_->effector_dx[size_t(k)];

@@ -5,7 +5,7 @@
 
 namespace tvsim {
 
-void BulletPlant::finish_step(double t, double dt) {
+void BulletPlant::finish_step_now(double t, double dt) {
   if (building_) finalize_model();
   invalidate_caches();
   inertia_rate_effectors_.setZero();

@@ -285,6 +285,7 @@ void BulletPlant::set_joint_torques(const VecX& tau) {
   tau_cmd_ = tau;
   tau_applied_ = tau;
   const PlantModel& pm = *model_;
+  if (!pm.has_limits) return;
   for (size_t j = 0; j < pm.actuated.size(); ++j) {
     const double lim = pm.links[size_t(pm.actuated[j])].effort_limit;
     const Eigen::Index k = Eigen::Index(j);
