@@ -81,6 +81,10 @@ void SineTrajectory::eval(double t, VecX& q, VecX& qd, VecX& qdd) const {
   const Eigen::Index n = offset.size();
   q.resize(n), qd.resize(n), qdd.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
+    if (amplitude[i] == 0.0) {  // a set point: no sine to evaluate
+      q[i] = offset[i], qd[i] = 0.0, qdd[i] = 0.0;
+      continue;
+    }
     const double w = 2.0 * M_PI * frequency[i], a = w * t + phase[i];
     q[i] = offset[i] + amplitude[i] * std::sin(a);
     qd[i] = amplitude[i] * w * std::cos(a);

@@ -10,17 +10,19 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
   btMultiBody& mb = *mb_;
   mb.clearForcesAndTorques();
   const VecX& tau = clip_efforts_ ? tau_applied_ : tau_cmd_;
-  for (size_t j = 0; j < pm.actuated.size(); ++j) mb.addJointTorque(pm.actuated[j], tau[Eigen::Index(j)]);
+  // Joint forces go straight into the links' accumulators (what addJointTorque does, inline).
+  for (size_t j = 0; j < pm.actuated.size(); ++j) mb.getLink(pm.actuated[j]).m_jointTorque[0] += tau[Eigen::Index(j)];
   if (pm.has_springs)
     for (size_t i = 0; i < pm.links.size(); ++i) {
       const PlantLink& L = pm.links[i];
       if (L.stiffness > 0.0) mb.addJointTorque(int(i), -L.stiffness * (mb.getJointPos(int(i)) - L.spring_ref));
     }
+  const btScalar* rates = mb.getVelocityVector() + 6;  // the joints' rates in dof order
   for (const int i : pm.friction_links) {
     const PlantLink& L = pm.links[size_t(i)];
-    const btScalar* qd = mb.getJointVelMultiDof(i);
+    const btScalar* qd = rates + L.vi;
     if (L.ndof == 1) {
-      mb.addJointTorque(i, -L.viscous * qd[0] - L.coulomb * sgn(qd[0]));
+      mb.getLink(i).m_jointTorque[0] += -L.viscous * qd[0] - L.coulomb * sgn(qd[0]);
     } else {
       const double wn = std::sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2]);
       for (int d = 0; d < 3; ++d)

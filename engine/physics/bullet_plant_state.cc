@@ -15,19 +15,18 @@ void BulletPlant::read_bullet_state(double* y) const {
     y[0] = p.x(); y[1] = p.y(); y[2] = p.z();
     y[3] = qwb.w(); y[4] = -qwb.x(); y[5] = -qwb.y(); y[6] = -qwb.z();
   }
+  // Bullet's velocity vector: base angular, base linear (world), then the joints' rates
+  // in dof order, which is the order of the joint rates in y.
+  const btScalar* v = mb_->getVelocityVector();
   const int v0 = pm.nq;
-  if (floating) {
-    const btVector3 v = mb_->getBaseVel(), w = mb_->getBaseOmega();
-    for (int k = 0; k < 3; ++k) { y[v0 + k] = v[k]; y[v0 + 3 + k] = w[k]; }
-  }
-  const int vj = pm.joint_rate_offset();
+  if (floating)
+    for (int k = 0; k < 3; ++k) { y[v0 + k] = v[3 + k]; y[v0 + 3 + k] = v[k]; }
+  std::copy(v + 6, v + 6 + mb_->getNumDofs(), y + pm.joint_rate_offset());
   for (size_t i = 0; i < pm.links.size(); ++i) {
     const PlantLink& L = pm.links[i];
-    const btScalar* q = mb_->getJointPosMultiDof(int(i));
-    const btScalar* qd = mb_->getJointVelMultiDof(int(i));
+    const btScalar* q = mb_->getLink(int(i)).m_jointPos;
     if (L.nqv == 1) y[L.qi] = q[0];
     else if (L.nqv == 4) { y[L.qi] = q[3]; y[L.qi + 1] = q[0]; y[L.qi + 2] = q[1]; y[L.qi + 3] = q[2]; }
-    for (int k = 0; k < L.ndof; ++k) y[vj + L.vi + k] = qd[k];
   }
 }
 
@@ -206,17 +205,18 @@ VecX BulletPlant::qd() const {
 }
 
 void BulletPlant::read_q(VecX& out) const {
-  const PlantModel& pm = *model_;
-  out.resize(dof());
-  for (int j = 0; j < dof(); ++j) out[j] = y_[pm.links[size_t(pm.actuated[size_t(j)])].qi];
+  const std::vector<int>& at = model_->actuated_q;
+  const int n = int(at.size());
+  out.resize(n);
+  for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
   for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
 }
 
 void BulletPlant::read_qd(VecX& out) const {
-  const PlantModel& pm = *model_;
-  out.resize(dof());
-  const int vj = pm.joint_rate_offset();
-  for (int j = 0; j < dof(); ++j) out[j] = y_[vj + pm.links[size_t(pm.actuated[size_t(j)])].vi];
+  const std::vector<int>& at = model_->actuated_qd;
+  const int n = int(at.size());
+  out.resize(n);
+  for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
 }
 
 std::vector<std::string> BulletPlant::joint_names() const {

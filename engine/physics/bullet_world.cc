@@ -494,7 +494,7 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;  // joint stops (Bullet stepping)
   std::unique_ptr<StopStepper> stops_;                                // joint stops (rk4, dopri5)
-  std::vector<bool> clamp_reported_;
+  std::vector<char> clamp_reported_;  // per plant (char: no bit packing to unpack per step)
   bool extent_reported_ = false;
   std::vector<std::string> pending_events_;
   std::vector<std::unique_ptr<BulletPlant>> plants_;

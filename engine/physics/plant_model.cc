@@ -84,6 +84,10 @@ PlantModel::PlantModel(const MultibodySpec& s, const PhysicsSpec& physics)
   }
   clamp = physics.max_coordinate_velocity * (1.0 - 1e-12);
   for (const PlantLink& L : links) has_limits |= L.effort_limit > 0.0 || L.velocity_limit > 0.0;
+  for (int i : actuated) {
+    actuated_q.push_back(links[size_t(i)].qi);
+    actuated_qd.push_back(joint_rate_offset() + links[size_t(i)].vi);
+  }
 }
 
 namespace {
@@ -135,6 +139,7 @@ std::string to_text(const PlantModel& m) {
                                 exact(m.gravity), m.floating, m.nq, m.nv, m.ne, exact(m.base));
   for (size_t i = 0; i < m.links.size(); ++i) out += fmt::format("link {} {}\n", i, exact(m.links[i]));
   out += "actuated " + exact(m.actuated) + "\n";
+  out += "actuated_q " + exact(m.actuated_q) + " actuated_qd " + exact(m.actuated_qd) + "\n";
   for (const PlantStop& s : m.stops)
     out += fmt::format("stop link {} qi {} vi {} lower {} upper {} restitution {}\n", s.link, s.qi, s.vi,
                        exact(s.lower), exact(s.upper), exact(s.restitution));

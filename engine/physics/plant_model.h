@@ -60,6 +60,7 @@ struct PlantModel {
   PlantLink base;
   std::vector<PlantLink> links;
   std::vector<int> actuated;           // link index of each actuated 1-dof joint
+  std::vector<int> actuated_q, actuated_qd;  // where each one's position and rate are in y
   // State layout: nq positions, nv rates (6 base + joints when floating), ne effector states.
   int nq = 0, nv = 0, ne = 0;
   std::vector<PlantStop> stops;
