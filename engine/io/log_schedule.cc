@@ -36,8 +36,7 @@ LogSchedule LogSchedule::at_rate(double rate, double dt) {
   return s;
 }
 
-bool LogSchedule::due(long k) const {
-  if (every_ > 0) return k % every_ == 0;
+bool LogSchedule::due_at_rate(long k) const {
   // The smallest n whose step floor(n r + 1/2) is at or after k; k is due when it is k.
   const double n = std::ceil((double(k) - 0.5) / r_);
   long kn = long(std::floor(n * r_ + 0.5));

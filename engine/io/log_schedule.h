@@ -17,12 +17,13 @@ class LogSchedule {
   // rate [Hz] > 0, dt [s] > 0; std::invalid_argument when rate > 1 / dt (beyond 1e-9).
   static LogSchedule at_rate(double rate, double dt);
 
-  bool due(long step) const;  // is step k sampled?
+  bool due(long step) const { return every_ > 0 ? step % every_ == 0 : due_at_rate(step); }  // is step k sampled?
   long every_steps() const { return every_; }  // > 0: a whole decimation; 0: a fractional rate
   double steps_per_sample() const { return r_; }
   double rate(double dt) const { return 1.0 / (r_ * dt); }  // [Hz]
 
  private:
+  bool due_at_rate(long step) const;
   long every_ = 1;
   double r_ = 1.0;
 };

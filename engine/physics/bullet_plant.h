@@ -83,7 +83,7 @@ class BulletPlant final : public Plant {
   Vec3 applied_base_torque() const override;
   // Held joint torques per actuated joint, as delivered (clipped to the joints' effort
   // limits; as commanded while clipping is off).
-  const VecX& joint_torques() const { return clip_efforts_ ? tau_applied_ : tau_cmd_; }
+  const VecX& joint_torques() const { return clip_efforts_ ? applied_torques() : tau_cmd_; }
   const VecX& commanded_joint_torques() const { return tau_cmd_; }
   // Off while joint-space quantities are probed with unit torques (joint_space.h).
   void set_effort_clipping(bool on) { clip_efforts_ = on; }
@@ -312,7 +312,8 @@ class BulletPlant final : public Plant {
   Pose fixed_base_pose_;                 // fixed base: the scene base pose (not part of y)
   bool fixed_base_dirty_ = true;         // ... not yet written into the multibody
   VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
-  VecX tau_applied_;                      // the same, clipped to the joints' effort limits
+  VecX tau_applied_;                      // the same, clipped to the joints' effort limits (kept with limits only)
+  const VecX& applied_torques() const { return model_->has_limits ? tau_applied_ : tau_cmd_; }
   struct StopHold {                       // per stop of the model
     int held = 0;                         // 0 free, -1 held at lower, +1 held at upper
     double force = 0.0;                   // constraint generalized force of the last held evaluation [N m or N]

@@ -18,7 +18,7 @@ void BulletPlant::declare_channels(Channels& ch) {
       ch.add(j + "qd", lin ? "m/s" : "rad/s", [this, li] { return joint_rate(li); });
       if (L.actuated >= 0) {
         const int a = L.actuated;
-        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return tau_applied_[a]; });
+        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return applied_torques()[a]; });
       }
     } else if (L.nqv == 4) {
       // Joint rotation and rate in the scene's link frame.

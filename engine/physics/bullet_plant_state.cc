@@ -207,7 +207,7 @@ VecX BulletPlant::qd() const {
 void BulletPlant::read_q(VecX& out) const {
   const std::vector<int>& at = model_->actuated_q;
   const int n = int(at.size());
-  out.resize(n);
+  if (out.size() != n) out.resize(n);
   for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
   for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
 }
@@ -215,7 +215,7 @@ void BulletPlant::read_q(VecX& out) const {
 void BulletPlant::read_qd(VecX& out) const {
   const std::vector<int>& at = model_->actuated_qd;
   const int n = int(at.size());
-  out.resize(n);
+  if (out.size() != n) out.resize(n);
   for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
 }
 
@@ -283,9 +283,9 @@ void BulletPlant::set_joint_torques(const VecX& tau) {
     throw RunError("body '" + name() + "': set_joint_torques got " + std::to_string(tau.size()) +
                    " torques, the plant has " + std::to_string(tau_cmd_.size()) + " actuated joints");
   tau_cmd_ = tau;
-  tau_applied_ = tau;
   const PlantModel& pm = *model_;
-  if (!pm.has_limits) return;
+  if (!pm.has_limits) return;  // as commanded (applied_torques())
+  tau_applied_ = tau;
   for (size_t j = 0; j < pm.actuated.size(); ++j) {
     const double lim = pm.links[size_t(pm.actuated[j])].effort_limit;
     const Eigen::Index k = Eigen::Index(j);

@@ -41,13 +41,12 @@ class StepBus {
 
  private:
   struct Sub {
-    std::string name;
-    Phase phase;
     long every;
     Callback cb;
+    std::string name;
   };
   double dt_;
-  std::vector<Sub> subs_;
+  std::vector<Sub> subs_[2];  // per phase, in the order they subscribed
 };
 
 }  // namespace tvsim

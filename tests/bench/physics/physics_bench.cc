@@ -14,7 +14,11 @@
 //                                   tvsim-arm-rk4-bare|tvsim-slosh-rk4|mujoco-arm|mujoco-body|mujoco-slosh
 //            one run only, for profilers: under
 //            valgrind --tool=callgrind --instr-atstart=no only the stepping loop (raw) or
-//            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step;
+//            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step (tvsim's
+//            with its start-up: the run directory, manifest and log files);
+//        tvsim_physics_bench --only MODE --duration S
+//            the same over S seconds of simulated time (arm and body modes): the difference
+//            of two durations is the cost of the steps alone;
 //        tvsim_physics_bench --render [duration_s]
 //            the cost of rendering as a fraction of a run: scenes/spacecraft_slosh.xml
 //            (default 20 s of its 150 s) with its camera every 0.05 s of simulated time,
@@ -424,35 +428,37 @@ void arm_raw_steps(RawBullet& r, long steps) {
   }
 }
 
-int only(const std::string& what) {
+int only(const std::string& what, double duration) {
   const double dt = 1e-3;
+  // --duration: the simulated time of the arm and body modes (their defaults otherwise).
+  const double arm_time = duration > 0 ? duration : kArmTime, body_time = duration > 0 ? duration : kBodyTime;
   long steps = 0;
   auto t0 = Clock::now();
   if (what == "raw-arm" || what == "raw-body") {
     const bool arm = what == "raw-arm";
     auto r = arm ? raw_arm() : raw_body();
-    steps = std::lround((arm ? kArmTime : kBodyTime) / dt);
+    steps = std::lround((arm ? arm_time : body_time) / dt);
     t0 = Clock::now();
     CALLGRIND_START_INSTRUMENTATION;
     if (arm) arm_raw_steps(*r, steps);
     else for (long k = 0; k < steps; ++k) r->world.stepSimulation(dt, 0);
     CALLGRIND_STOP_INSTRUMENTATION;
   } else if (what == "tvsim-arm") {
-    SceneSpec s = arm_scene(Integrator::Bullet, dt, kArmTime);
+    SceneSpec s = arm_scene(Integrator::Bullet, dt, arm_time);
     add_controller(s);
     steps = run_tvsim(s, true, 1, true).steps;
   } else if (what == "tvsim-arm-rk4" || what == "tvsim-body-rk4") {
     const bool arm = what == "tvsim-arm-rk4";
-    SceneSpec s = arm ? arm_scene(Integrator::Rk4, dt, kArmTime) : body_scene(Integrator::Rk4, dt, kBodyTime);
+    SceneSpec s = arm ? arm_scene(Integrator::Rk4, dt, arm_time) : body_scene(Integrator::Rk4, dt, body_time);
     if (arm) add_controller(s);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
   } else if (what == "tvsim-arm-rk4-bare") {  // as MuJoCo's: no controller, no outputs
-    steps = run_tvsim(arm_scene(Integrator::Rk4, dt, kArmTime), false, 1, true).steps;
+    steps = run_tvsim(arm_scene(Integrator::Rk4, dt, arm_time), false, 1, true).steps;
   } else if (what == "tvsim-slosh-rk4") {
     steps = run_tvsim(slosh_scene(Integrator::Rk4, dt, kScTime), false, 1, true).steps;
   } else if (what == "tvsim-body") {
-    SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
+    SceneSpec s = body_scene(Integrator::Bullet, dt, body_time);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
 #ifdef TVSIM_HAVE_MUJOCO
@@ -464,7 +470,7 @@ int only(const std::string& what) {
     if (arm) d->ctrl[0] = kU2;
     else if (slosh) slosh_mujoco_start(d);
     else d->qvel[3] = kBodyW0.x(), d->qvel[4] = kBodyW0.y(), d->qvel[5] = kBodyW0.z();
-    steps = std::lround((arm ? kArmTime : slosh ? kScTime : kBodyTime) / dt);
+    steps = std::lround((arm ? arm_time : slosh ? kScTime : body_time) / dt);
     t0 = Clock::now();
     CALLGRIND_START_INSTRUMENTATION;
     for (long k = 0; k < steps; ++k) mj_step(m, d);
@@ -540,7 +546,8 @@ int render_cost(double duration) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 2 && std::strcmp(argv[1], "--only") == 0) return only(argv[2]);
+  if (argc > 2 && std::strcmp(argv[1], "--only") == 0)
+    return only(argv[2], argc > 4 && std::strcmp(argv[3], "--duration") == 0 ? std::atof(argv[4]) : 0.0);
   if (argc > 1 && std::strcmp(argv[1], "--render") == 0) return render_cost(argc > 2 ? std::atof(argv[2]) : 20.0);
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const int reps = quick ? 1 : 5;
