@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <plplot.h>
 
@@ -140,6 +141,26 @@ std::string pl_text(const std::string& s) {
   std::string out;
   for (char c : s) { out += c; if (c == '#') out += '#'; }
   return out;
+}
+
+// A linear axis whose labels PLplot would write with a separate multiplier ("(x10^-3)",
+// put at the axis's top end, where the figure's title is) is drawn in units of 10^e
+// instead: e a multiple of 3 for values under 1e-2 or from 1e4 on, else 0.
+int axis_exponent(double y0, double y1) {
+  const double m = std::max(std::abs(y0), std::abs(y1));
+  if (!(m > 0.0) || !std::isfinite(m) || (m >= 1e-2 && m < 1e4)) return 0;
+  return 3 * int(std::floor(std::log10(m) / 3.0));
+}
+
+// The axis label in PLplot's text, with the power of ten of axis_exponent in its unit:
+// "error [rad]" at e = -3 is "error [10^-3 rad]", a label without a unit gets "[10^-3]".
+std::string axis_label(const std::string& label, int e) {
+  const std::string t = pl_text(label);
+  if (e == 0) return t;
+  const std::string power = fmt::format("10#u{}#d", e);
+  const auto lb = t.rfind(" [");
+  if (lb != std::string::npos && !t.empty() && t.back() == ']') return t.substr(0, lb + 2) + power + " " + t.substr(lb + 2);
+  return t + " [" + power + "]";
 }
 
 struct Curve {
@@ -281,6 +302,13 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
       y1 = (*opt.ylim)[1];
       if (opt.ylog) { y0 = y0 > 0 ? std::log10(y0) : y1 > 0 ? std::log10(y1) - 6 : 0; y1 = y1 > 0 ? std::log10(y1) : y0 + 1; }
     }
+    const int e = opt.ylog ? 0 : axis_exponent(y0, y1);
+    if (e != 0) {
+      const double s = std::pow(10.0, -e);
+      y0 *= s, y1 *= s;
+      for (auto& c : p.curves) for (double& y : c.y) y *= s;
+    }
+    const std::string ylabel = axis_label(ylabels[k], e);
     const double vtop = top - double(k) * (h + gap), vbot = vtop - h;
     plvpor(0.10, 0.73, vbot, vtop);
     plwind(x0, x1, y0, y1);
@@ -293,14 +321,13 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     const bool last = k + 1 == panels.size();
     plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), 0, 0);
     if (panels.size() == 1) {
-      plmtex("l", 5.0, 0.5, 0.5, pl_text(ylabels[k]).c_str());
+      plmtex("l", 5.0, 0.5, 0.5, ylabel.c_str());
     } else {
       // Stacked panels are too short for a long axis label: the quantity goes above the
       // panel, the unit on the axis.
-      const std::string& yl = ylabels[k];
-      const auto lb = yl.rfind(" [");
-      plmtex("t", 0.6, 0.0, 0.0, pl_text(yl).c_str());
-      plmtex("l", 5.0, 0.5, 0.5, pl_text(lb == std::string::npos ? std::string() : yl.substr(lb + 1)).c_str());
+      const auto lb = ylabel.rfind(" [");
+      plmtex("t", 0.6, 0.0, 0.0, ylabel.c_str());
+      plmtex("l", 5.0, 0.5, 0.5, (lb == std::string::npos ? std::string() : ylabel.substr(lb + 1)).c_str());
     }
     if (k == 0) plmtex("t", panels.size() > 1 ? 2.6 : 2.4, 0.5, 0.5, pl_text(title).c_str());
     if (last) plmtex("b", 2.8, 0.5, 0.5, pl_text(xlabel).c_str());

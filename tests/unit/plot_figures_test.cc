@@ -137,6 +137,41 @@ TEST(PlotFigures, TimeWindowShowsOnlyThoseSamples) {
   EXPECT_TRUE(falls);
 }
 
+// Values of 1e-3 or 1e5 rad are drawn in units of 10^-3 or 10^3 rad (the power in the
+// axis label): no multiplier of PLplot's above the axis, where it ran into the title,
+// and the curve exactly where the same curve of values near 1 is.
+TEST(PlotFigures, SmallAndLargeValuesCarryTheirPowerOfTenInTheLabel) {
+  auto figure = [](const std::string& name, double scale) {
+    const std::string run = make_run(name, {{"a.err", "rad"}},
+                                     [scale](double t) { return std::vector<double>{scale * std::sin(t)}; },
+                                     R"({"name": "p", "title": " ", "channels": ["a.err"], "width": 800, "height": 500})");
+    return read_png(plot_runs({run}).at(0));
+  };
+  // Dark pixels above the plot box's top, left of the box (where PLplot puts the
+  // multiplier, in the title's rows); the box starts at 10 % of the width.
+  auto ink_above_box = [](const PngImage& im) {
+    long n = 0;
+    for (int y = 0; y < int(0.12 * im.height); ++y)
+      for (int x = 0; x < int(0.09 * im.width); ++x) {
+        const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+        n += p[0] + p[1] + p[2] < 3 * 128;
+      }
+    return n;
+  };
+  const PngImage one = figure("unit", 4.0), small = figure("milli", 4e-3), large = figure("kilo", 4e5);
+  EXPECT_EQ(ink_above_box(one), 0);
+  EXPECT_EQ(ink_above_box(small), 0) << "a multiplier above the axis";
+  EXPECT_EQ(ink_above_box(large), 0) << "a multiplier above the axis";
+  const auto t1 = trace(one, kBlue), ts = trace(small, kBlue), tl = trace(large, kBlue);
+  ASSERT_GT(t1.size(), 300u);
+  ASSERT_EQ(ts.size(), t1.size());
+  ASSERT_EQ(tl.size(), t1.size());
+  for (std::size_t i = 0; i < t1.size(); ++i) {
+    EXPECT_NEAR(ts[i].second, t1[i].second, 0.5) << "column " << t1[i].first;
+    EXPECT_NEAR(tl[i].second, t1[i].second, 0.5) << "column " << t1[i].first;
+  }
+}
+
 // The ink of a figure's title band: how many pixels are dark.
 std::vector<bool> title_ink(const std::string& title) {
   const std::string run = make_run("title", {{"a.b", "rad"}}, [](double t) { return std::vector<double>{t}; },
