@@ -79,7 +79,7 @@ JointSelection JointSelection::from_params(const ParamMap& pm, int plant_dof) {
 
 void SineTrajectory::eval(double t, VecX& q, VecX& qd, VecX& qdd) const {
   const Eigen::Index n = offset.size();
-  if (q.size() != n || qd.size() != n || qdd.size() != n) q.resize(n), qd.resize(n), qdd.resize(n);
+  q.resize(n), qd.resize(n), qdd.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     if (amplitude[i] == 0.0) {  // a set point: no sine to evaluate
       q[i] = offset[i], qd[i] = 0.0, qdd[i] = 0.0;

@@ -235,8 +235,9 @@ class BulletPlant final : public Plant {
   void declare_channels(Channels& channels);
   std::string check_finite() const;
   bool finite() const;  // every number of the state is finite (check_finite without the words)
-  // check_finite().empty(): finite(), then the effectors' own checks.
-  bool state_ok() const { return finite() && (effectors_.empty() || check_finite().empty()); }
+  // check_finite().empty(): without effectors the one pass of finite(), with them
+  // check_finite's (every entry of the state, then the effectors' own checks).
+  bool state_ok() const { return effectors_.empty() ? finite() : check_finite().empty(); }
   void link_poses(std::vector<struct LinkPose>& out) const;
   // The effectors' drawables (Effector::drawables), in the order they were added.
   void drawables(Drawables& out) const;

@@ -77,7 +77,7 @@ void BulletPlant::declare_channels(Channels& ch) {
 
 bool BulletPlant::finite() const {
   // x * 0 is 0 for every finite x and NaN for an infinity or a NaN, and a NaN stays in a
-  // sum: one pass, no branches; two sums, so that each add waits on every other one only.
+  // sum: one pass, no branches; two sums, so that neighbouring adds do not wait on each other.
   const double* y = y_;
   const int n = state_size();
   double a = 0.0, b = 0.0;
@@ -177,8 +177,7 @@ void BulletPlant::finish(Metrics& metrics) {
 
 std::string BulletPlant::velocity_at_clamp() const {
   const PlantModel& pm = *model_;
-  // The rates of the state (read back from the step) first, in one packet-wise pass.
-  if (pm.nv == 0 || Eigen::Map<const VecX>(y_ + pm.nq, pm.nv).cwiseAbs().maxCoeff() < pm.clamp) return {};
+  if (!at_velocity_clamp()) return {};  // the rates of the state (read back from the step) first
   const double c = pm.clamp;
   const btScalar* v = mb_->getVelocityVector();  // 6 base (angular, linear; world), then joints
   if (pm.floating)

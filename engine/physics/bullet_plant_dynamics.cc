@@ -9,7 +9,7 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
   const PlantModel& pm = *model_;
   btMultiBody& mb = *mb_;
   mb.clearForcesAndTorques();
-  const VecX& tau = clip_efforts_ ? applied_torques() : tau_cmd_;
+  const VecX& tau = joint_torques();
   // Joint forces go straight into the links' accumulators (what addJointTorque does, inline).
   for (size_t j = 0; j < pm.actuated.size(); ++j) mb.getLink(pm.actuated[j]).m_jointTorque[0] += tau[Eigen::Index(j)];
   if (pm.has_springs)

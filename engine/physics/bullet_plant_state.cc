@@ -166,9 +166,8 @@ Pose BulletPlant::link_pose(int link) const {
 
 void BulletPlant::set_joint_state(const VecX& q, const VecX& qd) {
   const PlantModel& pm = *model_;
-  const int vj = pm.joint_rate_offset();
-  for (int j = 0; j < dof() && j < q.size(); ++j) y_[pm.links[size_t(pm.actuated[size_t(j)])].qi] = q[j];
-  for (int j = 0; j < dof() && j < qd.size(); ++j) y_[vj + pm.links[size_t(pm.actuated[size_t(j)])].vi] = qd[j];
+  for (int j = 0; j < dof() && j < q.size(); ++j) y_[pm.actuated_q[size_t(j)]] = q[j];
+  for (int j = 0; j < dof() && j < qd.size(); ++j) y_[pm.actuated_qd[size_t(j)]] = qd[j];
   invalidate();
 }
 
@@ -207,7 +206,7 @@ VecX BulletPlant::qd() const {
 void BulletPlant::read_q(VecX& out) const {
   const std::vector<int>& at = model_->actuated_q;
   const int n = int(at.size());
-  if (out.size() != n) out.resize(n);
+  out.resize(n);
   for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
   for (const auto& e : effectors_) if (e->map_joint_positions(out)) break;  // encoders
 }
@@ -215,7 +214,7 @@ void BulletPlant::read_q(VecX& out) const {
 void BulletPlant::read_qd(VecX& out) const {
   const std::vector<int>& at = model_->actuated_qd;
   const int n = int(at.size());
-  if (out.size() != n) out.resize(n);
+  out.resize(n);
   for (int j = 0; j < n; ++j) out[j] = y_[at[size_t(j)]];
 }
 

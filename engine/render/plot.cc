@@ -159,7 +159,7 @@ std::string axis_label(const std::string& label, int e) {
   if (e == 0) return t;
   const std::string power = fmt::format("10#u{}#d", e);
   const auto lb = t.rfind(" [");
-  if (lb != std::string::npos && !t.empty() && t.back() == ']') return t.substr(0, lb + 2) + power + " " + t.substr(lb + 2);
+  if (lb != std::string::npos && t.back() == ']') return t.substr(0, lb + 2) + power + " " + t.substr(lb + 2);
   return t + " [" + power + "]";
 }
 

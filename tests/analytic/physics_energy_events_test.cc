@@ -18,17 +18,21 @@ using test::element;
 using test::hub_scene;
 using test::plant_of;
 
+// A tumbling hub with a cylinder tank of 15 kg holding one slosh mode.
+SceneSpec hub_with_tank(const ElementSpec& slosh) {
+  SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.08, 0.2));
+  s.elements.push_back(element("tank", "t1",
+                               {{"shape", "cylinder"}, {"radius", "0.2"}, {"length", "0.4"}, {"density", "1000"},
+                                {"fill_mass", "15"}, {"pos", "0.4 0.3 -0.1"}},
+                               {slosh}));
+  return s;
+}
+
 // An undamped spring slosh mode and a pendulum mode on a tumbling hub: no loads, so the
 // total energy is constant; the logged body energy must be that total.
 TEST(PhysicsEnergy, LoggedEnergyIncludesSloshSpringsAndIsConstant) {
-  SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.08, 0.2));
-  s.elements.push_back(element(
-      "tank", "t1",
-      {{"shape", "cylinder"}, {"radius", "0.2"}, {"length", "0.4"}, {"density", "1000"}, {"fill_mass", "15"},
-       {"pos", "0.4 0.3 -0.1"}},
-      {element("slosh", "s", {{"type", "spring"}, {"mass_fraction", "0.3"}, {"frequency", "1.2"},
-                              {"axis", "0 1 0"}, {"q0", "0.05"}})}));
-  auto w = make_bullet_world(s);
+  auto w = make_bullet_world(hub_with_tank(element("slosh", "s", {{"type", "spring"}, {"mass_fraction", "0.3"},
+                                                                  {"frequency", "1.2"}, {"axis", "0 1 0"}, {"q0", "0.05"}})));
   BulletPlant& p = plant_of(*w);
   VecX E0, K0;
   p.truth("energy", E0);
@@ -50,13 +54,8 @@ TEST(PhysicsEnergy, LoggedEnergyIncludesSloshSpringsAndIsConstant) {
 // special value at every place of a floating plant's state (base, the slosh pendulum's
 // spherical joint), and the world's quick answer against its worded one.
 TEST(PhysicsChecks, FiniteAgreesWithIsfiniteAtEveryEntryOfTheState) {
-  SceneSpec s = hub_scene(150, test::small_products(), 0.01, Vec3(0.05, -0.08, 0.2));
-  s.elements.push_back(element(
-      "tank", "t1",
-      {{"shape", "cylinder"}, {"radius", "0.2"}, {"length", "0.4"}, {"density", "1000"}, {"fill_mass", "15"},
-       {"pos", "0.4 0.3 -0.1"}},
-      {element("slosh", "s", {{"type", "pendulum"}, {"mass_fraction", "0.3"}, {"length", "0.12"}})}));
-  auto w = make_bullet_world(s);
+  auto w = make_bullet_world(
+      hub_with_tank(element("slosh", "s", {{"type", "pendulum"}, {"mass_fraction", "0.3"}, {"length", "0.12"}})));
   BulletPlant& p = plant_of(*w);
   const int n = p.state_size();
   ASSERT_GT(n, 13) << "base and slosh states";
