@@ -8,7 +8,8 @@ namespace tvsim {
 // ------------------------------------------------------------------ construction
 BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
     : building_(std::make_shared<PlantModel>(spec, physics)), model_(building_),
-      stage_kin_(std::make_unique<Kin>()), kin_(std::make_unique<Kin>()), scratch_(std::make_unique<Scratch>()) {
+      seed_(physics.seed), stage_kin_(std::make_unique<Kin>()), kin_(std::make_unique<Kin>()),
+      scratch_(std::make_unique<Scratch>()) {
   const PlantModel& pm = *model_;
   const int n = int(pm.links.size());
   const int nq = pm.nq;
@@ -167,8 +168,133 @@ void BulletPlant::add_effector(std::unique_ptr<Effector> e, SourceLoc loc, std::
   own_y_.insert(own_y_.end(), x0.begin(), x0.end());
   y_ = own_y_.data();
   pm.ne += m;
+  const int nd = e->discrete_size();
+  pm.effector_discrete.push_back(pm.nd);
+  discrete_.resize(size_t(pm.nd + std::max(nd, 0)), 0.0);
+  if (nd > 0) e->initial_discrete(discrete_.data() + pm.nd);
+  pm.nd += std::max(nd, 0);
+  pm.effector_record.push_back(pm.nr);
+  pm.nr += std::max(e->record_size(), 0);
+  records_.assign(size_t(pm.nr), 0.0);
+  // The reservoirs the factory declared: their initial masses from the initial state.
+  for (size_t r = reservoir_mass_.size(); r < pm.reservoirs.size(); ++r)
+    reservoir_mass_.push_back(own_y_[size_t(pm.nq + pm.nv + pm.reservoirs[r].mass)]);
   effectors_.push_back(std::move(e));
   scratch_->effector_dx.assign(size_t(pm.ne), 0.0);
+}
+
+EffectorState BulletPlant::effector_state(size_t e) const {
+  const PlantModel& pm = *model_;
+  return {y_ + pm.nq + pm.nv + pm.effector_offset.at(e), discrete_.data() + pm.effector_discrete.at(e),
+          records_.data() + pm.effector_record.at(e)};
+}
+
+EffectorState BulletPlant::effector_state(const Effector& e) const {
+  for (size_t i = 0; i < effectors_.size(); ++i)
+    if (effectors_[i].get() == &e) return effector_state(i);
+  throw std::logic_error("BulletPlant::effector_state: effector '" + e.name() + "' is not on body '" + name() + "'");
+}
+
+EffectorRun BulletPlant::effector_run(size_t e) {
+  const PlantModel& pm = *model_;
+  return EffectorRun(y_ + pm.nq + pm.nv + pm.effector_offset[e], discrete_.data() + pm.effector_discrete[e], &rngs_);
+}
+
+void BulletPlant::finalize_model() {
+  if (!building_) return;
+  PlantModel& pm = *building_;
+  for (auto& ref : pm.reservoir_refs) {
+    for (size_t r = 0; r < pm.reservoirs.size() && ref.index < 0; ++r)
+      if (pm.reservoirs[r].name == ref.name) ref.index = int(r);
+    if (ref.index < 0) throw InputError(ref.loc, ref.element, "no tank named '" + ref.name + "' on body '" + pm.name + "'");
+  }
+  for (auto& e : effectors_) e->connect(*this);
+  building_.reset();
+}
+
+// ------------------------------------------------------------------ the build face
+void BulletPlant::initial_mass(int link, const MassProperties& mp) {
+  (void)building("initial_mass");
+  set_link_mass_properties(link, mp);
+}
+
+void BulletPlant::initial_joint(int link, double q, double qd) {
+  (void)building("initial_joint");
+  set_joint(link, q, qd);
+}
+
+int BulletPlant::mass_part(int link) {
+  (void)building("mass_part");
+  (void)model_->link(link);  // checks the index
+  for (size_t b = 0; b < part_books_.size(); ++b)
+    if (part_books_[b].link == link) {
+      part_books_[b].parts.emplace_back();
+      return int(part_books_[b].parts.size()) - 1;
+    }
+  part_books_.push_back({link, link_mass_properties(link), {MassProperties{}}});
+  return 0;
+}
+
+int BulletPlant::add_reservoir(const std::string& name, int mass_state, int burnt_state, double capacity,
+                               const SourceLoc& loc) {
+  PlantModel& pm = building("add_reservoir");
+  for (const auto& r : pm.reservoirs)
+    if (r.name == name) throw InputError(loc, "tank", "body '" + pm.name + "' has a tank named '" + name + "' already");
+  PlantModel::Reservoir r;
+  r.name = name;
+  r.effector = int(effectors_.size());  // the effector being built
+  r.mass = pm.ne + mass_state;
+  r.burnt = pm.ne + burnt_state;
+  r.capacity = capacity;
+  r.loc = loc;
+  pm.reservoirs.push_back(r);
+  // Its holder is the next effector added; a reference to it resolves at once.
+  pm.reservoir_refs.push_back({name, loc, "tank", int(pm.reservoirs.size()) - 1});
+  return int(pm.reservoir_refs.size()) - 1;
+}
+
+int BulletPlant::reservoir(const std::string& name, const SourceLoc& loc, const std::string& element) {
+  PlantModel& pm = building("reservoir");
+  pm.reservoir_refs.push_back({name, loc, element, -1});
+  return int(pm.reservoir_refs.size()) - 1;
+}
+
+int BulletPlant::burn(int reservoir) {
+  PlantModel& pm = building("burn");
+  pm.flows.push_back({reservoir, -1});
+  return int(pm.flows.size()) - 1;
+}
+
+int BulletPlant::transfer(int from, int to) {
+  PlantModel& pm = building("transfer");
+  pm.flows.push_back({from, to});
+  return int(pm.flows.size()) - 1;
+}
+
+int BulletPlant::random_stream(const std::string& name) {
+  (void)building("random_stream");
+  rngs_.emplace_back(stream_seed(seed_, name));
+  return int(rngs_.size()) - 1;
+}
+
+// ------------------------------------------------------------------ the view's reads
+double BulletPlant::reservoir_mass(int r) const {
+  const int i = model_->reservoir_refs.at(size_t(r)).index;
+  if (i < 0) throw std::logic_error("BulletPlant::reservoir_mass: reservoir '" + model_->reservoir_refs[size_t(r)].name +
+                                    "' is not resolved before the model is complete");
+  return reservoir_mass_[size_t(i)];
+}
+
+double BulletPlant::reservoir_capacity(int r) const {
+  const int i = model_->reservoir_refs.at(size_t(r)).index;
+  return i < 0 ? 0.0 : model_->reservoirs[size_t(i)].capacity;
+}
+
+const std::string& BulletPlant::reservoir_name(int r) const { return model_->reservoir_refs.at(size_t(r)).name; }
+
+JointSpaceDynamics BulletPlant::joint_space() const {
+  // Probes the forward dynamics and restores the state (joint_space.h), hence the const_cast.
+  return joint_space_dynamics(const_cast<BulletPlant&>(*this));
 }
 
 void BulletPlant::add_load(const Load& load) { building("add_load").loads.push_back(load); }

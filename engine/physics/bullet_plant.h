@@ -15,6 +15,8 @@
 //               floating, then per link the joint rates (spherical: 3, relative angular
 //               velocity in the link's B axes);
 //   effectors:  each effector's own states, in the order they were added.
+// Effectors' discrete states are run data beside y (discrete_), each effector's block in
+// the order they were added.
 // derivative(t, y, dy) is Bullet's articulated-body forward dynamics at (t, y) with the
 // held commands, the scene's loads at t, joint friction at the stage rates, gravity and
 // the effectors' loads applied freshly; quaternion rates are 1/2 w (x) q (world w, base)
@@ -34,6 +36,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -53,7 +56,9 @@ class btMultiBodyConstraint;
 
 namespace tvsim {
 
-class BulletPlant final : public Plant {
+// Effectors see the plant only through its two faces (effector.h): PlantBuild while
+// their factories run, PlantView afterwards.
+class BulletPlant final : public Plant, public PlantBuild {
  public:
   // Builds the btMultiBody (not yet in any dynamics world). Throws InputError at the
   // offending element's line.
@@ -80,6 +85,7 @@ class BulletPlant final : public Plant {
   void set_base_torque(const Vec3& torque_body) override;
   // Applied at the base's centre of mass (a force through the COM: no moment).
   void set_base_force(const Vec3& force_world) override;
+  // What the attitude actuators deliver (external and internal, BaseTorque), body axes.
   Vec3 applied_base_torque() const override;
   // Held joint torques per actuated joint, as delivered (clipped to the joints' effort
   // limits; as commanded while clipping is off).
@@ -108,11 +114,11 @@ class BulletPlant final : public Plant {
   // momentum bookkeeping: for building the plant and for tests; between steps effectors
   // hand their changes to finish_step through StepChanges).
   void set_link_mass_properties(int link, const MassProperties& mp);
-  MassProperties link_mass_properties(int link) const;
+  MassProperties link_mass_properties(int link) const override;
   // Velocity [m/s] (world) of a point given in the scene frame of link (-1 base).
-  Vec3 link_point_velocity(int link, const Vec3& point_in_link) const;
+  Vec3 link_point_velocity(int link, const Vec3& point_in_link) const override;
   // Angular velocity [rad/s] (world axes) of link (-1 base).
-  Vec3 link_angular_velocity(int link) const;
+  Vec3 link_angular_velocity(int link) const override;
   // Mass that left as exhaust (StepChanges::exhaust) since the start: linear momentum
   // [kg m/s] and angular momentum about the world origin [kg m^2/s] it took (world axes)
   // at the time it left.
@@ -120,15 +126,15 @@ class BulletPlant final : public Plant {
   const ExhaustTotal& exhaust_total() const { return exhaust_total_; }
   // The last finish_step changed mass properties (an integrator's carried derivative is stale).
   bool masses_changed() const { return mass_changed_; }
-  // Momentum of the whole plant: system COM [m] world, linear momentum [kg m/s] and
-  // angular momentum about the COM [kg m^2/s], world axes.
+  // Momentum of the whole plant (links and effectors' books): system COM [m] world,
+  // linear momentum [kg m/s] and angular momentum about the COM [kg m^2/s], world axes.
   struct Momentum { Vec3 com = Vec3::Zero(), linear = Vec3::Zero(), angular = Vec3::Zero(); };
   Momentum momentum() const;
 
   // ------------------------------------------------------------------ for the world
-  const MultibodySpec& spec() const { return model_->spec; }
+  const MultibodySpec& spec() const override { return model_->spec; }
   int num_links() const { return int(model_->links.size()); }
-  int link_index(const std::string& link) const { return model_->spec.link_index(link); }
+  int link_index(const std::string& link) const override { return model_->spec.link_index(link); }
   // Whoever writes through this pointer changes the state behind the plant's back: the
   // plant then writes its next stage state in full.
   void set_clock(const StepClock* clock) { clock_ = clock; }
@@ -141,8 +147,32 @@ class BulletPlant final : public Plant {
   // `loc` and `kind`: the scene element it came from (named in errors about it). Both
   // complete the model: they throw std::logic_error once it is const (after bind_state or
   // finish_step).
+  // Declarations an effector's factory made through the build face (reservoirs, mass
+  // parts, random streams) belong to the next effector added.
   void add_effector(std::unique_ptr<Effector> e, SourceLoc loc = {}, std::string kind = {});
   const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
+  // Effector e's part of the run's data (ODE states in y, discrete states).
+  EffectorState effector_state(size_t e) const;
+  EffectorState effector_state(const Effector& e) const override;
+
+  // ------------------------------------------------------------------ the faces (effector.h)
+  // PlantView (besides the Plant methods of the same names):
+  Vec3 linear_momentum() const override;
+  Vec3 effector_angular_momentum() const override;
+  double reservoir_mass(int reservoir) const override;
+  double reservoir_capacity(int reservoir) const override;
+  const std::string& reservoir_name(int reservoir) const override;
+  JointSpaceDynamics joint_space() const override;
+  // PlantBuild: only while the model is built (std::logic_error afterwards).
+  void initial_mass(int link, const MassProperties& mp) override;
+  void initial_joint(int link, double q, double qd) override;
+  int mass_part(int link) override;
+  int add_reservoir(const std::string& name, int mass_state, int burnt_state, double capacity,
+                    const SourceLoc& loc) override;
+  int reservoir(const std::string& name, const SourceLoc& loc, const std::string& element) override;
+  int burn(int reservoir) override;
+  int transfer(int from, int to) override;
+  int random_stream(const std::string& name) override;
   using Load = PlantLoad;
   void add_load(const Load& load);
 
@@ -163,8 +193,8 @@ class BulletPlant final : public Plant {
   // Bullet's stepping: the multibody moved; its positions and rates become the state.
   void read_back_after_bullet_step();
   // Position [rad or m] and rate of the 1-dof joint of link, from the state; and both set.
-  double joint_position(int link) const;
-  double joint_rate(int link) const;
+  double joint_position(int link) const override;
+  double joint_rate(int link) const override;
   void set_joint(int link, double q, double qd);
   void derivative(double t, const double* y, double* dy);
   // Renormalise the quaternions of y in place (after an accepted step).
@@ -245,7 +275,7 @@ class BulletPlant final : public Plant {
   bool has_events() const { return !events_.empty(); }
 
   // Scene link frame of link (-1 base) in the world, at the current state.
-  Pose link_pose(int link) const;
+  Pose link_pose(int link) const override;
 
   // base_pose(), composite() and angular_momentum() as references to what the plant
   // computed once for the current state (valid until the state or the masses change).
@@ -259,8 +289,9 @@ class BulletPlant final : public Plant {
   void check_actuator_limits_now(double t, double dt);
   struct Kin;
   class Stage;
-  // The model is complete: building_ is dropped, only the const model_ remains.
-  void finalize_model() { building_.reset(); }
+  // The model is complete: the effectors' references resolved and connected (connect),
+  // then building_ is dropped, only the const model_ remains.
+  void finalize_model();
   // The model while the plant is built (add_load, add_effector); throws once it is const.
   PlantModel& building(const char* what);
   void configure_link(int i);
@@ -290,6 +321,12 @@ class BulletPlant final : public Plant {
   // Moves the base and changes its twist (joint rates kept) so that the plant has momentum m.
   void restore_momentum(const Momentum& m);
   void energies() const;     // fills derived_.kinetic, potential, linear_momentum
+  // The effectors' books at the current state: sum of their linear momentum and angular
+  // momentum about the world origin; false when none carries any.
+  bool effector_momentum(Vec3& linear, Vec3& angular) const;
+  EffectorRun effector_run(size_t e);
+  // A link's mass with its parts (StepChanges::set_mass_part): the link's own plus each part's.
+  MassProperties link_with_parts(size_t book) const;
 
   // ================================================================ the model
   // Static (plant_model.h). building_ is the only non-const way to it, held while the
@@ -332,9 +369,18 @@ class BulletPlant final : public Plant {
   ExhaustTotal exhaust_total_;
   bool mass_changed_ = false;
   Vec3 base_torque_cmd_ = Vec3::Zero();  // body axes, as commanded
-  Vec3 base_torque_applied_ = Vec3::Zero();
+  Vec3 base_torque_applied_ = Vec3::Zero();    // external, on the base (BaseTorque::external)
+  Vec3 base_torque_delivered_ = Vec3::Zero();  // external and internal (BaseTorque::delivered)
   Vec3 base_force_cmd_ = Vec3::Zero();   // world
   std::vector<std::unique_ptr<Effector>> effectors_;
+  std::vector<double> discrete_;         // the effectors' discrete states (model_->effector_discrete)
+  std::vector<double> records_;          // the effectors' stage records (model_->effector_record)
+  std::vector<Rng> rngs_;                // the effectors' random streams (PlantBuild::random_stream)
+  std::uint64_t seed_ = 0;               // the scene's seed (random streams)
+  // Links with mass parts: the link's own mass properties and each part's (link frame).
+  struct PartBook { int link; MassProperties own; std::vector<MassProperties> parts; };
+  std::vector<PartBook> part_books_;
+  std::vector<double> reservoir_mass_;   // per reservoir: its mass at the last accepted step [kg]
   std::vector<std::string> events_;
   std::unique_ptr<Kin> stage_kin_;       // scratch for stages
   mutable std::unique_ptr<Kin> kin_;     // cache of the current state

@@ -49,7 +49,7 @@ void BulletPlant::declare_channels(Channels& ch) {
     const char* wn[3] = {"wx", "wy", "wz"};
     for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { base_twist(); return derived_.base_w[c]; });
     const char* tn[3] = {"tau_x", "tau_y", "tau_z"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_applied_[c]; });
+    for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_delivered_[c]; });
   }
   ch.add(b + "mass", "kg", [this] { return composite_ref().mass; });
   const char* xyz[3] = {"x", "y", "z"};
@@ -63,9 +63,8 @@ void BulletPlant::declare_channels(Channels& ch) {
   for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum_ref()[c]; });
   ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
   for (size_t e = 0; e < effectors_.size(); ++e) {
-    const size_t off = size_t(pm.nq + pm.nv + pm.effector_offset[e]);
     try {
-      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + off); });
+      effectors_[e]->declare_channels(ch, [this, e] { return effector_state(e); });
     } catch (const std::invalid_argument& x) {  // a channel name taken already
       const auto& [loc, kind] = pm.effector_elements[e];
       throw InputError(loc, kind.empty() ? "element" : kind,
@@ -123,7 +122,7 @@ std::string BulletPlant::check_finite() const {
 }
 
 void BulletPlant::drawables(Drawables& out) const {
-  for (const auto& e : effectors_) e->drawables(out);
+  for (size_t e = 0; e < effectors_.size(); ++e) effectors_[e]->drawables(out, effector_state(e));
 }
 
 void BulletPlant::link_poses(std::vector<LinkPose>& out) const {

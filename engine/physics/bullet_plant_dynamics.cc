@@ -55,9 +55,14 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
       if (ld.kind == LoadSpec::Kind::Torque) s.add_torque(ld.link, F);
       else s.add_force(ld.link, F, s.link_pose(ld.link).apply(ld.point));
     }
+    // The reservoirs' mass states take the sum of the flows declared at this stage.
+    for (const PlantModel::Reservoir& r : pm.reservoirs) scratch_->effector_dx[size_t(r.mass)] = scratch_->effector_dx[size_t(r.burnt)] = 0.0;
+    s.ex_ = ex;
     for (size_t e = 0; e < effectors_.size(); ++e) {
       s.x = ex + pm.effector_offset[e];
       s.dx = scratch_->effector_dx.data() + pm.effector_offset[e];
+      s.d = discrete_.data() + pm.effector_discrete[e];
+      s.r = records_.data() + pm.effector_record[e];
       effectors_[e]->apply(s);
     }
   }

@@ -116,6 +116,25 @@ class BulletPlant::Stage final : public StageState {
     else p_.mb_->addLinkTorque(link, to_bt(tq));
   }
   void add_joint_torque(int link, double tau) override { p_.mb_->addJointTorque(link, tau); }
+  double reservoir_mass(int r) const override {
+    const PlantModel& pm = *p_.model_;
+    return ex_[pm.reservoirs[size_t(pm.reservoir_refs[size_t(r)].index)].mass];
+  }
+  void flow(int f, double mdot) override {
+    const PlantModel& pm = *p_.model_;
+    const PlantModel::Flow& fl = pm.flows[size_t(f)];
+    double* dx = p_.scratch_->effector_dx.data();
+    const PlantModel::Reservoir& a = pm.reservoirs[size_t(pm.reservoir_refs[size_t(fl.from)].index)];
+    if (fl.to < 0) {  // a burn: the mass leaves the reservoir and is counted as burnt
+      dx[a.mass] -= mdot;
+      dx[a.burnt] += mdot;
+      return;
+    }
+    const PlantModel::Reservoir& b = pm.reservoirs[size_t(pm.reservoir_refs[size_t(fl.to)].index)];
+    dx[a.mass] += -mdot;
+    dx[b.mass] += mdot;
+  }
+  const double* ex_ = nullptr;  // the effector states of the stage
 
  private:
   BulletPlant& p_;

@@ -12,11 +12,39 @@ void BulletPlant::finish_step_now(double t, double dt) {
   mass_changed_ = false;
   if (effectors_.empty()) return;
   changes_.clear();
-  for (size_t e = 0; e < effectors_.size(); ++e)
-    effectors_[e]->after_step(t, dt, y_ + model_->nq + model_->nv + model_->effector_offset[e], changes_);
+  // The reservoirs' masses of the state the step ended in (what consumers read until the
+  // next step is accepted).
+  const PlantModel& pm = *model_;
+  for (size_t r = 0; r < pm.reservoirs.size(); ++r) reservoir_mass_[r] = y_[pm.nq + pm.nv + pm.reservoirs[r].mass];
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    EffectorRun run = effector_run(e);
+    effectors_[e]->after_step(t, dt, run, changes_);
+  }
   for (std::string& m : changes_.events) events_.push_back(std::move(m));
   apply_changes(changes_, dt);
-  for (auto& e : effectors_) e->observe(t);
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    EffectorRun run = effector_run(e);
+    effectors_[e]->observe(t, run);
+  }
+}
+
+MassProperties BulletPlant::link_with_parts(size_t book) const {
+  // The link's own mass properties and its parts, summed in the link frame (inertia about
+  // the total COM, parallel axes).
+  const PartBook& pb = part_books_[book];
+  MassProperties out;
+  out.mass = pb.own.mass;
+  Vec3 mc = pb.own.mass * pb.own.com;
+  for (const auto& p : pb.parts) { out.mass += p.mass; mc += p.mass * p.com; }
+  out.com = mc / out.mass;
+  auto shifted = [&](const MassProperties& p) {
+    const Vec3 d = p.com - out.com;
+    return Mat3(p.inertia + p.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
+  };
+  out.inertia = shifted(pb.own);
+  for (const auto& p : pb.parts) out.inertia += shifted(p);
+  out.inertia = 0.5 * (out.inertia + out.inertia.transpose());
+  return out;
 }
 
 void BulletPlant::apply_changes(const StepChanges& c, double dt) {
@@ -48,12 +76,28 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
   Momentum m0;
   double M0 = 0.0;
   if (model_->floating) { m0 = momentum(); M0 = composite().mass; }
-  // The last entry of each link is what it takes (set_link_mass_properties keeps the
-  // scene frames, so the earlier ones would leave nothing behind).
+  // Mass parts take their last values; then the last entry of each link is what it takes
+  // (set_link_mass_properties keeps the scene frames, so the earlier ones would leave
+  // nothing behind): a link with parts takes its own mass properties plus its parts.
+  auto book_of = [&](int link) {
+    for (size_t b = 0; b < part_books_.size(); ++b)
+      if (part_books_[b].link == link) return int(b);
+    return -1;
+  };
+  for (const StepChanges::Mass& m : c.masses) {
+    const int b = book_of(m.link);
+    if ((m.part >= 0) != (b >= 0))
+      throw std::logic_error(fmt::format("body '{}' link {}: {}", model_->name, m.link,
+                                         b >= 0 ? "has mass parts: an effector set its whole mass properties"
+                                                : "an effector set a mass part it did not declare"));
+    if (m.part >= 0) part_books_[size_t(b)].parts.at(size_t(m.part)) = m.mp;
+  }
   for (size_t i = 0; i < c.masses.size(); ++i) {
     bool later = false;
     for (size_t j = i + 1; j < c.masses.size() && !later; ++j) later = c.masses[j].link == c.masses[i].link;
-    if (!later) set_link_mass_properties(c.masses[i].link, c.masses[i].mp);
+    if (later) continue;
+    const int b = book_of(c.masses[i].link);
+    set_link_mass_properties(c.masses[i].link, b >= 0 ? link_with_parts(size_t(b)) : c.masses[i].mp);
   }
   invalidate();
   if (model_->floating && mass_changed_) {
@@ -162,6 +206,8 @@ const Vec3& BulletPlant::angular_momentum_ref() const {
   const Kin& k = kin();
   if (derived_.momentum_gen == kin_gen_) return derived_.angular_momentum;
   derived_.angular_momentum = tvsim::angular_momentum(masses_.body, k, composite_ref().com);
+  Vec3 p_e = Vec3::Zero(), h_e = Vec3::Zero();  // the effectors' books, about the world origin
+  if (effector_momentum(p_e, h_e)) derived_.angular_momentum += h_e - composite_ref().com.cross(p_e);
   derived_.momentum_gen = kin_gen_;
   return derived_.angular_momentum;
 }
@@ -172,7 +218,9 @@ void BulletPlant::energies() const {
     const PlantModel& pm = *model_;
     const std::vector<BodyMass>& bm = masses_.body;
     double T = kinetic_energy(bm, k), U = 0.0;
-    const Vec3 P = linear_momentum(bm, k);
+    Vec3 P = tvsim::linear_momentum(bm, k);
+    Vec3 p_e = Vec3::Zero(), h_e = Vec3::Zero();
+    if (effector_momentum(p_e, h_e)) P += p_e;
     for (size_t b = 0; b < bm.size(); ++b) U -= bm[b].mass * pm.gravity.dot(k.p[b]);
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
     for (size_t i = 0; i < pm.links.size(); ++i) {
@@ -181,7 +229,11 @@ void BulletPlant::energies() const {
       for (int d = 0; d < L.ndof; ++d) T += 0.5 * L.armature * qd[d] * qd[d];
     }
     U += joint_spring_potential();
-    for (const auto& e : effectors_) U += e->potential_energy();
+    for (size_t e = 0; e < effectors_.size(); ++e) {
+      const EffectorState st = effector_state(e);
+      U += effectors_[e]->potential_energy(st);
+      T += effectors_[e]->kinetic_energy(st);
+    }
     derived_.kinetic = T, derived_.potential = U, derived_.linear_momentum = P;
     derived_.energy_gen = kin_gen_;
   }
@@ -196,10 +248,28 @@ bool BulletPlant::truth(std::string_view key, VecX& value) const {
   if (key == "potential") { value = VecX::Constant(1, U); return true; }
   if (key == "linear_momentum") { value = P; return true; }
   if (key == "angular_momentum") { value = angular_momentum(); return true; }
-  for (const auto& e : effectors_) if (e->truth(key, value)) return true;
+  for (size_t e = 0; e < effectors_.size(); ++e)
+    if (effectors_[e]->truth(key, value, effector_state(e))) return true;
   // "M", "bias", "friction", "link<k>.I", "link<k>.d" (joint_space.h): probes the forward
   // dynamics and restores the state, hence the const_cast.
   return joint_space_truth(const_cast<BulletPlant&>(*this), key, value);
+}
+
+bool BulletPlant::effector_momentum(Vec3& linear, Vec3& angular) const {
+  bool any = false;
+  for (size_t e = 0; e < effectors_.size(); ++e) any = effectors_[e]->momentum(effector_state(e), linear, angular) || any;
+  return any;
+}
+
+Vec3 BulletPlant::linear_momentum() const {
+  energies();
+  return derived_.linear_momentum;
+}
+
+Vec3 BulletPlant::effector_angular_momentum() const {
+  Vec3 p = Vec3::Zero(), h = Vec3::Zero();
+  effector_momentum(p, h);
+  return h;
 }
 
 BulletPlant::Momentum BulletPlant::momentum() const {

@@ -294,16 +294,24 @@ void BulletPlant::set_joint_torques(const VecX& tau) {
 
 void BulletPlant::set_base_torque(const Vec3& torque_body) {
   base_torque_cmd_ = torque_body;
-  base_torque_applied_ = torque_body;
-  for (const auto& e : effectors_) {
-    Vec3 out;
-    if (e->map_base_torque(torque_body, out)) { base_torque_applied_ = out; break; }
+  base_torque_applied_ = base_torque_delivered_ = torque_body;
+  // Through the attitude actuators in scene order (BaseTorque); without any the command is
+  // applied as it is.
+  BaseTorque bt;
+  bt.remaining = torque_body;
+  bool actuated = false;
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    EffectorRun run = effector_run(e);
+    actuated = effectors_[e]->map_base_torque(bt, run) || actuated;
   }
+  if (!actuated) return;
+  base_torque_applied_ = bt.any_external ? bt.external : Vec3::Zero();
+  base_torque_delivered_ = bt.any_delivered ? bt.delivered : Vec3::Zero();
 }
 
 void BulletPlant::set_base_force(const Vec3& force_world) { base_force_cmd_ = force_world; }
 
-Vec3 BulletPlant::applied_base_torque() const { return base_torque_applied_; }
+Vec3 BulletPlant::applied_base_torque() const { return base_torque_delivered_; }
 
 Vec3 BulletPlant::link_point_velocity(int link, const Vec3& point) const {
   const Kin& k = kin();

@@ -316,7 +316,7 @@ class BulletWorld final : public World, private OdeSystem {
   void finish(Metrics& metrics) override {
     for (auto& p : plants_) {
       p->finish(metrics);
-      for (const auto& e : p->effectors()) e->finish(metrics);
+      for (size_t e = 0; e < p->effectors().size(); ++e) p->effectors()[e]->finish(metrics, p->effector_state(e));
     }
   }
 

@@ -152,6 +152,14 @@ std::string to_text(const PlantModel& m) {
                        exact(l.point), exact(l.f));
   out += "effector_offset " + exact(m.effector_offset) + "\n";
   for (const auto& [loc, kind] : m.effector_elements) out += "effector " + kind + " at " + exact(loc) + "\n";
+  out += "effector_discrete " + exact(m.effector_discrete) + fmt::format(" nd {}\n", m.nd);
+  out += "effector_record " + exact(m.effector_record) + fmt::format(" nr {}\n", m.nr);
+  for (const auto& r : m.reservoirs)
+    out += fmt::format("reservoir {} effector {} mass {} burnt {} capacity {} at {}\n", r.name, r.effector, r.mass,
+                       r.burnt, exact(r.capacity), exact(r.loc));
+  for (const auto& r : m.reservoir_refs)
+    out += fmt::format("reservoir_ref {} by {} at {} index {}\n", r.name, r.element, exact(r.loc), r.index);
+  for (const auto& f : m.flows) out += fmt::format("flow from {} to {}\n", f.from, f.to);
   return out;
 }
 

@@ -76,6 +76,27 @@ struct PlantModel {
   // effector part of y, and the scene element it came from (line, kind; named in errors).
   std::vector<int> effector_offset;
   std::vector<std::pair<SourceLoc, std::string>> effector_elements;
+  // Their discrete states (run data beside y): each one's offset in the block, and its size nd.
+  std::vector<int> effector_discrete;
+  int nd = 0;
+  std::vector<int> effector_record;   // ... and of their stage records, nr in all
+  int nr = 0;
+  // Reservoirs that effectors hold (PlantBuild::add_reservoir): the holder, the indices of
+  // its mass [kg] and burnt mass [kg] in the effector part of y, its capacity [kg].
+  struct Reservoir {
+    std::string name;
+    int effector = -1, mass = 0, burnt = 0;
+    double capacity = 0.0;
+    SourceLoc loc;
+  };
+  std::vector<Reservoir> reservoirs;
+  // References to reservoirs by name (PlantBuild::reservoir), resolved to an index of
+  // `reservoirs` when the model is complete.
+  struct ReservoirRef { std::string name; SourceLoc loc; std::string element; int index = -1; };
+  std::vector<ReservoirRef> reservoir_refs;
+  // Flows between reservoir references: `to` = -1 for a burn (the mass leaves).
+  struct Flow { int from = -1, to = -1; };
+  std::vector<Flow> flows;
 
   const PlantLink& link(int i) const { return i < 0 ? base : links.at(size_t(i)); }
   int state_size() const { return nq + nv + ne; }

@@ -366,7 +366,7 @@ TEST(SpacecraftSlosh, StiffnessFollowsTheDrainingMassSoTheFrequencyStays) {
   FuelTank* t = test::effector<FuelTank>(p, "t");
   for (int k = 0; k < 2000; ++k) {
     w->step(0.01);
-    const SloshMode& m = t->slosh().front();
+    const SloshNow m = t->slosh_now(0);
     ASSERT_NEAR(m.mass, 0.3 * t->state_mass(), 1e-12);
     ASSERT_NEAR(m.stiffness / m.mass, 1.5 * 1.5, 1e-12);
   }

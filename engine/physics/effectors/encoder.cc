@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 
 namespace tvsim {
@@ -18,7 +17,7 @@ namespace {
 
 class JointEncoder final : public Effector {
  public:
-  JointEncoder(const ElementSpec& el, BulletPlant& plant) : plant_(plant) {
+  JointEncoder(const ElementSpec& el, PlantBuild& plant) : plant_(plant) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "encoder" : el.name;
     (void)p.string("type");
@@ -53,7 +52,7 @@ class JointEncoder final : public Effector {
     p.reject_unread();
   }
 
-  static std::vector<int> actuated_links(const BulletPlant& plant) {
+  static std::vector<int> actuated_links(const PlantView& plant) {
     std::vector<int> out;
     const auto& links = plant.spec().links;
     for (size_t i = 0; i < links.size(); ++i) {
@@ -74,14 +73,14 @@ class JointEncoder final : public Effector {
     return true;
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".q";
     for (int j : joints_)
       ch.add(b + std::to_string(j + 1), "rad", [this, j] { return plant_.q()[j]; });
   }
 
  private:
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
   std::vector<int> joints_;
   std::vector<double> step_;
@@ -90,7 +89,7 @@ class JointEncoder final : public Effector {
 
 }  // namespace
 
-std::unique_ptr<Effector> make_joint_encoder(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_joint_encoder(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   (void)spec;
   return std::make_unique<JointEncoder>(el, plant);
 }

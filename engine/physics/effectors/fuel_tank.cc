@@ -1,7 +1,5 @@
 #include "engine/physics/effectors/fuel_tank.h"
 
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -9,7 +7,6 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/spec/spec.h"
 
@@ -68,23 +65,6 @@ TankGeometry read_geometry(const ElementSpec& el) {
 }
 
 }  // namespace
-
-// ------------------------------------------------------------------ MassBook
-MassProperties MassBook::total() const {
-  MassProperties out;
-  out.mass = dry_.mass;
-  Vec3 mc = dry_.mass * dry_.com;
-  for (const auto& p : parts_) { out.mass += p.mass; mc += p.mass * p.com; }
-  out.com = mc / out.mass;
-  auto shifted = [&](const MassProperties& p) {
-    const Vec3 d = p.com - out.com;
-    return Mat3(p.inertia + p.mass * (d.squaredNorm() * Mat3::Identity() - d * d.transpose()));
-  };
-  out.inertia = shifted(dry_);
-  for (const auto& p : parts_) out.inertia += shifted(p);
-  out.inertia = 0.5 * (out.inertia + out.inertia.transpose());
-  return out;
-}
 
 CylinderSlosh cylinder_first_mode(double R, double h) {
   CylinderSlosh c{};
@@ -164,7 +144,7 @@ SceneSpec expand_slosh_links(const SceneSpec& in) {
 }
 
 // ------------------------------------------------------------------ FuelTank
-FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, const PhysicsSpec& physics)
+FuelTank::FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, const PhysicsSpec& physics)
     : name_(std::move(name)), plant_(plant), gravity_(physics.gravity) {
   const ParamMap& p = el.params;
   if (!plant.floating_base()) throw InputError(el.loc, "tank", "needs a floating-base multibody");
@@ -184,7 +164,7 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     p.fail("model", "model '" + model + "' does not match the tank's shape");
   settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
   min_accel_ = p.positive("min_accel", 1e-4);
-  accel_ = p.non_negative("accel0", 0.0);
+  accel0_ = p.non_negative("accel0", 0.0);
 
   for (const ElementSpec& c : el.children) {
     const ParamMap& q = c.params;
@@ -227,23 +207,27 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     else { m.axis = q.vec3("axis", Vec3::UnitX()).normalized(); q.number("q0", 0.0); q.number("qd0", 0.0); }
     q.reject_unread();
     modes_.push_back(m);
-    update_slosh_parameters(m0_, std::max(accel_, min_accel_));
     if (c0 > 0) {
-      if (!(modes_.back().mass > 0)) q.fail("damping", "the tank starts empty: give damping_ratio instead");
-      modes_.back().c_per_mass = c0 / modes_.back().mass;
+      const double m_slosh = slosh_at(modes_.back(), m0_, accel0_).mass;
+      if (!(m_slosh > 0)) q.fail("damping", "the tank starts empty: give damping_ratio instead");
+      modes_.back().c_per_mass = c0 / m_slosh;
     }
   }
   p.reject_unread();
 
-  // Share the link's book with the tanks declared before on the same link.
-  for (const auto& e : plant.effectors()) {
-    auto* t = dynamic_cast<FuelTank*>(e.get());
-    if (t && t->link_ == link_) { book_ = t->book_; break; }
-  }
-  if (!book_) book_ = std::make_shared<MassBook>(link_, plant.link_mass_properties(link_));
-  part_ = book_->add_contributor();
-  m_applied_ = x_last_ = m0_;
-  update_slosh_parameters(m0_, std::max(accel_, min_accel_));
+  // The rigid fuel is a mass part of the link (with every other tank's on it); the fuel
+  // is a reservoir that thrusters, couples and pumps draw from.
+  part_ = plant.mass_part(link_);
+  plant.add_reservoir(name_, 0, 1, capacity_, el.loc);
+}
+
+void FuelTank::initial_discrete(double* d) const {
+  d[kMassApplied] = m0_;
+  d[kBurntApplied] = 0.0;
+  d[kAccel] = accel0_;
+  for (int k = 0; k < 3; ++k) d[kVPrev + k] = 0.0;
+  d[kHaveVPrev] = 0.0;
+  d[kDryReported] = 0.0;
 }
 
 MassProperties FuelTank::rigid_fuel(double m) const {
@@ -269,83 +253,88 @@ MassProperties FuelTank::rigid_fuel(double m) const {
   return mp;
 }
 
-void FuelTank::update_slosh_parameters(double m, double accel) {
-  for (SloshMode& s : modes_) {
-    if (s.derived) {
-      const double h = m / (density_ * M_PI * radius_ * radius_);
-      const CylinderSlosh c = cylinder_first_mode(radius_, h);
-      s.mass = c.mass_fraction * m;
-      s.omega2 = c.omega2_per_accel * accel;
-      s.length = c.pendulum_length;
-    } else {
-      s.mass = s.fraction * m;
-      s.omega2 = s.type == SloshMode::Type::Spring ? s.omega2_given : 0.0;
-    }
-    // k = m w^2: the frequency stays what the fill says while the mass drains.
-    // (With the link's mass, floored at kMinLinkMass: a drained mode keeps oscillating
-    // with a negligible mass instead of drifting freely.)
-    const double ml = std::max(s.mass, kMinLinkMass);
-    s.stiffness = s.type == SloshMode::Type::Spring ? ml * s.omega2 : 0.0;
-    s.damping = s.zeta >= 0 ? 2.0 * s.zeta * ml * std::sqrt(s.omega2) : s.c_per_mass * ml;
+SloshNow FuelTank::slosh_at(const SloshMode& s, double m, double accel_estimate) const {
+  const double accel = std::max(accel_estimate, min_accel_);
+  SloshNow n;
+  if (s.derived) {
+    const double h = m / (density_ * M_PI * radius_ * radius_);
+    const CylinderSlosh c = cylinder_first_mode(radius_, h);
+    n.mass = c.mass_fraction * m;
+    n.omega2 = c.omega2_per_accel * accel;
+    n.length = c.pendulum_length;
+  } else {
+    n.mass = s.fraction * m;
+    n.omega2 = s.type == SloshMode::Type::Spring ? s.omega2_given : 0.0;
+    n.length = s.length;
   }
+  // k = m w^2: the frequency stays what the fill says while the mass drains.
+  // (With the link's mass, floored at kMinLinkMass: a drained mode keeps oscillating
+  // with a negligible mass instead of drifting freely.)
+  const double ml = std::max(n.mass, kMinLinkMass);
+  n.stiffness = s.type == SloshMode::Type::Spring ? ml * n.omega2 : 0.0;
+  n.damping = s.zeta >= 0 ? 2.0 * s.zeta * ml * std::sqrt(n.omega2) : s.c_per_mass * ml;
+  return n;
 }
 
-void FuelTank::write_mass(double m, StepChanges& out) {
+SloshNow FuelTank::slosh_at(size_t k, const double* d) const {
+  return slosh_at(modes_.at(k), std::max(d[kMassApplied], 0.0), d[kAccel]);
+}
+
+void FuelTank::write_mass(double m, double accel, StepChanges& out) const {
   double slosh = 0.0;
-  for (SloshMode& s : modes_) {
-    const double ms = std::max(s.mass, kMinLinkMass);
+  for (const SloshMode& s : modes_) {
+    const SloshNow n = slosh_at(s, m, accel);
+    const double ms = std::max(n.mass, kMinLinkMass);
     slosh += ms;
     MassProperties mp = plant_.link_mass_properties(s.link);
-    const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? s.length : radius_);
+    const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? n.length : radius_);
     mp.mass = ms;
-    if (s.type == SloshMode::Type::Pendulum) mp.com = s.length * settle_;
+    if (s.type == SloshMode::Type::Pendulum) mp.com = n.length * settle_;
     mp.inertia = Mat3::Identity() * (0.4 * ms * rb * rb);
     out.set_mass_properties(s.link, mp);
   }
-  book_->set(part_, rigid_fuel(m - slosh));
-  book_->apply(out);
-  m_applied_ = m;
+  out.set_mass_part(link_, part_, rigid_fuel(m - slosh));
 }
 
 void FuelTank::apply(StageState& s) {
-  stage_x_ = s.x;
-  stage_dx_ = s.dx;
-  s.dx[0] = 0.0;
-  s.dx[1] = 0.0;
-  for (const SloshMode& m : modes_) {
+  for (size_t k = 0; k < modes_.size(); ++k) {
+    const SloshMode& m = modes_[k];
     if (m.type == SloshMode::Type::Spring) {
-      s.add_joint_torque(m.link, -m.stiffness * s.joint_position(m.link) - m.damping * s.joint_rate(m.link));
-    } else if (m.damping > 0.0) {
+      const SloshNow n = slosh_at(k, s.d);
+      s.add_joint_torque(m.link, -n.stiffness * s.joint_position(m.link) - n.damping * s.joint_rate(m.link));
+    } else {
+      const SloshNow n = slosh_at(k, s.d);
+      if (!(n.damping > 0.0)) continue;
       // Damp the swing only (relative rate across the rod), as an internal torque pair.
       const Pose X = s.link_pose(m.link);
       const Vec3 rod = (X.q * settle_).normalized();
       Vec3 wr = s.link_angular_velocity(m.link) - s.link_angular_velocity(link_);
       wr -= rod * rod.dot(wr);
-      const Vec3 tq = -m.damping * wr;
+      const Vec3 tq = -n.damping * wr;
       s.add_torque(m.link, tq);
       s.add_torque(link_, -tq);
     }
   }
 }
 
-void FuelTank::after_step(double t, double dt, const double* x, StepChanges& out) {
+void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& out) {
+  const double* x = run.x;
+  double* d = run.d;
   // Acceleration that is not gravity, of the system's centre of mass (for derived modes).
-  VecX P;
-  plant_.truth("linear_momentum", P);
-  const Vec3 v = Vec3(P) / plant_.composite().mass;
-  if (have_v_prev_ && dt > 0) accel_ = ((v - v_prev_) / dt - gravity_).norm();
-  v_prev_ = v;
-  have_v_prev_ = true;
-  x_last_ = x[0];
-  const double burnt = x[1] - burnt_applied_;
-  burnt_applied_ = x[1];
-  // Burnt mass leaves now; transfers are written by the pump's sync().
-  if (burnt > 0.0) declare_exhaust(burnt, out);
-  const double m = has_transfer_ ? m_applied_ - burnt : x[0];
-  update_slosh_parameters(std::max(m, 0.0), std::max(accel_, min_accel_));
-  write_mass(std::max(m, 0.0), out);
-  if (!dry_reported_ && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
-    dry_reported_ = true;
+  const Vec3 v = plant_.linear_momentum() / plant_.composite().mass;
+  const Vec3 v_prev(d[kVPrev], d[kVPrev + 1], d[kVPrev + 2]);
+  if (d[kHaveVPrev] != 0.0 && dt > 0) d[kAccel] = ((v - v_prev) / dt - gravity_).norm();
+  for (int k = 0; k < 3; ++k) d[kVPrev + k] = v[k];
+  d[kHaveVPrev] = 1.0;
+  const double burnt = x[1] - d[kBurntApplied];
+  d[kBurntApplied] = x[1];
+  // Burnt mass leaves now (from the fuel as it was); transferred mass stays in the craft.
+  if (burnt > 0.0) declare_exhaust(d[kMassApplied], burnt, out);
+  const double m = std::max(x[0], 0.0);
+  write_mass(m, d[kAccel], out);
+  d[kMassApplied] = m;
+  if (d[kDryReported] == 0.0 && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
+    d[kDryReported] = 1.0;
     out.event(fmt::format("tank '{}' ran dry at t = {:.6f} s", name_, t));
   }
 }
@@ -357,8 +346,7 @@ void FuelTank::after_step(double t, double dt, const double* x, StepChanges& out
 // fraction this is exactly the mass each part loses, and the engine's momentum
 // bookkeeping changes nothing; for derived modes (whose mass fraction and length follow
 // the fill) the rest of the change is internal and the engine keeps the momentum.
-void FuelTank::declare_exhaust(double burnt, StepChanges& out) {
-  const double m_old = m_applied_;
+void FuelTank::declare_exhaust(double m_old, double burnt, StepChanges& out) const {
   if (!(m_old > 0.0)) return;
   const double f = std::min(burnt / m_old, 1.0);
   double slosh = 0.0;
@@ -373,26 +361,24 @@ void FuelTank::declare_exhaust(double burnt, StepChanges& out) {
   out.exhaust(link_, rigid_out, T_.p, dI);
 }
 
-void FuelTank::sync(StepChanges& out) {
-  const double m = std::max(x_last_, 0.0);
-  update_slosh_parameters(m, std::max(accel_, min_accel_));
-  write_mass(m, out);
+double FuelTank::fixed_hub_frequency(size_t k, const double* d) const {
+  const SloshMode& s = modes_.at(k);
+  const SloshNow n = slosh_at(k, d);
+  return s.type == SloshMode::Type::Spring ? std::sqrt(n.omega2) : std::sqrt(std::max(d[kAccel], min_accel_) / n.length);
 }
 
-double FuelTank::fixed_hub_frequency(const SloshMode& s) const {
-  return s.type == SloshMode::Type::Spring ? std::sqrt(s.omega2) : std::sqrt(std::max(accel_, min_accel_) / s.length);
-}
-
-std::vector<double> FuelTank::coupled_frequencies(const SloshMode& s) const {
-  const double w2 = std::pow(fixed_hub_frequency(s), 2);
-  const double m1 = std::max(s.mass, kMinLinkMass);
+std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) const {
+  const SloshMode& s = modes_.at(k);
+  const SloshNow n = slosh_at(k, d);
+  const double w2 = std::pow(fixed_hub_frequency(k, d), 2);
+  const double m1 = std::max(n.mass, kMinLinkMass);
   const MassProperties all = plant_.composite();  // COM in world, inertia in base axes
   const Mat3 Rb = plant_.base_pose().q.toRotationMatrix();
   const Mat3 J = Rb * all.inertia * Rb.transpose();
   const Pose X = plant_.link_pose(s.link);
   const bool pendulum = s.type == SloshMode::Type::Pendulum;
-  const Vec3 bob = pendulum ? X.apply(s.length * settle_) : X.p;
-  const double rb = 0.1 * (pendulum ? s.length : radius_);
+  const Vec3 bob = pendulum ? X.apply(n.length * settle_) : X.p;
+  const double rb = 0.1 * (pendulum ? n.length : radius_);
   auto shift = [](const Vec3& d) { return Mat3(d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
   const double Mr = all.mass - m1;
   const Vec3 cr = (all.mass * all.com - m1 * bob) / Mr;
@@ -418,29 +404,29 @@ std::vector<double> FuelTank::coupled_frequencies(const SloshMode& s) const {
   return out;
 }
 
-double FuelTank::slosh_potential() const {
+double FuelTank::slosh_potential(const EffectorState& st) const {
   double e = 0.0;
-  for (const SloshMode& s : modes_)
-    if (s.type == SloshMode::Type::Spring) {
-      const double q = plant_.joint_position(s.link);
-      e += 0.5 * s.stiffness * q * q;
+  for (size_t k = 0; k < modes_.size(); ++k)
+    if (modes_[k].type == SloshMode::Type::Spring) {
+      const double q = plant_.joint_position(modes_[k].link);
+      e += 0.5 * slosh_at(k, st.d).stiffness * q * q;
     }
   return e;
 }
 
-void FuelTank::declare_channels(Channels& ch, const std::function<const double*()>& state) {
+void FuelTank::declare_channels(Channels& ch, const std::function<EffectorState()>& now) {
   const std::string b = plant_.name() + "." + name_ + ".";
-  ch.add(b + "mass", "kg", [state] { return state()[0]; });
-  ch.add(b + "burnt", "kg", [state] { return state()[1]; });
-  for (const SloshMode& s : modes_) {
-    const SloshMode* sp = &s;
-    ch.add(b + s.name + ".mass", "kg", [sp] { return sp->mass; });
-    if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [sp] { return sp->stiffness; });
-    else ch.add(b + s.name + ".length", "m", [sp] { return sp->length; });
-    ch.add(b + s.name + ".omega_fixed_hub", "rad/s", [this, sp] { return fixed_hub_frequency(*sp); });
-    ch.add(b + s.name + ".omega_coupled", "rad/s", [this, sp] { return coupled_frequencies(*sp).front(); });
+  ch.add(b + "mass", "kg", [now] { return now().x[0]; });
+  ch.add(b + "burnt", "kg", [now] { return now().x[1]; });
+  for (size_t k = 0; k < modes_.size(); ++k) {
+    const SloshMode& s = modes_[k];
+    ch.add(b + s.name + ".mass", "kg", [this, now, k] { return slosh_at(k, now().d).mass; });
+    if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [this, now, k] { return slosh_at(k, now().d).stiffness; });
+    else ch.add(b + s.name + ".length", "m", [this, now, k] { return slosh_at(k, now().d).length; });
+    ch.add(b + s.name + ".omega_fixed_hub", "rad/s", [this, now, k] { return fixed_hub_frequency(k, now().d); });
+    ch.add(b + s.name + ".omega_coupled", "rad/s", [this, now, k] { return coupled_frequencies(k, now().d).front(); });
     if (s.type == SloshMode::Type::Pendulum)
-      ch.add(b + s.name + ".omega_coupled_2", "rad/s", [this, sp] { return coupled_frequencies(*sp).back(); });
+      ch.add(b + s.name + ".omega_coupled_2", "rad/s", [this, now, k] { return coupled_frequencies(k, now().d).back(); });
   }
 }
 
@@ -450,7 +436,7 @@ std::string FuelTank::check_finite(const double* x) const {
   return {};
 }
 
-void FuelTank::drawables(Drawables& out) const {
+void FuelTank::drawables(Drawables& out, const EffectorState& st) const {
   const Pose X = plant_.link_pose(link_) * T_;
   Drawables::Container c;
   c.name = plant_.name() + "." + name_;
@@ -458,18 +444,20 @@ void FuelTank::drawables(Drawables& out) const {
   c.pose = X;
   c.radius = radius_;
   c.length = length_;
-  c.fill = capacity_ > 0 ? std::clamp(x_last_ / capacity_, 0.0, 1.0) : 0.0;
+  c.fill = capacity_ > 0 ? std::clamp(st.x[0] / capacity_, 0.0, 1.0) : 0.0;
   c.up = -(X.q * settle_).normalized();
   out.containers.push_back(c);
-  for (const SloshMode& s : modes_) {
+  for (size_t k = 0; k < modes_.size(); ++k) {
+    const SloshMode& s = modes_[k];
+    const SloshNow n = slosh_at(k, st.d);
     Drawables::Mass m;
     m.name = c.name + "." + s.name;
     const Pose L = plant_.link_pose(s.link);
-    m.mass = s.mass;
-    m.radius = std::cbrt(3.0 * std::max(s.mass, 0.0) / (4.0 * M_PI * density_));
+    m.mass = n.mass;
+    m.radius = std::cbrt(3.0 * std::max(n.mass, 0.0) / (4.0 * M_PI * density_));
     if (s.type == SloshMode::Type::Pendulum) {
       m.anchor = L.p;
-      m.position = L.apply(s.length * settle_);
+      m.position = L.apply(n.length * settle_);
     } else {
       m.position = L.p;
       const JointSpec& j = plant_.spec().links[size_t(s.link)].joint;
@@ -479,16 +467,7 @@ void FuelTank::drawables(Drawables& out) const {
   }
 }
 
-FuelTank& find_tank(BulletPlant& plant, const std::string& name, const SourceLoc& loc, const std::string& element) {
-  for (const auto& e : plant.effectors()) {
-    auto* t = dynamic_cast<FuelTank*>(e.get());
-    if (t && t->name() == name) return *t;
-  }
-  throw InputError(loc, element, "no tank named '" + name + "' on body '" + plant.name() +
-                                     "' declared before this element");
-}
-
-std::unique_ptr<Effector> make_fuel_tank(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_fuel_tank(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   if (el.name.empty()) throw InputError(el.loc, "tank", "needs a name");
   auto t = std::make_unique<FuelTank>(el.name, el, plant, spec.physics);
   return t;

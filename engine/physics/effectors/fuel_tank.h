@@ -2,14 +2,18 @@
 // rigid fuel model and slosh modes that are genuine multibody links.
 //
 // State (2 numbers): x[0] = fuel mass m [kg] (rigid part + slosh masses), x[1] = mass
-// burnt so far [kg] (what left the craft through thrusters). dm/dt is the net flow that
-// consumers (thrusters, thruster couples, pumps) add at every integrator stage through
-// add_outflow / add_inflow; consumers must be declared after the tank so that the tank's
-// apply() (which zeroes the stage derivative) runs first.
+// burnt so far [kg] (what left the craft through thrusters). The tank is a reservoir of
+// the plant (PlantBuild::add_reservoir): dm/dt is the sum of the flows that consumers
+// (thrusters, thruster couples, pumps) declare at every integrator stage, whatever order
+// the elements come in.
 //
-// Mass properties (between steps, through StepChanges): the rigid fuel's mass, COM and
-// inertia are added to the owning link's dry mass properties (a MassBook shared by every
-// tank on that link); each slosh mode's mass is written into its own link.
+// Discrete state (run data, kDiscrete numbers): the fuel mass the mass properties were
+// last written for, the burnt mass already declared as exhaust, the acceleration
+// estimate of derived slosh modes and what it needs, whether the tank ran dry.
+//
+// Mass properties (between steps, through StepChanges): the rigid fuel is a mass part of
+// the owning link (PlantBuild::mass_part: the plant sums the link's dry mass properties
+// and every tank's rigid fuel on it); each slosh mode's mass is written into its own link.
 //
 // Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
 //   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
@@ -32,22 +36,6 @@
 namespace tvsim {
 
 struct PhysicsSpec;
-
-// Dry mass properties of one link plus the rigid fuel of each tank on it.
-class MassBook {
- public:
-  MassBook(int link, const MassProperties& dry) : link_(link), dry_(dry) {}
-  int link() const { return link_; }
-  int add_contributor() { parts_.push_back({}); return int(parts_.size()) - 1; }
-  void set(int i, const MassProperties& mp) { parts_[size_t(i)] = mp; }
-  MassProperties total() const;       // link frame, inertia about the total COM
-  void apply(StepChanges& out) const { out.set_mass_properties(link_, total()); }
-
- private:
-  int link_;
-  MassProperties dry_;
-  std::vector<MassProperties> parts_;  // link frame, inertia about each part's COM
-};
 
 // The rigid-fuel laws (Basilisk's names). For mass m in a tank frame T:
 enum class TankModel {
@@ -72,49 +60,56 @@ struct SloshMode {
   // damping ratio zeta: c = 2 zeta m omega.
   double c_per_mass = 0.0;
   double zeta = -1.0;
-  double damping = 0.0;     // current value
-  // current values
-  double mass = 0.0, stiffness = 0.0, omega2 = 0.0;
+};
+
+// A slosh mode's parameters at one fuel mass and acceleration (they follow the fill).
+struct SloshNow {
+  double mass = 0.0;        // [kg]
+  double stiffness = 0.0;   // spring [N/m]
+  double omega2 = 0.0;      // spring: k / m [1/s^2]; pendulum: 0
+  double damping = 0.0;     // [N s/m or N m s/rad]
+  double length = 0.0;      // pendulum [m]
 };
 
 class FuelTank final : public Effector {
  public:
-  FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, const PhysicsSpec& physics);
+  // The discrete state's layout.
+  enum Discrete { kMassApplied, kBurntApplied, kAccel, kVPrev, kHaveVPrev = kVPrev + 3, kDryReported, kDiscrete };
+
+  FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, const PhysicsSpec& physics);
   const std::string& name() const override { return name_; }
   int state_size() const override { return 2; }
   void initial_state(double* x) const override { x[0] = m0_; x[1] = 0.0; }
+  int discrete_size() const override { return kDiscrete; }
+  void initial_discrete(double* d) const override;
   void apply(StageState& s) override;
-  void after_step(double t, double dt, const double* x, StepChanges& out) override;
-  void declare_channels(Channels& ch, const std::function<const double*()>& state) override;
+  void after_step(double t, double dt, EffectorRun& run, StepChanges& out) override;
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override;
   std::string check_finite(const double* x) const override;
-  double potential_energy() const override { return slosh_potential(); }
+  double potential_energy(const EffectorState& st) const override { return slosh_potential(st); }
   // The tank and its fuel settled along settle_axis, and each slosh mode's mass.
-  void drawables(Drawables& out) const override;
+  void drawables(Drawables& out, const EffectorState& st) const override;
 
-  // For consumers, at a stage (after this tank's apply): fuel mass now, and flows.
-  double stage_mass() const { return stage_x_ ? stage_x_[0] : m0_; }
-  void add_outflow_burn(double mdot) { stage_dx_[0] -= mdot; stage_dx_[1] += mdot; }
-  void add_transfer(double mdot_in) { stage_dx_[0] += mdot_in; }
-  // Mass at the start of the current step (consumers decide their flow per step).
-  double mass() const { return m_applied_; }
   // Fuel mass of the state at the end of the last accepted step [kg].
-  double state_mass() const { return x_last_; }
+  double state_mass() const { return plant_.effector_state(*this).x[0]; }
   double capacity() const { return capacity_; }
   int link() const { return link_; }
   const Pose& pose_in_link() const { return T_; }
 
   // Mass properties of the rigid fuel of mass m in the link frame (COM, inertia about it).
   MassProperties rigid_fuel(double m) const;
-  // The mass properties for fuel mass m (rigid part and slosh links), into out.
-  void write_mass(double m, StepChanges& out);
-  // Pumps: the tank then defers the transferred part of its mass change to sync().
-  void set_has_transfer() { has_transfer_ = true; }
-  void sync(StepChanges& out);
+  // Mode k's parameters now (after the last accepted step), and at fuel mass m with the
+  // acceleration estimate accel [m/s^2] (floored at min_accel).
+  SloshNow slosh_now(size_t k) const { return slosh_at(k, plant_.effector_state(*this).d); }
+  SloshNow slosh_at(size_t k, const double* d) const;
+  SloshNow slosh_at(const SloshMode& s, double m, double accel) const;
   // Spring potential energy of the slosh modes at the current joint positions [J].
-  double slosh_potential() const;
+  double slosh_potential() const { return slosh_potential(plant_.effector_state(*this)); }
+  double slosh_potential(const EffectorState& st) const;
   // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
   // (pendulum, a the current non-gravitational acceleration, at least min_accel).
-  double fixed_hub_frequency(const SloshMode& s) const;
+  double fixed_hub_frequency(size_t k) const { return fixed_hub_frequency(k, plant_.effector_state(*this).d); }
+  double fixed_hub_frequency(size_t k, const double* d) const;
   // Frequencies of a mode with the rest of the craft free [rad/s], ascending: one for a
   // spring, two for a pendulum (its two swing directions). The rest (hub, rigid fuel, the
   // other modes frozen) is one rigid body of mass M_r and inertia J_r about its COM c_r; the
@@ -126,16 +121,19 @@ class FuelTank final : public Effector {
   // for a pendulum pivoting at the rest's centre of mass; a pendulum pivoting off it, under
   // thrust, also feels the tension's moment arm and the thrust turning with the hub, which
   // this leaves out (on a 20 kg hub with a 3 kg bob 0.22 m off, 1-3 %).
-  std::vector<double> coupled_frequencies(const SloshMode& s) const;
+  std::vector<double> coupled_frequencies(size_t k) const { return coupled_frequencies(k, plant_.effector_state(*this).d); }
+  std::vector<double> coupled_frequencies(size_t k, const double* d) const;
   const std::vector<SloshMode>& slosh() const { return modes_; }
   TankModel model() const { return model_; }
 
  private:
-  void update_slosh_parameters(double m, double accel);
-  void declare_exhaust(double burnt, StepChanges& out);
+  // The mass properties for fuel mass m with the acceleration estimate accel (rigid part
+  // and slosh links), into out.
+  void write_mass(double m, double accel, StepChanges& out) const;
+  void declare_exhaust(double m_old, double burnt, StepChanges& out) const;
 
   std::string name_;
-  BulletPlant& plant_;
+  const PlantView& plant_;
   int link_ = -1;
   Pose T_;                  // tank frame in the link frame
   bool cylinder_ = false;
@@ -143,24 +141,13 @@ class FuelTank final : public Effector {
   double capacity_ = 0.0;   // [kg] density * volume
   TankModel model_ = TankModel::ConstantDensitySphere;
   double m0_ = 0.0;
-  std::shared_ptr<MassBook> book_;
-  int part_ = 0;
+  int part_ = 0;                  // the rigid fuel's mass part of the link
   std::vector<SloshMode> modes_;
   Vec3 settle_ = Vec3(0, 0, -1);  // tank frame: where the fuel settles (against the thrust)
   double min_accel_ = 1e-4;       // [m/s^2] floor of the acceleration for derived parameters
-  double accel_ = 0.0;            // current non-gravitational acceleration estimate
-  Vec3 v_prev_ = Vec3::Zero();
-  bool have_v_prev_ = false;
-  bool has_transfer_ = false;
-  bool dry_reported_ = false;
-  double m_applied_ = 0.0, burnt_applied_ = 0.0, x_last_ = 0.0;
-  const double* stage_x_ = nullptr;
-  double* stage_dx_ = nullptr;
+  double accel0_ = 0.0;           // [m/s^2] acceleration assumed before the first step
   Vec3 gravity_ = Vec3::Zero();
 };
-
-// The tank named `name` on `plant`, or an InputError at loc (declared after, or missing).
-FuelTank& find_tank(BulletPlant& plant, const std::string& name, const SourceLoc& loc, const std::string& element);
 
 // First-mode slosh of an upright cylindrical tank (radius R, fill height h), potential
 // flow (Abramson, NASA SP-106, 1966, ch. 6; Dodge, SwRI 2000, ch. 3), xi = 1.8412:

@@ -5,7 +5,6 @@
 // single link with a prescribed slider, I(t) and d(t) - Idot qd of eq. (21). The plant
 // answers the same keys through Plant::truth without this element; the element only logs.
 // Each logged sample costs n + 2 forward-dynamics evaluations (once per sample time).
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/joint_space.h"
 
@@ -15,14 +14,14 @@ namespace {
 
 class JointDynamicsLog final : public Effector {
  public:
-  JointDynamicsLog(const ElementSpec& el, BulletPlant& plant) : plant_(plant) {
+  JointDynamicsLog(const ElementSpec& el, PlantBuild& plant) : plant_(plant) {
     name_ = el.name.empty() ? "joint_dynamics" : el.name;
     el.params.reject_unread();
   }
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>&) override {
     const int n = plant_.dof();
     const auto& links = plant_.spec().links;
     std::vector<bool> prismatic;
@@ -39,7 +38,7 @@ class JointDynamicsLog final : public Effector {
  private:
   const std::pair<VecX, VecX>& sample() {
     if (!valid_ || plant_.time() != t_) {
-      const JointSpaceDynamics js = joint_space_dynamics(plant_);
+      const JointSpaceDynamics js = plant_.joint_space();
       const int n = plant_.dof();
       cache_.first.resize(n);
       cache_.second.resize(n);
@@ -54,8 +53,10 @@ class JointDynamicsLog final : public Effector {
     return cache_;
   }
 
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
+  // A cache of what the plant's current state gives (not state: recomputed when the
+  // plant's time moves on).
   bool valid_ = false;
   double t_ = 0.0;
   std::pair<VecX, VecX> cache_;
@@ -63,7 +64,7 @@ class JointDynamicsLog final : public Effector {
 
 }  // namespace
 
-std::unique_ptr<Effector> make_joint_dynamics(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_joint_dynamics(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   (void)spec;
   return std::make_unique<JointDynamicsLog>(el, plant);
 }

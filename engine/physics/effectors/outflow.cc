@@ -7,6 +7,7 @@
 // State: the fill height h [m], integrated with the multibody (RK4 stages see the stage's
 // tilt). After every step the link's mass, centre of mass and inertia become the dry
 // link's (as in the scene) plus the liquid's (StepChanges::set_mass_properties).
+// Discrete state: the fill height and cos(tilt) of the last accepted step.
 // Channels: <body>.<name>.mass [kg], .h [m], .head [m], .flow [m^3/s]. Truth:
 // "payload.mass", "payload.h". Metrics: <name>.poured [kg], <name>.mass_final [kg].
 #include <algorithm>
@@ -14,7 +15,6 @@
 
 #include "engine/core/torricelli.h"
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 
 namespace tvsim {
@@ -23,7 +23,7 @@ namespace {
 
 class Outflow final : public Effector {
  public:
-  Outflow(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant) {
+  Outflow(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "outflow" : el.name;
     link_ = plant.link_index(el.link);
@@ -44,36 +44,39 @@ class Outflow final : public Effector {
     g_ = gn;
     up_ = gn > 0.0 ? Vec3(-spec.physics.gravity / gn) : Vec3::UnitZ();
     dry_ = plant.link_mass_properties(link_);
-    h_ = h0_;
-    plant.set_link_mass_properties(link_, with_liquid(h0_));
+    plant.initial_mass(link_, with_liquid(h0_));
   }
 
   const std::string& name() const override { return name_; }
   int state_size() const override { return 1; }
   void initial_state(double* x) const override { x[0] = h0_; }
+  enum { kH, kCosTilt, kDiscrete };
+  int discrete_size() const override { return kDiscrete; }
+  void initial_discrete(double* d) const override { d[kH] = h0_; d[kCosTilt] = 1.0; }
 
   void apply(StageState& s) override {
     const double ct = (s.link_pose(link_).q * axis_).dot(up_);
     s.dx[0] = c_.dh_dt(s.x[0], ct, g_);
   }
 
-  void after_step(double, double, const double* x, StepChanges& out) override {
-    h_ = x[0];
-    cos_tilt_ = (plant_.link_pose(link_).q * axis_).dot(up_);
-    out.set_mass_properties(link_, with_liquid(h_));
+  void after_step(double, double, EffectorRun& run, StepChanges& out) override {
+    run.d[kH] = run.x[0];
+    run.d[kCosTilt] = (plant_.link_pose(link_).q * axis_).dot(up_);
+    out.set_mass_properties(link_, with_liquid(run.d[kH]));
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "mass", "kg", [this] { return c_.mass(h_); });
-    ch.add(b + "h", "m", [this] { return h_; });
-    ch.add(b + "head", "m", [this] { return c_.head(h_, cos_tilt_); });
-    ch.add(b + "flow", "m^3/s", [this] { return c_.flow(h_, cos_tilt_, g_); });
+    ch.add(b + "mass", "kg", [this, now] { return c_.mass(now().d[kH]); });
+    ch.add(b + "h", "m", [now] { return now().d[kH]; });
+    ch.add(b + "head", "m", [this, now] { const double* d = now().d; return c_.head(d[kH], d[kCosTilt]); });
+    ch.add(b + "flow", "m^3/s", [this, now] { const double* d = now().d; return c_.flow(d[kH], d[kCosTilt], g_); });
   }
 
-  bool truth(std::string_view key, VecX& v) const override {
-    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, c_.mass(h_)); return true; }
-    if (key == "payload.h") { v = VecX::Constant(1, h_); return true; }
+  bool truth(std::string_view key, VecX& v, const EffectorState& st) const override {
+    const double h = st.d[kH];
+    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, c_.mass(h)); return true; }
+    if (key == "payload.h") { v = VecX::Constant(1, h); return true; }
     return false;
   }
 
@@ -84,7 +87,8 @@ class Outflow final : public Effector {
   // The cup with its liquid, and while it pours the jet from the lowest point of the rim:
   // leaving along the axis at Torricelli's speed v0 = sqrt(2 g head), falling freely; its
   // radius follows continuity, r = sqrt(Q / (pi |v|)) (at the rim: the contracted spout).
-  void drawables(Drawables& out) const override {
+  void drawables(Drawables& out, const EffectorState& st) const override {
+    const double h = st.d[kH], cos_tilt = st.d[kCosTilt];
     const Pose X = plant_.link_pose(link_);
     const Vec3 a = X.q * axis_;
     Drawables::Container c;
@@ -94,11 +98,11 @@ class Outflow final : public Effector {
     c.pose.q = Quat::FromTwoVectors(Vec3::UnitZ(), a) ;
     c.radius = c_.R;
     c.length = c_.H;
-    c.fill = std::clamp(h_ / c_.H, 0.0, 1.0);
+    c.fill = std::clamp(h / c_.H, 0.0, 1.0);
     c.up = up_;
     c.open_top = true;
     out.containers.push_back(c);
-    const double q = c_.flow(h_, cos_tilt_, g_);
+    const double q = c_.flow(h, cos_tilt, g_);
     if (!(q > 0.0)) return;
     Vec3 down = -(up_ - up_.dot(a) * a);  // in the rim's plane, towards the lowest point
     if (!(down.norm() > 1e-9)) return;
@@ -106,7 +110,7 @@ class Outflow final : public Effector {
     Drawables::Stream s;
     s.name = c.name;
     const Vec3 p0 = X.apply(pos_ + c_.H * axis_) + c_.R * down;
-    const Vec3 v0 = std::sqrt(2.0 * g_ * std::max(c_.head(h_, cos_tilt_), 0.0)) * a;
+    const Vec3 v0 = std::sqrt(2.0 * g_ * std::max(c_.head(h, cos_tilt), 0.0)) * a;
     const Vec3 gv = -g_ * up_;
     // Fall 2 m below the spout (or 1.5 s of flight), sampled at 24 points.
     const double drop = 2.0, vz = v0.dot(up_);
@@ -120,9 +124,9 @@ class Outflow final : public Effector {
     out.streams.push_back(std::move(s));
   }
 
-  void finish(Metrics& m) override {
-    m.set(name_ + ".poured", c_.mass(h0_) - c_.mass(h_), "kg");
-    m.set(name_ + ".mass_final", c_.mass(h_), "kg");
+  void finish(Metrics& m, const EffectorState& st) override {
+    m.set(name_ + ".poured", c_.mass(h0_) - c_.mass(st.d[kH]), "kg");
+    m.set(name_ + ".mass_final", c_.mass(st.d[kH]), "kg");
   }
 
  private:
@@ -141,18 +145,18 @@ class Outflow final : public Effector {
     return out;
   }
 
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
   int link_ = -1;
   TorricelliContainer c_;
-  double h0_ = 0.0, h_ = 0.0, g_ = 9.81, cos_tilt_ = 1.0;
+  double h0_ = 0.0, g_ = 9.81;
   Vec3 pos_ = Vec3::Zero(), axis_ = Vec3::UnitZ(), up_ = Vec3::UnitZ();
   MassProperties dry_;
 };
 
 }  // namespace
 
-std::unique_ptr<Effector> make_outflow(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_outflow(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<Outflow>(el, spec, plant);
 }
 

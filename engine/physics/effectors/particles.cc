@@ -8,7 +8,6 @@
 
 #include "tvsim/error.h"
 #include "engine/physics/bt_convert.h"
-#include "engine/physics/bullet_plant.h"
 
 namespace tvsim {
 
@@ -18,7 +17,7 @@ constexpr long kDefaultParticles = 200, kMaxParticles = 100000;
 
 class Particles final : public Effector {
  public:
-  Particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant, btMultiBodyDynamicsWorld& world)
+  Particles(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant, btMultiBodyDynamicsWorld& world)
       : plant_(plant), world_(world) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "particles" : el.name;
@@ -70,8 +69,7 @@ class Particles final : public Effector {
       world_.addRigidBody(body.get());
       bodies_.push_back(std::move(body));
     }
-    inside_ = count_inside();
-    initial_ = inside_;
+    initial_ = count_inside();
   }
 
   ~Particles() override {
@@ -81,18 +79,22 @@ class Particles final : public Effector {
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
 
-  void after_step(double, double, const double*, StepChanges&) override { inside_ = count_inside(); }
+  // Discrete state: how many particles are inside the container after the last step.
+  int discrete_size() const override { return 1; }
+  void initial_discrete(double* d) const override { d[0] = double(initial_); }
+  void after_step(double, double, EffectorRun& run, StepChanges&) override { run.d[0] = double(count_inside()); }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "inside", "", [this] { return double(inside_); });
-    ch.add(b + "mass", "kg", [this] { return mass_ * double(inside_); });
+    ch.add(b + "inside", "", [now] { return now().d[0]; });
+    ch.add(b + "mass", "kg", [this, now] { return mass_ * now().d[0]; });
     ch.add(b + "asleep", "", [this] { return double(asleep()); });
   }
 
-  bool truth(std::string_view key, VecX& v) const override {
-    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, mass_ * double(inside_)); return true; }
-    if (key == name_ + ".inside") { v = VecX::Constant(1, double(inside_)); return true; }
+  bool truth(std::string_view key, VecX& v, const EffectorState& st) const override {
+    const double inside = st.d[0];
+    if (key == "payload.mass" || key == name_ + ".mass") { v = VecX::Constant(1, mass_ * inside); return true; }
+    if (key == name_ + ".inside") { v = VecX::Constant(1, inside); return true; }
     if (key == name_ + ".asleep") { v = VecX::Constant(1, double(asleep())); return true; }
     return false;
   }
@@ -103,7 +105,7 @@ class Particles final : public Effector {
     return {};
   }
 
-  void drawables(Drawables& out) const override {
+  void drawables(Drawables& out, const EffectorState&) const override {
     Drawables::Spheres s;
     s.name = plant_.name() + "." + name_;
     s.radius = radius_;
@@ -112,9 +114,9 @@ class Particles final : public Effector {
     out.spheres.push_back(std::move(s));
   }
 
-  void finish(Metrics& m) override {
-    m.set(name_ + ".inside_final", double(inside_), "");
-    m.set(name_ + ".spilled", mass_ * double(initial_ - inside_), "kg");
+  void finish(Metrics& m, const EffectorState& st) override {
+    m.set(name_ + ".inside_final", st.d[0], "");
+    m.set(name_ + ".spilled", mass_ * (double(initial_) - st.d[0]), "kg");
   }
 
  private:
@@ -137,7 +139,7 @@ class Particles final : public Effector {
     return n;
   }
 
-  BulletPlant& plant_;
+  const PlantView& plant_;
   btMultiBodyDynamicsWorld& world_;
   std::string name_;
   int link_ = -1;
@@ -145,14 +147,14 @@ class Particles final : public Effector {
   Vec3 pos_ = Vec3::Zero(), size_ = Vec3::Ones();
   std::unique_ptr<btSphereShape> shape_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
-  long inside_ = 0, initial_ = 0;
+  long initial_ = 0;  // particles inside at the start
 };
 
 }  // namespace
 
 long particle_count(const ElementSpec& el) { return el.params.integer("count", kDefaultParticles); }
 
-std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
+std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant,
                                          btMultiBodyDynamicsWorld& world) {
   return std::make_unique<Particles>(el, spec, plant, world);
 }

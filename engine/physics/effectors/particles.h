@@ -32,7 +32,7 @@ namespace tvsim {
 // effector is built).
 long particle_count(const ElementSpec& el);
 
-std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant,
+std::unique_ptr<Effector> make_particles(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant,
                                          btMultiBodyDynamicsWorld& world);
 
 }  // namespace tvsim

@@ -1,12 +1,9 @@
 #include "engine/physics/effectors/prescribed_motion.h"
 
-#include <BulletDynamics/Featherstone/btMultiBody.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 
 namespace tvsim {
@@ -15,7 +12,7 @@ namespace {
 
 class PrescribedMotion final : public Effector {
  public:
-  PrescribedMotion(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant) {
+  PrescribedMotion(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "prescribed" : el.name;
     link_ = plant.link_index(el.link);
@@ -62,10 +59,16 @@ class PrescribedMotion final : public Effector {
     // Put the joint on the path.
     double r, rd, rdd;
     eval(0.0, r, rd, rdd);
-    plant.set_joint(link_, r, rd);
+    plant.initial_joint(link_, r, rd);
   }
 
   const std::string& name() const override { return name_; }
+
+  // Discrete state: the path and its error at the last accepted step, and their maxima.
+  // Stage record: the joint force [N] of the last stage evaluated.
+  enum { kRDes, kRErr, kPathErrMax, kRateErrMax, kDiscrete };
+  int discrete_size() const override { return kDiscrete; }
+  int record_size() const override { return 1; }
 
   // r_des and its derivatives at t.
   void eval(double t, double& r, double& rd, double& rdd) const {
@@ -98,26 +101,28 @@ class PrescribedMotion final : public Effector {
       const Vec3 rho = c - s.link_pose(parent_).p;
       centripetal = e.dot(w.cross(w.cross(rho)));
     }
-    force_ = mass_ * (a + centripetal - e.dot(gravity_)) + fv_ * rd + fc_ * sgn(rd);
-    s.add_joint_torque(link_, force_);
+    const double force = mass_ * (a + centripetal - e.dot(gravity_)) + fv_ * rd + fc_ * sgn(rd);
+    s.r[0] = force;
+    s.add_joint_torque(link_, force);
   }
 
-  void after_step(double t, double, const double*, StepChanges&) override {
+  void after_step(double t, double, EffectorRun& run, StepChanges&) override {
+    double* d = run.d;
     double rd_des, rdd;
-    eval(t, r_des_, rd_des, rdd);
-    r_err_ = plant_.joint_position(link_) - r_des_;
-    path_err_max_ = std::max(path_err_max_, std::fabs(r_err_));
-    rate_err_max_ = std::max(rate_err_max_, std::fabs(plant_.joint_rate(link_) - rd_des));
+    eval(t, d[kRDes], rd_des, rdd);
+    d[kRErr] = plant_.joint_position(link_) - d[kRDes];
+    d[kPathErrMax] = std::max(d[kPathErrMax], std::fabs(d[kRErr]));
+    d[kRateErrMax] = std::max(d[kRateErrMax], std::fabs(plant_.joint_rate(link_) - rd_des));
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "r_des", "m", [this] { return r_des_; });
-    ch.add(b + "r_err", "m", [this] { return r_err_; });
-    ch.add(b + "F", "N", [this] { return force_; });
+    ch.add(b + "r_des", "m", [now] { return now().d[kRDes]; });
+    ch.add(b + "r_err", "m", [now] { return now().d[kRErr]; });
+    ch.add(b + "F", "N", [now] { return now().r[0]; });
   }
 
-  bool truth(std::string_view key, VecX& v) const override {
+  bool truth(std::string_view key, VecX& v, const EffectorState&) const override {
     if (inertia_path_ && key == name_ + ".I") {
       v = VecX::Constant(1, I0_ + I1_ * std::sin(w_ * plant_.time() + phase_));
       return true;
@@ -125,13 +130,13 @@ class PrescribedMotion final : public Effector {
     return false;
   }
 
-  void finish(Metrics& m) override {
-    m.set(name_ + ".path_err_max", path_err_max_, "m");
-    m.set(name_ + ".rate_err_max", rate_err_max_, "m/s");
+  void finish(Metrics& m, const EffectorState& st) override {
+    m.set(name_ + ".path_err_max", st.d[kPathErrMax], "m");
+    m.set(name_ + ".rate_err_max", st.d[kRateErrMax], "m/s");
   }
 
  private:
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
   int link_ = -1, parent_ = -1;
   Vec3 axis_ = Vec3::UnitX(), com_ = Vec3::Zero(), gravity_ = Vec3::Zero();
@@ -140,12 +145,11 @@ class PrescribedMotion final : public Effector {
   double offset_ = 0, amp_ = 0, w_ = 0, phase_ = 0;      // sine [m], [rad/s], [rad]
   double I0_ = 0, I1_ = 0, I_rest_ = 0;                 // inertia path [kg m^2]
   double kp_ = 0, kd_ = 0;
-  double force_ = 0, r_des_ = 0, r_err_ = 0, path_err_max_ = 0, rate_err_max_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<Effector> make_prescribed_motion(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_prescribed_motion(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<PrescribedMotion>(el, spec, plant);
 }
 

@@ -24,7 +24,7 @@
 // Parameters: kp [1/s^2] (default 4e4), kd [1/s] (default 400): the drift correction's
 // natural frequency 200 rad/s, critically damped.
 // At build the joint is put on the path (q0 = r(0), qd0 = rdot(0)).
-// Channels: <body>.<name>.r_des [m], .r_err [m], .F [N]. Truth: "<name>.I" (the path's
+// Channels: <body>.<name>.r_des [m], .r_err [m], .F [N] (at the last stage evaluated). Truth: "<name>.I" (the path's
 // I(t), path="inertia"). Metrics: <name>.path_err_max [m], <name>.rate_err_max [m/s].
 #pragma once
 
@@ -35,6 +35,6 @@
 
 namespace tvsim {
 
-std::unique_ptr<Effector> make_prescribed_motion(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant);
+std::unique_ptr<Effector> make_prescribed_motion(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant);
 
 }  // namespace tvsim

@@ -19,9 +19,7 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
-#include "engine/physics/effectors/fuel_tank.h"
 
 namespace tvsim {
 
@@ -70,61 +68,71 @@ ExpFit fit_exponential(const std::vector<double>& t, const std::vector<double>& 
 
 class Pump final : public Effector {
  public:
-  Pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant), dt_(spec.physics.dt) {
+  Pump(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant), dt_(spec.physics.dt) {
     const ParamMap& p = el.params;
     name_ = el.name;
     if (name_.empty()) throw InputError(el.loc, "pump", "needs a name");
-    a_ = &find_tank(plant, p.string("from"), p.loc_of("from"), "pump");
-    b_ = &find_tank(plant, p.string("to"), p.loc_of("to"), "pump");
-    if (a_ == b_) p.fail("to", "must differ from 'from'");
+    a_ = plant.reservoir(p.string("from"), p.loc_of("from"), "pump");
+    b_ = plant.reservoir(p.string("to"), p.loc_of("to"), "pump");
+    if (p.string("from") == p.string("to")) p.fail("to", "must differ from 'from'");
+    flow_ = plant.transfer(a_, b_);
     const std::string law = p.string("law", "first_order");
     if (law == "constant") { constant_ = true; rate_ = p.positive("rate"); }
     else if (law == "first_order") {
       eta_ = p.positive("eta");
-      target_ = p.positive("target", a_->state_mass() + b_->state_mass());
-      if (target_ > b_->capacity() * (1 + 1e-12))
-        p.fail("target", fmt::format("{} kg does not fit in tank '{}' ({} kg)", target_, b_->name(), b_->capacity()));
+      if (p.has("target")) target_ = p.positive("target");
+      target_loc_ = p.loc_of("target");
     } else p.fail("law", "expected constant or first_order, got '" + law + "'");
     start_ = p.non_negative("start", 0.0);
     fit_ = p.boolean("fit", false);
     p.reject_unread();
-    a_->set_has_transfer();
-    b_->set_has_transfer();
   }
 
   const std::string& name() const override { return name_; }
 
-  void apply(StageState& s) override {
+  // The tanks are known now: the default target (everything moves) and whether it fits.
+  void connect(const PlantView& plant) override {
+    if (constant_) return;
+    if (!(target_ > 0)) target_ = plant.reservoir_mass(a_) + plant.reservoir_mass(b_);
+    if (target_ > plant.reservoir_capacity(b_) * (1 + 1e-12))
+      throw InputError(target_loc_, "pump", fmt::format("target: {} kg does not fit in tank '{}' ({} kg)", target_,
+                                                        plant.reservoir_name(b_), plant.reservoir_capacity(b_)));
+  }
+
+  // Stage record: the flow [kg/s] at the last stage evaluated (the log's .mdot).
+  int record_size() const override { return 1; }
+
+  double rate(double t, double m_b) const {
     double mdot = 0.0;
-    if (s.time() >= start_ && a_->state_mass() > 0) {
-      mdot = constant_ ? rate_ : std::max(0.0, eta_ * (target_ - b_->stage_mass()));
-      mdot = std::min(mdot, a_->state_mass() / dt_);
-      if (!constant_ && b_->stage_mass() >= b_->capacity()) mdot = 0.0;
+    if (t >= start_ && plant_.reservoir_mass(a_) > 0) {
+      mdot = constant_ ? rate_ : std::max(0.0, eta_ * (target_ - m_b));
+      mdot = std::min(mdot, plant_.reservoir_mass(a_) / dt_);
+      if (!constant_ && m_b >= plant_.reservoir_capacity(b_)) mdot = 0.0;
     }
-    a_->add_transfer(-mdot);
-    b_->add_transfer(mdot);
-    mdot_ = mdot;
+    return mdot;
   }
 
-  void after_step(double, double, const double*, StepChanges& out) override {
-    a_->sync(out);
-    b_->sync(out);
+  void apply(StageState& s) override {
+    const double mdot = rate(s.time(), s.reservoir_mass(b_));
+    s.flow(flow_, mdot);
+    s.r[0] = mdot;
   }
 
-  void observe(double t) override {
+  void observe(double t, EffectorRun& run) override {
     if (fit_) {
       const Mat3 I = plant_.composite().inertia;
       t_.push_back(t);
       for (int k = 0; k < 3; ++k) h_[k].push_back(I(k, k));
       h_[3].push_back(I.trace());
     }
+    (void)run;
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
-    ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
+    ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [now] { return now().r[0]; });
   }
 
-  void finish(Metrics& m) override {
+  void finish(Metrics& m, const EffectorState&) override {
     if (!fit_ || t_.size() < 4) return;
     const char* names[4] = {"xx", "yy", "zz", "trace"};
     for (int k = 0; k < 4; ++k) {
@@ -138,18 +146,18 @@ class Pump final : public Effector {
   }
 
  private:
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
-  FuelTank* a_ = nullptr;
-  FuelTank* b_ = nullptr;
+  int a_ = -1, b_ = -1, flow_ = -1;  // reservoirs from and to, the transfer
+  SourceLoc target_loc_;
   bool constant_ = false, fit_ = false;
-  double rate_ = 0, eta_ = 0, target_ = 0, start_ = 0, dt_ = 0, mdot_ = 0;
+  double rate_ = 0, eta_ = 0, target_ = 0, start_ = 0, dt_ = 0;
   std::vector<double> t_, h_[4];
 };
 
 }  // namespace
 
-std::unique_ptr<Effector> make_pump(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_pump(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<Pump>(el, spec, plant);
 }
 

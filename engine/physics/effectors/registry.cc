@@ -14,7 +14,7 @@ const std::map<std::string, EffectorFactory>& effector_registry() {
       {"pump", make_pump},
       // type="encoder" is a joint encoder (encoder.cc); the other types are base sensors.
       {"sensor",
-       [](const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+       [](const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
          return el.params.string("type", "") == "encoder" ? make_joint_encoder(el, spec, plant)
                                                           : make_sensor(el, spec, plant);
        }},

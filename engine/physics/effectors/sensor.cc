@@ -13,7 +13,6 @@
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
 
 namespace tvsim {
@@ -22,8 +21,7 @@ namespace {
 
 class Sensor final : public Effector {
  public:
-  Sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant)
-      : plant_(plant), rng_(stream_seed(spec.physics.seed, "sensor." + plant.name() + "." + el.name)) {
+  Sensor(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant) {
     const ParamMap& p = el.params;
     name_ = el.name;
     if (name_.empty()) throw InputError(el.loc, "sensor", "needs a name");
@@ -38,67 +36,84 @@ class Sensor final : public Effector {
     p.reject_unread();
     key_q_ = "sensor." + name_ + ".q";
     key_w_ = "sensor." + name_ + ".w";
+    rng_ = plant.random_stream("sensor." + plant.name() + "." + name_);
   }
 
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
 
+  // Discrete state: the index of the next sample, whether one was taken, the held sample
+  // (rate: w x y z [rad/s] in 0..2; attitude: the quaternion w x y z in 0..3).
+  enum { kNext, kSampled, kValue, kDiscrete = kValue + 4 };
+  int discrete_size() const override { return kDiscrete; }
+  void initial_discrete(double* d) const override {
+    for (int k = 0; k < kDiscrete; ++k) d[k] = 0.0;
+    d[kValue] = attitude_ ? 1.0 : 0.0;  // identity quaternion
+  }
+
   // Samples the state the next step starts from: after the step's mass changes and the
   // momentum kept with them (a transfer changes the rates).
-  void observe(double t) override {
+  void observe(double t, EffectorRun& run) override {
+    double* d = run.d;
     // Samples at n * period (a product, like the world's clock k * dt, so that the two
     // stay comparable over long runs; a running sum drifts off by round-off).
-    if (t + 1e-9 * period_ < double(next_) * period_) return;
-    next_ = long(std::floor(t / period_ + 1e-9)) + 1;
-    Vec3 n(rng_.normal(), rng_.normal(), rng_.normal());
+    if (t + 1e-9 * period_ < d[kNext] * period_) return;
+    d[kNext] = double(long(std::floor(t / period_ + 1e-9)) + 1);
+    Rng& rng = run.random(rng_);
+    Vec3 n(rng.normal(), rng.normal(), rng.normal());
     n = bias_ + noise_ * n;
-    sampled_ = true;
+    d[kSampled] = 1.0;
     if (attitude_) {
       const Quat q = plant_.base_pose().q;
       const double a = n.norm();
       const Quat dq = a > 0 ? Quat(Eigen::AngleAxisd(a, n / a)) : Quat::Identity();
-      q_ = (q * dq).normalized();
-      if (q_.w() < 0) q_.coeffs() = -q_.coeffs();
+      Quat qm = (q * dq).normalized();
+      if (qm.w() < 0) qm.coeffs() = -qm.coeffs();
+      d[kValue] = qm.w(); d[kValue + 1] = qm.x(); d[kValue + 2] = qm.y(); d[kValue + 3] = qm.z();
     } else {
-      w_ = plant_.base_angular_velocity() + n;
+      const Vec3 w = plant_.base_angular_velocity() + n;
+      for (int k = 0; k < 3; ++k) d[kValue + k] = w[k];
     }
   }
 
-  bool truth(std::string_view key, VecX& v) const override {
+  bool truth(std::string_view key, VecX& v, const EffectorState& st) const override {
+    const double* d = st.d;
+    const bool sampled = d[kSampled] != 0.0;
     if (attitude_ && key == key_q_) {
-      const Quat q = sampled_ ? q_ : plant_.base_pose().q;
-      v = Vec4(q.w(), q.x(), q.y(), q.z());
+      if (sampled) v = Vec4(d[kValue], d[kValue + 1], d[kValue + 2], d[kValue + 3]);
+      else { const Quat q = plant_.base_pose().q; v = Vec4(q.w(), q.x(), q.y(), q.z()); }
       return true;
     }
-    if (!attitude_ && key == key_w_) { v = sampled_ ? w_ : plant_.base_angular_velocity(); return true; }
+    if (!attitude_ && key == key_w_) {
+      v = sampled ? Vec3(d[kValue], d[kValue + 1], d[kValue + 2]) : plant_.base_angular_velocity();
+      return true;
+    }
     return false;
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
     if (attitude_) {
       const char* qn[4] = {"qw", "qx", "qy", "qz"};
-      for (int c = 0; c < 4; ++c) ch.add(b + qn[c], "", [this, c] { return c == 0 ? q_.w() : q_.vec()[c - 1]; });
+      for (int c = 0; c < 4; ++c) ch.add(b + qn[c], "", [now, c] { return now().d[kValue + c]; });
     } else {
       const char* wn[3] = {"wx", "wy", "wz"};
-      for (int c = 0; c < 3; ++c) ch.add(b + wn[c], "rad/s", [this, c] { return w_[c]; });
+      for (int c = 0; c < 3; ++c) ch.add(b + wn[c], "rad/s", [now, c] { return now().d[kValue + c]; });
     }
   }
 
  private:
-  BulletPlant& plant_;
-  Rng rng_;
+  const PlantView& plant_;
+  int rng_ = -1;
   std::string name_, key_q_, key_w_;
-  bool attitude_ = false, sampled_ = false;
+  bool attitude_ = false;
   double noise_ = 0, period_ = 0;
-  long next_ = 0;  // index of the next sample
-  Vec3 bias_ = Vec3::Zero(), w_ = Vec3::Zero();
-  Quat q_ = Quat::Identity();
+  Vec3 bias_ = Vec3::Zero();
 };
 
 }  // namespace
 
-std::unique_ptr<Effector> make_sensor(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_sensor(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<Sensor>(el, spec, plant);
 }
 

@@ -24,9 +24,7 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
-#include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
-#include "engine/physics/effectors/fuel_tank.h"
 
 namespace tvsim {
 
@@ -34,32 +32,44 @@ namespace {
 
 constexpr double kG0 = 9.80665;  // [m/s^2] standard gravity (Isp convention)
 
-std::vector<FuelTank*> read_tanks(const ElementSpec& el, BulletPlant& plant, bool required) {
+// The tanks an element draws from (reservoirs of the plant, by name) and a burn from each.
+struct TankDraw {
+  std::vector<int> tanks;   // reservoir handles
+  std::vector<int> burns;   // flow handles, one per tank
+  size_t size() const { return tanks.size(); }
+};
+
+TankDraw read_tanks(const ElementSpec& el, PlantBuild& plant, bool required) {
   const ParamMap& p = el.params;
-  std::vector<FuelTank*> out;
+  TankDraw out;
   if (!p.has("tanks")) {
     if (required) p.fail("tanks", "missing; expected the names of the tanks to draw from");
     return out;
   }
   std::istringstream is(p.string("tanks"));
   std::string n;
-  while (is >> n) out.push_back(&find_tank(plant, n, p.loc_of("tanks"), el.kind));
-  if (out.empty()) p.fail("tanks", "expected at least one tank name");
+  while (is >> n) {
+    out.tanks.push_back(plant.reservoir(n, p.loc_of("tanks"), el.kind));
+    out.burns.push_back(plant.burn(out.tanks.back()));
+  }
+  if (out.tanks.empty()) p.fail("tanks", "expected at least one tank name");
   return out;
 }
 
+}  // namespace
+
 // Splits a step's fuel need over the tanks (equal shares, the rest from the fuller ones
 // when one holds less); returns the mass that could be drawn.
-double split_draw(const std::vector<FuelTank*>& tanks, double need, std::vector<double>& share) {
-  share.assign(tanks.size(), 0.0);
+double split_draw(const PlantView& plant, const std::vector<int>& tanks, double need, double* share) {
+  for (size_t i = 0; i < tanks.size(); ++i) share[i] = 0.0;
   double left = need;
   std::vector<size_t> open;
-  for (size_t i = 0; i < tanks.size(); ++i) if (tanks[i]->state_mass() > 0) open.push_back(i);
+  for (size_t i = 0; i < tanks.size(); ++i) if (plant.reservoir_mass(tanks[i]) > 0) open.push_back(i);
   while (left > 0 && !open.empty()) {
     const double each = left / double(open.size());
     std::vector<size_t> still;
     for (size_t i : open) {
-      const double avail = tanks[i]->state_mass() - share[i];
+      const double avail = plant.reservoir_mass(tanks[i]) - share[i];
       const double take = std::min(each, avail);
       share[i] += take;
       left -= take;
@@ -71,6 +81,8 @@ double split_draw(const std::vector<FuelTank*>& tanks, double need, std::vector<
   return need - std::max(left, 0.0);
 }
 
+namespace {
+
 Vec3 per_axis(const ParamMap& p, const std::string& name, double fallback) {
   if (!p.has(name)) return Vec3::Constant(fallback);
   const VecX v = p.vector(name);
@@ -81,7 +93,7 @@ Vec3 per_axis(const ParamMap& p, const std::string& name, double fallback) {
 
 class Thruster final : public Effector {
  public:
-  Thruster(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant), dt_(spec.physics.dt) {
+  Thruster(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant), dt_(spec.physics.dt) {
     const ParamMap& p = el.params;
     name_ = el.name;
     if (name_.empty()) throw InputError(el.loc, "thruster", "needs a name");
@@ -110,59 +122,67 @@ class Thruster final : public Effector {
 
   const std::string& name() const override { return name_; }
 
+  // Discrete state: the throttle of the current step, whether the tanks' running dry was
+  // reported, whether the shares below are decided, then each tank's share of the step's
+  // burn [kg].
+  enum { kThrottle, kDryReported, kDecided, kShare, kFixed = kShare };
+  int discrete_size() const override { return kFixed + int(tanks_.size()); }
+
   void apply(StageState& s) override {
-    if (u_ <= 0 || share_.size() != tanks_.size()) return;
+    const double u = s.d[kThrottle];
+    if (u <= 0 || s.d[kDecided] == 0.0) return;
     const Pose X = s.link_pose(link_);
-    s.add_force(link_, X.q * (u_ * thrust_ * dir_), X.apply(pos_));
+    s.add_force(link_, X.q * (u * thrust_ * dir_), X.apply(pos_));
     for (size_t i = 0; i < tanks_.size(); ++i)
-      if (share_[i] > 0) tanks_[i]->add_outflow_burn(share_[i] / dt_);
+      if (s.d[kShare + i] > 0) s.flow(tanks_.burns[i], s.d[kShare + i] / dt_);
   }
 
   // Decides the throttle of the step [t, t + dt].
-  void after_step(double t, double, const double*, StepChanges& out) override {
+  void after_step(double t, double, EffectorRun& run, StepChanges& out) override {
+    double* d = run.d;
     double on = 0.0;
     for (const auto& w : on_) on += std::max(0.0, std::min(w.second, t + dt_) - std::max(w.first, t));
     double u = throttle_ * std::min(1.0, on / dt_);
     const double need = u * thrust_ / (isp_ * kG0) * dt_;
-    const double got = need > 0 ? split_draw(tanks_, need, share_) : (share_.assign(tanks_.size(), 0.0), 0.0);
+    double got = 0.0;
+    if (need > 0) got = split_draw(plant_, tanks_.tanks, need, d + kShare);
+    else for (size_t i = 0; i < tanks_.size(); ++i) d[kShare + i] = 0.0;
+    d[kDecided] = 1.0;
     if (need > 0 && got < need * (1 - 1e-12)) {
       u *= got / need;
-      if (!dry_reported_) {
-        dry_reported_ = true;
+      if (d[kDryReported] == 0.0) {
+        d[kDryReported] = 1.0;
         out.event(fmt::format("thruster '{}': its tanks run dry at t = {:.6f} s", name_, t + dt_ * got / need));
       }
     }
-    u_ = u;
+    d[kThrottle] = u;
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "throttle", "", [this] { return u_; });
-    ch.add(b + "thrust", "N", [this] { return u_ * thrust_; });
-    ch.add(b + "mdot", "kg/s", [this] { return u_ * thrust_ / (isp_ * kG0); });
+    ch.add(b + "throttle", "", [now] { return now().d[kThrottle]; });
+    ch.add(b + "thrust", "N", [this, now] { return now().d[kThrottle] * thrust_; });
+    ch.add(b + "mdot", "kg/s", [this, now] { return now().d[kThrottle] * thrust_ / (isp_ * kG0); });
   }
 
-  void drawables(Drawables& out) const override {
+  void drawables(Drawables& out, const EffectorState& st) const override {
     const Pose X = plant_.link_pose(link_);
-    out.plumes.push_back({plant_.name() + "." + name_, X.apply(pos_), -(X.q * dir_), u_, thrust_});
+    out.plumes.push_back({plant_.name() + "." + name_, X.apply(pos_), -(X.q * dir_), st.d[kThrottle], thrust_});
   }
 
  private:
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
   int link_ = -1;
   Vec3 pos_, dir_;
   double thrust_ = 0, isp_ = 0, throttle_ = 1, dt_ = 0;
-  std::vector<FuelTank*> tanks_;
+  TankDraw tanks_;
   std::vector<std::pair<double, double>> on_;
-  std::vector<double> share_;
-  double u_ = 0.0;
-  bool dry_reported_ = false;
 };
 
 class ThrusterCouples final : public Effector {
  public:
-  ThrusterCouples(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) : plant_(plant), dt_(spec.physics.dt) {
+  ThrusterCouples(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) : plant_(plant), dt_(spec.physics.dt) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "couples" : el.name;
     if (!plant.floating_base()) throw InputError(el.loc, el.kind, "needs a floating-base multibody");
@@ -172,7 +192,7 @@ class ThrusterCouples final : public Effector {
     for (int k = 0; k < 3; ++k) if (mib_[k] < 0) p.fail("min_impulse", "must be >= 0");
     period_ = p.positive("period", spec.physics.dt);
     tanks_ = read_tanks(el, plant, false);
-    if (!tanks_.empty()) {
+    if (tanks_.size() > 0) {
       isp_ = p.positive("isp");
       arm_ = per_axis(p, "arm", 1.0);
       for (int k = 0; k < 3; ++k) if (!(arm_[k] > 0)) p.fail("arm", "must be > 0");
@@ -182,45 +202,54 @@ class ThrusterCouples final : public Effector {
 
   const std::string& name() const override { return name_; }
 
-  bool map_base_torque(const Vec3& cmd, Vec3& out) const override {
-    bool fuel = tanks_.empty();
-    for (const FuelTank* t : tanks_) if (t->state_mass() > 0) fuel = true;
+  // Discrete state: the torque delivered (body axes, held until the next command).
+  // Stage record: the total flow [kg/s] at the last stage evaluated.
+  int discrete_size() const override { return 3; }
+  int record_size() const override { return 1; }
+
+  bool map_base_torque(BaseTorque& torque, EffectorRun& run) override {
+    bool fuel = tanks_.size() == 0;
+    for (int r : tanks_.tanks) if (plant_.reservoir_mass(r) > 0) fuel = true;
+    Vec3 out;
     for (int k = 0; k < 3; ++k) {
-      double v = std::clamp(cmd[k], -limit_[k], limit_[k]);
+      double v = std::clamp(torque.remaining[k], -limit_[k], limit_[k]);
       if (std::fabs(v) * period_ < mib_[k]) v = 0.0;
       out[k] = fuel ? v : 0.0;
     }
+    torque.remaining.setZero();  // the couples take the whole command
+    torque.deliver_external(out);
+    for (int k = 0; k < 3; ++k) run.d[k] = out[k];
     return true;
   }
 
   // The torque of the current step (held over it) sets the flow; each tank gives at most
   // what it held at the start of the step.
-  void apply(StageState&) override {
-    if (tanks_.empty()) return;
-    const Vec3 tau = plant_.applied_base_torque();
+  void apply(StageState& s) override {
+    if (tanks_.size() == 0) return;
     double mdot = 0.0;
-    for (int k = 0; k < 3; ++k) mdot += 2.0 * std::fabs(tau[k]) / (arm_[k] * isp_ * kG0);
+    for (int k = 0; k < 3; ++k) mdot += 2.0 * std::fabs(s.d[k]) / (arm_[k] * isp_ * kG0);
     int open = 0;
-    for (const FuelTank* t : tanks_) if (t->state_mass() > 0) ++open;
-    mdot_ = 0.0;
-    for (FuelTank* t : tanks_) {
-      if (t->state_mass() <= 0) continue;
-      const double m = std::min(mdot / open, t->state_mass() / dt_);
-      t->add_outflow_burn(m);
-      mdot_ += m;
+    for (int r : tanks_.tanks) if (plant_.reservoir_mass(r) > 0) ++open;
+    s.r[0] = 0.0;
+    for (size_t i = 0; i < tanks_.size(); ++i) {
+      const double held = plant_.reservoir_mass(tanks_.tanks[i]);
+      if (held <= 0) continue;
+      const double m = std::min(mdot / open, held / dt_);
+      s.flow(tanks_.burns[i], m);
+      s.r[0] += m;
     }
   }
 
-  void declare_channels(Channels& ch, const std::function<const double*()>&) override {
-    if (!tanks_.empty()) ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+  void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
+    if (tanks_.size() > 0) ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [now] { return now().r[0]; });
   }
 
   // Per axis k, the couple as two thrusters of force |tau_k| / arm_k at +-arm_k/2 along
   // the next axis, firing along the one after (e_j x e_l = e_k): six plumes, the delivered
   // torque's share of the limit as the throttle.
-  void drawables(Drawables& out) const override {
+  void drawables(Drawables& out, const EffectorState& st) const override {
     const Pose X = plant_.base_pose();
-    const Vec3 tau = plant_.applied_base_torque();
+    const Vec3 tau(st.d[0], st.d[1], st.d[2]);
     for (int k = 0; k < 3; ++k) {
       const int j = (k + 1) % 3, l = (k + 2) % 3;
       const bool limited = limit_[k] < 1e299;
@@ -237,16 +266,16 @@ class ThrusterCouples final : public Effector {
   }
 
  private:
-  BulletPlant& plant_;
+  const PlantView& plant_;
   std::string name_;
   Vec3 limit_, mib_, arm_ = Vec3::Ones();
-  double period_ = 0, isp_ = 0, dt_ = 0, mdot_ = 0;
-  std::vector<FuelTank*> tanks_;
+  double period_ = 0, isp_ = 0, dt_ = 0;
+  TankDraw tanks_;
 };
 
 class TorqueActuator final : public Effector {
  public:
-  TorqueActuator(const ElementSpec& el, BulletPlant& plant) {
+  TorqueActuator(const ElementSpec& el, PlantBuild& plant) {
     const ParamMap& p = el.params;
     name_ = el.name.empty() ? "torque" : el.name;
     if (!plant.floating_base()) throw InputError(el.loc, el.kind, "needs a floating-base multibody");
@@ -256,8 +285,11 @@ class TorqueActuator final : public Effector {
   }
   const std::string& name() const override { return name_; }
   void apply(StageState&) override {}
-  bool map_base_torque(const Vec3& cmd, Vec3& out) const override {
-    for (int k = 0; k < 3; ++k) out[k] = std::clamp(cmd[k], -limit_[k], limit_[k]);
+  bool map_base_torque(BaseTorque& torque, EffectorRun&) override {
+    Vec3 out;
+    for (int k = 0; k < 3; ++k) out[k] = std::clamp(torque.remaining[k], -limit_[k], limit_[k]);
+    torque.remaining.setZero();
+    torque.deliver_external(out);
     return true;
   }
 
@@ -268,13 +300,13 @@ class TorqueActuator final : public Effector {
 
 }  // namespace
 
-std::unique_ptr<Effector> make_thruster(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_thruster(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<Thruster>(el, spec, plant);
 }
-std::unique_ptr<Effector> make_thruster_couples(const ElementSpec& el, const SceneSpec& spec, BulletPlant& plant) {
+std::unique_ptr<Effector> make_thruster_couples(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
   return std::make_unique<ThrusterCouples>(el, spec, plant);
 }
-std::unique_ptr<Effector> make_torque_actuator(const ElementSpec& el, const SceneSpec&, BulletPlant& plant) {
+std::unique_ptr<Effector> make_torque_actuator(const ElementSpec& el, const SceneSpec&, PlantBuild& plant) {
   return std::make_unique<TorqueActuator>(el, plant);
 }
 
