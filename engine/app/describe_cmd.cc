@@ -7,13 +7,12 @@
 
 #include "controllers/builtin.h"
 #include "engine/analytic/model.h"
-#include "engine/physics/effector.h"
 #include "engine/sim/plugin_loader.h"
+#include "engine/spec/element_catalog.h"
 
 namespace tvsim {
 
 namespace {
-
 
 std::string type_text(const ParamDecl& d) {
   std::string t = to_string(d.type);
@@ -45,89 +44,192 @@ std::string default_cell(const ParamDecl& d) {
   return "`" + d.default_value + "`";
 }
 
+
+std::string kind_heading(const std::string& kind) {
+  if (kind == "controller") return "Controllers";
+  if (kind == "analytic model") return "Analytic models";
+  if (kind == "element") return "Scene elements: effectors, sensors, actuators";
+  return "Channels of every body";
+}
+
+std::string kind_plural(const std::string& kind) {
+  if (kind == "controller") return "controllers";
+  if (kind == "analytic model") return "analytic models";
+  if (kind == "element") return "elements";
+  return "bodies";
+}
+
+// A channel's full name pattern with its components ("<body>.base.q<c>, <c> = w x y z").
+std::string channel_names(const ChannelDecl& c) {
+  if (c.components.empty()) return c.pattern;
+  return c.pattern + " (<c>: " + c.components + ")";
+}
+
+std::string channel_unit(const ChannelDecl& c) {
+  return c.linear_unit.empty() ? c.unit : c.unit + " (prismatic: " + c.linear_unit + ")";
+}
+
+// Text columns, left-aligned, two spaces apart, the last one unpadded.
+std::string table(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<size_t> w;
+  for (const auto& r : rows)
+    for (size_t i = 0; i < r.size(); ++i) {
+      if (w.size() <= i) w.push_back(0);
+      w[i] = std::max(w[i], r[i].size());
+    }
+  std::string s;
+  for (const auto& r : rows) {
+    std::string line = " ";
+    for (size_t i = 0; i < r.size(); ++i) {
+      line += " " + r[i];
+      if (i + 1 < r.size()) line += std::string(w[i] - r[i].size() + 1, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    s += line + "\n";
+  }
+  return s;
+}
+
+std::string md_row(const std::vector<std::string>& cells) {
+  std::string s = "|";
+  for (const auto& c : cells) s += " " + c + " |";
+  return s + "\n";
+}
+
 }  // namespace
 
 std::vector<DescribedType> builtin_types() {
   std::vector<DescribedType> out;
   ControllerRegistry reg;
   register_builtin_controllers(reg);
-  for (const auto& [name, f] : reg.all()) out.push_back({"controller", name, reg.params(name)});
+  for (const auto& [name, f] : reg.all()) out.push_back({"controller", name, reg.params(name), nullptr});
   const auto& model_params = analytic_model_params();
   for (const auto& [name, f] : analytic_models()) {
     auto it = model_params.find(name);
-    out.push_back({"analytic model", name, it == model_params.end() ? nullptr : it->second});
+    out.push_back({"analytic model", name, it == model_params.end() ? nullptr : it->second, nullptr});
   }
-  for (const auto& [name, f] : effector_registry()) out.push_back({"effector", name, nullptr});
+  for (const ElementKind& k : element_catalog()) out.push_back({"element", k.name, k.params, &k});
+  out.push_back({"body", body_channels().name, nullptr, &body_channels()});
   return out;
 }
 
 std::string describe_text(const DescribedType& t) {
   std::string s = t.kind + " " + t.name;
-  if (t.params && !t.params->summary().empty()) s += ": " + t.params->summary();
+  const std::string summary = t.params ? t.params->summary() : t.element ? t.element->summary : std::string();
+  if (!summary.empty()) s += ": " + summary;
   s += "\n";
-  if (!t.params) return s + "  (parameters not declared: see scenes/README.md)\n";
-  if (t.params->all().empty()) return s + "  (no parameters)\n";
-  size_t wn = 9, wt = 4, wu = 4, wd = 7;
-  for (const auto& d : t.params->all()) {
-    wn = std::max(wn, d.name.size()), wt = std::max(wt, type_text(d).size());
-    wu = std::max(wu, d.unit.size()), wd = std::max(wd, default_text(d).size());
+  if (const ElementKind* k = t.element; k && t.kind == "element") {
+    if (!k->parent.empty()) s += "  a child element of <" + k->parent + ">\n";
+    s += "  name: " + k->name_rule() + "\n";
+    if (!k->link_rule.empty() && k->link_rule != "-") s += "  link: " + k->link_rule + "\n";
+    if (!k->children.empty()) {
+      std::string c;
+      for (const auto& x : k->children) c += (c.empty() ? "<" : ", <") + x + ">";
+      s += "  children: " + c + "\n";
+    }
   }
-  auto row = [&](const std::string& a, const std::string& b, const std::string& c, const std::string& d,
-                 const std::string& e) {
-    char buf[1024];
-    std::snprintf(buf, sizeof buf, "  %-*s  %-*s  %-*s  %-*s  %s\n", int(wn), a.c_str(), int(wt), b.c_str(), int(wu),
-                  c.c_str(), int(wd), d.c_str(), e.c_str());
-    return std::string(buf);
-  };
-  s += row("parameter", "type", "unit", "default", "meaning");
-  for (const auto& d : t.params->all()) s += row(d.name, type_text(d), d.unit, default_text(d), d.doc);
+  if (t.params) {
+    if (t.params->all().empty()) {
+      s += "  (no parameters)\n";
+    } else {
+      std::vector<std::vector<std::string>> rows{{"parameter", "type", "unit", "default", "meaning"}};
+      for (const auto& d : t.params->all()) rows.push_back({d.name, type_text(d), d.unit, default_text(d), d.doc});
+      s += table(rows);
+    }
+  } else if (!t.element) {
+    s += "  (parameters not declared)\n";
+  }
+  if (const ElementKind* k = t.element) {
+    if (!k->channels.empty()) {
+      std::vector<std::vector<std::string>> rows{{"channel", "unit", "when", "meaning"}};
+      for (const auto& c : k->channels)
+        rows.push_back({channel_names(c), channel_unit(c), c.when.empty() ? "-" : c.when, c.description});
+      s += "\n" + table(rows);
+    }
+    for (const auto& d : k->drawables) s += "\n  drawn (" + d.what + " " + d.name + "): " + d.description + "\n";
+    for (const auto& r : k->readouts)
+      s += "\n  overlay " + r.overlay + ": \"" + r.label + ": <" + r.channel + ">" + r.suffix + "\"\n";
+  }
+  return s;
+}
+
+std::string describe_markdown(const DescribedType& t) {
+  std::string s = "### `" + t.name + "`\n\n";
+  const std::string summary = t.params ? t.params->summary() : t.element ? t.element->summary : std::string();
+  if (!summary.empty()) s += cell(summary) + ".\n\n";
+  if (const ElementKind* k = t.element; k && t.kind == "element") {
+    std::string facts;
+    if (!k->parent.empty()) facts += "- a child element of `<" + k->parent + ">`\n";
+    facts += "- `name`: " + cell(k->name_rule()) + "\n";
+    if (!k->link_rule.empty() && k->link_rule != "-") facts += "- `link`: " + cell(k->link_rule) + "\n";
+    for (const auto& c : k->children) facts += "- takes `<" + c + ">` children\n";
+    if (k->contact) facts += "- adds rigid bodies to the dynamics world: the scene runs Bullet's stepping\n";
+    if (!facts.empty()) s += facts + "\n";
+  }
+  if (t.params) {
+    if (t.params->all().empty()) {
+      s += "No parameters.\n";
+    } else {
+      s += "| parameter | type | unit | default | meaning |\n|---|---|---|---|---|\n";
+      for (const auto& d : t.params->all())
+        s += md_row({"`" + d.name + "`", cell(type_text(d)), cell(d.unit), cell(default_cell(d)), cell(d.doc)});
+    }
+  } else if (!t.element) {
+    s += "Parameters not declared.\n";
+  }
+  if (const ElementKind* k = t.element) {
+    if (!k->channels.empty()) {
+      s += std::string(t.params ? "\n" : "") + "| channel | unit | when | meaning |\n|---|---|---|---|\n";
+      for (const auto& c : k->channels)
+        s += md_row({"`" + c.pattern + "`" + (c.components.empty() ? "" : " (`<c>`: " + c.components + ")"),
+                     cell(channel_unit(c)), cell(c.when.empty() ? "-" : c.when), cell(c.description)});
+    }
+    if (!k->drawables.empty()) {
+      s += "\nDrawn in frames:\n";
+      for (const auto& d : k->drawables) s += "- `" + d.name + "` (" + d.what + "): " + cell(d.description) + "\n";
+    }
+    if (!k->readouts.empty()) {
+      s += "\nCamera overlays:\n";
+      for (const auto& r : k->readouts)
+        s += "- `" + r.overlay + "`: " + cell(r.label) + ": the channel `" + r.channel + "`" + cell(r.suffix) + "\n";
+    }
+  }
   return s;
 }
 
 std::string parameters_markdown() {
   std::string s =
-      "# Parameters of the built-in controllers, analytic models and effectors\n\n"
+      "# Parameters of the built-in controllers, analytic models and scene elements\n\n"
       "Generated by `tvsim describe --markdown` from the declarations in the code, the same ones\n"
       "`tvsim run` and `tvsim check` validate scenes against; do not edit by hand (a test fails\n"
       "when this file is stale: regenerate it with `build/tvsim describe --markdown > docs/parameters.md`).\n"
-      "`tvsim describe NAME` prints one of them.\n\n"
+      "`tvsim describe NAME` prints one of them, `tvsim describe NAME --markdown` its section here.\n\n"
       "Parameters are the attributes (and `<param name value/>` children) of a `<controller>`,\n"
-      "`<analytic>` or effector element; the scene format is in scenes/README.md. Types: `number`\n"
+      "`<analytic>` or scene element (`name`, `body` and `link` are the element's own); the scene\n"
+      "format is in scenes/README.md. Types: `number`\n"
       "(one finite number), `integer`, `boolean` (`true`/`false`), `string`, `numbers` (numbers\n"
       "separated by spaces or commas; how many is given in brackets or in the meaning), or the\n"
       "words a choice accepts. A default in parentheses is derived by the code; `-` means none (the\n"
       "meaning says what its absence does). `<i>` in a name stands for a whole number (`khat0`,\n"
-      "`khat1_sigma`). Units are SI; `1` marks a pure number. Names are case-sensitive.\n";
+      "`khat1_sigma`). Units are SI; `1` marks a pure number. Names are case-sensitive.\n\n"
+      "Channels are the log columns an element declares (log.csv, log.h5; their units and meanings\n"
+      "are also in the run's log_columns.json): `<body>` is the multibody's name, `<name>` the\n"
+      "element's, `<c>` one of the listed components.\n";
   std::string kind;
   for (const DescribedType& t : builtin_types()) {
     if (t.kind != kind) {
       kind = t.kind;
-      s += "\n## " + std::string(kind == "controller" ? "Controllers" : kind == "analytic model" ? "Analytic models"
-                                                                                                 : "Effectors") +
-           "\n";
+      s += "\n## " + kind_heading(kind) + "\n";
     }
-    s += "\n### `" + t.name + "`\n\n";
-    if (!t.params) {
-      s += "Parameters not declared yet: see scenes/README.md.\n";
-      continue;
-    }
-    if (!t.params->summary().empty()) s += t.params->summary() + ".\n\n";
-    if (t.params->all().empty()) {
-      s += "No parameters.\n";
-      continue;
-    }
-    s += "| parameter | type | unit | default | meaning |\n|---|---|---|---|---|\n";
-    for (const auto& d : t.params->all())
-      s += "| `" + d.name + "` | " + cell(type_text(d)) + " | " + cell(d.unit) + " | " + cell(default_cell(d)) +
-           " | " + cell(d.doc) + " |\n";
+    s += "\n" + describe_markdown(t);
   }
   return s;
 }
 
 CLI::App* add_describe_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("describe", "parameters of a built-in controller, analytic model or effector");
-  cmd->add_option("name", "a controller type, analytic model or effector (default: all)");
-  cmd->add_flag("--markdown")->description("all of them as markdown (docs/parameters.md)");
+  CLI::App* cmd = app.add_subcommand("describe", "parameters and channels of a built-in controller, analytic model or scene element");
+  cmd->add_option("name", "a controller type, analytic model or scene element (default: all)");
+  cmd->add_flag("--markdown")->description("as markdown: all of them (docs/parameters.md), or NAME's section of it");
   cmd->add_option("--plugin", "also the controllers of this plugin library (repeatable)")->expected(1)->multi_option_policy(
       CLI::MultiOptionPolicy::TakeAll);
   return cmd;
@@ -139,7 +241,8 @@ int run_describe_command(const CLI::App& cmd) {
   const std::vector<std::string> plugins = cmd.get_option("--plugin")->count()
                                                ? cmd.get_option("--plugin")->as<std::vector<std::string>>()
                                                : std::vector<std::string>{};
-  if (cmd.get_option("--markdown")->count()) {
+  const bool markdown = cmd.get_option("--markdown")->count() != 0;
+  if (markdown && name.empty() && plugins.empty()) {
     std::fputs(parameters_markdown().c_str(), stdout);
     return 0;
   }
@@ -151,16 +254,16 @@ int run_describe_command(const CLI::App& cmd) {
   ControllerRegistry from_plugins;
   std::vector<DescribedType> types = builtin_types();
   for (const auto& p : plugins) libraries.load(p, {}, from_plugins);
-  for (const auto& [name, f] : from_plugins.all()) types.push_back({"controller", name, from_plugins.params(name)});
+  for (const auto& [name, f] : from_plugins.all()) types.push_back({"controller", name, from_plugins.params(name), nullptr});
   for (const DescribedType& t : types) {
     known += (known.empty() ? "" : ", ") + t.name;
     if (!name.empty() && t.name != name) continue;
     if (found) std::fputs("\n", stdout);
-    std::fputs(describe_text(t).c_str(), stdout);
+    std::fputs((markdown ? describe_markdown(t) : describe_text(t)).c_str(), stdout);
     found = true;
   }
   if (!found) {
-    std::fprintf(stderr, "error: describe: no controller, analytic model or effector named '%s' (known: %s)\n",
+    std::fprintf(stderr, "error: describe: no controller, analytic model or scene element named '%s' (known: %s)\n",
                  name.c_str(), known.c_str());
     return 2;
   }
@@ -172,12 +275,13 @@ int run_list_command() {
   for (const DescribedType& t : builtin_types()) {
     if (t.kind != kind) {
       kind = t.kind;
-      std::printf("%s:\n", kind == "controller" ? "controllers" : kind == "analytic model" ? "analytic models" : "effectors");
+      std::printf("%s:\n", kind_plural(kind).c_str());
     }
-    const std::string summary = t.params ? t.params->summary() : std::string();
+    std::string summary = t.params ? t.params->summary() : t.element ? t.element->summary : std::string();
+    if (t.element && !t.element->parent.empty()) summary = "(inside <" + t.element->parent + ">) " + summary;
     std::printf("  %-26s %s\n", t.name.c_str(), summary.c_str());
   }
-  std::printf("(tvsim describe NAME prints a type's parameters)\n");
+  std::printf("(tvsim describe NAME prints a type's parameters and channels)\n");
   return 0;
 }
 

@@ -22,8 +22,18 @@
 #include "engine/physics/effectors/particles.h"
 #include "engine/core/integrators.h"
 #include "engine/physics/joint_stops.h"
+#include "engine/spec/element_catalog.h"
 
 namespace tvsim {
+
+namespace {
+// The scene with every element's parameters checked against the catalog (a scene built in
+// code has not been through the reader, which does it for a file).
+SceneSpec declared_elements(SceneSpec s) {
+  for (ElementSpec& e : s.elements) declare_element(e);
+  return s;
+}
+}  // namespace
 
 Integrator resolve_integrator(const SceneSpec& spec) {
   if (spec.physics.integrator != Integrator::Auto) return spec.physics.integrator;
@@ -32,7 +42,10 @@ Integrator resolve_integrator(const SceneSpec& spec) {
     if (!b.base_collisions.empty()) contact = true;
     for (const auto& l : b.links) if (!l.collisions.empty()) contact = true;
   }
-  for (const auto& e : spec.elements) if (e.kind == "particles") contact = true;
+  for (const auto& e : spec.elements) {
+    const ElementKind* k = find_element_kind(e.kind);
+    if (k && k->contact) contact = true;
+  }
   return contact ? Integrator::Bullet : Integrator::Rk4;
 }
 
@@ -123,8 +136,10 @@ class DynamicsWorld final : public btMultiBodyDynamicsWorld {
 long collision_object_bound(const SceneSpec& spec) {
   long n = 2 + long(spec.statics.size());
   for (const auto& b : spec.bodies) n += 1 + long(b.links.size());
-  for (const auto& e : spec.elements)
-    if (e.kind == "particles") n += std::max(0L, particle_count(e));
+  for (const auto& e : spec.elements) {
+    const ElementKind* k = find_element_kind(e.kind);
+    if (k && k->contact) n += std::max(0L, e.params.integer(k->rigid_bodies));
+  }
   return n;
 }
 
@@ -140,7 +155,7 @@ std::unique_ptr<btBroadphaseInterface> make_broadphase(const PhysicsSpec& ph, lo
 class BulletWorld final : public World, private OdeSystem {
  public:
   explicit BulletWorld(const SceneSpec& scene)
-      : spec_(expand_slosh_links(scene)), integrator_(resolve_integrator(spec_)) {
+      : spec_(expand_slosh_links(declared_elements(scene))), integrator_(resolve_integrator(spec_)) {
     const SceneSpec& spec = spec_;  // with the links that effectors declare (slosh modes)
     config_ = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
@@ -374,17 +389,13 @@ class BulletWorld final : public World, private OdeSystem {
 
   void add_element(const ElementSpec& el) {
     const auto& reg = effector_registry();
+    const auto& contact = contact_effector_registry();  // rigid bodies in this dynamics world
     auto it = reg.find(el.kind);
-    if (it == reg.end()) {
-      if (el.kind == "particles") {  // rigid spheres in this dynamics world (Bullet stepping)
-        BulletPlant& p = plant_for(el.body, el.loc, el.kind);
-        p.add_effector(make_particles(el, spec_, p, *world_), el.loc, el.kind);
-        return;
-      }
+    auto ct = contact.find(el.kind);
+    if (it == reg.end() && ct == contact.end())
       throw InputError(el.loc, el.kind, "unknown element kind '" + el.kind + "'");
-    }
     BulletPlant& p = plant_for(el.body, el.loc, el.kind);
-    p.add_effector(it->second(el, spec_, p), el.loc, el.kind);
+    p.add_effector(it != reg.end() ? it->second(el, spec_, p) : ct->second(el, spec_, p, *world_), el.loc, el.kind);
   }
 
   // The first element that needs contact, and where it is.
@@ -398,8 +409,10 @@ class BulletWorld final : public World, private OdeSystem {
       for (const auto& l : b.links)
         if (!l.collisions.empty()) { if (what) *what = "<collision> of link '" + l.name + "'"; return &l.collisions.front().loc; }
     }
-    for (const auto& e : spec_.elements)
-      if (e.kind == "particles") { if (what) *what = "<particles>"; return &e.loc; }
+    for (const auto& e : spec_.elements) {
+      const ElementKind* k = find_element_kind(e.kind);
+      if (k && k->contact) { if (what) *what = "<" + e.kind + ">"; return &e.loc; }
+    }
     return nullptr;
   }
   std::string contact_reason() const { std::string w; contact_element(&w); return w; }

@@ -31,6 +31,8 @@
 #include "tvsim/controller.h"
 #include "engine/core/world.h"
 
+class btMultiBodyDynamicsWorld;
+
 namespace tvsim {
 
 class BulletPlant;
@@ -151,5 +153,11 @@ using EffectorFactory =
 
 // Every effector kind by element name. Built explicitly in effectors/registry.cc.
 const std::map<std::string, EffectorFactory>& effector_registry();
+
+// Effectors that add rigid bodies to the dynamics world (the element catalog's contact
+// kinds: particles); the Bullet world builds them with its btMultiBodyDynamicsWorld.
+using ContactEffectorFactory = std::function<std::unique_ptr<Effector>(const ElementSpec&, const SceneSpec&, BulletPlant&,
+                                                                       btMultiBodyDynamicsWorld&)>;
+const std::map<std::string, ContactEffectorFactory>& contact_effector_registry();
 
 }  // namespace tvsim

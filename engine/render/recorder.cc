@@ -22,6 +22,7 @@
 #include "engine/render/png_io.h"
 #include "engine/render/renderer.h"
 #include "engine/render/volume.h"
+#include "engine/spec/element_catalog.h"
 
 namespace tvsim {
 
@@ -220,7 +221,7 @@ struct FrameRecorder::Impl {
   std::map<std::string, int> drawable_seg;                       // drawable name -> segmentation index
   // Readouts (overlay keys particles, payload, fuel): label and the channel it shows.
   struct Readout { std::string label, channel, unit, format; };
-  std::vector<Readout> particle_readouts, payload_readouts, fuel_readouts;
+  std::map<std::string, std::vector<Readout>> readouts;  // by overlay: "particles", "payload", "fuel"
 
   // GL objects belong to this recorder's context, which need not be current (two runs in
   // one process): make it current before the renderer deletes them.
@@ -332,11 +333,10 @@ struct FrameRecorder::Impl {
     cam.show_particles = p.boolean("particles", false);
     cam.show_payload = p.boolean("payload", false);
     cam.show_fuel = p.boolean("fuel", false);
-    if (cam.show_particles && particle_readouts.empty())
-      p.fail("particles", "the scene has no <particles> to count");
-    if (cam.show_payload && payload_readouts.empty())
-      p.fail("payload", "the scene has no payload (<particles> or <outflow>)");
-    if (cam.show_fuel && fuel_readouts.empty()) p.fail("fuel", "the scene has no <tank>");
+    for (const auto& [overlay, shown] : {std::pair<const char*, bool>{"particles", cam.show_particles},
+                                         {"payload", cam.show_payload}, {"fuel", cam.show_fuel}})
+      if (shown && readouts[overlay].empty())
+        p.fail(overlay, fmt::format("the scene has nothing to show here (no {})", kinds_with_overlay(overlay)));
     cam.plume_scale = p.positive("plume_scale", 0.15);
     if (!cam.text.empty()) check_text(cam, cam.text);
     if (p.has("axes")) {
@@ -404,23 +404,52 @@ struct FrameRecorder::Impl {
     p.reject_unread();
   }
 
-  // The readouts the scene's elements offer (names and channels as the effectors declare them).
+  // The readouts the scene's elements offer: what the element catalog says each kind
+  // shows in which overlay (engine/spec/element_catalog.cc), with the channels' names as the
+  // effectors declare them.
   void collect_readouts(const SceneSpec& s) {
     for (const auto& e : s.elements) {
+      const ElementKind* k = find_element_kind(e.kind);
+      if (!k) continue;
       std::string body = e.body;
       if (body.empty() && s.bodies.size() == 1) body = s.bodies.front().name;
-      if (e.kind == "particles") {
-        const std::string n = e.name.empty() ? "particles" : e.name;
-        const long count = e.params.has("count") ? std::atol(e.params.values().at("count").raw.c_str()) : 200;
-        particle_readouts.push_back({n + " in the container", body + "." + n + ".inside", fmt::format(" / {}", count), "{:.0f}"});
-        payload_readouts.push_back({"payload", body + "." + n + ".mass", " kg", "{:.3f}"});
-      } else if (e.kind == "outflow") {
-        const std::string n = e.name.empty() ? "outflow" : e.name;
-        payload_readouts.push_back({"payload", body + "." + n + ".mass", " kg", "{:.3f}"});
-      } else if (e.kind == "tank" && !e.name.empty()) {
-        fuel_readouts.push_back({"fuel " + e.name, body + "." + e.name + ".mass", " kg", "{:.2f}"});
+      const std::string n = e.name.empty() ? k->default_name : e.name;
+      // <p> in a suffix: parameter p's value as given, or its declared default.
+      auto fill = [&](std::string text) {
+        for (size_t a = text.find('<'); a != std::string::npos; a = text.find('<', a + 1)) {
+          const size_t b = text.find('>', a);
+          if (b == std::string::npos) break;
+          const std::string p = text.substr(a + 1, b - a - 1);
+          std::string v = p == "name" ? n : "";
+          if (p != "name") {
+            auto it = e.params.values().find(p);
+            const ParamDecl* d = k->params ? k->params->find(p) : nullptr;
+            v = it != e.params.values().end() ? it->second.raw : d ? d->default_value : "?";
+          }
+          text.replace(a, b - a + 1, v);
+        }
+        return text;
+      };
+      for (const ReadoutDecl& r : k->readouts) {
+        const ChannelDecl& c = k->channel(r.channel);
+        // The channel's name from its pattern: <body>, <name> of this element.
+        std::string channel = c.pattern;
+        for (const auto& [from, to] : {std::pair<std::string, std::string>{"<body>", body}, {"<name>", n}})
+          for (size_t a = channel.find(from); a != std::string::npos; a = channel.find(from, a + to.size()))
+            channel.replace(a, from.size(), to);
+        readouts[r.overlay].push_back({fill(r.label), channel, fill(r.suffix), r.format});
       }
     }
+  }
+
+  // The kinds that offer an overlay, for the message when a scene has none of them.
+  static std::string kinds_with_overlay(const std::string& overlay) {
+    std::string out;
+    for (const ElementKind& k : element_catalog())
+      for (const ReadoutDecl& r : k.readouts)
+        if (r.overlay == overlay && out.find("<" + k.name + ">") == std::string::npos)
+          out += (out.empty() ? "<" : " or <") + k.name + ">";
+    return out;
   }
 
   // Warns once per camera about characters the font lacks and invalid UTF-8.
@@ -809,15 +838,15 @@ struct FrameRecorder::Impl {
     std::vector<std::string> text;
     if (cam.show_time) text.push_back(fmt::format("t = {:.2f} s", t));
     if (!cam.text.empty()) text.push_back(cam.text);
-    auto readouts = [&](const std::vector<Readout>& list, const std::string& key) {
-      for (const auto& r : list) {
+    auto show = [&](const std::string& key) {
+      for (const auto& r : readouts[key]) {
         const double v = channel(lookup, r.channel, cs.overlays.loc_of(key), "overlay '" + key + "'");
         text.push_back(r.label + ": " + fmt::format(fmt::runtime(r.format), v) + r.unit);
       }
     };
-    if (cam.show_particles) readouts(particle_readouts, "particles");
-    if (cam.show_payload) readouts(payload_readouts, "payload");
-    if (cam.show_fuel) readouts(fuel_readouts, "fuel");
+    if (cam.show_particles) show("particles");
+    if (cam.show_payload) show("payload");
+    if (cam.show_fuel) show("fuel");
     const std::uint8_t white[3] = {240, 240, 240};
     const int px = 9 * cam.text_scale;
     int y = 4 * cam.text_scale;

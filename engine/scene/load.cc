@@ -20,6 +20,7 @@
 #include "tvsim/error.h"
 #include "engine/core/inertia.h"
 #include "engine/scene/element_kinds.h"
+#include "engine/spec/element_catalog.h"
 #include "engine/scene/sha256.h"
 #include "engine/spec/steps.h"
 #include "engine/xml/document.h"
@@ -1092,14 +1093,18 @@ class Reader {
     for_children(el, [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
       if (ce.tag() == "param") return param_child(ce, e.params);
-      if (is_element_kind(ce.tag())) {
+      const auto& children = element_child_kinds(e.kind);
+      if (std::find(children.begin(), children.end(), ce.tag()) != children.end()) {
         e.children.push_back(element(ce, e.body, e.link, true, depth + 1));
         return;
       }
       std::vector<std::string> exp{"param"};
-      for (const auto& k : element_kinds()) exp.push_back(k);
+      for (const auto& k : children) exp.push_back(k);
       unknown_child(c, f, e.kind, exp);
     });
+    // The kind's declarations (engine/spec/element_catalog.cc): an unknown parameter, a
+    // malformed value or a missing required one is an error at its line, for `check` too.
+    e.params.declare(element_kind(e.kind).params);
     if (!e.body.empty()) refs_.push_back({e.kind, e.body, e.link, e.loc});
     return e;
   }

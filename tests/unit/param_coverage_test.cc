@@ -105,7 +105,7 @@ TEST(ParamCoverage, EveryDeclaredParameterIsOneTheCodeAsksFor) {
 
   std::vector<std::string> missing;
   for (const DescribedType& t : builtin_types()) {
-    if (!t.params || t.kind == "effector") continue;
+    if (!t.params || t.kind == "element") continue;
     const std::string key = t.kind + " " + t.name;
     const auto& asked = cov.asked[key];
     if (asked.empty()) {

@@ -181,7 +181,11 @@ TEST(BuiltinDeclarations, AreWellFormedAndTheirDefaultsAreValidValues) {
       ParamMap m("x", {"f.xml", 1});
       m.set(name, {d.default_value, {"f.xml", 2}});
       for (const ParamDecl& r : t.params->all())
-        if (r.required && r.name != d.name) m.set(r.name, {r.type == Choice ? r.choices.front() : "1", {"f.xml", 3}});
+        if (r.required && r.name != d.name) {
+          std::string v = r.type == Choice ? r.choices.front() : "1";
+          for (int i = 1; i < r.count; ++i) v += " 1";  // numbers of a fixed count
+          m.set(r.name, {v, {"f.xml", 3}});
+        }
       EXPECT_NO_THROW(m.declare(t.params)) << "default '" << d.default_value << "'";
     }
   }
@@ -246,6 +250,36 @@ TEST(ParametersDoc, ExamplesInTheReadmesUseDeclaredParameters) {
     }
   }
   EXPECT_GT(checked, 0);
+}
+
+// The same for the scene elements the docs show (<tank .../>, <sensor .../>, ...): every
+// attribute but name, body and link is a parameter the kind declares (the element catalog).
+TEST(ParametersDoc, ElementExamplesInTheReadmesUseDeclaredParameters) {
+  int checked = 0;
+  for (const char* doc : {"/README.md", "/scenes/README.md"}) {
+    const std::string text = read_file(std::string(TVSIM_SOURCE_DIR) + doc);
+    for (const DescribedType& t : builtin_types()) {
+      if (t.kind != "element") continue;
+      const std::string open = "<" + t.name + " ";
+      for (size_t at = text.find(open); at != std::string::npos; at = text.find(open, at + 1)) {
+        const size_t tag_end = text.find('>', at);
+        if (tag_end == std::string::npos) break;
+        const std::string attrs = text.substr(at + open.size(), tag_end - at - open.size());
+        for (size_t q = attrs.find("=\""); q != std::string::npos; q = attrs.find("=\"", q + 2)) {
+          size_t b = q;
+          while (b > 0 && (std::isalnum(static_cast<unsigned char>(attrs[b - 1])) || attrs[b - 1] == '_')) --b;
+          const std::string name = attrs.substr(b, q - b);
+          const size_t v_end = attrs.find('"', q + 2);
+          if (v_end == std::string::npos) break;
+          q = v_end - 1;
+          if (name == "name" || name == "body" || name == "link") continue;
+          EXPECT_TRUE(t.params->find(name)) << doc << ": <" << t.name << "> has no parameter '" << name << "'";
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 20);
 }
 
 }  // namespace

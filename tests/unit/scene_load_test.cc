@@ -206,28 +206,33 @@ TEST_F(FullScene, OutputsAndStatics) {
 
 TEST_F(FullScene, EffectorElements) {
   // encoder nested in link l2 of the included arm, tank nested in sat with a slosh child,
-  // thruster_couples at the top level with a thruster child
+  // a tank at the top level with a slosh child
   ASSERT_EQ(s.elements.size(), 3u);
   const ElementSpec& enc = s.elements[0];
   EXPECT_EQ(enc.kind, "sensor");
   EXPECT_EQ(enc.body, "arm");
   EXPECT_EQ(enc.link, "l2");
-  EXPECT_EQ(enc.params.string("kind"), "encoder");
+  EXPECT_EQ(enc.params.string("type"), "encoder");
   EXPECT_EQ(enc.loc.file, kScenes + "/part_arm.xml");
   const ElementSpec& tank = s.elements[1];
   EXPECT_EQ(tank.kind, "tank");
   EXPECT_EQ(tank.body, "sat");
   EXPECT_EQ(tank.link, "wheel");
-  EXPECT_NEAR(tank.params.number("capacity"), 20.0, kExact);
-  EXPECT_NEAR(tank.params.number("fill"), 0.8, kExact);
+  EXPECT_NEAR(tank.params.number("radius"), 0.2, kExact);
+  EXPECT_NEAR(tank.params.number("fill_fraction"), 0.8, kExact);  // a <param> child
   ASSERT_EQ(tank.children.size(), 1u);
   EXPECT_EQ(tank.children[0].kind, "slosh");
   EXPECT_EQ(tank.children[0].name, "mode1");
   EXPECT_EQ(tank.children[0].body, "sat");
-  const ElementSpec& rcs = s.elements[2];
-  EXPECT_EQ(rcs.kind, "thruster_couples");
-  ASSERT_EQ(rcs.children.size(), 1u);
-  EXPECT_TRUE(rcs.children[0].params.vec3("direction").isApprox(Vec3(1, 0, 0)));
+  EXPECT_EQ(tank.children[0].link, "wheel");
+  const ElementSpec& aux = s.elements[2];
+  EXPECT_EQ(aux.kind, "tank");
+  EXPECT_EQ(aux.body, "sat");
+  ASSERT_EQ(aux.children.size(), 1u);
+  EXPECT_TRUE(aux.children[0].params.vec3("pos").isApprox(Vec3(1, 0, 0)));
+  // The reader declared every element's parameters (engine/spec/element_catalog.cc).
+  EXPECT_NE(enc.params.declarations(), nullptr);
+  EXPECT_NE(aux.children[0].params.declarations(), nullptr);
 }
 
 TEST(SceneLoad, SetOfUndeclaredParameterIsAnError) {

@@ -89,6 +89,17 @@ const Malformed kCases[] = {
     {"plot_log_ylim", "plot_log_ylim", 9, "plot", "a log scale needs ylim > 0"},
     {"second_physics", "second_physics", 9, "physics", "a second <physics>"},
     {"effector_unknown_child", "effector_unknown_child", 10, "slosh_mode", "unknown element inside <tank>"},
+    // Element kinds and their parameters come from the element catalog: the reader refuses
+    // what the world would refuse at start-up (<payload> and <container> were accepted
+    // here and refused by the world; unknown parameters only when the effector was built).
+    {"element_removed_payload", "element_removed_payload", 8, "payload", "unknown element inside <tvsim>"},
+    {"element_removed_container", "element_removed_container", 8, "container", "unknown element inside <tvsim>"},
+    {"element_unknown_parameter", "element_unknown_parameter", 9, "tank", "unknown parameter 'capacity'"},
+    {"element_parameter_not_integer", "element_parameter_not_integer", 8, "particles",
+     "parameter 'count': expected an integer"},
+    {"element_child_not_taken", "element_child_not_taken", 9, "thruster", "unknown element inside <thruster_couples>"},
+    {"element_child_at_top", "element_child_at_top", 8, "slosh", "unknown element inside <tvsim>"},
+    {"element_missing_required", "element_missing_required", 8, "thruster", "parameter 'direction' missing"},
     {"unexpected_text", "unexpected_text", 2, "physics", "unexpected text"},
     // A run must take at least one step (dt above the duration, dt = 1e308, a duration of
     // 1e-300 s all gave 0-step runs reported as done).

@@ -55,9 +55,9 @@ TankGeometry read_geometry(const ElementSpec& el) {
   g.capacity = g.density * volume;
   if (p.has("fill_mass") == p.has("fill_fraction"))
     p.fail(p.has("fill_mass") ? "fill_fraction" : "fill_mass", "give exactly one of fill_mass [kg] and fill_fraction");
-  if (p.has("fill_mass")) g.m0 = p.non_negative("fill_mass", 0.0);
+  if (p.has("fill_mass")) g.m0 = p.non_negative("fill_mass");
   else {
-    const double f = p.non_negative("fill_fraction", 0.0);
+    const double f = p.non_negative("fill_fraction");
     if (f > 1.0) p.fail("fill_fraction", "must be in [0, 1]");
     g.m0 = f * g.capacity;
   }
@@ -198,7 +198,7 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, BulletPlant& plant, 
     if (q.has("damping") && q.has("damping_ratio")) q.fail("damping_ratio", "give damping or damping_ratio, not both");
     if (q.has("damping_ratio")) {
       if (m.type != SloshMode::Type::Spring) q.fail("damping_ratio", "only for spring modes (pendulum: damping)");
-      m.zeta = q.non_negative("damping_ratio", 0.0);
+      m.zeta = q.non_negative("damping_ratio");
     }
     const double c0 = q.non_negative("damping", 0.0);
     if (!m.derived) {

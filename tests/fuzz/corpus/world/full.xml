@@ -12,9 +12,9 @@
       <joint name="ball" type="spherical" quat0="1 0 0 0" w0="0 0 3" viscous="0.2"/>
       <inertial mass="1" diag="0.01 0.01 0.02"/>
     </link>
-    <tank name="tank1" link="wheel" capacity="20">
-      <slosh name="mode1" mass="2" frequency="0.5"/>
-      <param name="fill" value="0.8"/>
+    <tank name="tank1" link="wheel" radius="0.2" density="1000">
+      <slosh name="mode1" type="spring" mass_fraction="0.2" frequency="0.5"/>
+      <param name="fill_fraction" value="0.8"/>
     </tank>
   </multibody>
   <ground height="-0.5" rgba="0.2 0.3 0.2 1"/>
@@ -43,7 +43,7 @@
   </camera>
   <camera/>
   <plot name="tracking" title="Tracking error" channels="ctl.e* ctl.u" ylabel="rad"/>
-  <thruster_couples name="rcs" body="sat" max_torque="0.5">
-    <thruster name="t1" direction="1 0 0"/>
-  </thruster_couples>
+  <tank name="aux" body="sat" radius="0.1" density="1000" fill_mass="1">
+    <slosh name="m2" type="pendulum" mass_fraction="0.3" length="0.05" pos="1 0 0"/>
+  </tank>
 </tvsim>
