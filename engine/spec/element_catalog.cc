@@ -129,7 +129,7 @@ ElementKind thruster() {
                     "pairs of on and off times, strictly increasing (none: always on); each step's throttle is the "
                     "fraction of the step the schedule is on"));
   k.channels = {
-      {"throttle", "<body>.<name>.throttle", "1", "throttle (fraction of the step the engine is on)", "", "", ""},
+      {"throttle", "<body>.<name>.throttle", "", "throttle (fraction of the step the engine is on)", "", "", ""},
       {"thrust", "<body>.<name>.thrust", "N", "thrust", "", "", ""},
       {"mdot", "<body>.<name>.mdot", "kg/s", "propellant mass flow", "", "", ""},
   };
@@ -222,7 +222,7 @@ ElementKind sensor() {
           .optional("resolution", T::Number, "m", "", "encoder: c of prismatic joints, > 0 (required with them)")
           .optional("joints", T::Numbers, "1", "(all actuated joints)", "encoder: 1-based numbers of the joints it reads"));
   k.channels = {
-      {"q<c>", "<body>.<name>.q<c>", "1", "measured base attitude quaternion, component <c>", "w x y z", "",
+      {"q<c>", "<body>.<name>.q<c>", "", "measured base attitude quaternion, component <c>", "w x y z", "",
        "type=\"attitude\""},
       {"w<c>", "<body>.<name>.w<c>", "rad/s", "measured base angular velocity, <c> (body axes)", "x y z", "",
        "type=\"rate\""},
@@ -292,9 +292,9 @@ ElementKind particles() {
           .optional("sleep_speed", T::Number, "m/s", "0.01", "sleep threshold of the speed, > 0 (only with sleep)")
           .optional("sleep_rate", T::Number, "rad/s", "1", "sleep threshold of the angular rate, > 0 (only with sleep)"));
   k.channels = {
-      {"inside", "<body>.<name>.inside", "1", "particles inside the container", "", "", ""},
+      {"inside", "<body>.<name>.inside", "", "particles inside the container", "", "", ""},
       {"mass", "<body>.<name>.mass", "kg", "mass of the particles inside the container", "", "", ""},
-      {"asleep", "<body>.<name>.asleep", "1", "particles sleeping", "", "", ""},
+      {"asleep", "<body>.<name>.asleep", "", "particles sleeping", "", "", ""},
   };
   k.drawables = {{"spheres", "<body>.<name>", "every particle as a sphere of its radius where Bullet has it"}};
   k.readouts = {{"particles", "<name> in the container", "inside", " / <count>", "{:.0f}"},
@@ -361,12 +361,12 @@ ElementKind multibody() {
       {"qd", "<body>.<joint>.qd", "rad/s", "joint velocity", "", "m/s", "1-dof joints"},
       {"tau", "<body>.<joint>.tau", "N m", "joint torque delivered (the command after the effort limit)", "", "N",
        "actuated 1-dof joints"},
-      {"joint_q<c>", "<body>.<joint>.q<c>", "1", "joint rotation quaternion (link frame), component <c>", "w x y z",
+      {"joint_q<c>", "<body>.<joint>.q<c>", "", "joint rotation quaternion (link frame), component <c>", "w x y z",
        "", "spherical joints"},
       {"joint_w<c>", "<body>.<joint>.w<c>", "rad/s", "joint angular velocity, <c> (link frame)", "x y z", "",
        "spherical joints"},
       {"base.<c>", "<body>.base.<c>", "m", "base position, <c> (world)", "x y z", "", "floating base"},
-      {"base.q<c>", "<body>.base.q<c>", "1", "base attitude quaternion world_R_base, component <c>", "w x y z", "",
+      {"base.q<c>", "<body>.base.q<c>", "", "base attitude quaternion world_R_base, component <c>", "w x y z", "",
        "floating base"},
       {"base.v<c>", "<body>.base.v<c>", "m/s", "base velocity, <c> (world)", "x y z", "", "floating base"},
       {"base.w<c>", "<body>.base.w<c>", "rad/s", "base angular velocity, <c> (body axes)", "x y z", "", "floating base"},

@@ -30,7 +30,7 @@ namespace tvsim {
 struct ChannelDecl {
   std::string key;          // what the code asks for: "mass", "base.q<c>", "q<c>"
   std::string pattern;      // the full name: "<body>.<name>.mass"; <c> is a component
-  std::string unit;         // SI; "1" for a pure number
+  std::string unit;         // SI; "" for a pure number (as the log's columns write it)
   std::string description;  // one line; <c> is replaced by the component
   std::string components;   // what <c> stands for, for the docs ("w x y z", "1..n"); "" = none
   std::string linear_unit;  // the unit on a prismatic joint, where it differs ("m" for "rad")

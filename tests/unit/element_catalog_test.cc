@@ -61,7 +61,6 @@ TEST(ElementCatalog, EveryKindIsDocumented) {
     for (const ChannelDecl& c : k.channels) {
       SCOPED_TRACE(c.key);
       EXPECT_FALSE(c.pattern.empty());
-      EXPECT_FALSE(c.unit.empty()) << "a pure number's unit is 1";
       EXPECT_GT(c.description.size(), 3u);
       if (c.key.find("<c>") != std::string::npos) {
         EXPECT_NE(c.pattern.find("<c>"), std::string::npos);
