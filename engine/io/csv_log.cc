@@ -69,6 +69,13 @@ void CsvLog::sample(double t) {
   if (block_.size() >= kRowsPerBlock * width_) hand_over();
 }
 
+void CsvLog::sample_row(double t, const double* values) {
+  block_.push_back(t);
+  block_.insert(block_.end(), values, values + channels_.size());
+  ++rows_;
+  if (block_.size() >= kRowsPerBlock * width_) hand_over();
+}
+
 void CsvLog::hand_over() {
   if (block_.empty()) return;
   std::unique_lock<std::mutex> lk(m_);

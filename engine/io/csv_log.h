@@ -36,6 +36,7 @@ class CsvLog {
   CsvLog& operator=(const CsvLog&) = delete;
 
   void sample(double t);  // reads every channel now
+  void sample_row(double t, const double* values);  // the channels' values, read already
   void flush();           // every row sampled so far is written to the file; IoError on failure
   void close();           // flush, then close the file; IoError on failure
   bool failed() const { return failed_.load(std::memory_order_relaxed); }

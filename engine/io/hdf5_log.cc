@@ -222,6 +222,13 @@ void Hdf5Log::sample(double t) {
   if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
 }
 
+void Hdf5Log::sample_row(double t, const double* values) {
+  block_.push_back(t);
+  block_.insert(block_.end(), values, values + channels_.size());
+  ++rows_;
+  if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
+}
+
 void Hdf5Log::hand_over() {
   if (block_.empty()) return;
   std::unique_lock<std::mutex> lk(impl_->m);

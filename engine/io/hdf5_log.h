@@ -29,6 +29,7 @@ class Hdf5Log : public LogWriter {
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
   void sample(double t) override;
+  void sample_row(double t, const double* values) override;
   void flush() override;
   void close() override;
   bool failed() const override;

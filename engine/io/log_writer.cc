@@ -19,6 +19,7 @@ class CsvBackend : public LogWriter {
   CsvBackend(const std::string& path, std::vector<const Channel*> channels)
       : file_(std::filesystem::path(path).filename().string()), log_(path, std::move(channels)) {}
   void sample(double t) override { log_.sample(t); }
+  void sample_row(double t, const double* values) override { log_.sample_row(t, values); }
   void flush() override { log_.flush(); }
   void close() override { log_.close(); }
   bool failed() const override { return log_.failed(); }
@@ -35,8 +36,14 @@ class CsvBackend : public LogWriter {
 // Several backends fed the same samples.
 class FanOut : public LogWriter {
  public:
-  explicit FanOut(std::vector<std::unique_ptr<LogWriter>> logs) : logs_(std::move(logs)) {}
-  void sample(double t) override { for (auto& l : logs_) l->sample(t); }
+  FanOut(std::vector<std::unique_ptr<LogWriter>> logs, std::vector<const Channel*> channels)
+      : logs_(std::move(logs)), channels_(std::move(channels)), row_(channels_.size()) {}
+  // One read of every channel for all the backends.
+  void sample(double t) override {
+    for (size_t i = 0; i < channels_.size(); ++i) row_[i] = channels_[i]->get();
+    sample_row(t, row_.data());
+  }
+  void sample_row(double t, const double* values) override { for (auto& l : logs_) l->sample_row(t, values); }
   void flush() override { for (auto& l : logs_) l->flush(); }
   void close() override {
     std::string first;
@@ -71,6 +78,8 @@ class FanOut : public LogWriter {
 
  private:
   std::vector<std::unique_ptr<LogWriter>> logs_;
+  std::vector<const Channel*> channels_;
+  std::vector<double> row_;
 };
 
 bool ends_with(const std::string& s, const char* suffix) {
@@ -150,7 +159,7 @@ std::unique_ptr<LogWriter> open_log(const std::string& dir, const std::vector<st
   }
   if (logs.empty()) throw std::invalid_argument("no log format given (csv, hdf5)");
   if (logs.size() == 1) return std::move(logs.front());
-  return std::make_unique<FanOut>(std::move(logs));
+  return std::make_unique<FanOut>(std::move(logs), std::move(channels));
 }
 
 nlohmann::json log_columns_json(const std::vector<LogColumn>& cols, const std::vector<std::string>& files,

@@ -23,6 +23,11 @@ class LogWriter {
  public:
   virtual ~LogWriter() = default;  // closes without throwing (call close() to see errors)
   virtual void sample(double t) = 0;  // reads every channel now
+  // The same with the channels' values read already (one per channel, in order): several
+  // backends and the run's other readers then hold the values of one read. A channel's
+  // getter need not give the same value twice (an effector's force is that of the last
+  // stage the physics evaluated, which a probe of the dynamics by another getter moves).
+  virtual void sample_row(double t, const double* values) = 0;
   virtual void flush() = 0;           // every row sampled so far is in the file(s); throws on I/O errors
   virtual void close() = 0;           // flush, then close; throws on I/O errors
   virtual bool failed() const = 0;    // an I/O error happened (the run loop may stop)

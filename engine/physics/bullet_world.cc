@@ -320,6 +320,52 @@ class BulletWorld final : public World, private OdeSystem {
     }
   }
 
+  int state_size() const override { return n_; }
+  void get_state(double* y) const override { std::copy(y_.begin(), y_.end(), y); }
+  void set_state(const double* y) override {
+    std::copy(y, y + n_, y_.begin());
+    unpack();
+    if (dopri_) dopri_->reset();  // FSAL's f(t, y) was for the old state
+  }
+  // bullet_plant.h's layout: base COM position and attitude, joint positions, base COM
+  // velocity and angular velocity (world axes), joint rates, effector states.
+  std::vector<std::string> state_names() const override {
+    std::vector<std::string> out;
+    out.reserve(size_t(n_));
+    for (size_t i = 0; i < plants_.size(); ++i) {
+      const PlantModel& m = plants_[i]->model();
+      const std::string& b = m.name;
+      const size_t first = out.size();
+      auto joint = [&](const PlantLink& l) { return b + "." + (l.joint.empty() ? l.name : l.joint); };
+      if (m.floating)
+        for (const char* c : {"base.com.x", "base.com.y", "base.com.z", "base.q.w", "base.q.x", "base.q.y", "base.q.z"})
+          out.push_back(b + "." + c);
+      for (const auto& l : m.links) {
+        if (l.nqv == 1) out.push_back(joint(l) + ".q");
+        if (l.nqv == 4) for (const char* c : {".q.w", ".q.x", ".q.y", ".q.z"}) out.push_back(joint(l) + c);
+      }
+      if (m.floating)
+        for (const char* c : {"base.v.x", "base.v.y", "base.v.z", "base.w.x", "base.w.y", "base.w.z"})
+          out.push_back(b + "." + c);
+      for (const auto& l : m.links) {
+        if (l.ndof == 1) out.push_back(joint(l) + ".qd");
+        if (l.ndof == 3) for (const char* c : {".w.x", ".w.y", ".w.z"}) out.push_back(joint(l) + c);
+      }
+      for (size_t e = 0; e < m.effector_offset.size(); ++e) {
+        const int end = e + 1 < m.effector_offset.size() ? m.effector_offset[e + 1] : m.ne;
+        const std::string kind = e < m.effector_elements.size() ? m.effector_elements[e].second : "effector";
+        for (int k = m.effector_offset[e]; k < end; ++k)
+          out.push_back(fmt::format("{}.{}{}[{}]", b, kind, e, k - m.effector_offset[e]));
+      }
+      // What the names above do not cover (a layout this list does not know yet) by index.
+      out.resize(first + size_t(m.state_size()));
+      for (size_t k = first; k < out.size(); ++k)
+        if (out[k].empty()) out[k] = fmt::format("{}.y[{}]", b, k - first);
+    }
+    out.resize(size_t(n_));
+    return out;
+  }
+
   std::string stepper_description() const override {
     const std::string v = bullet_version();
     switch (integrator_) {

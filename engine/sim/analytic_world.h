@@ -20,6 +20,10 @@ class AnalyticWorld : public World {
   std::string check_finite() const override { return model_->check_finite(); }
   void link_poses(std::vector<LinkPose>& out) const override;
   std::string stepper_description() const override { return "rk4 on the analytic model '" + model_->name() + "'"; }
+  int state_size() const override { return model_->state_size(); }
+  void get_state(double* y) const override;
+  void set_state(const double* y) override;
+  std::vector<std::string> state_names() const override;
   AnalyticModel& model() { return *model_; }
 
  private:

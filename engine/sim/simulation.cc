@@ -9,6 +9,8 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -254,15 +256,7 @@ void Simulation::start_outputs(const std::string& dir) {
   log_info_ = {{"files", log_->files()}, {"columns", kLogColumnsFile}, {"rate", rate}};
   if (spec_.log.rate > 0) log_info_["requested_rate"] = spec_.log.rate;
   write_manifest(dir);
-  LogWriter* log = log_.get();
-  if (log_schedule_.every_steps() > 0) {
-    bus_.subscribe_every("log", Phase::PreStep, log_schedule_.every_steps(),
-                   [log](const StepInfo& s) { log->sample(s.t); });
-  } else {
-    bus_.subscribe("log", Phase::PreStep, 0.0, [log, sched = log_schedule_](const StepInfo& s) {
-      if (sched.due(s.step)) log->sample(s.t);
-    });
-  }
+  subscribe_log();
   if (opt_.frames && !spec_.cameras.empty()) {
     // Absolute: the renderer hands these paths to ffmpeg, which would take "-x/..." for an option.
     std::error_code ec;
@@ -326,23 +320,25 @@ void Simulation::progress(long k, long n, bool final) {
   }
 }
 
-RunResult Simulation::run() {
+void Simulation::begin() {
+  if (begun_) throw std::logic_error("Simulation::begin: the run has begun already");
+  begun_ = true;
   const double dt = spec_.physics.dt;
-  const long n = step_count(spec_.physics.duration, dt);
+  n_ = step_count(spec_.physics.duration, dt);
   started_at_ = utc_now();
-  std::unique_ptr<CrashGuard> crash;
-  std::string work;
   if (!opt_.out_dir.empty()) {
     // Refusals (InputError) and a directory that cannot be started (IoError) leave
     // whatever was there as it was.
     dir_ = opt_.managed_dir ? RunDirectory::managed(opt_.out_dir) : RunDirectory::claim(opt_.out_dir, opt_.overwrite);
-    work = dir_->work_path();
+    work_ = dir_->work_path();
     try {
-      start_outputs(work);
+      start_outputs(work_);
     } catch (...) {
       recorder_.reset();
       log_.reset();
       dir_->abandon();
+      dir_.reset();
+      work_.clear();
       throw;
     }
     nlohmann::json fields = base_summary();
@@ -352,30 +348,76 @@ RunResult Simulation::run() {
     text = text.substr(0, text.rfind('}'));
     while (!text.empty() && (text.front() == '\n' || text.front() == ' ')) text.erase(text.begin());
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-    crash = std::make_unique<CrashGuard>(work + "/summary.json", text, dt);
+    crash_ = std::make_unique<CrashGuard>(work_ + "/summary.json", text, dt);
   }
+  if (!log_ && opt_.log_tap) subscribe_log();  // without a run directory: the tap alone
   start_ = last_progress_ = std::chrono::steady_clock::now();
-  RunResult r;
-  long k = 0;
-  bool logged_last = false;
-  std::exception_ptr bad_input;
+}
+
+// The log (and the tap) after the controllers' calls of a step that is due.
+void Simulation::subscribe_log() {
+  log_row_.resize(logged_.size());
+  if (log_schedule_.every_steps() > 0) {
+    bus_.subscribe_every("log", Phase::PreStep, log_schedule_.every_steps(),
+                         [this](const StepInfo& s) { sample_log(s.t, true); });
+  } else {
+    bus_.subscribe("log", Phase::PreStep, 0.0, [this, sched = log_schedule_](const StepInfo& s) {
+      if (sched.due(s.step)) sample_log(s.t, true);
+    });
+  }
+}
+
+void Simulation::sample_log(double t, bool to_file) {
+  for (size_t i = 0; i < logged_.size(); ++i) log_row_[i] = logged_[i]->get();
+  if (log_ && to_file) log_->sample_row(t, log_row_.data());
+  if (opt_.log_tap) opt_.log_tap(t, log_row_);
+}
+
+long Simulation::advance(long steps) {
+  if (!begun_) throw std::logic_error("Simulation::advance: begin() first");
+  return loop(steps, false);
+}
+
+bool Simulation::ended() const {
+  return ended_ || stop_status_ != RunStatus::Running || (begun_ && k_ >= n_);
+}
+
+// The one loop. Step k, at t = k dt: the PreStep subscribers due at k (once per k: after
+// a pause between advance() calls they have run already), the end of the run when a stop
+// was asked for or k is the last step, the world to t + dt, the checks, the PostStep
+// subscribers due at k + 1. `steps` bounds the world's steps taken; a pause comes before
+// the PreStep calls of the step it reaches, so what is written to the world between two
+// calls is what they see. `final`: the PreStep calls of the step reached and no step.
+long Simulation::loop(long steps, bool final) {
+  const double dt = spec_.physics.dt;
+  long taken = 0;
   try {
-    for (k = 0;; ++k) {
-      time_ = double(k) * dt;
-      bus_.run(Phase::PreStep, k, time_);
-      logged_last = log_schedule_.due(k);
-      if (opt_.max_steps >= 0 && k >= opt_.max_steps && k < n)
-        request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k));
-      if (stop_status_ != RunStatus::Running || k >= n) break;
+    while (!ended_) {
+      if (!pre_done_) {
+        if (taken >= steps && !final) break;
+        time_ = double(k_) * dt;
+        bus_.run(Phase::PreStep, k_, time_);
+        pre_done_ = true;
+        logged_last_ = log_schedule_.due(k_);
+        if (opt_.max_steps >= 0 && k_ >= opt_.max_steps && k_ < n_)
+          request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k_));
+      }
+      if (stop_status_ != RunStatus::Running || k_ >= n_) {
+        ended_ = true;
+        break;
+      }
+      if (taken >= steps) break;
       world_->step(dt);
-      time_ = double(k + 1) * dt;
-      if (crash) crash->set_step(k + 1);
+      ++taken;
+      time_ = double(k_ + 1) * dt;
+      if (crash_) crash_->set_step(k_ + 1);
       if (!world_->state_ok()) {
         std::string bad = world_->check_finite();
         if (bad.empty()) bad = "a state is not finite";
         request_stop(RunStatus::Failed, fmt::format("non-finite state at t = {} s: {}", time_, bad));
-        ++k;
-        logged_last = false;  // the state that failed goes to the log too
+        ++k_;
+        logged_last_ = false;  // the state that failed goes to the log too
+        ended_ = true;
         break;
       }
       if (world_->has_events())
@@ -383,12 +425,14 @@ RunResult Simulation::run() {
           if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_, e));
           else ++dropped_events_;
         }
-      bus_.run(Phase::PostStep, k + 1, time_);
+      bus_.run(Phase::PostStep, k_ + 1, time_);
+      ++k_;
+      pre_done_ = false;
       if (int sig = interrupt_signal().load())
         request_stop(RunStatus::Interrupted, fmt::format("signal {} ({})", sig, strsignal(sig)));
       if (log_ && log_->failed()) request_stop(RunStatus::IoError, log_->error());
-      if ((k & 255) == 0) {
-        progress(k, n, false);
+      if (((k_ - 1) & 255) == 0) {
+        progress(k_ - 1, n_, false);
         if (recorder_) {
           const std::string e = recorder_->write_error();
           if (!e.empty()) request_stop(RunStatus::IoError, e);
@@ -397,23 +441,49 @@ RunResult Simulation::run() {
     }
   } catch (const InputError& e) {
     // Bad input found only once running: keep what was simulated, then report it as bad input.
-    bad_input = std::current_exception();
+    bad_input_ = std::current_exception();
     request_stop(RunStatus::Failed, e.what());
-    logged_last = false;
+    logged_last_ = false;
+    ended_ = true;
   } catch (const IoError& e) {
     request_stop(RunStatus::IoError, e.what());
-    logged_last = false;
+    logged_last_ = false;
+    ended_ = true;
   } catch (const std::exception& e) {
     request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
-    logged_last = false;
+    logged_last_ = false;
+    ended_ = true;
+  }
+  return taken;
+}
+
+RunResult Simulation::run() {
+  begin();
+  advance(std::numeric_limits<long>::max());
+  return end();
+}
+
+RunResult Simulation::end() {
+  if (!begun_) throw std::logic_error("Simulation::end: begin() first");
+  if (finished_) throw std::logic_error("Simulation::end: the run has ended already");
+  finished_ = true;
+  loop(0, true);  // the calls at the step reached
+  if (!ended_) {
+    request_stop(RunStatus::Interrupted, fmt::format("stopped by the caller at t = {} s (step {} of {})", time_, k_, n_));
+    ended_ = true;
   }
   // The last state reached is always in the log, whatever the decimation or the reason to stop.
-  if (log_ && !logged_last && !log_->failed()) log_->sample(time_);
+  if (!logged_last_) {
+    const bool file = log_ && !log_->failed();
+    if (file || opt_.log_tap) sample_log(time_, file);
+  }
   if (stop_status_ == RunStatus::Running) stop_status_ = RunStatus::Done;
-  r.steps = k;
+  RunResult r;
+  r.steps = k_;
   r.time = time_;
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  progress(k, n, true);
+  progress(k_, n_, true);
+  const std::string work = work_;
   if (!work.empty()) finish_outputs(r, work);
   r.status = stop_status_;
   r.reason = stop_reason_;
@@ -443,7 +513,7 @@ RunResult Simulation::run() {
         r.reason = fmt::format("{} (summary.json still says 'running')", e2.what());
       }
     }
-    crash.reset();
+    crash_.reset();
     try {
       dir_->commit();
     } catch (const IoError& e) {
@@ -453,7 +523,7 @@ RunResult Simulation::run() {
     }
     dir_.reset();
   }
-  if (bad_input) std::rethrow_exception(bad_input);
+  if (bad_input_) std::rethrow_exception(bad_input_);
   return r;
 }
 

@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,7 @@
 
 namespace tvsim {
 
+class CrashGuard;
 class LogWriter;
 class RunDirectory;
 
@@ -54,6 +56,10 @@ struct RunOptions {
   // An IoError makes the run's status io_error.
   std::function<nlohmann::json(const std::string& dir)> post_run;
   std::vector<std::string> command_line;  // for the manifest
+  // Every row the log samples (the scene's <log channels>, logged_channels() order, at its
+  // schedule and the last state reached), with or without a run directory: the values of
+  // the one read the log files get too. Called on the stepping thread.
+  std::function<void(double t, const std::vector<double>& row)> log_tap;
   std::string scene_hash;                 // for the manifest
 };
 
@@ -92,6 +98,22 @@ class Simulation {
   // status io_error instead.
   RunResult run();
 
+  // The same run in parts, for a caller that steps it (run() is begin(), advance() to the
+  // end, end()): begin() starts the outputs as run() does; advance(n) takes up to n more
+  // steps of the one loop and returns how many it took, fewer only when the run ended (its
+  // duration reached, a failure, a stop); end() makes the calls of the step reached (the
+  // controllers' and the log's; a run ended before its duration is "interrupted"), the
+  // final sample, the controllers' finish and the summary, and returns what run() would.
+  // advance() pauses before the PreStep calls of the step it reaches: the state read and
+  // written between two calls is what the next step's controllers see. Errors as run().
+  void begin();
+  long advance(long steps);
+  RunResult end();
+  bool ended() const;                 // advance() takes no more steps
+  long step_index() const { return k_; }  // steps taken
+  double time() const { return time_; }   // [s] k dt
+  long step_total() const { return n_; }  // steps of the whole run (after begin())
+
   // Ends the run after the current step. The first request wins.
   void request_stop(RunStatus status, const std::string& reason);
 
@@ -99,6 +121,9 @@ class Simulation {
   StepBus& bus() { return bus_; }
   const ChannelTable& channels() const { return channels_; }
   Controller* controller(const std::string& name);
+  // The channels the log holds (the scene's <log channels>) and when it samples them.
+  const std::vector<const Channel*>& logged_channels() const { return logged_; }
+  const LogSchedule& log_schedule() const { return log_schedule_; }
 
  private:
   void validate_outputs();
@@ -109,6 +134,9 @@ class Simulation {
   nlohmann::json base_summary() const;
   void finish_outputs(RunResult& r, const std::string& dir);
   void progress(long k, long n, bool final);
+  long loop(long steps, bool final);
+  void subscribe_log();
+  void sample_log(double t, bool to_file);  // one read of the logged channels, to the log and the tap
 
   const SceneSpec& spec_;
   RunOptions opt_;
@@ -131,6 +159,7 @@ class Simulation {
   std::unique_ptr<LogWriter> log_;
   LogSchedule log_schedule_;
   nlohmann::json log_info_;  // the manifest's and summary's "log"
+  std::vector<double> log_row_;
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   Drawables drawables_;
@@ -140,6 +169,14 @@ class Simulation {
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
   double time_ = 0.0;
+  // The loop's place (begin(), advance(), end()).
+  bool begun_ = false, ended_ = false, finished_ = false;
+  bool pre_done_ = false;     // the PreStep calls of step k_ have run
+  bool logged_last_ = false;  // the log sampled step k_
+  long k_ = 0, n_ = 0;
+  std::string work_;          // the run directory being written ("" = none)
+  std::unique_ptr<CrashGuard> crash_;
+  std::exception_ptr bad_input_;
   std::chrono::steady_clock::time_point start_, last_progress_;
   std::string started_at_;
   bool tty_ = false;
