@@ -1,4 +1,5 @@
 #include "engine/app/cli.h"
+#include "engine/app/run_setup.h"
 
 #include <csignal>
 #include <cstdio>
@@ -80,28 +81,15 @@ void add_scene_args(CLI::App* cmd, SceneArgs& a) {
 }
 
 LoadOptions load_options(const SceneArgs& a) {
-  require_utf8("scene", a.scene);
-  LoadOptions o;
+  std::map<std::string, std::string> overrides;
   for (const auto& s : a.sets) {
     require_utf8("--set", s);
     auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError({}, "--set", fmt::format("expected name=value, got '{}'", s));
-    o.overrides[s.substr(0, eq)] = s.substr(eq + 1);
+    overrides[s.substr(0, eq)] = s.substr(eq + 1);
   }
-  std::error_code ec;
-  fs::path scene_dir = fs::weakly_canonical(fs::absolute(a.scene), ec).parent_path();
-  o.allowed_roots.push_back(scene_dir.string());
-  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
-    o.allowed_roots.push_back(data + "/assets");
-    o.allowed_roots.push_back(data + "/scenes");
-  }
-  for (const auto& r : a.allow_roots) {
-    require_utf8("--allow-root", r);
-    o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
-  }
-  add_importer(o, a.model);
-  return o;
+  return scene_load_options(a.scene, overrides, a.allow_roots, a.model);
 }
 
 SceneSpec load(const SceneArgs& a) {
@@ -110,27 +98,12 @@ SceneSpec load(const SceneArgs& a) {
   return load_scene_or_model(a.scene, load_options(a), m);
 }
 
-ControllerRegistry builtin_registry() {
-  ControllerRegistry r;
-  register_builtin_controllers(r);
-  return r;
-}
-
 struct RunArgs {
   std::string out;
   bool quiet = false, no_frames = false, no_plots = false, overwrite = false;
   long max_steps = -1;
 };
 
-// What `run` and `check` validate: the same options, so that check accepts exactly what
-// run starts.
-RunOptions validation_options(bool frames, bool plots) {
-  RunOptions opt;
-  opt.frames = frames;
-  opt.plots = plots;
-  opt.frame_check = FrameRecorder::checker();
-  return opt;
-}
 
 int exit_code(RunStatus s) {
   switch (s) {
@@ -154,14 +127,7 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
   opt.frame_sink = FrameRecorder::factory();
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
-  if (!ra.no_plots && !spec.plots.empty()) {
-    opt.post_run = [quiet = ra.quiet, out = ra.out](const std::string& dir) {
-      PlotRequest req;
-      auto files = plot_runs({dir}, req);
-      if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
-      return nlohmann::json{{"files", files.size()}, {"dir", "plots"}};
-    };
-  }
+  if (!ra.no_plots && !spec.plots.empty()) opt.post_run = plots_after_run(ra.out, ra.quiet);
   ControllerRegistry builtins = builtin_registry();
   RunResult r;
   {
@@ -197,6 +163,52 @@ int cmd_check(const SceneArgs& a, bool load_plugins) {
 }
 
 }  // namespace
+
+LoadOptions scene_load_options(const std::string& scene, const std::map<std::string, std::string>& overrides,
+                               const std::vector<std::string>& allow_roots, const ModelArgs& model) {
+  require_utf8("scene", scene);
+  LoadOptions o;
+  for (const auto& [k, v] : overrides) {
+    require_utf8("--set", k + "=" + v);
+    o.overrides[k] = v;
+  }
+  std::error_code ec;
+  fs::path scene_dir = fs::weakly_canonical(fs::absolute(scene), ec).parent_path();
+  o.allowed_roots.push_back(scene_dir.string());
+  if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
+    o.allowed_roots.push_back(data + "/assets");
+    o.allowed_roots.push_back(data + "/scenes");
+  }
+  for (const auto& r : allow_roots) {
+    require_utf8("--allow-root", r);
+    o.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
+  }
+  add_importer(o, model);
+  return o;
+}
+
+RunOptions validation_options(bool frames, bool plots) {
+  RunOptions opt;
+  opt.frames = frames;
+  opt.plots = plots;
+  opt.frame_check = FrameRecorder::checker();
+  return opt;
+}
+
+std::function<nlohmann::json(const std::string&)> plots_after_run(const std::string& out, bool quiet) {
+  return [quiet, out](const std::string& dir) {
+    PlotRequest req;
+    auto files = plot_runs({dir}, req);
+    if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
+    return nlohmann::json{{"files", files.size()}, {"dir", "plots"}};
+  };
+}
+
+ControllerRegistry builtin_registry() {
+  ControllerRegistry r;
+  register_builtin_controllers(r);
+  return r;
+}
 
 int tvsim_main(int argc, char** argv) {
   CLI::App app{"tvsim: simulation for control of systems whose parameters vary in time"};
