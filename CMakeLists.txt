@@ -17,6 +17,7 @@ endif()
 option(TVSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TVSIM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(TVSIM_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(TVSIM_PYTHON "Build the Python package tvsim (pybind11, python3-dev)" ON)
 include(GNUInstallDirs)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
@@ -61,6 +62,25 @@ target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)
+# The Python package (engine/python). Not in sanitizer builds: an extension built with
+# ASan needs the sanitizer's runtime loaded before the interpreter starts (LD_PRELOAD), and
+# CPython's own allocations, which it never frees at exit, then read as leaks; the same
+# engine is tested under the sanitizers through its C++ tests.
+if(TVSIM_PYTHON AND (TVSIM_SANITIZE OR TVSIM_FUZZ))
+  message(STATUS "tvsim: the Python package is not built in sanitizer builds (see CMakeLists.txt)")
+  set(TVSIM_PYTHON OFF)
+endif()
+if(TVSIM_PYTHON)
+  # The system interpreter (Debian's /usr/bin/python3) unless told otherwise: the package
+  # is built for it and shipped for it.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 REQUIRED CONFIG)
+  add_subdirectory(engine/python)
+endif()
 # libtvsim.so, install rules, the CMake package (find_package(tvsim)) and the .deb.
 include(cmake/tvsim_install.cmake)
 

@@ -32,6 +32,9 @@ MODULES = {
     "app": {"api", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render",
             "sim", "campaign", "testing", "controllers"},
     "controllers": {"api"},
+    # The Python package's binding (pybind11): above the command, over the same engine.
+    "python": {"api", "core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render",
+               "sim", "campaign", "testing", "app", "controllers"},
 }
 
 # Third-party headers by owner: (pattern on the included path, modules allowed to include it).
@@ -47,14 +50,15 @@ THIRD_PARTY = [
     (r"^plplot/|^plplot\.h$", {"render"}),
     (r"^ft2build\.h$|^freetype/|^fontconfig/", {"render"}),
     (r"^hdf5(_hl)?\.h$|^H5[A-Za-z]*\.h$", {"io"}),
-    (r"^nlohmann/", {"io", "render", "sim", "campaign", "testing", "app"}),
+    (r"^nlohmann/", {"io", "render", "sim", "campaign", "testing", "app", "python"}),
     (r"^fmt/", {"core", "spec", "xml", "scene", "import", "analytic", "physics", "io", "render", "sim",
-                "campaign", "testing", "app"}),
+                "campaign", "testing", "app", "python"}),
     (r"^CLI/", {"app"}),
     (r"^urdf_model/|^urdf_parser/|^urdf_world/|^console_bridge/", {"import"}),
     (r"^mujoco/|^mujoco\.h$", {"import"}),
     (r"^dlfcn\.h$", {"core", "sim"}),  # core/shared_library; sim's plugin loader until it uses it
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
+    (r"^pybind11/|^Python\.h$", {"python"}),  # the Python package's binding only
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
