@@ -86,3 +86,28 @@ if(TVSIM_DEBIAN_PYTHON3)
   set_tests_properties(report_browser PROPERTIES TIMEOUT 120)
 endif()
 add_subdirectory(fuzz)
+
+# The Python package (engine/python): its pytest suite (tests/python) and the example
+# project's (examples/python), run by the interpreter the package is built for (Debian's
+# /usr/bin/python3 with python3-pytest and python3-numpy) on the build tree's package.
+if(TVSIM_PYTHON)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE tvsim_pytest_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(tvsim_pytest_rc EQUAL 0)
+    file(GLOB tvsim_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    set(tvsim_python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "TVSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                         "TVSIM_BIN=$<TARGET_FILE:tvsim>")
+    foreach(f IN LISTS tvsim_python_tests)
+      get_filename_component(n ${f} NAME_WE)
+      add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f}
+               WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+      set_tests_properties(python.${n} PROPERTIES ENVIRONMENT "${tvsim_python_env}")
+    endforeach()
+    add_test(NAME python.example COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+             ${PROJECT_SOURCE_DIR}/examples/python WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.example PROPERTIES ENVIRONMENT "${tvsim_python_env}")
+  else()
+    message(WARNING "tvsim: ${Python_EXECUTABLE} lacks pytest or numpy (Debian: python3-pytest python3-numpy); "
+                    "the Python package's tests are not run")
+  endif()
+endif()
