@@ -2,7 +2,8 @@
 #
 #   cmake --install build [--prefix DIR]    bin/tvsim, lib/libtvsim.so, include/tvsim/*.h,
 #                                           lib/cmake/tvsim/ (find_package(tvsim CONFIG)),
-#                                           share/tvsim/{scenes,assets,examples}, share/doc/tvsim/
+#                                           share/tvsim/{scenes,assets,examples}, share/doc/tvsim/,
+#                                           lib/python3/dist-packages/tvsim/ (engine/python)
 #   (cd build && cpack -G DEB)              tvsim_<version>_<arch>.deb of the same files under /usr
 #
 # Installed paths are relative to the prefix (the executable's RUNPATH, the package
@@ -63,7 +64,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/assets
         PATTERN "*.py" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tvsim/examples
-        PATTERN "build*" EXCLUDE)
+        PATTERN "build*" EXCLUDE PATTERN "__pycache__" EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
@@ -89,7 +90,8 @@ set(CPACK_PACKAGE_DESCRIPTION
     "tvsim runs XML scenes on Bullet's multibody dynamics in double precision, with controller
 plugins, analytic twins of the plants, logs, plots and offscreen frames. This package holds the
 tvsim command, libtvsim, the plugin API headers, the plugin test kit, the CMake package
-(find_package(tvsim)), the built-in scenes and an example plugin project.")
+(find_package(tvsim)), the Python package tvsim (for python3), the built-in scenes and
+example projects in C++ and Python.")
 set(CPACK_PACKAGE_CONTACT "tvsim maintainers <tvsim@example.org>")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
@@ -100,6 +102,13 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS ${PROJECT_BINARY_DIR})
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo, libeigen3-dev")
+# The Python package's extension is built for one interpreter version (its ABI), and its
+# arrays are numpy's.
+if(TVSIM_PYTHON)
+  math(EXPR tvsim_py_next "${Python_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+         ", python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), python3 (<< ${Python_VERSION_MAJOR}.${tvsim_py_next}), python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "cmake, g++")
 # MuJoCo only imports MJCF models and is loaded when one is (engine/import/mujoco/mujoco_library.h).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libmujoco2.2.2, ffmpeg, libgtest-dev")

@@ -5,8 +5,12 @@
 #     installed include directory and Eigen on its include path, and load it;
 #  3. configure, build and test a copy of examples/ (outside the source tree) against the
 #     installed package only, and check that nothing of it points into the source tree;
-#  4. build the Debian package, install it with apt-get, run the default scene of the
-#     installed tvsim from /tmp, then remove the package again (TVSIM_SKIP_DEB=1 skips 4).
+#  4. the Python package from the prefix (PYTHONPATH=<prefix>/lib/python3/dist-packages):
+#     it imports, finds the installed scenes and libtvsim, and the example's pytest suite
+#     (examples/python) passes against it;
+#  5. build the Debian package, install it with apt-get, run the default scene of the
+#     installed tvsim from /tmp with the command and with the system python3 (no
+#     PYTHONPATH), then remove the package again (TVSIM_SKIP_DEB=1 skips 5).
 # TVSIM_BUILD_DIR (default build) must be configured and built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +24,10 @@ start=$(date +%s)
 step() { echo "-- $* ($(( $(date +%s) - start )) s)"; }
 
 step "install to $work/prefix"
-cmake --build "$build" -j"$jobs" --target tvsim tvsim_shared >/dev/null
+targets=(tvsim tvsim_shared)
+# The Python package, when this build has it (not in sanitizer builds: docs/python.md).
+if ls "$build"/python/tvsim/_core.*.so >/dev/null 2>&1; then python=1; targets+=(tvsim_python); else python=0; fi
+cmake --build "$build" -j"$jobs" --target "${targets[@]}" >/dev/null
 cmake --install "$build" --prefix "$work/prefix" --strip >/dev/null
 prefix="$work/prefix"
 test -x "$prefix/bin/tvsim" && test -f "$prefix/include/tvsim/controller.h" && test -f "$prefix/include/tvsim/testing.h"
@@ -49,6 +56,23 @@ if grep -rlF "$src" "$work/example/build" --include=CMakeCache.txt --include=*.m
 fi
 (cd "$work/example/build" && ctest --output-on-failure -j"$jobs")
 
+if [ "$python" = 1 ]; then
+  step "the Python package from the prefix"
+  pkg="$prefix/lib/python3/dist-packages"
+  test -f "$pkg/tvsim/__init__.py" && ls "$pkg"/tvsim/_core.*.so >/dev/null
+  (cd /tmp && PYTHONPATH="$pkg" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 - "$prefix" <<'PY'
+import sys, tvsim
+prefix = sys.argv[1]
+assert tvsim.__file__.startswith(prefix), tvsim.__file__
+assert tvsim.data_dir() == prefix + "/share/tvsim", tvsim.data_dir()
+r = tvsim.run(tvsim.scene_path("twolink_spinup.xml"))
+assert r.ok and len(r.log["time"]) == 5001, r
+print("python:", r, "from", tvsim.__file__)
+PY
+  )
+  (cd "$work/example/python" && PYTHONPATH="$pkg" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -m pytest -q -p no:cacheprovider)
+fi
+
 if [ "${TVSIM_SKIP_DEB:-0}" = 1 ]; then step "done (no .deb)"; exit 0; fi
 step "the Debian package"
 rm -f "$build"/tvsim_*.deb
@@ -71,4 +95,18 @@ step "the installed tvsim runs its default scene from /tmp"
 (cd /tmp && /usr/bin/tvsim run /usr/share/tvsim/scenes/spacecraft_slosh.xml --out "$work/run" --quiet)
 grep -q '"status": "done"' "$work/run/summary.json"
 ls "$work/run/frames/main" | head -1 >/dev/null
+if [ "$python" = 1 ]; then
+  step "the installed package with the system python3, from /tmp"
+  test -f /usr/lib/python3/dist-packages/tvsim/__init__.py
+  (cd /tmp && env -u PYTHONPATH PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 - "$work/pyrun" <<'PY'
+import json, sys, tvsim
+assert tvsim.__file__.startswith("/usr/lib/python3/dist-packages/tvsim/"), tvsim.__file__
+assert tvsim.data_dir() == "/usr/share/tvsim", tvsim.data_dir()
+r = tvsim.run("/usr/share/tvsim/scenes/spacecraft_slosh.xml", out=sys.argv[1])
+assert r.ok, r
+assert json.load(open(sys.argv[1] + "/summary.json"))["status"] == "done"
+print("python:", r, "from", tvsim.__file__)
+PY
+  )
+fi
 step "done"
