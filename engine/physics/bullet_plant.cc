@@ -31,7 +31,7 @@ BulletPlant::BulletPlant(const MultibodySpec& spec, const PhysicsSpec& physics)
   principal(spec.base_inertial, pm.base, "the base of '" + pm.name + "'", !pm.floating);
   for (int i = 0; i < n; ++i)
     principal(spec.links[size_t(i)].inertial, pm.links[size_t(i)], "link '" + pm.links[size_t(i)].name + "'", true);
-  stop_hold_.resize(pm.stops.size());
+  joint_modes_.resize(pm.event_joints.size());
 
   const std::vector<BodyMass>& bm = masses_.body;
   mb_ = std::make_unique<btMultiBody>(n, bm[0].mass, to_bt(bm[0].moments), !pm.floating, false);

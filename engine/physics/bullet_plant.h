@@ -196,25 +196,49 @@ class BulletPlant final : public Plant {
   void set_joint_state(const VecX& q, const VecX& qd);
   void set_base_state(const Pose& world_T_base, const Vec3& v_origin_world, const Vec3& w_body);
 
-  // ------------------------------------------------------------------ joint stops
-  // A limited 1-dof joint: its stop positions and restitution. Under tvsim's integrators
-  // the world locates the time the joint reaches a stop (engine/physics/joint_stops.h),
-  // applies the impact impulse here, and may hold the joint at the stop (a unilateral
-  // constraint applied inside derivative()) until the constraint force would pull.
-  // The stops are the model's; whether each is held is run data.
+  // ------------------------------------------------------------------ joint stops and friction
+  // Limited 1-dof joints and 1-dof joints with Coulomb friction move in modes (free,
+  // stuck, held at a stop) whose switches are events: under tvsim's integrators the world
+  // locates them inside a step (engine/physics/joint_events.h) with the guards below and
+  // hands them to joint_event. A constrained joint (stuck or held) keeps qd = 0 through a
+  // constraint force inside derivative(); a free joint's Coulomb friction is -coulomb * dir
+  // with its slip direction dir. The modes are run data; the joints are the model's.
   using Stop = PlantStop;
   const std::vector<Stop>& stops() const { return model_->stops; }
-  // Stop k: 0 free, -1 held at lower, +1 held at upper.
-  int stop_held(int k) const { return stop_hold_[size_t(k)].held; }
-  // At state y (this plant's part), the joint of stop k reaches the stop on `side` (-1
-  // lower, +1 upper) with rate qd-: q is set to the stop and the rates change by the
-  // generalized impulse along the joint that makes qd+ = -e qd- (Newton's law, e = the
-  // stop's restitution; the other joints and the base take the reaction, momentum is
-  // kept). Then, if the joint would come back to the stop within hold_window [s] (or is
-  // pressed against it with no rebound), it is held. Returns true when held.
-  bool stop_impact(double t, double* y, int k, int side, double hold_window);
-  // Releases held joints whose constraint force at (t, y) would pull; true if any changed.
-  bool release_stops(double t, double* y);
+  const std::vector<PlantEventJoint>& event_joints() const { return model_->event_joints; }
+  enum JointModeKind : int { kFree = 0, kStuck = 1, kAtLower = 2, kAtUpper = 3 };
+  struct JointMode {
+    int mode = kFree;
+    int dir = 0;         // free with Coulomb friction: the slip's sign (+1, -1); 0: sgn(qd)
+    double force = 0.0;  // constrained: the constraint's generalized force [N m or N] (along +qd)
+  };
+  const JointMode& joint_mode(int e) const { return joint_modes_[size_t(e)]; }
+  // Per event joint, three guards: 3e the distance to the nearer stop (free, limited), 3e+1
+  // dir * qd (free, slipping), 3e+2 the constraint force's distance to its bounds
+  // (constrained); +inf where a guard does not apply. Each is >= 0 while the mode holds.
+  int guard_count() const { return 3 * int(model_->event_joints.size()); }
+  void guards(double t, const double* y, double* g);
+  // At the start of a step at (t, y) (this plant's part): modes made consistent with the
+  // step's loads (a joint at rest may stick or rest on its stop; a constrained joint whose
+  // force would leave its bounds is released). True when a mode or y changed.
+  bool settle_joint_modes(double t, double* y, double h);
+  // At a located event (t, y): `fired` lists the guards that crossed zero. Impacts of every
+  // joint at its stop are resolved together (joint_events.h), bouncing that would return
+  // within h ends in a hold, and the modes are settled.
+  void joint_event(double t, double* y, double h, const std::vector<int>& fired);
+  // The impact map at (t, y) over the joints `contacts` (event joint indices, each at its
+  // stop: side -1 lower, +1 upper, in `sides`): the generalized impulses along those joints,
+  // none pulling, that stop every approach (plastic, e = 0) plus each one's restitution
+  // share (Poisson's), never adding energy. Returns the change of kinetic energy [J].
+  double impact(double t, double* y, const std::vector<int>& contacts, const std::vector<int>& sides);
+  struct JointEventStats {
+    bool stepped = false;             // the joints' events were handled (tvsim's integrators)
+    long impacts = 0;                 // impacts (events where some joint approached a stop)
+    long holds = 0, sticks = 0;       // joints that came to rest on a stop, that stuck
+    double energy_lost = 0.0;         // kinetic energy the impacts took [J]
+    double worst_gain = -1e300;       // largest change of kinetic energy at one impact [J] (<= 0)
+  };
+  const JointEventStats& joint_event_stats() const { return event_stats_; }
   // Bullet's stepping: a unilateral joint-limit constraint per stop in the dynamics world.
   void make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out);
 
@@ -276,8 +300,17 @@ class BulletPlant final : public Plant {
   void write_bullet_state(const double* y);
   // Bullet's articulated-body accelerations acc (6 base + dofs, Bullet order) at the state
   // in the btMultiBody (computeAccelerations must have run at it) corrected for armature
-  // and held stops: exact, through M^-1 columns from calcAccelerationDeltasMultiDof.
+  // and constrained joints: exact, through M^-1 columns from calcAccelerationDeltasMultiDof.
   void correct_accelerations(double* acc, bool with_holds);
+  // Joint accelerations at (t, y) with the event joints in `release` free (friction off
+  // while their qd is 0) and the other constrained joints held, into acc (nv joint rates
+  // part: the joints' dofs); leaves the articulated inertias of y cached.
+  void free_accelerations(double t, const double* y, const std::vector<int>& release, std::vector<double>& acc);
+  // (M + A)^-1 restricted to the dofs of event joints `rows` (W), and its columns (6 + dofs x rows).
+  void inverse_inertia_block(const std::vector<int>& rows, MatX& W, MatX& cols);
+  // Resolves the constrained joints' modes by the acceleration complementarity problem.
+  bool settle_constrained(double t, double* y);
+  void count_constrained();
   // Column of (M + A)^-1 for joint dof d (Bullet order, 6 + dofs) into out.
   void effective_inverse_column(int dof, double* out);
   void prepare_armature();
@@ -315,14 +348,11 @@ class BulletPlant final : public Plant {
   VecX tau_cmd_;                          // held joint torques, per actuated joint (as commanded)
   VecX tau_applied_;                      // the same, clipped to the joints' effort limits (kept with limits only)
   const VecX& applied_torques() const { return model_->has_limits ? tau_applied_ : tau_cmd_; }
-  struct StopHold {                       // per stop of the model
-    int held = 0;                         // 0 free, -1 held at lower, +1 held at upper
-    double force = 0.0;                   // constraint generalized force of the last held evaluation [N m or N]
-  };
-  std::vector<StopHold> stop_hold_;
-  int held_count_ = 0;
+  std::vector<JointMode> joint_modes_;     // per event joint of the model
+  int constrained_count_ = 0;              // event joints stuck or held
+  JointEventStats event_stats_;
   bool clip_efforts_ = true;
-  bool probing_ = false;                  // accelerations(): the free dynamics, no held stops
+  bool probing_ = false;                  // accelerations(): the free dynamics, no held stops, friction sgn(qd)
   struct LimitStats {                     // per actuated joint
     double effort_time = 0.0, velocity_time = 0.0, peak_speed_ratio = 0.0;
     bool effort_reported = false, velocity_reported = false;

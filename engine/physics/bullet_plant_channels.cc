@@ -173,6 +173,16 @@ void BulletPlant::finish(Metrics& metrics) {
       metrics.set(b + "peak_speed_over_velocity_limit", s.peak_speed_ratio, "");
     }
   }
+  // Joint stops and friction under tvsim's integrators (joint_events.h).
+  if (event_stats_.stepped) {
+    const JointEventStats& e = event_stats_;
+    const std::string b = pm.name + ".joint_events.";
+    metrics.set(b + "impacts", double(e.impacts), "");
+    metrics.set(b + "holds", double(e.holds), "");
+    metrics.set(b + "sticks", double(e.sticks), "");
+    metrics.set(b + "impact_energy_lost", e.energy_lost, "J");
+    if (e.impacts > 0) metrics.set(b + "largest_impact_energy_change", e.worst_gain, "J");
+  }
 }
 
 std::string BulletPlant::velocity_at_clamp() const {

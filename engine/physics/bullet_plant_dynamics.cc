@@ -22,7 +22,15 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
     const PlantLink& L = pm.links[size_t(i)];
     const btScalar* qd = rates + L.vi;
     if (L.ndof == 1) {
-      mb.getLink(i).m_jointTorque[0] += -L.viscous * qd[0] - L.coulomb * sgn(qd[0]);
+      // Coulomb friction: the slip's direction while free (the mode's, sgn(qd) while
+      // probing or without one); a constrained joint's is part of its constraint force.
+      double dir = sgn(qd[0]);
+      const int e = pm.event_joint_of_link[size_t(i)];
+      if (e >= 0 && !probing_) {
+        const JointMode& jm = joint_modes_[size_t(e)];
+        dir = jm.mode != kFree ? 0.0 : jm.dir != 0 ? double(jm.dir) : dir;
+      }
+      mb.getLink(i).m_jointTorque[0] += -L.viscous * qd[0] - L.coulomb * dir;
     } else {
       const double wn = std::sqrt(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2]);
       for (int d = 0; d < 3; ++d)
@@ -73,7 +81,7 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
     mb.addLinkForce(int(i), to_bt(Vec3(masses_.body[i + 1].mass * pm.gravity)));
   mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_->r, scratch_->v, scratch_->m, false, false, false);
   btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
-  const bool holds = held_count_ > 0 && !probing_;
+  const bool holds = constrained_count_ > 0 && !probing_;
   if (!pm.armature_dofs.empty() || holds) correct_accelerations(acc, holds);
   if (pm.floating) {
     const double* q = y + 3;
@@ -102,8 +110,8 @@ void BulletPlant::derivative(double t, const double* y, double* dy) {
     for (int d = 0; d < L.ndof; ++d) dy[vj + L.vi + d] = acc[6 + L.vi + d];
   }
   if (holds)
-    for (size_t k = 0; k < pm.stops.size(); ++k)
-      if (stop_hold_[k].held != 0) { dy[pm.stops[k].qi] = 0.0; dy[pm.stops[k].vi] = 0.0; }
+    for (size_t k = 0; k < pm.event_joints.size(); ++k)
+      if (joint_modes_[k].mode != kFree) { dy[pm.event_joints[k].qi] = 0.0; dy[pm.event_joints[k].vi] = 0.0; }
   if (pm.ne > 0) std::copy(scratch_->effector_dx.begin(), scratch_->effector_dx.end(), dy + pm.nq + pm.nv);
 }
 
@@ -212,8 +220,9 @@ void BulletPlant::effective_inverse_column(int dof, double* out) {
   Eigen::Map<VecX>(out, N) -= S.Ga * z;
 }
 
-// Held stops: the joints h of H keep qdd_h = 0 through constraint forces lambda along
-// them: qdd = qdd_free + B lambda with B = (M + A)^-1 columns at H, B[H] lambda = -qdd_free[H].
+// Constrained joints (stuck, or held at a stop): the joints h of H keep qdd_h = 0 through
+// constraint forces lambda along them: qdd = qdd_free + B lambda with B = (M + A)^-1
+// columns at H, B[H] lambda = -qdd_free[H].
 void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
   const PlantModel& pm = *model_;
   const int N = 6 + mb_->getNumDofs();
@@ -229,9 +238,9 @@ void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
   }
   if (!with_holds) return;
   S.held_dofs.clear(); S.held_stops.clear();
-  for (size_t k = 0; k < pm.stops.size(); ++k)
-    if (stop_hold_[k].held != 0) {
-      S.held_dofs.push_back(6 + pm.links[size_t(pm.stops[k].link)].vi);
+  for (size_t k = 0; k < pm.event_joints.size(); ++k)
+    if (joint_modes_[k].mode != kFree) {
+      S.held_dofs.push_back(6 + pm.event_joints[k].dof);
       S.held_stops.push_back(int(k));
     }
   const int h = int(S.held_dofs.size());
@@ -243,64 +252,9 @@ void BulletPlant::correct_accelerations(double* acc, bool with_holds) {
     rhs[i] = -a[S.held_dofs[size_t(i)]];
     for (int c = 0; c < h; ++c) S.S(i, c) = S.B(S.held_dofs[size_t(i)], c);
   }
-  S.lambda = S.S.partialPivLu().solve(rhs);
+  S.lambda = S.S.llt().solve(rhs);
   a += S.B * S.lambda;
-  for (int c = 0; c < h; ++c) stop_hold_[size_t(S.held_stops[size_t(c)])].force = S.lambda[c];
-}
-
-bool BulletPlant::stop_impact(double t, double* y, int k, int side, double hold_window) {
-  const PlantModel& pm = *model_;
-  const Stop& st = pm.stops.at(size_t(k));
-  const int N = 6 + mb_->getNumDofs();
-  const int vj = pm.joint_rate_offset();
-  Scratch& S = *scratch_;
-  S.dy.resize(size_t(state_size()));
-  y[st.qi] = side < 0 ? st.lower : st.upper;
-  // The inverse inertia at the impact configuration: a forward-dynamics pass caches the
-  // articulated inertias (and the armature's K) for this configuration.
-  auto free_dynamics = [&] {
-    probing_ = true;
-    derivative(t, y, S.dy.data());
-    probing_ = false;
-  };
-  auto impulse_to = [&](double target) {
-    S.col.assign(size_t(N), 0.0);
-    const int dof = 6 + pm.links[size_t(st.link)].vi;
-    effective_inverse_column(dof, S.col.data());
-    const double lambda = (target - y[st.vi]) / S.col[size_t(dof)];
-    if (pm.floating)
-      for (int c = 0; c < 3; ++c) { y[pm.nq + c] += lambda * S.col[size_t(3 + c)]; y[pm.nq + 3 + c] += lambda * S.col[size_t(c)]; }
-    for (int d = 0; d < mb_->getNumDofs(); ++d) y[vj + d] += lambda * S.col[size_t(6 + d)];
-    y[st.vi] = target;
-  };
-  free_dynamics();
-  impulse_to(-st.restitution * y[st.vi]);
-  // Hold when pressed against the stop and the rebound would return within the window.
-  free_dynamics();
-  const double a = S.dy[size_t(st.vi)];
-  const double v = y[st.vi];
-  const bool pressed = side < 0 ? a < 0.0 : a > 0.0;
-  if (pressed && (v == 0.0 || 2.0 * std::abs(v) < std::abs(a) * hold_window)) {
-    impulse_to(0.0);
-    stop_hold_[size_t(k)].held = side;
-    ++held_count_;
-    return true;
-  }
-  return false;
-}
-
-bool BulletPlant::release_stops(double t, double* y) {
-  if (held_count_ == 0) return false;
-  scratch_->dy.resize(size_t(state_size()));
-  derivative(t, y, scratch_->dy.data());  // records the constraint forces
-  bool changed = false;
-  for (StopHold& st : stop_hold_)
-    if (st.held != 0 && st.held * st.force > 0.0) {  // lower stop pushes up (force > 0)
-      st.held = 0;
-      --held_count_;
-      changed = true;
-    }
-  return changed;
+  for (int c = 0; c < h; ++c) joint_modes_[size_t(S.held_stops[size_t(c)])].force = S.lambda[c];
 }
 
 }  // namespace tvsim

@@ -21,6 +21,7 @@
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/particles.h"
 #include "engine/core/integrators.h"
+#include "engine/physics/joint_events.h"
 #include "engine/physics/joint_stops.h"
 
 namespace tvsim {
@@ -188,9 +189,9 @@ class BulletWorld final : public World, private OdeSystem {
     if (integrator_ == Integrator::Rk4) rk4_ = std::make_unique<Rk4>(n_);
     if (integrator_ == Integrator::Dopri5) dopri_ = std::make_unique<Dopri5>(n_, spec.physics.rtol, spec.physics.atol);
     if (integrator_ != Integrator::Bullet) {
-      std::vector<StopPlant> sp;
+      std::vector<EventPlant> sp;
       for (size_t i = 0; i < plants_.size(); ++i) sp.push_back({plants_[i].get(), offsets_[i]});
-      stops_ = std::make_unique<StopStepper>(std::move(sp), n_);
+      events_ = std::make_unique<JointEventStepper>(std::move(sp), n_);
     }
     for (auto& p : plants_) p->finish_step(0.0, 0.0);
   }
@@ -222,8 +223,8 @@ class BulletWorld final : public World, private OdeSystem {
       case Integrator::Dopri5:
         for (auto& p : plants_)
           if (p->masses_changed()) dopri_->reset();  // FSAL's f(t, y) was for the old masses
-        if (stops_->active()) {
-          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) {
+        if (events_->active()) {
+          events_->step(t, dt, y_.data(), [this](double ts, double h, double* y) {
             dopri_->reset();  // each trial starts from a state of its own
             dopri_->advance(*this, ts, h, y);
           });
@@ -233,8 +234,8 @@ class BulletWorld final : public World, private OdeSystem {
         unpack();
         break;
       default:
-        if (stops_->active())
-          stops_->step(t, dt, y_.data(), [this](double ts, double h, double* y) { rk4_->step(*this, ts, h, y); });
+        if (events_->active())
+          events_->step(t, dt, y_.data(), [this](double ts, double h, double* y) { rk4_->step(*this, ts, h, y); });
         else
           rk4_->step(*this, t, dt, y_.data());
         unpack();
@@ -493,7 +494,7 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints_;  // joint stops (Bullet stepping)
-  std::unique_ptr<StopStepper> stops_;                                // joint stops (rk4, dopri5)
+  std::unique_ptr<JointEventStepper> events_;                         // joint stops and friction (rk4, dopri5)
   std::vector<char> clamp_reported_;  // per plant (char: no bit packing to unpack per step)
   bool extent_reported_ = false;
   std::vector<std::string> pending_events_;

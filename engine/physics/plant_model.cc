@@ -73,6 +73,22 @@ PlantModel::PlantModel(const MultibodySpec& s, const PhysicsSpec& physics)
     st.qi = L.qi;
     st.vi = joint_rate_offset() + L.vi;
   }
+  event_joint_of_link.assign(links.size(), -1);
+  for (size_t i = 0; i < links.size(); ++i) {
+    const PlantLink& L = links[i];
+    const JointSpec& js = s.links[i].joint;
+    if (L.ndof != 1 || !(js.limited || L.coulomb > 0.0)) continue;
+    PlantEventJoint e;
+    e.link = int(i);
+    e.qi = L.qi;
+    e.vi = joint_rate_offset() + L.vi;
+    e.dof = L.vi;
+    e.limited = js.limited;
+    if (js.limited) { e.lower = js.lower; e.upper = js.upper; e.restitution = js.restitution; }
+    e.coulomb = L.coulomb;
+    event_joint_of_link[i] = int(event_joints.size());
+    event_joints.push_back(e);
+  }
   for (size_t i = 0; i < links.size(); ++i) {
     const PlantLink& L = links[i];
     if (L.armature > 0.0)
@@ -143,6 +159,11 @@ std::string to_text(const PlantModel& m) {
   for (const PlantStop& s : m.stops)
     out += fmt::format("stop link {} qi {} vi {} lower {} upper {} restitution {}\n", s.link, s.qi, s.vi,
                        exact(s.lower), exact(s.upper), exact(s.restitution));
+  for (const PlantEventJoint& e : m.event_joints)
+    out += fmt::format("event joint link {} qi {} vi {} dof {} limited {} lower {} upper {} restitution {} coulomb {}\n",
+                       e.link, e.qi, e.vi, e.dof, e.limited, exact(e.lower), exact(e.upper), exact(e.restitution),
+                       exact(e.coulomb));
+  out += "event_joint_of_link " + exact(m.event_joint_of_link) + "\n";
   out += "armature_dofs " + exact(m.armature_dofs) + "\narmature " + exact(m.armature) + "\narmature_link " +
          exact(m.armature_link) + "\n";
   out += fmt::format("has_springs {} has_limits {} clamp {}\n", m.has_springs, m.has_limits, exact(m.clamp));

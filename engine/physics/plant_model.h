@@ -43,6 +43,17 @@ struct PlantStop {
   double lower = 0.0, upper = 0.0, restitution = 0.0;
 };
 
+// A 1-dof joint whose motion has events (engine/physics/joint_events.h): one with stops,
+// Coulomb friction, or both. Its mode (free, stuck, held at a stop) is run data of the plant.
+struct PlantEventJoint {
+  int link = -1;
+  int qi = 0, vi = 0;          // offsets of q and qd in the plant's state vector
+  int dof = 0;                 // the joint's dof among the joints' rates (Bullet's order, after the base's 6)
+  bool limited = false;
+  double lower = 0.0, upper = 0.0, restitution = 0.0;  // [rad or m], [rad or m], [-]
+  double coulomb = 0.0;        // [N m or N]
+};
+
 // A load of the scene on a link, a function of time.
 struct PlantLoad {
   LoadSpec::Kind kind;
@@ -64,6 +75,8 @@ struct PlantModel {
   // State layout: nq positions, nv rates (6 base + joints when floating), ne effector states.
   int nq = 0, nv = 0, ne = 0;
   std::vector<PlantStop> stops;
+  std::vector<PlantEventJoint> event_joints;  // in link order
+  std::vector<int> event_joint_of_link;       // per link: its index in event_joints, or -1
   std::vector<int> armature_dofs;      // Bullet joint dof indices with armature
   std::vector<double> armature;        // [kg m^2 or kg], same order
   std::vector<int> armature_link;      // the link of each, same order

@@ -65,10 +65,15 @@ TEST(ArmSingleLinkBullet, EffectiveInertiaIsThePrescribedInertia) {
 }
 
 // Open loop (no controller, tau = 0): the disturbance drives both twins from rest for 2 s.
-// Same ODE, same RK4 step; they differ by the slider's path error (~1e-10 m) and by the
-// Coulomb friction's switching, which both integrators see at the same stage times.
+// Same ODE, same RK4 step: they differ by the slider's path error (~1e-10 m). Coulomb
+// friction is off in both: the Bullet plant's sticks (at qd = 0 the joint stays at rest
+// while |d| < fc, reversals located inside the step; engine/physics/joint_events.h, held to
+// closed forms in joint_events_test.cc), eq. (21)'s sgn(qd) chatters there instead, so
+// with it the twins part at every reversal (by 1.1e-4 rad over these 2 s).
 TEST(ArmSingleLinkBullet, TrajectoryAgreesWithEquation21) {
   SceneSpec sb = single_link_scene("bullet"), sa = single_link_scene("analytic");
+  sb.bodies.at(0).links.at(0).joint.coulomb = 0.0;
+  sa.analytic->params.set("fc", ParamValue{"0", {}});
   auto wb = build_world(sb), wa = build_world(sa);
   Plant& pb = *wb->plants().front();
   Plant& pa = *wa->plants().front();
