@@ -128,7 +128,8 @@ struct Outcome {
 };
 
 // Runs the scene in memory with its first controller renamed "ctl" (its type and
-// parameters replaced by `replace` when given), without frames.
+// parameters replaced by `replace` when given), without frames and plots: a replaced
+// controller need not publish the channels the scene's own plots draw.
 Outcome run_scene(SceneSpec spec, const CompareOptions& opt, const ControllerRegistry& reg,
                   const std::function<void(ControllerSpec&)>& replace = {}) {
   if (opt.duration > 0.0) spec.physics.duration = opt.duration;
@@ -138,9 +139,11 @@ Outcome run_scene(SceneSpec spec, const CompareOptions& opt, const ControllerReg
   c.name = "ctl";
   spec.controllers = {c};
   spec.cameras.clear();
+  spec.plots.clear();
   RunOptions ro;
   ro.quiet = true;
   ro.frames = false;
+  ro.plots = false;
   Simulation sim(spec, ro, &reg);
   RunResult r = sim.run();
   return {status_name(r.status), r.wall_time, r.summary["metrics"]};
@@ -313,9 +316,14 @@ CLI::App* add_compare_command(CLI::App& app) {
                              "window over several control periods), friction (link 1's friction known, adapted, ignored)")
       ->check(CLI::IsMember({"seed001", "taylor-window", "friction"}));
   cmd->add_option("--root", "repository root (holds scenes/)")->default_str(root);
-  cmd->add_option("--plants", "seed001: only these plant families: single_link, twolink, pouring")->expected(1, -1);
+  cmd->add_option("--plants", "seed001: only these plant families: single_link, twolink, pouring")
+      ->expected(1, -1)
+      ->allow_extra_args()
+      ->check(CLI::IsMember({"single_link", "twolink", "pouring"}));
   cmd->add_option("--controllers", "seed001: only these controllers: taylor_adaptive, robust_switching, computed_torque, pd")
-      ->expected(1, -1);
+      ->expected(1, -1)
+      ->allow_extra_args()
+      ->check(CLI::IsMember({"taylor_adaptive", "robust_switching", "computed_torque", "pd"}));
   cmd->add_option("--duration", "override every scene's duration [s]");
   cmd->add_option("--out,-o", "also write the table to this file");
   return cmd;

@@ -43,6 +43,33 @@ TEST(CompareCommand, FrictionTableHasEveryRowDone) {
   EXPECT_NE(r.out.find("| adapted (eq. 27) |"), std::string::npos) << r.out;
 }
 
+// The default table (the README's seed-001 results) runs its 24 pairs to the end: the
+// scenes' own <plot>s name channels of their own controllers (ctl.Ihat), which the other
+// laws swapped in do not publish, so the pairs run without the scenes' plots.
+TEST(CompareCommand, Seed001TableHasEveryRowDone) {
+  const auto r = run_tvsim("compare --duration 0.05", "seed001");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int rows = 0;
+  EXPECT_EQ(rows_done(r.out, &rows), 24) << r.out << r.err;
+  EXPECT_EQ(rows, 24);
+}
+
+// --plants and --controllers take several names, as --help shows ("..."), and refuse an
+// unknown one.
+TEST(CompareCommand, FiltersTakeSeveralNames) {
+  const auto r = run_tvsim("compare --duration 0.05 --plants single_link twolink --controllers pd computed_torque",
+                           "filters");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int rows = 0;
+  EXPECT_EQ(rows_done(r.out, &rows), 8) << r.out;
+  EXPECT_NE(r.out.find("| two-link experiment, Bullet | computed_torque |"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("| pouring"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("| taylor_adaptive |"), std::string::npos) << r.out;
+  const auto bad = run_tvsim("compare --duration 0.05 --controllers pd nope", "filters_bad");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("nope"), std::string::npos) << bad.err;
+}
+
 TEST(CompareCommand, UnknownTableIsAUsageError) {
   const auto r = run_tvsim("compare --table nope", "bad_table");
   EXPECT_EQ(r.exit_code, 2);
