@@ -167,7 +167,10 @@ Simulation::Simulation(const SceneSpec& spec, std::unique_ptr<World> world, RunO
   } catch (const std::invalid_argument& e) {
     throw InputError(spec.log.loc, "log", e.what());
   }
-  validate_outputs();
+  // Without the plugins' controllers their channels are unknown: the log, plots and
+  // overlays are checked against the channels once the plugins are loaded (`check
+  // --load-plugins`, `run`), and the refusal below names the <plugin> line, not a pattern.
+  validate_outputs(!plugins_skipped);
   if (plugins_skipped) {
     const PluginSpec& p = spec.plugins.front();
     throw InputError(p.loc, "plugin",
@@ -183,7 +186,7 @@ Simulation::Simulation(const SceneSpec& spec, std::unique_ptr<World> world, RunO
 Simulation::~Simulation() = default;
 
 // Everything the outputs will need, checked before anything is written.
-void Simulation::validate_outputs() {
+void Simulation::validate_outputs(bool channels_complete) {
   const double dt = spec_.physics.dt;
   const long n = step_count(spec_.physics.duration, dt);
   if (n < 1 || !(dt <= spec_.physics.duration))
@@ -191,6 +194,11 @@ void Simulation::validate_outputs() {
                      fmt::format("duration {} s and dt {} s give {} steps; a run takes at least one whole step",
                                  spec_.physics.duration, dt, n < 0 ? std::string("too many") : std::to_string(n)));
   logged_ = channels_.select(spec_.log.channels);
+  if (!channels_complete) {
+    if (opt_.frames && !spec_.cameras.empty() && opt_.frame_check)
+      opt_.frame_check(spec_, [](const std::string&) { return true; });  // meshes, sizes; not the channels
+    return;
+  }
   for (const auto& pat : spec_.log.channels) {
     bool any = false;
     for (const auto& c : channels_.all()) any = any || glob_match(pat, c.name);

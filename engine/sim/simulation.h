@@ -101,7 +101,9 @@ class Simulation {
   Controller* controller(const std::string& name);
 
  private:
-  void validate_outputs();
+  // channels_complete = false: controllers of plugins that were not loaded would add
+  // channels, so patterns and overlays are not checked against the channels (the rest is).
+  void validate_outputs(bool channels_complete = true);
   void start_outputs(const std::string& dir);
   void write_manifest(const std::string& dir) const;
   void capture_frames(double t);

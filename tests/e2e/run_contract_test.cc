@@ -27,6 +27,7 @@
 namespace fs = std::filesystem;
 using namespace tvsim::testing;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using nlohmann::json;
 
 namespace {
@@ -365,6 +366,20 @@ TEST(Check, RunsNoPluginCodeUnlessAskedTo) {
   EXPECT_EQ(loaded.exit_code, 0) << loaded.err;
   EXPECT_TRUE(fs::exists(marker)) << "--load-plugins loads the library";
   ::unsetenv("TVSIM_TEST_PLUGIN_MARKER");
+}
+
+// A scene whose log and plots select only the plugin controller's channels: without
+// --load-plugins those channels are unknown, so check refuses it at the <plugin> line (the
+// refusal that says what to do), not at the log's pattern; with the plugin loaded it passes.
+TEST(Check, RefusesAnUnloadedPluginAtItsLineBeforeItsChannels) {
+  auto r = run_tvsim("check " + fixture("scenes/e2e_plugin_channels.xml") + plugin_args(TVSIM_EXAMPLE_PLUGIN), "chkch");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("e2e_plugin_channels.xml:14: error: <plugin>"));
+  EXPECT_THAT(r.err, HasSubstr("--load-plugins"));
+  EXPECT_THAT(r.err, Not(HasSubstr("matches no"))) << r.err;
+  auto loaded = run_tvsim("check --load-plugins " + fixture("scenes/e2e_plugin_channels.xml") +
+                              plugin_args(TVSIM_EXAMPLE_PLUGIN), "chkch2");
+  EXPECT_EQ(loaded.exit_code, 0) << loaded.err;
 }
 
 // Failure 15: a plugin replaced a built-in controller of the same name silently.
