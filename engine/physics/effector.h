@@ -331,7 +331,7 @@ const std::map<std::string, EffectorFactory>& effector_registry();
 
 // Effectors that add rigid bodies to the dynamics world (the element catalog's contact
 // kinds: particles); the Bullet world builds them with its btMultiBodyDynamicsWorld.
-using ContactEffectorFactory = std::function<std::unique_ptr<Effector>(const ElementSpec&, const SceneSpec&, BulletPlant&,
+using ContactEffectorFactory = std::function<std::unique_ptr<Effector>(const ElementSpec&, const SceneSpec&, PlantBuild&,
                                                                        btMultiBodyDynamicsWorld&)>;
 const std::map<std::string, ContactEffectorFactory>& contact_effector_registry();
 
