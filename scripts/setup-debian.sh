@@ -11,7 +11,7 @@ packages=(
   ffmpeg clang libclang-rt-14-dev
   libmujoco-dev libmujoco-samples liburdfdom-dev dart-doc
   libhdf5-dev hdf5-tools python3-pandas python3-numpy python3-h5py chromium
-  pybind11-dev python3-dev python3-pytest
+  pybind11-dev python3-dev python3-pytest python3-matplotlib
   slurm-wlm munge
 )
 missing=()

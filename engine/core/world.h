@@ -121,7 +121,7 @@ class World {
   // The dynamic state: the vector the integrators advance, every plant's part in turn
   // (a Bullet plant's layout is in engine/physics/bullet_plant.h: positions, rates,
   // effector states, in Bullet's frames; an analytic model's is its own). state_names()
-  // gives each element a name ("arm.joint1.q", "craft.base.q.w", "single_link.x[0]").
+  // gives each element a name ("arm.joint1.q", "craft.base.q_principal.w", "link.x[0]").
   // get_state copies it out (state_size() numbers); set_state replaces it and drops all
   // that was computed from the old one (caches, an integrator's carried derivative), so
   // the next step starts from y with the commands held now. Between steps only.

@@ -327,7 +327,8 @@ class BulletWorld final : public World, private OdeSystem {
     unpack();
     if (dopri_) dopri_->reset();  // FSAL's f(t, y) was for the old state
   }
-  // bullet_plant.h's layout: base COM position and attitude, joint positions, base COM
+  // bullet_plant.h's layout: the base's COM position and the attitude of its principal
+  // axes (Bullet's frame, not the scene's base frame), joint positions, the base's COM
   // velocity and angular velocity (world axes), joint rates, effector states.
   std::vector<std::string> state_names() const override {
     std::vector<std::string> out;
@@ -338,14 +339,16 @@ class BulletWorld final : public World, private OdeSystem {
       const size_t first = out.size();
       auto joint = [&](const PlantLink& l) { return b + "." + (l.joint.empty() ? l.name : l.joint); };
       if (m.floating)
-        for (const char* c : {"base.com.x", "base.com.y", "base.com.z", "base.q.w", "base.q.x", "base.q.y", "base.q.z"})
+        for (const char* c : {"base.com.x", "base.com.y", "base.com.z", "base.q_principal.w", "base.q_principal.x",
+                              "base.q_principal.y", "base.q_principal.z"})
           out.push_back(b + "." + c);
       for (const auto& l : m.links) {
         if (l.nqv == 1) out.push_back(joint(l) + ".q");
         if (l.nqv == 4) for (const char* c : {".q.w", ".q.x", ".q.y", ".q.z"}) out.push_back(joint(l) + c);
       }
       if (m.floating)
-        for (const char* c : {"base.v.x", "base.v.y", "base.v.z", "base.w.x", "base.w.y", "base.w.z"})
+        for (const char* c : {"base.v_com.x", "base.v_com.y", "base.v_com.z", "base.w_world.x", "base.w_world.y",
+                              "base.w_world.z"})
           out.push_back(b + "." + c);
       for (const auto& l : m.links) {
         if (l.ndof == 1) out.push_back(joint(l) + ".qd");

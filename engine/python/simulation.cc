@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -231,6 +232,18 @@ py::object path_text(const py::object& p) {
 // ---------------------------------------------------------------- tvsim.Simulation
 
 class PySimulation {
+  // One caller at a time: step() and run() release the GIL, and a second thread (or a
+  // controller calling back into its own simulation) must not touch the world meanwhile.
+  struct Busy {
+    explicit Busy(const PySimulation& s) : s_(s) {
+      if (s_.busy_.exchange(true))
+        throw std::runtime_error("tvsim: this Simulation is stepping (in another thread, or this is a call from "
+                                 "one of its own controllers); use one Simulation per thread");
+    }
+    ~Busy() { s_.busy_.store(false); }
+    const PySimulation& s_;
+  };
+
  public:
   PySimulation(const std::string& scene, py::object overrides, py::object controllers,
                std::vector<std::string> allow_roots)
@@ -240,6 +253,7 @@ class PySimulation {
 
   long step(long n) {
     if (n < 0) throw py::value_error("tvsim: step(n): n >= 0");
+    Busy busy(*this);
     if (finished_) throw_ended();
     const long taken = session_->advance(n);
     session_->reraise();
@@ -247,6 +261,7 @@ class PySimulation {
   }
 
   RunOutput run() {
+    Busy busy(*this);
     if (finished_) throw_ended();
     session_->advance(std::numeric_limits<long>::max());
     finished_ = true;
@@ -258,6 +273,7 @@ class PySimulation {
   }
 
   void reset() {
+    Busy busy(*this);
     session_.reset();
     finished_ = false;
     session_ = std::make_unique<Session>(rq_);
@@ -270,12 +286,14 @@ class PySimulation {
   bool ended() const { return finished_ || session_->sim().ended(); }
 
   py::array_t<double> state() const {
+    Busy busy(*this);
     World& w = session_->sim().world();
     py::array_t<double> a(w.state_size());
     w.get_state(a.mutable_data());
     return a;
   }
   void set_state(py::array_t<double, py::array::c_style | py::array::forcecast> y) {
+    Busy busy(*this);
     World& w = session_->sim().world();
     if (y.ndim() != 1 || y.shape(0) != w.state_size())
       throw py::value_error("tvsim: state: expected " + std::to_string(w.state_size()) + " numbers (state_names), got " +
@@ -286,11 +304,13 @@ class PySimulation {
   std::vector<std::string> state_names() const { return session_->sim().world().state_names(); }
 
   double channel(const std::string& name) const {
+    Busy busy(*this);
     const Channel* c = session_->sim().channels().find(name);
     if (!c) throw py::key_error("tvsim: no channel '" + name + "'");
     return c->get();
   }
   py::dict channels() const {
+    Busy busy(*this);
     py::dict d;
     for (const auto& c : session_->sim().channels().all()) d[py::str(c.name)] = c.get();
     return d;
@@ -324,7 +344,10 @@ class PySimulation {
   }
 
   // A copy of what the recorder holds so far (it grows while stepping).
-  std::shared_ptr<History> log() const { return std::make_shared<History>(*session_->history()); }
+  std::shared_ptr<History> log() const {
+    Busy busy(*this);
+    return std::make_shared<History>(*session_->history());
+  }
   std::string status() const {
     if (!ended()) return "running";
     return finished_ ? status_ : "ended";
@@ -338,6 +361,7 @@ class PySimulation {
   }
   Request rq_;
   std::unique_ptr<Session> session_;
+  mutable std::atomic<bool> busy_{false};
   bool finished_ = false;
   std::string status_;
 };

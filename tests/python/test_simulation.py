@@ -57,8 +57,9 @@ def test_writing_the_state_is_starting_from_it():
 def test_the_state_between_steps_and_reset():
     sim = tvsim.Simulation(SCENES / "spacecraft_slosh.xml", {"burn_start": 0.5, "burn_end": 1.0})
     names = sim.state_names
-    assert names[:7] == ["sc.base.com.x", "sc.base.com.y", "sc.base.com.z", "sc.base.q.w", "sc.base.q.x",
-                         "sc.base.q.y", "sc.base.q.z"]
+    assert names[:7] == ["sc.base.com.x", "sc.base.com.y", "sc.base.com.z", "sc.base.q_principal.w",
+                         "sc.base.q_principal.x", "sc.base.q_principal.y", "sc.base.q_principal.z"]
+    assert "sc.base.w_world.z" in names
     assert len(names) == len(sim.state) and len(set(names)) == len(names)
     x0 = sim.state
     sim.step(150)
@@ -134,3 +135,21 @@ def test_the_gil_is_released_while_the_engine_steps():
     t.join()
     assert sim.steps == 3000
     assert seen["after"] - seen["before"] > 1000, seen
+
+
+def test_a_simulation_refuses_a_second_caller_while_it_steps():
+    class Reentrant(tvsim.Controller):
+        def init(self, ctx):
+            ctx.channels.add("hold.u", "N m", lambda: 0.0)
+
+        def update(self, t, plant):
+            if t > 0:
+                self.sim.step()
+
+    c = Reentrant()
+    sim = tvsim.Simulation(SCENES / "twolink_spinup.xml", controllers={"hold": c})
+    c.sim = sim
+    assert sim.step(10) == 2  # the call at t = 2 ms raised: the run failed there
+    assert sim.ended
+    r = sim.run()
+    assert r.status == "failed" and "this Simulation is stepping" in r.reason

@@ -138,7 +138,7 @@ def slosh_1khz(repeat, seconds):
         c_t, c = best(lambda: tvsim.run(scene, max_steps=steps), repeat)
         p_t, p = best(lambda: tvsim.run(scene, controllers={"ctl": QuaternionPD}, max_steps=steps), repeat)
     assert c.steps == p.steps == steps, (c.reason, p.reason)
-    err = np.degrees(np.max(np.abs(p.log["sc.base.w.x"][-10:])))
+    err = np.degrees(np.max(np.abs(p.log["sc.base.wx"][-10:])))
     print(f"3. spacecraft_slosh at 1 kHz, {seconds:g} s simulated ({steps} steps and calls, best of {repeat}):")
     print(f"   built-in pd_attitude (C++)  {c_t:6.3f} s wall: realtime factor {seconds / c_t:6.1f}")
     print(f"   Python quaternion PD        {p_t:6.3f} s wall: realtime factor {seconds / p_t:6.1f} "
