@@ -17,8 +17,9 @@
    written in Python vs the built-in pd_attitude: the realtime factor (simulated time /
    wall time) of each.
 
-Wall-clock times on a shared machine are noisy: each figure is the best of --repeat runs.
-Nothing is asserted; the ratios are printed.
+Times are CPU times of this process (steadier than wall time on a shared machine; the
+engine and Python run on one thread here, so they are also the wall time of an idle
+machine), each the best of --repeat runs. Nothing is asserted; the ratios are printed.
 """
 import argparse
 import math
@@ -40,37 +41,51 @@ from pd import PythonPD  # noqa: E402
 
 
 class NullController(tvsim.Controller):
+    """What constant_torque does: zero torque, and one log channel <name>.tau1."""
+
     def init(self, ctx):
         self.zero = np.zeros(ctx.plant.dof())
+        ctx.channels.add(ctx.name + ".tau1", "N m", lambda: 0.0)
 
     def update(self, t, plant):
         plant.set_joint_torques(self.zero)
 
 
 class QuaternionPD(tvsim.Controller):
-    """tau = -Kp sgn(qe0) qe_vec - Kd w, qe = q_d^-1 q (body axes): a 1 kHz attitude law."""
+    """tau = -Kp sgn(qe0) qe_vec - Kd w, qe = q_d^-1 q (body axes): a 1 kHz attitude law in
+    plain Python floats (numpy's per-call overhead on 3-vectors, np.cross in particular,
+    would cost more than the law)."""
 
     def init(self, ctx):
-        g = np.array([0.2, -0.1, 0.15])  # the scene's target, a Gibbs vector
-        qd = np.concatenate(([1.0], g)) / math.sqrt(1.0 + g @ g)
-        self.qd_conj = qd * np.array([1.0, -1.0, -1.0, -1.0])
+        self.tau = [0.0, 0.0, 0.0]
+        for i, a in enumerate("xyz"):
+            ctx.channels.add(f"{ctx.name}.tau.{a}", "N m", lambda i=i: self.tau[i])
+        g = (0.2, -0.1, 0.15)  # the scene's target, a Gibbs vector
+        n = math.sqrt(1.0 + g[0] ** 2 + g[1] ** 2 + g[2] ** 2)
+        self.qd = (1.0 / n, -g[0] / n, -g[1] / n, -g[2] / n)  # q_d^-1
         self.kp, self.kd = 8.0, 40.0
 
     def update(self, t, plant):
-        q = plant.base_pose().q
-        a, b = self.qd_conj, q
-        w0 = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3]
-        v = a[0] * b[1:] + b[0] * a[1:] + np.cross(a[1:], b[1:])
-        s = 1.0 if w0 >= 0 else -1.0
-        plant.set_base_torque(-self.kp * s * v - self.kd * plant.base_angular_velocity())
+        a0, a1, a2, a3 = self.qd
+        b0, b1, b2, b3 = plant.base_pose().q
+        w = plant.base_angular_velocity()
+        e0 = a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3
+        e1 = a0 * b1 + b0 * a1 + a2 * b3 - a3 * b2
+        e2 = a0 * b2 + b0 * a2 + a3 * b1 - a1 * b3
+        e3 = a0 * b3 + b0 * a3 + a1 * b2 - a2 * b1
+        k = -self.kp if e0 >= 0 else self.kp
+        self.tau = [k * e1 - self.kd * w[0], k * e2 - self.kd * w[1], k * e3 - self.kd * w[2]]
+        plant.set_base_torque(self.tau)
 
 
 def best(f, repeat):
+    """The least CPU time of `repeat` runs of f (this process, all its threads: on a shared
+    machine CPU time is steadier than wall time), and f's result."""
     out, t = None, math.inf
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         out = f()
-        t = min(t, time.perf_counter() - t0)
+        t = min(t, time.process_time() - t0)
     return t, out
 
 
@@ -138,11 +153,10 @@ def slosh_1khz(repeat, seconds):
         c_t, c = best(lambda: tvsim.run(scene, max_steps=steps), repeat)
         p_t, p = best(lambda: tvsim.run(scene, controllers={"ctl": QuaternionPD}, max_steps=steps), repeat)
     assert c.steps == p.steps == steps, (c.reason, p.reason)
-    err = np.degrees(np.max(np.abs(p.log["sc.base.wx"][-10:])))
     print(f"3. spacecraft_slosh at 1 kHz, {seconds:g} s simulated ({steps} steps and calls, best of {repeat}):")
-    print(f"   built-in pd_attitude (C++)  {c_t:6.3f} s wall: realtime factor {seconds / c_t:6.1f}")
-    print(f"   Python quaternion PD        {p_t:6.3f} s wall: realtime factor {seconds / p_t:6.1f} "
-          f"({1e6 * (p_t - c_t) / steps:.2f} us per call over C++; |w_x| at the end {err:.2g} deg/s)")
+    print(f"   built-in pd_attitude (C++)  {c_t:6.3f} s CPU: realtime factor {seconds / c_t:6.1f}")
+    print(f"   Python quaternion PD        {p_t:6.3f} s CPU: realtime factor {seconds / p_t:6.1f} "
+          f"({1e6 * (p_t - c_t) / steps:.2f} us per call over C++)")
     return seconds / p_t
 
 
