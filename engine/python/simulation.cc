@@ -429,21 +429,23 @@ void bind_simulation(py::module_& m) {
       .def(py::init<const std::string&, py::object, py::object, std::vector<std::string>>(), py::arg("scene"),
            py::arg("overrides") = py::none(), py::arg("controllers") = py::none(),
            py::arg("allow_roots") = std::vector<std::string>{})
-      .def("step", &PySimulation::step, py::arg("n") = 1)
+      .def("step", &PySimulation::step, py::arg("n") = 1,
+           "up to n physics steps (the GIL released); returns how many were taken, fewer only when the run ended")
       .def("_run", &PySimulation::run)
-      .def("reset", &PySimulation::reset)
-      .def_property_readonly("time", &PySimulation::time)
-      .def_property_readonly("steps", &PySimulation::steps)
-      .def_property_readonly("dt", &PySimulation::dt)
-      .def_property_readonly("duration", &PySimulation::duration)
-      .def_property_readonly("ended", &PySimulation::ended)
-      .def_property("state", &PySimulation::state, &PySimulation::set_state)
-      .def_property_readonly("state_names", &PySimulation::state_names)
-      .def("channel", &PySimulation::channel, py::arg("name"))
-      .def("channels", &PySimulation::channels)
-      .def_property_readonly("channel_units", &PySimulation::channel_units)
-      .def("plant", &PySimulation::plant, py::arg("name") = py::none())
-      .def_property_readonly("plant_names", &PySimulation::plant_names)
+      .def("reset", &PySimulation::reset, "builds the run again from the scene (Python controllers get init() again)")
+      .def_property_readonly("time", &PySimulation::time, "[s] simulated time, k dt")
+      .def_property_readonly("steps", &PySimulation::steps, "physics steps taken, k")
+      .def_property_readonly("dt", &PySimulation::dt, "[s] the physics step")
+      .def_property_readonly("duration", &PySimulation::duration, "[s] the run's length")
+      .def_property_readonly("ended", &PySimulation::ended, "no more steps: the duration reached, a failure, a stop")
+      .def_property("state", &PySimulation::state, &PySimulation::set_state,
+                    "the world's state vector, a (m,) float64 copy; assigning writes it (see state_names)")
+      .def_property_readonly("state_names", &PySimulation::state_names, "one name per element of state")
+      .def("channel", &PySimulation::channel, py::arg("name"), "the current value of a log channel")
+      .def("channels", &PySimulation::channels, "{name: current value} of every log channel")
+      .def_property_readonly("channel_units", &PySimulation::channel_units, "{name: unit} of every log channel")
+      .def("plant", &PySimulation::plant, py::arg("name") = py::none(), "a plant by name (the first when None)")
+      .def_property_readonly("plant_names", &PySimulation::plant_names, "the plants' names")
       .def("_log", &PySimulation::log);
 }
 
