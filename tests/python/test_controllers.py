@@ -17,6 +17,14 @@ class Logged(tvsim.Controller):
         ctx.channels.add(ctx.name + ".u", "N m", lambda: 0.0)
 
 
+class OffPD(PythonPD):
+    """The PD with Kp one part in a million off."""
+
+    def init(self, ctx):
+        super().init(ctx)
+        self.kp = self.kp * (1 + 1e-6)
+
+
 def assert_same_logs(a, b, tol):
     assert list(a.log) == list(b.log)
     for name in a.log:
@@ -34,6 +42,9 @@ def test_python_pd_equals_the_builtin_pd_on_the_analytic_arm():
     assert ctl.calls == 5001  # t = 0, 2 ms, ..., 10 s: the period, and the final call
     assert_same_logs(c, p, 1e-12)
     assert np.max(np.abs(c.log["hold.tau1"])) > 10.0  # the PD does work against the disturbance
+    # and the comparison sees a law that differs in the sixth digit of a gain
+    off = tvsim.run(scene, controllers={"hold": OffPD()})
+    assert np.max(np.abs(off.log["arm.q1"] - c.log["arm.q1"])) > 1e-9
 
 
 def test_python_pd_equals_the_builtin_pd_on_a_bullet_plant():

@@ -114,27 +114,33 @@ def test_simulations_in_threads_equal_the_same_runs_alone():
 
 
 def test_the_gil_is_released_while_the_engine_steps():
-    # This thread counts while another steps a simulation. The stepping thread reads the
-    # count just before and just after step(), holding the GIL around the call: had step()
-    # kept the GIL, the count could not change between the two reads.
-    sim = tvsim.Simulation(SCENES / "spacecraft_slosh.xml")
-    count = [0]
-    seen = {}
+    # This thread notes the time while another steps a simulation for a second or two.
+    # Had step() kept the GIL, this thread could not run while it steps: its notes would
+    # have one gap as long as the step (less the interpreter's 5 ms switch interval at
+    # either end). With the GIL released the gaps are the scheduler's, much shorter.
+    import time
+    sim = tvsim.Simulation(SCENES / "single_link_taylor.xml", {"plant": "bullet"})
+    span = {}
     done = threading.Event()
 
     def stepper():
-        seen["before"] = count[0]
-        sim.step(3000)
-        seen["after"] = count[0]
+        span["start"] = time.perf_counter()
+        sim.step(40000)
+        span["end"] = time.perf_counter()
         done.set()
 
+    notes = []
     t = threading.Thread(target=stepper)
     t.start()
     while not done.is_set():
-        count[0] += 1
+        notes.append(time.perf_counter())
     t.join()
-    assert sim.steps == 3000
-    assert seen["after"] - seen["before"] > 1000, seen
+    assert sim.steps == 40000
+    inside = [x for x in notes if span["start"] <= x <= span["end"]]
+    edges = [span["start"]] + inside + [span["end"]]
+    gap = max(b - a for a, b in zip(edges, edges[1:]))
+    length = span["end"] - span["start"]
+    assert gap < length / 3, (gap, length)
 
 
 def test_a_simulation_refuses_a_second_caller_while_it_steps():
