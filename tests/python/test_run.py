@@ -157,3 +157,25 @@ def test_ctrl_c_ends_the_run_as_interrupted_then_raises(tmp_path):
     assert 0 < s["steps"] < 50000
     _, cols = read_csv(out / "log.csv")
     assert cols["time"][-1] == pytest.approx(s["simulated_time"])  # the last state reached is logged
+
+
+def test_every_log_file_and_the_record_hold_one_read_of_each_sample(tmp_path):
+    # single_link_taylor's Bullet twin logs the prescribed-motion force (link_bt.slide.F,
+    # the force of the last stage the physics evaluated) before link_bt.link1.d, whose
+    # joint-space probe evaluates the dynamics again: a second read of a sample gives
+    # another F. log.csv, log.h5 and the record in memory hold the same read.
+    h5py = pytest.importorskip("h5py")
+    text = (SCENES / "single_link_taylor.xml").read_text()
+    text = text.replace('<log decimation="10" channels="link* ctl.*"/>',
+                        '<log decimation="10" channels="link* ctl.*" format="csv hdf5"/>')
+    assert 'format="csv hdf5"' in text
+    scene = tmp_path / "single_link_taylor_h5.xml"
+    scene.write_text(text)
+    r = tvsim.run(scene, {"plant": "bullet", "period": 0.002}, out=tmp_path / "r", max_steps=5000)
+    head, cols = read_csv(tmp_path / "r" / "log.csv")
+    with h5py.File(tmp_path / "r" / "log.h5", "r") as f:
+        assert list(f.keys()) == sorted(head) or set(f.keys()) == set(head)
+        for name in head:
+            assert np.array_equal(f[name][:], cols[name]), name
+            assert np.array_equal(f[name][:], r.log[name]), name
+    assert np.max(np.abs(r.log["link_bt.slide.F"])) > 10.0

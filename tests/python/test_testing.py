@@ -68,7 +68,7 @@ def test_against_a_closed_form_on_both_twins():
     izz, w0, torque = 4.0, 0.5, 0.2
     wz = lambda t: w0 + torque * t / izz  # noqa: E731
     for plant in ("analytic", "bullet"):
-        r = tt.Scenario(TWINS).controller("ctl", BodyTorque, {"torque": torque}).set("w0", "0 0 0.5").plant(plant).run()
+        r = tt.Scenario(TWINS).controller("ctl", BodyTorque, {"torque": torque}).set("w0", [0, 0, 0.5]).plant(plant).run()
         assert r.ok(), r.reason
         h = r.history.renamed("body_bt.base.", "body.").renamed("body_bt.", "body.")
         dw = tt.against(h, "body.wz", wz)
