@@ -126,3 +126,19 @@ def test_sweep_errors_name_the_sweep_line(tmp_path, tvsim_bin):
         tvsim.sweep(sweep, tmp_path / "c2")
     assert e.value.message == err.strip()
     assert e.value.file and e.value.line
+
+
+def test_a_run_directory_holding_a_run_is_refused_as_by_the_command(tvsim_bin, tmp_path):
+    scene = str(SCENES / "twolink_spinup.xml")
+    out = str(tmp_path / "r")
+    first = tvsim.run(scene, out=out, max_steps=20)
+    assert first.out == out
+    before = (tmp_path / "r" / "summary.json").read_text()
+    rc, _, err = cli(tvsim_bin, "run", scene, "--out", out, "--quiet", "--no-frames", "--no-plots")
+    assert rc == 2
+    with pytest.raises(tvsim.InputError) as e:
+        tvsim.run(scene, out=out)
+    assert e.value.message == err.strip() and "--overwrite" in e.value.message
+    assert (tmp_path / "r" / "summary.json").read_text() == before  # the earlier run is intact
+    again = tvsim.run(scene, out=out, overwrite=True, max_steps=30)
+    assert again.steps == 30
