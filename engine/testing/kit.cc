@@ -278,17 +278,26 @@ RunResult Scenario::run() const {
   opt.plots = false;  // no figures: a swapped-in controller need not log what the scene's plots show
   opt.command_line = {"tvsim::testing", scene_};
   if (!out_dir_.empty()) opt.scene_hash = scene_hash(spec);
+  auto result = std::make_shared<RunResult>();
+  // What the log records (its channels, its schedule): the log's own rows, the one read of
+  // each sample that its files get too (a channel's getter need not give the same value
+  // twice: RunOptions::log_tap).
+  const bool as_log = record_.empty() && every_ == 0;
+  if (as_log)
+    opt.log_tap = [result](double t, const std::vector<double>& row) {
+      if (result->history.size() && !(t > result->history.time().back())) return;
+      result->history.append(t, row);
+    };
   Simulation sim(spec, opt, &registry);
 
-  // The recorder: the channels asked for, where the log samples (after the controllers).
+  // Otherwise a recorder: the channels asked for, at the schedule asked for (after the controllers).
   const std::vector<std::string> patterns = record_.empty() ? spec.log.channels : record_;
   for (const auto& p : patterns) {
     bool any = false;
     for (const auto& c : sim.channels().all()) any = any || glob_match(p, c.name);
     if (!any) throw InputError(spec.log.loc, "log", "channel pattern '" + p + "' matches no channel");
   }
-  std::vector<const Channel*> chans = sim.channels().select(patterns);
-  auto result = std::make_shared<RunResult>();
+  std::vector<const Channel*> chans = as_log ? sim.logged_channels() : sim.channels().select(patterns);
   for (const Channel* c : chans) result->history.add_channel(c->name, c->unit);
   auto sample = [chans, result](double t) {
     std::vector<double> row(chans.size());
@@ -300,16 +309,18 @@ RunResult Scenario::run() const {
   const LogSchedule sched = every_ > 0          ? LogSchedule::every(every_)
                             : spec.log.rate > 0 ? LogSchedule::at_rate(spec.log.rate, spec.physics.dt)
                                                 : LogSchedule::every(std::max(1L, spec.log.decimation));
-  if (sched.every_steps() > 0)
-    sim.bus().subscribe_every("tvsim::testing", Phase::PreStep, sched.every_steps(),
-                        [sample](const StepInfo& s) { sample(s.t); });
-  else
-    sim.bus().subscribe("tvsim::testing", Phase::PreStep, 0.0, [sample, sched](const StepInfo& s) {
-      if (sched.due(s.step)) sample(s.t);
-    });
+  if (!as_log) {
+    if (sched.every_steps() > 0)
+      sim.bus().subscribe_every("tvsim::testing", Phase::PreStep, sched.every_steps(),
+                                [sample](const StepInfo& s) { sample(s.t); });
+    else
+      sim.bus().subscribe("tvsim::testing", Phase::PreStep, 0.0, [sample, sched](const StepInfo& s) {
+        if (sched.due(s.step)) sample(s.t);
+      });
+  }
 
   tvsim::RunResult r = sim.run();
-  if (result->history.size() == 0 || result->history.time().back() < r.time) sample(r.time);  // the last state
+  if (!as_log && (result->history.size() == 0 || result->history.time().back() < r.time)) sample(r.time);  // the last state
 
   RunResult out = std::move(*result);
   out.status = status_name(r.status);

@@ -115,13 +115,12 @@ TEST(TestKit, CompareInterpolatesTheSecondHistoryWithinTheLinearInterpolationBou
 }
 
 // The kit records where the log samples: its history equals the log.csv the same run writes.
-TEST(TestKit, HistoryEqualsTheRunDirectoryLog) {
-  const std::string dir = ::testing::TempDir() + "/tvsim_kit_log";
+// The history of a run with a run directory holds the numbers of its log.csv.
+void expect_history_equals_log(tt::Scenario s, const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
   std::filesystem::remove_all(dir);
-  tt::Scenario s(kFixture);
-  s.controller("ctl", body_torque(), {{"torque", "0.2"}}).out_dir(dir).duration(0.5);
-  const tt::RunResult r = s.run();
-  ASSERT_TRUE(r.ok());
+  const tt::RunResult r = s.out_dir(dir).run();
+  ASSERT_TRUE(r.ok()) << r.reason;
   std::ifstream in(dir + "/log.csv");
   ASSERT_TRUE(in.good());
   std::string line;
@@ -147,6 +146,21 @@ TEST(TestKit, HistoryEqualsTheRunDirectoryLog) {
   }
   EXPECT_EQ(row, r.history.size());
   std::filesystem::remove_all(dir);
+}
+
+TEST(TestKit, HistoryEqualsTheRunDirectoryLog) {
+  tt::Scenario s(kFixture);
+  s.controller("ctl", body_torque(), {{"torque", "0.2"}}).duration(0.5);
+  expect_history_equals_log(s, "tvsim_kit_log");
+}
+
+// The single link's Bullet twin logs the prescribed-motion force (the force of the last
+// stage the physics evaluated) before the joint-space disturbance, whose probe of the
+// dynamics moves it: a history read apart from the log's own read would differ.
+TEST(TestKit, HistoryEqualsTheRunDirectoryLogWhereASecondReadDiffers) {
+  tt::Scenario s(kScenes + "single_link_taylor.xml");
+  s.plant("bullet").set("period", "0.002").duration(0.2);
+  expect_history_equals_log(s, "tvsim_kit_log_bullet");
 }
 
 // Bad input is reported like `tvsim check` reports it: the file, the line, the element.
