@@ -99,12 +99,16 @@ if(TVSIM_PYTHON)
                          "TVSIM_BIN=$<TARGET_FILE:tvsim>")
     foreach(f IN LISTS tvsim_python_tests)
       get_filename_component(n ${f} NAME_WE)
-      add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${f}
+      # A temporary directory of its own per file: ctest runs them in parallel.
+      file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python-tmp)
+      add_test(NAME python.${n} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+               --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp/${n} ${f}
                WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
       set_tests_properties(python.${n} PROPERTIES ENVIRONMENT "${tvsim_python_env}")
     endforeach()
     add_test(NAME python.example COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-             ${PROJECT_SOURCE_DIR}/examples/python WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+             --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp/example ${PROJECT_SOURCE_DIR}/examples/python
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(python.example PROPERTIES ENVIRONMENT "${tvsim_python_env}")
   else()
     message(WARNING "tvsim: ${Python_EXECUTABLE} lacks pytest or numpy (Debian: python3-pytest python3-numpy); "
