@@ -131,13 +131,12 @@ def test_plots_in_the_run_directory(tmp_path):
 
 CTRL_C = r"""
 import json, os, signal, sys, threading, tvsim
-threading.Timer(float(sys.argv[3]), lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
 try:
-    tvsim.run(sys.argv[1], {"plant": "bullet"}, out=sys.argv[2])
+    tvsim.run(sys.argv[1], out=sys.argv[2])
     print("no interrupt")
 except KeyboardInterrupt:
     print("KeyboardInterrupt")
-signal.signal(signal.SIGINT, signal.default_int_handler)
 r = tvsim.run(sys.argv[1], max_steps=5)  # Python's own Ctrl-C handling is back, and runs go on
 print(r.status)
 """
@@ -147,14 +146,17 @@ def test_ctrl_c_ends_the_run_as_interrupted_then_raises(tmp_path):
     import os
     import subprocess
     import sys
+    # the minimal pendulum for a day: only the interrupt ends it
+    scene = tmp_path / "long.xml"
+    scene.write_text((FIXTURES / "scenes" / "minimal.xml").read_text().replace('duration="2"', 'duration="86400"'))
     out = tmp_path / "r"
-    p = subprocess.run([sys.executable, "-c", CTRL_C, str(SCENES / "single_link_taylor.xml"), str(out), "0.5"],
-                       capture_output=True, text=True, env=dict(os.environ), timeout=300)
+    p = subprocess.run([sys.executable, "-c", CTRL_C, str(scene), str(out)], capture_output=True, text=True,
+                       env=dict(os.environ), timeout=300)
     assert p.returncode == 0, p.stderr
     assert p.stdout.split() == ["KeyboardInterrupt", "interrupted"], p.stdout + p.stderr
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "interrupted" and s["reason"] == "KeyboardInterrupt"
-    assert 0 < s["steps"] < 50000
+    assert 0 < s["steps"] < 86400000
     _, cols = read_csv(out / "log.csv")
     assert cols["time"][-1] == pytest.approx(s["simulated_time"])  # the last state reached is logged
 
