@@ -131,3 +131,42 @@ TEST(RunInParts, WritingTheStateBetweenStepsIsStartingFromIt) {
 
 }  // namespace
 }  // namespace tvsim
+
+namespace tvsim {
+namespace {
+
+// Mid-run, under the adaptive integrator (whose first stage reuses the last step's
+// derivative): a run that had reached another state and is given this one's goes on as
+// this one does, bit for bit, so nothing computed from the state it had survives.
+TEST(RunInParts, AStateWrittenMidRunDropsWhatTheIntegratorCarried) {
+  const ControllerRegistry reg = builtins();
+  std::string xml = kScene;
+  xml.replace(xml.find("integrator=\"rk4\""), 16, "integrator=\"dopri5\"");
+  LoadOptions lo;
+  lo.overrides = {{"q0", "0.3"}};
+  SceneSpec from_03 = parse_scene_string(xml, "parts.xml", lo);
+  SceneSpec from_05 = parse_scene_string(xml, "parts.xml");
+  Rows a_rows, b_rows;
+  Simulation a(from_03, tapped(a_rows), &reg), b(from_05, tapped(b_rows), &reg);
+  a.begin();
+  b.begin();
+  ASSERT_EQ(a.advance(60), 60);
+  ASSERT_EQ(b.advance(60), 60);
+  std::vector<double> ya(size_t(a.world().state_size())), yb(ya.size());
+  a.world().get_state(ya.data());
+  b.world().get_state(yb.data());
+  ASSERT_NE(ya, yb);
+  b.world().set_state(ya.data());
+  a.advance(1000);
+  b.advance(1000);
+  a.end();
+  b.end();
+  // From the first sample after the write (t = 63 ms) on, the rows are a's.
+  const size_t first = 21;
+  ASSERT_EQ(a_rows.t[first], 0.063);
+  ASSERT_EQ(a_rows.t.size(), b_rows.t.size());
+  for (size_t i = first; i < a_rows.t.size(); ++i) EXPECT_EQ(a_rows.rows[i], b_rows.rows[i]) << "t = " << a_rows.t[i];
+}
+
+}  // namespace
+}  // namespace tvsim
