@@ -57,8 +57,9 @@ def test_writing_the_state_is_starting_from_it():
 def test_the_state_between_steps_and_reset():
     sim = tvsim.Simulation(SCENES / "spacecraft_slosh.xml", {"burn_start": 0.5, "burn_end": 1.0})
     names = sim.state_names
-    assert names[:7] == ["sc.base.com.x", "sc.base.com.y", "sc.base.com.z", "sc.base.q.w", "sc.base.q.x",
-                         "sc.base.q.y", "sc.base.q.z"]
+    assert names[:7] == ["sc.base.com.x", "sc.base.com.y", "sc.base.com.z", "sc.base.q_principal.w",
+                         "sc.base.q_principal.x", "sc.base.q_principal.y", "sc.base.q_principal.z"]
+    assert "sc.base.w_world.z" in names
     assert len(names) == len(sim.state) and len(set(names)) == len(names)
     x0 = sim.state
     sim.step(150)
@@ -113,24 +114,48 @@ def test_simulations_in_threads_equal_the_same_runs_alone():
 
 
 def test_the_gil_is_released_while_the_engine_steps():
-    # This thread counts while another steps a simulation. The stepping thread reads the
-    # count just before and just after step(), holding the GIL around the call: had step()
-    # kept the GIL, the count could not change between the two reads.
-    sim = tvsim.Simulation(SCENES / "spacecraft_slosh.xml")
-    count = [0]
-    seen = {}
+    # This thread notes the time while another steps a simulation for a second or two.
+    # Had step() kept the GIL, this thread could not run while it steps: its notes would
+    # have one gap as long as the step (less the interpreter's 5 ms switch interval at
+    # either end). With the GIL released the gaps are the scheduler's, much shorter.
+    import time
+    sim = tvsim.Simulation(SCENES / "single_link_taylor.xml", {"plant": "bullet"})
+    span = {}
     done = threading.Event()
 
     def stepper():
-        seen["before"] = count[0]
-        sim.step(3000)
-        seen["after"] = count[0]
+        span["start"] = time.perf_counter()
+        sim.step(40000)
+        span["end"] = time.perf_counter()
         done.set()
 
+    notes = []
     t = threading.Thread(target=stepper)
     t.start()
     while not done.is_set():
-        count[0] += 1
+        notes.append(time.perf_counter())
     t.join()
-    assert sim.steps == 3000
-    assert seen["after"] - seen["before"] > 1000, seen
+    assert sim.steps == 40000
+    inside = [x for x in notes if span["start"] <= x <= span["end"]]
+    edges = [span["start"]] + inside + [span["end"]]
+    gap = max(b - a for a, b in zip(edges, edges[1:]))
+    length = span["end"] - span["start"]
+    assert gap < length / 3, (gap, length)
+
+
+def test_a_simulation_refuses_a_second_caller_while_it_steps():
+    class Reentrant(tvsim.Controller):
+        def init(self, ctx):
+            ctx.channels.add("hold.u", "N m", lambda: 0.0)
+
+        def update(self, t, plant):
+            if t > 0:
+                self.sim.step()
+
+    c = Reentrant()
+    sim = tvsim.Simulation(SCENES / "twolink_spinup.xml", controllers={"hold": c})
+    c.sim = sim
+    assert sim.step(10) == 2  # the call at t = 2 ms raised: the run failed there
+    assert sim.ended
+    r = sim.run()
+    assert r.status == "failed" and "this Simulation is stepping" in r.reason
