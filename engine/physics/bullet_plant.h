@@ -167,6 +167,12 @@ class BulletPlant final : public Plant {
   double joint_rate(int link) const;
   void set_joint(int link, double q, double qd);
   void derivative(double t, const double* y, double* dy);
+  // Whether derivative() runs tvsim's own articulated-body pass (articulated_body.h) where
+  // it applies (a tree of revolute, prismatic and fixed joints without Cartesian loads or
+  // effectors, no joint stuck or held) instead of Bullet's; on by default where it can.
+  // Off: Bullet's pass everywhere (the reference the tests hold the own pass to).
+  bool own_dynamics() const { return own_dynamics_; }
+  void set_own_dynamics(bool on) { own_dynamics_ = on && aba_ != nullptr; }
   // Renormalise the quaternions of y in place (after an accepted step).
   void normalize(double* y) const;
 
@@ -315,6 +321,9 @@ class BulletPlant final : public Plant {
   void effective_inverse_column(int dof, double* out);
   void prepare_armature();
   double joint_spring_potential() const;
+  // The joints' generalized forces at (t, y) (held commands, springs, friction, joint-torque
+  // loads), per joint dof: what apply_loads adds to Bullet's joint accumulators.
+  void joint_forces(double t, const double* y, std::vector<double>& tau) const;
   void base_twist() const;   // fills derived_.base_v, base_w for the current state
   // One step's changes of every effector: exhaust evaluated at the state the step ended
   // in, then the mass properties, then (floating base) the velocities and base position set
@@ -353,6 +362,10 @@ class BulletPlant final : public Plant {
   JointEventStats event_stats_;
   bool clip_efforts_ = true;
   bool probing_ = false;                  // accelerations(): the free dynamics, no held stops, friction sgn(qd)
+  bool bullet_pass_ = false;              // derivative() runs Bullet's pass (its cached inertias are needed next)
+  std::unique_ptr<class ArticulatedBody> aba_;  // tvsim's own forward dynamics, where it applies
+  bool own_dynamics_ = false;
+  long mass_gen_ = 0, aba_mass_gen_ = -1;  // changes of the mass state; the one aba_ holds
   struct LimitStats {                     // per actuated joint
     double effort_time = 0.0, velocity_time = 0.0, peak_speed_ratio = 0.0;
     bool effort_reported = false, velocity_reported = false;

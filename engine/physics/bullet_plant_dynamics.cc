@@ -71,18 +71,72 @@ void BulletPlant::apply_loads(double t, Kin* k, const double* ex) {
   }
 }
 
+void BulletPlant::joint_forces(double t, const double* y, std::vector<double>& tau) const {
+  const PlantModel& pm = *model_;
+  tau.assign(size_t(mb_->getNumDofs()), 0.0);
+  const VecX& cmd = joint_torques();
+  for (size_t j = 0; j < pm.actuated.size(); ++j) tau[size_t(pm.links[size_t(pm.actuated[j])].vi)] += cmd[Eigen::Index(j)];
+  if (pm.has_springs)
+    for (const PlantLink& L : pm.links)
+      if (L.stiffness > 0.0) tau[size_t(L.vi)] += -L.stiffness * (y[L.qi] - L.spring_ref);
+  const double* rates = y + pm.joint_rate_offset();
+  for (const int i : pm.friction_links) {  // 1-dof joints (the own pass has no spherical ones)
+    const PlantLink& L = pm.links[size_t(i)];
+    const double qd = rates[L.vi];
+    double dir = sgn(qd);
+    const int e = pm.event_joint_of_link[size_t(i)];
+    if (e >= 0 && !probing_) {
+      const JointMode& jm = joint_modes_[size_t(e)];
+      dir = jm.mode != kFree ? 0.0 : jm.dir != 0 ? double(jm.dir) : dir;
+    }
+    tau[size_t(L.vi)] += -L.viscous * qd - L.coulomb * dir;
+  }
+  for (const Load& ld : pm.loads) {
+    double f = 0.0;
+    eval_into(ld.f, t, &f, 1);
+    tau[size_t(pm.links[size_t(ld.link)].vi)] += f;
+  }
+}
+
 void BulletPlant::derivative(double t, const double* y, double* dy) {
   const PlantModel& pm = *model_;
-  write_bullet_state(y);
-  apply_loads(t, nullptr, y + pm.nq + pm.nv);  // effectors read their stage states from y
-  btMultiBody& mb = *mb_;
-  mb.addBaseForce(to_bt(Vec3(masses_.body[0].mass * pm.gravity)));
-  for (size_t i = 0; i < pm.links.size(); ++i)
-    mb.addLinkForce(int(i), to_bt(Vec3(masses_.body[i + 1].mass * pm.gravity)));
-  mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_->r, scratch_->v, scratch_->m, false, false, false);
-  btScalar* acc = &scratch_->r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
   const bool holds = constrained_count_ > 0 && !probing_;
-  if (!pm.armature_dofs.empty() || holds) correct_accelerations(acc, holds);
+  btScalar* acc;
+  Scratch& S = *scratch_;
+  if (own_dynamics_ && !probing_ && !bullet_pass_) {
+    // tvsim's own articulated-body pass (armature inside it, constrained joints rigid in
+    // it): Bullet's multibody is not written, its inertias not needed.
+    if (aba_mass_gen_ != mass_gen_) { aba_->set_masses(masses_); aba_mass_gen_ = mass_gen_; }
+    joint_forces(t, y, S.tau);
+    Vec3 torque = Vec3::Zero();
+    if (pm.floating && !base_torque_applied_.isZero(0.0)) {
+      const Mat3 Rs = Quat(y[3], y[4], y[5], y[6]).normalized().toRotationMatrix() * masses_.axes[0].transpose();
+      torque = Rs * base_torque_applied_;
+    }
+    S.acc.resize(size_t(6 + mb_->getNumDofs()));
+    if (holds) {
+      S.locked.assign(size_t(mb_->getNumDofs()), 0);
+      S.force.resize(size_t(mb_->getNumDofs()));
+      for (size_t k = 0; k < pm.event_joints.size(); ++k)
+        if (joint_modes_[k].mode != kFree) S.locked[size_t(pm.event_joints[k].dof)] = 1;
+    }
+    aba_->accelerations(y, fixed_base_pose_, S.tau.data(), pm.floating ? base_force_cmd_ : Vec3::Zero(), torque,
+                        S.acc.data(), holds ? S.locked.data() : nullptr, S.force.data());
+    if (holds)
+      for (size_t k = 0; k < pm.event_joints.size(); ++k)
+        if (joint_modes_[k].mode != kFree) joint_modes_[k].force = S.force[size_t(pm.event_joints[k].dof)];
+    acc = S.acc.data();
+  } else {
+    write_bullet_state(y);
+    apply_loads(t, nullptr, y + pm.nq + pm.nv);  // effectors read their stage states from y
+    btMultiBody& mb = *mb_;
+    mb.addBaseForce(to_bt(Vec3(masses_.body[0].mass * pm.gravity)));
+    for (size_t i = 0; i < pm.links.size(); ++i)
+      mb.addLinkForce(int(i), to_bt(Vec3(masses_.body[i + 1].mass * pm.gravity)));
+    mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, S.r, S.v, S.m, false, false, false);
+    acc = &S.r[mb.getNumDofs()];  // 6 base (angular, linear; world), then joints
+    if (!pm.armature_dofs.empty() || holds) correct_accelerations(acc, holds);
+  }
   if (pm.floating) {
     const double* q = y + 3;
     const double* w = y + pm.nq + 3;

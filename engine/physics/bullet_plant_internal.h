@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
+#include "engine/physics/articulated_body.h"
 #include "engine/physics/bt_convert.h"
 #include "engine/physics/joint_stops.h"
 #include "engine/physics/joint_space.h"
@@ -46,6 +47,9 @@ struct BulletPlant::Scratch {
   VecX z, lambda;
   Eigen::LLT<MatX> K;  // diag(1/armature) + U^T M^-1 U
   std::vector<int> held_dofs, held_stops;
+  std::vector<double> tau, acc;  // tvsim's own pass: joint forces, accelerations (6 + dofs)
+  std::vector<unsigned char> locked;  // ... constrained joints (per dof)
+  std::vector<double> force;          // ... their constraint forces (per dof)
 };
 
 namespace plant_detail {

@@ -30,7 +30,9 @@ void BulletPlant::free_accelerations(double t, const double* y, const std::vecto
   }
   count_constrained();
   scratch_->dy.resize(size_t(state_size()));
+  bullet_pass_ = true;  // the inverse inertia's columns come from Bullet's cached inertias
   derivative(t, y, scratch_->dy.data());
+  bullet_pass_ = false;
   const int vj = pm.joint_rate_offset();
   acc.assign(scratch_->dy.begin() + vj, scratch_->dy.begin() + vj + mb_->getNumDofs());
   for (size_t k = 0; k < release.size(); ++k) {

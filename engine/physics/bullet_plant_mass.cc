@@ -81,6 +81,7 @@ MassProperties BulletPlant::link_mass_properties(int link) const {
 
 void BulletPlant::set_link_mass_properties(int link, const MassProperties& mp) {
   const PlantModel& pm = *model_;
+  ++mass_gen_;
   const PlantLink& L = pm.link(link);
   const size_t b = size_t(link + 1);
   PrincipalAxes pa;

@@ -91,6 +91,13 @@ void BulletPlant::set_state(const double* y) {
 
 void BulletPlant::bind_state(double* y) {
   finalize_model();
+  const PlantModel& pm = *model_;
+  bool joint_loads_only = effectors_.empty();
+  for (const Load& ld : pm.loads) joint_loads_only &= ld.kind == LoadSpec::Kind::JointTorque;
+  if (joint_loads_only && ArticulatedBody::supports(pm)) {
+    aba_ = std::make_unique<ArticulatedBody>(pm);
+    own_dynamics_ = true;
+  }
   std::copy(y_, y_ + state_size(), y);
   y_ = y;
   invalidate();
