@@ -12,9 +12,11 @@
 #ifdef TVSIM_HAVE_MUJOCO
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <unistd.h>
@@ -31,6 +33,7 @@
 #include "engine/import/import.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_world.h"
+#include "engine/render/plot.h"
 
 namespace tvsim {
 namespace {
@@ -334,12 +337,12 @@ Figures compare(const Case& c, int states = 10) {
 }
 
 // M and the bias forces agree to round-off (measured at most 2.7e-13 relative, on the
-// 51-joint DRC-Hubo); trajectories over 2 s to 1e-8 rad, where the models' own
+// 51-joint DRC-Hubo); trajectories over 2 s to 1e-9 rad, where the models' own
 // sensitivity allows it (see each model's note).
 void expect_agreement(const Figures& f) {
   EXPECT_LT(f.M, 1e-12);
   EXPECT_LT(f.bias, 1e-12);
-  EXPECT_LT(f.traj, 1e-8);
+  EXPECT_LT(f.traj, 1e-9);
 }
 
 const std::string kModels = std::string(TVSIM_TEST_DIR) + "/import/models";
@@ -376,8 +379,8 @@ TEST(MujocoReference, UrdfBarrettWamFromDartDoc) {
   // Released from up to 1 rad its light wrist whips around: MuJoCo itself then amplifies a
   // 1e-12 rad difference to 1.5e-5 rad in 2 s, so differences in the last digits grow past
   // 1e-8 (measured 4e-8). From within 0.3 rad the amplification is 2e6 and the agreement
-  // 1.2e-9 rad.
-  c.q_spread = 0.3;
+  // 1.2e-9 rad; from within 0.1 rad (amplification 3e4) it is below 1e-9.
+  c.q_spread = 0.1;
   const Figures f = compare(c);
   expect_agreement(f);
 }
@@ -393,7 +396,34 @@ TEST(MujocoReference, UrdfDrcHuboFloatingBaseFromDartDoc) {
 TEST(MujocoReference, MjcfHumanoidFromMujocoSamples) {
   Case c{"humanoid.xml", kSamples + "/humanoid/humanoid.xml", "mjcf"};
   c.q_spread = 0.5;
-  const Figures f = compare(c);
+  // The free joint's quaternion in MuJoCo's RK4 is integrated to second order only, so the
+  // floating base's gap shrinks as dt^2 (5e-9 rad at 1 ms): at 0.25 ms it is below 1e-9.
+  c.dt = 2.5e-4;
+  const Figures f = compare(c, 4);
+  expect_agreement(f);
+}
+
+TEST(MujocoReference, MjcfHumanoidOnAFixedBaseFromMujocoSamples) {
+  Case c{"humanoid.xml (fixed)", kSamples + "/humanoid/humanoid.xml", "mjcf"};
+  c.q_spread = 0.5;
+  // The same file without its root's free joint, for both.
+  const fs::path dir = fs::temp_directory_path() / ("tvsim_import_ref_fixed_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(c.file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string free = "<freejoint name=\"root\"/>";
+  ASSERT_NE(text.find(free), std::string::npos);
+  text.replace(text.find(free), free.size(), "");
+  c.file = (dir / "humanoid_fixed.xml").string();
+  std::ofstream(c.file) << text;
+  const Figures f = compare(c, 4);
+  expect_agreement(f);
+}
+
+TEST(MujocoReference, UrdfAtlasFromDartDoc) {
+  Case c{"atlas_v3_no_head.urdf", "/usr/share/doc/dart/data/sdf/atlas/atlas_v3_no_head.urdf", "urdf"};
+  c.q_spread = 0.5;
+  const Figures f = compare(c, 4);
   expect_agreement(f);
 }
 
@@ -401,6 +431,123 @@ TEST(MujocoReference, MjcfTendonArmFromMujocoSamples) {
   Case c{"arm26.xml", kSamples + "/tendon_arm/arm26.xml", "mjcf"};
   const Figures f = compare(c);
   expect_agreement(f);
+}
+
+
+// Rigid stops against MuJoCo's soft limits (docs/joint-limits.md). The KR5 falls from its
+// zero pose for 5 s, both on RK4 at 1 ms, joint limits on in both (MuJoCo's default
+// solref 0.02 s, solimp 0.9 0.95: a limit is a stiff damped spring that acts once the
+// joint is past it) and contact off. MuJoCo's joints pass their limits by up to a tenth
+// of a radian and more, tvsim's never (their impacts are rigid, e = 0 from the URDF).
+// With TVSIM_FIGURE_DIR set, both trajectories are written there as run directories for
+// `tvsim plot` (the figure of docs/joint-limits.md).
+void write_run(const fs::path& dir, const std::vector<std::string>& names, const std::vector<std::vector<double>>& rows) {
+  fs::create_directories(dir);
+  std::ofstream csv(dir / "log.csv");
+  csv.precision(17);
+  csv << "time";
+  for (const auto& n : names) csv << "," << n;
+  csv << "\n";
+  for (const auto& r : rows) {
+    for (size_t k = 0; k < r.size(); ++k) csv << (k ? "," : "") << r[k];
+    csv << "\n";
+  }
+  std::ofstream cols(dir / "log_columns.json");
+  cols << "{\"columns\": [{\"name\": \"time\", \"unit\": \"s\", \"description\": \"simulated time\"}";
+  for (const auto& n : names) cols << ", {\"name\": \"" << n << "\", \"unit\": \"rad\", \"description\": \"joint position\"}";
+  cols << "]}\n";
+  std::ofstream(dir / "manifest.json") << "{\"plots\": []}\n";
+}
+
+TEST(MujocoReference, UrdfKukaKr5RigidStopsAgainstMujocoSoftLimits) {
+  Case c{"kr5.urdf", kDart + "/KR5/KR5 sixx R650.urdf", "urdf"};
+  const fs::path tmp = fs::temp_directory_path() / ("tvsim_import_limits_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  char err[1000] = "";
+  std::unique_ptr<mjModel, MjDeleter> m(mj_loadXML(mujoco_urdf(c, tmp).c_str(), nullptr, err, sizeof err));
+  ASSERT_TRUE(m) << err;
+  m->opt.disableflags |= mjDSBL_CONTACT;
+  m->opt.integrator = mjINT_RK4;
+  m->opt.timestep = 1e-3;
+  set_exact_urdf_inertias(c.file, m.get());
+  std::unique_ptr<mjData, MjDeleter> d(mj_makeData(m.get()));
+  ModelImportRequest rq;
+  rq.file = c.file;
+  rq.format = "urdf";
+  rq.name = "kr5";
+  rq.fixed_base = true;
+  SceneSpec scene;
+  scene.physics.dt = 1e-3;
+  scene.physics.integrator = Integrator::Rk4;
+  scene.physics.gravity = Vec3(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  scene.bodies.push_back(import_model(rq).body);
+  auto world = make_bullet_world(scene);
+  Plant& p = *world->plants().front();
+  const std::vector<std::string> names = p.joint_names();
+  const int n = int(names.size());
+  std::vector<int> jnt(size_t(n), -1);
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < m->njnt; ++k)
+      if (const char* jn = mj_id2name(m.get(), mjOBJ_JOINT, k); jn && import_detail::clean_name(jn) == names[size_t(j)])
+        jnt[size_t(j)] = k;
+  std::vector<double> over_mj(static_cast<size_t>(n), 0.0), over_tv(static_cast<size_t>(n), 0.0), lo(static_cast<size_t>(n)), hi(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    ASSERT_GE(jnt[size_t(j)], 0);
+    ASSERT_TRUE(m->jnt_limited[jnt[size_t(j)]]) << names[size_t(j)];
+    lo[size_t(j)] = m->jnt_range[2 * jnt[size_t(j)]];
+    hi[size_t(j)] = m->jnt_range[2 * jnt[size_t(j)] + 1];
+  }
+  std::vector<std::vector<double>> rows_tv, rows_mj;
+  for (int k = 0; k < 5000; ++k) {
+    mj_step(m.get(), d.get());
+    world->step(1e-3);
+    const VecX q = p.q();
+    std::vector<double> rt{world->time()}, rm{d->time};
+    for (int j = 0; j < n; ++j) {
+      const double qm = d->qpos[m->jnt_qposadr[jnt[size_t(j)]]];
+      over_mj[size_t(j)] = std::max({over_mj[size_t(j)], lo[size_t(j)] - qm, qm - hi[size_t(j)]});
+      over_tv[size_t(j)] = std::max({over_tv[size_t(j)], lo[size_t(j)] - q[j], q[j] - hi[size_t(j)]});
+      rt.push_back(q[j]);
+      rm.push_back(qm);
+    }
+    for (int j = 0; j < n; ++j) {  // the limits, for the figure
+      rt.push_back(hi[size_t(j)]);
+      rm.push_back(hi[size_t(j)]);
+    }
+    rows_tv.push_back(rt);
+    rows_mj.push_back(rm);
+  }
+  std::printf("| joint | lower [rad] | upper [rad] | MuJoCo past its limit [rad] | tvsim past its stop [rad] |\n"
+              "|---|---|---|---|---|\n");
+  double worst_mj = 0.0, worst_tv = 0.0;
+  for (int j = 0; j < n; ++j) {
+    std::printf("| %s | %.4f | %.4f | %.3f | %.1g |\n", names[size_t(j)].c_str(), lo[size_t(j)], hi[size_t(j)],
+                over_mj[size_t(j)], over_tv[size_t(j)]);
+    worst_mj = std::max(worst_mj, over_mj[size_t(j)]);
+    worst_tv = std::max(worst_tv, over_tv[size_t(j)]);
+  }
+  {
+    // The figure of docs/joint-limits.md, as its `tvsim plot` command makes it.
+    const char* env = std::getenv("TVSIM_FIGURE_DIR");
+    const fs::path dir = env ? fs::path(env) : tmp / "figure";
+    std::vector<std::string> cols;
+    for (const auto& nm : names) cols.push_back("kr5." + nm + ".q");
+    for (const auto& nm : names) cols.push_back("kr5." + nm + ".upper");
+    write_run(dir / "tvsim_rigid_stops", cols, rows_tv);
+    write_run(dir / "mujoco_soft_limits", cols, rows_mj);
+    PlotRequest rq2;
+    rq2.channels = {"kr5.wrist_pitch.*"};
+    rq2.title = "KR5 wrist pitch: rigid stop (tvsim) and soft limit (MuJoCo) at 2.0944 rad";
+    rq2.window = Range{0.0, 2.1};
+    rq2.width = 1400;
+    rq2.height = 700;
+    rq2.out_dir = (dir / "plots").string();
+    const auto files = plot_runs({(dir / "tvsim_rigid_stops").string(), (dir / "mujoco_soft_limits").string()}, rq2);
+    ASSERT_EQ(files.size(), 1u);
+    EXPECT_TRUE(fs::exists(files.front()));
+  }
+  EXPECT_GT(worst_mj, 0.05);   // MuJoCo's soft limits let the falling arm through
+  EXPECT_LE(worst_tv, 1e-11);  // tvsim's stops hold
 }
 
 }  // namespace
