@@ -14,8 +14,9 @@ endif()
 add_executable(tvsim_physics_bench physics/physics_bench.cc)
 target_link_libraries(tvsim_physics_bench PRIVATE tvsim_app tvsim::bullet tvsim_warnings fmt::fmt)
 find_package(mujoco CONFIG QUIET)
+target_include_directories(tvsim_physics_bench PRIVATE ${PROJECT_SOURCE_DIR})  # engine/import, engine/physics headers
 if(mujoco_FOUND)
-  target_link_libraries(tvsim_physics_bench PRIVATE mujoco::mujoco)
+  target_link_libraries(tvsim_physics_bench PRIVATE mujoco::mujoco tinyxml2::tinyxml2)
   target_compile_definitions(tvsim_physics_bench PRIVATE TVSIM_HAVE_MUJOCO=1)
 endif()
 

@@ -6,12 +6,16 @@
 //   - tvsim's accurate integrators (RK4, Dopri5) per step cost and error against a
 //     reference (closed-form ODE, RK4 at 1e-5 s);
 //   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed), and on a
-//     spacecraft with a pendulum and a spring slosh mode built the same in both.
+//     spacecraft with a pendulum and a spring slosh mode built the same in both;
+//   - imported robots (MuJoCo's humanoid, fixed and floating, at 5 ms; DART's WAM and
+//     DRC-Hubo at 1 ms): tvsim's own articulated-body pass, Bullet's pass and MuJoCo.
 // Each figure is the best of several repetitions.
 //
 // Usage: tvsim_physics_bench [--quick]
 //        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4|
-//                                   tvsim-arm-rk4-bare|tvsim-slosh-rk4|mujoco-arm|mujoco-body|mujoco-slosh
+//                                   tvsim-arm-rk4-bare|tvsim-slosh-rk4|mujoco-arm|mujoco-body|mujoco-slosh|
+//                                   tvsim-robot-K|bullet-robot-K|mujoco-robot-K  (K: 0 humanoid fixed,
+//                                   1 humanoid floating, 2 WAM, 3 DRC-Hubo; tvsim's own pass or Bullet's)
 //            one run only, for profilers: under
 //            valgrind --tool=callgrind --instr-atstart=no only the stepping loop (raw) or
 //            Simulation::run (tvsim) is counted, so Ir / steps is the cost of a step (tvsim's
@@ -19,6 +23,8 @@
 //        tvsim_physics_bench --only MODE --duration S
 //            the same over S seconds of simulated time (arm and body modes): the difference
 //            of two durations is the cost of the steps alone;
+//        tvsim_physics_bench --robots [repetitions]
+//            the imported robots only;
 //        tvsim_physics_bench --render [duration_s]
 //            the cost of rendering as a fraction of a run: scenes/spacecraft_slosh.xml
 //            (default 20 s of its 150 s) with its camera every 0.05 s of simulated time,
@@ -30,9 +36,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <time.h>
 #include <valgrind/callgrind.h>
@@ -44,6 +53,7 @@
 
 #ifdef TVSIM_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
+#include <tinyxml2.h>
 #endif
 
 #include <fmt/format.h>
@@ -52,6 +62,10 @@
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
 #include "engine/spec/spec.h"
+#include "engine/import/common.h"
+#include "engine/import/import.h"
+#include "engine/physics/bullet_plant.h"
+#include "engine/physics/bullet_world.h"
 #include "engine/sim/simulation.h"
 
 using namespace tvsim;
@@ -418,6 +432,218 @@ void row(const char* what, double us_per_step, const std::string& extra) {
   std::printf("  %-46s %9.3f us/step %12.0f steps/s   %s\n", what, us_per_step, 1e6 / us_per_step, extra.c_str());
 }
 
+
+// ------------------------------------------------------------------ imported robots
+// Models nobody here wrote, passive under gravity from their zero pose, RK4 in both
+// engines, joint limits, friction loss and contact off in both (the state the two agree
+// on to round-off; tests/import/mujoco_reference_test.cc): MuJoCo's humanoid
+// (libmujoco-samples: 21 hinges with armature, on a fixed base and on its free joint) at
+// 5 ms, DART's WAM (7 joints) and DRC-Hubo (51 joints, floating) at 1 ms. tvsim runs its
+// own articulated-body pass (engine/physics/articulated_body.h) and, for the before/after
+// ratio, Bullet's pass with the armature's correction (set_own_dynamics(false)).
+struct Robot {
+  std::string name, file, format;
+  bool fixed;
+  double dt, duration;
+  std::vector<std::string> packages;
+};
+
+const std::string kDartData = "/usr/share/doc/dart/data", kMujocoSamples = "/usr/share/mujoco/model";
+
+std::string wam_package_dir() {
+  const auto dir = std::filesystem::temp_directory_path() / "tvsim_bench_packages";
+  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directory_symlink(kDartData + "/urdf/wam", dir / "herb_description", ec);
+  return dir.string();
+}
+
+// The humanoid without its root's free joint (a fixed base), for both engines.
+std::string fixed_humanoid() {
+  const auto path = std::filesystem::temp_directory_path() / "tvsim_bench_humanoid_fixed.xml";
+  std::ifstream in(kMujocoSamples + "/humanoid/humanoid.xml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string free = "<freejoint name=\"root\"/>";
+  if (text.find(free) != std::string::npos) text.replace(text.find(free), free.size(), "");
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::vector<Robot> robots() {
+  return {
+      {"humanoid, fixed base", fixed_humanoid(), "mjcf", true, 5e-3, 5.0, {}},
+      {"humanoid, floating", kMujocoSamples + "/humanoid/humanoid.xml", "mjcf", false, 5e-3, 5.0, {}},
+      {"WAM", kDartData + "/urdf/wam/wam.urdf", "urdf", true, 1e-3, 2.0, {wam_package_dir()}},
+      {"DRC-Hubo, floating", kDartData + "/urdf/drchubo/drchubo.urdf", "urdf", false, 1e-3, 2.0,
+       {kDartData + "/urdf"}},
+  };
+}
+
+std::unique_ptr<World> robot_world(const Robot& r, std::vector<std::string>* names = nullptr) {
+  ModelImportRequest rq;
+  rq.file = r.file;
+  rq.format = r.format;
+  rq.name = "robot";
+  rq.package_path = r.packages;
+  if (r.format == "urdf") rq.fixed_base = r.fixed;
+  ModelImportResult res = import_model(rq);
+  for (auto& l : res.body.links) {
+    l.joint.limited = false;
+    l.joint.coulomb = 0.0;
+  }
+  SceneSpec s;
+  s.physics.dt = r.dt;
+  s.physics.integrator = Integrator::Rk4;
+  s.physics.gravity = Vec3(0, 0, -9.81);
+  s.bodies.push_back(res.body);
+  auto w = make_bullet_world(s);
+  if (names) *names = w->plants().front()->joint_names();
+  return w;
+}
+
+// The best of `reps` runs of f in CPU seconds of this thread (steadier than wall time on a
+// shared machine).
+template <class F>
+double best_cpu_seconds(int reps, F&& f) {
+  double best = 1e300;
+  for (int i = 0; i < reps; ++i) {
+    timespec a{}, b{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    f();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    best = std::min(best, double(b.tv_sec - a.tv_sec) + 1e-9 * double(b.tv_nsec - a.tv_nsec));
+  }
+  return best;
+}
+
+// CPU seconds of the robot's steps in tvsim (own pass or Bullet's, the world built
+// outside the timing); its joint positions.
+double run_robot_tvsim(const Robot& r, bool own, int reps, VecX& q, bool instrument = false) {
+  const long steps = std::lround(r.duration / r.dt);
+  double best = 1e300;
+  for (int i = 0; i < reps; ++i) {
+    auto w = robot_world(r);
+    auto* p = dynamic_cast<BulletPlant*>(w->plants().front());
+    p->set_own_dynamics(own);
+    best = std::min(best, best_cpu_seconds(1, [&] {
+      if (instrument) CALLGRIND_START_INSTRUMENTATION;
+      for (long k = 0; k < steps; ++k) w->step(r.dt);
+      if (instrument) CALLGRIND_STOP_INSTRUMENTATION;
+    }));
+    q = p->q();
+  }
+  return best;
+}
+
+#ifdef TVSIM_HAVE_MUJOCO
+// The robot in MuJoCo: an MJCF as it is; a URDF without its geometry (MuJoCo wants its
+// meshes elsewhere; the dynamics come from the inertials), every link its own body.
+mjModel* robot_mujoco(const Robot& r) {
+  std::string file = r.file;
+  if (r.format == "urdf") {
+    tinyxml2::XMLDocument doc;
+    doc.LoadFile(r.file.c_str());
+    tinyxml2::XMLElement* robot = doc.RootElement();
+    for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+      while (auto* v = l->FirstChildElement("visual")) l->DeleteChild(v);
+      while (auto* v = l->FirstChildElement("collision")) l->DeleteChild(v);
+    }
+    auto* mj = doc.NewElement("mujoco");
+    auto* comp = doc.NewElement("compiler");
+    comp->SetAttribute("fusestatic", "false");
+    mj->InsertEndChild(comp);
+    robot->InsertFirstChild(mj);
+    if (!r.fixed) {  // a world link and a floating joint to the root
+      std::string root;
+      std::vector<std::string> children;
+      for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
+        children.push_back(e->FirstChildElement("child")->Attribute("link"));
+      for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
+        if (std::find(children.begin(), children.end(), e->Attribute("name")) == children.end()) root = e->Attribute("name");
+      auto* w = doc.NewElement("link");
+      w->SetAttribute("name", "world");
+      robot->InsertFirstChild(w);
+      auto* j = doc.NewElement("joint");
+      j->SetAttribute("name", "mujoco_free");
+      j->SetAttribute("type", "floating");
+      auto* pa = doc.NewElement("parent");
+      pa->SetAttribute("link", "world");
+      auto* ch = doc.NewElement("child");
+      ch->SetAttribute("link", root.c_str());
+      j->InsertEndChild(pa);
+      j->InsertEndChild(ch);
+      robot->InsertAfterChild(w, j);
+    }
+    file = (std::filesystem::temp_directory_path() / "tvsim_bench_robot.urdf").string();
+    doc.SaveFile(file.c_str());
+  }
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(file.c_str(), nullptr, err, sizeof err);
+  if (!m) { std::fprintf(stderr, "mujoco: %s: %s\n", r.file.c_str(), err); return nullptr; }
+  m->opt.disableflags |= mjDSBL_CONTACT | mjDSBL_LIMIT | mjDSBL_FRICTIONLOSS | mjDSBL_EQUALITY | mjDSBL_ACTUATION;
+  m->opt.integrator = mjINT_RK4;
+  m->opt.timestep = r.dt;
+  m->opt.gravity[0] = 0; m->opt.gravity[1] = 0; m->opt.gravity[2] = -9.81;
+  return m;
+}
+
+// Seconds of the robot's steps in MuJoCo; the joint positions of tvsim's joints (by name).
+double run_robot_mujoco(const Robot& r, const mjModel* m, const std::vector<std::string>& names, int reps, VecX& q,
+                        bool instrument = false, double perturb = 0.0) {
+  const long steps = std::lround(r.duration / r.dt);
+  double best = 1e300;
+  for (int i = 0; i < reps; ++i) {
+    mjData* d = mj_makeData(m);
+    for (int k = 0; k < m->njnt; ++k)
+      if (m->jnt_type[k] == mjJNT_HINGE || m->jnt_type[k] == mjJNT_SLIDE) d->qpos[m->jnt_qposadr[k]] += perturb;
+    best = std::min(best, best_cpu_seconds(1, [&] {
+      if (instrument) CALLGRIND_START_INSTRUMENTATION;
+      for (long k = 0; k < steps; ++k) mj_step(m, d);
+      if (instrument) CALLGRIND_STOP_INSTRUMENTATION;
+    }));
+    q = VecX::Zero(Eigen::Index(names.size()));
+    for (size_t j = 0; j < names.size(); ++j)
+      for (int k = 0; k < m->njnt; ++k)
+        if (const char* jn = mj_id2name(m, mjOBJ_JOINT, k); jn && import_detail::clean_name(jn) == names[j])
+          q[Eigen::Index(j)] = d->qpos[m->jnt_qposadr[k]] - m->qpos0[m->jnt_qposadr[k]];
+    mj_deleteData(d);
+  }
+  return best;
+}
+#endif
+
+void bench_robots(int reps) {
+  std::printf("\nimported robots, passive from the zero pose, RK4 in both, limits, friction and contact off\n"
+              "(CPU time of the stepping thread per step, best of %d)\n", reps);
+  for (const Robot& r : robots()) {
+    if (!std::filesystem::exists(r.file)) { std::printf("  %s: %s is not installed\n", r.name.c_str(), r.file.c_str()); continue; }
+    const long steps = std::lround(r.duration / r.dt);
+    std::vector<std::string> names;
+    robot_world(r, &names);
+    VecX q_own, q_bt;
+    const double us_own = run_robot_tvsim(r, true, reps, q_own) / double(steps) * 1e6;
+    const double us_bt = run_robot_tvsim(r, false, reps, q_bt) / double(steps) * 1e6;
+    std::printf("%s, %zu joints, %g s at dt = %g s\n", r.name.c_str(), names.size(), r.duration, r.dt);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "own pass / Bullet's: %.3f   |q_own - q_bullet| %.1e rad", us_own / us_bt,
+                  (q_own - q_bt).cwiseAbs().maxCoeff());
+    row("tvsim RK4, own articulated-body pass", us_own, buf);
+    row("tvsim RK4, Bullet's pass (+ armature correction)", us_bt, "");
+#ifdef TVSIM_HAVE_MUJOCO
+    if (mjModel* m = robot_mujoco(r)) {
+      VecX q_mj;
+      const double us_mj = run_robot_mujoco(r, m, names, reps, q_mj) / double(steps) * 1e6;
+      VecX q_twin;
+      run_robot_mujoco(r, m, names, 1, q_twin, false, 1e-12);
+      std::snprintf(buf, sizeof buf, "tvsim (own) / MuJoCo: %.3f   |q_tvsim - q_mujoco| %.1e rad (MuJoCo from 1e-12 rad "
+                    "away: %.1e)", us_own / us_mj, (q_own - q_mj).cwiseAbs().maxCoeff(), (q_twin - q_mj).cwiseAbs().maxCoeff());
+      row("MuJoCo 2.2.2 RK4", us_mj, buf);
+      mj_deleteModel(m);
+    }
+#endif
+  }
+}
+
 // ------------------------------------------------------------------ profiling mode
 void arm_raw_steps(RawBullet& r, long steps) {
   for (long k = 0; k < steps; ++k) {
@@ -478,9 +704,34 @@ int only(const std::string& what, double duration) {
     mj_deleteData(d);
     mj_deleteModel(m);
 #endif
+  } else if (what.rfind("tvsim-robot-", 0) == 0 || what.rfind("bullet-robot-", 0) == 0 ||
+             what.rfind("mujoco-robot-", 0) == 0) {
+    // tvsim-robot-K (own pass), bullet-robot-K (Bullet's pass), mujoco-robot-K: robot K of
+    // robots() (0 humanoid fixed, 1 humanoid floating, 2 WAM, 3 DRC-Hubo).
+    const size_t k = size_t(std::atoi(what.substr(what.rfind('-') + 1).c_str()));
+    const std::vector<Robot> rs = robots();
+    if (k >= rs.size()) return 2;
+    const Robot& r = rs[k];
+    steps = std::lround(r.duration / r.dt);
+    VecX q;
+    t0 = Clock::now();
+    if (what[0] == 't' || what[0] == 'b') {
+      run_robot_tvsim(r, what[0] == 't', 1, q, true);
+#ifdef TVSIM_HAVE_MUJOCO
+    } else {
+      std::vector<std::string> names;
+      robot_world(r, &names);
+      mjModel* m = robot_mujoco(r);
+      if (!m) return 1;
+      t0 = Clock::now();
+      run_robot_mujoco(r, m, names, 1, q, true);
+      mj_deleteModel(m);
+#endif
+    }
   } else {
     std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, tvsim-arm-rk4, raw-body, tvsim-body, tvsim-body-rk4, "
-                 "tvsim-arm-rk4-bare, tvsim-slosh-rk4, mujoco-arm, mujoco-body or mujoco-slosh, got '%s'\n", what.c_str());
+                 "tvsim-arm-rk4-bare, tvsim-slosh-rk4, mujoco-arm, mujoco-body, mujoco-slosh, tvsim-robot-K, "
+                 "bullet-robot-K or mujoco-robot-K, got '%s'\n", what.c_str());
     return 2;
   }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -549,6 +800,10 @@ int main(int argc, char** argv) {
   if (argc > 2 && std::strcmp(argv[1], "--only") == 0)
     return only(argv[2], argc > 4 && std::strcmp(argv[3], "--duration") == 0 ? std::atof(argv[4]) : 0.0);
   if (argc > 1 && std::strcmp(argv[1], "--render") == 0) return render_cost(argc > 2 ? std::atof(argv[2]) : 20.0);
+  if (argc > 1 && std::strcmp(argv[1], "--robots") == 0) {
+    bench_robots(argc > 2 ? std::atoi(argv[2]) : 5);
+    return 0;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const int reps = quick ? 1 : 5;
   const double dt = 1e-3;
@@ -711,5 +966,6 @@ int main(int argc, char** argv) {
     }
   }
 #endif
+  bench_robots(reps);
   return 0;
 }
