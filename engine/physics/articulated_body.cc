@@ -69,13 +69,27 @@ void ArticulatedBody::set_masses(const PlantMasses& masses) {
   base_axes_ = masses.axes[0];
 }
 
-void ArticulatedBody::spatial_inertia(const Body& b, const Mat3& R, const Vec3& p, Mat6& I, Vec3& c) const {
+void ArticulatedBody::spatial_inertia(const Body& b, const Mat3& R, const Vec3& p, Mat6& I, Vec3& c, Mat3& Ic) const {
   c = p + R * b.com;
+  Ic.noalias() = R * b.I * R.transpose();
   const Mat3 cx = skew(c);
-  I.topLeftCorner<3, 3>() = R * b.I * R.transpose() - b.m * cx * cx;
+  // Ic - m [c]x [c]x = Ic + m (c.c E - c c')
+  I.topLeftCorner<3, 3>() = Ic;
+  I.topLeftCorner<3, 3>().noalias() -= b.m * c * c.transpose();
+  I.topLeftCorner<3, 3>().diagonal().array() += b.m * c.squaredNorm();
   I.topRightCorner<3, 3>() = b.m * cx;
   I.bottomLeftCorner<3, 3>() = -b.m * cx;
   I.bottomRightCorner<3, 3>() = b.m * Mat3::Identity();
+}
+
+// I v of a rigid body from its parts: the momentum of its centre of mass and about it.
+ArticulatedBody::Vec6 ArticulatedBody::body_momentum(double m, const Vec3& c, const Mat3& Ic, const Vec6& v) {
+  const Vec3 w = v.head<3>();
+  const Vec3 vc = v.tail<3>() + w.cross(c);
+  Vec6 h;
+  h.tail<3>() = m * vc;
+  h.head<3>() = Ic * w + c.cross(h.tail<3>());
+  return h;
 }
 
 void ArticulatedBody::accelerations(const double* y, const Pose& base_pose, const double* tau, const Vec3& base_force,
@@ -96,12 +110,13 @@ void ArticulatedBody::accelerations(const double* y, const Pose& base_pose, cons
     v0.head<3>() = w0;
     v0.tail<3>() = vc0 - w0.cross(cb);
     Vec3 c;
-    spatial_inertia(bodies_[0], Rb, pb, base_.IA, c);
+    Mat3 Ic;
+    spatial_inertia(bodies_[0], Rb, pb, base_.IA, c, Ic);
     const Vec3 F = bodies_[0].m * g + base_force;
     Vec6 fext;
     fext.head<3>() = cb.cross(F) + base_torque;
     fext.tail<3>() = F;
-    base_.pA = cross_force(v0, base_.IA * v0) - fext;
+    base_.pA = cross_force(v0, body_momentum(bodies_[0].m, c, Ic, v0)) - fext;
   } else {
     Rb = base_pose.q.toRotationMatrix();
     pb = base_pose.p;
@@ -141,11 +156,12 @@ void ArticulatedBody::accelerations(const double* y, const Pose& base_pose, cons
     }
     const Body& B = bodies_[i + 1];
     Vec3 c;
-    spatial_inertia(B, w.R, w.p, w.IA, c);
+    Mat3 Ic;
+    spatial_inertia(B, w.R, w.p, w.IA, c, Ic);
     Vec6 fext;
     fext.head<3>() = c.cross(B.m * g);
     fext.tail<3>() = B.m * g;
-    w.pA = cross_force(w.v, w.IA * w.v) - fext;
+    w.pA = cross_force(w.v, body_momentum(B.m, c, Ic, w.v)) - fext;
   }
   // Inward: articulated inertias and bias forces.
   for (size_t k = links_.size(); k-- > 0;) {
@@ -156,11 +172,12 @@ void ArticulatedBody::accelerations(const double* y, const Pose& base_pose, cons
       // at qd = 0); the joint's force is found on the way out.
       w.pA0 = w.pA;
     } else if (L.kind != 0) {
-      w.U = w.IA * w.S;
+      w.U.noalias() = w.IA * w.S;
       w.D = w.S.dot(w.U) + L.armature;
       w.u = tau[L.dof] - w.S.dot(w.pA);
       w.IA.noalias() -= (w.U / w.D) * w.U.transpose();
-      w.pA += w.IA * w.c + w.U * (w.u / w.D);
+      w.pA.noalias() += w.IA * w.c;
+      w.pA += w.U * (w.u / w.D);
     }
     if (L.parent >= 0) {
       work_[size_t(L.parent)].IA += w.IA;

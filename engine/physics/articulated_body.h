@@ -75,7 +75,9 @@ class ArticulatedBody {
     Vec6 pA0;  // a locked joint's subtree bias force before it is passed on
   };
   // Spatial inertia (about the world origin, world axes) of body b at rotation R, origin p.
-  void spatial_inertia(const Body& b, const Mat3& R, const Vec3& p, Mat6& I, Vec3& c) const;
+  // Also its centre of mass c and inertia about it Ic (world axes).
+  void spatial_inertia(const Body& b, const Mat3& R, const Vec3& p, Mat6& I, Vec3& c, Mat3& Ic) const;
+  static Vec6 body_momentum(double m, const Vec3& c, const Mat3& Ic, const Vec6& v);
 
   const PlantModel& model_;
   std::vector<Link> links_;

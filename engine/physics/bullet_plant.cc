@@ -175,7 +175,7 @@ void BulletPlant::add_load(const Load& load) { building("add_load").loads.push_b
 
 void BulletPlant::make_stop_constraints(std::vector<std::unique_ptr<btMultiBodyConstraint>>& out) {
   for (const Stop& st : model_->stops)
-    out.push_back(make_joint_stop_constraint(mb_.get(), st.link, st.lower, st.upper, st.restitution));
+    out.push_back(make_joint_stop_constraint(mb_.get(), st.link, st.lower, st.upper, 0.0));  // restitution: impact()
 }
 
 Pose BulletPlant::bullet_frame_in_link(int link) const {

@@ -236,7 +236,15 @@ class BulletPlant final : public Plant {
   // stop: side -1 lower, +1 upper, in `sides`): the generalized impulses along those joints,
   // none pulling, that stop every approach (plastic, e = 0) plus each one's restitution
   // share (Poisson's), never adding energy. Returns the change of kinetic energy [J].
-  double impact(double t, double* y, const std::vector<int>& contacts, const std::vector<int>& sides);
+  // `restitution` (per contact) replaces the joints' own; `at_stops` false leaves the
+  // positions where they are (Bullet's stepping: joints that reach their stops within the step).
+  double impact(double t, double* y, const std::vector<int>& contacts, const std::vector<int>& sides,
+                const std::vector<double>* restitution = nullptr, bool at_stops = true);
+  // Bullet's stepping, at the start of a step of dt: the joints that would reach their
+  // stops within it (and those resting on them) take the impact map above, with each
+  // joint's restitution where its approach is faster than the resting speed |a| dt; Bullet's
+  // joint-limit rows are plastic and keep the joints from passing (joint_stops.h).
+  void stop_impacts_for_bullet_step(double t, double dt);
   struct JointEventStats {
     bool stepped = false;             // the joints' events were handled (tvsim's integrators)
     long impacts = 0;                 // impacts (events where some joint approached a stop)

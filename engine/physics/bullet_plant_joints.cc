@@ -178,11 +178,12 @@ bool BulletPlant::settle_joint_modes(double t, double* y, double /*h*/) {
   return changed || released;
 }
 
-double BulletPlant::impact(double t, double* y, const std::vector<int>& contacts, const std::vector<int>& sides) {
+double BulletPlant::impact(double t, double* y, const std::vector<int>& contacts, const std::vector<int>& sides,
+                           const std::vector<double>* restitution, bool at_stops) {
   const PlantModel& pm = *model_;
   const int m = int(contacts.size());
   if (m == 0) return 0.0;
-  for (int i = 0; i < m; ++i) {
+  for (int i = 0; i < m && at_stops; ++i) {
     const PlantEventJoint& j = pm.event_joints[size_t(contacts[size_t(i)])];
     y[j.qi] = sides[size_t(i)] < 0 ? j.lower : j.upper;
   }
@@ -199,7 +200,8 @@ double BulletPlant::impact(double t, double* y, const std::vector<int>& contacts
     vmax = std::max(vmax, std::abs(v[i]));
     if (sides[size_t(i)] < 0) { lo[i] = 0.0; hi[i] = kInf; }
     else { lo[i] = -kInf; hi[i] = 0.0; }
-    e[i] = joint_modes_[size_t(k)].mode == kFree ? j.restitution : 0.0;  // a joint resting on its stop: plastic
+    e[i] = restitution ? (*restitution)[size_t(i)]
+                       : joint_modes_[size_t(k)].mode == kFree ? j.restitution : 0.0;  // resting on its stop: plastic
   }
   const int vj = pm.joint_rate_offset();
   double dE = 0.0;
@@ -246,6 +248,43 @@ double BulletPlant::impact(double t, double* y, const std::vector<int>& contacts
   }
   invalidate();
   return dE;
+}
+
+void BulletPlant::stop_impacts_for_bullet_step(double t, double dt) {
+  const PlantModel& pm = *model_;
+  if (pm.stops.empty()) return;
+  event_stats_.stepped = true;
+  double* y = y_;
+  std::vector<int> contacts, sides;
+  bool approaching = false;
+  for (size_t e = 0; e < pm.event_joints.size(); ++e) {
+    const PlantEventJoint& j = pm.event_joints[e];
+    if (!j.limited) continue;
+    const double q = y[j.qi], qd = y[j.vi];
+    const double gl = q - j.lower, gu = j.upper - q;
+    int side = 0;
+    if (gl + std::min(qd, 0.0) * dt <= 0.0 && gl <= gu) side = -1;  // reaches (or is at) the lower stop
+    else if (gu - std::max(qd, 0.0) * dt <= 0.0) side = +1;
+    if (side == 0) continue;
+    contacts.push_back(int(e));
+    sides.push_back(side);
+    approaching |= side < 0 ? qd < 0.0 : qd > 0.0;
+  }
+  if (!approaching) return;
+  std::vector<double> acc;
+  free_accelerations(t, y, {}, acc);
+  std::vector<double> e(contacts.size(), 0.0);
+  bool restitution = false;
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const PlantEventJoint& j = pm.event_joints[size_t(contacts[c])];
+    const double s = (sides[c] < 0 ? 1.0 : -1.0) * y[j.vi];  // separating rate
+    if (s < 0.0 && -s > std::abs(acc[size_t(j.dof)]) * dt) { e[c] = j.restitution; restitution |= e[c] > 0.0; }
+  }
+  if (!restitution) return;  // Bullet's plastic rows do the rest
+  const double dE = impact(t, y, contacts, sides, &e, false);
+  ++event_stats_.impacts;
+  event_stats_.energy_lost -= dE;
+  event_stats_.worst_gain = std::max(event_stats_.worst_gain, dE);
 }
 
 void BulletPlant::joint_event(double t, double* y, double h, const std::vector<int>& fired) {

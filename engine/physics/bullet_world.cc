@@ -207,7 +207,10 @@ class BulletWorld final : public World, private OdeSystem {
     const double t = clock_.time();
     switch (integrator_) {
       case Integrator::Bullet:
-        for (auto& p : plants_) p->add_loads_for_bullet_step(t);
+        for (auto& p : plants_) {
+          p->stop_impacts_for_bullet_step(t, dt);
+          p->add_loads_for_bullet_step(t);
+        }
         world_->stepSimulation(dt, 0, dt);
         for (auto& p : plants_) { p->read_back_after_bullet_step(); p->euler_effector_states(dt); }
         check_velocity_clamp(t + dt);

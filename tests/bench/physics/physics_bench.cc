@@ -12,7 +12,7 @@
 // Each figure is the best of several repetitions.
 //
 // Usage: tvsim_physics_bench [--quick]
-//        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4|
+//        tvsim_physics_bench --only raw-arm|tvsim-arm|tvsim-arm-rk4|raw-body|tvsim-body|tvsim-body-rk4|bullet-arm-rk4-bare|
 //                                   tvsim-arm-rk4-bare|tvsim-slosh-rk4|mujoco-arm|mujoco-body|mujoco-slosh|
 //                                   tvsim-robot-K|bullet-robot-K|mujoco-robot-K  (K: 0 humanoid fixed,
 //                                   1 humanoid floating, 2 WAM, 3 DRC-Hubo; tvsim's own pass or Bullet's)
@@ -312,7 +312,8 @@ struct TvsimRun {
   Vec3 L0, L1;
 };
 
-TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool instrument = false) {
+// own: tvsim's own articulated-body pass where it applies (false: Bullet's pass, as before it).
+TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool instrument = false, bool own = true) {
   ControllerRegistry reg;
   register_builtin_controllers(reg);
   TvsimRun out;
@@ -325,6 +326,7 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool inst
     o.overwrite = true;  // each repetition replaces the previous run
     Simulation sim(spec, o, &reg);
     Plant* p = sim.world().plants().front();
+    if (auto* bp = dynamic_cast<BulletPlant*>(p)) bp->set_own_dynamics(own);
     out.L0 = p->angular_momentum();
     if (instrument) CALLGRIND_START_INSTRUMENTATION;
     RunResult r = sim.run();
@@ -679,8 +681,8 @@ int only(const std::string& what, double duration) {
     if (arm) add_controller(s);
     s.log.decimation = 10;
     steps = run_tvsim(s, true, 1, true).steps;
-  } else if (what == "tvsim-arm-rk4-bare") {  // as MuJoCo's: no controller, no outputs
-    steps = run_tvsim(arm_scene(Integrator::Rk4, dt, arm_time), false, 1, true).steps;
+  } else if (what == "tvsim-arm-rk4-bare" || what == "bullet-arm-rk4-bare") {  // as MuJoCo's: no controller, no outputs
+    steps = run_tvsim(arm_scene(Integrator::Rk4, dt, arm_time), false, 1, true, what[0] == 't').steps;
   } else if (what == "tvsim-slosh-rk4") {
     steps = run_tvsim(slosh_scene(Integrator::Rk4, dt, kScTime), false, 1, true).steps;
   } else if (what == "tvsim-body") {
@@ -730,7 +732,7 @@ int only(const std::string& what, double duration) {
     }
   } else {
     std::fprintf(stderr, "--only: expected raw-arm, tvsim-arm, tvsim-arm-rk4, raw-body, tvsim-body, tvsim-body-rk4, "
-                 "tvsim-arm-rk4-bare, tvsim-slosh-rk4, mujoco-arm, mujoco-body, mujoco-slosh, tvsim-robot-K, "
+                 "tvsim-arm-rk4-bare, bullet-arm-rk4-bare, tvsim-slosh-rk4, mujoco-arm, mujoco-body, mujoco-slosh, tvsim-robot-K, "
                  "bullet-robot-K or mujoco-robot-K, got '%s'\n", what.c_str());
     return 2;
   }
@@ -849,6 +851,16 @@ int main(int argc, char** argv) {
     row(integ == Integrator::Rk4 ? "tvsim RK4, PD + log every 10th" : "tvsim Dopri5 (rtol 1e-10), PD + log",
         us, buf);
   }
+  double own_bare_us = 0.0;
+  for (bool own : {true, false}) {  // as MuJoCo runs: no controller, no outputs
+    TvsimRun t = run_tvsim(arm_scene(Integrator::Rk4, dt, kArmTime), false, reps, false, own);
+    const double us = t.seconds / double(t.steps) * 1e6;
+    if (own) own_bare_us = us;
+    if (own) std::snprintf(buf, sizeof buf, "error %.3e rad", (t.q - qref).cwiseAbs().maxCoeff());
+    else std::snprintf(buf, sizeof buf, "error %.3e rad   own pass / Bullet's: %.3f", (t.q - qref).cwiseAbs().maxCoeff(),
+                       own_bare_us / us);
+    row(own ? "tvsim RK4, no outputs (own pass)" : "tvsim RK4, no outputs (Bullet's pass)", us, buf);
+  }
   {
     // RK4 at a larger step: the error/cost trade against MuJoCo's RK4 at 1 ms.
     SceneSpec s = arm_scene(Integrator::Rk4, 2 * dt, kArmTime);
@@ -871,8 +883,8 @@ int main(int argc, char** argv) {
         mj_deleteData(d);
       });
       double us = s / double(arm_steps) * 1e6;
-      std::snprintf(buf, sizeof buf, "error %.3e rad   cost vs raw Bullet: %.2fx", (mq - qref).cwiseAbs().maxCoeff(),
-                    us / raw_us);
+      std::snprintf(buf, sizeof buf, "error %.3e rad   cost vs raw Bullet: %.2fx   tvsim (no outputs) / MuJoCo: %.3f",
+                    (mq - qref).cwiseAbs().maxCoeff(), us / raw_us, own_bare_us / us);
       row("MuJoCo 2.2.2 RK4", us, buf);
       mj_deleteModel(m);
     }
