@@ -117,6 +117,9 @@ class World {
 
   // One-line description of the stepping used, for the manifest ("rk4 over Bullet ...").
   virtual std::string stepper_description() const = 0;
+  // Why that stepping was chosen (integrator="auto": what needs contact, or that nothing
+  // can touch), for the summary and the manifest; "" when there is nothing to say.
+  virtual std::string stepper_reason() const { return ""; }
 };
 
 }  // namespace tvsim

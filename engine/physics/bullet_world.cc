@@ -25,15 +25,58 @@
 
 namespace tvsim {
 
+namespace {
+
+// The first collision object that moves: a <collision> of a base or link, or <particles>.
+// Without one nothing in the scene can touch anything: a <ground> or a static <collision>
+// is then only drawn, and the scene needs no contact.
+const SourceLoc* moving_collider(const SceneSpec& spec, std::string* what) {
+  for (const auto& b : spec.bodies) {
+    if (!b.base_collisions.empty()) {
+      if (what) *what = "<collision> of body '" + b.name + "'";
+      return &b.base_collisions.front().loc;
+    }
+    for (const auto& l : b.links)
+      if (!l.collisions.empty()) {
+        if (what) *what = "<collision> of link '" + l.name + "'";
+        return &l.collisions.front().loc;
+      }
+  }
+  for (const auto& e : spec.elements)
+    if (e.kind == "particles") {
+      if (what) *what = "<particles>";
+      return &e.loc;
+    }
+  return nullptr;
+}
+
+std::string where(const SourceLoc& l) { return l.known() ? fmt::format("{}:{}", l.file, l.line) : std::string("scene"); }
+
+// "the <ground> at scene.xml:7" (and how many other static shapes), "" when there is none.
+std::string statics_text(const SceneSpec& spec) {
+  if (spec.statics.empty()) return "";
+  const GeometrySpec& g = spec.statics.front();
+  std::string s = fmt::format("the {} at {}", g.kind == GeometrySpec::Kind::Plane ? "<ground>" : "static <collision>",
+                              where(g.loc));
+  if (spec.statics.size() > 1) s += fmt::format(" (and {} more static shapes)", spec.statics.size() - 1);
+  return s;
+}
+
+const char* integrator_name(Integrator i) {
+  switch (i) {
+    case Integrator::Auto: return "auto";
+    case Integrator::Rk4: return "rk4";
+    case Integrator::Dopri5: return "dopri5";
+    case Integrator::Bullet: return "bullet";
+  }
+  return "?";
+}
+
+}  // namespace
+
 Integrator resolve_integrator(const SceneSpec& spec) {
   if (spec.physics.integrator != Integrator::Auto) return spec.physics.integrator;
-  bool contact = !spec.statics.empty();
-  for (const auto& b : spec.bodies) {
-    if (!b.base_collisions.empty()) contact = true;
-    for (const auto& l : b.links) if (!l.collisions.empty()) contact = true;
-  }
-  for (const auto& e : spec.elements) if (e.kind == "particles") contact = true;
-  return contact ? Integrator::Bullet : Integrator::Rk4;
+  return moving_collider(spec, nullptr) ? Integrator::Bullet : Integrator::Rk4;
 }
 
 namespace {
@@ -179,6 +222,7 @@ class BulletWorld final : public World, private OdeSystem {
       std::fprintf(stderr, "%s: note: %s\n", contact_reason_loc().c_str(), note.c_str());
       pending_events_.push_back(contact_reason_loc() + ": " + note);
     }
+    stepper_reason_ = explain_stepper();
     n_ = 0;
     for (auto& p : plants_) { offsets_.push_back(n_); n_ += p->state_size(); }
     // The world's one state vector: every plant's state lives in its part of it from now
@@ -387,32 +431,40 @@ class BulletWorld final : public World, private OdeSystem {
     p.add_effector(it->second(el, spec_, p), el.loc, el.kind);
   }
 
-  // The first element that needs contact, and where it is.
-  const SourceLoc* contact_element(std::string* what) const {
-    for (const auto& g : spec_.statics) {
-      if (what) *what = g.kind == GeometrySpec::Kind::Plane ? "<ground>" : "static <collision>";
-      return &g.loc;
-    }
-    for (const auto& b : spec_.bodies) {
-      if (!b.base_collisions.empty()) { if (what) *what = "<collision> of body '" + b.name + "'"; return &b.base_collisions.front().loc; }
-      for (const auto& l : b.links)
-        if (!l.collisions.empty()) { if (what) *what = "<collision> of link '" + l.name + "'"; return &l.collisions.front().loc; }
-    }
-    for (const auto& e : spec_.elements)
-      if (e.kind == "particles") { if (what) *what = "<particles>"; return &e.loc; }
-    return nullptr;
+  // What needs contact: the first collision object that moves, and what it can touch.
+  std::string contact_reason() const {
+    std::string w;
+    moving_collider(spec_, &w);
+    const std::string st = statics_text(spec_);
+    return st.empty() ? w : w + " and " + st;
   }
-  std::string contact_reason() const { std::string w; contact_element(&w); return w; }
   std::string contact_reason_loc() const {
-    const SourceLoc* l = contact_element(nullptr);
-    return l ? fmt::format("{}:{}", l->file, l->line) : std::string("scene");
+    const SourceLoc* l = moving_collider(spec_, nullptr);
+    return l ? where(*l) : std::string("scene");
   }
 
+  // Why the run steps as it does (the summary's and the manifest's stepper_reason).
+  std::string explain_stepper() const {
+    const std::string st = statics_text(spec_);
+    const std::string drawn =
+        st.empty() ? std::string()
+                   : fmt::format("; no collision shape moves (no <collision> on a body, no <particles>), so {} touches "
+                                 "nothing and is only drawn", st);
+    if (spec_.physics.integrator != Integrator::Auto)
+      return fmt::format("integrator=\"{}\" in <physics> at {}{}", integrator_name(spec_.physics.integrator),
+                         where(spec_.physics.loc), integrator_ == Integrator::Bullet ? std::string() : drawn);
+    if (integrator_ == Integrator::Bullet)
+      return fmt::format("integrator=\"auto\": {} at {} needs contact, which only Bullet's stepping has",
+                         contact_reason(), contact_reason_loc());
+    return "integrator=\"auto\": " +
+           (st.empty() ? std::string("the scene has no collision geometry, so rk4 (fixed step) over Bullet's forward dynamics")
+                       : "rk4 (fixed step) over Bullet's forward dynamics" + drawn);
+  }
+  std::string stepper_reason() const override { return stepper_reason_; }
+
   void check_no_contact() {
-    // Explicitly asked for rk4/dopri5 while the scene has collision geometry: say so.
-    for (const auto& g : spec_.statics)
-      throw InputError(g.loc, g.kind == GeometrySpec::Kind::Plane ? "ground" : "collision",
-                       "static collision geometry needs integrator=\"bullet\" (tvsim's accurate integrators have no contact)");
+    // Explicitly asked for rk4/dopri5 while something can touch: say so. Static shapes alone
+    // (a <ground> under bodies without collision shapes) touch nothing and are only drawn.
     for (const auto& b : spec_.bodies) {
       if (!b.base_collisions.empty())
         throw InputError(b.base_collisions.front().loc, "collision", "collision geometry needs integrator=\"bullet\"");
@@ -497,6 +549,7 @@ class BulletWorld final : public World, private OdeSystem {
   std::vector<char> clamp_reported_;  // per plant (char: no bit packing to unpack per step)
   bool extent_reported_ = false;
   std::vector<std::string> pending_events_;
+  std::string stepper_reason_;  // why the run steps as it does (explain_stepper)
   std::vector<std::unique_ptr<BulletPlant>> plants_;
   std::vector<int> offsets_;
   int n_ = 0;

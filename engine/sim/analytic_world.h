@@ -20,6 +20,9 @@ class AnalyticWorld : public World {
   std::string check_finite() const override { return model_->check_finite(); }
   void link_poses(std::vector<LinkPose>& out) const override;
   std::string stepper_description() const override { return "rk4 on the analytic model '" + model_->name() + "'"; }
+  std::string stepper_reason() const override {
+    return "plant=\"analytic\": the <analytic> model's equations, integrated with rk4 at dt";
+  }
   AnalyticModel& model() { return *model_; }
 
  private:

@@ -234,6 +234,8 @@ nlohmann::json Simulation::base_summary() const {
   j["scene"] = spec_.file;
   j["duration"] = spec_.physics.duration;
   j["dt"] = spec_.physics.dt;
+  j["stepper"] = world_->stepper_description();
+  j["stepper_reason"] = world_->stepper_reason();
   j["started"] = started_at_;
   j["host"] = host_name();
   j["pid"] = long(::getpid());
@@ -525,6 +527,8 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
   j["steps"] = r.steps;
   j["simulated_time"] = r.time;
   j["duration"] = spec_.physics.duration;
+  j["stepper"] = world_->stepper_description();
+  j["stepper_reason"] = world_->stepper_reason();
   j["wall_time"] = r.wall_time;
   j["steps_per_second"] = r.wall_time > 0 ? double(r.steps) / r.wall_time : 0.0;
   j["realtime_factor"] = r.wall_time > 0 ? r.time / r.wall_time : 0.0;
@@ -578,6 +582,7 @@ void Simulation::write_manifest(const std::string& dir) const {
   j["dt"] = spec_.physics.dt;
   j["duration"] = spec_.physics.duration;
   j["stepper"] = world_->stepper_description();
+  j["stepper_reason"] = world_->stepper_reason();
   j["command_line"] = opt_.command_line;
   j["versions"] = {{"tvsim", tvsim_version()},
                    {"bullet", bullet_version()},

@@ -182,13 +182,22 @@ TEST(PhysicsEvents, RatesAboveTheClampValueOnRk4AreNoEvent) {
   EXPECT_TRUE(w->take_events().empty());
 }
 
-SceneSpec on_ground(Integrator integ) {
+// The driven link above a <ground> (scene.xml:7); with `touch` the link has a collision
+// sphere (scene.xml:12), so the ground is something it can hit.
+SceneSpec on_ground(Integrator integ, bool touch = true) {
   SceneSpec s = driven_link(integ, false);
   s.loads.clear();
   GeometrySpec g;
   g.kind = GeometrySpec::Kind::Plane;
   g.loc = {"scene.xml", 7};
   s.statics.push_back(g);
+  if (touch) {
+    GeometrySpec c;
+    c.kind = GeometrySpec::Kind::Sphere;
+    c.radius = 0.05;
+    c.loc = {"scene.xml", 12};
+    s.bodies[0].links[0].collisions.push_back(c);
+  }
   return s;
 }
 
@@ -197,18 +206,44 @@ TEST(PhysicsEvents, GroundWithAutoIntegratorSaysItRunsBulletStepping) {
   w->step(1e-3);
   const auto ev = w->take_events();
   ASSERT_EQ(ev.size(), 1u);
-  EXPECT_NE(ev[0].find("scene.xml:7"), std::string::npos) << ev[0];
-  EXPECT_NE(ev[0].find("<ground>"), std::string::npos) << ev[0];
+  EXPECT_NE(ev[0].find("scene.xml:12"), std::string::npos) << ev[0];
+  EXPECT_NE(ev[0].find("<collision> of link 'l1' and the <ground> at scene.xml:7"), std::string::npos) << ev[0];
   EXPECT_NE(ev[0].find("first-order"), std::string::npos) << ev[0];
+  EXPECT_NE(w->stepper_description().find("stepSimulation"), std::string::npos) << w->stepper_description();
+  EXPECT_NE(w->stepper_reason().find("needs contact"), std::string::npos) << w->stepper_reason();
 }
 
-TEST(PhysicsEvents, GroundWithRk4IsAnErrorNamingGround) {
+TEST(PhysicsEvents, CollisionShapesWithRk4AreAnErrorNamingTheShape) {
   try {
     make_bullet_world(on_ground(Integrator::Rk4));
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("scene.xml:7: error: <ground>:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scene.xml:12: error: <collision>:"), std::string::npos) << e.what();
   }
+}
+
+// A ground that no collision shape can touch (a floor drawn under an arm without collision
+// shapes, as MuJoCo and Gazebo users add by habit) changes nothing: auto keeps RK4, and the
+// run says why. The reference is the same arm without the ground: the trajectories agree to
+// the last bit, while Bullet's first-order stepping would differ from RK4 by O(dt).
+TEST(PhysicsEvents, GroundNothingCanTouchKeepsRk4AndTheSameTrajectory) {
+  SceneSpec bare = driven_link(Integrator::Auto, false);
+  SceneSpec floor = on_ground(Integrator::Auto, /*touch=*/false);
+  floor.loads = bare.loads;
+  auto a = make_bullet_world(bare), b = make_bullet_world(floor);
+  EXPECT_NE(b->stepper_description().find("rk4 over Bullet"), std::string::npos) << b->stepper_description();
+  EXPECT_NE(b->stepper_reason().find("the <ground> at scene.xml:7 touches nothing"), std::string::npos)
+      << b->stepper_reason();
+  for (int k = 0; k < 200; ++k) {
+    a->step(1e-3);
+    b->step(1e-3);
+  }
+  EXPECT_TRUE(b->take_events().empty());
+  EXPECT_EQ(a->plant("arm")->q()[0], b->plant("arm")->q()[0]);
+  EXPECT_EQ(a->plant("arm")->qd()[0], b->plant("arm")->qd()[0]);
+  // ... and asked for explicitly, rk4 with such a ground is accepted.
+  auto c = make_bullet_world(on_ground(Integrator::Rk4, /*touch=*/false));
+  EXPECT_NE(c->stepper_reason().find("integrator=\"rk4\""), std::string::npos) << c->stepper_reason();
 }
 
 }  // namespace
