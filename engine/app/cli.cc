@@ -95,6 +95,7 @@ LoadOptions load_options(const SceneArgs& a) {
   if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
     o.allowed_roots.push_back(data + "/assets");
     o.allowed_roots.push_back(data + "/scenes");
+    o.search_dirs.push_back(data + "/scenes");  // a copied shipped scene finds ../assets/
   }
   for (const auto& r : a.allow_roots) {
     require_utf8("--allow-root", r);

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -37,8 +38,22 @@ LoadOptions load_options(const SweepSpec& s, const SweepArgs& a) {
   if (const std::string data = data_dir(); !data.empty()) {  // installed or source-tree scenes and assets
     o.allowed_roots.push_back(data + "/assets");
     o.allowed_roots.push_back(data + "/scenes");
+    o.search_dirs.push_back(data + "/scenes");  // a copied shipped scene finds ../assets/
   }
   for (const auto& r : a.allow_roots) o.allowed_roots.push_back(absolute(r));
+  // --set for every case (a declared parameter the sweep does not vary, or a built-in
+  // setting such as physics.duration): the cases' own values come on top.
+  std::vector<std::string> varied = parameter_columns(s);
+  for (const auto& [k, v] : s.sets) varied.push_back(k);
+  for (const auto& set : a.sets) {
+    require_utf8("--set", set);
+    const auto eq = set.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError({}, "--set", fmt::format("expected name=value, got '{}'", set));
+    const std::string name = set.substr(0, eq);
+    if (std::find(varied.begin(), varied.end(), name) != varied.end())
+      throw InputError(s.scene_loc, "sweep", fmt::format("--set {}: the sweep sets '{}' itself", set, name));
+    o.overrides[name] = set.substr(eq + 1);
+  }
   add_importer(o, {});  // scenes may hold URDF and MJCF models
   return o;
 }
@@ -102,6 +117,9 @@ SweepCommand add_sweep_command(CLI::App& app) {
   c->add_flag("--list", a.list, "print the cases (case, seed, parameters) and exit");
   c->add_flag("--quiet,-q", a.quiet, "no progress bar");
   c->add_option("--allow-root", a.allow_roots, "a directory the base scene's meshes, includes and plugins may come from");
+  c->add_option("--set", a.sets,
+                "for every case: a scene parameter the sweep does not vary, or a built-in setting such as "
+                "physics.duration=10 (repeatable)");
   c->add_option("--chunk", a.chunk, "(--emit slurm) cases per array task")->check(CLI::PositiveNumber);
   c->add_option("--time", a.time, "(--emit slurm) time limit per array task, HH:MM:SS");
   c->add_option("--cpus", a.cpus, "(--emit slurm) cpus per task")->check(CLI::PositiveNumber);
@@ -161,6 +179,10 @@ int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) 
       so.extra_args.push_back(absolute(r));
     }
     if (opt.keep != Keep::None) so.extra_args.push_back("--keep=" + a.keep);
+    for (const auto& set : a.sets) {
+      so.extra_args.push_back("--set");
+      so.extra_args.push_back(set);
+    }
     ControllerRegistry builtins;
     register_builtin_controllers(builtins);
     std::string path = emit_slurm(s, opt, so, &builtins);

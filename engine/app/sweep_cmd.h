@@ -27,6 +27,7 @@ struct SweepArgs {
   bool list = false;
   bool quiet = false;
   std::vector<std::string> allow_roots;
+  std::vector<std::string> sets;  // --set name=value for every case
   long chunk = 1;
   std::string time = "00:30:00";
   int cpus = 1;

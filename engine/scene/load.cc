@@ -85,6 +85,12 @@ bool valid_param_name(const std::string& s) {
   return true;
 }
 
+// --set names that address the scene's built-in settings rather than a declared <param>:
+// physics.ATTR, log.ATTR, camera.NAME.ATTR (the attributes of <physics>, <log>, a <camera>).
+bool is_setting_name(const std::string& n) {
+  return n.rfind("physics.", 0) == 0 || n.rfind("log.", 0) == 0 || n.rfind("camera.", 0) == 0;
+}
+
 class Reader;
 
 // One XML element being read (engine/xml's Fields: known attributes, typed values, errors)
@@ -165,6 +171,7 @@ class Reader {
     subst_fn_ = [this](const std::string& raw, const SourceLoc& loc, const std::string& tag, const std::string& attr) {
       return subst(raw, loc, tag, attr);
     };
+    split_settings();
   }
 
   const xml::Fields::Substitute& substitute() const { return subst_fn_; }
@@ -287,10 +294,21 @@ class Reader {
   Resolved resolve(Elem& el, const Val& v) {
     if (trim(v.text).empty()) el.fail(v, "expected a path, got an empty string");
     fs::path p(v.text);
-    if (p.is_relative()) p = fs::path(el.file()->dir) / p;
+    const bool relative = p.is_relative();
+    if (relative) p = fs::path(el.file()->dir) / p;
     p = p.lexically_normal();
     std::error_code ec;
-    if (!fs::exists(p, ec)) el.fail(v, fmt::format("file '{}' does not exist", p.string()));
+    std::string tried;
+    if (relative && !fs::exists(p, ec))
+      for (const auto& d : opt_.search_dirs) {
+        const fs::path q = (fs::path(d) / v.text).lexically_normal();
+        if (fs::exists(q, ec)) {
+          p = q;
+          break;
+        }
+        tried += fmt::format(", nor '{}'", q.string());
+      }
+    if (!fs::exists(p, ec)) el.fail(v, fmt::format("file '{}' does not exist{}", p.string(), tried));
     if (!fs::is_regular_file(p, ec)) el.fail(v, fmt::format("'{}' is not a regular file", p.string()));
     fs::path real = fs::canonical(p, ec);
     if (ec) el.fail(v, fmt::format("cannot resolve '{}': {}", p.string(), ec.message()));
@@ -383,6 +401,9 @@ class Reader {
     if (!valid_param_name(n.text))
       el.fail(n, fmt::format("'{}' is not a parameter name (letters, digits, '_' and '.', "
                              "starting with a letter or '_')", n.text));
+    if (is_setting_name(n.text))
+      el.fail(n, fmt::format("'{}': names starting with 'physics.', 'log.' or 'camera.' are the built-in settings "
+                             "(--set physics.dt=...), not parameters", n.text));
     auto existing = spec_.params.find(n.text);
     if (existing != spec_.params.end())
       el.fail(n, fmt::format("parameter '{}' is declared twice (first at {}:{})", n.text,
@@ -409,6 +430,7 @@ class Reader {
     have_physics_ = true;
     PhysicsSpec& ph = spec_.physics;
     ph.loc = el.loc();
+    el.set_overrides(&physics_set_);
     ph.dt = el.positive("dt", ph.dt);
     ph.duration = el.positive("duration", ph.duration);
     ph.gravity = el.vec3("gravity", ph.gravity);
@@ -432,6 +454,7 @@ class Reader {
       plant_loc_ = el.get("plant")->loc;
       ph.plant = el.choice("plant", {"bullet", "analytic"}, 0) == 0 ? PlantKind::Bullet : PlantKind::Analytic;
     }
+    check_settings_known(el, physics_set_);
     el.finish();
     no_children(el);
   }
@@ -948,6 +971,7 @@ class Reader {
     if (have_log_) el.fail("a second <log>; give the settings in one");
     have_log_ = true;
     spec_.log.loc = el.loc();
+    el.set_overrides(&log_set_);
     spec_.log.decimation = el.positive_integer("decimation", 1);
     if (auto v = el.get("rate")) {
       if (el.has("decimation")) el.fail(*v, "give either rate [Hz] or decimation [steps], not both");
@@ -967,6 +991,7 @@ class Reader {
       spec_.log.channels = split_words(v->text);
       if (spec_.log.channels.empty()) el.fail(*v, "expected channel patterns, e.g. \"arm.* ctl.*\"");
     }
+    check_settings_known(el, log_set_);
     el.finish();
     no_children(el);
   }
@@ -977,6 +1002,8 @@ class Reader {
     c.name = el.name_of("name", fmt::format("camera{}", spec_.cameras.size()));
     for (const auto& o : spec_.cameras)
       if (o.name == c.name) el.fail(fmt::format("a second camera named '{}' (first at line {})", c.name, o.loc.line));
+    const auto cam_set = camera_set_.find(c.name);
+    if (cam_set != camera_set_.end()) el.set_overrides(&cam_set->second);
     c.mode = CameraSpec::Mode(el.choice("mode", {"fixed", "look_at", "follow"}, 0));
     c.width = int(el.positive_integer("width", c.width));
     c.height = int(el.positive_integer("height", c.height));
@@ -1015,6 +1042,7 @@ class Reader {
     c.depth = el.boolean("depth", false);
     c.segmentation = el.boolean("segmentation", false);
     c.video = el.boolean("video", false);
+    if (cam_set != camera_set_.end()) check_settings_known(el, cam_set->second);
     el.finish();
     c.overlays = ParamMap("camera", c.loc);
     for_children(el, [&](const XElem* ch, const File* f) {
@@ -1106,12 +1134,16 @@ class Reader {
 
   // ------------------------------------------------------------ whole-scene checks
   void finalize() {
+    apply_unwritten_settings();
     for (const auto& [name, value] : opt_.overrides) {
+      if (is_setting_name(name)) continue;  // applied where they belong (split_settings)
       if (spec_.params.count(name)) continue;
       std::vector<std::string> declared;
       for (const auto& [n, p] : spec_.params) declared.push_back(n);
       throw InputError({}, "param",
-                       fmt::format("--set {}={}: the scene declares no parameter '{}' ({})", name, value, name,
+                       fmt::format("--set {}={}: the scene declares no parameter '{}' ({}; the built-in settings "
+                                   "are physics.ATTRIBUTE, log.ATTRIBUTE and camera.NAME.ATTRIBUTE)",
+                                   name, value, name,
                                    declared.empty() ? std::string("it declares none")
                                                     : "declared: " + join(declared)));
     }
@@ -1199,6 +1231,84 @@ class Reader {
     }
   }
 
+  // ------------------------------------------------------------ --set of built-in settings
+  // physics.ATTR, log.ATTR and camera.NAME.ATTR replace (or add) that attribute of the
+  // element, as if the file said so: the same checks, at the element's line, the message
+  // naming the --set.
+  void split_settings() {
+    for (const auto& [name, value] : opt_.overrides) {
+      if (!is_setting_name(name)) continue;
+      const std::string origin = fmt::format("--set {}={}", name, value);
+      const size_t dot = name.find('.');
+      const std::string group = name.substr(0, dot), rest = name.substr(dot + 1);
+      xml::Fields::Override o{value, origin};
+      if (group == "camera") {
+        const size_t d2 = rest.find('.');
+        if (d2 == std::string::npos || d2 == 0 || d2 + 1 == rest.size() || rest.find('.', d2 + 1) != std::string::npos)
+          throw InputError({}, "--set", fmt::format("{}: expected camera.NAME.ATTRIBUTE (e.g. camera.main.period=0.1)", origin));
+        camera_set_[rest.substr(0, d2)][rest.substr(d2 + 1)] = o;
+        continue;
+      }
+      if (rest.empty() || rest.find('.') != std::string::npos)
+        throw InputError({}, "--set", fmt::format("{}: expected {}.ATTRIBUTE (e.g. {})", origin, group,
+                                                  group == "physics" ? "physics.dt=5e-4" : "log.format=hdf5"));
+      (group == "physics" ? physics_set_ : log_set_)[rest] = o;
+    }
+    // rate and decimation exclude each other: setting one replaces the scene's other.
+    for (const char* a : {"rate", "decimation"}) {
+      const std::string other = std::string(a) == "rate" ? "decimation" : "rate";
+      if (log_set_.count(a) && !log_set_.count(other)) log_set_[other] = {std::nullopt, log_set_[a].origin};
+    }
+  }
+
+  // Every --set of this element must name an attribute its reader knows.
+  void check_settings_known(Elem& el, const xml::Fields::Overrides& set) {
+    for (const auto& [attr, o] : set)
+      if (!el.asked(attr))
+        el.fail(fmt::format("{}: <{}> has no attribute '{}' (it takes: {})", o.origin, el.tag(), attr,
+                            join(el.asked_names())));
+  }
+
+  // --set physics.* and log.* on a scene without <physics> or <log>: read as an element of
+  // their own (at the root's line) holding only the settings. A camera.NAME.* must name a
+  // camera of the scene. The settings given are kept in the parameters (manifest.json).
+  void apply_unwritten_settings() {
+    const File f{spec_.file, dir_of(spec_.file)};
+    auto synthetic = [&](const char* tag, const xml::Fields::Overrides& set, bool have, void (Reader::*read)(Elem&)) {
+      if (have || set.empty()) return;
+      const std::string text = std::string(size_t(std::max(0, root_loc_.line - 1)), '\n') + "<" + tag + "/>";
+      xml::Document doc = xml::Document::parse(text, spec_.file);
+      Elem el(*this, &doc.root(), &f);
+      const SourceLoc keep_log = spec_.log.loc;
+      (this->*read)(el);
+      if (std::string(tag) == "log") spec_.log.loc = keep_log;
+    };
+    synthetic("physics", physics_set_, have_physics_, &Reader::physics);
+    synthetic("log", log_set_, have_log_, &Reader::log);
+    for (const auto& [cam, set] : camera_set_) {
+      bool found = false;
+      std::vector<std::string> names;
+      for (const auto& c : spec_.cameras) {
+        found = found || c.name == cam;
+        names.push_back(c.name);
+      }
+      if (!found)
+        throw InputError(root_loc_, "camera",
+                         fmt::format("{}: the scene has no camera '{}' ({})", set.begin()->second.origin, cam,
+                                     names.empty() ? std::string("it has none") : "cameras: " + join(names)));
+    }
+    for (const auto& [name, value] : opt_.overrides) {
+      if (!is_setting_name(name)) continue;
+      SceneParam p;
+      p.name = name;
+      p.value = value;
+      p.doc = "built-in setting (--set)";
+      p.loc = root_loc_;
+      p.overridden = true;
+      spec_.params[name] = p;
+    }
+  }
+
   const LoadOptions& opt_;
   SceneSpec spec_;
   std::vector<std::string> roots_;
@@ -1206,6 +1316,8 @@ class Reader {
   std::vector<std::string> stack_;  // real paths of the files being read (include cycles)
   int includes_ = 0;
   bool have_physics_ = false, have_log_ = false, have_description_ = false;
+  xml::Fields::Overrides physics_set_, log_set_;               // --set physics.*, log.*
+  std::map<std::string, xml::Fields::Overrides> camera_set_;  // --set camera.NAME.*
   bool plant_given_ = false;
   SourceLoc plant_loc_;
   SourceLoc root_loc_;

@@ -14,11 +14,17 @@
 namespace tvsim {
 
 struct LoadOptions {
-  std::map<std::string, std::string> overrides;  // --set name=value; each must name a declared <param>
+  // --set name=value: a declared <param>, or a built-in setting physics.ATTR, log.ATTR,
+  // camera.NAME.ATTR (that attribute of <physics>, <log>, the camera; scenes/README.md).
+  std::map<std::string, std::string> overrides;
   // Include, mesh and plugin paths must resolve (after realpath) under one of these
   // directories; empty = no restriction. The CLI passes the scene's directory, the
   // repository's assets/ and every --allow-root.
   std::vector<std::string> allowed_roots;
+  // A relative path (include, mesh, plugin) that does not exist next to the file naming it
+  // is looked up relative to each of these in turn. The CLI passes the shipped scenes'
+  // directory, so a shipped scene copied anywhere still finds the shipped ../assets/.
+  std::vector<std::string> search_dirs;
   // Turns <multibody urdf="..."/> and <multibody mjcf="..."/> into multibodies (the
   // command line passes engine/import's); without one such scenes are refused.
   ModelImporter import_model;

@@ -34,14 +34,30 @@ void Fields::fail_at(const std::string& attr, const std::string& what) const {
   throw InputError(loc_of(attr), tag(), what);
 }
 
+const Fields::Override* Fields::override_of(const std::string& name) const {
+  if (!overrides_) return nullptr;
+  auto it = overrides_->find(name);
+  return it == overrides_->end() ? nullptr : &it->second;
+}
+
 bool Fields::has(const std::string& name) {
   if (known_.insert(name).second) known_order_.push_back(name);
+  if (const Override* o = override_of(name)) return o->text.has_value();
   return e_.attribute(name) != nullptr;
 }
 
 std::optional<Value> Fields::get(const std::string& name) {
   if (known_.insert(name).second) known_order_.push_back(name);
   const Attribute* a = e_.attribute(name);
+  if (const Override* o = override_of(name)) {
+    if (!o->text) return std::nullopt;
+    Value v;
+    v.attr = name;
+    v.raw = o->origin;
+    v.text = *o->text;
+    v.loc = a ? e_.loc_of(*a) : loc();
+    return v;
+  }
   if (!a) return std::nullopt;
   Value v;
   v.attr = name;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_set>
@@ -31,6 +32,21 @@ class Fields {
   using Substitute = std::function<std::string(const std::string& raw, const SourceLoc& loc, const std::string& tag,
                                                const std::string& attr)>;
   explicit Fields(const Element& e, const Substitute* subst = nullptr) : e_(e), subst_(subst) {}
+
+  // A value given outside the file (the command line's --set physics.dt=5e-4): it replaces
+  // the attribute of that name, or stands for it when the element does not write it; no
+  // text means "as if absent". Messages name `origin` ("--set physics.dt=abc") and the
+  // attribute's line (the element's when it does not write it).
+  struct Override {
+    std::optional<std::string> text;
+    std::string origin;
+  };
+  using Overrides = std::map<std::string, Override>;
+  void set_overrides(const Overrides* o) { overrides_ = o; }
+  // Whether the element's reader asked for an attribute of this name (a name it knows).
+  bool asked(const std::string& name) const { return known_.count(name) > 0; }
+  // The names asked for so far, in order.
+  const std::vector<std::string>& asked_names() const { return known_order_; }
 
   const Element& element() const { return e_; }
   const std::string& tag() const { return e_.name(); }
@@ -70,6 +86,8 @@ class Fields {
  private:
   const Element& e_;
   const Substitute* subst_;
+  const Overrides* overrides_ = nullptr;
+  const Override* override_of(const std::string& name) const;
   std::vector<std::string> known_order_;
   std::unordered_set<std::string> known_;
 };
