@@ -2,7 +2,8 @@
 #
 #   cmake --install build [--prefix DIR]    bin/tvsim, lib/libtvsim.so, include/tvsim/*.h,
 #                                           lib/cmake/tvsim/ (find_package(tvsim CONFIG)),
-#                                           share/tvsim/{scenes,assets,examples}, share/doc/tvsim/
+#                                           share/tvsim/{scenes,assets,examples,docs,README.md},
+#                                           share/doc/tvsim/ (README.md; docs, scenes, examples link to share/tvsim)
 #   (cd build && cpack -G DEB)              tvsim_<version>_<arch>.deb of the same files under /usr
 #
 # Installed paths are relative to the prefix (the executable's RUNPATH, the package
@@ -64,8 +65,18 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/assets
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tvsim/examples
         PATTERN "build*" EXCLUDE)
+# The documents: share/tvsim holds README.md and docs/ beside scenes/ and examples/, the
+# repository's layout, so every relative link between them works there; share/doc/tvsim
+# holds README.md and links docs/, scenes/, examples/ to share/tvsim, so the same links work
+# from the README where Debian users look for it.
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/tvsim)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${CMAKE_INSTALL_DATADIR}/tvsim)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(RELATIVE_PATH tvsim_doc_to_data /${CMAKE_INSTALL_DOCDIR} /${CMAKE_INSTALL_DATADIR}/tvsim)
+foreach(d docs scenes examples)
+  install(CODE "file(MAKE_DIRECTORY \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}\")
+file(CREATE_LINK ${tvsim_doc_to_data}/${d} \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/${d}\" SYMBOLIC)")
+endforeach()
 
 set(tvsim_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/tvsim)
 install(EXPORT tvsimTargets NAMESPACE tvsim:: DESTINATION ${tvsim_cmake_dir})
