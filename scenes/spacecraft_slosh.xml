@@ -13,14 +13,15 @@
     frequency stays physical. During the slew, first-order pumps move 4 kg of the two
     tanks' fuel into a small central tank on the thrust axis (time constant 1 / (2 eta)),
     so the inertia shrinks while the craft turns: a genuine H(t) with Hdot w.
-      tvsim run scenes/spacecraft_slosh.xml --set controller=sac
+    The controller is seed 000's switching adaptive control (sac); the baselines:
+      tvsim run scenes/spacecraft_slosh.xml --set controller=pd_attitude
       tvsim run scenes/spacecraft_slosh.xml --set fill=10 --set eta=0.05 --set attitude_sensor=star --set rate_sensor=gyro
     fill (kg per tank) sets the slosh masses: the pendulum carries 0.3 fill, the spring
     mode's mass is derived from the fill. attitude_sensor=star, rate_sensor=gyro make the
     controller read the noisy star tracker and gyro (so the scene's seed matters; scenes/sweeps/slosh_mass_eta.xml).
   </description>
 
-  <param name="controller" value="pd_attitude" doc="pd_attitude | sac | adaptive_slotine_li | computed_torque_attitude"/>
+  <param name="controller" value="sac" doc="sac | adaptive_slotine_li | pd_attitude | computed_torque_attitude"/>
   <param name="burn_start" value="60" unit="s"/>
   <param name="burn_end" value="100" unit="s"/>
   <param name="fill" value="15" unit="kg" doc="hydrazine per tank at t = 0 (at most 32.5); the slosh masses follow"/>

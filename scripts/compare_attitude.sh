@@ -22,7 +22,7 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-tvsim="$here/build/tvsim"
+tvsim="${TVSIM_BIN:-$here/build/tvsim}"
 out="runs/compare_attitude"
 plants="paper_sac spacecraft_transfer spacecraft_slosh spacecraft_slosh_tracking"
 controllers="sac adaptive_slotine_li pd_attitude computed_torque_attitude"
@@ -64,7 +64,7 @@ mkdir -p "$out"
 for p in $plants; do
   for c in $controllers; do
     dir="$out/$p/$c"
-    if ! "$tvsim" run "$here/scenes/$p.xml" --set "controller=$c" --no-frames --no-plots --quiet --out "$dir" \
+    if ! "$tvsim" run "$here/scenes/$p.xml" --set "controller=$c" --no-frames --no-plots --quiet --overwrite --out "$dir" \
         > "$out/$p.$c.stdout" 2> "$out/$p.$c.stderr"; then
       echo "compare_attitude.sh: $p / $c did not finish (see $out/$p.$c.stderr)" >&2
     fi
