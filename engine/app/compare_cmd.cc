@@ -45,7 +45,7 @@ struct PlantCase {
   std::vector<Preset> controllers;
 };
 
-// The presets (gains chosen here, documented in README.md "Seed 001: results"):
+// The presets (gains chosen here, documented in docs/results.md "Seed 001"):
 //   single link: taylor_adaptive and robust_switching exactly as in their scenes; the
 //     oracle computed_torque with Kp = 400, Kd = 40 (critically damped at 20 rad/s); pd with
 //     the same Kv (e_dot + Lambda e) as the others: Kp = Kv Lambda = 2000, Kd = Kv = 100, and

@@ -1,5 +1,5 @@
 // `tvsim compare`: the Taylor-window and friction tables run every row to the end (short
-// durations here; the README's tables use the scenes' own), a bad table name is a usage
+// durations here; docs/results.md's tables use the scenes' own), a bad table name is a usage
 // error, and the scenes of those experiments pass `tvsim check`.
 #include <gtest/gtest.h>
 
@@ -43,7 +43,7 @@ TEST(CompareCommand, FrictionTableHasEveryRowDone) {
   EXPECT_NE(r.out.find("| adapted (eq. 27) |"), std::string::npos) << r.out;
 }
 
-// The default table (the README's seed-001 results) runs its 24 pairs to the end: the
+// The default table (docs/results.md's seed-001 results) runs its 24 pairs to the end: the
 // scenes' own <plot>s name channels of their own controllers (ctl.Ihat), which the other
 // laws swapped in do not publish, so the pairs run without the scenes' plots.
 TEST(CompareCommand, Seed001TableHasEveryRowDone) {
