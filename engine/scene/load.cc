@@ -289,9 +289,10 @@ class Reader {
     std::string shown, real;
   };
 
-  // A path attribute: relative to the file's directory, must exist, must lie under the
-  // allowed roots after symbolic links are resolved.
-  Resolved resolve(Elem& el, const Val& v) {
+  // A path attribute: relative to the file's directory (or, when it does not exist there and
+  // `search`, to one of LoadOptions::search_dirs), must exist, must lie under the allowed
+  // roots after symbolic links are resolved.
+  Resolved resolve(Elem& el, const Val& v, bool search = true) {
     if (trim(v.text).empty()) el.fail(v, "expected a path, got an empty string");
     fs::path p(v.text);
     const bool relative = p.is_relative();
@@ -299,7 +300,7 @@ class Reader {
     p = p.lexically_normal();
     std::error_code ec;
     std::string tried;
-    if (relative && !fs::exists(p, ec))
+    if (relative && search && !fs::exists(p, ec))
       for (const auto& d : opt_.search_dirs) {
         const fs::path q = (fs::path(d) / v.text).lexically_normal();
         if (fs::exists(q, ec)) {
@@ -932,7 +933,7 @@ class Reader {
     PluginSpec p;
     p.loc = el.loc();
     Val v = el.req("library");
-    p.path = resolve(el, v).real;
+    p.path = resolve(el, v, /*search=*/false).real;  // a plugin library is the scene's own
     el.finish();
     no_children(el);
     spec_.plugins.push_back(p);

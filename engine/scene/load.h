@@ -21,8 +21,8 @@ struct LoadOptions {
   // directories; empty = no restriction. The CLI passes the scene's directory, the
   // repository's assets/ and every --allow-root.
   std::vector<std::string> allowed_roots;
-  // A relative path (include, mesh, plugin) that does not exist next to the file naming it
-  // is looked up relative to each of these in turn. The CLI passes the shipped scenes'
+  // A relative path (include, mesh, imported model) that does not exist next to the file
+  // naming it is looked up relative to each of these in turn (never a plugin library). The CLI passes the shipped scenes'
   // directory, so a shipped scene copied anywhere still finds the shipped ../assets/.
   std::vector<std::string> search_dirs;
   // Turns <multibody urdf="..."/> and <multibody mjcf="..."/> into multibodies (the
