@@ -237,6 +237,7 @@ RunResult Scenario::run() const {
   if (const std::string data = tvsim::data_dir(); !data.empty()) {
     lo.allowed_roots.push_back(data + "/assets");
     lo.allowed_roots.push_back(data + "/scenes");
+    lo.search_dirs.push_back(data + "/scenes");  // a copied shipped scene finds ../assets/
   }
   for (const auto& r : roots_) lo.allowed_roots.push_back(fs::weakly_canonical(fs::absolute(r), ec).string());
   SceneSpec spec = load_scene(scene_, lo);

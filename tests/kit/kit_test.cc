@@ -210,6 +210,22 @@ TEST(TestKit, InstalledScenesAreFound) {
   EXPECT_TRUE(std::filesystem::exists(tt::Scenario::installed("single_link_taylor.xml").scene_file()));
 }
 
+// A shipped scene copied into the test's own folder (to change it) still finds its meshes,
+// and set() reaches the built-in settings as --set does: 0.1 s at dt = 5 ms is 20 steps.
+TEST(TestKit, ACopiedShippedSceneRunsWithBuiltInSettings) {
+  const auto dir = std::filesystem::temp_directory_path() / "kit_copied_scene";  // the process's own
+  std::filesystem::create_directories(dir);
+  const auto copy = dir / "my_transfer.xml";
+  std::filesystem::copy_file(kScenes + "spacecraft_transfer.xml", copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  tt::Scenario s(copy.string());
+  s.set("physics.dt", "0.005").set("physics.duration", "0.1");
+  const tt::RunResult r = s.run();
+  EXPECT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(r.steps, 20);
+  EXPECT_DOUBLE_EQ(r.time, 0.1);
+}
+
 }  // namespace
 
 namespace {
