@@ -129,9 +129,24 @@ SweepCommand add_sweep_command(CLI::App& app) {
   return sc;
 }
 
+// A shipped sweep copied elsewhere names its base scene relative to the shipped sweeps
+// ("../spacecraft_slosh.xml"): when that scene is not beside the copy, the shipped one is
+// used, as a copied scene finds the shipped meshes.
+void find_shipped_base_scene(SweepSpec& s) {
+  std::error_code ec;
+  const std::string data = data_dir();
+  if (data.empty() || fs::exists(s.scene, ec)) return;
+  const fs::path rel = fs::absolute(s.scene, ec).lexically_normal().lexically_relative(
+      fs::absolute(s.file, ec).parent_path().lexically_normal());
+  if (rel.empty() || rel.is_absolute()) return;
+  const fs::path shipped = (fs::path(data) / "scenes" / "sweeps" / rel).lexically_normal();
+  if (fs::is_regular_file(shipped, ec)) s.scene = shipped.string();
+}
+
 int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) {
   require_utf8("sweep", a.file);
   SweepSpec s = load_sweep(a.file);
+  find_shipped_base_scene(s);
   CampaignOptions opt;
   opt.out_dir = a.out.empty() ? "runs/" + s.name : a.out;
   require_utf8("--out", opt.out_dir);

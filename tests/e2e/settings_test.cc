@@ -148,6 +148,16 @@ TEST(ShippedScenes, ACopyFindsTheShippedAssets) {
   EXPECT_THAT(bad.err, HasSubstr("no_such_bus.obj' does not exist, nor '"));
 }
 
+// A shipped sweep copied elsewhere names its base scene as "../paper_sac.xml": the shipped
+// scene is used when the copy has none beside it.
+TEST(ShippedScenes, ACopiedSweepFindsTheShippedBaseScene) {
+  const fs::path dir = fresh_dir("copied_sweep");
+  fs::copy_file(testing::scene("scenes/sweeps/paper_sac_m_gamma.xml"), dir / "mine.xml");
+  const auto r = run_tvsim("sweep " + (dir / "mine.xml").string() + " --list", "copied_sweep");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines(r.out).size(), 1u + 9u) << r.out;  // header + 3 x 3 cases
+}
+
 // A <ground> under a pendulum without collision shapes touches nothing: the run keeps RK4
 // and its log is the same, bit for bit, as the run without the ground (Bullet's first-order
 // stepping would differ at O(dt)); the summary says which stepping and why.
