@@ -80,8 +80,14 @@ endforeach()
 # shortened), every link resolves in the source tree and in an installed tree.
 add_test(NAME docs.commands COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
          --tvsim $<TARGET_FILE:tvsim> --build ${PROJECT_BINARY_DIR} --exclude docs/results.md)
+# The sanitizer build (clang, -O1) runs every command for memory errors and undefined
+# behaviour; its figures are not held to the tables, which the regular build regenerates:
+# another compiler's rounding may move a chattering figure's last printed digit.
+if(TVSIM_SANITIZE)
+  set(tvsim_docs_figures --labels-only)
+endif()
 add_test(NAME docs.results COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
-         --tvsim $<TARGET_FILE:tvsim> docs/results.md)
+         --tvsim $<TARGET_FILE:tvsim> ${tvsim_docs_figures} docs/results.md)
 # ... and the test of the documents can fail: each rule broken on purpose (no tvsim needed).
 add_test(NAME docs.harness COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_test.py)
 set_tests_properties(docs.commands docs.results docs.harness PROPERTIES TIMEOUT 900 LABELS docs)

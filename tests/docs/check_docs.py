@@ -404,6 +404,8 @@ def main():
     ap.add_argument("--list", action="store_true", help="list blocks and tables, run nothing")
     ap.add_argument("--keep", help="keep the workspaces under this directory")
     ap.add_argument("--exclude", action="append", default=[], help="a document not to read (repeatable)")
+    ap.add_argument("--labels-only", action="store_true",
+                    help="compare tables by their text only (a build whose figures are not the documented ones)")
     a = ap.parse_args()
 
     import glob
@@ -492,11 +494,12 @@ def main():
                                     f"not {k}")
                     continue
                 regen_lines, regen_rows = found[k - 1]
-                diffs = compare_table(t, regen_rows, numbers=not shortened)
+                numbers = not shortened and not a.labels_only
+                diffs = compare_table(t, regen_rows, numbers=numbers)
                 tables_checked += 1
-                how = "labels only: shortened run" if shortened else "every figure"
+                how = "every figure" if numbers else ("labels only: shortened run" if shortened else "labels only")
                 log(f"  {'FAIL' if diffs else 'ok  '} table {t.doc}:{t.line} ({how})")
-                if diffs and a.update and not shortened:
+                if diffs and a.update and numbers:
                     update_table(os.path.join(SOURCE, doc), t, regen_lines)
                     log(f"       updated {t.doc}:{t.line}")
                 elif diffs:

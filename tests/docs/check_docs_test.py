@@ -74,6 +74,10 @@ class Harness(unittest.TestCase):
         self.assertIn("column 'error [rad]': shown '0.00172', regenerated '0.001714'", out)
         rc, out = run(table("0.0017"))   # ... and as 0.0017 at two digits
         self.assertEqual(rc, 0, out)
+        rc, out = run(table("0.00172"), "--labels-only")
+        self.assertEqual(rc, 0, out)
+        rc, out = run(table("0.00172").replace("| a |", "| c |"), "--labels-only")
+        self.assertEqual(rc, 1, out)     # ... the labels still hold
 
     def test_a_shortened_run_compares_labels_only(self):
         doc = "<!-- doc-test: quick --fast -->\n```sh\ntrue\n```\n\n" + table("0.9")
