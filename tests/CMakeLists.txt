@@ -75,22 +75,6 @@ foreach(probe physics_includes_sim:tvsim_physics controllers_include_physics:tvs
   set_tests_properties(layering_enforced_by_build.${src} PROPERTIES
                        PASS_REGULAR_EXPRESSION "engine/[a-z]+/[a-z_]+\\.h: No such file|'engine/[a-z]+/[a-z_]+\\.h' file not found")  # gcc, clang
 endforeach()
-# The documents are tests (docs/testing.md): every command README.md, docs/, scenes/ and
-# examples/ show runs against this build, every results table is regenerated (the campaign
-# shortened), every link resolves in the source tree and in an installed tree.
-add_test(NAME docs.commands COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
-         --tvsim $<TARGET_FILE:tvsim> --build ${PROJECT_BINARY_DIR} --exclude docs/results.md)
-# The sanitizer build (clang, -O1) runs every command for memory errors and undefined
-# behaviour; its figures are not held to the tables, which the regular build regenerates:
-# another compiler's rounding may move a chattering figure's last printed digit.
-if(TVSIM_SANITIZE)
-  set(tvsim_docs_figures --labels-only)
-endif()
-add_test(NAME docs.results COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
-         --tvsim $<TARGET_FILE:tvsim> ${tvsim_docs_figures} docs/results.md)
-# ... and the test of the documents can fail: each rule broken on purpose (no tvsim needed).
-add_test(NAME docs.harness COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_test.py)
-set_tests_properties(docs.commands docs.results docs.harness PROPERTIES TIMEOUT 900 LABELS docs)
 # Logs and reports as tools and people open them: pandas, numpy and h5py read the logs
 # (Debian's python3 with python3-pandas, -numpy, -h5py), headless chromium loads the reports.
 find_program(TVSIM_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -101,4 +85,26 @@ if(TVSIM_DEBIAN_PYTHON3)
            $<TARGET_FILE:tvsim> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)
   set_tests_properties(report_browser PROPERTIES TIMEOUT 120)
 endif()
+# (Debian's /usr/bin/python3 when there is one: the harness needs only its standard library.)
+if(TVSIM_DEBIAN_PYTHON3)
+  set(tvsim_docs_python ${TVSIM_DEBIAN_PYTHON3})
+else()
+  set(tvsim_docs_python Python3::Interpreter)
+endif()
+# The documents are tests (docs/testing.md): every command README.md, docs/, scenes/ and
+# examples/ show runs against this build, every results table is regenerated (the campaign
+# shortened), every link resolves in the source tree and in an installed tree.
+add_test(NAME docs.commands COMMAND ${tvsim_docs_python} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
+         --tvsim $<TARGET_FILE:tvsim> --build ${PROJECT_BINARY_DIR} --exclude docs/results.md)
+# The sanitizer build (clang, -O1) runs every command for memory errors and undefined
+# behaviour; its figures are not held to the tables, which the regular build regenerates:
+# another compiler's rounding may move a chattering figure's last printed digit.
+if(TVSIM_SANITIZE)
+  set(tvsim_docs_figures --labels-only)
+endif()
+add_test(NAME docs.results COMMAND ${tvsim_docs_python} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py
+         --tvsim $<TARGET_FILE:tvsim> ${tvsim_docs_figures} docs/results.md)
+# ... and the test of the documents can fail: each rule broken on purpose (no tvsim needed).
+add_test(NAME docs.harness COMMAND ${tvsim_docs_python} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_test.py)
+set_tests_properties(docs.commands docs.results docs.harness PROPERTIES TIMEOUT 900 LABELS docs)
 add_subdirectory(fuzz)
