@@ -70,7 +70,9 @@ struct SceneArgs {
 
 void add_scene_args(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("scene", a.scene, "scene file (XML)")->required();
-  cmd->add_option("--set", a.sets, "override a scene parameter: --set name=value (repeatable)");
+  cmd->add_option("--set", a.sets,
+                  "a declared scene parameter or a built-in setting: --set kp=50, --set physics.dt=5e-4, "
+                  "--set log.format=hdf5, --set camera.NAME.period=0.1 (repeatable)");
   cmd->add_option("--allow-root", a.allow_roots,
                   "a directory meshes, includes and plugins may come from (besides the scene's own and assets/)");
   cmd->add_option("--package-path", a.model.package_path,
