@@ -129,6 +129,9 @@ class World {
   virtual void get_state(double* y) const { (void)y; }
   virtual void set_state(const double* y) { (void)y; }
   virtual std::vector<std::string> state_names() const { return {}; }
+  // Why that stepping was chosen (integrator="auto": what needs contact, or that nothing
+  // can touch), for the summary and the manifest; "" when there is nothing to say.
+  virtual std::string stepper_reason() const { return ""; }
 };
 
 }  // namespace tvsim

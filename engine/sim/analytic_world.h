@@ -24,6 +24,9 @@ class AnalyticWorld : public World {
   void get_state(double* y) const override;
   void set_state(const double* y) override;
   std::vector<std::string> state_names() const override;
+  std::string stepper_reason() const override {
+    return "plant=\"analytic\": the <analytic> model's equations, integrated with rk4 at dt";
+  }
   AnalyticModel& model() { return *model_; }
 
  private:
