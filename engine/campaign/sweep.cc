@@ -15,7 +15,7 @@
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
-#include "engine/scene/sha256.h"
+#include "engine/core/sha256.h"
 #include "engine/xml/document.h"
 #include "engine/xml/fields.h"
 #include "tvsim/params.h"

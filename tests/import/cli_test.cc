@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/scene/sha256.h"
+#include "engine/core/sha256.h"
 #include "tests/read_file.h"
 
 namespace tvsim {

@@ -9,7 +9,7 @@
 
 #include "tvsim/error.h"
 #include "engine/scene/load.h"
-#include "engine/scene/sha256.h"
+#include "engine/core/sha256.h"
 #include "tests/read_file.h"
 
 namespace tvsim {

@@ -1,4 +1,4 @@
-#include "engine/scene/sha256.h"
+#include "engine/core/sha256.h"
 
 namespace tvsim {
 namespace {
