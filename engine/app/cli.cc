@@ -65,7 +65,7 @@ struct SceneArgs {
   std::vector<std::string> sets;
   std::vector<std::string> allow_roots;
   ModelArgs model;
-  std::string base;
+  std::string base, collisions;
 };
 
 void add_scene_args(CLI::App* cmd, SceneArgs& a) {
@@ -77,6 +77,19 @@ void add_scene_args(CLI::App* cmd, SceneArgs& a) {
                   "a directory searched for package://NAME/... in URDF models (repeatable; ROS_PACKAGE_PATH too)");
   cmd->add_option("--base", a.base, "a bare URDF or MJCF model's base: fixed or floating (default: the model's)")
       ->check(CLI::IsMember({"fixed", "floating"}));
+  cmd->add_option("--collisions", a.collisions,
+                  "a bare model: import collision geometry, true or false (default: true for an MJCF whose world has "
+                  "geoms that collide, else false)")
+      ->check(CLI::IsMember({"true", "false"}));
+  cmd->add_option("--q0", a.model.q0, "a bare model's initial joint positions: \"joint:value ...\" [rad or m]");
+  cmd->add_option("--qd0", a.model.qd0, "a bare model's initial joint rates: \"joint:value ...\" [rad/s or m/s]");
+  cmd->add_option("--key", a.model.key, "a bare MJCF model: start from this keyframe (its name, or its index)");
+  cmd->add_option("--pos", a.model.pos, "a bare model: place it at \"x y z\" [m] (composed with its own base pose)");
+  cmd->add_option("--quat", a.model.quat, "a bare model: turn it by \"w x y z\"");
+  cmd->add_option("--rpy", a.model.rpy, "a bare model: turn it by \"roll pitch yaw\" [rad]");
+  cmd->add_option("--velocity", a.model.velocity, "a bare model's floating base: initial velocity \"vx vy vz\" [m/s, world]");
+  cmd->add_option("--angular-velocity", a.model.angular_velocity,
+                  "a bare model's floating base: initial angular velocity \"wx wy wz\" [rad/s, base axes]");
 }
 
 LoadOptions load_options(const SceneArgs& a) {
@@ -107,6 +120,7 @@ LoadOptions load_options(const SceneArgs& a) {
 SceneSpec load(const SceneArgs& a) {
   ModelArgs m = a.model;
   if (!a.base.empty()) m.fixed_base = a.base == "fixed";
+  if (!a.collisions.empty()) m.collisions = a.collisions == "true";
   return load_scene_or_model(a.scene, load_options(a), m);
 }
 

@@ -10,6 +10,12 @@
 #include <sstream>
 #include <string_view>
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
@@ -60,11 +66,61 @@ std::string NameTable::joint(const std::string& name, const std::string& element
 std::string read_text(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError({}, "import", fmt::format("cannot read model file '{}'", path));
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (!in && !in.eof()) throw InputError({}, "import", fmt::format("cannot read model file '{}'", path));
-  return ss.str();
+  return read_model_file(path, {path, 1}, "import");
+}
+
+std::string read_model_file_head(const std::string& path, size_t n) {
+  std::error_code ec;
+  const std::string real = fs::canonical(path, ec).string();
+  if (ec) return {};
+  const int fd = ::open(real.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return {};
+  struct stat st {};
+  std::string out;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    out.resize(n);
+    size_t got = 0;
+    while (got < n) {
+      const ssize_t r = ::read(fd, out.data() + got, n - got);
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) break;
+      got += size_t(r);
+    }
+    out.resize(got);
+  }
+  ::close(fd);
+  return out;
+}
+
+std::string read_model_file(const std::string& path, const SourceLoc& loc, const std::string& element) {
+  std::error_code ec;
+  const std::string real = fs::canonical(path, ec).string();
+  if (ec) throw InputError(loc, element, fmt::format("cannot open '{}': {}", path, ec.message()));
+  const int fd = ::open(real.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) throw InputError(loc, element, fmt::format("cannot open '{}': {}", path, std::strerror(errno)));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(loc, element, fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+  if (!S_ISREG(st.st_mode)) throw InputError(loc, element, fmt::format("'{}' is not a regular file", path));
+  if (st.st_size > kMaxModelFileBytes)
+    throw InputError(loc, element,
+                     fmt::format("'{}' is {} bytes; a model's files may be at most {} bytes ({} MiB) each", path,
+                                 (long long)st.st_size, kMaxModelFileBytes, kMaxModelFileBytes >> 20));
+  std::string out;
+  out.resize(size_t(st.st_size));
+  size_t got = 0;
+  while (got < out.size()) {
+    const ssize_t r = ::read(fd, out.data() + got, out.size() - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw InputError(loc, element, fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+    if (r == 0) break;  // the file shrank while it was read
+    got += size_t(r);
+  }
+  out.resize(got);
+  return out;
 }
 
 xml::Document parse_xml(const std::string& text, const std::string& file) { return xml::Document::parse(text, file); }
@@ -80,6 +136,9 @@ std::string canonical_or_empty(const fs::path& p) {
   fs::path c = fs::canonical(p, ec);
   return ec ? std::string() : c.string();
 }
+
+std::string checked_path(const std::string& path, const std::string& written, const ModelImportRequest& rq,
+                         const SourceLoc& loc, const std::string& element, const std::vector<std::string>& extra);
 
 // A ROS package directory NAME under root: root/NAME, root itself when named NAME, or a
 // directory NAME holding package.xml up to three levels down (a workspace's src/...).
@@ -109,7 +168,6 @@ std::string resolve_asset(const std::string& uri, const std::string& model_file,
                           const SourceLoc& loc, const std::string& element) {
   if (uri.empty()) throw InputError(loc, element, "empty file name");
   fs::path p;
-  std::vector<std::string> roots = rq.allowed_roots;
   const std::string model_dir = fs::absolute(fs::path(model_file)).parent_path().string();
   if (uri.rfind("package://", 0) == 0) {
     const std::string rest = uri.substr(10);
@@ -131,7 +189,6 @@ std::string resolve_asset(const std::string& uri, const std::string& model_file,
                        fmt::format("'{}': package '{}' is not found under the package path ({})", uri, pkg,
                                    fmt::join(rq.package_path, ":")));
     p = fs::path(dir) / inner;
-    for (const auto& r : rq.package_path) roots.push_back(r);
   } else if (uri.rfind("file://", 0) == 0) {
     p = uri.substr(7);
   } else if (uri.find("://") != std::string::npos) {
@@ -140,12 +197,30 @@ std::string resolve_asset(const std::string& uri, const std::string& model_file,
     p = uri;
     if (p.is_relative()) p = fs::path(model_dir) / p;
   }
+  std::vector<std::string> extra;
+  if (uri.rfind("package://", 0) == 0) extra = rq.package_path;
+  return checked_path(p.string(), uri, rq, loc, element, extra);
+}
+
+std::string check_model_path(const std::string& path, const std::string& written, const ModelImportRequest& rq,
+                             const SourceLoc& loc, const std::string& element) {
+  return checked_path(path, written, rq, loc, element, {});
+}
+
+namespace {
+
+std::string checked_path(const std::string& path, const std::string& written, const ModelImportRequest& rq,
+                         const SourceLoc& loc, const std::string& element, const std::vector<std::string>& extra) {
+  std::vector<std::string> roots = rq.allowed_roots;
+  for (const auto& r : extra) roots.push_back(r);
+  const fs::path p(path);
   std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) throw InputError(loc, element, fmt::format("'{}': file '{}' does not exist", uri, p.string()));
+  const fs::file_status st = fs::status(p, ec);  // follows symbolic links
+  if (ec || !fs::exists(st)) throw InputError(loc, element, fmt::format("'{}': file '{}' does not exist", written, path));
   const std::string real = canonical_or_empty(p);
-  if (real.empty()) throw InputError(loc, element, fmt::format("'{}': cannot resolve '{}'", uri, p.string()));
+  if (real.empty()) throw InputError(loc, element, fmt::format("'{}': cannot resolve '{}'", written, path));
   if (!rq.allowed_roots.empty()) {
-    roots.push_back(model_dir);
+    roots.push_back(fs::absolute(fs::path(rq.file)).parent_path().string());
     bool ok = false;
     for (const auto& r : roots) {
       const std::string c = canonical_or_empty(r);
@@ -154,10 +229,16 @@ std::string resolve_asset(const std::string& uri, const std::string& model_file,
     if (!ok)
       throw InputError(loc, element,
                        fmt::format("'{}' resolves to '{}', outside the allowed roots; pass --allow-root to allow it",
-                                   uri, real));
+                                   written, real));
   }
+  if (!fs::is_regular_file(st))
+    throw InputError(loc, element,
+                     fmt::format("'{}': '{}' is not a regular file (a {}); model files must be regular files", written,
+                                 path, fs::is_directory(st) ? "directory" : fs::is_fifo(st) ? "FIFO" : "special file"));
   return real;
 }
+
+}  // namespace
 
 void check_inertial(const InertialSpec& in, const std::string& what, const std::string& element) {
   if (!std::isfinite(in.mass) || in.mass < 0.0)

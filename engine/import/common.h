@@ -49,8 +49,32 @@ class NameTable {
 std::string resolve_asset(const std::string& uri, const std::string& model_file, const ModelImportRequest& rq,
                           const SourceLoc& loc, const std::string& element);
 
+// The largest file a model may consist of (the model file, an included file, a mesh, a
+// texture, a height field) [bytes]: 256 MiB.
+inline constexpr long long kMaxModelFileBytes = 256LL << 20;
+
 // Reads a whole file; throws InputError naming the file when it cannot.
 std::string read_text(const std::string& path);
+
+// A path a model file names (after the importer has made it whole: relative paths joined
+// to the directory the format says), checked as URDF meshes are: it must exist, be a
+// regular file once symbolic links are resolved (a FIFO, a device or a directory is
+// refused, never opened), and lie under the allowed roots (the request's roots, its
+// package path and the model file's directory count, when the request has roots).
+// Returns the canonical path; throws InputError at loc naming element, quoting `written`
+// (the path as the model file writes it).
+std::string check_model_path(const std::string& path, const std::string& written, const ModelImportRequest& rq,
+                             const SourceLoc& loc, const std::string& element);
+
+// The bytes of a regular file of at most kMaxModelFileBytes: opened without following a
+// final symbolic link and without blocking, checked with fstat on the open descriptor (so
+// a file swapped for a FIFO after check_model_path is refused too), then read. Throws
+// InputError at loc naming element.
+std::string read_model_file(const std::string& path, const SourceLoc& loc, const std::string& element);
+
+// The first n bytes of a regular file, opened as read_model_file opens it; "" when it is
+// not one or cannot be read (never blocks on a FIFO).
+std::string read_model_file_head(const std::string& path, size_t n);
 
 // Parses XML text with line numbers (engine/xml); throws "file:line: error: <xml>: ...".
 xml::Document parse_xml(const std::string& text, const std::string& file);

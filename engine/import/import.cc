@@ -11,18 +11,15 @@
 
 #include "tvsim/error.h"
 #include "engine/import/common.h"
+#include "engine/spec/initial_state.h"
 
 namespace tvsim {
 
 namespace fs = std::filesystem;
 
 std::string model_format(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
   // The root element's name: the first '<' not followed by '?' or '!'.
-  std::string head(8192, '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(size_t(in.gcount()));
+  const std::string head = import_detail::read_model_file_head(path, 8192);
   for (size_t i = head.find('<'); i != std::string::npos; i = head.find('<', i + 1)) {
     if (i + 1 >= head.size()) break;
     const char c = head[i + 1];
@@ -58,9 +55,9 @@ ModelImportResult import_mjcf(const ModelImportRequest& rq) {
                    fmt::format("'{}': this tvsim was built without MuJoCo (libmujoco-dev), which reads MJCF", rq.file));
 }
 
-std::vector<std::string> mjcf_trees(const std::string& path) {
-  throw InputError({path, 1}, "mjcf",
-                   fmt::format("'{}': this tvsim was built without MuJoCo (libmujoco-dev), which reads MJCF", path));
+std::vector<std::string> mjcf_trees(const ModelImportRequest& rq, bool*) {
+  throw InputError({rq.file, 1}, "mjcf",
+                   fmt::format("'{}': this tvsim was built without MuJoCo (libmujoco-dev), which reads MJCF", rq.file));
 }
 #endif
 
@@ -77,17 +74,93 @@ std::vector<std::string> ros_package_path() {
 
 namespace {
 
-// Largest distance from the base origin of any link origin or centre of mass at q = 0 [m].
-double extent(const MultibodySpec& mb) {
+// The points a geometry covers, for a bounding box: its corners (box), its extreme
+// points along the axes (sphere, cylinder, capsule), its vertices (an inline mesh), its
+// origin (a mesh file, not loaded here).
+void geometry_points(const GeometrySpec& g, const Pose& X, std::vector<Vec3>& out) {
+  const Pose W = X * g.origin;
+  auto add_box = [&](const Vec3& h) {
+    for (int k = 0; k < 8; ++k) out.push_back(W.apply(Vec3((k & 1 ? 1 : -1) * h.x(), (k & 2 ? 1 : -1) * h.y(), (k & 4 ? 1 : -1) * h.z())));
+  };
+  switch (g.kind) {
+    case GeometrySpec::Kind::Box: add_box(0.5 * g.size); break;
+    case GeometrySpec::Kind::Sphere: add_box(Vec3::Constant(g.radius)); break;
+    case GeometrySpec::Kind::Cylinder: add_box(Vec3(g.radius, g.radius, 0.5 * g.length)); break;
+    case GeometrySpec::Kind::Capsule: add_box(Vec3(g.radius, g.radius, 0.5 * g.length + g.radius)); break;
+    case GeometrySpec::Kind::Mesh:
+      if (g.mesh_data) for (const Vec3& v : g.mesh_data->vertices) out.push_back(W.apply(v));
+      else out.push_back(W.p);
+      break;
+    case GeometrySpec::Kind::Plane: break;  // unbounded
+  }
+}
+
+// A bounding box of one multibody at its initial state (link frames, centres of mass and
+// visuals; joints at q = 0, q0 of spherical joints ignored) [m].
+void body_points(const MultibodySpec& mb, std::vector<Vec3>& out) {
   std::vector<Pose> X(mb.links.size());
-  double r = mb.base_inertial.com.norm();
+  out.push_back(mb.base_pose.p);
+  out.push_back(mb.base_pose.apply(mb.base_inertial.com));
+  for (const auto& g : mb.base_visuals) geometry_points(g, mb.base_pose, out);
   for (size_t k = 0; k < mb.links.size(); ++k) {
     const LinkSpec& l = mb.links[k];
-    const Pose parent = l.parent < 0 ? Pose{} : X[size_t(l.parent)];
-    X[k] = parent * l.joint.origin;
-    r = std::max({r, X[k].p.norm(), X[k].apply(l.inertial.com).norm()});
+    Pose m;
+    if (l.joint.type == JointType::Revolute) m.q = Quat(Eigen::AngleAxisd(l.joint.q0, l.joint.axis.normalized()));
+    if (l.joint.type == JointType::Prismatic) m.p = l.joint.q0 * l.joint.axis.normalized();
+    X[k] = (l.parent < 0 ? mb.base_pose : X[size_t(l.parent)]) * l.joint.origin * m;
+    out.push_back(X[k].p);
+    out.push_back(X[k].apply(l.inertial.com));
+    for (const auto& g : l.visuals) geometry_points(g, X[k], out);
   }
-  return r;
+}
+
+// The default camera of a bare model: it frames the model's bounding box at the start
+// (bodies and bounded world geometry) from the front right, above. A model with a
+// floating base may move far: the camera follows its centre of mass and keeps its
+// visuals at 60 % of the image height. A fixed-base model's camera stays, looking at the
+// middle of everything its links can reach (a sphere about each base of the tree's
+// length) and sized to hold it.
+CameraSpec framing_camera(const SceneSpec& s, const std::string& path) {
+  CameraSpec cam;
+  cam.name = "view";
+  cam.loc = {path, 1};
+  const Vec3 dir = Vec3(1.6, -1.6, 0.9).normalized();
+  const double half = std::tan(0.5 * cam.fovy) * 0.9;  // the image height's half-angle, a margin kept
+  std::vector<Vec3> pts;
+  bool floating = false;
+  for (const auto& b : s.bodies) {
+    body_points(b, pts);
+    floating |= !b.fixed_base;
+    if (b.fixed_base) {  // the reach about the base: the farthest point of the tree from it
+      std::vector<Vec3> own;
+      body_points(b, own);
+      double reach = 0;
+      for (const Vec3& p : own) reach = std::max(reach, (p - b.base_pose.p).norm());
+      for (int k = 0; k < 3; ++k)
+        for (double sgn : {-1.0, 1.0}) pts.push_back(b.base_pose.p + sgn * reach * Vec3::Unit(k));
+    }
+  }
+  for (const auto& g : s.statics) geometry_points(g, Pose{}, pts);
+  for (const auto& g : s.static_visuals) geometry_points(g, Pose{}, pts);
+  Vec3 lo = pts.front(), hi = pts.front();
+  for (const Vec3& p : pts) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double radius = std::max(0.25, 0.5 * (hi - lo).norm());
+  const double distance = radius / std::sin(half);
+  if (floating) {
+    const MultibodySpec* b = nullptr;
+    for (const auto& x : s.bodies) if (!x.fixed_base && !b) b = &x;
+    cam.mode = CameraSpec::Mode::Follow;
+    cam.body = b->name;
+    cam.track = CameraSpec::Track::Com;
+    cam.eye = dir * distance;
+    cam.fit = 0.6;
+  } else {
+    cam.mode = CameraSpec::Mode::Fixed;
+    cam.target = centre;
+    cam.eye = centre + dir * distance;
+  }
+  return cam;
 }
 
 }  // namespace
@@ -107,15 +180,22 @@ SceneSpec model_scene(const std::string& path, const ModelSceneOptions& o) {
   ModelImportRequest rq;
   rq.file = path;
   rq.format = format;
-  rq.collisions = o.collisions;
+  rq.collisions = o.collisions.value_or(false);
   rq.fixed_base = o.fixed_base;
   rq.package_path = o.package_path;
   rq.allowed_roots = o.allowed_roots;
+  rq.key = o.key;
   rq.loc = {};
+  if (!o.key.empty() && format != "mjcf")
+    throw InputError({}, "--key", "keyframes are MJCF's; a URDF has none (give --q0 and --qd0)");
   std::vector<std::string> roots{""};
   if (format == "mjcf") {
-    roots = mjcf_trees(path);
+    bool world_contact = false;
+    roots = mjcf_trees(rq, &world_contact);
     if (roots.empty()) throw InputError({path, 1}, "mjcf", "the model has no body that moves or has mass");
+    // A model whose world has geoms that collide (a floor) is a world with contact: its
+    // bodies collide too, unless asked otherwise.
+    rq.collisions = o.collisions.value_or(world_contact);
   }
   bool first = true;
   for (const auto& root : roots) {
@@ -126,14 +206,32 @@ SceneSpec model_scene(const std::string& path, const ModelSceneOptions& o) {
     for (int k = 2; s.body(r.name); ++k) r.name = fmt::format("{}_{}", import_detail::clean_name(root), k);
     ModelImportResult res = import_model(r);
     res.body.name = r.name;
+    if (o.place) {
+      res.body.base_pose = *o.place * res.body.base_pose;
+      res.body.base_linear_velocity = o.place->q * res.body.base_linear_velocity;
+    }
     if (first && res.physics) {
       s.physics.dt = res.physics->dt;
       s.physics.gravity = res.physics->gravity;
       s.physics.integrator = res.physics->integrator;
     }
+    if (first) {  // the world's geoms, once for all trees
+      for (GeometrySpec g : res.world_collisions) {
+        if (o.place) g.origin = *o.place * g.origin;
+        s.statics.push_back(std::move(g));
+      }
+      for (GeometrySpec g : res.world_visuals) {
+        if (o.place) g.origin = *o.place * g.origin;
+        s.static_visuals.push_back(std::move(g));
+      }
+    }
     first = false;
-    for (const auto& f : res.record.files)
-      if (std::find(s.files.begin(), s.files.end(), f) == s.files.end()) s.files.push_back(f);
+    for (size_t k = 0; k < res.record.files.size(); ++k) {
+      const std::string& f = res.record.files[k];
+      if (std::find(s.files.begin(), s.files.end(), f) != s.files.end()) continue;
+      s.files.push_back(f);
+      s.file_hashes.push_back(k < res.record.file_hashes.size() ? res.record.file_hashes[k] : std::string());
+    }
     if (!s.imports.empty() && s.imports.back().file == res.record.file) {
       // several trees of one MJCF: one record
       ImportSpec& rec = s.imports.back();
@@ -151,15 +249,32 @@ SceneSpec model_scene(const std::string& path, const ModelSceneOptions& o) {
     }
     s.bodies.push_back(std::move(res.body));
   }
-  const MultibodySpec& b = s.bodies.front();
-  CameraSpec cam;
-  cam.name = "view";
-  cam.mode = CameraSpec::Mode::LookAt;
-  cam.body = b.name;
-  const double r = std::max(0.5, extent(b));
-  cam.eye = b.base_pose.p + Vec3(1.6 * r, -1.6 * r, 0.9 * r);
-  cam.loc = {path, 1};
-  s.cameras.push_back(cam);
+  // The initial state given on the command line, by joint name over every tree.
+  std::vector<MultibodySpec*> all;
+  for (auto& b : s.bodies) all.push_back(&b);
+  if (!o.q0.empty()) set_joint_values(all, parse_joint_values(o.q0, {}, "--q0", "--q0"), false, {}, "--q0", "--q0");
+  if (!o.qd0.empty()) set_joint_values(all, parse_joint_values(o.qd0, {}, "--qd0", "--qd0"), true, {}, "--qd0", "--qd0");
+  if (o.velocity || o.angular_velocity) {
+    const char* opt = o.velocity ? "--velocity" : "--angular-velocity";
+    std::vector<MultibodySpec*> floating;
+    for (auto* b : all) if (!b->fixed_base) floating.push_back(b);
+    if (floating.size() != 1)
+      throw InputError({}, opt,
+                       fmt::format("the model has {} floating bases; {} sets the one floating base's velocity (write a "
+                                   "scene for several)", floating.size(), opt));
+    if (o.velocity) floating.front()->base_linear_velocity = *o.velocity;
+    if (o.angular_velocity) floating.front()->base_angular_velocity = *o.angular_velocity;
+  }
+  s.cameras.push_back(framing_camera(s, path));
+  if (!s.statics.empty() || rq.collisions) {
+    // contact: Bullet's stepping, whatever the model's integrator
+    if (s.physics.integrator != Integrator::Auto && !s.imports.empty())
+      s.imports.front().warnings.push_back(
+          {"contact", "option", "the model has contact (its world's geoms collide): it runs on Bullet's stepping "
+                                "(semi-implicit Euler at its timestep), not RK4; --collisions false runs it without "
+                                "contact on RK4", {path, 1}});
+    s.physics.integrator = Integrator::Auto;
+  }
   for (const auto& body : s.bodies) {
     bool joints = false;
     for (const auto& l : body.links) joints |= l.joint.type == JointType::Revolute || l.joint.type == JointType::Prismatic;

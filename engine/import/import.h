@@ -30,19 +30,28 @@ ModelImportResult import_mjcf(const ModelImportRequest& request);
 
 // MJCF: the names of the top-level bodies that become multibodies (bodies of the world
 // with a joint, or with mass); used to pick `root` and for bare models with several trees.
-std::vector<std::string> mjcf_trees(const std::string& path);
+// *world_contact (when given): whether the world body has geoms that collide.
+std::vector<std::string> mjcf_trees(const ModelImportRequest& request, bool* world_contact = nullptr);
 
 // A bare model file run as a scene: the model's bodies (URDF: one; MJCF: every tree),
 // passive under gravity (the MJCF's <option> timestep, gravity and integrator when it has
-// them), a camera that looks at the first body, plots of its joint positions and rates,
-// every channel logged. Files are listed in files; file_hashes is left to the caller.
+// them; its world's geoms as static geometry, and then contact), a camera that frames the
+// model by its bounding box, plots of its joint positions and rates, every channel logged. Files are listed in files, with the hashes of the bytes the importer
+// read in file_hashes ("" where it read none, e.g. a URDF's meshes: the caller hashes them).
 struct ModelSceneOptions {
   double duration = 5.0;                  // [s]
   double dt = 1e-3;                       // [s] unless the model says otherwise (MJCF)
-  bool collisions = false;
+  std::optional<bool> collisions;         // unset: on for an MJCF whose world has geoms that collide
   std::optional<bool> fixed_base;         // unset: the model decides
   std::vector<std::string> package_path;
   std::vector<std::string> allowed_roots;
+  // The initial state (the command line's --q0, --qd0, --key, --pos, --quat, --rpy,
+  // --velocity, --angular-velocity: what <multibody> takes in a scene).
+  std::string q0, qd0;                    // "joint:value ..." (engine/spec/initial_state.h)
+  std::string key;                        // MJCF keyframe
+  std::optional<Pose> place;              // composed with every tree's base pose
+  std::optional<Vec3> velocity;           // [m/s] world frame, the floating base (one tree)
+  std::optional<Vec3> angular_velocity;   // [rad/s] base axes
 };
 SceneSpec model_scene(const std::string& path, const ModelSceneOptions& options);
 

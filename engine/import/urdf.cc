@@ -30,6 +30,7 @@
 #include "tvsim/error.h"
 #include "engine/import/common.h"
 #include "engine/import/import.h"
+#include "engine/spec/multibody_checks.h"
 
 namespace tvsim {
 namespace {
@@ -329,11 +330,57 @@ UrdfText scan(const XMLElement* robot, const std::string& file, Diagnostics& d) 
   }
   std::vector<std::string> roots;
   for (const auto& l : t.link_order) if (!parent_of.count(l)) roots.push_back(l);
-  if (roots.size() != 1) {
-    if (roots.empty()) throw InputError({file, t.robot}, "robot", "the links form a loop (a URDF is a tree with one root link)");
+  if (roots.size() > 1)
     throw InputError({file, t.links[roots[1]].line}, "link",
                      fmt::format("link '{}' is a second root (it is no joint's child; the first root is '{}')", roots[1],
                                  roots[0]));
+  // Every link must hang from the root. With one parent per link and one root, a link
+  // the root does not reach lies on a loop or below one: find the loop by walking up
+  // from the first such link (iteratively) and name it at its first joint in the file.
+  std::set<std::string> reached;
+  if (!roots.empty()) {
+    std::map<std::string, std::vector<std::string>> children;
+    for (const auto& jn : t.joint_order) children[t.joints[jn].parent].push_back(t.joints[jn].child);
+    std::vector<std::string> stack{roots[0]};
+    while (!stack.empty()) {
+      const std::string l = stack.back();
+      stack.pop_back();
+      if (!reached.insert(l).second) continue;
+      for (const auto& c : children[l]) stack.push_back(c);
+    }
+  }
+  for (const auto& start : t.link_order) {
+    if (reached.count(start)) continue;
+    std::vector<std::string> path;
+    std::map<std::string, size_t> seen;
+    std::string l = start;
+    while (!seen.count(l)) {
+      seen[l] = path.size();
+      path.push_back(l);
+      l = t.joints[parent_of.at(l)].parent;
+    }
+    // path[seen[l]..] is the loop, each link the parent's child: list it parent first
+    std::vector<std::string> loop(path.begin() + long(seen[l]), path.end());
+    std::reverse(loop.begin(), loop.end());
+    int line = 0;
+    std::string first;
+    for (const auto& c : loop) {
+      const JointLines& J = t.joints[parent_of.at(c)];
+      if (line == 0 || J.line < line) { line = J.line; first = parent_of.at(c); }
+    }
+    // start the list at the first joint's parent
+    const auto from = std::find(loop.begin(), loop.end(), t.joints[first].parent);
+    if (from != loop.end()) std::rotate(loop.begin(), from, loop.end());
+    std::string chain;
+    for (const auto& c : loop) chain += "'" + c + "' -> ";
+    chain += "'" + loop.front() + "'";
+    throw InputError({file, line}, "joint",
+                     roots.empty()
+                         ? fmt::format("joint '{}': links {} form a loop and the robot has no root link (a URDF is a "
+                                       "tree)", first, chain)
+                         : fmt::format("joint '{}': links {} form a loop apart from the root link '{}' (a URDF is a "
+                                       "tree; the loop and what hangs from it are not reached from the root)",
+                                       first, chain, roots[0]));
   }
   return t;
 }
@@ -429,6 +476,8 @@ class UrdfBuilder {
                           "import them; contact then needs Bullet's stepping)", collisions_skipped_,
                           collisions_skipped_ == 1 ? "" : "s"));
     check_masses(mb);
+    check_joint_dofs(mb, {t_.file, t_.robot}, "robot");
+    check_composite_finite(mb);
   }
 
   const std::string& base_name() const { return base_name_; }
@@ -534,13 +583,26 @@ class UrdfBuilder {
   }
 
   // The links below `link` (spec index parent, -1 = base), depth first in the order their
-  // joints appear in the file.
+  // joints appear in the file. An explicit stack, not recursion: a chain of 10,000 links
+  // must not take 10,000 stack frames.
   void children(const urdf::Link& link, int parent) {
-    std::vector<urdf::JointSharedPtr> js = link.child_joints;
-    std::sort(js.begin(), js.end(), [&](const auto& a, const auto& b) {
-      return t_.joints.at(a->name).line < t_.joints.at(b->name).line;
-    });
-    for (const auto& j : js) {
+    struct Pending {
+      urdf::JointSharedPtr joint;
+      int parent;
+    };
+    std::vector<Pending> stack;
+    auto push_children = [&](const urdf::Link& l, int p) {
+      std::vector<urdf::JointSharedPtr> js = l.child_joints;
+      std::sort(js.begin(), js.end(), [&](const auto& a, const auto& b) {
+        return t_.joints.at(a->name).line < t_.joints.at(b->name).line;
+      });
+      for (auto it = js.rbegin(); it != js.rend(); ++it) stack.push_back({*it, p});  // the first on top
+    };
+    push_children(link, parent);
+    while (!stack.empty()) {
+      const Pending top = std::move(stack.back());
+      stack.pop_back();
+      const urdf::JointSharedPtr& j = top.joint;
       if (j->type == urdf::Joint::FLOATING) continue;  // refused in build() unless it made the base
       const urdf::LinkConstSharedPtr child = m_.getLink(j->child_link_name);
       const JointLines& JL = t_.joints.at(j->name);
@@ -548,12 +610,12 @@ class UrdfBuilder {
       LinkSpec ls;
       ls.loc = at(LL.line);
       ls.name = names_.link(child->name, "link", ls.loc);
-      ls.parent = parent;
+      ls.parent = top.parent;
       ls.joint = joint(*j, JL);
       ls.inertial = inertial(*child, LL);
       geometries(*child, LL, ls.visuals, ls.collisions);
       out_.body.links.push_back(std::move(ls));
-      children(*child, int(out_.body.links.size()) - 1);
+      push_children(*child, int(out_.body.links.size()) - 1);
     }
   }
 

@@ -49,6 +49,13 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
     case GeometrySpec::Kind::Capsule: return std::make_unique<btCapsuleShapeZ>(g.radius, g.length);
     case GeometrySpec::Kind::Plane: return std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
     case GeometrySpec::Kind::Mesh:
+      if (g.mesh_data && !g.mesh_data->vertices.empty()) {
+        // An MJCF model's mesh: MuJoCo collides meshes as their convex hull, and so does this
+        auto hull = std::make_unique<btConvexHullShape>();
+        for (const Vec3& v : g.mesh_data->vertices) hull->addPoint(tvsim::to_bt(Vec3(v.cwiseProduct(g.scale))), false);
+        hull->recalcLocalAabb();
+        return hull;
+      }
       throw InputError(g.loc, "collision", "mesh collision geometry is not supported yet (use primitives)");
   }
   return nullptr;
@@ -390,7 +397,7 @@ class BulletWorld final : public World, private OdeSystem {
   // The first element that needs contact, and where it is.
   const SourceLoc* contact_element(std::string* what) const {
     for (const auto& g : spec_.statics) {
-      if (what) *what = g.kind == GeometrySpec::Kind::Plane ? "<ground>" : "static <collision>";
+      if (what) *what = g.kind == GeometrySpec::Kind::Plane ? "a static plane (<ground>, a model's floor)" : "static geometry";
       return &g.loc;
     }
     for (const auto& b : spec_.bodies) {

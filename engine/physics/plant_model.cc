@@ -4,11 +4,15 @@
 #include <fmt/format.h>
 
 #include "tvsim/error.h"
+#include "engine/spec/multibody_checks.h"
 
 namespace tvsim {
 
 PlantModel::PlantModel(const MultibodySpec& s, const PhysicsSpec& physics)
     : name(s.name), spec(s), gravity(physics.gravity), floating(!s.fixed_base) {
+  // The limits every multibody is held to, however it arrived (a spec built in code too).
+  check_joint_dofs(s, s.loc, "multibody");
+  check_composite_finite(s);
   const int n = int(s.links.size());
   base.name = "base";
   base.loc = s.base_inertial.loc.known() ? s.base_inertial.loc : s.loc;

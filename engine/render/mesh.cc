@@ -246,6 +246,24 @@ TriMesh geometry_mesh(const GeometrySpec& g, int seg, const std::vector<std::str
       return top;
     }
     case GeometrySpec::Kind::Mesh:
+      if (g.mesh_data) {
+        // Triangles given inline (an MJCF model's compiled mesh): flat-shaded, each face
+        // with its own three vertices and normal.
+        TriMesh m;
+        const auto& V = g.mesh_data->vertices;
+        for (const auto& f : g.mesh_data->faces) {
+          const Eigen::Vector3f a = V[size_t(f[0])].cast<float>(), b = V[size_t(f[1])].cast<float>(),
+                                c = V[size_t(f[2])].cast<float>();
+          Eigen::Vector3f n = (b - a).cross(c - a);
+          n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f(0, 0, 1);
+          for (const auto& p : {a, b, c}) {
+            m.indices.push_back(std::uint32_t(m.positions.size()));
+            m.positions.push_back(p.cwiseProduct(g.scale.cast<float>()));
+            m.normals.push_back(n);
+          }
+        }
+        return m;
+      }
       try {
         return load_mesh_file(g.mesh, g.scale.cast<float>(), roots);
       } catch (const std::runtime_error& e) {

@@ -237,7 +237,9 @@ struct FrameRecorder::Impl {
 
   int mesh_for(const GeometrySpec& g) {
     std::string key;
-    if (g.kind == GeometrySpec::Kind::Mesh) {
+    if (g.kind == GeometrySpec::Kind::Mesh && g.mesh_data) {
+      key = fmt::format("data|{}", static_cast<const void*>(g.mesh_data.get()));
+    } else if (g.kind == GeometrySpec::Kind::Mesh) {
       key = fmt::format("mesh|{}|{}|{}|{}", g.mesh, g.scale.x(), g.scale.y(), g.scale.z());
     } else {
       key = fmt::format("prim|{}|{}|{}|{}|{}|{}", int(g.kind), g.size.x(), g.size.y(), g.size.z(), g.radius, g.length);
@@ -888,6 +890,7 @@ void FrameRecorder::prepare(Impl& I, const SceneSpec& spec) {
       I.add_collisions(body.links[l].collisions, body.links[l].visuals, body.name, int(b), int(l));
   }
   for (const auto& g : spec.statics) I.add_visual(g, "", -1, -1, true);
+  for (const auto& g : spec.static_visuals) I.add_visual(g, "", -1, -1, true);
   I.collect_readouts(spec);
   if (!spec.cameras.empty()) I.font = Font::load();
 

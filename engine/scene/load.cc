@@ -20,7 +20,9 @@
 #include "tvsim/error.h"
 #include "engine/core/inertia.h"
 #include "engine/scene/element_kinds.h"
-#include "engine/scene/sha256.h"
+#include "engine/core/sha256.h"
+#include "engine/spec/initial_state.h"
+#include "engine/spec/multibody_checks.h"
 #include "engine/spec/steps.h"
 #include "engine/xml/document.h"
 #include "engine/xml/fields.h"
@@ -682,9 +684,22 @@ class Reader {
     check_body_name(el, *el.get("name"));
     if (el.has("base")) rq.fixed_base = el.choice("base", {"fixed", "floating"}, 0) == 0;
     rq.collisions = el.boolean("collisions", false);
-    if (m) rq.root = el.str("root", "");
-    else el.forbid("root", "applies to mjcf models only");
+    if (m) {
+      rq.root = el.str("root", "");
+      if (auto k = el.get("key")) {
+        if (trim(k->text).empty()) el.fail(*k, "expected a keyframe's name (or index)");
+        rq.key = k->text;
+        rq.key_loc = k->loc;
+      }
+      rq.world = el.boolean("world", true);
+    } else {
+      el.forbid("root", "applies to mjcf models only");
+      el.forbid("key", "applies to mjcf models only (keyframes are MJCF's)");
+      el.forbid("world", "applies to mjcf models only");
+    }
     const Pose place = el.pose();
+    const auto q0 = el.get("q0"), qd0 = el.get("qd0");
+    const auto velocity = el.get("velocity"), angular_velocity = el.get("angular_velocity");
     rq.file = resolve(el, v).shown;
     rq.package_path = opt_.package_path;
     if (allowed_set_) {
@@ -703,7 +718,31 @@ class Reader {
     res.body.name = rq.name;
     res.body.loc = rq.loc;
     res.body.base_pose = place * res.body.base_pose;
-    for (const auto& file : res.record.files) {
+    res.body.base_linear_velocity = place.q * res.body.base_linear_velocity;  // world frame; angular: base axes
+    set_initial_state(el, res.body, q0, qd0);
+    if (velocity || angular_velocity) {
+      const Val& v = velocity ? *velocity : *angular_velocity;
+      if (res.body.fixed_base)
+        el.fail(v, fmt::format("multibody '{}' has a fixed base, which does not move (use base=\"floating\")", rq.name));
+      if (velocity) res.body.base_linear_velocity = el.vec3("velocity", Vec3::Zero());
+      if (angular_velocity) res.body.base_angular_velocity = el.vec3("angular_velocity", Vec3::Zero());
+    }
+    // the world body's geoms of an MJCF model (a floor, walls), placed with the model
+    for (GeometrySpec g : res.world_collisions) {
+      g.origin = place * g.origin;
+      spec_.statics.push_back(std::move(g));
+    }
+    for (GeometrySpec g : res.world_visuals) {
+      g.origin = place * g.origin;
+      spec_.static_visuals.push_back(std::move(g));
+    }
+    for (size_t k = 0; k < res.record.files.size(); ++k) {
+      const std::string& file = res.record.files[k];
+      if (k < res.record.file_hashes.size()) {  // the bytes the importer read, hashed as it read them
+        spec_.files.push_back(file);
+        spec_.file_hashes.push_back(res.record.file_hashes[k]);
+        continue;
+      }
       std::string bytes;
       if (!read_bytes(file, bytes)) el.fail(v, fmt::format("cannot read '{}' (imported by the model)", file));
       add_file(file, bytes);
@@ -720,6 +759,7 @@ class Reader {
     b.mb.name = el.name_of("name", std::nullopt);
     check_body_name(el, *el.get("name"));
     b.mb.fixed_base = el.choice("base", {"fixed", "floating"}, 0) == 0;
+    const auto q0 = el.get("q0"), qd0 = el.get("qd0");
     el.finish();
     std::function<void(const XElem*, const File*)> child = [&](const XElem* c, const File* f) {
       Elem ce(*this, c, f);
@@ -749,7 +789,20 @@ class Reader {
     }
     if (!b.mb.fixed_base && !b.base_inertial)
       el.fail(fmt::format("multibody '{}' has a floating base but no <base><inertial .../></base>", b.mb.name));
+    set_initial_state(el, b.mb, q0, qd0);
     spec_.bodies.push_back(std::move(b.mb));
+  }
+
+  // q0="joint:value ..." and qd0="..." of a <multibody> (engine/spec/initial_state.h),
+  // over what its joints say.
+  void set_initial_state(Elem& el, MultibodySpec& mb, const std::optional<Val>& q0, const std::optional<Val>& qd0) {
+    (void)el;
+    for (const auto* v : {&q0, &qd0}) {
+      if (!*v) continue;
+      const Val& val = **v;
+      const std::vector<JointValue> jv = parse_joint_values(val.text, val.loc, "multibody", val.attr);
+      set_joint_values({&mb}, jv, v == &qd0, val.loc, "multibody", val.attr);
+    }
   }
 
   void check_body_name(Elem& el, const Val& v) {
@@ -1139,18 +1192,7 @@ class Reader {
     } else if (ph.plant == PlantKind::Analytic) {
       throw InputError(plant_loc_, "physics", "attribute 'plant': 'analytic' needs an <analytic model=\"...\"> element");
     }
-    // Bullet's multibody allocates a dense n x n matrix of scratch for its n joint degrees
-    // of freedom when it is built (8 n^2 bytes: 800 MB for a 10,000-joint chain, before any
-    // step); refuse what would take more than kMaxJointDofs (134 MB).
-    for (const MultibodySpec& b : spec_.bodies) {
-      const long dofs = b.joint_dofs();
-      if (dofs > kMaxJointDofs)
-        throw InputError(b.loc, "multibody",
-                         fmt::format("multibody '{}' has {} joint degrees of freedom; Bullet's multibody keeps a dense "
-                                     "{} x {} scratch matrix ({:.0f} MB), tvsim takes at most {} per multibody ({:.0f} MB)",
-                                     b.name, dofs, dofs, dofs, 8e-6 * double(dofs) * double(dofs), kMaxJointDofs,
-                                     8e-6 * double(kMaxJointDofs) * double(kMaxJointDofs)));
-    }
+    for (const MultibodySpec& b : spec_.bodies) check_joint_dofs(b, b.loc, "multibody");
     for (size_t i = 0; i < spec_.controllers.size(); ++i) {
       const ControllerSpec& c = spec_.controllers[i];
       controller_period_steps(c.period, ph.dt, period_loc_[i]);

@@ -23,6 +23,9 @@ struct ModelImportRequest {
   bool collisions = false;                 // import collision geometry (contact: Bullet stepping)
   std::vector<std::string> package_path;   // roots searched for package://NAME/... URIs
   std::vector<std::string> allowed_roots;  // meshes must resolve under these (empty = anywhere)
+  std::string key;                         // MJCF: the keyframe (name, or index) the state starts from; "" = qpos0
+  SourceLoc key_loc;                       // where key was given
+  bool world = true;                       // MJCF: import the world body's geoms (ModelImportResult::world_*)
   SourceLoc loc;                           // the scene element asking for it
 };
 
@@ -30,6 +33,9 @@ struct ModelImportResult {
   MultibodySpec body;                      // loc and name as in the request
   ImportSpec record;                       // files read and warnings
   std::optional<PhysicsSpec> physics;      // what the model file says of time step, gravity, integrator
+  // MJCF: the world body's geoms (a floor, walls), in world coordinates of the model:
+  // those that collide (with collisions on) and those only drawn.
+  std::vector<GeometrySpec> world_collisions, world_visuals;
 };
 
 using ModelImporter = std::function<ModelImportResult(const ModelImportRequest&)>;

@@ -3,7 +3,9 @@
 // the file and line it came from, so errors found while building still name the line.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <map>
 #include <optional>
 #include <string>
@@ -46,6 +48,12 @@ struct PhysicsSpec {
 };
 
 // ---------------------------------------------------------------- geometry
+// A triangle mesh given by its vertices instead of a file (an MJCF model's compiled mesh).
+struct MeshData {
+  std::vector<Vec3> vertices;              // [m] in the geometry's frame
+  std::vector<std::array<int, 3>> faces;   // vertex indices, counter-clockwise seen from outside
+};
+
 struct GeometrySpec {
   enum class Kind { Box, Sphere, Cylinder, Capsule, Mesh, Plane };
   Kind kind = Kind::Box;
@@ -53,6 +61,7 @@ struct GeometrySpec {
   double radius = 0.1;             // Sphere, Cylinder, Capsule [m]
   double length = 0.2;             // Cylinder, Capsule: along the local z axis [m]
   std::string mesh;                // Mesh: absolute path, resolved against the scene file
+  std::shared_ptr<const MeshData> mesh_data;  // Mesh: the triangles themselves (then mesh names where they came from)
   Vec3 scale = Vec3::Ones();       // Mesh scale
   Pose origin;                     // in the owning link's frame
   Vec4 rgba{0.7, 0.7, 0.7, 1.0};   // colour; a mesh's own material colours win unless set
@@ -268,6 +277,8 @@ struct ImportSpec {
   std::vector<std::string> bodies;     // the multibodies made from it
   std::vector<std::string> base_links; // per body, the model's link (MJCF: body) that is its base
   std::vector<std::string> files;      // every file read: the model, its includes, meshes
+  std::vector<std::string> file_hashes; // hex SHA-256 of the bytes the importer read, per file
+                                        // (empty: the scene reader hashes them, e.g. a URDF's meshes)
   std::vector<ImportWarningSpec> warnings;
   SourceLoc loc;                       // the scene element that imported it ("" for a bare model)
 };
@@ -280,7 +291,8 @@ struct SceneSpec {
   std::map<std::string, SceneParam> params;  // resolved ${name} values
   PhysicsSpec physics;
   std::vector<MultibodySpec> bodies;
-  std::vector<GeometrySpec> statics;         // static collision geometry in the world (ground)
+  std::vector<GeometrySpec> statics;         // static collision geometry in the world (ground), drawn too
+  std::vector<GeometrySpec> static_visuals;  // static geometry that is drawn and never collides (an MJCF world's)
   std::optional<AnalyticSpec> analytic;      // the analytic plant, when physics.plant == Analytic
   std::vector<LoadSpec> loads;
   std::vector<ControllerSpec> controllers;

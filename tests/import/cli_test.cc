@@ -105,10 +105,16 @@ TEST(ImportCli, RunsAnMjcfFromOutsideTheRepository) {
   const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(summary["status"], "done");
   const auto manifest = nlohmann::json::parse(read_file(out / "manifest.json"));
-  EXPECT_NE(std::string(manifest["stepper"]).find("rk4"), std::string::npos);
+  // its world's floor collides: contact, on Bullet's stepping (tests/import/mjcf_world_test.cc)
+  EXPECT_NE(std::string(manifest["stepper"]).find("bullet"), std::string::npos);
   EXPECT_DOUBLE_EQ(double(manifest["dt"]), 0.005);  // the MJCF's <option timestep>
   ASSERT_EQ(manifest["imports"].size(), 1u);
-  EXPECT_EQ(manifest["imports"][0]["warnings"].size(), 29u);
+  // 21 motor, 3 camera, 2 light, 1 option, 1 contact (no world-geom: the floor is imported;
+  // no collision: the geoms collide)
+  EXPECT_EQ(manifest["imports"][0]["warnings"].size(), 28u);
+  // the model file, with the hash of the bytes MuJoCo was given
+  ASSERT_EQ(manifest["imports"][0]["files"].size(), 1u);
+  EXPECT_EQ(manifest["imports"][0]["files"][0]["sha256"], sha256_hex(read_file(kHumanoid)));
 }
 
 // MuJoCo is loaded only when an MJCF model is imported: tvsim itself links no MuJoCo

@@ -50,11 +50,16 @@ const Malformed kCases[] = {
     {"zero_axis.urdf", "axis", "zero length"},
     {"unknown_geometry.urdf", "capsule", "unknown geometry"},
     {"unknown_joint_type.urdf", "joint", "unknown joint type 'hinge'"},
+    {"cycle_off_root.urdf", "joint", "links 'a' -> 'b' -> 'a' form a loop apart from the root link 'r'"},
+    {"huge_mass.urdf", "inertial", "composite mass of 'm' is not finite"},
 #ifdef TVSIM_HAVE_MUJOCO
     {"mjcf_unknown_attribute.xml", "joint", "MuJoCo"},
     {"mjcf_xml_syntax.xml", "xml", "malformed XML"},
     {"mjcf_free_inside.xml", "body", "free joint can only be used on top level"},
     {"mjcf_missing_include.xml", "include", "does not exist"},
+    {"mjcf_include_self.xml", "include", "include cycle"},
+    {"mjcf_nan_pos.xml", "geom", "attribute 'pos': 'nan' is not a finite number"},
+    {"mjcf_overflow_mass.xml", "inertial", "attribute 'mass': '1e999' is not a finite number"},
 #endif
 };
 

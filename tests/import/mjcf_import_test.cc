@@ -149,7 +149,10 @@ TEST(MjcfImport, SeveralTreesNeedARoot) {
                                     "    <body name=\"b\"><freejoint/><geom size=\".1\"/></body>\n  </worldbody>\n</mujoco>\n";
   EXPECT_THROW(import_file((dir / "two.xml").string()), InputError);
   EXPECT_FALSE(import_file((dir / "two.xml").string(), "b").body.fixed_base);
-  EXPECT_EQ(mjcf_trees((dir / "two.xml").string()), (std::vector<std::string>{"a", "b"}));
+  ModelImportRequest rq;
+  rq.file = (dir / "two.xml").string();
+  rq.format = "mjcf";
+  EXPECT_EQ(mjcf_trees(rq), (std::vector<std::string>{"a", "b"}));
 }
 
 }  // namespace

@@ -21,7 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -34,6 +36,8 @@
 #include "tvsim/error.h"
 #include "engine/import/common.h"
 #include "engine/import/import.h"
+#include "engine/spec/multibody_checks.h"
+#include "engine/import/mujoco/mjcf_files.h"
 #include "engine/import/mujoco/mujoco_library.h"
 
 namespace tvsim {
@@ -69,17 +73,12 @@ struct MjcfText {
 
 class TextScanner {
  public:
-  TextScanner(MjcfText& t, const std::string& model_dir) : t_(t), dir_(model_dir) {}
+  TextScanner(MjcfText& t, const mjcf::ModelFiles& files) : t_(t), files_(files) {}
 
-  void file(const std::string& path, int depth) {
-    if (depth > 32) throw InputError({path, 1}, "include", "includes nested deeper than 32");
-    const std::string text = read_text(path);
-    docs_.push_back(std::make_unique<xml::Document>(parse_xml(text, path)));
-    t_.files.push_back(path);
-    const XMLElement* root = &docs_.back()->root();
-    if (root->name() != "mujoco")
-      throw InputError({path, root->line()}, root->name(), "the root element of an MJCF file must be <mujoco>");
-    section_children(root, path, depth);
+  // The model file (read and checked with everything it includes by mjcf::ModelFiles).
+  void file() {
+    for (const auto& f : files_.files()) t_.files.push_back(f.path);
+    section_children(&files_.root(), files_.files().front().path, 0);
   }
 
  private:
@@ -90,10 +89,6 @@ class TextScanner {
       if (tag == "include") include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { section_children(r, p, d); });
       else if (tag == "worldbody") body_children(e, path, 0, depth);
       else if (tag == "option") { if (!t_.option) t_.option = ElemLine{path, e->line(), tag}; }
-      else if (tag == "compiler") {
-        if (const xml::Attribute* md = e->attribute("meshdir")) meshdir_ = md->value;
-        if (const xml::Attribute* ad = e->attribute("assetdir")) { if (meshdir_.empty()) meshdir_ = ad->value; }
-      } else if (tag == "asset") assets(e, path, depth);
       else if (tag == "tendon") list(e, path, depth, t_.tendons);
       else if (tag == "actuator") list(e, path, depth, t_.actuators);
       else if (tag == "sensor") list(e, path, depth, t_.sensors);
@@ -103,25 +98,6 @@ class TextScanner {
         std::vector<ElemLine> all;
         list(e, path, depth, all);
         for (auto& x : all) (x.tag == "exclude" ? t_.excludes : t_.pairs).push_back(x);
-      }
-    }
-  }
-
-  // Files of meshes, height fields and textures (read by MuJoCo: they count as read files).
-  void assets(const XMLElement* sec, const std::string& path, int depth) {
-    for (const XMLElement* e = sec->child(); e; e = e->next()) {
-      if (e->name() == "include") {
-        include(e, path, depth, [&](const XMLElement* r, const std::string& p, int d) { assets(r, p, d); });
-        continue;
-      }
-      const xml::Attribute* f = e->attribute("file");
-      if (!f) continue;
-      fs::path p(f->value);
-      if (p.is_relative()) p = fs::path(dir_) / meshdir_ / p;
-      std::error_code ec;
-      if (fs::is_regular_file(p, ec)) {
-        const std::string s = fs::canonical(p, ec).string();
-        if (!ec && std::find(t_.files.begin(), t_.files.end(), s) == t_.files.end()) t_.files.push_back(s);
       }
     }
   }
@@ -178,18 +154,9 @@ class TextScanner {
   }
 
   using Fn = std::function<void(const XMLElement*, const std::string&, int)>;
-  void include(const XMLElement* e, const std::string& path, int depth, const Fn& fn) {
-    const xml::Attribute* f = e->attribute("file");
-    if (!f) throw InputError({path, e->line()}, "include", "missing attribute 'file'");
-    fs::path p(f->value);
-    if (p.is_relative()) p = fs::path(dir_) / p;
-    const std::string inc = p.lexically_normal().string();
-    std::error_code ec;
-    if (!fs::is_regular_file(inc, ec))
-      throw InputError({path, e->line()}, "include", fmt::format("file '{}' does not exist", inc));
-    docs_.push_back(std::make_unique<xml::Document>(parse_xml(read_text(inc), inc)));
-    if (std::find(t_.files.begin(), t_.files.end(), inc) == t_.files.end()) t_.files.push_back(inc);
-    fn(&docs_.back()->root(), inc, depth + 1);
+  void include(const XMLElement* e, const std::string&, int depth, const Fn& fn) {
+    const mjcf::SourceFile& f = files_.included(e);
+    fn(&f.doc->root(), f.path, depth + 1);
   }
 
   struct Pending {
@@ -198,8 +165,7 @@ class TextScanner {
     int parent, depth;
   };
   MjcfText& t_;
-  std::string dir_, meshdir_;
-  std::vector<std::unique_ptr<xml::Document>> docs_;
+  const mjcf::ModelFiles& files_;
   std::vector<Pending> pending_;
 };
 
@@ -216,7 +182,7 @@ std::mutex& mujoco_mutex() {
 }
 
 // MuJoCo's message "... Element 'joint', line 12 ..." -> file:line: error: <joint>: ...
-[[noreturn]] void throw_mujoco_error(const std::string& file, const std::string& msg, const MjcfText& t) {
+[[noreturn]] void throw_mujoco_error(const std::string& file, const std::string& msg, const mjcf::ModelFiles& files) {
   std::string text = msg;
   int line = 1;
   std::string element = "mjcf", where = file;
@@ -233,11 +199,15 @@ std::mutex& mujoco_mutex() {
     const size_t j = msg.find('\'', i + 9);
     if (j != std::string::npos) element = msg.substr(i + 9, j - i - 9);
   }
-  for (const auto& f : t.files)
-    if (f != file && msg.find(fs::path(f).filename().string()) != std::string::npos) where = f;
+  const std::string* bytes = &files.files().front().bytes;
+  for (const auto& f : files.files())
+    if (f.path != file && msg.find(fs::path(f.path).filename().string()) != std::string::npos) {
+      where = f.path;
+      bytes = &f.bytes;
+    }
   if (element == "mjcf" && line > 1) {
     // MuJoCo names the object, not its element: take the element that starts on that line
-    std::istringstream in(read_text(where));
+    std::istringstream in(*bytes);
     std::string l;
     for (int n = 1; std::getline(in, l); ++n) {
       if (n != line) continue;
@@ -256,12 +226,40 @@ std::mutex& mujoco_mutex() {
   throw InputError({where, line}, element, "MuJoCo: " + text);
 }
 
-ModelPtr load_mujoco(const std::string& file, const MjcfText& t) {
+// MuJoCo compiles the model from tvsim's copies of its files (mjcf::ModelFiles), handed
+// over in its virtual file system: it opens no file itself. Its warnings come back as
+// import warnings (code "mujoco") instead of going to stdout and MUJOCO_LOG.TXT.
+ModelPtr load_mujoco(const std::string& file, const mjcf::ModelFiles& files,
+                     std::vector<std::string>* warnings) {
   std::lock_guard<std::mutex> lock(mujoco_mutex());
   const mujoco_library::Functions& mj = mujoco_library::get(file);  // loaded on first use
+  auto vfs = std::make_unique<mjVFS>();  // 2 MB: not on the stack
+  mj.default_vfs(vfs.get());
+  struct VfsGuard {
+    const mujoco_library::Functions& mj;
+    mjVFS* vfs;
+    ~VfsGuard() { mj.delete_vfs(vfs); }
+  } guard{mj, vfs.get()};
+  for (const auto& f : files.files()) {
+    const std::string& bytes = f.vfs_bytes;
+    if (bytes.empty() || bytes.size() > size_t(std::numeric_limits<int>::max()))
+      throw InputError({f.path, 1}, "mjcf", fmt::format("'{}': {} bytes cannot be handed to MuJoCo", f.path, bytes.size()));
+    if (mj.make_empty_file_vfs(vfs.get(), f.vfs_name.c_str(), int(bytes.size())) != 0)
+      throw InputError({f.path, 1}, "mjcf", fmt::format("'{}': MuJoCo's virtual file system refused it", f.path));
+    std::memcpy(vfs->filedata[vfs->nfile - 1], bytes.data(), bytes.size());
+  }
+  static std::vector<std::string>* sink = nullptr;  // under mujoco_mutex
+  sink = warnings;
+  void (*previous)(const char*) = *mj.user_warning;
+  *mj.user_warning = [](const char* msg) { if (sink) sink->push_back(msg); };
   char err[2048] = "";
-  ModelPtr m(mj.load_xml(file.c_str(), nullptr, err, sizeof err), ModelDeleter{mj.delete_model});
-  if (!m) throw_mujoco_error(file, err, t);
+  ModelPtr m(mj.load_xml(files.vfs_model_path().c_str(), vfs.get(), err, sizeof err), ModelDeleter{mj.delete_model});
+  *mj.user_warning = previous;
+  sink = nullptr;
+  if (warnings)
+    for (auto& w : *warnings) w = files.translate(w);
+  if (!m) throw_mujoco_error(file, files.translate(err), files);
+  if (err[0] && warnings) warnings->push_back(files.translate(err));  // the compiler's warning
   return m;
 }
 
@@ -363,8 +361,11 @@ class MjcfBuilder {
               fmt::format("sensor '{}' is not represented (log the plant's channels instead)",
                           name_of(m_, m_->name_sensoradr[i])));
     for (int i = 0; i < m_->nkey; ++i)
-      d_.warn("keyframe", "key", list_loc(t_.keys, i, {rq_.file, 1}),
-              fmt::format("keyframe '{}' is not used (the initial state is qpos0)", name_of(m_, m_->name_keyadr[i])));
+      if (i != used_key_)
+        d_.warn("keyframe", "key", list_loc(t_.keys, i, {rq_.file, 1}),
+                fmt::format("keyframe '{}' is not used ({}; key=\"NAME\" on the <multibody>, or --key NAME, starts "
+                            "from one)", name_of(m_, m_->name_keyadr[i]),
+                            used_key_ >= 0 ? "the state starts from another" : "the state starts from qpos0"));
     for (int i = 0; i < m_->npair; ++i)
       d_.warn("contact", "pair", list_loc(t_.pairs, i, {rq_.file, 1}), "explicit contact pairs are not represented");
     for (int i = 0; i < m_->nexclude; ++i)
@@ -425,29 +426,7 @@ class MjcfBuilder {
       GeometrySpec s;
       s.loc = geom_loc(g);
       s.origin = body_in_link * pose(m_->geom_pos + 3 * g, m_->geom_quat + 4 * g);
-      const mjtNum* sz = m_->geom_size + 3 * g;
-      const std::string gname = name_of(m_, m_->name_geomadr[g]);
-      const std::string label = gname.empty() ? std::string("a geom") : "geom '" + gname + "'";
-      switch (m_->geom_type[g]) {
-        case mjGEOM_SPHERE: s.kind = GeometrySpec::Kind::Sphere; s.radius = sz[0]; break;
-        case mjGEOM_CAPSULE: s.kind = GeometrySpec::Kind::Capsule; s.radius = sz[0]; s.length = 2 * sz[1]; break;
-        case mjGEOM_CYLINDER: s.kind = GeometrySpec::Kind::Cylinder; s.radius = sz[0]; s.length = 2 * sz[1]; break;
-        case mjGEOM_BOX: s.kind = GeometrySpec::Kind::Box; s.size = 2.0 * v3(sz); break;
-        case mjGEOM_ELLIPSOID:
-          d_.warn("geom", "geom", s.loc, fmt::format("{}: ellipsoids are not drawn or collided (its mass counts)", label));
-          continue;
-        case mjGEOM_MESH:
-          d_.warn("geom", "geom", s.loc,
-                  fmt::format("{}: mesh geoms are not drawn or collided yet (its mass counts)", label));
-          continue;
-        default:
-          d_.warn("geom", "geom", s.loc, fmt::format("{}: planes and height fields in a body are not represented", label));
-          continue;
-      }
-      const int mat = m_->geom_matid[g];
-      const float* c = mat >= 0 ? m_->mat_rgba + 4 * mat : m_->geom_rgba + 4 * g;
-      s.rgba = Vec4(c[0], c[1], c[2], c[3]);
-      s.rgba_set = true;
+      if (!shape(g, s, "")) continue;
       if (s.rgba[3] > 0.0) visuals.push_back(s);
       if (m_->geom_contype[g] != 0 || m_->geom_conaffinity[g] != 0) {
         if (!rq_.collisions) {
@@ -463,6 +442,65 @@ class MjcfBuilder {
         }
       }
     }
+  }
+
+  // Geom g's kind, size and colour into s; false (with a warning) for what tvsim cannot
+  // represent. `world`: "" for a body's geom, else how a world geom is named.
+  bool shape(int g, GeometrySpec& s, const char* world) {
+    const mjtNum* sz = m_->geom_size + 3 * g;
+    const std::string gname = name_of(m_, m_->name_geomadr[g]);
+    const std::string label = (*world ? std::string(world) + " " : std::string()) +
+                              (gname.empty() ? std::string("a geom") : "geom '" + gname + "'");
+    const char* code = *world ? "world-geom" : "geom";
+    switch (m_->geom_type[g]) {
+      case mjGEOM_SPHERE: s.kind = GeometrySpec::Kind::Sphere; s.radius = sz[0]; break;
+      case mjGEOM_CAPSULE: s.kind = GeometrySpec::Kind::Capsule; s.radius = sz[0]; s.length = 2 * sz[1]; break;
+      case mjGEOM_CYLINDER: s.kind = GeometrySpec::Kind::Cylinder; s.radius = sz[0]; s.length = 2 * sz[1]; break;
+      case mjGEOM_BOX: s.kind = GeometrySpec::Kind::Box; s.size = 2.0 * v3(sz); break;
+      case mjGEOM_PLANE:
+        if (!*world) {
+          d_.warn("geom", "geom", s.loc, fmt::format("{}: planes in a body are not represented", label));
+          return false;
+        }
+        s.kind = GeometrySpec::Kind::Plane;  // MuJoCo's planes collide as unbounded ones
+        break;
+      case mjGEOM_ELLIPSOID:
+        d_.warn(code, "geom", s.loc, fmt::format("{}: ellipsoids are not drawn or collided{}", label,
+                                                 *world ? "" : " (its mass counts)"));
+        return false;
+      case mjGEOM_MESH: {
+        // MuJoCo's compiled mesh (its vertices in the geom's frame, which MuJoCo moved to
+        // the mesh's centre and principal axes); drawn, and collided as its convex hull
+        // as MuJoCo does
+        const int id = m_->geom_dataid[g];
+        if (id < 0 || m_->mesh_vertnum[id] == 0) {
+          d_.warn(code, "geom", s.loc, fmt::format("{}: its mesh has no vertices", label));
+          return false;
+        }
+        auto& data = meshes_[id];
+        if (!data) {
+          auto md = std::make_shared<MeshData>();
+          const float* v = m_->mesh_vert + 3 * size_t(m_->mesh_vertadr[id]);
+          for (int k = 0; k < m_->mesh_vertnum[id]; ++k)
+            md->vertices.emplace_back(double(v[3 * k]), double(v[3 * k + 1]), double(v[3 * k + 2]));
+          const int* f = m_->mesh_face + 3 * size_t(m_->mesh_faceadr[id]);
+          for (int k = 0; k < m_->mesh_facenum[id]; ++k) md->faces.push_back({f[3 * k], f[3 * k + 1], f[3 * k + 2]});
+          data = md;
+        }
+        s.kind = GeometrySpec::Kind::Mesh;
+        s.mesh_data = data;
+        s.mesh = fmt::format("mesh '{}' of {}", name_of(m_, m_->name_meshadr[id]), rq_.file);
+        break;
+      }
+      default:
+        d_.warn(code, "geom", s.loc, fmt::format("{}: height fields are not represented", label));
+        return false;
+    }
+    const int mat = m_->geom_matid[g];
+    const float* c = mat >= 0 ? m_->mat_rgba + 4 * mat : m_->geom_rgba + 4 * g;
+    s.rgba = Vec4(c[0], c[1], c[2], c[3]);
+    s.rgba_set = true;
+    return true;
   }
 
   std::string unique_joint_name(int j, int b, int k) {
@@ -552,7 +590,9 @@ class MjcfBuilder {
             if (0.0 < j.lower || 0.0 > j.upper) {
               j.q0 = 0.0 < j.lower ? j.lower : j.upper;
               d_.warn("initial-position", "joint", jl,
-                      fmt::format("joint '{}': qpos0 is outside its range; it starts at the nearer end", j.name));
+                      fmt::format("joint '{}': its start qpos0 = {:.6g} is outside its range [{:.6g}, {:.6g}]; tvsim's "
+                                  "stops are rigid: it starts at the nearer end, qpos = {:.6g} (q = {:.6g})", j.name, q0,
+                                  m_->jnt_range[2 * ji], m_->jnt_range[2 * ji + 1], q0 + j.q0, j.q0));
             }
           }
           j.stiffness = m_->jnt_stiffness[ji];
@@ -612,6 +652,107 @@ class MjcfBuilder {
  public:
   const std::set<int>& taken() const { return taken_; }
 
+  // The keyframe the state starts from (rq.key: its name, or its index when no key has
+  // that name): every imported joint's qpos and qvel, and the free joint's pose and twist.
+  void apply_key(int root) {
+    if (rq_.key.empty()) return;
+    const SourceLoc at = rq_.key_loc.known() ? rq_.key_loc : (rq_.loc.known() ? rq_.loc : SourceLoc{rq_.file, 1});
+    int k = -1;
+    std::vector<std::string> names;
+    for (int i = 0; i < m_->nkey; ++i) {
+      const std::string n = name_of(m_, m_->name_keyadr[i]);
+      names.push_back(n.empty() ? fmt::format("#{} (unnamed)", i) : n);
+      if (n == rq_.key) k = i;
+    }
+    if (k < 0 && !rq_.key.empty() && std::all_of(rq_.key.begin(), rq_.key.end(), ::isdigit) && rq_.key.size() < 6 &&
+        std::stoi(rq_.key) < m_->nkey)
+      k = std::stoi(rq_.key);
+    if (k < 0)
+      throw InputError(at, rq_.key_loc.known() ? "multibody" : "--key",
+                       m_->nkey == 0 ? fmt::format("key '{}': the model has no keyframes", rq_.key)
+                                     : fmt::format("key '{}': the model has no such keyframe (keyframes: {})", rq_.key,
+                                                   fmt::join(names, ", ")));
+    used_key_ = k;
+    const SourceLoc kl = list_loc(t_.keys, k, {rq_.file, 1});
+    const mjtNum* qpos = m_->key_qpos + size_t(k) * size_t(m_->nq);
+    const mjtNum* qvel = m_->key_qvel + size_t(k) * size_t(m_->nv);
+    MultibodySpec& mb = out_.body;
+    const int nj = m_->body_jntnum[root];
+    if (nj >= 1 && m_->jnt_type[m_->body_jntadr[root]] == mjJNT_FREE) {
+      const int j = m_->body_jntadr[root];
+      const int a = m_->jnt_qposadr[j], v = m_->jnt_dofadr[j];
+      mb.base_pose = Pose{v3(qpos + a), q4(qpos + a + 3)};
+      mb.base_linear_velocity = v3(qvel + v);       // MuJoCo's free joint: world frame
+      mb.base_angular_velocity = v3(qvel + v + 3);  // body frame
+    }
+    for (const auto& [j, li] : joint_link_) {
+      JointSpec& js = mb.links[size_t(li)].joint;
+      const int a = m_->jnt_qposadr[j], v = m_->jnt_dofadr[j];
+      if (m_->jnt_type[j] == mjJNT_BALL) {
+        js.q0_spherical = q4(qpos + a);
+        js.w0_spherical = v3(qvel + v);
+        continue;
+      }
+      const double q = qpos[a] - m_->qpos0[a];
+      js.qd0 = qvel[v];
+      js.q0 = q;
+      if (js.limited && (q < js.lower || q > js.upper)) {
+        js.q0 = std::clamp(q, js.lower, js.upper);
+        d_.warn("initial-position", "key", kl,
+                fmt::format("keyframe '{}': joint '{}' starts at qpos = {:.6g}, outside its range [{:.6g}, {:.6g}]; "
+                            "tvsim's stops are rigid: it starts at the nearer end, qpos = {:.6g}", names[size_t(k)],
+                            js.name, qpos[a], js.lower + m_->qpos0[a], js.upper + m_->qpos0[a],
+                            js.q0 + m_->qpos0[a]));
+      }
+    }
+    if (m_->key_time[k] != 0.0)
+      d_.warn("keyframe", "key", kl,
+              fmt::format("keyframe '{}': its time {:.6g} s is not used (a run starts at t = 0)", names[size_t(k)],
+                          m_->key_time[k]));
+    auto nonzero = [](const mjtNum* p, int n) { for (int i = 0; i < n; ++i) if (p[i] != 0.0) return true; return false; };
+    if (nonzero(m_->key_act + size_t(k) * size_t(m_->na), m_->na) || nonzero(m_->key_ctrl + size_t(k) * size_t(m_->nu), m_->nu))
+      d_.warn("keyframe", "key", kl,
+              fmt::format("keyframe '{}': its actuator activations and controls are not used (controllers set the "
+                          "torques)", names[size_t(k)]));
+  }
+  int used_key() const { return used_key_; }
+
+  // The world body's geoms: static geometry, colliding (when collisions are on and the
+  // geom has contype or conaffinity) or only drawn.
+  void world_geoms() {
+    int drawn_only = 0;
+    SourceLoc first_drawn;
+    for (int g = m_->body_geomadr[0]; g < m_->body_geomadr[0] + m_->body_geomnum[0]; ++g) {
+      const SourceLoc gl = geom_loc(g);
+      if (!rq_.world) {
+        d_.warn("world-geom", "geom", gl, "geometry of the world body is not imported (world=\"false\")");
+        continue;
+      }
+      GeometrySpec s;
+      s.loc = gl;
+      s.origin = pose(m_->geom_pos + 3 * g, m_->geom_quat + 4 * g);
+      if (!shape(g, s, "the world's")) continue;
+      const bool collides = m_->geom_contype[g] != 0 || m_->geom_conaffinity[g] != 0;
+      if (collides && rq_.collisions) {
+        out_.world_collisions.push_back(s);
+        if (!contact_warned_) {
+          contact_warned_ = true;
+          d_.warn("contact", "geom", s.loc,
+                  "contact parameters (friction, solref, solimp, condim, margins, contype masks) are not "
+                  "represented: Bullet's contact with friction 0.5 between all collision geometry");
+        }
+      } else if (s.rgba[3] > 0.0) {
+        out_.world_visuals.push_back(s);
+        if (collides && drawn_only++ == 0) first_drawn = gl;
+      }
+    }
+    if (drawn_only > 0)
+      d_.warn("world-geom", "geom", first_drawn,
+              fmt::format("{} colliding geom{} of the world drawn but not collided (collisions are off: give "
+                          "collisions=\"true\", or --collisions true, for contact)", drawn_only,
+                          drawn_only == 1 ? "" : "s"));
+  }
+
  private:
   const ModelImportRequest& rq_;
   const MjcfText& t_;
@@ -626,16 +767,18 @@ class MjcfBuilder {
   int collisions_skipped_ = 0;
   SourceLoc first_collision_;
   bool contact_warned_ = false;
+  int used_key_ = -1;
+  std::map<int, std::shared_ptr<const MeshData>> meshes_;  // per MuJoCo mesh
 };
 
-MjcfText scan_text(const std::string& file) {
+MjcfText scan_text(const mjcf::ModelFiles& files) {
   MjcfText t;
-  t.file = file;
-  TextScanner s(t, fs::path(file).parent_path().string());
-  s.file(file, 0);
+  t.file = files.files().front().path;
+  TextScanner s(t, files);
+  s.file();
   if (t.bodies.empty()) {
     BodyLines w;
-    w.self = {file, 1, "worldbody"};
+    w.self = {t.file, 1, "worldbody"};
     t.bodies.push_back(w);
   }
   if (t.composite)
@@ -661,9 +804,19 @@ bool mjcf_available() {
   }
 }
 
-std::vector<std::string> mjcf_trees(const std::string& path) {
-  const MjcfText t = scan_text(path);
-  ModelPtr m = load_mujoco(path, t);
+std::vector<std::string> mjcf_trees(const ModelImportRequest& rq, bool* world_contact) {
+  const mjcf::ModelFiles files(rq);
+  const MjcfText t = scan_text(files);
+  ModelPtr m = load_mujoco(rq.file, files, nullptr);
+  if (world_contact) {
+    *world_contact = false;
+    for (int g = m->body_geomadr[0]; g < m->body_geomadr[0] + m->body_geomnum[0]; ++g) {
+      const int ty = m->geom_type[g];
+      const bool shape = ty == mjGEOM_PLANE || ty == mjGEOM_SPHERE || ty == mjGEOM_CAPSULE || ty == mjGEOM_CYLINDER ||
+                         ty == mjGEOM_BOX || ty == mjGEOM_MESH;
+      if (shape && (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0)) *world_contact = true;
+    }
+  }
   std::vector<std::string> out;
   for (int b : top_level(m.get())) out.push_back(body_name(m.get(), b).empty() ? fmt::format("body{}", b) : body_name(m.get(), b));
   return out;
@@ -675,9 +828,16 @@ ModelImportResult import_mjcf(const ModelImportRequest& rq) {
   out.record.file = rq.file;
   out.record.loc = rq.loc;
   out.record.bodies.push_back(rq.name);
-  const MjcfText t = scan_text(rq.file);
-  out.record.files = t.files;
-  ModelPtr m = load_mujoco(rq.file, t);
+  const mjcf::ModelFiles files(rq);
+  const MjcfText t = scan_text(files);
+  for (const auto& f : files.files()) {
+    out.record.files.push_back(f.path);
+    out.record.file_hashes.push_back(f.sha256);
+  }
+  std::vector<std::string> mujoco_warnings;
+  ModelPtr m = load_mujoco(rq.file, files, &mujoco_warnings);
+  for (const auto& w : mujoco_warnings)
+    Diagnostics(out.record).warn("mujoco", "mujoco", {rq.file, 1}, "MuJoCo: " + w);
   if (int(t.bodies.size()) != m->nbody)
     throw InputError({rq.file, 1}, "mujoco",
                      fmt::format("MuJoCo compiled {} bodies, the text has {}: cannot tell the elements' lines", m->nbody,
@@ -704,6 +864,9 @@ ModelImportResult import_mjcf(const ModelImportRequest& rq) {
   out.record.base_links.push_back(names[size_t(std::find(tops.begin(), tops.end(), root) - tops.begin())]);
   MjcfBuilder b(rq, t, m.get(), out);
   b.build(root);
+  b.apply_key(root);
+  check_joint_dofs(out.body, b.body_loc(root), "body");
+  check_composite_finite(out.body);
   if (m->body_jntnum[root] == 0 || m->jnt_type[m->body_jntadr[root]] == mjJNT_FREE) {
     // the base is the root body itself
   } else {
@@ -712,11 +875,7 @@ ModelImportResult import_mjcf(const ModelImportRequest& rq) {
   std::set<int> taken = b.taken();
   taken.insert(root);
   b.warn_model_wide(taken);
-  // the world's own geoms (a floor, ...)
-  for (int g = m->body_geomadr[0]; g < m->body_geomadr[0] + m->body_geomnum[0]; ++g)
-    Diagnostics(out.record).warn("world-geom", "geom", b.geom_loc(g),
-                                 "geometry of the world body (a floor, walls) is not imported; give the scene a "
-                                 "<ground> for a floor");
+  b.world_geoms();  // the world's own geoms (a floor, walls)
   return out;
 }
 

@@ -39,6 +39,10 @@ Loaded load() {
   l.fn.load_xml = reinterpret_cast<decltype(l.fn.load_xml)>(sym("mj_loadXML"));
   l.fn.delete_model = reinterpret_cast<decltype(l.fn.delete_model)>(sym("mj_deleteModel"));
   l.fn.version = reinterpret_cast<decltype(l.fn.version)>(sym("mj_version"));
+  l.fn.default_vfs = reinterpret_cast<decltype(l.fn.default_vfs)>(sym("mj_defaultVFS"));
+  l.fn.make_empty_file_vfs = reinterpret_cast<decltype(l.fn.make_empty_file_vfs)>(sym("mj_makeEmptyFileVFS"));
+  l.fn.delete_vfs = reinterpret_cast<decltype(l.fn.delete_vfs)>(sym("mj_deleteVFS"));
+  l.fn.user_warning = reinterpret_cast<decltype(l.fn.user_warning)>(sym("mju_user_warning"));
   if (l.error.empty() && l.fn.version() != mjVERSION_HEADER)
     l.error = fmt::format("the MuJoCo library {} is version {}, tvsim was built for {} (mjModel's layout differs)", name,
                           l.fn.version(), mjVERSION_HEADER);

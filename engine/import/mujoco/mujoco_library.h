@@ -18,6 +18,13 @@ struct Functions {
   mjModel* (*load_xml)(const char* filename, const mjVFS* vfs, char* error, int error_sz) = nullptr;
   void (*delete_model)(mjModel* m) = nullptr;
   int (*version)() = nullptr;
+  // the virtual file system the model's files are handed over in
+  void (*default_vfs)(mjVFS* vfs) = nullptr;
+  int (*make_empty_file_vfs)(mjVFS* vfs, const char* filename, int filesize) = nullptr;
+  void (*delete_vfs)(mjVFS* vfs) = nullptr;
+  // MuJoCo's warning callback (a global of the library; null: MuJoCo prints to stdout and
+  // appends to MUJOCO_LOG.TXT in the working directory)
+  void (**user_warning)(const char* msg) = nullptr;
 };
 
 // The loaded library's functions; throws InputError at `file` (line 1, element "mjcf") when
