@@ -53,6 +53,8 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
         // An MJCF model's mesh: MuJoCo collides meshes as their convex hull, and so does this
         auto hull = std::make_unique<btConvexHullShape>();
         for (const Vec3& v : g.mesh_data->vertices) hull->addPoint(tvsim::to_bt(Vec3(v.cwiseProduct(g.scale))), false);
+        // Bullet grows a hull by its margin (0.04 m by default), outside its points: 1 mm
+        hull->setMargin(1e-3);
         hull->recalcLocalAabb();
         return hull;
       }

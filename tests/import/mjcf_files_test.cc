@@ -179,11 +179,13 @@ TEST(MjcfFiles, SameBaseNamesIncludesAndMeshdirCompileAsMuJoCoFromDisk) {
   mjModel* m = mj_loadXML((d / "robot.xml").c_str(), nullptr, err, sizeof err);
   ASSERT_NE(m, nullptr) << err;
   ASSERT_EQ(r.body.links.size(), 2u);
-  // MuJoCo: box volumes 0.008 and 0.048 m^3 at 1000 kg/m^3
+  // MuJoCo from disk and tvsim's MuJoCo from its file system: the same numbers
   EXPECT_DOUBLE_EQ(r.body.links[0].inertial.mass, m->body_mass[1]);
   EXPECT_DOUBLE_EQ(r.body.links[1].inertial.mass, m->body_mass[2]);
-  EXPECT_NEAR(m->body_mass[1], 8.0, 1e-9);
-  EXPECT_NEAR(m->body_mass[2], 48.0, 1e-9);
+  // and each the volume of its own file's box (0.008 and 0.048 m^3 at 1000 kg/m^3; STL
+  // vertices are single precision)
+  EXPECT_NEAR(m->body_mass[1], 8.0, 1e-5);
+  EXPECT_NEAR(m->body_mass[2], 48.0, 1e-5);
   // the same principal moments (tvsim keeps the tensor in body axes: its trace is theirs)
   EXPECT_NEAR(r.body.links[1].inertial.inertia.trace(), m->body_inertia[6] + m->body_inertia[7] + m->body_inertia[8],
               1e-12 * r.body.links[1].inertial.inertia.trace());
