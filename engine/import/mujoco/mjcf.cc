@@ -13,11 +13,15 @@
 //   hinge / slide / ball               revolute / prismatic / spherical, q = qpos - qpos0
 //   damping, armature, stiffness,      viscous, armature, stiffness with spring_ref =
 //   springref, frictionloss, range     springref - ref, coulomb, limits (range - ref)
-//   geoms                              visuals (and collisions when asked for)
+//   geoms                              visuals (and collisions when asked for); mesh
+//                                      geoms carry MuJoCo's compiled triangles
+//   geoms of the world body            static geometry (ModelImportResult::world_*)
+//   the keyframe named by key=         the initial state (qpos, qvel, the free joint)
 //   motor actuators on joints          the joint's torque input, effort limit from the
 //                                      force or control range
 //   tendons, equality constraints, other actuators, sensors, sites, cameras, lights,
-//   keyframes, contact pairs           named warnings
+//   other keyframes, contact pairs     named warnings
+// MuJoCo reads the model's files from tvsim's copies (mjcf_files.h), never from disk.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
