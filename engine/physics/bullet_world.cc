@@ -103,6 +103,15 @@ std::unique_ptr<btCollisionShape> make_shape(const GeometrySpec& g) {
     case GeometrySpec::Kind::Capsule: return std::make_unique<btCapsuleShapeZ>(g.radius, g.length);
     case GeometrySpec::Kind::Plane: return std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
     case GeometrySpec::Kind::Mesh:
+      if (g.mesh_data && !g.mesh_data->vertices.empty()) {
+        // An MJCF model's mesh: MuJoCo collides meshes as their convex hull, and so does this
+        auto hull = std::make_unique<btConvexHullShape>();
+        for (const Vec3& v : g.mesh_data->vertices) hull->addPoint(tvsim::to_bt(Vec3(v.cwiseProduct(g.scale))), false);
+        // Bullet grows a hull by its margin (0.04 m by default), outside its points: 1 mm
+        hull->setMargin(1e-3);
+        hull->recalcLocalAabb();
+        return hull;
+      }
       throw InputError(g.loc, "collision", "mesh collision geometry is not supported yet (use primitives)");
   }
   return nullptr;
