@@ -1,8 +1,10 @@
 #include "engine/app/cli.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <string>
@@ -21,9 +23,11 @@
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/io/io_error.h"
+#include "engine/io/run_files.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
+#include "engine/scene/sha256.h"
 #include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 #include "engine/xml/document.h"
@@ -110,6 +114,42 @@ SceneSpec load(const SceneArgs& a) {
   return load_scene_or_model(a.scene, load_options(a), m);
 }
 
+// The scene's files as they were read, for the run directory's copy (scene/...): the
+// scene file at scene/<its name>, the files beside or below it at the same relative
+// place, others at scene/outside/<n>/<name>. Each is read again and must have the hash the
+// reader recorded (else the file changed while the run started: refused). Files over
+// kMaxCopyBytes (a mesh of an imported model) are listed in the manifest with their hash
+// but not copied.
+constexpr std::size_t kMaxCopyBytes = 4u << 20;       // one file
+constexpr std::size_t kMaxCopyTotalBytes = 16u << 20;  // all of them
+
+std::vector<RunFileCopy> scene_copies(const SceneSpec& spec) {
+  std::vector<RunFileCopy> out;
+  if (spec.files.empty()) return out;
+  std::error_code ec;
+  const fs::path scene_dir = fs::weakly_canonical(fs::absolute(spec.files[0]), ec).parent_path();
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < spec.files.size() && k < spec.file_hashes.size(); ++k) {
+    const std::string& f = spec.files[k];
+    if (std::any_of(out.begin(), out.end(), [&](const RunFileCopy& c) { return c.source == f; })) continue;
+    const auto size = fs::file_size(f, ec);
+    if (ec || size > kMaxCopyBytes || total + size > kMaxCopyTotalBytes) continue;
+    std::ifstream in(f, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (sha256_hex(bytes) != spec.file_hashes[k])
+      throw InputError({f, 0}, "tvsim", fmt::format("'{}' changed while the run started (its SHA-256 is not the one "
+                                                    "read); run again",
+                                                    f));
+    const fs::path real = fs::weakly_canonical(fs::absolute(f), ec);
+    std::string rel = k == 0 ? real.filename().string() : real.lexically_relative(scene_dir).string();
+    if (rel.empty() || rel.rfind("..", 0) == 0 || !plain_relative_path(rel))
+      rel = fmt::format("outside/{}/{}", k, real.filename().string());
+    total += size;
+    out.push_back({f, "scene/" + rel, spec.file_hashes[k], std::move(bytes)});
+  }
+  return out;
+}
+
 ControllerRegistry builtin_registry() {
   ControllerRegistry r;
   register_builtin_controllers(r);
@@ -154,12 +194,15 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
   opt.frame_sink = FrameRecorder::factory();
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
+  opt.scene_copies = scene_copies(spec);
   if (!ra.no_plots && !spec.plots.empty()) {
     opt.post_run = [quiet = ra.quiet, out = ra.out](const std::string& dir) {
       PlotRequest req;
       auto files = plot_runs({dir}, req);
       if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
-      return nlohmann::json{{"files", files.size()}, {"dir", "plots"}};
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& f : files) list.push_back("plots/" + fs::path(f).filename().string());
+      return nlohmann::json{{"files", files.size()}, {"dir", "plots"}, {"list", list}};
     };
   }
   ControllerRegistry builtins = builtin_registry();
@@ -178,6 +221,8 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
       for (const auto& w : r.summary["frames"]["warnings"])
         std::fprintf(stderr, "%s: warning: %s\n", ra.out.c_str(), w.get<std::string>().c_str());
   }
+  if (!r.kept_in.empty())
+    std::fprintf(stderr, "%s: the previous run is kept there; this run is in %s\n", ra.out.c_str(), r.kept_in.c_str());
   return exit_code(r.status);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -14,7 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/json_file.h"
+#include "engine/io/run_files.h"
 #include "engine/render/plot.h"
+#include "engine/scene/sha256.h"
 #include "engine/sim/version.h"
 
 namespace tvsim {
@@ -33,6 +36,21 @@ std::string html_escape(const std::string& s) {
       case '"': out += "&quot;"; break;
       case '\'': out += "&#39;"; break;
       default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string url_escape(const std::string& s) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : s) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += char(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
     }
   }
   return out;
@@ -87,6 +105,11 @@ ul.events{margin:0;padding-left:18px}
 details summary{cursor:pointer;color:#394457;margin:8px 0}
 )css";
 
+// Everything below reads a run directory that anyone may have edited: values are taken
+// only with the type they must have (a number field that holds a string shows "-"), every
+// string is escaped for where it goes, and a file is read only when the manifest lists it
+// and its real path is a regular file inside the run directory (engine/io/run_files.h).
+
 std::string read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + p.string());
@@ -100,28 +123,51 @@ std::string img_tag(const fs::path& png, const std::string& alt, const std::stri
 }
 
 json read_json_or_null(const fs::path& p) {
-  if (!fs::exists(p)) return json();
-  try {
-    return read_json_file(p.string());
-  } catch (const std::exception&) {
-    return json();
-  }
+  auto j = read_run_json(p.string());
+  return j ? *j : json();
 }
 
+// j[key] when j is an object that has it, else null.
+const json& at(const json& j, const std::string& key) {
+  static const json null;
+  if (!j.is_object()) return null;
+  const auto it = j.find(key);
+  return it == j.end() ? null : *it;
+}
+
+// A string member, or "" when it is absent or not a string.
+std::string str(const json& j, const std::string& key) {
+  const json& v = at(j, key);
+  return v.is_string() ? v.get<std::string>() : std::string();
+}
+
+// A number as text, from the parsed number only: anything else is "-". The result holds
+// digits, '.', '-', '+' and 'e' only, so it is safe anywhere in the page.
 std::string num(const json& v) {
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
-  if (v.is_number()) {
+  if (v.is_number_unsigned()) return std::to_string(v.get<unsigned long long>());
+  if (v.is_number_float()) {
     const double d = v.get<double>();
     if (!std::isfinite(d)) return "-";
     return fmt::format("{:.4g}", d);
   }
-  if (v.is_null()) return "-";
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
+  return "-";
 }
 
+// Text for the page (escaped): a string as it is, a number as num(), anything else "-".
+std::string text(const json& v) {
+  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_number()) return num(v);
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  return "-";
+}
+
+double number_or(const json& v, double fallback) { return v.is_number() ? v.get<double>() : fallback; }
+
 std::string status_badge(const std::string& s) {
-  return "<span class=\"badge " + html_escape(s) + "\">" + html_escape(s.empty() ? "unknown" : s) + "</span>";
+  static const std::set<std::string> known{"done", "failed", "crashed", "io_error", "interrupted", "pending", "running"};
+  const std::string cls = known.count(s) ? s : "unknown";
+  return "<span class=\"badge " + cls + "\">" + html_escape(s.empty() ? "unknown" : s) + "</span>";
 }
 
 std::string run_label(const std::string& dir) {
@@ -133,20 +179,23 @@ std::string run_label(const std::string& dir) {
 struct Run {
   std::string dir, label;
   json summary, manifest;
+  RunOutputs outputs;  // what the manifest lists (the only files read)
+  std::string file(const std::string& rel) const { return run_file(dir, outputs, rel); }
 };
 
 // name -> {value, unit}, sorted by name.
 std::map<std::string, json> metrics_of(const Run& r) {
   std::map<std::string, json> m;
-  if (r.summary.contains("metrics") && r.summary["metrics"].is_object())
-    for (const auto& [k, v] : r.summary["metrics"].items()) m[k] = v;
+  if (at(r.summary, "metrics").is_object())
+    for (const auto& [k, v] : at(r.summary, "metrics").items()) m[k] = v;
   return m;
 }
 
 std::string metric_value(const json& v) {
   if (!v.is_object()) return num(v);
-  std::string s = num(v.value("value", json()));
-  if (v.value("value", json()).is_null() && v.contains("reason")) s += " <span class=\"muted\">(" + html_escape(num(v["reason"])) + ")</span>";
+  std::string s = num(at(v, "value"));
+  if (at(v, "value").is_null() && at(v, "reason").is_string())
+    s += " <span class=\"muted\">(" + text(at(v, "reason")) + ")</span>";
   return s;
 }
 
@@ -154,19 +203,24 @@ std::string summary_table(const Run& r) {
   const json& s = r.summary;
   std::string h = "<table>";
   const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
-  row("status", status_badge(s.value("status", "")) + (s.value("reason", "").empty() ? "" : " " + html_escape(s.value("reason", ""))));
-  row("simulated time", num(s.value("simulated_time", json())) + " s of " + num(s.value("duration", json())) + " s");
-  row("steps", num(s.value("steps", json())));
-  row("wall time", num(s.value("wall_time", json())) + " s (" + num(s.value("steps_per_second", json())) + " steps/s, " +
-                       num(s.value("realtime_factor", json())) + " x real time)");
-  if (s.contains("log") && s["log"].is_object()) {
-    const json& l = s["log"];
+  row("status", status_badge(str(s, "status")) + (str(s, "reason").empty() ? "" : " " + html_escape(str(s, "reason"))));
+  row("simulated time", num(at(s, "simulated_time")) + " s of " + num(at(s, "duration")) + " s");
+  row("steps", num(at(s, "steps")));
+  row("wall time", num(at(s, "wall_time")) + " s (" + num(at(s, "steps_per_second")) + " steps/s, " +
+                       num(at(s, "realtime_factor")) + " x real time)");
+  const json& l = at(s, "log");
+  if (l.is_object()) {
     std::string files;
-    if (l.contains("files")) for (const auto& f : l["files"]) files += (files.empty() ? "" : ", ") + html_escape(num(f));
-    else files = html_escape(l.value("file", ""));
-    row("log", files + ": " + num(l.value("rows", json())) + " rows at " + num(l.value("rate", json())) + " Hz" +
-                   (l.contains("columns") ? ", columns in " + html_escape(num(l["columns"])) : ""));
+    if (at(l, "files").is_array()) {
+      for (const auto& f : at(l, "files")) files += (files.empty() ? "" : ", ") + text(f);
+    } else {
+      files = html_escape(str(l, "file"));
+    }
+    row("log", files + ": " + num(at(l, "rows")) + " rows at " + num(at(l, "rate")) + " Hz" +
+                   (at(l, "columns").is_string() ? ", columns in " + text(at(l, "columns")) : ""));
   }
+  const json& u = at(s, "unfinished");
+  if (u.is_object()) row("note", html_escape(str(u, "note")));
   return h + "</table>";
 }
 
@@ -176,45 +230,64 @@ std::string metrics_table(const Run& r) {
   std::string h = "<table><tr><th>metric</th><th>value</th><th>unit</th></tr>";
   for (const auto& [k, v] : m)
     h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + metric_value(v) + "</td><td>" +
-         html_escape(v.is_object() ? v.value("unit", "") : "") + "</td></tr>";
+         html_escape(str(v, "unit")) + "</td></tr>";
   return h + "</table>";
 }
 
 std::string events_list(const Run& r) {
-  std::vector<std::string> ev;
-  if (r.summary.contains("events")) for (const auto& e : r.summary["events"]) ev.push_back(num(e));
-  if (r.summary.contains("frames") && r.summary["frames"].contains("warnings"))
-    for (const auto& w : r.summary["frames"]["warnings"]) ev.push_back("frames: " + num(w));
+  std::vector<std::string> ev;  // escaped
+  if (at(r.summary, "events").is_array())
+    for (const auto& e : at(r.summary, "events")) ev.push_back(text(e));
+  if (at(at(r.summary, "frames"), "warnings").is_array())
+    for (const auto& w : at(at(r.summary, "frames"), "warnings")) ev.push_back("frames: " + text(w));
   if (ev.empty()) return "<p class=\"muted\">no events</p>";
   std::string h = "<ul class=\"events\">";
-  for (const auto& e : ev) h += "<li>" + html_escape(e) + "</li>";
+  for (const auto& e : ev) h += "<li>" + e + "</li>";
   return h + "</ul>";
 }
 
-std::vector<fs::path> pngs_in(const fs::path& dir) {
+// The PNG files of `rel_dir` that the run lists (real paths), in name order.
+std::vector<fs::path> listed_pngs(const Run& r, const std::string& rel_dir) {
+  std::set<std::string> names;
+  if (r.outputs.legacy) {  // a manifest of tvsim 0.1: the fixed names, checked one by one
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::path(r.dir) / rel_dir, ec)) names.insert(e.path().filename().string());
+  } else {
+    for (const auto& f : r.outputs.files)
+      if (f.rfind(rel_dir + "/", 0) == 0 && f.find('/', rel_dir.size() + 1) == std::string::npos)
+        names.insert(f.substr(rel_dir.size() + 1));
+    if (std::find(r.outputs.frame_dirs.begin(), r.outputs.frame_dirs.end(), rel_dir) != r.outputs.frame_dirs.end()) {
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(fs::path(r.dir) / rel_dir, ec))
+        if (frame_file_name(e.path().filename().string())) names.insert(e.path().filename().string());
+    }
+  }
   std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".png" && e.path().string().find(".tmp") == std::string::npos) out.push_back(e.path());
-  std::sort(out.begin(), out.end());
+  for (const auto& n : names) {
+    if (fs::path(n).extension() != ".png") continue;
+    const std::string real = r.file(rel_dir + "/" + n);
+    if (!real.empty()) out.emplace_back(real);
+  }
   return out;
 }
 
-// The run's plots in the order the manifest declares them (others after).
-std::vector<fs::path> run_plots(const Run& r) {
-  std::vector<fs::path> files = pngs_in(fs::path(r.dir) / "plots");
-  if (files.empty() && (fs::exists(fs::path(r.dir) / "log.csv") || fs::exists(fs::path(r.dir) / "log.h5"))) {
+// The run's plots in the order the manifest declares them (others after). A run without
+// plots gets default figures, drawn beside the page (nothing is written into the run).
+std::vector<fs::path> run_plots(const Run& r, const fs::path& scratch) {
+  std::vector<fs::path> files = listed_pngs(r, "plots");
+  if (files.empty() && (!r.file("log.csv").empty() || !r.file("log.h5").empty())) {
     try {
-      for (const auto& f : plot_runs({r.dir})) files.emplace_back(f);
+      PlotRequest req;
+      req.out_dir = scratch.string();
+      for (const auto& f : plot_runs({r.dir}, req)) files.emplace_back(f);
     } catch (const std::exception&) {
       return {};
     }
   }
   std::vector<fs::path> ordered;
-  if (r.manifest.contains("plots"))
-    for (const auto& p : r.manifest["plots"]) {
-      auto it = std::find_if(files.begin(), files.end(), [&](const fs::path& f) { return f.stem() == p.value("name", ""); });
+  if (at(r.manifest, "plots").is_array())
+    for (const auto& p : at(r.manifest, "plots")) {
+      auto it = std::find_if(files.begin(), files.end(), [&](const fs::path& f) { return f.stem() == str(p, "name"); });
       if (it != files.end()) { ordered.push_back(*it); files.erase(it); }
     }
   for (auto& f : files) ordered.push_back(f);
@@ -230,26 +303,33 @@ std::string plots_html(const std::vector<fs::path>& files, bool grid) {
 
 std::string frames_html(const Run& r, const ReportOptions& opt) {
   std::string h;
-  const json fr = r.summary.value("frames", json());
-  if (!fr.is_object() || !fr.contains("cameras")) return "";
-  for (const auto& [cam, info] : fr["cameras"].items()) {
+  const json& cams = at(at(r.summary, "frames"), "cameras");
+  if (!cams.is_object()) return "";
+  for (const auto& [cam, info] : cams.items()) {
     h += "<h3>camera " + html_escape(cam) + "</h3>";
-    const fs::path dir = fs::path(r.dir) / info.value("dir", "frames/" + cam);
-    const double fps = info.value("fps", 0.0);
-    if (info.contains("video") && info["video"].is_string()) {
-      const fs::path v = fs::path(r.dir) / info["video"].get<std::string>();
+    // Frames only from a frame directory the manifest lists, the one of this camera.
+    const std::string rel = "frames/" + cam;
+    const double fps = number_or(at(info, "fps"), 0.0);
+    if (at(info, "video").is_string()) {
+      const std::string name = at(info, "video").get<std::string>();
+      const std::string v = r.file(name);
       std::error_code ec;
-      const auto size = fs::file_size(v, ec);
-      if (!ec && long(size) <= opt.max_embed_bytes)
+      const auto size = v.empty() ? 0 : fs::file_size(v, ec);
+      if (!v.empty() && !ec && long(size) <= opt.max_embed_bytes)
         h += "<video controls muted preload=\"metadata\" src=\"data:video/mp4;base64," + base64(read_bytes(v)) + "\"></video>";
-      else if (!ec)
-        h += "<p>video: " + html_escape(v.string()) + " (" + std::to_string(size >> 20) + " MiB, not embedded)</p>";
+      else if (!v.empty() && !ec)
+        h += "<p>video: <a href=\"" + html_escape(url_escape(name)) + "\">" + html_escape(name) + "</a> (" +
+             std::to_string(size >> 20) + " MiB, not embedded)</p>";
+      else
+        h += "<p class=\"muted\">video " + html_escape(name) + ": not a file of this run</p>";
     }
     std::vector<fs::path> frames;
-    for (const auto& p : pngs_in(dir)) {
-      const std::string n = p.stem().string();
-      if (!n.empty() && std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); })) frames.push_back(p);
-    }
+    if (plain_relative_path(rel))
+      for (const auto& p : listed_pngs(r, rel)) {
+        const std::string n = p.stem().string();
+        if (!n.empty() && std::all_of(n.begin(), n.end(), [](unsigned char c) { return std::isdigit(c); }))
+          frames.push_back(p);
+      }
     if (frames.empty()) {
       h += "<p class=\"muted\">no frames kept</p>";
       continue;
@@ -263,7 +343,7 @@ std::string frames_html(const Run& r, const ReportOptions& opt) {
       h += "<figure>" + img_tag(frames[k], cam + " " + cap) + "<figcaption>" + html_escape(cap) + "</figcaption></figure>";
     }
     h += "</div><p class=\"muted\">" + std::to_string(n) + " of " + std::to_string(frames.size()) + " frames (" +
-         html_escape(dir.string()) + ")</p>";
+         html_escape(rel) + ")</p>";
   }
   return h;
 }
@@ -273,36 +353,51 @@ std::string manifest_html(const Run& r) {
   if (!m.is_object()) return "<p class=\"muted\">no manifest.json</p>";
   std::string h = "<table>";
   const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
-  row("scene", html_escape(m.value("scene", "")) + (m.value("title", "").empty() ? "" : " (" + html_escape(m.value("title", "")) + ")"));
-  row("scene hash", "<code>" + html_escape(m.value("scene_hash", "")) + "</code>");
-  row("seed", num(m.value("seed", json())));
-  row("step", num(m.value("dt", json())) + " s, " + html_escape(num(m.value("stepper", json()))));
+  row("scene", html_escape(str(m, "scene")) + (str(m, "title").empty() ? "" : " (" + html_escape(str(m, "title")) + ")"));
+  row("scene hash", "<code>" + html_escape(str(m, "scene_hash")) + "</code>");
+  row("seed", num(at(m, "seed")));
+  row("step", num(at(m, "dt")) + " s, " + text(at(m, "stepper")));
   std::string cl;
-  if (m.contains("command_line")) for (const auto& a : m["command_line"]) cl += (cl.empty() ? "" : " ") + num(a);
-  row("command", "<code>" + html_escape(cl) + "</code>");
-  if (m.contains("versions") && m["versions"].is_object()) {
+  if (at(m, "command_line").is_array())
+    for (const auto& a : at(m, "command_line")) cl += (cl.empty() ? "" : " ") + text(a);
+  row("command", "<code>" + cl + "</code>");
+  if (at(m, "versions").is_object()) {
     std::string v;
-    for (const auto& [k, x] : m["versions"].items()) v += (v.empty() ? "" : ", ") + html_escape(k + " " + num(x));
+    for (const auto& [k, x] : at(m, "versions").items()) v += (v.empty() ? "" : ", ") + html_escape(k) + " " + text(x);
     row("versions", v);
   }
   h += "</table>";
-  if (m.contains("parameters") && m["parameters"].is_object() && !m["parameters"].empty()) {
+  if (at(m, "parameters").is_object() && !at(m, "parameters").empty()) {
     h += "<h3>parameters</h3><table><tr><th>name</th><th>value</th><th></th></tr>";
-    for (const auto& [k, p] : m["parameters"].items())
-      h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + html_escape(num(p.value("value", json()))) + "</td><td>" +
-           (p.value("overridden", false) ? "set on the command line" : "") + "</td></tr>";
+    for (const auto& [k, p] : at(m, "parameters").items())
+      h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + text(at(p, "value")) + "</td><td>" +
+           (at(p, "overridden") == json(true) ? "set on the command line" : "") + "</td></tr>";
     h += "</table>";
   }
-  // The scene file itself, when it is still where the manifest says.
-  const std::string scene = m.value("scene", "");
-  std::error_code ec;
-  if (!scene.empty() && fs::is_regular_file(scene, ec) && fs::file_size(scene, ec) < (1 << 20))
-    h += "<details><summary>scene file " + html_escape(scene) + "</summary><pre>" + html_escape(read_bytes(scene)) + "</pre></details>";
+  // The scene as it was run: the run directory's copy (scene/...), checked against the
+  // SHA-256 the manifest records, never the file where it is now.
+  if (at(m, "scene_copy").is_array()) {
+    for (const auto& c : at(m, "scene_copy")) {
+      const std::string rel = str(c, "copy"), real = r.file(rel);
+      std::error_code ec;
+      if (real.empty() || fs::file_size(real, ec) > (1u << 20)) continue;
+      const std::string bytes = read_bytes(real);
+      const bool same = sha256_hex(bytes) == str(c, "sha256");
+      h += "<details><summary>" + std::string(same ? "scene file " : "scene file (its copy does not match the recorded "
+                                                                  "SHA-256) ") +
+           html_escape(str(c, "file")) + " as run (" + html_escape(rel) + ")</summary><pre>" + html_escape(bytes) +
+           "</pre></details>";
+    }
+  }
   return h;
 }
 
 std::string page(const std::string& title, const std::string& subtitle, const std::string& body) {
+  // No script and nothing fetched: the policy says so to the browser too, so even a value
+  // that escaped escaping could not run.
   return "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+         "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; "
+         "media-src data:; style-src 'unsafe-inline'\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
          "<title>" + html_escape(title) + "</title><link rel=\"icon\" href=\"data:,\"><style>" + kStyle +
          "</style></head><body><header><h1>" + html_escape(title) + "</h1><p>" + subtitle + "</p></header><main>" + body +
@@ -315,11 +410,30 @@ Run load_run(const std::string& dir) {
   r.label = run_label(dir);
   r.summary = read_json_or_null(fs::path(dir) / "summary.json");
   r.manifest = read_json_or_null(fs::path(dir) / "manifest.json");
-  if (r.summary.is_null() && r.manifest.is_null())
+  if (!r.summary.is_object() && !r.manifest.is_object())
     throw std::invalid_argument("report: '" + dir + "' is not a run directory (no summary.json or manifest.json)");
-  if (r.summary.is_null()) r.summary = json::object();
+  if (!r.summary.is_object()) r.summary = json::object();
+  if (!r.manifest.is_object()) r.manifest = json();
+  r.outputs = run_outputs(r.manifest);
   return r;
 }
+
+// A private folder in the system's temporary directory for figures drawn for the page
+// (never inside a run directory), removed with it.
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    std::string t = (fs::temp_directory_path() / "tvsim-report-XXXXXX").string();
+    if (!::mkdtemp(t.data())) throw std::runtime_error("cannot create a temporary folder in " + fs::temp_directory_path().string());
+    dir = t;
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+};
 
 std::string generated_note(double seconds = -1) {
   std::string s = "tvsim " + tvsim_version();
@@ -337,14 +451,15 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
   const std::string out = !opt.out.empty() ? opt.out : several ? "report.html" : (fs::path(run_dirs[0]) / "report.html").string();
   std::string body;
   std::string title;
+  Scratch scratch;
   if (!several) {
     const Run& r = runs[0];
-    title = r.manifest.value("title", "");
+    title = str(r.manifest, "title");
     if (title.empty()) title = r.label;
     body += "<section><h2>Summary</h2>" + summary_table(r) + "</section>";
     body += "<section><h2>Metrics</h2>" + metrics_table(r) + "</section>";
     body += "<section><h2>Status and events</h2>" + events_list(r) + "</section>";
-    body += "<section><h2>Plots</h2>" + plots_html(run_plots(r), true) + "</section>";
+    body += "<section><h2>Plots</h2>" + plots_html(run_plots(r, scratch.dir), true) + "</section>";
     const std::string fr = frames_html(r, opt);
     if (!fr.empty()) body += "<section><h2>Frames</h2>" + fr + "</section>";
     body += "<section><h2>Manifest</h2>" + manifest_html(r) + "</section>";
@@ -356,7 +471,7 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
     std::string t = "<table><tr><th>metric</th><th>unit</th>";
     for (const auto& r : runs) t += "<th>" + html_escape(r.label) + "</th>";
     t += "</tr><tr><td>status</td><td></td>";
-    for (const auto& r : runs) t += "<td>" + status_badge(r.summary.value("status", "")) + "</td>";
+    for (const auto& r : runs) t += "<td>" + status_badge(str(r.summary, "status")) + "</td>";
     t += "</tr>";
     for (const auto& n : names) {
       std::string unit;
@@ -364,14 +479,14 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
       for (const auto& r : runs) {
         const auto m = metrics_of(r);
         auto it = m.find(n);
-        if (it != m.end() && it->second.is_object() && unit.empty()) unit = it->second.value("unit", "");
+        if (it != m.end() && unit.empty()) unit = str(it->second, "unit");
         cells += "<td class=\"num\">" + (it == m.end() ? std::string("-") : metric_value(it->second)) + "</td>";
       }
       t += "<tr><td>" + html_escape(n) + "</td><td>" + html_escape(unit) + "</td>" + cells + "</tr>";
     }
     body += "<section><h2>Metrics</h2>" + t + "</table></section>";
     // Overlaid plots of every run (the first run's declarations).
-    const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).stem().string() + "_plots");
+    const fs::path tmp = scratch.dir / "overlay";
     std::vector<fs::path> overlay;
     try {
       PlotRequest req;
@@ -387,14 +502,13 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
               frames_html(r, opt) + "<h3>manifest</h3>" + manifest_html(r) + "</section>";
     }
     body += cols + "</div>";
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
   }
   std::string sub;
   for (const auto& r : runs) sub += (sub.empty() ? "" : " &middot; ") + html_escape(r.dir);
   sub += " &middot; " + html_escape(generated_note());
   if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
   write_text_file(out, page(title, sub, body));
+  note_written_into_run(out);  // a report written into a run directory is one of its files
   return out;
 }
 
@@ -403,18 +517,25 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
   if (!table.is_object()) throw std::invalid_argument("report: '" + dir + "' has no results.json (run or collect the sweep first)");
   const std::string out = opt.out.empty() ? (fs::path(dir) / "report.html").string() : opt.out;
   std::vector<std::string> params;
-  for (const auto& p : table.value("parameters", json::array())) params.push_back(p.get<std::string>());
+  if (at(table, "parameters").is_array())
+    for (const auto& p : at(table, "parameters"))
+      if (p.is_string()) params.push_back(p.get<std::string>());
   std::vector<std::pair<std::string, std::string>> metrics;  // name, unit
-  for (const auto& m : table.value("metrics", json::array())) metrics.push_back({m.value("name", ""), m.value("unit", "")});
-  const json rows = table.value("rows", json::array());
+  if (at(table, "metrics").is_array())
+    for (const auto& m : at(table, "metrics"))
+      if (!str(m, "name").empty()) metrics.push_back({str(m, "name"), str(m, "unit")});
+  json rows = json::array();
+  if (at(table, "rows").is_array())
+    for (const auto& r : at(table, "rows"))
+      if (r.is_object()) rows.push_back(r);
 
   // Status counts.
   std::map<std::string, int> counts;
-  for (const auto& r : rows) ++counts[r.value("status", "")];
+  for (const auto& r : rows) ++counts[str(r, "status")];
   std::string body = "<section><h2>Campaign</h2><table>";
-  body += "<tr><th>sweep</th><td>" + html_escape(table.value("sweep", "")) + "</td></tr>";
-  body += "<tr><th>scene</th><td>" + html_escape(table.value("scene", "")) + "</td></tr>";
-  body += "<tr><th>cases</th><td>" + num(table.value("cases", json())) + ": ";
+  body += "<tr><th>sweep</th><td>" + html_escape(str(table, "sweep")) + "</td></tr>";
+  body += "<tr><th>scene</th><td>" + html_escape(str(table, "scene")) + "</td></tr>";
+  body += "<tr><th>cases</th><td>" + num(at(table, "cases")) + ": ";
   for (const auto& [s, n] : counts) body += status_badge(s) + " " + std::to_string(n) + " &nbsp;";
   std::string ps;
   for (const auto& p : params) ps += (ps.empty() ? "" : ", ") + html_escape(p);
@@ -422,14 +543,14 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
 
   // Numeric values of every parameter, per row (NaN when not a single number).
   const auto param_value = [&](const json& r, const std::string& p) {
-    const std::string v = r.contains("params") && r["params"].contains(p) ? r["params"][p].get<std::string>() : "";
+    const std::string v = str(at(r, "params"), p);
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);
     return end && end != v.c_str() && *end == 0 ? d : std::nan("");
   };
   const auto metric_num = [&](const json& r, const std::string& m) {
-    if (!r.contains("metrics") || !r["metrics"].contains(m) || !r["metrics"][m].is_number()) return std::nan("");
-    return r["metrics"][m].get<double>();
+    const json& v = at(at(r, "metrics"), m);
+    return v.is_number() ? v.get<double>() : std::nan("");
   };
   std::map<std::string, std::set<double>> distinct;
   for (const auto& p : params)
@@ -437,14 +558,20 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
 
   // Plots: each metric against each numeric parameter; one series per value of another
   // parameter with few values (a grid), the spread over the cases that share x (the seeds).
-  const fs::path tmp = fs::path(out).parent_path() / (fs::path(out).stem().string() + "_plots");
-  fs::create_directories(tmp);
+  Scratch scratch;
+  const fs::path tmp = scratch.dir;
   std::string plots;
   int figure = 0;
+  constexpr int kMaxFigures = 200;  // a table that asks for more gets the first ones (and says so)
+  bool capped = false;
   for (const auto& [m, unit] : metrics) {
     std::string row_html;
     for (const auto& p : params) {
       if (distinct[p].size() < 2) continue;
+      if (figure >= kMaxFigures) {
+        capped = true;
+        break;
+      }
       std::string group;  // the parameter that splits the series
       for (const auto& q : params)
         // a grid (values repeat over the cases), not a dispersion (a value per case)
@@ -454,7 +581,7 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
         }
       std::map<double, SpreadSeries> series;
       for (const auto& r : rows) {
-        if (r.value("status", "") != "done") continue;
+        if (str(r, "status") != "done") continue;
         const double g = group.empty() ? 0.0 : param_value(r, group);
         auto& s = series[g];
         if (s.label.empty() && !group.empty()) s.label = fmt::format("{} = {:g}", group, g);
@@ -476,12 +603,12 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
     }
     if (!row_html.empty()) plots += "<h3>" + html_escape(m) + (unit.empty() ? "" : " [" + html_escape(unit) + "]") + "</h3><div class=\"plots grid\">" + row_html + "</div>";
   }
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
   if (!plots.empty())
     body += "<section><h2>Metrics against the swept parameters</h2><p class=\"muted\">Every case is a small circle; "
             "the filled square and its bar are the mean and +- one standard deviation over the cases with that value "
-            "(the seeds and the dispersed parameters).</p>" + plots + "</section>";
+            "(the seeds and the dispersed parameters).</p>" + plots +
+            (capped ? fmt::format("<p class=\"muted\">only the first {} figures are drawn</p>", kMaxFigures) : "") +
+            "</section>";
 
   // The results table.
   std::string t = "<table><tr><th>case</th><th>seed</th>";
@@ -490,16 +617,15 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
   for (const auto& [m, unit] : metrics) t += "<th>" + html_escape(m) + (unit.empty() ? "" : "<br><span class=\"muted\">[" + html_escape(unit) + "]</span>") + "</th>";
   t += "</tr>";
   for (const auto& r : rows) {
-    t += "<tr><td class=\"num\">" + num(r.value("case", json())) + "</td><td class=\"num\">" + num(r.value("seed", json())) + "</td>";
-    for (const auto& p : params) t += "<td class=\"num\">" + html_escape(r.contains("params") && r["params"].contains(p) ? num(r["params"][p]) : "") + "</td>";
-    const std::string st = r.value("status", "");
-    t += "<td>" + status_badge(st) + (r.value("reason", "").empty() ? "" : " <span class=\"muted\">" + html_escape(r.value("reason", "")) + "</span>") + "</td>";
-    for (const auto& [m, unit] : metrics)
-      t += "<td class=\"num\">" + (r.contains("metrics") && r["metrics"].contains(m) ? num(r["metrics"][m]) : std::string("-")) + "</td>";
+    t += "<tr><td class=\"num\">" + num(at(r, "case")) + "</td><td class=\"num\">" + num(at(r, "seed")) + "</td>";
+    for (const auto& p : params) t += "<td class=\"num\">" + html_escape(str(at(r, "params"), p)) + "</td>";
+    const std::string st = str(r, "status");
+    t += "<td>" + status_badge(st) + (str(r, "reason").empty() ? "" : " <span class=\"muted\">" + html_escape(str(r, "reason")) + "</span>") + "</td>";
+    for (const auto& [m, unit] : metrics) t += "<td class=\"num\">" + num(at(at(r, "metrics"), m)) + "</td>";
     t += "</tr>";
   }
   body += "<section><h2>Results</h2>" + t + "</table><p class=\"muted\">Also in results.csv and results.json.</p></section>";
-  write_text_file(out, page("Campaign " + table.value("sweep", ""), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
+  write_text_file(out, page("Campaign " + str(table, "sweep"), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
   return out;
 }
 

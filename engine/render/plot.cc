@@ -16,6 +16,7 @@
 
 #include "engine/io/channel_table.h"
 #include "engine/io/log_reader.h"
+#include "engine/io/run_files.h"
 
 namespace tvsim {
 
@@ -52,34 +53,45 @@ std::optional<Range> json_range(const nlohmann::json& p, const char* key, const 
   return Range{v[0].get<double>(), v[1].get<double>()};
 }
 
+// The figures manifest.json declares. The manifest is input anyone may have edited: a
+// value of the wrong type, a size out of range or a name that is not a plain file name
+// (it names the PNG written) is refused, naming the run and the plot.
 std::vector<Figure> declared_figures(const std::string& dir) {
   std::vector<Figure> out;
   const fs::path path = fs::path(dir) / "manifest.json";
   if (!fs::exists(path)) return out;
-  std::ifstream in(path);
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("run '" + dir + "': manifest.json: " + e.what());
-  }
-  if (!j.contains("plots") || !j["plots"].is_array()) return out;
+  std::string why;
+  const auto parsed = read_run_json(path.string(), &why);
+  if (!parsed) throw std::invalid_argument("run '" + dir + "': manifest.json: " + why);
+  const nlohmann::json& j = *parsed;
+  if (!j.is_object() || !j.contains("plots") || !j["plots"].is_array()) return out;
   for (const auto& p : j["plots"]) {
     Figure f;
     f.declared = true;
-    f.name = p.value("name", "");
-    f.title = p.value("title", f.name);
-    f.x = p.value("x", "time");
-    f.ylabel = p.value("ylabel", "");
-    f.width = p.value("width", 1200);
-    f.height = p.value("height", 800);
-    f.opt.ylog = p.value("yscale", "linear") == "log";
+    try {
+      f.name = p.value("name", "");
+      f.title = p.value("title", f.name);
+      f.x = p.value("x", "time");
+      f.ylabel = p.value("ylabel", "");
+      f.width = p.value("width", 1200);
+      f.height = p.value("height", 800);
+      f.opt.ylog = p.value("yscale", "linear") == "log";
+      if (p.contains("labels")) for (const auto& l : p["labels"]) f.opt.labels.push_back(l.get<std::string>());
+      if (p.contains("channels")) for (const auto& c : p["channels"]) f.channels.push_back(c.get<std::string>());
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("run '" + dir + "': manifest.json: a plot entry is malformed: " + e.what());
+    }
     f.opt.xlim = json_range(p, "xlim", dir);
     f.opt.ylim = json_range(p, "ylim", dir);
     f.opt.window = json_range(p, "window", dir);
-    if (p.contains("labels")) for (const auto& l : p["labels"]) f.opt.labels.push_back(l.get<std::string>());
-    if (p.contains("channels")) for (const auto& c : p["channels"]) f.channels.push_back(c.get<std::string>());
     if (f.name.empty()) throw std::invalid_argument("run '" + dir + "': manifest.json: a plot without a name");
+    if (!plain_file_name(f.name) || f.name[0] == '.')
+      throw std::invalid_argument("run '" + dir + "': manifest.json: plot name '" + f.name +
+                                  "' is not a plain file name (it names the PNG written)");
+    if (f.width < 16 || f.height < 16 || f.width > 10000 || f.height > 10000)
+      throw std::invalid_argument("run '" + dir + "': manifest.json: plot '" + f.name + "': size " +
+                                  std::to_string(f.width) + " x " + std::to_string(f.height) +
+                                  " px is not in 16 to 10000 px");
     out.push_back(f);
   }
   return out;
@@ -555,6 +567,7 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
     const int w = req.width > 0 ? req.width : f.width, h = req.height > 0 ? req.height : f.height;
     const std::string path = (out_dir / (f.name + ".png")).string();
     draw_figure(path, f.title, panels, ylabels, xlabel, f.opt, w, h);
+    note_written_into_run(path);  // a plot written into a run directory is one of its files
     written.push_back(path);
   }
   return written;

@@ -17,6 +17,7 @@
 #include "engine/io/io_error.h"
 #include "engine/io/log_writer.h"
 #include "engine/io/json_file.h"
+#include "engine/io/run_files.h"
 #include "engine/physics/bullet_version.h"
 #include "engine/sim/crash_guard.h"
 #include "engine/sim/run_directory.h"
@@ -229,7 +230,21 @@ nlohmann::json Simulation::base_summary() const {
   j["started"] = started_at_;
   j["host"] = host_name();
   j["pid"] = long(::getpid());
+  if (dir_ && dir_->replacing())
+    j["replacing"] = {{"previous_run", dir_->path()},
+                      {"this_run", dir_->unfinished_path()},
+                      {"note", fmt::format("this run replaces the previous run in '{}' only when it ends done; until "
+                                           "then, and when it ends otherwise, '{}' keeps the previous run and this "
+                                           "run stays in '{}'",
+                                           dir_->path(), dir_->path(), dir_->unfinished_path())}};
   return j;
+}
+
+nlohmann::json Simulation::outputs_json() const {
+  nlohmann::json frame_dirs = nlohmann::json::array();
+  if (opt_.frames)
+    for (const auto& c : spec_.cameras) frame_dirs.push_back("frames/" + c.name);
+  return {{"files", output_files_}, {"frame_dirs", frame_dirs}};
 }
 
 void Simulation::start_outputs(const std::string& dir) {
@@ -249,8 +264,19 @@ void Simulation::start_outputs(const std::string& dir) {
   } catch (const std::invalid_argument& e) {
     throw InputError(spec_.log.loc, "log", e.what());
   }
+  output_files_ = {kSummaryFile, kManifestFile, kLogColumnsFile};
+  for (const auto& f : log_->files()) output_files_.push_back(f);
   // The sidecar: every column's unit and description (log.csv's header has names only).
   write_json_file(dir + "/" + kLogColumnsFile, log_columns_json(log_columns(logged_), log_->files(), rate));
+  // The scene as it was read (the report shows this copy, not the file as it is now).
+  for (const auto& c : opt_.scene_copies) {
+    if (!plain_relative_path(c.rel)) continue;
+    std::error_code ec;
+    fs::create_directories((fs::path(dir) / c.rel).parent_path(), ec);
+    if (ec) throw_io("create", (fs::path(dir) / c.rel).parent_path().string(), ec.value());
+    write_text_file(dir + "/" + c.rel, c.bytes);
+    output_files_.push_back(c.rel);
+  }
   log_info_ = {{"files", log_->files()}, {"columns", kLogColumnsFile}, {"rate", rate}};
   if (spec_.log.rate > 0) log_info_["requested_rate"] = spec_.log.rate;
   write_manifest(dir);
@@ -420,6 +446,19 @@ RunResult Simulation::run() {
   r.summary = make_summary(r);
   if (!work.empty()) {
     dir_->release_reserve();
+    // A replacing run that does not end done leaves the previous run in place and stays
+    // where it was written: its summary says where both are.
+    const auto note_unfinished = [&](nlohmann::json& j) {
+      if (!dir_->replacing() || r.status == RunStatus::Done) return;
+      r.kept_in = dir_->unfinished_path();
+      j.erase("replacing");
+      j["unfinished"] = {{"kept_in", r.kept_in},
+                         {"previous_run", dir_->path()},
+                         {"note", fmt::format("this run ended {} and did not replace the previous run: '{}' still "
+                                              "holds it, this run is in '{}'",
+                                              status_name(r.status), dir_->path(), r.kept_in)}};
+    };
+    note_unfinished(r.summary);
     bool written = false;
     try {
       write_json_file(work + "/summary.json", r.summary);
@@ -432,25 +471,35 @@ RunResult Simulation::run() {
                                     r.reason.empty() ? "" : ": ", r.reason);
       small["steps"] = r.steps;
       small["simulated_time"] = r.time;
+      r.status = RunStatus::IoError;
+      r.reason = small["reason"];
+      note_unfinished(small);
       try {
         write_json_file(work + "/summary.json", small);
         r.summary = small;
-        r.status = RunStatus::IoError;
-        r.reason = small["reason"];
         written = true;
       } catch (const IoError& e2) {
-        r.status = RunStatus::IoError;
         r.reason = fmt::format("{} (summary.json still says 'running')", e2.what());
       }
     }
     crash.reset();
-    try {
-      dir_->commit();
-    } catch (const IoError& e) {
-      r.status = RunStatus::IoError;
-      r.reason = fmt::format("{}; the new run is in '{}'", e.what(), dir_->work_path());
-      if (written) r.summary["status"] = "io_error", r.summary["reason"] = r.reason;
+    if (r.status == RunStatus::Done) {
+      try {
+        dir_->commit();
+      } catch (const IoError& e) {
+        r.status = RunStatus::IoError;
+        r.reason = fmt::format("{}; the new run is in '{}'", e.what(), dir_->unfinished_path());
+        if (written) {
+          r.summary["status"] = "io_error", r.summary["reason"] = r.reason;
+          note_unfinished(r.summary);
+          try {
+            write_json_file(work + "/summary.json", r.summary);
+          } catch (const IoError&) {
+          }
+        }
+      }
     }
+    if (r.status != RunStatus::Done) dir_->keep_unfinished();
     dir_.reset();
   }
   if (bad_input) std::rethrow_exception(bad_input);
@@ -474,6 +523,10 @@ void Simulation::finish_outputs(RunResult& r, const std::string& dir) {
   }
   if (recorder_) {
     frames_ = recorder_->finish();
+    if (frames_.contains("cameras") && frames_["cameras"].is_object())
+      for (const auto& [name, cam] : frames_["cameras"].items())
+        if (cam.is_object() && cam.contains("video") && cam["video"].is_string())
+          output_files_.push_back(cam["video"].get<std::string>());
     const std::string e = recorder_->write_error();
     if (!e.empty() && stop_status_ != RunStatus::IoError) {
       stop_reason_ = stop_status_ == RunStatus::Done ? e
@@ -492,6 +545,21 @@ void Simulation::finish_outputs(RunResult& r, const std::string& dir) {
     } catch (const std::exception& e) {
       plots_ = {{"error", e.what()}};
       if (events_.size() < kMaxEvents) events_.push_back(fmt::format("plots failed: {}", e.what()));
+    }
+    if (plots_.is_object() && plots_.contains("list") && plots_["list"].is_array())
+      for (const auto& f : plots_["list"])
+        if (f.is_string()) output_files_.push_back(f.get<std::string>());
+  }
+  // The manifest again, now listing every file the run wrote (videos, plots).
+  try {
+    write_manifest(dir);
+  } catch (const IoError& e) {
+    if (stop_status_ != RunStatus::IoError) {
+      stop_reason_ = stop_status_ == RunStatus::Done ? e.what()
+                                                     : fmt::format("{}; the run itself ended: {}{}{}", e.what(),
+                                                                   status_name(stop_status_),
+                                                                   stop_reason_.empty() ? "" : ": ", stop_reason_);
+      stop_status_ = RunStatus::IoError;
     }
   }
 }
@@ -540,6 +608,7 @@ nlohmann::json Simulation::make_summary(const RunResult& r) {
 
 void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json j;
+  j["format"] = kRunFormat;
   j["scene"] = spec_.file;
   j["title"] = spec_.title;
   j["scene_hash"] = opt_.scene_hash;
@@ -589,6 +658,12 @@ void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json chans = nlohmann::json::array();
   for (const auto& c : channels_.all()) chans.push_back({{"name", c.name}, {"unit", c.unit}});
   j["channels"] = chans;
+  nlohmann::json copies = nlohmann::json::array();
+  for (const auto& c : opt_.scene_copies) copies.push_back({{"file", c.source}, {"copy", c.rel}, {"sha256", c.sha256}});
+  j["scene_copy"] = copies;
+  // Every file of the run (docs/run-directory.md): --overwrite replaces a run directory
+  // only when it holds nothing else.
+  j["outputs"] = outputs_json();
   write_json_file(dir + "/manifest.json", j);
 }
 

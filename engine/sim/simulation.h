@@ -37,6 +37,15 @@ namespace tvsim {
 class LogWriter;
 class RunDirectory;
 
+// A file of the scene as it was read (the scene, its includes, the models it imports),
+// kept in the run directory under `rel` (a plain relative path under "scene/").
+struct RunFileCopy {
+  std::string source;  // as the scene reader named it
+  std::string rel;     // "scene/pendulum.xml"
+  std::string sha256;  // of bytes
+  std::string bytes;
+};
+
 struct RunOptions {
   std::string out_dir;                    // "" = write nothing (tests, check); else the run directory
   bool overwrite = false;                 // out_dir may hold a previous run, which the new one replaces when it ends
@@ -55,6 +64,7 @@ struct RunOptions {
   std::function<nlohmann::json(const std::string& dir)> post_run;
   std::vector<std::string> command_line;  // for the manifest
   std::string scene_hash;                 // for the manifest
+  std::vector<RunFileCopy> scene_copies;  // written to the run directory and listed in the manifest
 };
 
 struct RunResult {
@@ -64,6 +74,7 @@ struct RunResult {
   double time = 0.0;       // [s] simulated
   double wall_time = 0.0;  // [s]
   nlohmann::json summary;  // what summary.json holds
+  std::string kept_in;     // a replacing run that did not end done: where it stays ("" otherwise)
 };
 
 // Set from a signal handler (SIGINT, SIGTERM, SIGHUP); every running simulation stops
@@ -104,6 +115,7 @@ class Simulation {
   void validate_outputs();
   void start_outputs(const std::string& dir);
   void write_manifest(const std::string& dir) const;
+  nlohmann::json outputs_json() const;
   void capture_frames(double t);
   nlohmann::json make_summary(const RunResult& r);
   nlohmann::json base_summary() const;
@@ -137,6 +149,7 @@ class Simulation {
   std::vector<std::string> events_;
   long dropped_events_ = 0;
   nlohmann::json frames_, plots_;
+  std::vector<std::string> output_files_;  // relative paths of what the run wrote (the manifest's "outputs")
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
   double time_ = 0.0;

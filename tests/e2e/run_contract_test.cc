@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/e2e/cli_helpers.h"
+#include "tests/e2e/small_disk.h"
 
 namespace fs = std::filesystem;
 using namespace tvsim::testing;
@@ -52,48 +53,6 @@ void wait_for(const fs::path& p, int ms = 20000) {
   for (int i = 0; i < ms / 20 && !fs::exists(p); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
-// A 2 MB tmpfs for the test's lifetime (root only: skipped where mounting is not allowed).
-class SmallDisk {
- public:
-  explicit SmallDisk(const std::string& name, const char* size = "size=2m") : dir_(fresh_dir(name)) {
-    if (::mount("tmpfs", dir_.c_str(), "tmpfs", 0, size) == 0) mounted_ = true;
-    else error_ = std::strerror(errno);
-  }
-  ~SmallDisk() {
-    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
-  }
-  bool mounted() const { return mounted_; }
-  const std::string& error() const { return error_; }
-  const fs::path& dir() const { return dir_; }
-  // Fills the disk but `free_kb` kB.
-  void fill_leaving(long free_kb) {
-    std::error_code ec;
-    fs::remove(dir_ / "filler", ec);
-    std::ofstream f(dir_ / "filler", std::ios::binary);
-    std::string block(4096, 'x');
-    for (;;) {
-      f.write(block.data(), long(block.size()));
-      f.flush();
-      if (!f) break;
-    }
-    f.close();
-    // Now the disk is full: shrink the filler to leave the room asked for.
-    const auto size = fs::file_size(dir_ / "filler", ec);
-    const std::uintmax_t keep = size > std::uintmax_t(free_kb) * 1024 ? size - std::uintmax_t(free_kb) * 1024 : 0;
-    fs::resize_file(dir_ / "filler", keep, ec);
-  }
-
- private:
-  fs::path dir_;
-  bool mounted_ = false;
-  std::string error_;
-};
-
-#define REQUIRE_SMALL_DISK(disk)                                                                               \
-  if (!(disk).mounted())                                                                                       \
-  GTEST_SKIP() << "cannot mount a 2 MB tmpfs here (" << (disk).error()                                          \
-               << "); the full-disk tests need root and permission to mount"
-
 // ---------------------------------------------------------------- an existing --out
 
 // Failure 1: a re-run that fails at start-up (a mesh that does not load) destroyed the
@@ -113,7 +72,7 @@ TEST(RunDirectory, ARefusedRerunLeavesThePreviousRunWhole) {
     EXPECT_EQ(second.exit_code, 2) << flag << ": " << second.err;
     EXPECT_EQ(read_file(out / "log.csv"), log) << flag;
     EXPECT_EQ(read_file(out / "summary.json"), summary) << flag;
-    EXPECT_FALSE(fs::exists(root / "run.tvsim-next")) << flag;
+    EXPECT_FALSE(fs::exists(root / "run.unfinished")) << flag;
   }
 }
 
@@ -152,7 +111,7 @@ TEST(RunDirectory, OverwriteReplacesTheWholeRunWhenTheNewOneEnds) {
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_EQ(count_frames(), 11) << "only the new run's frames";
   EXPECT_EQ(summary_of(out)["simulated_time"].get<double>(), 0.1);
-  EXPECT_FALSE(fs::exists(out.string() + ".tvsim-next"));
+  EXPECT_FALSE(fs::exists(out.string() + ".unfinished"));
   EXPECT_FALSE(fs::exists(out / ".tvsim.lock"));
   EXPECT_FALSE(fs::exists(out / ".tvsim.reserve"));
 }
