@@ -46,6 +46,9 @@ void install_interrupt_handlers() {
   // A closed terminal or pipe must not kill the run halfway through its summary: writes
   // to it fail instead.
   std::signal(SIGPIPE, SIG_IGN);
+  // A file size limit (ulimit -f) makes a write fail with EFBIG, an I/O error like a full
+  // disk, instead of killing the process halfway through a row.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 void require_utf8(const std::string& what, const std::string& text) {

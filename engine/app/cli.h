@@ -10,7 +10,7 @@ namespace tvsim {
 int tvsim_main(int argc, char** argv);
 
 // SIGINT, SIGTERM and SIGHUP set interrupt_signal() (runs and campaigns end cleanly);
-// SIGPIPE is ignored.
+// SIGPIPE and SIGXFSZ are ignored (a write then fails: an I/O error).
 void install_interrupt_handlers();
 
 // InputError naming `what` when text is not valid UTF-8.

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -50,6 +51,10 @@ std::string self_executable() {
 }
 
 void print_report(const std::string& out, const CampaignReport& r) {
+  if (r.interrupted_scan) {
+    std::fprintf(stderr, "%s: interrupted while reading the cases' recorded results; no case was run\n", out.c_str());
+    return;
+  }
   if (!r.table_error.empty()) {
     std::fprintf(stderr, "%s: error: the results table was not written: %s\n", out.c_str(), r.table_error.c_str());
     if (!r.io_stop.empty()) std::fprintf(stderr, "%s: cases stopped after: %s\n", out.c_str(), r.io_stop.c_str());
@@ -91,8 +96,31 @@ SweepCommand add_sweep_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("sweep", "run a campaign from a sweep file: grids, dispersions, seeds; one results table");
   c->add_option("sweep", a.file, "sweep file (XML, see scenes/sweeps/README.md)")->required();
   c->add_option("--out,-o", a.out, "campaign directory (default runs/<sweep name>)");
-  c->add_option("--jobs,-j", a.jobs, "worker processes (default: the number of cores)");
-  c->add_option("--case", a.case_index, "run case i alone (whatever its recorded state); writes no table");
+  c->add_option("--jobs,-j", a.jobs, fmt::format("worker processes, 1 to {} (default: the number of cores)", kMaxJobs))
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end || n < 1 || n > kMaxJobs)
+          return fmt::format("expected a number of worker processes from 1 to {}, got '{}'", kMaxJobs, v);
+        return "";
+      });
+  c->add_option("--case", a.case_index, "run case i alone (whatever its recorded state); writes no table")
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end || n < 0) return fmt::format("expected a case number, 0 or more, got '{}'", v);
+        return "";
+      });
+  c->add_option("--timeout", a.timeout,
+                "seconds a case may run; a case that runs longer is stopped and recorded failed (reason timeout); "
+                "over the sweep file's <sweep timeout>")
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const double t = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end || !(t > 0 && t <= kMaxCaseTimeout))
+          return fmt::format("expected seconds in (0, {:g}], got '{}'", kMaxCaseTimeout, v);
+        return "";
+      });
   c->add_flag("--retry-failed", a.retry_failed, "rerun the cases recorded as failed or crashed");
   c->add_option("--keep", a.keep, "what each case keeps besides summary.json: none, logs, frames (and logs)")
       ->check(CLI::IsMember({"none", "logs", "frames"}));
@@ -102,10 +130,19 @@ SweepCommand add_sweep_command(CLI::App& app) {
   c->add_flag("--list", a.list, "print the cases (case, seed, parameters) and exit");
   c->add_flag("--quiet,-q", a.quiet, "no progress bar");
   c->add_option("--allow-root", a.allow_roots, "a directory the base scene's meshes, includes and plugins may come from");
-  c->add_option("--chunk", a.chunk, "(--emit slurm) cases per array task")->check(CLI::PositiveNumber);
+  c->add_option("--chunk", a.chunk, "(--emit slurm) cases per array task")
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end || n < 1) return fmt::format("expected a whole number of cases per array task, 1 or more, got '{}'", v);
+        return "";
+      });
   c->add_option("--time", a.time, "(--emit slurm) time limit per array task, HH:MM:SS");
   c->add_option("--cpus", a.cpus, "(--emit slurm) cpus per task")->check(CLI::PositiveNumber);
-  c->add_option("--mem", a.mem, "(--emit slurm) memory per task, e.g. 1G (default: measured from case 0)");
+  c->add_option("--mem", a.mem, "(--emit slurm) memory per task, e.g. 1G (default 1G)");
+  c->add_flag("--measure-mem", a.measure_mem,
+              "(--emit slurm) measure --mem from case 0 here: this runs the scene's code (plugins too), for at most "
+              "60 s");
   c->add_option("--partition", a.partition, "(--emit slurm) partition");
   sc.cmd = c;
   return sc;
@@ -117,7 +154,8 @@ int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) 
   CampaignOptions opt;
   opt.out_dir = a.out.empty() ? "runs/" + s.name : a.out;
   require_utf8("--out", opt.out_dir);
-  opt.jobs = a.jobs > 0 ? a.jobs : std::max(1, int(std::thread::hardware_concurrency()));
+  opt.jobs = a.jobs > 0 ? a.jobs : std::max(1, std::min(kMaxJobs, int(std::thread::hardware_concurrency())));
+  opt.timeout = a.timeout;
   opt.retry_failed = a.retry_failed;
   opt.keep = a.keep == "logs" ? Keep::Logs : a.keep == "frames" ? Keep::Frames : Keep::None;
   opt.frame_sink = FrameRecorder::factory();
@@ -153,6 +191,8 @@ int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) 
     so.time = a.time;
     so.cpus = a.cpus;
     so.mem = a.mem;
+    so.measure_mem = a.measure_mem;
+    if (a.measure_mem && !a.mem.empty()) throw InputError({}, "--measure-mem", "give --mem or --measure-mem, not both");
     so.partition = a.partition;
     so.tvsim_binary = self_executable();
     so.sweep_file = absolute(a.file);
@@ -165,6 +205,13 @@ int run_sweep_command(const SweepArgs& a, const std::vector<std::string>& argv) 
     register_builtin_controllers(builtins);
     std::string path = emit_slurm(s, opt, so, &builtins);
     std::printf("%s\n", path.c_str());
+    const long tasks = (case_count(s) + std::max(1L, a.chunk) - 1) / std::max(1L, a.chunk);
+    if (tasks > kSlurmDefaultMaxArraySize)
+      std::fprintf(stderr,
+                   "warning: %ld array tasks; Slurm's default MaxArraySize allows %ld (0 to %ld): pass --chunk %ld or "
+                   "more, or ask the cluster's administrators\n",
+                   tasks, kSlurmDefaultMaxArraySize, kSlurmDefaultMaxArraySize - 1,
+                   (case_count(s) + kSlurmDefaultMaxArraySize - 1) / kSlurmDefaultMaxArraySize);
     if (!a.quiet)
       std::fprintf(stderr, "%ld cases; submit with: sbatch %s; then: tvsim sweep %s --out %s --collect\n",
                    case_count(s), path.c_str(), a.file.c_str(), opt.out_dir.c_str());

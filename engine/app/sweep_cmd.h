@@ -30,9 +30,14 @@ struct SweepArgs {
   long chunk = 1;
   std::string time = "00:30:00";
   int cpus = 1;
-  std::string mem;  // "" = measured from case 0 (see emit_slurm)
+  std::string mem;  // "" = kDefaultSlurmMem, or measured with measure_mem (see emit_slurm)
+  bool measure_mem = false;  // --measure-mem: run case 0 here (its plugins too) for at most kMeasureSeconds
   std::string partition;
+  double timeout = 0.0;  // [s] --timeout per case (0 = the sweep file's, or none)
 };
+
+// The most worker processes `--jobs` takes.
+constexpr int kMaxJobs = 1024;
 
 struct SweepCommand {
   CLI::App* cmd = nullptr;

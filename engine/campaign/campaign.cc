@@ -23,6 +23,7 @@
 #include "engine/io/channel_table.h"
 #include "engine/io/io_error.h"
 #include "engine/io/json_file.h"
+#include "engine/io/run_files.h"
 #include "engine/sim/run_directory.h"
 #include "engine/sim/simulation.h"
 
@@ -147,22 +148,56 @@ void claim_directory(const std::string& out_dir, const json& identity) {
   write_json_file(path, identity);
 }
 
-std::optional<json> read_result(const std::string& dir) {
-  const std::string p = dir + "/result.json";
-  if (!fs::exists(p)) return std::nullopt;
-  try {
-    json j = read_json_file(p);
-    if (j.is_object() && j.contains("status") && j["status"].is_string()) return j;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
 json params_json(const SweepCase& c) {
   json p = json::object();
   for (const auto& [k, v] : c.params) p[k] = v;
   return p;
 }
+
+// A case's result.json, believed only after a check: it must be the result of this case
+// (its case number, seed and parameters are the case's), and only the fields a result has,
+// with their types, are kept (a hand-edited or foreign result is as if the case had not
+// run: pending, run again on resume). Anything the table, the report or a resume reads of
+// a result comes from here.
+std::optional<json> read_result(const std::string& dir, const SweepCase& c, std::uint64_t seed) {
+  auto j = read_run_json(dir + "/result.json");
+  if (!j || !j->is_object()) return std::nullopt;
+  const json& r = *j;
+  static const std::set<std::string> statuses{"done", "failed", "crashed", "interrupted", "io_error"};
+  const auto it = r.find("status");
+  if (it == r.end() || !it->is_string() || !statuses.count(it->get<std::string>())) return std::nullopt;
+  if (!r.contains("case") || !r["case"].is_number_integer() || r["case"].get<long long>() != c.index) return std::nullopt;
+  if (!r.contains("seed") || !r["seed"].is_number_unsigned() || r["seed"].get<std::uint64_t>() != seed) {
+    if (!(r.contains("seed") && r["seed"].is_number_integer() && r["seed"].get<long long>() >= 0 &&
+          std::uint64_t(r["seed"].get<long long>()) == seed))
+      return std::nullopt;
+  }
+  if (!r.contains("params") || r["params"] != params_json(c)) return std::nullopt;
+  json out = {{"case", c.index}, {"seed", seed}, {"params", params_json(c)}, {"status", *it}};
+  out["reason"] = r.contains("reason") && r["reason"].is_string() ? r["reason"] : json("");
+  out["steps"] = r.contains("steps") && r["steps"].is_number_integer() && r["steps"].get<long long>() >= 0 ? r["steps"]
+                                                                                                          : json();
+  const auto finite = [&](const char* k) {
+    return r.contains(k) && r[k].is_number() && std::isfinite(r[k].get<double>()) ? r[k] : json();
+  };
+  out["simulated_time"] = finite("simulated_time");
+  json metrics = json::object();
+  if (r.contains("metrics") && r["metrics"].is_object())
+    for (const auto& [name, m] : r["metrics"].items()) {
+      if (!m.is_object()) continue;
+      json clean = json::object();
+      const auto v = m.find("value");
+      clean["value"] = v != m.end() && v->is_number() && std::isfinite(v->get<double>()) ? *v : json();
+      clean["unit"] = m.contains("unit") && m["unit"].is_string() ? m["unit"] : json("");
+      if (m.contains("reason") && m["reason"].is_string()) clean["reason"] = m["reason"];
+      metrics[name] = clean;
+    }
+  out["metrics"] = metrics;
+  if (!finite("wall_time").is_null()) out["wall_time"] = finite("wall_time");
+  if (r.contains("host") && r["host"].is_string()) out["host"] = r["host"];
+  return out;
+}
+
 
 constexpr int kWorkerIoError = 3;  // a worker's exit code when its case hit an I/O error
 
@@ -282,11 +317,18 @@ pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const C
 // The case's result after its worker ended: its result.json, or what the campaign knows
 // (crashed, io_error), stored if possible.
 json finish(int status, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt, double wall,
-            Unsaved& unsaved) {
+            Unsaved& unsaved, double timed_out = 0.0) {
   const std::string dir = case_dir(opt.out_dir, c.index, pr.n);
-  auto r = read_result(dir);
-  if (r && WIFEXITED(status)) return *r;
+  auto r = read_result(dir, c, c.seed ? *c.seed : pr.scene_seed);
+  if (r && WIFEXITED(status) && timed_out <= 0) return *r;
   json cr = crash_result(c, pr, status, wall);
+  if (timed_out > 0) {
+    if (r) cr = *r;  // what the case measured before it was stopped
+    cr["status"] = "failed";
+    cr["reason"] = fmt::format("timeout: the case ran longer than {:g} s (the sweep's timeout) and was stopped{}",
+                               timed_out, WIFSIGNALED(status) ? fmt::format(" by signal {}", WTERMSIG(status)) : "");
+    cr["wall_time"] = wall;
+  }
   try {
     write_json_file(dir + "/result.json", cr);
   } catch (const IoError& e) {
@@ -373,13 +415,13 @@ CampaignReport write_table(const SweepSpec& s, const std::string& out_dir, const
   CampaignReport rep;
   rep.total = n;
   for (long i = 0; i < n; ++i) {
-    auto r = read_result(case_dir(out_dir, i, n));
+    const SweepCase c = expand_case(s, i);
+    auto r = read_result(case_dir(out_dir, i, n), c, c.seed ? *c.seed : pr.scene_seed);
     if (!r) {
       auto u = unsaved.find(i);
       if (u != unsaved.end()) r = u->second;
     }
     if (!r) {
-      const SweepCase c = expand_case(s, i);
       r = json{{"case", i}, {"seed", c.seed ? *c.seed : pr.scene_seed}, {"params", params_json(c)},
                {"status", "pending"}, {"reason", ""}, {"steps", nullptr}, {"simulated_time", nullptr},
                {"metrics", json::object()}};
@@ -480,9 +522,33 @@ CampaignReport final_table(const SweepSpec& s, const std::string& out_dir, const
 // and timing.csv), at least 64 kB.
 std::size_t table_reserve(long n) { return std::size_t(std::min<long>(64 * 1024 + n * 2048, 256L << 20)); }
 
+// The workers get the signal the campaign got (SIGINT, SIGTERM or SIGHUP), so that each
+// case's reason names it.
 void forward_interrupt(const std::map<pid_t, long>& running) {
-  for (const auto& [pid, i] : running) ::kill(pid, SIGTERM);
+  const int sig = interrupt_signal().load();
+  for (const auto& [pid, i] : running) ::kill(pid, sig > 0 ? sig : SIGTERM);
 }
+
+// The per-case timeout: the command line's, else the sweep file's (0 = none).
+double case_timeout(const SweepSpec& s, const CampaignOptions& o) { return o.timeout > 0 ? o.timeout : s.timeout; }
+
+// Stops a worker that ran past the timeout: SIGTERM (it records what it has), then
+// SIGKILL after kTimeoutGraceSeconds. Returns the timeout when the worker was stopped.
+struct Deadline {
+  Clock::time_point start = Clock::now(), term{};
+  bool termed = false;
+  void check(pid_t pid, double timeout) {
+    if (timeout <= 0) return;
+    const auto now = Clock::now();
+    if (!termed && std::chrono::duration<double>(now - start).count() > timeout) {
+      ::kill(pid, SIGTERM);
+      termed = true;
+      term = now;
+    } else if (termed && std::chrono::duration<double>(now - term).count() > kTimeoutGraceSeconds) {
+      ::kill(pid, SIGKILL);
+    }
+  }
+};
 
 }  // namespace
 
@@ -507,7 +573,18 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
   std::vector<long> todo;
   long skipped = 0;
   for (long i = 0; i < n; ++i) {
-    auto r = read_result(case_dir(opt.out_dir, i, n));
+    // A signal stops the scan of a large campaign's results too (nothing has run yet).
+    if ((i & 1023) == 0 && interrupt_signal().load() != 0) {
+      CampaignReport rep;
+      rep.total = n;
+      rep.stopped_by_signal = true;
+      rep.pending = n;
+      rep.io_stop = "";
+      rep.interrupted_scan = true;
+      return rep;
+    }
+    const SweepCase c = expand_case(s, i);
+    auto r = read_result(case_dir(opt.out_dir, i, n), c, c.seed ? *c.seed : pr.scene_seed);
     std::string st = r ? (*r)["status"].get<std::string>() : "pending";
     if (st == "done" || ((st == "failed" || st == "crashed") && !opt.retry_failed)) {
       ++skipped;
@@ -519,6 +596,8 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
   Progress bar(long(todo.size()), opt.quiet);
   std::map<pid_t, long> running;
   std::map<pid_t, Clock::time_point> started;
+  std::map<pid_t, Deadline> deadlines;
+  const double timeout = case_timeout(s, opt);
   Unsaved unsaved;
   size_t next = 0;
   long finished = 0, failed = 0;
@@ -538,6 +617,7 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
         pid_t pid = launch(s, c, pr, opt, builtins);
         running[pid] = c.index;
         started[pid] = Clock::now();
+        deadlines[pid] = Deadline{};
       } catch (const IoError& e) {
         io_stop = e.what();
       }
@@ -552,9 +632,10 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
       if (it == running.end()) continue;
       reaped = true;
       double wall = std::chrono::duration<double>(Clock::now() - started[pid]).count();
-      json r = finish(status, expand_case(s, it->second), pr, opt, wall, unsaved);
+      json r = finish(status, expand_case(s, it->second), pr, opt, wall, unsaved, deadlines[pid].termed ? timeout : 0.0);
       running.erase(it);
       started.erase(pid);
+      deadlines.erase(pid);
       ++finished;
       if (r["status"] != "done") ++failed;
       // A case that could not write its outputs: the disk is full (or gone); launching
@@ -570,6 +651,7 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
       }
       last_table = Clock::now();
     }
+    for (auto& [pid, d] : deadlines) d.check(pid, timeout);
     if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   bar.update(finished, failed, true);
@@ -592,18 +674,22 @@ json run_single_case(const SweepSpec& s, long i, const CampaignOptions& opt, con
   pid_t pid = launch(s, c, pr, opt, builtins);
   int status = 0;
   bool forwarded = false;
+  Deadline deadline;
+  const double timeout = case_timeout(s, opt);
   for (;;) {
     pid_t w = ::waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
     if (w < 0 && errno != EINTR) break;
-    if (interrupt_signal().load() && !forwarded) {
-      ::kill(pid, SIGTERM);
+    if (const int sig = interrupt_signal().load(); sig && !forwarded) {
+      ::kill(pid, sig);
       forwarded = true;
     }
+    deadline.check(pid, timeout);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   Unsaved unsaved;
-  return finish(status, c, pr, opt, std::chrono::duration<double>(Clock::now() - t0).count(), unsaved);
+  return finish(status, c, pr, opt, std::chrono::duration<double>(Clock::now() - t0).count(), unsaved,
+                deadline.termed ? timeout : 0.0);
 }
 
 CampaignReport collect_results(const SweepSpec& s, const std::string& out_dir) {
@@ -670,6 +756,7 @@ long measure_case_memory(const SweepSpec& s, const CampaignOptions& o, const Con
   pid_t pid = ::fork();
   if (pid < 0) return -1;
   if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     int devnull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
     if (devnull >= 0) ::dup2(devnull, STDERR_FILENO), ::dup2(devnull, STDOUT_FILENO);
     try {
@@ -689,7 +776,19 @@ long measure_case_memory(const SweepSpec& s, const CampaignOptions& o, const Con
   }
   int status = 0;
   struct rusage ru {};
-  if (::wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  const auto t0 = Clock::now();
+  for (;;) {
+    const pid_t w = ::wait4(pid, &status, WNOHANG, &ru);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) return -1;
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > kMeasureSeconds) {
+      ::kill(pid, SIGKILL);
+      ::wait4(pid, &status, 0, &ru);
+      return -2;  // too long
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
   return long(ru.ru_maxrss) * 1024;
 }
 
@@ -720,6 +819,10 @@ std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const Slurm
   Prepared pr = prepare(s, o);
   std::string mem = so.mem;
   std::string mem_note;
+  if (mem.empty() && !so.measure_mem) {
+    mem = kDefaultSlurmMem;
+    mem_note = fmt::format("# memory: {} by default (pass --mem to choose, or --measure-mem to measure case 0)\n", mem);
+  }
   if (mem.empty()) {
     const long peak = measure_case_memory(s, o, builtins);
     // Twice the measured peak for what a whole run adds (buffers, the log writer), plus
@@ -731,7 +834,10 @@ std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const Slurm
     mem_note = peak > 0 ? fmt::format("# memory: case 0 peaked at {} MiB building its world and taking 100 steps; "
                                       "--mem asks {} (pass --mem to choose)\n",
                                       peak >> 20, mem)
-                        : "# memory: could not measure case 0; --mem asks 1 GiB (pass --mem to choose)\n";
+                        : peak == -2 ? fmt::format("# memory: case 0 ran longer than {:g} s and was stopped; --mem asks "
+                                                   "1 GiB (pass --mem to choose)\n",
+                                                   kMeasureSeconds)
+                                     : "# memory: could not measure case 0; --mem asks 1 GiB (pass --mem to choose)\n";
   }
   claim_directory(out_dir, pr.identity);
   const long n = pr.n;
@@ -772,6 +878,9 @@ std::string emit_slurm(const SweepSpec& s, const CampaignOptions& o, const Slurm
   sc += comment(fmt::format("# tvsim campaign '{}': {} cases in {} array tasks of up to {} cases.", s.name, n, tasks,
                             chunk)) + "\n";
   sc += mem_note;
+  if (tasks > kSlurmDefaultMaxArraySize)
+    sc += fmt::format("# {} array tasks: Slurm's default MaxArraySize allows {}; emit again with --chunk {} or more\n",
+                      tasks, kSlurmDefaultMaxArraySize, (n + kSlurmDefaultMaxArraySize - 1) / kSlurmDefaultMaxArraySize);
   sc += comment("# Submit with: sbatch " + q(abs_out + "/sweep.sbatch")) + "\n";
   sc += comment("# then gather the table with: tvsim sweep " + q(so.sweep_file) + " --out " + q(abs_out) + " --collect") + "\n";
   sc += "set -u\n";

@@ -37,7 +37,12 @@ struct CampaignOptions {
   LoadOptions load;              // allowed roots for the base scene (overrides come from the cases)
   std::vector<std::string> command_line;
   FrameSinkFactory frame_sink;   // the renderer, for Keep::Frames
+  double timeout = 0.0;          // [s] per case (--timeout), over the sweep file's; 0 = the sweep's (or none)
 };
+
+// A case that runs longer than its timeout gets SIGTERM, and SIGKILL kTimeoutGraceSeconds
+// later; it is recorded failed with the reason "timeout: ...".
+constexpr double kTimeoutGraceSeconds = 5.0;
 
 // Case status in the table: done, failed (diverged, a controller's stop, bad parameters,
 // or a metric the sweep collects has no value: the case measured nothing), crashed (the
@@ -48,6 +53,7 @@ struct CampaignReport {
   long done = 0, failed = 0, crashed = 0, interrupted = 0, io_error = 0, pending = 0;
   double wall_time = 0.0;  // [s]
   bool stopped_by_signal = false;
+  bool interrupted_scan = false;  // a signal came while the recorded results were read: nothing ran, no table
   std::string io_stop;      // an I/O failure that stopped the campaign launching cases ("" = none)
   std::string table_error;  // the results table could not be written: why, and how to gather it later
 };
@@ -73,11 +79,17 @@ nlohmann::json run_single_case(const SweepSpec& s, long i, const CampaignOptions
 // Gathers every case's result.json into results.csv, results.json and timing.csv.
 CampaignReport collect_results(const SweepSpec& s, const std::string& out_dir);
 
+// Slurm's default MaxArraySize (slurm.conf): array indices 0 to 1000.
+constexpr long kSlurmDefaultMaxArraySize = 1001;
+constexpr const char* kDefaultSlurmMem = "1G";
+constexpr double kMeasureSeconds = 60.0;  // [s] --measure-mem: case 0 is stopped after this
+
 struct SlurmOptions {
   long chunk = 1;                // cases per array task
   std::string time = "00:30:00";
   int cpus = 1;
-  std::string mem;               // "" = measured: twice the peak of case 0 building and taking 100 steps
+  std::string mem;               // "" = kDefaultSlurmMem, or measured (measure_mem)
+  bool measure_mem = false;      // run case 0 here (scene code, plugins) for at most kMeasureSeconds: twice its peak
   std::string partition;         // "" = the cluster's default
   std::string tvsim_binary;      // absolute path of the tvsim executable
   std::string sweep_file;        // absolute path of the sweep file
@@ -86,8 +98,9 @@ struct SlurmOptions {
 
 // Writes DIR/sweep.sbatch (and DIR/sweep.json) and returns the script's path. Every value
 // written into the script is validated (time, memory, partition) or quoted (paths); a path
-// with a newline or a double quote is refused. Without slurm.mem the memory request is
-// measured from case 0 (with `builtins`, in a child process).
+// with a newline or a double quote is refused. No scene code runs: without slurm.mem the
+// memory request is kDefaultSlurmMem, unless measure_mem asks to run case 0 (with
+// `builtins`, in a child process stopped after kMeasureSeconds).
 std::string emit_slurm(const SweepSpec& s, const CampaignOptions& opt, const SlurmOptions& slurm,
                        const ControllerRegistry* builtins = nullptr);
 

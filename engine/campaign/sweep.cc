@@ -149,9 +149,15 @@ class Parser {
     s.scene_loc = r.loc("scene");
     if (r.has("seed")) s.seed = r.uint("seed");
     (void)r.get("seed");
+    if (r.has("timeout")) {
+      s.timeout = r.number("timeout");
+      s.timeout_loc = r.loc("timeout");
+      if (!(s.timeout > 0 && s.timeout <= kMaxCaseTimeout))
+        r.fail("timeout", fmt::format("timeout: expected seconds in (0, {:g}], got {}", kMaxCaseTimeout, s.timeout));
+    }
     // Attributes only; children are checked below.
     for (const auto& a : root->attributes())
-      if (a.name != "name" && a.name != "scene" && a.name != "seed")
+      if (a.name != "name" && a.name != "scene" && a.name != "seed" && a.name != "timeout")
         throw InputError(root->loc_of(a), "sweep", fmt::format("unknown attribute '{}'", a.name));
 
     bool have_seeds = false, have_description = false;

@@ -45,12 +45,16 @@ struct Dispersion {
   SourceLoc loc;
 };
 
+constexpr double kMaxCaseTimeout = 1e7;  // [s] the largest per-case timeout (about 115 days)
+
 struct SweepSpec {
   std::string file;        // the sweep file
   std::string name;        // <sweep name>, default the file's stem
   std::string scene;       // the base scene's path, resolved against the sweep's directory
   SourceLoc scene_loc;
   std::uint64_t seed = 0;  // the sweep's own seed (dispersion streams)
+  double timeout = 0.0;    // [s] <sweep timeout>: a case running longer fails (reason "timeout"); 0 = none
+  SourceLoc timeout_loc;
   std::vector<std::uint64_t> seeds;  // the scene seeds; empty = the scene's own seed, one run per point
   SourceLoc seeds_loc;
   std::vector<SweepGrid> grids;

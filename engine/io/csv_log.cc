@@ -10,13 +10,14 @@
 #include <fmt/format.h>
 
 #include "engine/io/io_error.h"
+#include "engine/io/log_backlog.h"
 
 namespace tvsim {
 
 namespace {
 
-constexpr size_t kRowsPerBlock = 64;
-constexpr size_t kMaxQueuedBlocks = 8;
+constexpr size_t kRowsPerBlock = kCsvRowsPerBlock;
+constexpr size_t kMaxQueuedBlocks = kCsvMaxQueuedBlocks;
 
 // Shortest round-trip decimal form of v (fmt's "{}"), appended to text.
 void append_number(std::string& text, double v) {
@@ -45,6 +46,8 @@ CsvLog::CsvLog(const std::string& path, std::vector<const Channel*> channels)
   }
   bytes_good_ = static_cast<long long>(header.size());
   block_.reserve(kRowsPerBlock * width_);
+  last_hand_over_ = std::chrono::steady_clock::now();
+  register_log_backlog(&backlog_);
   writer_ = std::thread([this] { writer_loop(); });
 }
 
@@ -59,6 +62,7 @@ CsvLog::~CsvLog() {
   }
   work_.notify_all();
   if (writer_.joinable()) writer_.join();
+  unregister_log_backlog(&backlog_);
   if (fd_ >= 0) ::close(fd_);
 }
 
@@ -66,14 +70,21 @@ void CsvLog::sample(double t) {
   block_.push_back(t);
   for (const Channel* c : channels_) block_.push_back(c->get());
   ++rows_;
-  if (block_.size() >= kRowsPerBlock * width_) hand_over();
+  if (block_.size() >= kRowsPerBlock * width_) {
+    hand_over();
+  } else if ((rows_ & 7) == 0 &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_hand_over_).count() >= kLogHoldSeconds) {
+    hand_over();  // a slow run: its rows go to the file within kLogHoldSeconds
+  }
 }
 
 void CsvLog::hand_over() {
+  last_hand_over_ = std::chrono::steady_clock::now();
   if (block_.empty()) return;
   std::unique_lock<std::mutex> lk(m_);
   done_.wait(lk, [this] { return queue_.size() < kMaxQueuedBlocks; });
   queue_.push_back(std::move(block_));
+  backlog_.fetch_add(1);
   if (!spare_.empty()) {
     block_ = std::move(spare_.back());
     spare_.pop_back();
@@ -141,6 +152,7 @@ void CsvLog::writer_loop() {
     busy_ = true;
     lk.unlock();
     write_block(block, text);
+    backlog_.fetch_sub(1);
     lk.lock();
     busy_ = false;
     spare_.push_back(std::move(block));

@@ -5,17 +5,23 @@
 // Sampling only copies the channel values; a writer thread formats and writes them, so
 // the text formatting (most of a logged row's cost) stays off the stepping thread. At most
 // a few blocks of rows wait for the writer (memory stays bounded); flush() waits until
-// every sampled row is in the file.
+// every sampled row is in the file. A block goes to the writer when it holds
+// kCsvRowsPerBlock rows or kLogHoldSeconds of wall time after the previous one, whichever
+// comes first, so what a killed process loses is bounded (docs/run-directory.md).
 //
-// The file only ever holds whole rows: blocks of complete lines go to the file in single
-// write(2) calls (no stdio buffer that a killed process would lose halfway), and when a
-// write fails (a full disk) the file is cut back to the end of its last complete row.
+// The file holds whole rows: blocks of complete lines go to the file in write(2) calls (no
+// stdio buffer that a killed process would lose halfway), a fatal signal's handler waits
+// for the writer (engine/io/log_backlog.h), and when a write fails (a full disk, a file
+// size limit) the file is cut back to the end of its last complete row. Only SIGKILL,
+// which no handler sees, can stop the kernel in the middle of a write: then the last line
+// may be cut at a 4 kB page of the file (the readers drop a last line without its newline).
 // After a failure nothing more is written; failed() turns true at once (the run loop polls
 // it to stop the run), and flush() and close() throw IoError naming the file and the
 // system's reason.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -24,8 +30,12 @@
 #include <vector>
 
 #include "engine/io/channel_table.h"
+#include "engine/io/log_backlog.h"
 
 namespace tvsim {
+
+constexpr std::size_t kCsvRowsPerBlock = 64;  // rows handed to the writer at once
+constexpr std::size_t kCsvMaxQueuedBlocks = 8;  // blocks that may wait for the writer
 
 class CsvLog {
  public:
@@ -64,8 +74,10 @@ class CsvLog {
   std::vector<std::vector<double>> spare_;
   bool busy_ = false, stop_ = false;
   std::atomic<bool> failed_{false};
+  std::atomic<int> backlog_{0};  // blocks handed over and not yet written (engine/io/log_backlog.h)
   std::string error_;
   std::thread writer_;
+  std::chrono::steady_clock::time_point last_hand_over_;
 };
 
 }  // namespace tvsim

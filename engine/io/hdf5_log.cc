@@ -1,6 +1,16 @@
 #include "engine/io/hdf5_log.h"
 
+#include <atomic>
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -10,14 +20,16 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include "engine/io/io_error.h"
+#include "engine/io/log_backlog.h"
+
 namespace tvsim {
 
 namespace {
 
-constexpr hsize_t kChunk = 4096;          // samples per chunk
-constexpr std::size_t kRowsPerBlock = 4096;  // rows handed to the writer at once
-constexpr std::size_t kMaxQueuedBlocks = 4;
-constexpr unsigned kDeflateLevel = 4;
+constexpr hsize_t kChunk = 1024;          // samples per chunk (8 kB)
+constexpr std::size_t kRowsPerBlock = kHdf5RowsPerBlock;
+constexpr std::size_t kMaxQueuedBlocks = kHdf5MaxQueuedBlocks;
 
 // libhdf5 from Debian is built without its thread-safety option: every call goes
 // through this lock, so several logs in one process (tests, campaigns) stay safe.
@@ -29,6 +41,9 @@ std::mutex& h5_lock() {
 void quiet_hdf5() {
   static bool done = false;
   if (!done) {
+    // Before any other call: no clean-up at exit, which would try again to close a file
+    // whose close failed (a full disk) and crash inside the library.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by us, not printed by the library
     done = true;
   }
@@ -86,13 +101,40 @@ std::string read_string_attribute(hid_t obj, const char* name) {
   return s;
 }
 
+// A file of `bytes` (allocated, not sparse); 0 or the errno.
+int reserve_space(const std::string& path, std::size_t bytes) {
+  int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return errno;
+  int err = ::posix_fallocate(fd, 0, off_t(bytes));
+  if (err == EOPNOTSUPP || err == EINVAL) {
+    const std::string zeros(64 * 1024, '\0');
+    err = 0;
+    for (std::size_t done = 0; done < bytes && err == 0; done += zeros.size())
+      if (::write(fd, zeros.data(), std::min(zeros.size(), bytes - done)) < 0) err = errno;
+  }
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err != 0) ::unlink(path.c_str());
+  return err;
+}
+
 }  // namespace
+
+std::string hdf5_name_problem(const std::string& channel) {
+  if (channel.empty() || channel == "." || channel.find('/') != std::string::npos)
+    return fmt::format("channel '{}' cannot be a dataset of log.h5 (an HDF5 name holds no '/' and is not '.' or "
+                       "empty); leave it out of <log channels> or log it to csv only",
+                       channel);
+  return "";
+}
 
 struct Hdf5Log::Impl {
   std::string path;
   hid_t file = -1;
   std::vector<hid_t> sets;
-  hsize_t length = 0;  // samples in every dataset
+  hsize_t length = 0;  // samples in every dataset (writer thread)
+  std::atomic<long> flushed{0};  // rows in the file as of the last flush
+  std::atomic<int> backlog{0};   // blocks handed over and not yet flushed (engine/io/log_backlog.h)
+  std::string reserve;           // room for putting the file back after a failed write
 
   mutable std::mutex m;
   std::condition_variable work, done;
@@ -106,8 +148,11 @@ struct Hdf5Log::Impl {
     std::lock_guard<std::mutex> lk(m);
     if (err.empty()) err = fmt::format("cannot write '{}': {}", path, what);
   }
+  static constexpr std::size_t kFlushMargin = 64u << 10;  // room a flush's metadata may take
 
-  // Appends one block of rows (row-major, `width` numbers per row) to every dataset.
+  // Appends one block of rows (row-major, `width` numbers per row) to every dataset, then
+  // records the row count (the root attribute "rows") and flushes the file. On a failure
+  // the space kept for it is freed and every dataset goes back to the last flush.
   void write_block(const std::vector<double>& block) {
     {
       std::lock_guard<std::mutex> lk(m);
@@ -115,22 +160,78 @@ struct Hdf5Log::Impl {
     }
     const hsize_t rows = block.size() / width;
     if (rows == 0) return;
+    // HDF5 does not recover well from a write that fails halfway (a chunk it could not
+    // write is not in its index, and cutting the dataset back then fails): the room for
+    // the block is checked first, and a failure stops the log before any of it is written.
+    if (const std::string why = no_room(std::size_t(rows) * width * sizeof(double)); !why.empty()) return fail(why);
     std::vector<double> col(rows);
     std::lock_guard<std::mutex> h5(h5_lock());
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // this thread too (a thread-safe libhdf5 keeps one per thread)
     const hsize_t new_length = length + rows;
+    for (std::size_t j = 0; j < width; ++j)
+      if (H5Dset_extent(sets[j], &new_length) < 0) return undo("cannot extend a dataset (disk full?)");
+    std::string late;  // a write failed although the room was there (another writer took it)
     for (std::size_t j = 0; j < width; ++j) {
       for (hsize_t i = 0; i < rows; ++i) col[i] = block[i * width + j];
-      if (H5Dset_extent(sets[j], &new_length) < 0) return fail("cannot extend a dataset (disk full?)");
       Hid fspace(H5Dget_space(sets[j]), H5Sclose);
       const hsize_t start = length, count = rows;
       Hid mspace(H5Screate_simple(1, &count, nullptr), H5Sclose);
-      if (fspace < 0 || mspace < 0 || H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0 ||
-          H5Dwrite(sets[j], H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()) < 0)
-        return fail("a dataset write failed (disk full?)");
+      if (fspace < 0 || mspace < 0 || H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr) < 0)
+        return undo("cannot select rows of a dataset");
+      if (H5Dwrite(sets[j], H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()) >= 0) continue;
+      // The room kept beside the file lets the block be finished (the file stays whole);
+      // the log stops after it.
+      if (reserve.empty()) return undo("a dataset write failed (disk full?)");
+      free_reserve();
+      late = "a dataset write failed (disk full?)";
+      if (H5Dwrite(sets[j], H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()) < 0) return undo(late);
     }
+    if (!write_rows(new_length) || H5Fflush(file, H5F_SCOPE_LOCAL) < 0)
+      return undo("cannot flush the file (disk full?)");
     length = new_length;
+    flushed.store(long(length));
+    if (!late.empty()) fail(late);
   }
 
+  // Why `bytes` more (and the metadata of a flush) may not fit: the free space of the
+  // file system (the room kept beside the file is not free) or the file size limit
+  // (RLIMIT_FSIZE). "" when they fit.
+  std::string no_room(std::size_t bytes) const {
+    const std::size_t need = bytes + kFlushMargin;
+    struct statvfs vfs {};
+    const std::string dir = std::filesystem::path(path).parent_path().empty()
+                                ? std::string(".")
+                                : std::filesystem::path(path).parent_path().string();
+    if (::statvfs(dir.c_str(), &vfs) == 0 && std::uintmax_t(vfs.f_bavail) * vfs.f_frsize < need)
+      return std::strerror(ENOSPC);
+    struct rlimit lim {};
+    struct stat st {};
+    if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && ::stat(path.c_str(), &st) == 0 &&
+        std::uintmax_t(st.st_size) + need > std::uintmax_t(lim.rlim_cur))
+      return std::strerror(EFBIG);
+    return "";
+  }
+
+  bool write_rows(hsize_t n) {
+    const long long v = static_cast<long long>(n);
+    Hid attr(H5Aopen(file, "rows", H5P_DEFAULT), H5Aclose);
+    return attr >= 0 && H5Awrite(attr, H5T_NATIVE_LLONG, &v) >= 0;
+  }
+
+  // A write failed (h5_lock held): the datasets and "rows" go back to the last flush,
+  // with the room kept for that.
+  void undo(const std::string& what) {
+    fail(what);
+    free_reserve();
+    for (hid_t d : sets) H5Dset_extent(d, &length);
+    write_rows(length);
+  }
+
+  void free_reserve() {
+    if (reserve.empty()) return;
+    ::unlink(reserve.c_str());
+    reserve.clear();
+  }
   void loop() {
     std::unique_lock<std::mutex> lk(m);
     for (;;) {
@@ -141,6 +242,7 @@ struct Hdf5Log::Impl {
       busy = true;
       lk.unlock();
       write_block(block);
+      backlog.fetch_sub(1);
       lk.lock();
       busy = false;
       done.notify_all();
@@ -154,13 +256,14 @@ struct Hdf5Log::Impl {
     sets.clear();
     if (file >= 0) {
       ok = H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0 && ok;
-      ok = H5Fclose(file) >= 0 && ok;
+      ok = H5Fclose(file) >= 0 && ok;  // when it fails the library keeps the file; exit leaves it alone
       file = -1;
     }
     if (!ok) {
       std::lock_guard<std::mutex> lk(m);
       if (err.empty()) err = fmt::format("cannot close '{}' (disk full?)", path);
     }
+    free_reserve();
   }
 };
 
@@ -169,42 +272,75 @@ Hdf5Log::Hdf5Log(const std::string& path, std::vector<const Channel*> channels, 
   impl_->path = path;
   impl_->width = channels_.size() + 1;
   const std::vector<LogColumn> cols = log_columns(channels_);
+  for (const LogColumn& c : cols)
+    if (const std::string why = hdf5_name_problem(c.name); !why.empty()) throw std::invalid_argument(why);
   {
     std::lock_guard<std::mutex> h5(h5_lock());
     quiet_hdf5();
     Hid fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
     H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-    impl_->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
-    if (impl_->file < 0) throw std::runtime_error(fmt::format("cannot write '{}': cannot create the HDF5 file", path));
+    // Metadata is written at the flushes only (no evictions in between), raw data straight
+    // to the file (no chunk cache): between two flushes the file on disk stays the one of
+    // the last flush.
+    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5AC_cache_config_t mdc;
+    mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    H5Pget_mdc_config(fapl, &mdc);
+    mdc.evictions_enabled = false;
+    mdc.incr_mode = H5C_incr__off;
+    mdc.flash_incr_mode = H5C_flash_incr__off;
+    mdc.decr_mode = H5C_decr__off;
+    H5Pset_mdc_config(fapl, &mdc);
+    H5Pset_cache(fapl, 0, 0, 0, 1.0);
+    H5Pset_sieve_buf_size(fapl, 0);
+    impl_->file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    if (impl_->file < 0) throw IoError(fmt::format("cannot write '{}': cannot create the HDF5 file", path));
     try {
       write_string_attribute(impl_->file, "format", "tvsim-log/1");
       write_double_attribute(impl_->file, "rate", rate_hz);
+      {
+        Hid aspace(H5Screate(H5S_SCALAR), H5Sclose);
+        const long long zero_rows = 0;
+        Hid attr(H5Acreate2(impl_->file, "rows", H5T_STD_I64LE, aspace, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+        if (attr < 0 || H5Awrite(attr, H5T_NATIVE_LLONG, &zero_rows) < 0)
+          throw std::runtime_error("cannot write attribute 'rows'");
+      }
       const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = kChunk;
       Hid space(H5Screate_simple(1, &zero, &unlimited), H5Sclose);
       Hid dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
       H5Pset_chunk(dcpl, 1, &chunk);
-      H5Pset_shuffle(dcpl);
-      H5Pset_deflate(dcpl, kDeflateLevel);
+      H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
       Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
       H5Pset_create_intermediate_group(lcpl, 0);
       for (const LogColumn& c : cols) {
-        if (c.name.find('/') != std::string::npos || c.name == ".")
-          throw std::runtime_error(fmt::format("channel '{}' cannot name an HDF5 dataset ('/')", c.name));
         hid_t d = H5Dcreate2(impl_->file, c.name.c_str(), H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT);
         if (d < 0) throw std::runtime_error(fmt::format("cannot create dataset '{}'", c.name));
         impl_->sets.push_back(d);
         write_string_attribute(d, "unit", c.unit);
         write_string_attribute(d, "description", c.description);
       }
+      // An empty log that opens, from the start.
+      if (H5Fflush(impl_->file, H5F_SCOPE_LOCAL) < 0) throw std::runtime_error("cannot flush the new file (disk full?)");
+      // Room to put the file back after a failed write (cutting a partial chunk writes it).
+      impl_->reserve = (std::filesystem::path(path).parent_path() / kLogReserveName).string();
+      const std::size_t room = std::min<std::size_t>(4u << 20, (64u << 10) + impl_->width * kRowsPerBlock * sizeof(double));
+      if (const int e = reserve_space(impl_->reserve, room)) {
+        impl_->reserve.clear();
+        throw std::runtime_error(fmt::format("cannot keep {} kB for it: {}", room >> 10, std::strerror(e)));
+      }
     } catch (const std::runtime_error& e) {
+      if (!impl_->reserve.empty()) ::unlink(impl_->reserve.c_str());
+      impl_->reserve.clear();
       for (hid_t d : impl_->sets) H5Dclose(d);
       impl_->sets.clear();
       H5Fclose(impl_->file);
       impl_->file = -1;
-      throw std::runtime_error(fmt::format("cannot write '{}': {}", path, e.what()));
+      throw IoError(fmt::format("cannot write '{}': {}", path, e.what()));
     }
   }
   block_.reserve(kRowsPerBlock * impl_->width);
+  last_hand_over_ = std::chrono::steady_clock::now();
+  register_log_backlog(&impl_->backlog);
   impl_->writer = std::thread([this] { impl_->loop(); });
 }
 
@@ -213,20 +349,30 @@ Hdf5Log::~Hdf5Log() {
     close();
   } catch (...) {
   }
+  unregister_log_backlog(&impl_->backlog);
 }
+
+long Hdf5Log::rows_written() const { return impl_->flushed.load(); }
 
 void Hdf5Log::sample(double t) {
   block_.push_back(t);
   for (const Channel* c : channels_) block_.push_back(c->get());
   ++rows_;
-  if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
+  if (block_.size() >= kRowsPerBlock * impl_->width) {
+    hand_over();
+  } else if ((rows_ & 7) == 0 &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_hand_over_).count() >= kLogHoldSeconds) {
+    hand_over();  // a slow run: its rows reach the file within kLogHoldSeconds
+  }
 }
 
 void Hdf5Log::hand_over() {
+  last_hand_over_ = std::chrono::steady_clock::now();
   if (block_.empty()) return;
   std::unique_lock<std::mutex> lk(impl_->m);
   impl_->done.wait(lk, [this] { return impl_->queue.size() < kMaxQueuedBlocks; });
   impl_->queue.push_back(std::move(block_));
+  impl_->backlog.fetch_add(1);
   block_ = {};
   block_.reserve(kRowsPerBlock * impl_->width);
   lk.unlock();
@@ -311,6 +457,23 @@ Hdf5Columns read_hdf5_log(const std::string& path) {
     out.descriptions.push_back(read_string_attribute(d, "description"));
     out.values.push_back(std::move(v));
   }
+  // Equal lengths: the shortest column's, and up to the last row whose time increases
+  // (a kill during a flush may leave one dataset longer than another).
+  std::size_t n = out.values.empty() ? 0 : out.values.front().size();
+  for (const auto& v : out.values) n = std::min(n, v.size());
+  if (H5Aexists(file, "rows") > 0) {
+    Hid attr(H5Aopen(file, "rows", H5P_DEFAULT), H5Aclose);
+    long long rows = 0;
+    if (attr >= 0 && H5Aread(attr, H5T_NATIVE_LLONG, &rows) >= 0 && rows >= 0) n = std::min(n, std::size_t(rows));
+  }
+  for (std::size_t c = 0; c < out.names.size(); ++c)
+    if (out.names[c] == "time")
+      for (std::size_t i = 1; i < n; ++i)
+        if (!(out.values[c][i] > out.values[c][i - 1])) {
+          n = i;
+          break;
+        }
+  for (auto& v : out.values) v.resize(n);
   return out;
 }
 

@@ -50,17 +50,21 @@ RunLog read_csv_log(const std::string& path) {
     } catch (const std::exception& e) {
       throw std::invalid_argument(side.string() + ": " + e.what());
     }
-    if (j.contains("columns") && j["columns"].is_array()) {
+    if (j.is_object() && j.contains("columns") && j["columns"].is_array()) {
+      const auto text = [](const nlohmann::json& c, const char* key) {
+        return c.is_object() && c.contains(key) && c[key].is_string() ? c[key].get<std::string>() : std::string();
+      };
       for (const auto& c : j["columns"]) {
-        const int i = log.column(c.value("name", ""));
+        const int i = log.column(text(c, "name"));
         if (i < 0) continue;
-        log.units[std::size_t(i)] = c.value("unit", "");
-        log.descriptions[std::size_t(i)] = c.value("description", "");
+        log.units[std::size_t(i)] = text(c, "unit");
+        log.descriptions[std::size_t(i)] = text(c, "description");
       }
     }
   }
   log.cols.resize(log.names.size());
   while (std::getline(in, line)) {
+    if (in.eof()) break;  // a last line without its newline: cut by a killed writer
     if (line.empty()) continue;
     const char* p = line.c_str();
     for (std::size_t c = 0; c < log.cols.size(); ++c) {

@@ -21,6 +21,7 @@ namespace {
 
 constexpr const char* kLockName = ".tvsim.lock";
 constexpr const char* kReserveName = ".tvsim.reserve";
+constexpr const char* kLogReserveName = ".tvsim.log-reserve";
 
 std::vector<std::string> split(const std::string& rel) {
   std::vector<std::string> parts;
@@ -87,7 +88,7 @@ std::string stranger_in(const fs::path& dir, const std::string& prefix, const Ru
   std::sort(entries.begin(), entries.end());
   for (const auto& [name, is_dir] : entries) {
     const std::string rel = prefix.empty() ? name : prefix + "/" + name;
-    if (prefix.empty() && (name == kLockName || name == kReserveName) && !is_dir) continue;
+    if (prefix.empty() && (name == kLockName || name == kReserveName || name == kLogReserveName) && !is_dir) continue;
     std::error_code ec2;
     if (fs::is_symlink(dir / name, ec2)) return rel;  // tvsim writes no links
     if (!owned_by_run(out, rel, is_dir)) return is_dir ? rel + "/" : rel;

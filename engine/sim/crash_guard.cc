@@ -1,5 +1,7 @@
 #include "engine/sim/crash_guard.h"
 
+#include "engine/io/log_backlog.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -72,7 +74,13 @@ const char* signal_label(int sig) {
   return "a fatal signal";
 }
 
+// How long a crash waits for the log writers to write what they were handed [ms].
+constexpr int kLogWaitMs = 2000;
+
 extern "C" void on_fatal_signal(int sig, siginfo_t* info, void* context) {
+  // The writer threads are still running: let them finish the blocks they hold, so the
+  // log ends with a whole row and loses only what was not handed over yet.
+  wait_for_log_writers(kLogWaitMs);
   for (auto& s : g_slots)
     if (const CrashGuard* g = s.load()) g->write_crash_summary(sig);
   // Let the signal do what it would have done without us.

@@ -2,8 +2,10 @@
 // SIGILL, SIGABRT: a crash in tvsim or in a plugin, an uncaught exception). While a guard
 // lives, a signal handler replaces the run's summary.json with one whose status is
 // "crashed", naming the signal and the last step reached, then lets the signal take its
-// course (the previous handler, or the default action). The handler only uses
-// async-signal-safe calls (open, write, close, rename) on text prepared beforehand.
+// course (the previous handler, or the default action). First it waits (up to 2 s) for the
+// log writers to write the blocks of rows they were handed (engine/io/log_backlog.h), so
+// the log ends with a whole row. The handler only uses async-signal-safe calls (open,
+// write, close, rename, nanosleep) on text prepared beforehand.
 #pragma once
 
 #include <atomic>

@@ -94,7 +94,7 @@ std::vector<std::string> contents(const std::string& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
-    if (n != kLockName && n != kReserveName) out.push_back(n);
+    if (n != kLockName && n != kReserveName && n != ".tvsim.log-reserve") out.push_back(n);
   }
   if (ec) throw_io("read", dir, ec.value());
   return out;

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
 #include "engine/io/io_error.h"
+#include "engine/io/hdf5_log.h"
 #include "engine/io/log_writer.h"
 #include "engine/io/json_file.h"
 #include "engine/io/run_files.h"
@@ -192,6 +194,17 @@ void Simulation::validate_outputs() {
                      fmt::format("duration {} s and dt {} s give {} steps; a run takes at least one whole step",
                                  spec_.physics.duration, dt, n < 0 ? std::string("too many") : std::to_string(n)));
   logged_ = channels_.select(spec_.log.channels);
+  // Every logged channel must make a column of every log format (a plugin's channels
+  // too: they are known once the controllers are initialised).
+  const bool hdf5 = std::find(spec_.log.formats.begin(), spec_.log.formats.end(), "hdf5") != spec_.log.formats.end();
+  for (const Channel* c : logged_) {
+    if (c->name == "time")
+      throw InputError(spec_.log.loc, "log",
+                       "a channel named 'time' would be a second time column of the log; give it another name or "
+                       "leave it out of <log channels>");
+    if (hdf5)
+      if (const std::string why = hdf5_name_problem(c->name); !why.empty()) throw InputError(spec_.log.loc, "log", why);
+  }
   for (const auto& pat : spec_.log.channels) {
     bool any = false;
     for (const auto& c : channels_.all()) any = any || glob_match(pat, c.name);

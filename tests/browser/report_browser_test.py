@@ -8,6 +8,14 @@ request, no console error and no script exception, that every image decodes, and
 screenshot of it is not blank. A broken page (a missing image, a console error, an
 exception) must be caught too, so the checks themselves can fail.
 
+Then the same run and campaign with their summary, manifest and results hand-edited the
+way an attacker would (markup and script in every string and number field, paths to
+/etc/passwd, a plot that is a link out of the run): the reports of those must load with
+no script run (the title is not changed, no injected element or event attribute exists,
+no script, iframe or object element, no console error: a blocked inline script would log
+one) and must not embed /etc/passwd. A page that does run injected markup is caught by the
+same check (the control).
+
 Usage: report_browser_test.py TVSIM_BINARY SOURCE_DIR WORK_DIR
 Screenshots are left in WORK_DIR/*.png.
 """
@@ -186,6 +194,8 @@ def check_page(b, url, shot, failures, width=1280):
                 height: document.documentElement.scrollHeight,
                 title: document.title};
     })()"""}, session=s)["result"]["value"]
+    state["ran"] = b.call("Runtime.evaluate", {"returnByValue": True, "expression": SCRIPT_RAN},
+                          session=s)["result"]["value"]
     height = min(int(state["height"]), 6000)
     full = b.call("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True,
                                              "clip": {"x": 0, "y": 0, "width": width, "height": height, "scale": 1}},
@@ -202,6 +212,106 @@ def check_page(b, url, shot, failures, width=1280):
           f"{state['external']} external), {height} px, {share:.0%} non-background, {colours} colours, "
           f"problems {problems}, screenshot {shot}")
     return state, share, colours, problems
+
+
+PAYLOAD_SCRIPT = "<script>document.title='PWNED';window.__pwned=1</script>"
+PAYLOAD_IMG = "<img src=x onerror=\"document.title='PWNED';window.__pwned=1\">"
+PAYLOAD_ATTR = "x\" onmouseover=\"window.__pwned=1\" data-x=\""
+PAYLOAD_TAG = "</td></tr></table><b id=pwn>injected</b>"
+
+
+def tamper_run(src, dst):
+    """A copy of run directory src with every string and number field of its summary and
+    manifest replaced by markup and script, and paths that lead out of it."""
+    shutil.rmtree(dst, ignore_errors=True)
+    shutil.copytree(src, dst, symlinks=True)
+    with open(os.path.join(dst, "summary.json")) as f:
+        s = json.load(f)
+    for k in ("simulated_time", "steps", "wall_time", "steps_per_second", "realtime_factor", "duration"):
+        s[k] = PAYLOAD_IMG
+    s["status"] = PAYLOAD_ATTR
+    s["reason"] = PAYLOAD_SCRIPT
+    s["log"] = {"files": [PAYLOAD_TAG], "rows": PAYLOAD_SCRIPT, "rate": PAYLOAD_IMG, "columns": PAYLOAD_TAG}
+    s["metrics"] = {PAYLOAD_SCRIPT: {"value": PAYLOAD_IMG, "unit": PAYLOAD_TAG},
+                    "ctl.e1_rms": {"value": None, "unit": PAYLOAD_ATTR, "reason": PAYLOAD_SCRIPT}}
+    s["events"] = [PAYLOAD_SCRIPT, PAYLOAD_TAG, 3]
+    cams = s.get("frames", {}).get("cameras", {})
+    for cam in list(cams):
+        cams[cam]["video"] = "/etc/passwd"
+        cams[cam]["fps"] = PAYLOAD_IMG
+        cams[cam]["dir"] = "/etc"
+    cams[PAYLOAD_ATTR] = {"dir": "../../..", "video": "../../../../etc/passwd"}
+    s.setdefault("frames", {})["cameras"] = cams
+    s["frames"]["warnings"] = [PAYLOAD_IMG]
+    with open(os.path.join(dst, "summary.json"), "w") as f:
+        json.dump(s, f)
+    with open(os.path.join(dst, "manifest.json")) as f:
+        m = json.load(f)
+    m["title"] = "</title>" + PAYLOAD_SCRIPT
+    m["scene"] = PAYLOAD_TAG
+    m["scene_hash"] = PAYLOAD_ATTR
+    m["seed"] = PAYLOAD_IMG
+    m["dt"] = PAYLOAD_SCRIPT
+    m["stepper"] = PAYLOAD_TAG
+    m["command_line"] = [PAYLOAD_SCRIPT, PAYLOAD_ATTR]
+    m["versions"] = {PAYLOAD_TAG: PAYLOAD_IMG}
+    m["parameters"] = {PAYLOAD_SCRIPT: {"value": PAYLOAD_IMG, "overridden": PAYLOAD_TAG}}
+    m["scene_copy"] = [{"file": PAYLOAD_SCRIPT, "copy": "../../../../../../../etc/passwd", "sha256": PAYLOAD_ATTR},
+                       {"file": "/etc/passwd", "copy": "/etc/passwd", "sha256": ""}]
+    m.setdefault("outputs", {}).setdefault("files", []).extend(["plots/evil.png", "/etc/passwd", "../../../../etc/passwd"])
+    for p in m.get("plots", []):
+        p["title"] = PAYLOAD_SCRIPT
+    with open(os.path.join(dst, "manifest.json"), "w") as f:
+        json.dump(m, f)
+    os.symlink("/etc/passwd", os.path.join(dst, "plots", "evil.png"))
+
+
+def tamper_campaign(src, dst):
+    """A copy of campaign directory src whose cases' result.json files hold markup and
+    script in every field (the table is gathered again from them by --collect)."""
+    shutil.rmtree(dst, ignore_errors=True)
+    shutil.copytree(src, dst, symlinks=True)
+    cases = os.path.join(dst, "cases")
+    for i, name in enumerate(sorted(os.listdir(cases))):
+        path = os.path.join(cases, name, "result.json")
+        with open(path) as f:
+            r = json.load(f)
+        r["reason"] = PAYLOAD_TAG + PAYLOAD_SCRIPT
+        r["steps"] = PAYLOAD_IMG
+        r["simulated_time"] = PAYLOAD_SCRIPT
+        r["host"] = PAYLOAD_ATTR
+        r["metrics"] = {k: {"value": PAYLOAD_IMG, "unit": PAYLOAD_SCRIPT} for k in r["metrics"]}
+        r["metrics"][PAYLOAD_SCRIPT] = {"value": 1.0, "unit": PAYLOAD_TAG}
+        if i == 0:
+            r["params"] = {k: PAYLOAD_SCRIPT for k in r["params"]}  # not this case's: pending
+        if i == 1:
+            r["status"] = PAYLOAD_ATTR
+        with open(path, "w") as f:
+            json.dump(r, f)
+
+
+SCRIPT_RAN = """(() => ({
+    pwned: document.title === 'PWNED' || window.__pwned === 1,
+    injected: document.getElementById('pwn') !== null,
+    scripts: document.querySelectorAll('script,iframe,object,embed,frame').length,
+    handlers: [...document.querySelectorAll('*')].filter(e => [...e.attributes].some(a => a.name.startsWith('on'))).length
+}))()"""
+
+
+def check_hostile_page(b, page, shot, failures):
+    state, share, colours, problems = check_page(b, "file://" + os.path.abspath(page), shot, failures)
+    ran = state.get("ran", {})
+    if problems:
+        failures.append(f"{page}: {problems}")
+    if ran.get("pwned") or ran.get("injected") or ran.get("scripts") or ran.get("handlers"):
+        failures.append(f"{page}: injected markup became part of the page: {ran}")
+    with open(page, encoding="utf-8", errors="replace") as f:
+        text = f.read()
+    with open("/etc/passwd", "rb") as f:
+        first = f.readline().strip()
+    if first and (first.decode(errors="replace") in text or base64.b64encode(first)[:16].decode() in text):
+        failures.append(f"{page}: holds /etc/passwd")
+    return ran
 
 
 def main():
@@ -223,13 +333,29 @@ def main():
     subprocess.run([tvsim, "report", run, run, "--out", both], **q)
     subprocess.run([tvsim, "sweep", os.path.join(source, "tests/fixtures/sweeps/gains.xml"), "--out", campaign,
                     "--jobs", "2", "--quiet"], **q)
+    hostile_run, hostile_campaign = os.path.join(work, "hostile_run"), os.path.join(work, "hostile_campaign")
+    tamper_run(run, hostile_run)
+    tamper_campaign(campaign, hostile_campaign)
+    hostile_pages = [os.path.join(work, "hostile_run.html"), os.path.join(work, "hostile_both.html"),
+                     os.path.join(hostile_campaign, "report.html")]
+    hostile_failures = []
+    for args, page in (([hostile_run], hostile_pages[0]), ([hostile_run, run], hostile_pages[1])):
+        rc = subprocess.run([tvsim, "report"] + args + ["--out", page], stdout=subprocess.DEVNULL).returncode
+        if rc != 0:
+            hostile_failures.append(f"tvsim report of the tampered run exited {rc}")
+    subprocess.run([tvsim, "sweep", os.path.join(source, "tests/fixtures/sweeps/gains.xml"), "--out", hostile_campaign,
+                    "--collect", "--quiet"], stdout=subprocess.DEVNULL)  # exit 1: cases are pending now
+    control = os.path.join(work, "control.html")
+    with open(control, "w") as f:
+        f.write("<!doctype html><html><head><title>control</title></head><body><table><tr><td>" + PAYLOAD_TAG +
+                PAYLOAD_IMG + "</td></tr></table></body></html>")
     bad = os.path.join(work, "broken.html")
     with open(bad, "w") as f:
         f.write("<!doctype html><html><body><h1>broken</h1><img src='missing.png'>"
                 "<script>console.error('deliberate'); undefined_function();</script></body></html>")
     print(f"report of one run written in {t_report:.2f} s")
 
-    failures = []
+    failures = list(hostile_failures)
     profile = tempfile.mkdtemp(prefix="tvsim-chromium-")
     b = Browser(exe, profile)
     try:
@@ -247,6 +373,15 @@ def main():
                 failures.append(f"{page}: {state['images']} images, expected at least {min_images}")
             if share < 0.05 or colours < 50:
                 failures.append(f"{page}: the screenshot looks blank ({share:.1%} non-background, {colours} colours)")
+        for i, page in enumerate(hostile_pages):
+            if os.path.exists(page):
+                check_hostile_page(b, page, os.path.join(work, f"hostile_{i}.png"), failures)
+            else:
+                failures.append(f"{page}: no report was written for the tampered directory")
+        # The control: a page that runs injected markup is caught.
+        ran = check_hostile_page(b, control, os.path.join(work, "control.png"), [])
+        if not (ran.get("pwned") and ran.get("injected") and ran.get("handlers")):
+            failures.append(f"the control page's injected markup was not caught: {ran}")
         # The negative control: the checks see a broken page.
         state, share, colours, problems = check_page(b, "file://" + bad, os.path.join(work, "broken.png"), failures)
         kinds = {p.split(":")[0].split(".")[0] for p in problems}

@@ -176,8 +176,14 @@ TEST(Overwrite, ARunThatDoesNotEndDoneKeepsThePreviousRunAndSaysWhereItIs) {
   EXPECT_THAT(r.err, HasSubstr(kept.string()));
   // Interrupted by a signal too.
   pid_t pid = spawn_tvsim({"run", fixture("scenes/e2e_long.xml"), "--quiet", "--overwrite", "--out", out.string()}, root);
-  for (int i = 0; i < 1000 && !fs::exists(kept / "manifest.json"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const auto started = [&] {  // this process's run, not the one before
+    try {
+      return fs::exists(kept / "manifest.json") && summary_of(kept).value("pid", 0L) == long(pid);
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  for (int i = 0; i < 1000 && !started(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(pid, SIGINT);
   EXPECT_EQ(wait_exit(pid), 1);
