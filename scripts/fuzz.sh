@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets with clang (the whole of tvsim instrumented, ASan + UBSan)
 # and runs each for a bounded time. The budget is the same as with two targets of
 # TVSIM_FUZZ_SECONDS each (default 60, so 120 s in all): the scene and sweep readers get
-# half of it each, the world fuzzer (read, build, check, step) the other half. The
+# half of it each, the world fuzzer (read, build, check, step) the other half; the readers
+# of run directories (report, plot) get another half (150 s in all). The
 # repository's corpus (tests/fuzz/corpus/) and scenes seed the runs; new inputs go to the
 # build directory, not the repository. A crash stops the script with the input in
 # $build/fuzz-artifacts/: add it to tests/fuzz/regressions/ (tests/unit/fuzz_regressions_test.cc
@@ -15,16 +16,17 @@ secs=${TVSIM_FUZZ_SECONDS:-60}
 jobs=$(nproc 2>/dev/null || echo 2)
 CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTVSIM_FUZZ=ON \
   -DTVSIM_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" -j"$jobs" --target fuzz_scene fuzz_sweep fuzz_world
+cmake --build "$build" -j"$jobs" --target fuzz_scene fuzz_sweep fuzz_world fuzz_rundir
 mkdir -p "$build/fuzz-artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 summary=()
-for t in scene sweep world; do
+for t in scene sweep world rundir; do
   case $t in
     scene) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/scene tests/fuzz/regressions scenes tests/fixtures/scenes tests/fixtures/malformed tests/fixtures/startup) ;;
     sweep) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/sweep tests/fuzz/regressions scenes/sweeps tests/fixtures/sweeps) ;;
     world) budget=$secs; seeds=(tests/fuzz/corpus/world tests/fixtures/startup) ;;
+    rundir) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/rundir) ;;
   esac
   dict=tests/fuzz/$t.dict
   [ "$t" = world ] && dict=tests/fuzz/scene.dict

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "tvsim/error.h"
 #include "engine/io/io_error.h"
 #include "engine/io/run_files.h"
+#include "engine/render/mesh.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
@@ -153,6 +155,41 @@ std::vector<RunFileCopy> scene_copies(const SceneSpec& spec) {
   return out;
 }
 
+// The plugin libraries and meshes (with the side files assimp reads: an OBJ's .mtl, a
+// glTF's buffers and images) the run reads, each with its SHA-256, for the manifest.
+std::vector<RunInput> run_inputs(const SceneSpec& spec) {
+  std::vector<RunInput> out;
+  std::set<std::string> seen;
+  const auto add = [&](const std::string& kind, const std::string& file) {
+    if (!seen.insert(file).second) return;
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    out.push_back({kind, file, in || in.eof() ? sha256_hex(bytes) : std::string()});
+  };
+  for (const auto& p : spec.plugins) add("plugin", p.path);
+  const auto meshes = [&](const std::vector<GeometrySpec>& gs) {
+    for (const auto& g : gs) {
+      if (g.kind != GeometrySpec::Kind::Mesh || seen.count(g.mesh)) continue;
+      std::vector<std::string> files;
+      try {
+        (void)load_mesh_file(g.mesh, g.scale.cast<float>(), spec.allowed_roots, &files);
+      } catch (const std::exception&) {
+      }
+      add("mesh", g.mesh);
+      for (const auto& f : files) add("mesh", f);
+    }
+  };
+  for (const auto& b : spec.bodies) {
+    meshes(b.base_visuals);
+    meshes(b.base_collisions);
+    for (const auto& l : b.links) {
+      meshes(l.visuals);
+      meshes(l.collisions);
+    }
+  }
+  return out;
+}
+
 ControllerRegistry builtin_registry() {
   ControllerRegistry r;
   register_builtin_controllers(r);
@@ -198,6 +235,7 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
   opt.scene_copies = scene_copies(spec);
+  opt.inputs = run_inputs(spec);
   if (!ra.no_plots && !spec.plots.empty()) {
     opt.post_run = [quiet = ra.quiet, out = ra.out](const std::string& dir) {
       PlotRequest req;

@@ -317,11 +317,16 @@ pid_t launch(const SweepSpec& s, const SweepCase& c, const Prepared& pr, const C
 // The case's result after its worker ended: its result.json, or what the campaign knows
 // (crashed, io_error), stored if possible.
 json finish(int status, const SweepCase& c, const Prepared& pr, const CampaignOptions& opt, double wall,
-            Unsaved& unsaved, double timed_out = 0.0) {
+            Unsaved& unsaved, double timed_out = 0.0, int killed_after_signal = 0) {
   const std::string dir = case_dir(opt.out_dir, c.index, pr.n);
   auto r = read_result(dir, c, c.seed ? *c.seed : pr.scene_seed);
   if (r && WIFEXITED(status) && timed_out <= 0) return *r;
   json cr = crash_result(c, pr, status, wall);
+  if (killed_after_signal > 0 && timed_out <= 0 && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) {
+    cr["status"] = "interrupted";
+    cr["reason"] = fmt::format("signal {} ({}): the worker did not stop within {:g} s and was killed",
+                               killed_after_signal, strsignal(killed_after_signal), kTimeoutGraceSeconds);
+  }
   if (timed_out > 0) {
     if (r) cr = *r;  // what the case measured before it was stopped
     cr["status"] = "failed";
@@ -602,6 +607,7 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
   size_t next = 0;
   long finished = 0, failed = 0;
   bool forwarded = false;
+  Clock::time_point forwarded_at{};
   std::string io_stop;  // the I/O failure that stopped launching cases
   auto last_table = Clock::now();
   bar.update(0, 0, false);
@@ -610,7 +616,11 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
     if (stop && !forwarded) {
       forward_interrupt(running);
       forwarded = true;
+      forwarded_at = Clock::now();
     }
+    // A worker that does not stop (a plugin that hangs) is killed after the grace time.
+    if (forwarded && std::chrono::duration<double>(Clock::now() - forwarded_at).count() > kTimeoutGraceSeconds)
+      for (const auto& [pid, i] : running) ::kill(pid, SIGKILL);
     while (!stop && io_stop.empty() && next < todo.size() && int(running.size()) < jobs) {
       const SweepCase c = expand_case(s, todo[next++]);
       try {
@@ -632,7 +642,8 @@ CampaignReport run_campaign(const SweepSpec& s, const CampaignOptions& opt, cons
       if (it == running.end()) continue;
       reaped = true;
       double wall = std::chrono::duration<double>(Clock::now() - started[pid]).count();
-      json r = finish(status, expand_case(s, it->second), pr, opt, wall, unsaved, deadlines[pid].termed ? timeout : 0.0);
+      json r = finish(status, expand_case(s, it->second), pr, opt, wall, unsaved, deadlines[pid].termed ? timeout : 0.0,
+                      forwarded ? interrupt_signal().load() : 0);
       running.erase(it);
       started.erase(pid);
       deadlines.erase(pid);

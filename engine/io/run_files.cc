@@ -71,7 +71,7 @@ bool legacy_owned_dir(const std::string& rel) {
 
 // The file a temporary name stands for: "summary.json.tmp" -> "summary.json".
 std::string temporary_of(const std::string& rel) {
-  for (const char* suffix : {".tmp", ".crash"})
+  for (const char* suffix : {".tmp.png", ".tmp", ".crash"})
     if (ends_with(rel, suffix)) return rel.substr(0, rel.size() - std::string(suffix).size());
   return "";
 }

@@ -25,7 +25,13 @@ bool ConfinedIoSystem::Exists(const char* path) const { return allowed(path) && 
 
 Assimp::IOStream* ConfinedIoSystem::Open(const char* path, const char* mode) {
   if (!allowed(path)) return nullptr;
-  return Assimp::DefaultIOSystem::Open(path, mode);
+  Assimp::IOStream* s = Assimp::DefaultIOSystem::Open(path, mode);
+  if (s) {
+    std::error_code ec;
+    const std::string real = fs::weakly_canonical(fs::absolute(path, ec), ec).string();
+    if (std::find(opened_.begin(), opened_.end(), real) == opened_.end()) opened_.push_back(real);
+  }
+  return s;
 }
 
 }  // namespace tvsim

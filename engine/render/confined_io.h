@@ -22,11 +22,14 @@ class ConfinedIoSystem : public Assimp::DefaultIOSystem {
 
   // The paths refused so far (as assimp asked for them, and where they resolve).
   const std::vector<std::string>& refused() const { return refused_; }
+  // The files opened so far (real paths, each once): the mesh and its side files.
+  const std::vector<std::string>& opened() const { return opened_; }
 
  private:
   bool allowed(const char* path) const;
   std::vector<std::string> roots_;
   mutable std::vector<std::string> refused_;
+  std::vector<std::string> opened_;
 };
 
 }  // namespace tvsim

@@ -57,7 +57,8 @@ Eigen::Vector4f material_color(const aiMaterial* m) {
 
 }  // namespace
 
-TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale, const std::vector<std::string>& roots) {
+TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale, const std::vector<std::string>& roots,
+                       std::vector<std::string>* read_files) {
   Assimp::Importer importer;
   auto* io = new ConfinedIoSystem(roots);  // the importer owns it
   importer.SetIOHandler(io);
@@ -67,6 +68,8 @@ TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale, co
                          aiProcess_GenSmoothNormals | aiProcess_PreTransformVertices |
                          aiProcess_SortByPType | aiProcess_FindDegenerates;
   const aiScene* sc = importer.ReadFile(path, flags);
+  if (read_files)
+    for (const auto& f : io->opened()) read_files->push_back(f);
   if (!io->refused().empty()) {
     std::string roots_text;
     for (const auto& r : roots) roots_text += (roots_text.empty() ? "" : ", ") + r;

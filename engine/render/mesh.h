@@ -34,8 +34,10 @@ struct TriMesh {
 // Throws std::runtime_error with assimp's message on a missing or unreadable file. With
 // roots, the file and every side file it names (buffers, materials, textures) must lie
 // under one of them (engine/render/confined_io.h); else std::runtime_error names the path.
+// With read_files, the real paths of the files assimp read are appended to it (the mesh
+// and its side files: an OBJ's .mtl, a glTF's buffers and images), for the manifest.
 TriMesh load_mesh_file(const std::string& path, const Eigen::Vector3f& scale = Eigen::Vector3f::Ones(),
-                       const std::vector<std::string>& roots = {});
+                       const std::vector<std::string>& roots = {}, std::vector<std::string>* read_files = nullptr);
 
 // Geometry of a visual in its own frame (the geometry origin pose not applied):
 // primitives tessellated, meshes loaded. Errors: InputError at the geometry's line.

@@ -15,6 +15,7 @@
 #include <plplot.h>
 
 #include "engine/io/channel_table.h"
+#include "engine/io/io_error.h"
 #include "engine/io/log_reader.h"
 #include "engine/io/run_files.h"
 
@@ -236,9 +237,23 @@ void begin_page(const std::string& tmp, int width, int height) {
 
 void end_page(const std::string& tmp, const std::string& path) {
   plend1();
+  // PLplot reports no write error: a file that is not a whole PNG (a full disk) is one. No
+  // temporary is left behind.
   std::error_code ec;
+  const auto size = fs::file_size(tmp, ec);
+  std::ifstream in(tmp, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  if (ec || size < 8 || std::string(sig, 8) != "\x89PNG\r\n\x1a\n") {
+    fs::remove(tmp, ec);
+    throw IoError("cannot write '" + path + "' (a full disk?)");
+  }
   fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  if (ec) {
+    std::error_code ec2;
+    fs::remove(tmp, ec2);
+    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  }
 }
 
 // Draws x/y as connected lines broken at non-finite samples.

@@ -102,11 +102,23 @@ void write_png(const std::string& path, const PngImage& img, int level) {
       std::remove(tmp.c_str());
       throw std::runtime_error("PNG '" + path + "': " + err);
     }
-    if (std::fflush(f.get()) != 0) throw std::runtime_error("cannot write '" + tmp + "': " + std::strerror(errno));
+    // A full disk may show only when the buffer is written out: at fflush or fclose. No
+    // temporary is left behind whatever fails.
+    const bool flushed = std::fflush(f.get()) == 0;
+    const int flush_err = errno;
+    const bool closed = std::fclose(f.release()) == 0;
+    const int close_err = errno;
+    if (!flushed || !closed) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "': " + std::strerror(flushed ? close_err : flush_err));
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  }
 }
 
 PngImage read_png(const std::string& path) {

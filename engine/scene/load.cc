@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -35,6 +36,13 @@ using Val = xml::Value;
 using xml::join;
 
 constexpr int kMaxIncludes = 256;         // total included files per scene
+// Inputs the reader refuses rather than spend minutes and gigabytes on (docs/parameters.md,
+// docs/run-directory.md "Limits"): a value after ${...} substitution, a scene or included
+// file, a model file, a mesh.
+constexpr std::size_t kMaxSubstitutedBytes = 1u << 20;    // 1 MiB
+constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;  // 64 MiB
+constexpr std::uintmax_t kMaxModelFileBytes = 64u << 20;  // 64 MiB
+constexpr std::uintmax_t kMaxMeshFileBytes = 256u << 20;  // 256 MiB
 constexpr int kMaxElementDepth = 16;      // nesting of effector elements
 constexpr double kQuatNormTolerance = 1e-3;
 constexpr int kMinImageSide = 16;           // [px] a camera's frames (what the renderer takes)
@@ -170,6 +178,8 @@ class Reader {
   const xml::Fields::Substitute& substitute() const { return subst_fn_; }
 
   SceneSpec read_file(const std::string& path) {
+    if (const std::string why = file_problem(path, kMaxSceneFileBytes); !why.empty())
+      throw InputError({}, "tvsim", fmt::format("scene file {}", why));
     std::string bytes;
     if (!read_bytes(path, bytes))
       throw InputError({}, "tvsim", fmt::format("cannot read scene file '{}'", path));
@@ -213,6 +223,11 @@ class Reader {
         throw InputError(loc, tag,
                          fmt::format("attribute '{}': unresolved ${{{}}}: no <param name=\"{}\"> is "
                                      "declared before this line", attr, name, name));
+      if (out.size() + it->second.value.size() + (raw.size() - k - 1) > kMaxSubstitutedBytes)
+        throw InputError(loc, tag,
+                         fmt::format("attribute '{}': the value grows beyond {} MiB as ${{{}}} is substituted "
+                                     "(parameters that repeat each other); a value is at most {} bytes",
+                                     attr, kMaxSubstitutedBytes >> 20, name, kMaxSubstitutedBytes));
       out += it->second.value;
       i = k + 1;
     }
@@ -231,6 +246,22 @@ class Reader {
     ss << in.rdbuf();
     out = ss.str();
     return bool(in) || in.eof();
+  }
+
+  // Why a path cannot be read as an input file of at most max_bytes ("" when it can): it
+  // does not exist, is a directory or a device (/dev/zero would never end), or is larger.
+  static std::string file_problem(const std::string& path, std::uintmax_t max_bytes) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) return fmt::format("'{}' does not exist", path);
+    if (fs::is_directory(st)) return fmt::format("'{}' is a directory, not a file", path);
+    if (!fs::is_regular_file(st))
+      return fmt::format("'{}' is not a regular file (a device, a pipe or a socket)", path);
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > max_bytes)
+      return fmt::format("'{}' is {:.0f} MiB, larger than the {} MiB tvsim reads", path, double(size) / (1 << 20),
+                         max_bytes >> 20);
+    return "";
   }
 
   static std::string dir_of(const std::string& path) {
@@ -284,14 +315,18 @@ class Reader {
 
   // A path attribute: relative to the file's directory, must exist, must lie under the
   // allowed roots after symbolic links are resolved.
-  Resolved resolve(Elem& el, const Val& v) {
+  Resolved resolve(Elem& el, const Val& v, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max()) {
     if (trim(v.text).empty()) el.fail(v, "expected a path, got an empty string");
     fs::path p(v.text);
     if (p.is_relative()) p = fs::path(el.file()->dir) / p;
     p = p.lexically_normal();
     std::error_code ec;
     if (!fs::exists(p, ec)) el.fail(v, fmt::format("file '{}' does not exist", p.string()));
-    if (!fs::is_regular_file(p, ec)) el.fail(v, fmt::format("'{}' is not a regular file", p.string()));
+    if (!fs::is_regular_file(p, ec))
+      el.fail(v, fmt::format("'{}' is not a regular file (a directory, a device, a pipe or a socket)", p.string()));
+    if (const std::uintmax_t size = fs::file_size(p, ec); !ec && size > max_bytes)
+      el.fail(v, fmt::format("'{}' is {:.0f} MiB, larger than the {} MiB tvsim reads for it", p.string(),
+                             double(size) / (1 << 20), max_bytes >> 20));
     fs::path real = fs::canonical(p, ec);
     if (ec) el.fail(v, fmt::format("cannot resolve '{}': {}", p.string(), ec.message()));
     if (allowed_set_) {
@@ -312,7 +347,7 @@ class Reader {
     Val v = el.req("file");
     el.finish();
     no_children(el);
-    Resolved r = resolve(el, v);
+    Resolved r = resolve(el, v, kMaxSceneFileBytes);
     if (std::find(stack_.begin(), stack_.end(), r.real) != stack_.end())
       el.fail(v, fmt::format("'{}' includes itself (include cycle)", r.shown));
     if (++includes_ > kMaxIncludes) el.fail(v, fmt::format("more than {} included files", kMaxIncludes));
@@ -496,7 +531,7 @@ class Reader {
     if (el.has("length")) g.length = el.positive("length", g.length);
     if (g.kind == K::Mesh) {
       Val f = el.req("file");
-      g.mesh = resolve(el, f).real;
+      g.mesh = resolve(el, f, kMaxMeshFileBytes).real;
       if (auto v = el.get("scale")) {
         auto n = el.numbers(*v, 3);
         for (double x : n) if (!(x > 0.0)) el.fail(*v, fmt::format("expected 3 numbers > 0, got '{}'", v->text));
@@ -685,7 +720,7 @@ class Reader {
     if (m) rq.root = el.str("root", "");
     else el.forbid("root", "applies to mjcf models only");
     const Pose place = el.pose();
-    rq.file = resolve(el, v).shown;
+    rq.file = resolve(el, v, kMaxModelFileBytes).shown;
     rq.package_path = opt_.package_path;
     if (allowed_set_) {
       rq.allowed_roots = roots_;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 
@@ -102,9 +103,23 @@ extern "C" void on_fatal_signal(int sig, siginfo_t* info, void* context) {
   raise(sig);
 }
 
+// exit() called while a run is going (a plugin that calls exit(0), a library that gives
+// up): the run's summary says so and the process ends with status 1, not 0 over a
+// summary that says "running".
+extern "C" void on_exit_during_run() {
+  bool any = false;
+  for (auto& s : g_slots) any = any || s.load() != nullptr;
+  if (!any) return;
+  wait_for_log_writers(kLogWaitMs);
+  for (auto& s : g_slots)
+    if (const CrashGuard* g = s.load()) g->write_crash_summary(0);
+  _exit(1);
+}
+
 void install_once() {
   std::lock_guard<std::mutex> lk(g_install_mutex);
   if (g_installed.load()) return;
+  std::atexit(on_exit_during_run);
   struct sigaction sa {};
   sa.sa_sigaction = on_fatal_signal;
   sa.sa_flags = SA_SIGINFO | SA_RESETHAND | SA_NODEFER;
@@ -134,11 +149,16 @@ CrashGuard::~CrashGuard() {
 void CrashGuard::write_crash_summary(int sig) const {
   const long k = steps_.load(std::memory_order_relaxed);
   Buf b;
-  b.put("{\n  \"status\": \"crashed\",\n  \"reason\": \"the process died of signal ");
-  b.put_long(sig);
-  b.put(" (");
-  b.put(signal_label(sig));
-  b.put(") after step ");
+  if (sig == 0) {
+    b.put("{\n  \"status\": \"crashed\",\n  \"reason\": \"the process called exit() during the run (a plugin or a "
+          "library it uses) after step ");
+  } else {
+    b.put("{\n  \"status\": \"crashed\",\n  \"reason\": \"the process died of signal ");
+    b.put_long(sig);
+    b.put(" (");
+    b.put(signal_label(sig));
+    b.put(") after step ");
+  }
   b.put_long(k);
   b.put("; the log may end a little earlier\",\n  \"steps\": ");
   b.put_long(k);

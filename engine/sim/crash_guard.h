@@ -5,7 +5,9 @@
 // course (the previous handler, or the default action). First it waits (up to 2 s) for the
 // log writers to write the blocks of rows they were handed (engine/io/log_backlog.h), so
 // the log ends with a whole row. The handler only uses async-signal-safe calls (open,
-// write, close, rename, nanosleep) on text prepared beforehand.
+// write, close, rename, nanosleep) on text prepared beforehand. A call of exit() while a
+// guard lives (a plugin that calls exit(0)) gets the same summary, saying so, and the
+// process ends with status 1.
 #pragma once
 
 #include <atomic>
@@ -24,7 +26,7 @@ class CrashGuard {
 
   void set_step(long k) { steps_.store(k, std::memory_order_relaxed); }
 
-  // Used by the signal handler.
+  // Used by the signal handler (sig 0: exit() was called).
   void write_crash_summary(int sig) const;
 
  private:

@@ -193,6 +193,13 @@ void Simulation::validate_outputs() {
     throw InputError(spec_.physics.loc, "physics",
                      fmt::format("duration {} s and dt {} s give {} steps; a run takes at least one whole step",
                                  spec_.physics.duration, dt, n < 0 ? std::string("too many") : std::to_string(n)));
+  // The run ends at n dt: a duration that is not a whole number of steps would be run
+  // longer or shorter than asked (1 s in steps of 0.6 s is 1.2 s).
+  if (std::fabs(double(n) * dt - spec_.physics.duration) > kStepMultipleTolerance * double(n) * dt)
+    throw InputError(spec_.physics.loc, "physics",
+                     fmt::format("duration {} s is not a whole number of steps of dt = {} s ({} steps); the run "
+                                 "would end at {} s: choose a dt that divides the duration",
+                                 spec_.physics.duration, dt, spec_.physics.duration / dt, double(n) * dt));
   logged_ = channels_.select(spec_.log.channels);
   // Every logged channel must make a column of every log format (a plugin's channels
   // too: they are known once the controllers are initialised).
@@ -396,8 +403,28 @@ RunResult Simulation::run() {
   start_ = last_progress_ = std::chrono::steady_clock::now();
   RunResult r;
   long k = 0;
-  bool logged_last = false;
+  bool logged_last = false, stepping = false;
   std::exception_ptr bad_input;
+  // What failed inside the world's step may have come after the world advanced (a check
+  // after the step, such as Bullet's velocity clamp): the run then ends at the world's time,
+  // and that state is logged (once). Anything that failed outside the step ends at time_,
+  // whose state is logged unless it already is.
+  // A RunError from the step is the world saying the step it took failed (Bullet's
+  // velocity clamp is checked on the stepped state, before the clock moves): the run ends
+  // at the end of that step.
+  const auto at_world_time = [&](bool step_completed) {
+    if (!stepping) {
+      logged_last = false;
+      return;
+    }
+    const double wt = world_->time();
+    const long reached = std::isfinite(wt) && wt > time_ + 0.5 * dt ? std::lround(wt / dt) : step_completed ? k + 1 : k;
+    if (reached > k) {
+      k = reached;
+      time_ = double(k) * dt;
+      logged_last = false;
+    }
+  };
   try {
     for (k = 0;; ++k) {
       time_ = double(k) * dt;
@@ -406,7 +433,9 @@ RunResult Simulation::run() {
       if (opt_.max_steps >= 0 && k >= opt_.max_steps && k < n)
         request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k));
       if (stop_status_ != RunStatus::Running || k >= n) break;
+      stepping = true;
       world_->step(dt);
+      stepping = false;
       time_ = double(k + 1) * dt;
       if (crash) crash->set_step(k + 1);
       if (!world_->state_ok()) {
@@ -437,14 +466,17 @@ RunResult Simulation::run() {
   } catch (const InputError& e) {
     // Bad input found only once running: keep what was simulated, then report it as bad input.
     bad_input = std::current_exception();
+    at_world_time(false);
     request_stop(RunStatus::Failed, e.what());
-    logged_last = false;
   } catch (const IoError& e) {
+    at_world_time(false);
     request_stop(RunStatus::IoError, e.what());
-    logged_last = false;
-  } catch (const std::exception& e) {
+  } catch (const RunError& e) {
+    at_world_time(true);
     request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
-    logged_last = false;
+  } catch (const std::exception& e) {
+    at_world_time(false);
+    request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
   }
   // The last state reached is always in the log, whatever the decimation or the reason to stop.
   if (log_ && !logged_last && !log_->failed()) log_->sample(time_);
@@ -674,6 +706,9 @@ void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json copies = nlohmann::json::array();
   for (const auto& c : opt_.scene_copies) copies.push_back({{"file", c.source}, {"copy", c.rel}, {"sha256", c.sha256}});
   j["scene_copy"] = copies;
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& in : opt_.inputs) inputs.push_back({{"kind", in.kind}, {"file", in.file}, {"sha256", in.sha256}});
+  j["inputs"] = inputs;
   // Every file of the run (docs/run-directory.md): --overwrite replaces a run directory
   // only when it holds nothing else.
   j["outputs"] = outputs_json();

@@ -46,6 +46,14 @@ struct RunFileCopy {
   std::string bytes;
 };
 
+// A file the run read besides the scene's own (a plugin library, a mesh and its side
+// files), with its SHA-256, for the manifest's "inputs".
+struct RunInput {
+  std::string kind;  // "plugin", "mesh"
+  std::string file;
+  std::string sha256;
+};
+
 struct RunOptions {
   std::string out_dir;                    // "" = write nothing (tests, check); else the run directory
   bool overwrite = false;                 // out_dir may hold a previous run, which the new one replaces when it ends
@@ -65,6 +73,7 @@ struct RunOptions {
   std::vector<std::string> command_line;  // for the manifest
   std::string scene_hash;                 // for the manifest
   std::vector<RunFileCopy> scene_copies;  // written to the run directory and listed in the manifest
+  std::vector<RunInput> inputs;           // for the manifest
 };
 
 struct RunResult {

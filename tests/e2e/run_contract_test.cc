@@ -257,8 +257,14 @@ TEST(Signals, SigkillLeavesARunningSummaryAndWholeRows) {
   EXPECT_EQ(s["status"], "running") << "recognisably unfinished";
   EXPECT_EQ(s["pid"].get<long>(), long(pid));
   EXPECT_THAT(s["reason"].get<std::string>(), HasSubstr("killed"));
-  expect_whole_rows(out / "log.csv");
-  EXPECT_GT(lines(read_file(out / "log.csv")).size(), 10u);
+  // SIGKILL may stop the kernel inside a write at a 4 kB page (docs/run-directory.md): a
+  // last line without its newline is cut; every row before it is whole.
+  std::string text = read_file(out / "log.csv");
+  if (!text.empty() && text.back() != '\n') text.erase(text.rfind('\n') + 1);
+  const fs::path whole = root / "whole.csv";
+  std::ofstream(whole) << text;
+  expect_whole_rows(whole);
+  EXPECT_GT(lines(text).size(), 10u);
 }
 
 TEST(Signals, ACrashInAPluginLeavesACrashedSummary) {

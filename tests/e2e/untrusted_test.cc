@@ -88,6 +88,7 @@ TEST(Untrusted, APlotNameIsAPlainFileName) {
   const fs::path run = make_run("tampered_plot");
   const fs::path outside = run.parent_path() / "outside";
   json m = read_json(run / "manifest.json");
+  fs::remove("/tmp/tvsim_abs_plot.png");  // left by a tvsim that wrote it
   for (const std::string name : {"../outside", "../../x", "/tmp/tvsim_abs_plot", "a/b", ".hidden", ".."}) {
     m["plots"][0]["name"] = name;
     write_json(run / "manifest.json", m);
@@ -160,6 +161,34 @@ TEST(Untrusted, ACampaignBelievesOnlyResultsOfItsOwnCases) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_json(case0)["case"], 0);
   EXPECT_THAT(read_file(out / "results.csv"), Not(HasSubstr(",pending,")));
+}
+
+// Finding 14: meshes, .mtl files and plugin libraries were not hashed in the manifest.
+TEST(Untrusted, TheManifestHashesThePluginsMeshesAndTheirSideFiles) {
+  auto root = fresh_dir("input_hashes");
+  for (const char* f : {"tetra.obj", "tetra.mtl"}) fs::copy(fixture(std::string("meshes/") + f), root / f);
+  std::string scene = read_file(fixture("scenes/e2e_hostile.xml"));
+  const std::string link_end = "    </link>";
+  scene.insert(scene.find(link_end), "      <visual type=\"mesh\" file=\"tetra.obj\"/>\n");
+  std::ofstream(root / "s.xml") << scene;
+  const auto out = root / "run";
+  auto r = run_tvsim("run " + (root / "s.xml").string() + " --quiet --no-frames --set how=abort --set at=100" +
+                         " --set plugin=" + TVSIM_HOSTILE_PLUGIN + " --allow-root " +
+                         fs::path(TVSIM_HOSTILE_PLUGIN).parent_path().string() + " --out " + out.string(), "hash");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json m = read_json(out / "manifest.json");
+  std::map<std::string, std::string> hashes;
+  for (const auto& in : m["inputs"]) hashes[fs::path(in["file"].get<std::string>()).filename().string()] = in["sha256"];
+  const auto sha = [](const fs::path& p) {
+    FILE* f = ::popen(("sha256sum '" + p.string() + "'").c_str(), "r");
+    char buf[65] = {0};
+    if (f && std::fread(buf, 1, 64, f) != 64) buf[0] = 0;
+    if (f) ::pclose(f);
+    return std::string(buf);
+  };
+  EXPECT_EQ(hashes["tetra.obj"], sha(root / "tetra.obj"));
+  EXPECT_EQ(hashes["tetra.mtl"], sha(root / "tetra.mtl")) << "the OBJ's material library";
+  EXPECT_EQ(hashes[fs::path(TVSIM_HOSTILE_PLUGIN).filename().string()], sha(TVSIM_HOSTILE_PLUGIN));
 }
 
 }  // namespace

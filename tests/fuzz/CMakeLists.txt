@@ -21,6 +21,10 @@ target_link_libraries(fuzz_sweep PRIVATE tvsim_campaign tvsim_warnings)
 add_executable(fuzz_world fuzz_world.cc)
 target_link_libraries(fuzz_world PRIVATE tvsim_sim tvsim_scene tvsim_render tvsim::controllers tvsim_warnings)
 target_include_directories(fuzz_world PRIVATE ${PROJECT_SOURCE_DIR})  # controllers/builtin.h
-foreach(t fuzz_scene fuzz_sweep fuzz_world)
+# The readers of run directories (report, plot, the campaign page) on hostile run directories.
+add_executable(fuzz_rundir fuzz_rundir.cc)
+target_link_libraries(fuzz_rundir PRIVATE tvsim_app tvsim_warnings)
+target_include_directories(fuzz_rundir PRIVATE ${PROJECT_SOURCE_DIR})  # tests/common/rundir_mutation.h
+foreach(t fuzz_scene fuzz_sweep fuzz_world fuzz_rundir)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
