@@ -98,6 +98,51 @@ TEST(Limits, ADeviceIsNotARegularFile) {
   EXPECT_THAT(r.err, HasSubstr("not a regular file"));
 }
 
+// Finding 20: a glTF buffer at an absolute path outside the allowed roots was "could not
+// open referenced file" rather than "outside the allowed roots".
+TEST(Limits, AnAbsoluteGltfBufferPathOutsideTheRootsIsNamed) {
+  auto root = fresh_dir("gltf_abs");
+  fs::create_directories(root / "scene");
+  fs::create_directories(root / "outside");
+  std::string gltf = read_file(fixture("meshes/tetra.gltf"));
+  const auto uri = gltf.find("\"uri\"");
+  ASSERT_NE(uri, std::string::npos);
+  const auto open = gltf.find('"', gltf.find(':', uri)), close = gltf.find('"', open + 1);
+  const std::string b64 = gltf.substr(open + 1, close - open - 1).substr(gltf.substr(open + 1, close - open - 1).find(',') + 1);
+  std::string bin;
+  {
+    const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    int val = 0, bits = -8;
+    for (char c : b64) {
+      if (c == '=') break;
+      val = (val << 6) + int(chars.find(c));
+      bits += 6;
+      if (bits >= 0) {
+        bin.push_back(char((val >> bits) & 0xFF));
+        bits -= 8;
+      }
+    }
+  }
+  std::ofstream(root / "outside" / "tetra.bin", std::ios::binary) << bin;
+  for (const std::string prefix : {"", "file://"}) {
+    std::ofstream(root / "scene" / "abs.gltf")
+        << gltf.substr(0, open + 1) + prefix + (root / "outside" / "tetra.bin").string() + gltf.substr(close);
+    std::ofstream(root / "scene" / "abs.xml")
+        << "<tvsim>\n  <physics dt=\"0.001\" duration=\"0.01\"/>\n  <multibody name=\"b\" base=\"fixed\">\n"
+           "    <link name=\"l\" parent=\"base\">\n      <joint name=\"j\" type=\"revolute\" axis=\"0 0 1\"/>\n"
+           "      <inertial mass=\"1\" diag=\"1 1 1\"/>\n      <visual type=\"mesh\" file=\"abs.gltf\"/>\n"
+           "    </link>\n  </multibody>\n  <camera name=\"c\" eye=\"3 -3 2\" width=\"32\" height=\"32\" period=\"0.005\"/>\n"
+           "</tvsim>\n";
+    auto r = run_tvsim("check " + (root / "scene" / "abs.xml").string(), "gltf_abs");
+    EXPECT_EQ(r.exit_code, 2) << prefix << r.err;
+    EXPECT_THAT(r.err, HasSubstr("abs.xml:7: error: <mesh>")) << prefix;
+    EXPECT_THAT(r.err, HasSubstr("outside/tetra.bin', outside the allowed roots")) << prefix << r.err;
+    auto ok = run_tvsim("check " + (root / "scene" / "abs.xml").string() + " --allow-root " + (root / "outside").string(),
+                        "gltf_ok");
+    EXPECT_EQ(ok.exit_code, 0) << prefix << ok.err;
+  }
+}
+
 // Finding 11: dt 0.6 s with duration 1 s simulated 1.2 s and said done.
 TEST(RunLoop, ADurationThatIsNotAWholeNumberOfStepsIsRefused) {
   auto root = fresh_dir("dt06");
