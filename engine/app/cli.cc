@@ -1,11 +1,14 @@
 #include "engine/app/cli.h"
 #include "engine/app/run_setup.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,9 +25,12 @@
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/io/io_error.h"
+#include "engine/io/run_files.h"
+#include "engine/render/mesh.h"
 #include "engine/render/plot.h"
 #include "engine/render/recorder.h"
 #include "engine/scene/load.h"
+#include "engine/scene/sha256.h"
 #include "engine/sim/data_dir.h"
 #include "engine/sim/simulation.h"
 #include "engine/xml/document.h"
@@ -43,6 +49,9 @@ void install_interrupt_handlers() {
   // A closed terminal or pipe must not kill the run halfway through its summary: writes
   // to it fail instead.
   std::signal(SIGPIPE, SIG_IGN);
+  // A file size limit (ulimit -f) makes a write fail with EFBIG, an I/O error like a full
+  // disk, instead of killing the process halfway through a row.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 void require_utf8(const std::string& what, const std::string& text) {
@@ -143,6 +152,8 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
   opt.frame_sink = FrameRecorder::factory();
   opt.command_line = argv;
   opt.scene_hash = scene_hash(spec);
+  opt.scene_copies = scene_copies(spec);
+  opt.inputs = run_inputs(spec);
   if (!ra.no_plots && !spec.plots.empty()) opt.post_run = plots_after_run(ra.out, ra.quiet);
   ControllerRegistry builtins = builtin_registry();
   RunResult r;
@@ -160,6 +171,8 @@ int cmd_run(const SceneArgs& a, RunArgs ra, const std::vector<std::string>& argv
       for (const auto& w : r.summary["frames"]["warnings"])
         std::fprintf(stderr, "%s: warning: %s\n", ra.out.c_str(), w.get<std::string>().c_str());
   }
+  if (!r.kept_in.empty())
+    std::fprintf(stderr, "%s: the previous run is kept there; this run is in %s\n", ra.out.c_str(), r.kept_in.c_str());
   return exit_code(r.status);
 }
 
@@ -210,6 +223,77 @@ RunOptions validation_options(bool frames, bool plots) {
   opt.plots = plots;
   opt.frame_check = FrameRecorder::checker();
   return opt;
+}
+
+// The scene's files as they were read, for the run directory's copy (scene/...): the
+// scene file at scene/<its name>, the files beside or below it at the same relative
+// place, others at scene/outside/<n>/<name>. Each is read again and must have the hash the
+// reader recorded (else the file changed while the run started: refused). Files over
+// kMaxCopyBytes (a mesh of an imported model) are listed in the manifest with their hash
+// but not copied.
+constexpr std::size_t kMaxCopyBytes = 4u << 20;       // one file
+constexpr std::size_t kMaxCopyTotalBytes = 16u << 20;  // all of them
+
+std::vector<RunFileCopy> scene_copies(const SceneSpec& spec) {
+  std::vector<RunFileCopy> out;
+  if (spec.files.empty()) return out;
+  std::error_code ec;
+  const fs::path scene_dir = fs::weakly_canonical(fs::absolute(spec.files[0]), ec).parent_path();
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < spec.files.size() && k < spec.file_hashes.size(); ++k) {
+    const std::string& f = spec.files[k];
+    if (std::any_of(out.begin(), out.end(), [&](const RunFileCopy& c) { return c.source == f; })) continue;
+    const auto size = fs::file_size(f, ec);
+    if (ec || size > kMaxCopyBytes || total + size > kMaxCopyTotalBytes) continue;
+    std::ifstream in(f, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (sha256_hex(bytes) != spec.file_hashes[k])
+      throw InputError({f, 0}, "tvsim", fmt::format("'{}' changed while the run started (its SHA-256 is not the one "
+                                                    "read); run again",
+                                                    f));
+    const fs::path real = fs::weakly_canonical(fs::absolute(f), ec);
+    std::string rel = k == 0 ? real.filename().string() : real.lexically_relative(scene_dir).string();
+    if (rel.empty() || rel.rfind("..", 0) == 0 || !plain_relative_path(rel))
+      rel = fmt::format("outside/{}/{}", k, real.filename().string());
+    total += size;
+    out.push_back({f, "scene/" + rel, spec.file_hashes[k], std::move(bytes)});
+  }
+  return out;
+}
+
+// The plugin libraries and meshes (with the side files assimp reads: an OBJ's .mtl, a
+// glTF's buffers and images) the run reads, each with its SHA-256, for the manifest.
+std::vector<RunInput> run_inputs(const SceneSpec& spec) {
+  std::vector<RunInput> out;
+  std::set<std::string> seen;
+  const auto add = [&](const std::string& kind, const std::string& file) {
+    if (!seen.insert(file).second) return;
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    out.push_back({kind, file, in || in.eof() ? sha256_hex(bytes) : std::string()});
+  };
+  for (const auto& p : spec.plugins) add("plugin", p.path);
+  const auto meshes = [&](const std::vector<GeometrySpec>& gs) {
+    for (const auto& g : gs) {
+      if (g.kind != GeometrySpec::Kind::Mesh || seen.count(g.mesh)) continue;
+      std::vector<std::string> files;
+      try {
+        (void)load_mesh_file(g.mesh, g.scale.cast<float>(), spec.allowed_roots, &files);
+      } catch (const std::exception&) {
+      }
+      add("mesh", g.mesh);
+      for (const auto& f : files) add("mesh", f);
+    }
+  };
+  for (const auto& b : spec.bodies) {
+    meshes(b.base_visuals);
+    meshes(b.base_collisions);
+    for (const auto& l : b.links) {
+      meshes(l.visuals);
+      meshes(l.collisions);
+    }
+  }
+  return out;
 }
 
 std::function<nlohmann::json(const std::string&)> plots_after_run(const std::string& out, bool quiet) {

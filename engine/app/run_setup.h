@@ -26,6 +26,10 @@ LoadOptions scene_load_options(const std::string& scene, const std::map<std::str
 RunOptions validation_options(bool frames, bool plots);
 // run's drawing of the scene's plots after a run that is done (RunOptions::post_run).
 std::function<nlohmann::json(const std::string& dir)> plots_after_run(const std::string& out, bool quiet);
+// The scene's files as read (each checked against the hash the reader recorded), for the
+// run directory's scene/ copy, and the plugins and meshes the run reads, for the manifest.
+std::vector<RunFileCopy> scene_copies(const SceneSpec& spec);
+std::vector<RunInput> run_inputs(const SceneSpec& spec);
 // The built-in controllers.
 ControllerRegistry builtin_registry();
 

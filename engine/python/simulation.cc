@@ -101,6 +101,8 @@ class Session {
       if (rq.frames) opt.frame_sink = FrameRecorder::factory();
       if (rq.plots && !spec_->plots.empty()) opt.post_run = plots_after_run(rq.out, rq.quiet);
       opt.scene_hash = scene_hash(*spec_);
+      opt.scene_copies = scene_copies(*spec_);
+      opt.inputs = run_inputs(*spec_);
     }
     opt.command_line = {"tvsim.run (Python)", rq.scene};
     for (const auto& [k, v] : rq.overrides) opt.command_line.push_back("--set=" + k + "=" + v);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <functional>
 #include <optional>
@@ -38,6 +39,13 @@ using Val = xml::Value;
 using xml::join;
 
 constexpr int kMaxIncludes = 256;         // total included files per scene
+// Inputs the reader refuses rather than spend minutes and gigabytes on (docs/parameters.md,
+// docs/run-directory.md "Limits"): a value after ${...} substitution, a scene or included
+// file, a model file, a mesh.
+constexpr std::size_t kMaxSubstitutedBytes = 1u << 20;    // 1 MiB
+constexpr std::uintmax_t kMaxSceneFileBytes = 64u << 20;  // 64 MiB
+constexpr std::uintmax_t kMaxModelFileBytes = 64u << 20;  // 64 MiB
+constexpr std::uintmax_t kMaxMeshFileBytes = 256u << 20;  // 256 MiB
 constexpr int kMaxElementDepth = 16;      // nesting of effector elements
 constexpr double kQuatNormTolerance = 1e-3;
 constexpr int kMinImageSide = 16;           // [px] a camera's frames (what the renderer takes)
@@ -180,6 +188,8 @@ class Reader {
   const xml::Fields::Substitute& substitute() const { return subst_fn_; }
 
   SceneSpec read_file(const std::string& path) {
+    if (const std::string why = file_problem(path, kMaxSceneFileBytes); !why.empty())
+      throw InputError({}, "tvsim", fmt::format("scene file {}", why));
     std::string bytes;
     if (!read_bytes(path, bytes))
       throw InputError({}, "tvsim", fmt::format("cannot read scene file '{}'", path));
@@ -223,6 +233,11 @@ class Reader {
         throw InputError(loc, tag,
                          fmt::format("attribute '{}': unresolved ${{{}}}: no <param name=\"{}\"> is "
                                      "declared before this line", attr, name, name));
+      if (out.size() + it->second.value.size() + (raw.size() - k - 1) > kMaxSubstitutedBytes)
+        throw InputError(loc, tag,
+                         fmt::format("attribute '{}': the value grows beyond {} MiB as ${{{}}} is substituted "
+                                     "(parameters that repeat each other); a value is at most {} bytes",
+                                     attr, kMaxSubstitutedBytes >> 20, name, kMaxSubstitutedBytes));
       out += it->second.value;
       i = k + 1;
     }
@@ -241,6 +256,22 @@ class Reader {
     ss << in.rdbuf();
     out = ss.str();
     return bool(in) || in.eof();
+  }
+
+  // Why a path cannot be read as an input file of at most max_bytes ("" when it can): it
+  // does not exist, is a directory or a device (/dev/zero would never end), or is larger.
+  static std::string file_problem(const std::string& path, std::uintmax_t max_bytes) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) return fmt::format("'{}' does not exist", path);
+    if (fs::is_directory(st)) return fmt::format("'{}' is a directory, not a file", path);
+    if (!fs::is_regular_file(st))
+      return fmt::format("'{}' is not a regular file (a device, a pipe or a socket)", path);
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > max_bytes)
+      return fmt::format("'{}' is {:.0f} MiB, larger than the {} MiB tvsim reads", path, double(size) / (1 << 20),
+                         max_bytes >> 20);
+    return "";
   }
 
   static std::string dir_of(const std::string& path) {
@@ -294,8 +325,9 @@ class Reader {
 
   // A path attribute: relative to the file's directory (or, when it does not exist there and
   // `search`, to one of LoadOptions::search_dirs), must exist, must lie under the allowed
-  // roots after symbolic links are resolved.
-  Resolved resolve(Elem& el, const Val& v, bool search = true) {
+  // roots after symbolic links are resolved, and must be at most `max_bytes` long.
+  Resolved resolve(Elem& el, const Val& v, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max(),
+                   bool search = true) {
     if (trim(v.text).empty()) el.fail(v, "expected a path, got an empty string");
     fs::path p(v.text);
     const bool relative = p.is_relative();
@@ -313,7 +345,11 @@ class Reader {
         tried += fmt::format(", nor '{}'", q.string());
       }
     if (!fs::exists(p, ec)) el.fail(v, fmt::format("file '{}' does not exist{}", p.string(), tried));
-    if (!fs::is_regular_file(p, ec)) el.fail(v, fmt::format("'{}' is not a regular file", p.string()));
+    if (!fs::is_regular_file(p, ec))
+      el.fail(v, fmt::format("'{}' is not a regular file (a directory, a device, a pipe or a socket)", p.string()));
+    if (const std::uintmax_t size = fs::file_size(p, ec); !ec && size > max_bytes)
+      el.fail(v, fmt::format("'{}' is {:.0f} MiB, larger than the {} MiB tvsim reads for it", p.string(),
+                             double(size) / (1 << 20), max_bytes >> 20));
     fs::path real = fs::canonical(p, ec);
     if (ec) el.fail(v, fmt::format("cannot resolve '{}': {}", p.string(), ec.message()));
     if (allowed_set_) {
@@ -334,7 +370,7 @@ class Reader {
     Val v = el.req("file");
     el.finish();
     no_children(el);
-    Resolved r = resolve(el, v);
+    Resolved r = resolve(el, v, kMaxSceneFileBytes);
     if (std::find(stack_.begin(), stack_.end(), r.real) != stack_.end())
       el.fail(v, fmt::format("'{}' includes itself (include cycle)", r.shown));
     if (++includes_ > kMaxIncludes) el.fail(v, fmt::format("more than {} included files", kMaxIncludes));
@@ -523,7 +559,7 @@ class Reader {
     if (el.has("length")) g.length = el.positive("length", g.length);
     if (g.kind == K::Mesh) {
       Val f = el.req("file");
-      g.mesh = resolve(el, f).real;
+      g.mesh = resolve(el, f, kMaxMeshFileBytes).real;
       if (auto v = el.get("scale")) {
         auto n = el.numbers(*v, 3);
         for (double x : n) if (!(x > 0.0)) el.fail(*v, fmt::format("expected 3 numbers > 0, got '{}'", v->text));
@@ -725,7 +761,7 @@ class Reader {
     const Pose place = el.pose();
     const auto q0 = el.get("q0"), qd0 = el.get("qd0");
     const auto velocity = el.get("velocity"), angular_velocity = el.get("angular_velocity");
-    rq.file = resolve(el, v).shown;
+    rq.file = resolve(el, v, kMaxModelFileBytes).shown;
     rq.package_path = opt_.package_path;
     if (allowed_set_) {
       rq.allowed_roots = roots_;
@@ -987,7 +1023,7 @@ class Reader {
     PluginSpec p;
     p.loc = el.loc();
     Val v = el.req("library");
-    p.path = resolve(el, v, /*search=*/false).real;  // a plugin library is the scene's own
+    p.path = resolve(el, v, std::numeric_limits<std::uintmax_t>::max(), /*search=*/false).real;  // a plugin library is the scene's own
     el.finish();
     no_children(el);
     spec_.plugins.push_back(p);

@@ -39,6 +39,23 @@ class CrashGuard;
 class LogWriter;
 class RunDirectory;
 
+// A file of the scene as it was read (the scene, its includes, the models it imports),
+// kept in the run directory under `rel` (a plain relative path under "scene/").
+struct RunFileCopy {
+  std::string source;  // as the scene reader named it
+  std::string rel;     // "scene/pendulum.xml"
+  std::string sha256;  // of bytes
+  std::string bytes;
+};
+
+// A file the run read besides the scene's own (a plugin library, a mesh and its side
+// files), with its SHA-256, for the manifest's "inputs".
+struct RunInput {
+  std::string kind;  // "plugin", "mesh"
+  std::string file;
+  std::string sha256;
+};
+
 struct RunOptions {
   std::string out_dir;                    // "" = write nothing (tests, check); else the run directory
   bool overwrite = false;                 // out_dir may hold a previous run, which the new one replaces when it ends
@@ -61,6 +78,8 @@ struct RunOptions {
   // the one read the log files get too. Called on the stepping thread.
   std::function<void(double t, const std::vector<double>& row)> log_tap;
   std::string scene_hash;                 // for the manifest
+  std::vector<RunFileCopy> scene_copies;  // written to the run directory and listed in the manifest
+  std::vector<RunInput> inputs;           // for the manifest
 };
 
 struct RunResult {
@@ -70,6 +89,7 @@ struct RunResult {
   double time = 0.0;       // [s] simulated
   double wall_time = 0.0;  // [s]
   nlohmann::json summary;  // what summary.json holds
+  std::string kept_in;     // a replacing run that did not end done: where it stays ("" otherwise)
 };
 
 // Set from a signal handler (SIGINT, SIGTERM, SIGHUP); every running simulation stops
@@ -131,6 +151,7 @@ class Simulation {
   void validate_outputs(bool channels_complete = true);
   void start_outputs(const std::string& dir);
   void write_manifest(const std::string& dir) const;
+  nlohmann::json outputs_json() const;
   void capture_frames(double t);
   nlohmann::json make_summary(const RunResult& r);
   nlohmann::json base_summary() const;
@@ -168,6 +189,7 @@ class Simulation {
   std::vector<std::string> events_;
   long dropped_events_ = 0;
   nlohmann::json frames_, plots_;
+  std::vector<std::string> output_files_;  // relative paths of what the run wrote (the manifest's "outputs")
   RunStatus stop_status_ = RunStatus::Running;
   std::string stop_reason_;
   double time_ = 0.0;
