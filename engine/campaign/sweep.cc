@@ -183,6 +183,12 @@ class Parser {
         have_seeds = true;
         s.seeds = seeds(e);
         s.seeds_loc = e.loc();
+      } else if (tag == "case") {
+        s.cases.push_back(explicit_case(c, long(s.cases.size())));
+        if (long(s.cases.size()) > kMaxSweepCases)
+          e.fail(nullptr, fmt::format("the sweep has more than {} cases", kMaxSweepCases));
+        if (s.cases.size() == 1) first_case_ = e.loc();
+        (void)e.get("seed");
       } else if (tag == "metrics") {
         std::string t = e.need("names");
         auto w = split_words(t);
@@ -193,8 +199,20 @@ class Parser {
       } else {
         e.fail(nullptr,
                "unknown element; expected <description>, <set>, <grid>, <uniform>, <normal>, <loguniform>, "
-               "<inertia>, <seeds> or <metrics>");
+               "<inertia>, <seeds>, <case> or <metrics>");
       }
+    }
+    if (!s.cases.empty()) {
+      // An explicit list of cases stands alone: grids, dispersions and seeds would multiply it.
+      if (!s.grids.empty() || !s.dispersions.empty() || have_seeds)
+        throw InputError(first_case_, "case",
+                         "<case> lists the cases one by one; it cannot be combined with <grid>, <uniform>, "
+                         "<normal>, <loguniform>, <inertia> or <seeds>");
+      for (const auto& c : s.cases)
+        for (const auto& [k, v] : c.params)
+          if (used_.count(k))
+            throw InputError(first_case_, "case", fmt::format("parameter '{}' is already set by a <set> of the sweep", k));
+      return s;
     }
     // Counting the cases validates the product against kMaxSweepCases.
     long n = 1;
@@ -207,6 +225,20 @@ class Parser {
     if (n > kMaxSweepCases / ns)
       throw InputError(s.seeds_loc, "seeds", fmt::format("the sweep has more than {} cases", kMaxSweepCases));
     return s;
+  }
+
+  // One element of the kinds a sweep reads, for other readers (studies).
+  Dispersion dispersion(const XElem* c) {
+    Elem e(c);
+    const std::string tag = e.tag();
+    if (tag == "uniform" || tag == "loguniform" || tag == "normal") return scalar_dispersion(e);
+    if (tag == "inertia") return inertia_dispersion(e);
+    e.fail(nullptr, "expected <uniform>, <normal>, <loguniform> or <inertia>");
+  }
+
+  std::vector<std::uint64_t> seeds(const XElem* c) {
+    Elem e(c);
+    return seeds(e);
   }
 
  private:
@@ -351,17 +383,50 @@ class Parser {
     return out;
   }
 
+  // <case seed="N"> <set param="p" value="v"/> ... </case>: one case, its own parameters
+  // (each at most once) and optionally its scene seed.
+  SweepCase explicit_case(const XElem* c, long index) {
+    SweepCase out;
+    out.index = index;
+    for (const auto& a : c->attributes())
+      if (a.name != "seed") throw InputError(c->loc_of(a), "case", fmt::format("unknown attribute '{}'", a.name));
+    if (const auto* a = c->attribute("seed")) {
+      auto v = parse_unsigned(a->value);
+      if (!v)
+        throw InputError(c->loc_of(*a), "case",
+                         fmt::format("seed: expected a non-negative whole number, got '{}'", a->value));
+      out.seed = *v;
+    }
+    std::set<std::string> seen;
+    for (const auto& n : c->content()) {
+      if (!n.element) {
+        if (!blank(n.text)) throw InputError({file_, n.line}, "case", "unexpected text");
+        continue;
+      }
+      Elem e(n.element);
+      if (e.tag() != "set") e.fail(nullptr, "unknown element in <case>; expected <set param value/>");
+      std::string p = e.need("param");
+      if (!valid_param_name(p))
+        e.fail("param", fmt::format("param: '{}' is not a parameter name (letters, digits, '_', '.')", p));
+      if (!seen.insert(p).second) e.fail("param", fmt::format("parameter '{}' is set twice in this <case>", p));
+      out.params.emplace_back(p, e.need("value"));
+      e.done();
+    }
+    return out;
+  }
+
   std::string file_;
   std::set<std::string> used_;
+  SourceLoc first_case_;
 };
 
 // The stream of one parameter of one case.
-std::uint64_t param_stream(const SweepSpec& s, long i, const std::string& param) {
-  return stream_seed(stream_seed(s.seed, "case:" + std::to_string(i)), "param:" + param);
+std::uint64_t param_stream(std::uint64_t seed, long i, const std::string& param) {
+  return stream_seed(stream_seed(seed, "case:" + std::to_string(i)), "param:" + param);
 }
 
 std::string draw(const SweepSpec& s, const Dispersion& d, long i) {
-  const std::uint64_t stream = param_stream(s, i, d.param);
+  const std::uint64_t stream = param_stream(s.seed, i, d.param);
   if (d.kind == DispersionKind::Inertia) {
     Mat3 I = draw_inertia(d.inertia, d.moment_sd, d.angle_sd, stream);
     return join_numbers({I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2)});
@@ -417,6 +482,20 @@ Mat3 draw_inertia(const Mat3& nominal, double moment_sd, double angle_sd, std::u
   return 0.5 * (I + I.transpose());
 }
 
+Dispersion parse_dispersion_element(const xml::Element& e, const std::string& file) {
+  return Parser(file).dispersion(&e);
+}
+
+std::vector<std::uint64_t> parse_seeds_element(const xml::Element& e, const std::string& file) {
+  return Parser(file).seeds(&e);
+}
+
+std::string draw_dispersion(std::uint64_t seed, const Dispersion& d, long i) {
+  SweepSpec s;
+  s.seed = seed;
+  return draw(s, d, i);
+}
+
 SweepSpec parse_sweep_string(const std::string& xml, const std::string& virtual_path) {
   return Parser(virtual_path).parse(xml);
 }
@@ -430,6 +509,7 @@ SweepSpec load_sweep(const std::string& path) {
 }
 
 long case_count(const SweepSpec& s) {
+  if (!s.cases.empty()) return long(s.cases.size());
   long n = s.seeds.empty() ? 1 : long(s.seeds.size());
   for (const auto& g : s.grids) n *= long(g.values.size());
   return n;
@@ -437,6 +517,13 @@ long case_count(const SweepSpec& s) {
 
 std::vector<std::string> parameter_columns(const SweepSpec& s) {
   std::vector<std::string> out;
+  if (!s.cases.empty()) {  // every parameter a <case> sets, in order of first appearance
+    std::set<std::string> seen;
+    for (const auto& c : s.cases)
+      for (const auto& [k, v] : c.params)
+        if (seen.insert(k).second) out.push_back(k);
+    return out;
+  }
   for (const auto& g : s.grids) out.push_back(g.param);
   for (const auto& d : s.dispersions) out.push_back(d.param);
   return out;
@@ -445,6 +532,11 @@ std::vector<std::string> parameter_columns(const SweepSpec& s) {
 SweepCase expand_case(const SweepSpec& s, long i) {
   const long n = case_count(s);
   if (i < 0 || i >= n) throw InputError({}, "sweep", fmt::format("case {} does not exist (the sweep has {} cases: 0 to {})", i, n, n - 1));
+  if (!s.cases.empty()) {
+    SweepCase c = s.cases[size_t(i)];
+    c.index = i;
+    return c;
+  }
   SweepCase c;
   c.index = i;
   long rest = i;

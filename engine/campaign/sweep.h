@@ -21,6 +21,10 @@
 
 namespace tvsim {
 
+namespace xml {
+class Element;
+}
+
 struct SweepGrid {
   std::string param;
   std::vector<std::string> values;  // the text each case passes as --set param=value
@@ -45,6 +49,12 @@ struct Dispersion {
   SourceLoc loc;
 };
 
+struct SweepCase {
+  long index = 0;
+  std::optional<std::uint64_t> seed;  // absent: the scene's own seed
+  std::vector<std::pair<std::string, std::string>> params;  // grids then dispersions, file order (or a <case>'s <set>s)
+};
+
 struct SweepSpec {
   std::string file;        // the sweep file
   std::string name;        // <sweep name>, default the file's stem
@@ -57,15 +67,12 @@ struct SweepSpec {
   std::vector<Dispersion> dispersions;
   std::vector<std::pair<std::string, std::string>> sets;  // <set>: the same override in every case
   std::vector<SourceLoc> set_locs;                         // where each <set> is
+  // <case> elements: an explicit list of cases (each its own parameters and seed) instead of
+  // grids, dispersions and seeds; a study's rounds are written this way (engine/campaign/study.h).
+  std::vector<SweepCase> cases;
   std::vector<std::string> metrics;  // glob patterns of summary metrics to collect (default "*")
   SourceLoc metrics_loc;
   std::string text_hash;   // hex SHA-256 of the sweep file's bytes
-};
-
-struct SweepCase {
-  long index = 0;
-  std::optional<std::uint64_t> seed;  // absent: the scene's own seed
-  std::vector<std::pair<std::string, std::string>> params;  // grids then dispersions, file order
 };
 
 // The largest campaign a sweep file may describe (a guard against typos such as count="1e9").
@@ -87,6 +94,14 @@ std::vector<std::string> parameter_columns(const SweepSpec& s);
 // they are positive and satisfy the triangle inequality, principal axes rotated by an angle
 // ~ N(0, angle_sd) about a uniformly random axis. The result is symmetric positive definite.
 Mat3 draw_inertia(const Mat3& nominal, double moment_sd, double angle_sd, std::uint64_t stream);
+
+// The sweep reader's elements for other readers of the same conventions (studies): a
+// <uniform>, <normal>, <loguniform> or <inertia> element, and a <seeds> element.
+Dispersion parse_dispersion_element(const xml::Element& e, const std::string& file);
+std::vector<std::uint64_t> parse_seeds_element(const xml::Element& e, const std::string& file);
+// The drawn value of dispersion d for case i of a sweep seeded with `seed` (the text that
+// --set passes), as expand_case draws it.
+std::string draw_dispersion(std::uint64_t seed, const Dispersion& d, long i);
 
 // Shortest text that reads back as the same double ("0.1", "1e-06").
 std::string format_number(double v);
