@@ -46,6 +46,8 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(urdfdom REQUIRED CONFIG)
+# Boost.Math's distributions (header-only; engine/campaign's study statistics: Student t quantiles)
+find_package(Boost 1.74 REQUIRED)
 # MJCF import reads models through MuJoCo's own compiler: optional, off when libmujoco is absent.
 option(TVSIM_WITH_MUJOCO "Import MJCF models with MuJoCo (libmujoco-dev) when it is found" ON)
 if(TVSIM_WITH_MUJOCO)

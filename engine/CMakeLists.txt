@@ -81,7 +81,7 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)  # Debian's libhdf5-dev (s
 tvsim_module(io PUBLIC tvsim_core nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt PkgConfig::HDF5)
 add_subdirectory(render)
 tvsim_module(sim PUBLIC tvsim_io tvsim_spec tvsim_analytic PRIVATE tvsim_physics fmt::fmt ${CMAKE_DL_LIBS})
-tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tvsim_xml fmt::fmt)
+tvsim_module(campaign PUBLIC tvsim_scene tvsim_sim tvsim_io PRIVATE tvsim_xml fmt::fmt Boost::headers)
 
 target_compile_definitions(tvsim_sim PRIVATE TVSIM_VERSION="${PROJECT_VERSION}" TVSIM_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # data_dir(): share/tvsim relative to the installed libtvsim.so, else the source tree.

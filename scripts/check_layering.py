@@ -55,6 +55,7 @@ THIRD_PARTY = [
     (r"^mujoco/|^mujoco\.h$", {"import"}),
     (r"^dlfcn\.h$", {"core", "sim"}),  # core/shared_library; sim's plugin loader until it uses it
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
+    (r"^boost/", {"campaign"}),  # Boost.Math's distributions: the study statistics
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git python3
   libbullet-dev libbullet-extras-dev libeigen3-dev libtinyxml2-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libboost1.74-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev libosmesa6-dev libpng-dev libplplot-dev plplot-driver-cairo
   libfreetype-dev libfontconfig-dev fonts-dejavu-core

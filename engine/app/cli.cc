@@ -18,6 +18,7 @@
 #include "engine/import/import.h"
 #include "engine/app/describe_cmd.h"
 #include "engine/app/report.h"
+#include "engine/app/study_cmd.h"
 #include "engine/app/sweep_cmd.h"
 #include "tvsim/error.h"
 #include "engine/io/io_error.h"
@@ -252,6 +253,7 @@ int tvsim_main(int argc, char** argv) {
   CLI::App* list = app.add_subcommand("list", "list built-in controllers, analytic models and effectors");
   CLI::App* describe = add_describe_command(app);
   SweepCommand sweep = add_sweep_command(app);
+  StudyCommand study = add_study_command(app);
   CLI::App* compare = add_compare_command(app);
 
   try {
@@ -265,6 +267,7 @@ int tvsim_main(int argc, char** argv) {
     if (*run) return cmd_run(run_args, ra, args);
     if (*check) return cmd_check(check_args, load_plugins);
     if (*sweep.cmd) return run_sweep_command(*sweep.args, args);
+    if (*study.cmd) return run_study_command(*study.args, args);
     if (*compare) return run_compare_command(*compare);
     if (*plot) {
       PlotRequest req = plot_req;

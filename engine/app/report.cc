@@ -1,6 +1,7 @@
 #include "engine/app/report.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -9,10 +10,12 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/campaign/paired_stats.h"
 #include "engine/io/json_file.h"
 #include "engine/render/plot.h"
 #include "engine/sim/version.h"
@@ -500,6 +503,193 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
   }
   body += "<section><h2>Results</h2>" + t + "</table><p class=\"muted\">Also in results.csv and results.json.</p></section>";
   write_text_file(out, page("Campaign " + table.value("sweep", ""), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
+  return out;
+}
+
+namespace {
+
+// The x position of a level: the first factor's value when it is a number, else the level's index.
+double level_x(const json& level_values, const json& factors, long index) {
+  if (!factors.empty()) {
+    const std::string v = level_values.value(factors[0].value("name", ""), "");
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (end && end != v.c_str() && *end == 0) return d;
+  }
+  return double(index);
+}
+
+// Mean and the half-width of its Student t interval at the confidence level (the spread of
+// one controller's values over the replicates, for the figures).
+std::array<double, 2> mean_ci(const std::vector<double>& v, double confidence) {
+  std::vector<double> x;
+  for (double d : v) if (std::isfinite(d)) x.push_back(d);
+  if (x.empty()) return {NAN, NAN};
+  double m = 0;
+  for (double d : x) m += d;
+  m /= double(x.size());
+  if (x.size() < 2) return {m, 0.0};
+  double ss = 0;
+  for (double d : x) ss += (d - m) * (d - m);
+  const double n = double(x.size());
+  return {m, student_t_quantile(0.5 * (1 + confidence), n - 1) * std::sqrt(ss / (n - 1)) / std::sqrt(n)};
+}
+
+}  // namespace
+
+std::string write_study_report(const std::string& dir, const ReportOptions& opt) {
+  const json st = read_json_or_null(fs::path(dir) / "study.json");
+  if (!st.is_object() || !st.contains("comparisons"))
+    throw std::invalid_argument("report: '" + dir + "' has no study.json (run the study to the end first)");
+  const std::string out = opt.out.empty() ? (fs::path(dir) / "report.html").string() : opt.out;
+  const json factors = st.value("factors", json::array());
+  const json ctls = st.value("controllers", json::array());
+  const json metrics = st.value("metrics", json::array());
+  const json comps = st.value("comparisons", json::array());
+  const json runs = st.value("runs", json::array());
+  const double conf = st["statistics"].value("confidence", 0.95);
+  std::string candidate;
+  for (const auto& c : ctls) if (c.value("candidate", false)) candidate = c.value("name", "");
+  const std::string xlabel = factors.empty() ? std::string("level") : factors[0].value("name", "level");
+  const fs::path plots = fs::path(dir) / "plots";
+  fs::create_directories(plots);
+
+  // The level of each run, by index: the comparisons carry the level values.
+  std::map<long, json> level_of;  // level index -> {factor: value}
+  {
+    std::map<std::string, long> seen;
+    for (const auto& c : comps) {
+      const std::string k = c["level"].dump();
+      if (!seen.count(k)) seen[k] = long(seen.size());
+    }
+    for (const auto& [k, i] : seen) level_of[i] = json::parse(k);
+  }
+  // Level index from the runs' order (study.json lists level by level).
+  std::string figs;
+  int fig = 0;
+  for (const auto& m : metrics) {
+    const std::string name = m.value("name", ""), unit = m.value("unit", "");
+    const std::string yu = unit.empty() ? "" : " [" + unit + "]";
+    // (1) Paired differences: per baseline, mean and CI per level, and each replicate's difference.
+    std::vector<IntervalSeries> diff;
+    std::map<std::string, size_t> bi;
+    long li = -1;
+    std::string last_level;
+    for (const auto& c : comps) {
+      if (c.value("metric", "") != name) continue;
+      const std::string lk = c["level"].dump();
+      if (lk != last_level) ++li, last_level = lk;
+      const std::string b = c.value("baseline", "");
+      if (!bi.count(b)) bi[b] = diff.size(), diff.push_back({b, {}, {}, {}, {}, {}, {}});
+      auto& s = diff[bi[b]];
+      const double x = level_x(c["level"], factors, li);
+      s.x.push_back(x);
+      s.mid.push_back(c["mean_difference"].is_number() ? c["mean_difference"].get<double>() : NAN);
+      s.lo.push_back(c["ci"][0].is_number() ? c["ci"][0].get<double>() : NAN);
+      s.hi.push_back(c["ci"][1].is_number() ? c["ci"][1].get<double>() : NAN);
+    }
+    // Each replicate's difference, from the runs.
+    std::map<std::tuple<long, long, std::string>, double> val;
+    for (const auto& r : runs) {
+      const double v = r.contains("metrics") && r["metrics"].contains(name) && r["metrics"][name].is_number() && r.value("status", "") == "done"
+                           ? r["metrics"][name].get<double>() : NAN;
+      val[{r.value("level", 0L), r.value("replicate", 0L), r.value("controller", "")}] = v;
+    }
+    for (auto& s : diff)
+      for (const auto& [k, v] : val) {
+        if (std::get<2>(k) != s.label) continue;
+        auto c = val.find({std::get<0>(k), std::get<1>(k), candidate});
+        if (c == val.end()) continue;
+        s.px.push_back(level_x(level_of.count(std::get<0>(k)) ? level_of[std::get<0>(k)] : json::object(), factors, std::get<0>(k)));
+        s.py.push_back(c->second - v);
+      }
+    for (auto& s : diff) s.label = candidate + " - " + s.label;
+    const fs::path d = plots / fmt::format("{:02d}_{}_difference.png", fig, name);
+    plot_intervals(d.string(), "paired difference of " + name + fmt::format(" (mean, {:g} % CI; circles: replicates)", 100 * conf),
+                   xlabel, "difference" + yu, diff, 760, 460);
+    // (2) Each controller's values: mean and CI of the mean per level.
+    std::vector<IntervalSeries> abs;
+    std::map<std::string, size_t> ci;
+    std::map<std::pair<std::string, long>, std::vector<double>> by;
+    for (const auto& [k, v] : val) by[{std::get<2>(k), std::get<0>(k)}].push_back(v);
+    for (const auto& c : ctls) {
+      const std::string cn = c.value("name", "");
+      IntervalSeries s{cn, {}, {}, {}, {}, {}, {}};
+      for (const auto& [k, vs] : by) {
+        if (k.first != cn) continue;
+        const auto mc = mean_ci(vs, conf);
+        const double x = level_x(level_of.count(k.second) ? level_of[k.second] : json::object(), factors, k.second);
+        s.x.push_back(x), s.mid.push_back(mc[0]), s.lo.push_back(mc[0] - mc[1]), s.hi.push_back(mc[0] + mc[1]);
+      }
+      abs.push_back(std::move(s));
+    }
+    const fs::path a = plots / fmt::format("{:02d}_{}_values.png", fig++, name);
+    plot_intervals(a.string(), name + fmt::format(" per controller (mean, {:g} % CI)", 100 * conf), xlabel, name + yu, abs, 760, 460);
+    figs += "<h3>" + html_escape(name) + html_escape(yu) + "</h3><div class=\"plots grid\">" + img_tag(d, name) + img_tag(a, name) + "</div>";
+  }
+
+  std::string body = "<section><h2>Study</h2><table>";
+  body += "<tr><th>study</th><td>" + html_escape(st.value("study", "")) + "</td></tr>";
+  body += "<tr><th>scene</th><td>" + html_escape(st.value("scene", "")) + "</td></tr>";
+  std::string cs;
+  for (const auto& c : ctls)
+    cs += (cs.empty() ? "" : ", ") + html_escape(c.value("name", "")) + (c.value("candidate", false) ? " (candidate)" : "") +
+          (c.value("matched", false) ? " (matched)" : "");
+  body += "<tr><th>controllers</th><td>" + cs + "</td></tr>";
+  std::string fs_;
+  for (const auto& f : factors) {
+    std::string lv;
+    for (const auto& l : f["levels"]) lv += (lv.empty() ? "" : ", ") + l.get<std::string>();
+    fs_ += html_escape(f.value("name", "")) + ": " + html_escape(lv) + "<br>";
+  }
+  body += "<tr><th>factors</th><td>" + (fs_.empty() ? std::string("-") : fs_) + "</td></tr>";
+  body += "<tr><th>replicates</th><td>" + std::to_string(st.value("replicate_seeds", json::array()).size()) + "</td></tr>";
+  body += "<tr><th>rounds</th><td>" + num(st.value("rounds", json())) + "</td></tr>";
+  body += "<tr><th>statistics</th><td>" + html_escape(st["statistics"].value("method", "t")) + fmt::format(", {:g} % intervals on the paired differences", 100 * conf) + "</td></tr></table></section>";
+
+  std::string t = "<table><tr>";
+  for (const auto& f : factors) t += "<th>" + html_escape(f.value("name", "")) + "</th>";
+  t += "<th>baseline</th><th>metric</th><th>n</th><th>" + html_escape(candidate) + "</th><th>baseline</th><th>difference [CI]</th><th>relative</th><th>p</th><th>verdict</th></tr>";
+  const auto g = [](const json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("-"); };
+  for (const auto& c : comps) {
+    t += "<tr>";
+    for (const auto& f : factors) t += "<td>" + html_escape(c["level"].value(f.value("name", ""), "")) + "</td>";
+    const std::string v = c.value("verdict", "");
+    const std::string cls = v == "better" ? "done" : v == "worse" ? "failed" : "pending";
+    t += "<td>" + html_escape(c.value("baseline", "")) + "</td><td>" + html_escape(c.value("metric", "")) + "</td><td class=\"num\">" + num(c["n"]) +
+         "</td><td class=\"num\">" + g(c["mean_candidate"]) + "</td><td class=\"num\">" + g(c["mean_baseline"]) + "</td><td class=\"num\">" +
+         g(c["mean_difference"]) + " [" + g(c["ci"][0]) + ", " + g(c["ci"][1]) + "]</td><td class=\"num\">" +
+         (c["relative_difference"].is_number() ? fmt::format("{:+.1f} %", 100 * c["relative_difference"].get<double>()) : std::string("-")) +
+         "</td><td class=\"num\">" + g(c["p_value"]) + "</td><td><span class=\"badge " + cls + "\">" + html_escape(v) + "</span></td></tr>";
+  }
+  body += "<section><h2>Comparisons: " + html_escape(candidate) + " against each baseline</h2><p class=\"muted\">Differences are " +
+          html_escape(candidate) + " - baseline on the same replicate; the verdict is for " + html_escape(candidate) +
+          " (better: the whole interval on the metric's good side of 0). Also in comparisons.csv and comparisons.md.</p>" + t + "</table></section>";
+  body += "<section><h2>Figures</h2>" + figs + "</section>";
+
+  // Matching summary per baseline and level.
+  std::map<std::pair<std::string, long>, std::array<double, 4>> ms;  // matched, total, max |rel err|, iterations
+  for (const auto& r : runs) {
+    if (!r.contains("match")) continue;
+    auto& a = ms[{r.value("controller", ""), r.value("level", 0L)}];
+    a[1] += 1;
+    const json& m = r["match"];
+    if (m.value("status", "") == "matched") {
+      a[0] += 1;
+      if (m["target"].is_number() && m["achieved"].is_number() && m["target"].get<double>() != 0)
+        a[2] = std::max(a[2], std::fabs(m["achieved"].get<double>() / m["target"].get<double>() - 1));
+    }
+    a[3] += m.value("iterations", 0);
+  }
+  if (!ms.empty()) {
+    std::string mt = "<table><tr><th>baseline</th><th>level</th><th>matched</th><th>largest relative difference</th><th>runs per match (mean)</th></tr>";
+    for (const auto& [k, a] : ms)
+      mt += "<tr><td>" + html_escape(k.first) + "</td><td>" + html_escape(level_of.count(k.second) ? level_of[k.second].dump() : std::to_string(k.second)) +
+            "</td><td class=\"num\">" + fmt::format("{:g} of {:g}", a[0], a[1]) + "</td><td class=\"num\">" + fmt::format("{:.3g} %", 100 * a[2]) +
+            "</td><td class=\"num\">" + fmt::format("{:.1f}", a[3] / std::max(1.0, a[1])) + "</td></tr>";
+    body += "<section><h2>Matching of the baselines' gains</h2>" + mt + "</table><p class=\"muted\">Per replicate in matching.csv.</p></section>";
+  }
+  write_text_file(out, page("Study " + st.value("study", ""), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
   return out;
 }
 

@@ -26,6 +26,13 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
 // DIR/report.html of a campaign directory (results.json, sweep.json); returns its path.
 std::string write_campaign_report(const std::string& campaign_dir, const ReportOptions& opt = {});
 
+// DIR/report.html of a study directory (study.json, engine/campaign/study.h), with its figures
+// written to DIR/plots/: per metric, the paired difference candidate - baseline against the
+// (first) factor, mean and confidence interval per baseline with every replicate's difference,
+// and each controller's values (mean and confidence interval of the mean); the comparisons table
+// with the verdicts, and the matching of the baselines' gains. Returns the page's path.
+std::string write_study_report(const std::string& study_dir, const ReportOptions& opt = {});
+
 // Helpers (tested on their own).
 std::string html_escape(const std::string& s);
 std::string base64(const std::string& bytes);

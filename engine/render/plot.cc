@@ -657,4 +657,87 @@ void plot_spread(const std::string& path, const std::string& title, const std::s
   end_page(tmp, path);
 }
 
+void plot_intervals(const std::string& path, const std::string& title, const std::string& xlabel,
+                    const std::string& ylabel, const std::vector<IntervalSeries>& series, int width, int height) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = 0.0, y1 = 0.0;  // y = 0 is always in view
+  for (const auto& s : series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i])) continue;
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
+      for (double v : {i < s.lo.size() ? s.lo[i] : NAN, i < s.hi.size() ? s.hi[i] : NAN, i < s.mid.size() ? s.mid[i] : NAN})
+        if (std::isfinite(v)) y0 = std::min(y0, v), y1 = std::max(y1, v);
+    }
+    for (std::size_t i = 0; i < s.px.size() && i < s.py.size(); ++i)
+      if (std::isfinite(s.px[i]) && std::isfinite(s.py[i])) y0 = std::min(y0, s.py[i]), y1 = std::max(y1, s.py[i]);
+  }
+  if (!(x0 <= x1)) x0 = 0, x1 = 1;
+  const double xs = x1 - x0 > 1e-300 ? 0.08 * (x1 - x0) : 0.5;
+  x0 -= xs;
+  x1 += xs;
+  nice_range(y0, y1, false);
+  const std::string tmp = path + ".tmp.png";
+  std::lock_guard<std::mutex> lk(pl_lock());
+  begin_page(tmp, width, height);
+  const bool legend = series.size() > 1 || (!series.empty() && !series[0].label.empty());
+  plvpor(0.13, legend ? 0.70 : 0.95, 0.14, 0.90);
+  plwind(x0, x1, y0, y1);
+  plcol0(2);
+  plwidth(0.5);
+  plbox("g", 0, 0, "g", 0, 0);
+  plcol0(1);
+  plwidth(1.0);
+  plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+  pllab(pl_text(xlabel).c_str(), pl_text(ylabel).c_str(), pl_text(title).c_str());
+  // No difference: y = 0.
+  plwidth(1.5);
+  pllsty(2);
+  const PLFLT zx[2] = {x0, x1}, zy[2] = {0.0, 0.0};
+  plline(2, zx, zy);
+  pllsty(1);
+  const double step = (x1 - x0) * 0.012;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const auto& s = series[k];
+    plcol0(kFirstColor + int(k % kPaletteSize));
+    const double off = (double(k) - 0.5 * double(series.size() - 1)) * step;
+    std::vector<double> px, py;
+    for (std::size_t i = 0; i < s.px.size() && i < s.py.size(); ++i)
+      if (std::isfinite(s.px[i]) && std::isfinite(s.py[i])) px.push_back(s.px[i] + off), py.push_back(s.py[i]);
+    plwidth(0.8);
+    plssym(0, 0.6);
+    if (!px.empty()) plpoin(PLINT(px.size()), px.data(), py.data(), 4);
+    std::vector<double> mx, my, lo, hi;
+    for (std::size_t i = 0; i < s.x.size() && i < s.mid.size() && i < s.lo.size() && i < s.hi.size(); ++i)
+      if (std::isfinite(s.x[i]) && std::isfinite(s.mid[i]) && std::isfinite(s.lo[i]) && std::isfinite(s.hi[i]))
+        mx.push_back(s.x[i] + off), my.push_back(s.mid[i]), lo.push_back(s.lo[i]), hi.push_back(s.hi[i]);
+    plwidth(2.0);
+    if (mx.size() > 1) plline(PLINT(mx.size()), mx.data(), my.data());
+    if (!mx.empty()) {
+      plerry(PLINT(mx.size()), mx.data(), lo.data(), hi.data());
+      plssym(0, 1.4);
+      plpoin(PLINT(mx.size()), mx.data(), my.data(), 17);
+    }
+  }
+  if (legend) {
+    const std::size_t n = series.size();
+    std::vector<PLINT> opts(n, PL_LEGEND_LINE | PL_LEGEND_SYMBOL), colors(n), styles(n, 1), text_colors(n, 1),
+        symbol_numbers(n, 1);
+    std::vector<PLFLT> widths(n, 2.0), symbol_scales(n, 1.2);
+    std::vector<std::string> labels(n), symbols(n, "#(851)");
+    std::vector<const char*> texts(n), syms(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      colors[i] = kFirstColor + int(i % kPaletteSize);
+      labels[i] = pl_text(series[i].label);
+      texts[i] = labels[i].c_str();
+      syms[i] = symbols[i].c_str();
+    }
+    PLFLT lw = 0, lh = 0;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, 1.02, 0.0, 0.05, 0, 1, 1, 0, 0,
+             PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr,
+             colors.data(), styles.data(), widths.data(), colors.data(), symbol_scales.data(), symbol_numbers.data(),
+             syms.data());
+  }
+  end_page(tmp, path);
+}
+
 }  // namespace tvsim

@@ -64,4 +64,16 @@ void plot_spread(const std::string& path, const std::string& title, const std::s
                  const std::string& ylabel, const std::vector<SpreadSeries>& series, bool xlog, int width = 800,
                  int height = 500);
 
+// Intervals against a factor (study reports): per series and x a point estimate with its
+// interval [lo, hi] (e.g. a mean paired difference and its confidence interval), optionally
+// the individual values as small circles, and a dashed line at y = 0 (no difference).
+struct IntervalSeries {
+  std::string label;
+  std::vector<double> x, mid, lo, hi;  // one entry per x
+  std::vector<double> px, py;          // individual values (may be empty)
+};
+void plot_intervals(const std::string& path, const std::string& title, const std::string& xlabel,
+                    const std::string& ylabel, const std::vector<IntervalSeries>& series, int width = 800,
+                    int height = 500);
+
 }  // namespace tvsim
