@@ -142,6 +142,9 @@ void AttitudeController::reset() {
   n_after_ = n_all_ = 0;
   t_first_ = t_last_ = t_last_above_ = 0.0;
   kappa_peak_ = 0.0;
+  tau_sq_after_ = ks_sq_after_ = ps_sq_after_ = 0.0;
+  kappa_on_after_ = 0;
+  kappa_after_.clear();
 }
 
 void AttitudeController::update(double t, Plant& plant) {
@@ -200,6 +203,11 @@ void AttitudeController::update(double t, Plant& plant) {
     err_sq_sum_ += e * e;
     err_peak_ = std::max(err_peak_, e);
     ++n_after_;
+    tau_sq_after_ += tau_.squaredNorm();
+    ks_sq_after_ += kappa_ * kappa_ * tr.s.squaredNorm();
+    ps_sq_after_ += (P_ * tr.s).squaredNorm();
+    if (kappa_ > 0.0) ++kappa_on_after_;
+    kappa_after_.push_back(kappa_);
   }
   tau_sq_sum_ += tau_.squaredNorm();
   tau_peak_ = std::max(tau_peak_, tau_.cwiseAbs().maxCoeff());
@@ -230,6 +238,19 @@ void AttitudeController::finish(Metrics& m) {
   }
   m.set(n + "V_final", V_, "J");
   m.set(n + "kappa_peak", kappa_peak_, "N m s");
+  // After the transient: the RMS torque, and how much feedback the switching gain adds to P's
+  // (RMS |kappa s| / RMS |P s| in the coordinates of F1, the share of updates with kappa > 0,
+  // and the median of kappa against the mean of P's eigenvalues); 0 for the laws without kappa.
+  m.set(n + "tau_rms_after", n_after_ ? std::sqrt(tau_sq_after_ / double(n_after_)) : nan, "N m");
+  m.set(n + "kappa_s_to_P_s", ps_sq_after_ > 0.0 ? std::sqrt(ks_sq_after_ / ps_sq_after_) : nan, "1");
+  m.set(n + "kappa_active", n_after_ ? double(kappa_on_after_) / double(n_after_) : nan, "1");
+  if (!kappa_after_.empty()) {
+    std::vector<double> k = kappa_after_;
+    std::nth_element(k.begin(), k.begin() + long(k.size() / 2), k.end());
+    m.set(n + "kappa_median_to_P", k[k.size() / 2] / (P_.trace() / 3.0), "1");
+  } else {
+    m.set(n + "kappa_median_to_P", nan, "1");
+  }
 }
 
 // ---------------------------------------------------------------- the laws

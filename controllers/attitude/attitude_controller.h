@@ -28,6 +28,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "controllers/attitude/desired_attitude.h"
 #include "controllers/common/attitude_regressor.h"
@@ -94,6 +95,10 @@ class AttitudeController : public Controller {
   long n_after_ = 0, n_all_ = 0;
   double t_first_ = 0.0, t_last_ = 0.0, t_last_above_ = 0.0;
   double kappa_peak_ = 0.0;
+  // After the transient: the torque, and SAC's switching feedback kappa s against P s (in F1).
+  double tau_sq_after_ = 0.0, ks_sq_after_ = 0.0, ps_sq_after_ = 0.0;
+  long kappa_on_after_ = 0;
+  std::vector<double> kappa_after_;
 };
 
 std::unique_ptr<Controller> make_sac_controller();

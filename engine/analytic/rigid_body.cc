@@ -29,11 +29,22 @@ void RigidBodyModel::derivative(double t, const VecX& x, VecX& dx) const {
   const Quat q(x[0], x[1], x[2], x[3]);
   const Vec3 w = x.tail<3>();
   const Mat3 H1 = inertia(t);
-  Vec3 rhs = tau_ - w.cross(H1 * w);
+  Vec3 rhs = tau_ + disturbance(t) - w.cross(H1 * w);
   if (hdot_term_) rhs -= inertia_rate(t) * w;
   dx.resize(7);
   dx.head<4>() = attitude::quat_derivative(q, w);  // not normalised: q stays on |q| = 1 to O(h^5)
   dx.tail<3>() = H1.ldlt().solve(rhs);
+}
+
+void RigidBodyModel::set_disturbance(const Vec3& bias, const Vec3& amp, const Vec3& omega, const Vec3& phase) {
+  dist_bias_ = bias, dist_amp_ = amp, dist_omega_ = omega, dist_phase_ = phase;
+}
+
+Vec3 RigidBodyModel::disturbance(double t) const {
+  Vec3 d = dist_bias_;
+  for (int i = 0; i < 3; ++i)
+    if (dist_amp_[i] != 0.0) d[i] += dist_amp_[i] * std::sin(dist_omega_[i] * t + dist_phase_[i]);
+  return d;
 }
 
 void RigidBodyModel::normalize(VecX& x) const { x.head<4>() /= x.head<4>().norm(); }
@@ -97,6 +108,8 @@ void RigidBodyModel::declare_channels(Channels& ch) {
     ch.add(n + ".L." + ax[i], "kg m^2/s", [this, i] { return angular_momentum()[i]; });
   ch.add(n + ".energy", "J", [this] { return kinetic_energy(); });
   for (int i = 0; i < 3; ++i) ch.add(n + ".tau." + ax[i], "N m", [this, i] { return tau_[i]; });
+  if (dist_bias_ != Vec3::Zero() || dist_amp_ != Vec3::Zero())
+    for (int i = 0; i < 3; ++i) ch.add(n + ".dist." + ax[i], "N m", [this, i] { return disturbance(t_)[i]; });
 }
 
 // ---------------------------------------------------------------- parameter helpers

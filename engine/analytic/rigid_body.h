@@ -11,6 +11,8 @@
 // Parameters (rigid_body): inertia [kg m^2] (9 row-major or 6: xx xy xz yy yz zz),
 //   w0 [rad/s] (body), quat0 (w x y z), mass [kg] (default 1, only reported),
 //   torque_limit [N m] (1 or 3 numbers, per-axis saturation of the applied torque, 0 = none).
+// An external disturbance torque in body axes may be added to tau_B (set_disturbance):
+//   d_i(t) = bias_i + amp_i sin(omega_i t + phase_i)   [N m], per axis.
 #pragma once
 
 #include <memory>
@@ -61,6 +63,9 @@ class RigidBodyModel : public AnalyticModel {
   void set_mass(double m) { mass_ = m; }
   void set_torque_limit(const Vec3& limit) { torque_limit_ = limit; }  // [N m], 0 = none per axis
   void set_hdot_term(bool on) { hdot_term_ = on; }
+  // d(t) = bias + amp .* sin(omega t + phase) [N m, rad/s, rad], body axes.
+  void set_disturbance(const Vec3& bias, const Vec3& amp, const Vec3& omega, const Vec3& phase);
+  Vec3 disturbance(double t) const;
 
   Quat attitude() const;
   double kinetic_energy() const;  // 1/2 w^T H1 w [J]
@@ -74,6 +79,7 @@ class RigidBodyModel : public AnalyticModel {
   double t_ = 0.0;             // [s]
   VecX x_;                     // (qw qx qy qz wx wy wz)
   Vec3 tau_ = Vec3::Zero();    // [N m] held body torque after saturation
+  Vec3 dist_bias_ = Vec3::Zero(), dist_amp_ = Vec3::Zero(), dist_omega_ = Vec3::Zero(), dist_phase_ = Vec3::Zero();
 };
 
 // Reads and checks an inertia tensor parameter: symmetric, positive definite.

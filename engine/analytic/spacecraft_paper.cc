@@ -46,7 +46,11 @@ ParamDecls spacecraft_paper_params() {
       .optional("x0", Numbers, "1", "(from quat0)", "initial attitude as a Gibbs vector (or quat0)").count(3)
       .optional("hdot_term", Boolean, "", "false", "include H1dot w in the dynamics (d(H1 w)/dt = tau); the seed omits it")
       .optional("mass", Number, "kg", "1", "mass (reported only), > 0")
-      .optional("torque_limit", Numbers, "N m", "0", "per-axis saturation of the applied torque: 1 or 3 numbers, 0 = none");
+      .optional("torque_limit", Numbers, "N m", "0", "per-axis saturation of the applied torque: 1 or 3 numbers, 0 = none")
+      .optional("dist_bias", Numbers, "N m", "0 0 0", "disturbance torque d = dist_bias + dist_amp sin(dist_omega t + dist_phase), body axes, per axis").count(3)
+      .optional("dist_amp", Numbers, "N m", "0 0 0", "disturbance: amplitude per axis").count(3)
+      .optional("dist_omega", Numbers, "rad/s", "0 0 0", "disturbance: angular frequency per axis").count(3)
+      .optional("dist_phase", Numbers, "rad", "0 0 0", "disturbance: phase per axis").count(3);
 }
 
 std::unique_ptr<AnalyticModel> make_spacecraft_paper_model(const AnalyticSpec& spec, const SceneSpec& scene) {
@@ -64,6 +68,8 @@ std::unique_ptr<AnalyticModel> make_spacecraft_paper_model(const AnalyticSpec& s
   auto model = std::make_unique<SpacecraftPaperModel>(spec.name, H, m, eta, q0, w0, hdot);
   model->set_mass(p.positive("mass", 1.0));
   model->set_torque_limit(read_torque_limit_param(p));
+  model->set_disturbance(p.vec3("dist_bias", Vec3::Zero()), p.vec3("dist_amp", Vec3::Zero()),
+                         p.vec3("dist_omega", Vec3::Zero()), p.vec3("dist_phase", Vec3::Zero()));
   p.reject_unread();
   return model;
 }
