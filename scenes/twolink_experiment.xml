@@ -52,7 +52,7 @@
               model="single_link" fv="0.01" fc="3" Kv="${Kv}" Lambda="${Lambda}"
               p="2" r="2" T="0.002" gamma="100 1e4" gamma_d="3e4 3e6"
               khat0_rho="3" khat0_sigma="2" khat1_sigma="30" lhat0_sigma="300" lhat1_sigma="5000"
-              K1="0.002" K2="1.9" K3="0.085"
+              K1="0.002" K2="1.9" K3="0.085" robustness="eq28"
               amplitude="0.5" frequency="0.5" transient="3"/>
 
   <log decimation="20" channels="arm* ctl.*"/>

@@ -42,7 +42,9 @@ VecX param_vector_or(const ParamMap& pm, const std::string& name, int n, double 
 VecX param_vector(const ParamMap& pm, const std::string& name, int n) {
   VecX v = pm.vector(name);
   if (v.size() == 1) return VecX::Constant(n, v[0]);
-  if (v.size() != n) pm.fail(name, text::cat("expected 1 or ", n, " numbers, got ", v.size()));
+  if (v.size() != n)
+    pm.fail(name, n == 1 ? text::cat("expected 1 number, got ", v.size())
+                         : text::cat("expected 1 (for all) or ", n, " numbers, got ", v.size()));
   return v;
 }
 

@@ -1,6 +1,11 @@
 #include "controllers/manipulator/taylor_adaptive.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 
 #include "controllers/common/text.h"
 #include "controllers/manipulator/manipulator.h"
@@ -106,6 +111,10 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     s.K3 = param_vector(pm, "K3", n, 0.0);
     if ((s.K3.array() < 0.0).any()) pm.fail("K3", "expected bounds >= 0");
   }
+  const std::string rb = pm.string("robustness", "eq10");
+  if (rb == "eq10") s.bounds = ResidueBounds::WindowTime;
+  else if (rb == "eq28") s.bounds = ResidueBounds::WindowEnd;
+  else pm.fail("robustness", text::cat("expected 'eq10' or 'eq28', got '", rb, "'"));
   const std::string sw = pm.string("switch", "sgn");
   if (sw == "sgn") {
     s.sw = SwitchKind::Sgn;
@@ -135,6 +144,12 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     pm.fail("T", text::cat(e.what(), " (T = ", s.T, " s, period = ", h_, " s)"));
   }
   law_ = std::make_unique<TaylorAdaptiveLaw>(model, std::move(s));
+  adapted_.clear();
+  for (int i = 0; i < law_->settings().p; ++i)
+    for (int k = 0; k < m; ++k)
+      if (law_->settings().gamma_k[size_t(i)][k] > 0.0) adapted_.push_back(int(law_->k_offset(i)) + k);
+  for (int j = 0; j < law_->settings().r; ++j)
+    for (int a = 0; a < n; ++a) adapted_.push_back(int(law_->l_offset(j)) + a);
   reset();
 
   // Channels
@@ -161,6 +176,7 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   for (int j = 0; j < law_->settings().r; ++j)
     for (int a = 0; a < n; ++a)
       c.add(text::cat(name_, ".lhat", j, "_", a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
+  c.add(name_ + ".gram_cond", "1", [this] { return gram_n_ ? gram_cond(true) : 0.0; });
 }
 
 void TaylorAdaptiveController::reset() {
@@ -174,6 +190,8 @@ void TaylorAdaptiveController::reset() {
   inertia_err_n_ = 0;
   phi_n_ = 0;
   U_peak_ = 0.0;
+  gram_ = MatX::Zero(theta0_.size(), theta0_.size());
+  gram_n_ = 0;
   phi_now_ = law_->phi_hat(0.0, theta_);
   phi_rate_now_ = law_->phi_rate_hat(0.0, theta_);
   d_now_ = law_->d_hat(0.0, theta_);
@@ -211,6 +229,11 @@ void TaylorAdaptiveController::update(double t, Plant& plant) {
     phi_sum_ += phi_now_;
     ++phi_n_;
   }
+  if (t >= stats_.transient() - 1e-12) {
+    const MatX R = law_->regressor(s, sel_.gather(plant.q()), sel_.gather(plant.qd()), q_des, qd_des, qdd_des);
+    gram_.noalias() += h_ * R.transpose() * R;
+    ++gram_n_;
+  }
   if (!inertia_key_.empty() && t >= stats_.transient() - 1e-12) {
     VecX I;
     if (plant.truth(inertia_key_, I) && I.size() == 1) {
@@ -224,8 +247,67 @@ void TaylorAdaptiveController::update(double t, Plant& plant) {
   law_->contain(theta_);
 }
 
+namespace {
+constexpr double kCondCap = 1e16;
+
+// The normalised Gram matrix of the entries `idx` (unit diagonal; a column that never moved
+// is left out).
+MatX normalised(const MatX& G, const std::vector<int>& idx) {
+  std::vector<int> keep;
+  for (int i : idx)
+    if (G(i, i) > 0.0) keep.push_back(i);
+  MatX N(keep.size(), keep.size());
+  for (size_t a = 0; a < keep.size(); ++a)
+    for (size_t b = 0; b < keep.size(); ++b)
+      N(Eigen::Index(a), Eigen::Index(b)) = G(keep[a], keep[b]) / std::sqrt(G(keep[a], keep[a]) * G(keep[b], keep[b]));
+  return N;
+}
+}  // namespace
+
+double TaylorAdaptiveController::gram_cond(bool with_friction) const {
+  std::vector<int> idx;
+  const auto constant = law_->model().constant_params();
+  for (int i : adapted_) {
+    const bool friction = i < law_->settings().p * law_->m() && constant[size_t(i % law_->m())];
+    if (with_friction || !friction) idx.push_back(i);
+  }
+  const MatX N = normalised(gram_, idx);
+  if (N.rows() == 0) return std::nan("");
+  Eigen::SelfAdjointEigenSolver<MatX> es(N, Eigen::EigenvaluesOnly);
+  const double hi = es.eigenvalues().maxCoeff(), lo = es.eigenvalues().minCoeff();
+  return lo > hi / kCondCap ? hi / lo : kCondCap;
+}
+
+double TaylorAdaptiveController::vif(int entry) const {
+  std::vector<int> others;
+  for (int i : adapted_)
+    if (i != entry) others.push_back(i);
+  if (!(gram_(entry, entry) > 0.0)) return std::nan("");
+  // 1 - R^2 of column `entry` on the others = (g_ee - g_eo G_oo^-1 g_oe) / g_ee.
+  const MatX N = normalised(gram_, others);
+  std::vector<int> kept;
+  for (int i : others)
+    if (gram_(i, i) > 0.0) kept.push_back(i);
+  VecX g(kept.size());
+  for (size_t a = 0; a < kept.size(); ++a)
+    g[Eigen::Index(a)] = gram_(entry, kept[a]) / std::sqrt(gram_(entry, entry) * gram_(kept[a], kept[a]));
+  const double explained = kept.empty() ? 0.0 : g.dot(N.completeOrthogonalDecomposition().solve(g));
+  const double rest = 1.0 - explained;
+  return rest > 1.0 / kCondCap ? 1.0 / rest : kCondCap;
+}
+
 void TaylorAdaptiveController::finish(Metrics& m) {
   stats_.publish(m);
+  if (gram_n_ > 0) {
+    m.set(name_ + ".gram_cond", gram_cond(true), "1");
+    const auto constant = law_->model().constant_params();
+    if (std::find(constant.begin(), constant.end(), true) != constant.end())
+      m.set(name_ + ".gram_cond_no_friction", gram_cond(false), "1");
+    const auto names = law_->model().param_names();
+    for (int k = 0; k < law_->m(); ++k)
+      if (std::find(adapted_.begin(), adapted_.end(), k) != adapted_.end())
+        m.set(name_ + "." + names[size_t(k)] + "_vif", vif(k), "1");
+  }
   m.set(name_ + ".U_peak", U_peak_, "N m");
   m.set(name_ + ".resets", double(resets_), "");
   m.set(name_ + ".reset_jump_max", reset_jump_max_, "");
@@ -273,9 +355,12 @@ ParamDecls taylor_adaptive_params() {
       .optional("lhat<j>_sigma", Numbers, "N m", "", "half-widths of lhat<j>'s projection box, > 0 (none: unbounded)")
       .optional("proj_q", Number, "", "4", "exponent q >= 2 of the smooth projection's box norm")
       .optional("proj_eps", Number, "", "0.1", "projection boundary layer eps in (0, 1)")
-      .optional("K1", Number, "", "0", "robustness U = K1 |Y1| + K2/2 |Y2| + K3: coefficient of |Y1| (or give cp, cd)")
-      .optional("K2", Number, "", "0", "robustness: coefficient of |Y2|/2")
-      .optional("K3", Numbers, "N m", "0", "robustness: constant term (1 number, or one per joint)")
+      .optional("K1", Number, "", "0", "robustness U = K1 |Y1| + K2/2 |Y2| + K3 at s = T: coefficient of |Y1| (or give cp, cd)")
+      .optional("K2", Number, "", "0", "robustness at s = T: coefficient of |Y2|/2")
+      .optional("K3", Numbers, "N m", "0", "robustness at s = T: constant term (1 number, or one per joint)")
+      .choice("robustness", {"eq10", "eq28"}, "eq10",
+              "eq10: the residue bounds at s = t - t0, K1 (s/T)^p, K2 (s/T)^(p-1), K3 (s/T)^r (U = 0 at each window's "
+              "start, the seed's eq. 10); eq28: held at their values at s = T (the constant U of the seed's eq. 28)")
       .optional("cp", Number, "", "0", "bound on phi's p-th derivative: K1 = cp T^p/p!, K2 = cp T^(p-1)/(p-1)! (instead of K1, K2)")
       .optional("cd", Number, "", "0", "bound on d's r-th derivative: K3 = cd T^r/r! (instead of K3)")
       .choice("switch", {"sgn", "sat"}, "sgn", "robustness term U sgn(ev), or U sat(ev / boundary)")

@@ -39,6 +39,14 @@
 //   <ctl>.<name>_mean, _min, _max over the updates after the transient, and
 //   <ctl>.Ihat_err_rms [kg m^2] (after the transient) when the model estimates one joint's
 //   inertia and the plant knows it (truth "link<j>.I", or "I" of a one-joint plant).
+// Identifiability (after the transient): G = sum over the updates of R^T R h, R = d tau / d theta
+//   (TaylorAdaptiveLaw::regressor) over the adapted estimates (gain > 0), normalised to unit
+//   diagonal (D^-1/2 G D^-1/2: scale-free); <ctl>.gram_cond is its condition number
+//   lambda_max / lambda_min (capped at 1e16: numerically singular), <ctl>.gram_cond_no_friction
+//   the same without the adapted friction coefficients, and <ctl>.<name>_vif the variance
+//   inflation factor of each khat0 entry, 1 / (1 - R^2) with R^2 of its column regressed on all
+//   the others (1: orthogonal to them; 1e16: a combination of them, not identifiable). The
+//   channel <ctl>.gram_cond is the running value.
 #pragma once
 
 #include <memory>
@@ -66,6 +74,8 @@ class TaylorAdaptiveController : public Controller {
   double reset_jump_max() const { return reset_jump_max_; }
   long resets() const { return resets_; }
   const TrackingStats& stats() const { return stats_; }
+  const MatX& gram() const { return gram_; }                 // sum of R^T R h after the transient
+  const std::vector<int>& adapted_entries() const { return adapted_; }
 
  private:
   std::shared_ptr<const RegressorRegistry> models_;
@@ -86,6 +96,12 @@ class TaylorAdaptiveController : public Controller {
   VecX phi_sum_, phi_min_, phi_max_;  // of the estimated functions after the transient
   long phi_n_ = 0;
   TaylorEval last_;
+  // Identifiability: the Gram matrix of the law's regressor after the transient.
+  MatX gram_;
+  long gram_n_ = 0;
+  std::vector<int> adapted_;  // theta entries with a gain > 0
+  double gram_cond(bool with_friction) const;
+  double vif(int entry) const;
   VecX phi_now_, phi_rate_now_, d_now_;
   TrackingStats stats_;
 };

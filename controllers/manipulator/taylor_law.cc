@@ -58,12 +58,35 @@ void TaylorAdaptiveLaw::eval(double s, const VecX& q, const VecX& qd, const VecX
     const VecX y = s_.gamma_l[size_t(j)].cwiseProduct(sj * out.ev);
     out.theta_dot.segment(l_offset(j), n_) = s_.proj_l[size_t(j)].apply(l, y, s_.gamma_l[size_t(j)]);
   }
+  // The residue bounds at s (eq. 10) or at T (eq. 28): K(s) = K (s/T)^k.
+  double f1 = 1.0, f2 = 1.0, f3 = 1.0;
+  if (s_.bounds == ResidueBounds::WindowTime) {
+    const double x = std::clamp(s / s_.T, 0.0, 1.0);
+    f1 = ipow(x, s_.p), f2 = ipow(x, s_.p - 1), f3 = ipow(x, s_.r);
+  }
   out.U.resize(n_);
   for (int a = 0; a < n_; ++a) {
-    out.U[a] = s_.K1 * Y1.row(a).cwiseAbs().sum() + s_.K2 * Y2h.row(a).cwiseAbs().sum() + s_.K3[a];
+    out.U[a] = f1 * s_.K1 * Y1.row(a).cwiseAbs().sum() + f2 * s_.K2 * Y2h.row(a).cwiseAbs().sum() + f3 * s_.K3[a];
     const double w = s_.sw == SwitchKind::Sgn ? sgn(out.ev[a]) : std::clamp(out.ev[a] / s_.boundary, -1.0, 1.0);
     out.tau[a] -= out.U[a] * w;
   }
+}
+
+MatX TaylorAdaptiveLaw::regressor(double s, const VecX& q, const VecX& qd, const VecX& q_des, const VecX& qd_des,
+                                  const VecX& qdd_des) const {
+  const VecX e = q - q_des, e_dot = qd - qd_des;
+  const VecX qr_dot = qd_des - s_.Lambda.cwiseProduct(e);
+  const VecX qr_ddot = qdd_des - s_.Lambda.cwiseProduct(e_dot);
+  const MatX Y1 = model_->Y1(q, qd, qr_dot, qr_ddot);
+  const MatX Y2h = 0.5 * model_->Y2(q, qd + qr_dot);
+  MatX R = MatX::Zero(n_, theta_size());
+  for (int i = 0; i < s_.p; ++i) {
+    MatX W = ipow(s, i) * Y1;
+    if (i >= 1) W += double(i) * ipow(s, i - 1) * Y2h;
+    R.middleCols(k_offset(i), m_) = W;
+  }
+  for (int j = 0; j < s_.r; ++j) R.middleCols(l_offset(j), n_) = -ipow(s, j) * MatX::Identity(n_, n_);
+  return R;
 }
 
 void TaylorAdaptiveLaw::rebase(VecX& theta, double shift) const {

@@ -8,8 +8,13 @@
 //   tau = known(q, qd, qr_dot) - Kv ev + Y1 khat_0 + sum_{i=1}^{p-1} W_i khat_i
 //         - sum_{j<r} lhat_j s^j - U .* sw(ev),
 //   W_i = s^i Y1(q, qd, qr_dot, qr_ddot) + i s^(i-1) 1/2 Y2(q, qd + qr_dot),
-//   U_a = K1 |Y1_a|_1 + K2/2 |Y2_a(q, qd + qr_dot)|_1 + K3_a   (row a of each regressor;
-//         K1 >= max |residue of phi|, K2 >= max |its rate|, K3_a >= |residue of d_a|),
+//   U_a = K1(s) |Y1_a|_1 + K2(s)/2 |Y2_a(q, qd + qr_dot)|_1 + K3_a(s)   (row a of each regressor;
+//         K1(s) >= |residue of phi|, K2(s) >= |its rate|, K3_a(s) >= |residue of d_a| at s),
+//   with the bounds of the seed's section 3 at s (eq. 10: |dphi| <= cp s^p / p!, |dphi_dot| <=
+//   cp s^(p-1) / (p-1)!, |dd| <= cd s^r / r!), i.e. K1(s) = K1 (s/T)^p, K2(s) = K2 (s/T)^(p-1),
+//   K3(s) = K3 (s/T)^r from their values K1, K2, K3 at s = T (ResidueBounds::WindowTime, the
+//   default: U starts each window at 0), or held at their values at s = T over the whole window
+//   (ResidueBounds::WindowEnd, the constant U of the seed's simulation, eq. 28),
 //   sw = sgn, or sat(ev / boundary) (a boundary layer that trades exactness for smoothness),
 //   khat_0' = Proj(khat_0, -G_0 Y1^T ev),  khat_i' = Proj(khat_i, -G_i W_i^T ev),
 //   lhat_j' = Proj(lhat_j, +Gd_j s^j ev)   (smooth projection, projection.h).
@@ -38,6 +43,8 @@
 namespace tvsim {
 
 enum class SwitchKind { Sgn, Sat };
+// Where the residue bounds of U are taken: at s = t - t0 (seed 001, eq. 10) or at s = T (eq. 28).
+enum class ResidueBounds { WindowTime, WindowEnd };
 
 struct TaylorSettings {
   int p = 2, r = 2;              // polynomial orders (terms) of phi and d
@@ -45,8 +52,9 @@ struct TaylorSettings {
   VecX Kv, Lambda;               // (n) diagonal gains [N m s/rad], [1/s]
   std::vector<VecX> gamma_k;     // p blocks of size m: diagonal of G_i
   std::vector<VecX> gamma_l;     // r blocks of size n: diagonal of Gd_j
-  double K1 = 0.0, K2 = 0.0;     // robustness bounds (see above)
+  double K1 = 0.0, K2 = 0.0;     // robustness bounds at s = T (see above)
   VecX K3;                       // (n) [N m]
+  ResidueBounds bounds = ResidueBounds::WindowTime;
   SwitchKind sw = SwitchKind::Sgn;
   double boundary = 0.0;         // [rad/s] Sat: width of the layer on ev
   std::vector<SmoothProjection> proj_k;  // p (default: unbounded)
@@ -75,6 +83,12 @@ class TaylorAdaptiveLaw {
   // The law at s = t - t0 [s] with desired q_d, qd_d, qdd_d.
   void eval(double s, const VecX& q, const VecX& qd, const VecX& q_des, const VecX& qd_des, const VecX& qdd_des,
             const VecX& theta, TaylorEval& out) const;
+
+  // The law's regressor in the estimates: d tau / d theta (n x theta_size) at s, the columns
+  // W_i of the khat_i and -s^j I of the lhat_j. Its Gram matrix over a run says which
+  // estimates the run can tell apart (identifiability).
+  MatX regressor(double s, const VecX& q, const VecX& qd, const VecX& q_des, const VecX& qd_des,
+                 const VecX& qdd_des) const;
 
   // Taylor shift of the estimates by `shift` [s] (a reset, or several at once).
   void rebase(VecX& theta, double shift) const;

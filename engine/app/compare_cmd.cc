@@ -22,7 +22,7 @@ namespace {
 
 // What `tvsim compare` was asked for, read back from its parsed subcommand (no globals).
 struct CompareOptions {
-  std::string table = "seed001";     // seed001 | taylor-window | friction
+  std::string table = "seed001";     // seed001 | taylor-window | friction | friction-identifiability
   std::string root;                  // repository root (scenes/)
   std::vector<std::string> plants;   // filter (seed001): single_link, twolink, pouring
   std::vector<std::string> controllers;
@@ -229,33 +229,42 @@ ParamMap edited(const ParamMap& pm, const KV& set, const std::vector<std::string
 
 // The Taylor window (scenes/single_link_taylor_window.xml): T = 1, 5, 10, 20 control
 // periods of 1 ms on both single-link plants, the robustness term following T through the
-// bounds of the scene (section 3 of the seed). Beside the scene's lines (p = r = 2), the
-// same law with constants (p = r = 1: khat0, lhat0 only, re-based at each window start),
+// bounds of the scene (section 3 of the seed), taken at s = t - t0 as in the seed's eq. (10)
+// (robustness = eq10, the default: U = 0 at each window's start) or held at their values at
+// s = T (eq28, the constant U of the seed's simulation). Beside the scene's lines (p = r = 2),
+// the same law with constants (p = r = 1: khat0, lhat0 only, re-based at each window start),
 // whose residues are first order in T: cp = sup |Idot| = 1.5 x 4 pi = 18.85 kg m^2/s,
 // cd = sup |ddot| = 120 x 3 pi = 1131 N m/s, K1 = cp T, K3 = cd T.
 int taylor_window_table(const CompareOptions& opt, const ControllerRegistry& reg) {
   Table table(
-      "| plant | terms p = r | T / period (T [ms]) | RMS error [rad] | peak error [rad] | peak torque [N m] "
+      "| plant | terms p = r | U's bounds | T / period (T [ms]) | RMS error [rad] | peak error [rad] | peak torque [N m] "
       "| RMS torque [N m] | chattering [N m/s] | peak U [N m] | RMS error of Ihat [kg m^2] | status |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const std::string scene = opt.root + "/scenes/single_link_taylor_window.xml";
   for (const char* plant : {"analytic", "bullet"}) {
     for (int terms : {2, 1}) {
-      for (int periods : {1, 5, 10, 20}) {
-        const std::string T = fmt::format("{:g}", 0.001 * periods);
-        const Outcome o = run_scene(load_with(scene, {{"plant", plant}, {"T", T}}), opt, reg, [&](ControllerSpec& c) {
-          if (terms == 1)
-            c.params = edited(c.params, {{"p", "1"}, {"r", "1"}, {"gamma", "100"}, {"gamma_d", "3e4"},
-                                         {"cp", "18.85"}, {"cd", "1131"}},
-                              {"khat1_sigma", "lhat1_sigma"});
-        });
-        const MetricJson& m = o.metrics;
-        table.row(fmt::format("| single link, {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", plant,
-                              terms, periods, periods, num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.e1_peak")),
-                              num(metric(m, "ctl.tau1_peak"), "{:.1f}"), num(metric(m, "ctl.tau1_rms"), "{:.1f}"),
-                              num(metric(m, "ctl.tau1_tv_rate"), "{:.4g}"), num(metric(m, "ctl.U_peak")),
-                              num(metric(m, "ctl.Ihat_err_rms")), o.status),
-                  fmt::format("{} / p = r = {} / T = {} periods", plant, terms, periods), o);
+      for (const char* form : {"eq10", "eq28"}) {
+        for (int periods : {1, 5, 10, 20}) {
+          const std::string T = fmt::format("{:g}", 0.001 * periods);
+          const Outcome o = run_scene(load_with(scene, {{"plant", plant}, {"T", T}}), opt, reg, [&](ControllerSpec& c) {
+            KV set = {{"robustness", form}};
+            std::vector<std::string> erase;
+            if (terms == 1) {
+              set.insert(set.end(), {{"p", "1"}, {"r", "1"}, {"gamma", "100"}, {"gamma_d", "3e4"}, {"cp", "18.85"},
+                                     {"cd", "1131"}});
+              erase = {"khat1_sigma", "lhat1_sigma"};
+            }
+            c.params = edited(c.params, set, erase);
+          });
+          const MetricJson& m = o.metrics;
+          table.row(fmt::format("| single link, {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                                plant, terms, std::string(form) == "eq10" ? "at s (eq. 10)" : "at T (eq. 28)", periods,
+                                periods, num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.e1_peak")),
+                                num(metric(m, "ctl.tau1_peak"), "{:.1f}"), num(metric(m, "ctl.tau1_rms"), "{:.1f}"),
+                                num(metric(m, "ctl.tau1_tv_rate"), "{:.4g}"), num(metric(m, "ctl.U_peak")),
+                                num(metric(m, "ctl.Ihat_err_rms")), o.status),
+                    fmt::format("{} / p = r = {} / {} / T = {} periods", plant, terms, form, periods), o);
+        }
       }
     }
   }
@@ -304,14 +313,61 @@ int friction_table(const CompareOptions& opt, const ControllerRegistry& reg) {
   return table.finish(opt);
 }
 
+
+// Can the run identify the friction? scenes/single_link_friction.xml (analytic single link,
+// friction estimated as in the seed's eq. 27) under the seed's regressor (p = r = 2) and with
+// fewer free functions: p = 1 (no inertia rate), r = 0 (no disturbance estimate), both; on a
+// plant with constant inertia and no disturbance (the favourable case) and on the seed's plant;
+// for the seed's trajectory (0.5 sin(pi t)) and a faster, larger one (0.8 sin(2 pi 1.3 t)).
+// The columns: the Gram matrix's condition number with and without the friction columns, the
+// variance inflation factors of fv and fc (1e16: a combination of the other columns), and the
+// estimates after the transient (true fv = 0.01 N m s, fc = 3 N m).
+int friction_identifiability_table(const CompareOptions& opt, const ControllerRegistry& reg) {
+  Table table(
+      "| plant | p | r | q_d | RMS error [rad] | Gram condition number | without friction | VIF of fv | VIF of fc "
+      "| fv estimate: final, mean (min .. max) [N m s] | fc estimate: final, mean (min .. max) [N m] | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const std::string scene = opt.root + "/scenes/single_link_friction.xml";
+  struct PlantVariant { const char* label; const char* I1; const char* d0; };
+  struct Excitation { const char* label; const char* amplitude; const char* frequency; };
+  for (const PlantVariant& pv : {PlantVariant{"constant I, no d", "0", "0"}, PlantVariant{"seed's (I(t), d(t))", "1.5", "120"}}) {
+    for (const Excitation& ex : {Excitation{"0.5 sin(pi t)", "0.5", "0.5"}, Excitation{"0.8 sin(2 pi 1.3 t)", "0.8", "1.3"}}) {
+      for (const auto& [p, r] : std::vector<std::pair<int, int>>{{2, 2}, {1, 2}, {2, 0}, {1, 0}}) {
+        const Outcome o = run_scene(load_with(scene, {{"I1", pv.I1}, {"d0", pv.d0}, {"amplitude", ex.amplitude},
+                                                      {"frequency", ex.frequency}}),
+                                    opt, reg, [&, p = p, r = r](ControllerSpec& c) {
+          KV set = {{"p", std::to_string(p)}, {"r", std::to_string(r)}};
+          std::vector<std::string> erase;
+          if (p == 1) erase.insert(erase.end(), {"khat1_gamma", "khat1_sigma"});
+          if (r == 0) erase.insert(erase.end(), {"gamma_d", "lhat0_sigma", "lhat1_sigma", "K3"});
+          if (r == 1) erase.insert(erase.end(), {"lhat1_sigma"});
+          if (r == 0) set.push_back({"K3", "0"});
+          if (r == 2) set.push_back({"gamma_d", "3e4 3e6"});
+          c.params = edited(c.params, set, erase);
+        });
+        const MetricJson& m = o.metrics;
+        auto est = [&](const std::string& n) {
+          return fmt::format("{}, {}", num(metric(m, "ctl." + n + "_final")), range(m, "ctl." + n));
+        };
+        table.row(fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", pv.label, p, r, ex.label,
+                              num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.gram_cond")),
+                              num(metric(m, "ctl.gram_cond_no_friction")), num(metric(m, "ctl.fvhat_vif")),
+                              num(metric(m, "ctl.fchat_vif")), est("fvhat"), est("fchat"), o.status),
+                  fmt::format("{} / p = {} r = {} / {}", pv.label, p, r, ex.label), o);
+      }
+    }
+  }
+  return table.finish(opt);
+}
 }  // namespace
 
 CLI::App* add_compare_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "the manipulator laws on the seed-001 plants: markdown tables");
   const std::string root = data_dir();  // installed or source-tree scenes
   cmd->add_option("--table", "seed001 (every controller on every plant, the default), taylor-window (the Taylor "
-                             "window over several control periods), friction (link 1's friction known, adapted, ignored)")
-      ->check(CLI::IsMember({"seed001", "taylor-window", "friction"}));
+                             "window over several control periods), friction (link 1's friction known, adapted, ignored), "
+                             "friction-identifiability (the regressor's Gram matrix with the friction estimated)")
+      ->check(CLI::IsMember({"seed001", "taylor-window", "friction", "friction-identifiability"}));
   cmd->add_option("--root", "repository root (holds scenes/)")->default_str(root);
   cmd->add_option("--plants", "seed001: only these plant families: single_link, twolink, pouring")->expected(1, -1);
   cmd->add_option("--controllers", "seed001: only these controllers: taylor_adaptive, robust_switching, computed_torque, pd")
@@ -334,6 +390,7 @@ int run_compare_command(const CLI::App& cmd) {
   register_builtin_controllers(reg);
   if (opt.table == "taylor-window") return taylor_window_table(opt, reg);
   if (opt.table == "friction") return friction_table(opt, reg);
+  if (opt.table == "friction-identifiability") return friction_identifiability_table(opt, reg);
   return seed001_table(opt, reg);
 }
 

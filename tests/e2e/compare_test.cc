@@ -30,9 +30,18 @@ TEST(CompareCommand, TaylorWindowTableHasEveryRowDone) {
   const auto r = run_tvsim("compare --table taylor-window --duration 0.6", "taylor_window");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   int rows = 0;
+  EXPECT_EQ(rows_done(r.out, &rows), 32) << r.out;
+  EXPECT_EQ(rows, 32);
+  EXPECT_NE(r.out.find("| single link, bullet | 1 | at T (eq. 28) | 20 (20) |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| single link, analytic | 2 | at s (eq. 10) | 1 (1) |"), std::string::npos) << r.out;
+}
+
+TEST(CompareCommand, FrictionIdentifiabilityTableHasEveryRowDone) {
+  const auto r = run_tvsim("compare --table friction-identifiability --duration 2.5", "friction_identifiability");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  int rows = 0;
   EXPECT_EQ(rows_done(r.out, &rows), 16) << r.out;
-  EXPECT_EQ(rows, 16);
-  EXPECT_NE(r.out.find("| single link, bullet | 1 | 20 (20) |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| constant I, no d | 1 | 0 | 0.5 sin(pi t) |"), std::string::npos) << r.out;
 }
 
 TEST(CompareCommand, FrictionTableHasEveryRowDone) {
@@ -52,7 +61,8 @@ TEST(CompareCommand, UnknownTableIsAUsageError) {
 // The scenes of these experiments pass `tvsim check` (what `run` would reject at start-up).
 TEST(LawScenes, PassCheck) {
   for (const char* f : {"single_link_taylor_window.xml", "twolink_experiment_friction.xml",
-                        "spacecraft_slosh_tracking.xml", "single_link_robust.xml"}) {
+                        "spacecraft_slosh_tracking.xml", "single_link_robust.xml", "single_link_friction.xml",
+                        "paper_sac_study.xml", "spacecraft_growth.xml"}) {
     const auto r = run_tvsim("check " + testing::scene(std::string("scenes/") + f), "check");
     EXPECT_EQ(r.exit_code, 0) << f << ": " << r.err;
   }
