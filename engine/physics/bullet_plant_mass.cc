@@ -173,7 +173,9 @@ void BulletPlant::energies() const {
     const std::vector<BodyMass>& bm = masses_.body;
     double T = kinetic_energy(bm, k), U = 0.0;
     const Vec3 P = linear_momentum(bm, k);
-    for (size_t b = 0; b < bm.size(); ++b) U -= bm[b].mass * pm.gravity.dot(k.p[b]);
+    // A fixed base is welded to the world: its mass (1 kg unless the scene gives one) is not
+    // part of the system, and its m g z would only add a constant.
+    for (size_t b = pm.floating ? 0 : 1; b < bm.size(); ++b) U -= bm[b].mass * pm.gravity.dot(k.p[b]);
     // Kinetic energy of the rotor inertia (armature) and the joint springs' potential.
     for (size_t i = 0; i < pm.links.size(); ++i) {
       const PlantLink& L = pm.links[i];

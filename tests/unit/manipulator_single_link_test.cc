@@ -29,7 +29,7 @@ Loop run_taylor() {
             make_params("controller", {{"model", "single_link"}, {"fv", "0.01"}, {"fc", "3"}, {"Kv", "100"},
                                        {"Lambda", "20"}, {"p", "2"}, {"r", "2"}, {"T", "0.002"},
                                        {"gamma", "100 1e4"}, {"gamma_d", "3e4 3e6"}, {"K1", "0.002"}, {"K2", "1.9"},
-                                       {"K3", "0.085"}, {"khat0_rho", "3"}, {"khat0_sigma", "2"},
+                                       {"K3", "0.085"}, {"robustness", "eq28"}, {"khat0_rho", "3"}, {"khat0_sigma", "2"},
                                        {"khat1_sigma", "30"}, {"lhat0_sigma", "200"}, {"lhat1_sigma", "2000"},
                                        {"amplitude", "0.5"}, {"frequency", "0.5"}}),
             1e-4, 1e-3, 5.0);

@@ -102,7 +102,7 @@ TEST(TaylorAdaptive, ProjectionKeepsEveryEstimateInsideItsBox) {
   auto pm = testing::make_params(
       "controller", {{"model", "single_link"}, {"fv", "0.01"}, {"fc", "3"}, {"Kv", "100"}, {"Lambda", "20"},
                      {"p", "2"}, {"r", "2"}, {"T", "0.002"}, {"gamma", "100 1e4"}, {"gamma_d", "1e5 1e7"},
-                     {"K1", "0.002"}, {"K2", "1.9"}, {"K3", "0.085"}, {"khat0_rho", "3"}, {"khat0_sigma", "0.5"},
+                     {"K1", "0.002"}, {"K2", "1.9"}, {"K3", "0.085"}, {"robustness", "eq28"}, {"khat0_rho", "3"}, {"khat0_sigma", "0.5"},
                      {"khat1_sigma", "5"}, {"lhat0_sigma", "60"}, {"lhat1_sigma", "300"}, {"proj_q", "4"},
                      {"proj_eps", "0.1"}, {"amplitude", "0.5"}, {"frequency", "0.5"}});
   testing::Loop loop(std::move(plant), "taylor_adaptive", std::move(pm), 1e-4, 1e-3, 3.0);
