@@ -31,6 +31,7 @@
   <param name="hub_inertia" value="32.0400203 2.22651254 1.0547368 28.6208606 1.90042622 24.4391191" unit="kg m^2"
          doc="the hub's inertia about its centre (xx xy xz yy yz zz): R diag((1 - m) (50, 42, 36) - 1.5) R^T"/>
   <param name="eta" value="0.2" unit="1/s" doc="pump rate constant (seed 000: eta = 0.2)"/>
+  <param name="pump_start" value="0" unit="s" doc="when the pumps start (m = 0: after the run, so that nothing moves)"/>
   <param name="P" value="75" unit="N m s" doc="constant part of kD (the whole gain of the baselines)"/>
   <param name="Gamma" value="500" doc="adaptation gain"/>
   <param name="rpy0" value="0.2 -0.1 0.15" unit="rad" doc="initial attitude (roll pitch yaw)"/>
@@ -55,12 +56,12 @@
     <tank name="m1" radius="0.25" density="1021" fill_mass="0" model="constant_volume_sphere" pos="0.413949236 -0.658241426 -0.235296100"/>
     <tank name="p2" radius="0.25" density="1021" fill_mass="0" model="constant_volume_sphere" pos="-0.022804527 -0.321088668 0.858127042"/>
     <tank name="m2" radius="0.25" density="1021" fill_mass="0" model="constant_volume_sphere" pos="0.022804527 0.321088668 -0.858127042"/>
-    <pump name="pump_p0" from="c" to="p0" law="first_order" eta="${eta}" target="${target}" fit="true"/>
-    <pump name="pump_m0" from="c" to="m0" law="first_order" eta="${eta}" target="${target}"/>
-    <pump name="pump_p1" from="c" to="p1" law="first_order" eta="${eta}" target="${target}"/>
-    <pump name="pump_m1" from="c" to="m1" law="first_order" eta="${eta}" target="${target}"/>
-    <pump name="pump_p2" from="c" to="p2" law="first_order" eta="${eta}" target="${target}"/>
-    <pump name="pump_m2" from="c" to="m2" law="first_order" eta="${eta}" target="${target}"/>
+    <pump name="pump_p0" from="c" to="p0" law="first_order" eta="${eta}" target="${target}" start="${pump_start}" fit="true"/>
+    <pump name="pump_m0" from="c" to="m0" law="first_order" eta="${eta}" target="${target}" start="${pump_start}"/>
+    <pump name="pump_p1" from="c" to="p1" law="first_order" eta="${eta}" target="${target}" start="${pump_start}"/>
+    <pump name="pump_m1" from="c" to="m1" law="first_order" eta="${eta}" target="${target}" start="${pump_start}"/>
+    <pump name="pump_p2" from="c" to="p2" law="first_order" eta="${eta}" target="${target}" start="${pump_start}"/>
+    <pump name="pump_m2" from="c" to="m2" law="first_order" eta="${eta}" target="${target}" start="${pump_start}"/>
     <torque_actuator name="ideal"/>
   </multibody>
   <load name="dx" type="torque" body="sc" frame="body"><sine amplitude="${dist_ax} 0 0" frequency="${dist_fx}" phase="${dist_px}"/></load>

@@ -23,7 +23,7 @@ summary=()
 for t in scene sweep world; do
   case $t in
     scene) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/scene tests/fuzz/regressions scenes tests/fixtures/scenes tests/fixtures/malformed tests/fixtures/startup) ;;
-    sweep) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/sweep tests/fuzz/regressions scenes/sweeps tests/fixtures/sweeps) ;;
+    sweep) budget=$(( (secs + 1) / 2 )); seeds=(tests/fuzz/corpus/sweep tests/fuzz/regressions scenes/sweeps scenes/studies tests/fixtures/sweeps) ;;
     world) budget=$secs; seeds=(tests/fuzz/corpus/world tests/fixtures/startup) ;;
   esac
   dict=tests/fuzz/$t.dict

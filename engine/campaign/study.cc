@@ -256,6 +256,7 @@ class StudyParser {
     m.widen = f.number("widen", 4.0);
     if (auto v = f.get("max_widen")) m.max_widen = int(f.integer(*v));
     m.log_scale = f.choice("scale", {"log", "linear"}, 0) == 0;
+    m.highest_root = f.choice("root", {"lowest", "highest"}, 0) == 1;
     f.finish();
     no_children(e);
     if (!(m.low < m.high)) f.fail_at("high", "expected low < high");
@@ -365,7 +366,9 @@ std::string round_name(int k) { return fmt::format("{:03d}", k); }
 //   evaluates the midpoints on both sides of the closest point, kRefineRounds times; a sign change
 //   is bracketed, else the extremum does not reach the target: Unmatched, saying where it came
 //   closest.
-//   Bracketed: Illinois false position until |r| <= tolerance |target|.
+//   Bracketed: Illinois false position until |r| <= tolerance |target|. Of several sign
+//   changes among the points, the first from low (root = lowest, the default) or from high
+//   (root = highest).
 struct Search {
   enum class Phase { Ends, Scan, Refine, Widen, Bracketed, Matched, Unmatched } phase = Phase::Ends;
   double xa = 0, ra = kNaN, xb = 0, rb = kNaN;  // the two ends (a below b in x)
@@ -376,6 +379,7 @@ struct Search {
   int dir = 0;            // Widen: -1 below low, +1 above high
   int awaiting = 0;       // evaluations of the current round not yet taken
   std::vector<std::pair<double, double>> pts;  // every (x, r) so far
+  std::map<double, json> hits;  // the points within the tolerance (x -> the run's metrics)
   double x_final = kNaN;  // the matched point
   double target = kNaN;
   std::string reason;
@@ -672,13 +676,16 @@ class Planner {
       return;
     }
     const double r = f - se.target;
-    if (within(m, r, se.target)) {
+    auto matched_at = [&](double xm, const json& metrics) {
       se.phase = Search::Phase::Matched;
-      se.x_final = x;
-      se.final_metrics = res.metrics;
-      se.final_status = res.status;
-      return;
-    }
+      se.x_final = xm;
+      se.final_metrics = metrics;
+      se.final_status = "done";
+    };
+    const bool hit = within(m, r, se.target);
+    // Inside the chosen bracket any point within the tolerance is the match.
+    if (hit && se.phase == Search::Phase::Bracketed) return matched_at(x, res.metrics);
+    if (hit) se.hits[x] = res.metrics;
     se.pts.emplace_back(x, r);
     std::sort(se.pts.begin(), se.pts.end());
     if (se.awaiting > 0) return;  // the rest of this round's points first
@@ -690,25 +697,38 @@ class Planner {
                          format_number(to_value(m, best->first)), format_number(best->second + se.target),
                          format_number(se.target));
     };
-    auto bracket_from_points = [&] {
-      for (size_t k = 0; k + 1 < se.pts.size(); ++k)
-        if ((se.pts[k].second < 0) != (se.pts[k + 1].second < 0)) {
-          se.xa = se.pts[k].first, se.ra = se.pts[k].second;
-          se.xb = se.pts[k + 1].first, se.rb = se.pts[k + 1].second;
+    // The root the rule asks for among the points so far: walking from the low end (root =
+    // lowest) or the high end (highest), the first point within the tolerance (matched) or
+    // the first sign change (bracketed).
+    auto choose_from_points = [&] {
+      const size_t n = se.pts.size();
+      for (size_t i = 0; i < n; ++i) {
+        const size_t k = m.highest_root ? n - 1 - i : i;
+        if (se.hits.count(se.pts[k].first)) {
+          matched_at(se.pts[k].first, se.hits[se.pts[k].first]);
+          return true;
+        }
+        if (i + 1 == n) break;
+        const size_t a = m.highest_root ? k - 1 : k, b = a + 1;
+        if ((se.pts[a].second < 0) != (se.pts[b].second < 0)) {
+          se.xa = se.pts[a].first, se.ra = se.pts[a].second;
+          se.xb = se.pts[b].first, se.rb = se.pts[b].second;
           se.side = 0;
           se.phase = Search::Phase::Bracketed;
           return true;
         }
+      }
       return false;
     };
     switch (se.phase) {
       case Search::Phase::Ends:
-        if (!bracket_from_points()) se.phase = Search::Phase::Scan;
+        // The highest root may lie inside even when the ends bracket one: scan first.
+        if (m.highest_root || !choose_from_points()) se.phase = Search::Phase::Scan;
         break;
       case Search::Phase::Scan:
       case Search::Phase::Refine:
       case Search::Phase::Widen: {
-        if (bracket_from_points()) break;
+        if (choose_from_points()) break;
         if (se.phase == Search::Phase::Widen) ++se.widenings;
         if (se.phase == Search::Phase::Refine) ++se.refinements;
         const size_t best = closest_index(se);

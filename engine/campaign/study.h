@@ -68,6 +68,7 @@ struct StudyMatch {
   double widen = 4.0;
   int max_widen = 4;
   bool log_scale = true;
+  bool highest_root = false;  // of several sign changes, the one at the highest value (root="highest")
   SourceLoc loc;
 };
 

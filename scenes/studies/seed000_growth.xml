@@ -12,22 +12,27 @@
     A reduced run (CI): --replicates 2 --set duration=12.
   </description>
   <!-- Each level: the pumped mass per outer tank (16.667 m kg) and the hub's inertia
-       R diag((1 - m) (50, 42, 36) - 1.5) R^T, so that H(0) = (1 - m) H and H(inf) = H. -->
+       R diag((1 - m) (50, 42, 36) - 1.5) R^T, so that H(0) = (1 - m) H and H(inf) = H. At m = 0
+       the pumps start after the run (a pump's target must be positive): nothing moves. -->
   <factor name="m" param="m">
     <level value="0">
-      <set param="target" value="0"/>
+      <set param="target" value="1"/>
+      <set param="pump_start" value="1e6"/>
       <set param="hub_inertia" value="46.4143147 3.18073221 1.50676685 41.5298008 2.7148946 35.5558844"/>
     </level>
     <level value="0.08">
       <set param="target" value="1.33333333"/>
+      <set param="pump_start" value="0"/>
       <set param="hub_inertia" value="42.5811696 2.92627363 1.38622551 38.0874167 2.49770303 32.5914137"/>
     </level>
     <level value="0.3">
       <set param="target" value="5"/>
+      <set param="pump_start" value="0"/>
       <set param="hub_inertia" value="32.0400203 2.22651254 1.0547368 28.6208606 1.90042622 24.4391191"/>
     </level>
     <level value="0.6">
       <set param="target" value="10"/>
+      <set param="pump_start" value="0"/>
       <set param="hub_inertia" value="17.6657259 1.27229288 0.602706742 15.7119203 1.08595784 13.3223538"/>
     </level>
   </factor>
@@ -54,13 +59,16 @@
     <set param="controller" value="adaptive_slotine_li"/>
     <match param="P" metric="ctl.err_rms" low="10" high="1000" tolerance="0.01" max_iterations="20"/>
   </controller>
+  <!-- the same RMS torque: how well does it track? The RMS torque over a run is U-shaped in P
+       (the initial transient's torque falls as P rises, the feedback's then rises): of two gains
+       with the same torque the higher one tracks better, and the match takes it (root="highest"). -->
   <controller name="slotine_li_same_torque">
     <set param="controller" value="adaptive_slotine_li"/>
-    <match param="P" metric="ctl.tau_rms" low="10" high="1000" tolerance="0.01" max_iterations="20"/>
+    <match param="P" metric="ctl.tau_rms" low="10" high="1000" tolerance="0.01" max_iterations="20" root="highest"/>
   </controller>
   <controller name="pd_same_torque">
     <set param="controller" value="pd_attitude"/>
-    <match param="P" metric="ctl.tau_rms" low="10" high="1000" tolerance="0.01" max_iterations="20"/>
+    <match param="P" metric="ctl.tau_rms" low="10" high="1000" tolerance="0.01" max_iterations="20" root="highest"/>
   </controller>
 
   <metric name="ctl.err_rms" better="lower"/>

@@ -37,14 +37,16 @@
     <set param="controller" value="adaptive_slotine_li"/>
     <match param="P" metric="ctl.err_rms" low="5" high="500" tolerance="0.01" max_iterations="20"/>
   </controller>
-  <!-- the same RMS torque: how well does it track? -->
+  <!-- the same RMS torque: how well does it track? The RMS torque over a run is U-shaped in P
+       (the initial transient's torque falls as P rises, the feedback's then rises): of two gains
+       with the same torque the higher one tracks better, and the match takes it (root="highest"). -->
   <controller name="slotine_li_same_torque">
     <set param="controller" value="adaptive_slotine_li"/>
-    <match param="P" metric="ctl.tau_rms" low="5" high="500" tolerance="0.01" max_iterations="20"/>
+    <match param="P" metric="ctl.tau_rms" low="5" high="500" tolerance="0.01" max_iterations="20" root="highest"/>
   </controller>
   <controller name="pd_same_torque">
     <set param="controller" value="pd_attitude"/>
-    <match param="P" metric="ctl.tau_rms" low="5" high="500" tolerance="0.01" max_iterations="20"/>
+    <match param="P" metric="ctl.tau_rms" low="5" high="500" tolerance="0.01" max_iterations="20" root="highest"/>
   </controller>
 
   <metric name="ctl.err_rms" better="lower"/>

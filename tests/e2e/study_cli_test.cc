@@ -63,6 +63,9 @@ void expect_matched_within_1_percent(const fs::path& d) {
     EXPECT_TRUE(found);
   }
   EXPECT_GT(matched, 0);
+  // Every candidate's and unmatched baseline's run ran to the end.
+  for (const auto& r : st["runs"])
+    if (!r.contains("match")) EXPECT_EQ(r["status"], "done") << r.dump();
 }
 
 TEST(StudyCli, ThePaperStudyReducedWritesItsTablesAndMatchesTheTorque) {

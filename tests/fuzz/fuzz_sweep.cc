@@ -1,10 +1,12 @@
-// libFuzzer target: the sweep reader and the case expansion on arbitrary text. Bad input
-// must be an InputError; anything else is a bug.
+// libFuzzer target: the sweep reader and the case expansion on arbitrary text, and the study
+// reader (the same conventions) with its levels and replicate draws. Bad input must be an
+// InputError; anything else is a bug.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "engine/campaign/study.h"
 #include "engine/campaign/sweep.h"
 #include "tvsim/error.h"
 
@@ -17,6 +19,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (long i : {0L, n / 2, n - 1})
       if (i >= 0 && i < n) (void)tvsim::expand_case(s, i);
     (void)tvsim::parameter_columns(s);
+  } catch (const tvsim::InputError& e) {
+    (void)e.what();
+  }
+  try {
+    tvsim::StudySpec st = tvsim::parse_study_string(text, "/nonexistent-tvsim-fuzz-root/study.xml");
+    const long levels = st.level_count();
+    for (long l : {0L, levels - 1})
+      if (l >= 0 && l < levels) (void)tvsim::level_sets(st, l), (void)tvsim::level_values(st, l);
+    for (long r : {0L, st.replicates() - 1})
+      if (r >= 0) (void)tvsim::replicate_sets(st, r);
   } catch (const tvsim::InputError& e) {
     (void)e.what();
   }

@@ -137,6 +137,18 @@ TEST(StudyPlan, BeyondTheBracketTheSearchWidensAndAnUnreachableTargetIsReported)
         EXPECT_NEAR(m.value, 10.0 * std::exp(-std::sqrt(0.5)), 0.03 * 4.93);
       }
     }
+    // root="highest": the upper root, 10 exp(+sqrt(0.5)).
+    std::string hi = kStudy;
+    const std::string tol = "tolerance=\"0.01\"";
+    hi.replace(hi.find(tol), tol.size(), tol + " root=\"highest\"");
+    const StudySpec sh = parse_study_string(hi, "/virtual/fake_high.xml");
+    const fs::path dh = fs::temp_directory_path() / "study_extremum_high";
+    fs::remove_all(dh);
+    drive(sh, dh, u, [](long, long) { return 2.5; });
+    for (const auto& m : analyse_study(sh, dh.string()).matching) {
+      EXPECT_EQ(m.status, "matched");
+      EXPECT_NEAR(m.value, 10.0 * std::exp(std::sqrt(0.5)), 0.03 * 20.3);
+    }
     // The unmatched pairs are left out of the comparisons of level 0.
     for (const auto& c : analyse_study(s, dir.string()).comparisons)
       if (c.baseline == "matched") {
