@@ -125,6 +125,7 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
     pm.fail("switch", text::cat("expected 'sgn' or 'sat', got '", sw, "'"));
   }
   stats_.configure(name_, sel_, pm.non_negative("transient", 0.5));
+  gram_memory_ = pm.non_negative("gram_memory", 0.0);
   pm.reject_unread();
 
   h_ = ctx.period > 0.0 ? ctx.period : ctx.dt;
@@ -176,7 +177,9 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   for (int j = 0; j < law_->settings().r; ++j)
     for (int a = 0; a < n; ++a)
       c.add(text::cat(name_, ".lhat", j, "_", a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
-  c.add(name_ + ".gram_cond", "1", [this] { return gram_n_ ? gram_cond(true) : 0.0; });
+  c.add(name_ + ".gram_cond", "1", [this] { return gram_n_ ? gram_cond(gram_, true) : 0.0; });
+  if (gram_memory_ > 0.0)
+    c.add(name_ + ".gram_cond_windowed", "1", [this] { return gram_n_ ? gram_cond(gram_w_, true) : 0.0; });
 }
 
 void TaylorAdaptiveController::reset() {
@@ -191,7 +194,10 @@ void TaylorAdaptiveController::reset() {
   phi_n_ = 0;
   U_peak_ = 0.0;
   gram_ = MatX::Zero(theta0_.size(), theta0_.size());
+  gram_w_ = gram_;
   gram_n_ = 0;
+  cond_w_.clear();
+  vif_w_.assign(size_t(law_->m()), {});
   phi_now_ = law_->phi_hat(0.0, theta_);
   phi_rate_now_ = law_->phi_rate_hat(0.0, theta_);
   d_now_ = law_->d_hat(0.0, theta_);
@@ -233,6 +239,17 @@ void TaylorAdaptiveController::update(double t, Plant& plant) {
     const MatX R = law_->regressor(s, sel_.gather(plant.q()), sel_.gather(plant.qd()), q_des, qd_des, qdd_des);
     gram_.noalias() += h_ * R.transpose() * R;
     ++gram_n_;
+    if (gram_memory_ > 0.0) {
+      // The Gram matrix over the estimator's memory: exponential forgetting with time constant
+      // gram_memory, sampled once the window is full.
+      gram_w_ *= std::exp(-h_ / gram_memory_);
+      gram_w_.noalias() += h_ * R.transpose() * R;
+      if (t >= stats_.transient() + 3.0 * gram_memory_) {
+        cond_w_.push_back(gram_cond(gram_w_, true));
+        for (int k = 0; k < law_->m(); ++k)
+          if (std::find(adapted_.begin(), adapted_.end(), k) != adapted_.end()) vif_w_[size_t(k)].push_back(vif(gram_w_, k));
+      }
+    }
   }
   if (!inertia_key_.empty() && t >= stats_.transient() - 1e-12) {
     VecX I;
@@ -264,33 +281,33 @@ MatX normalised(const MatX& G, const std::vector<int>& idx) {
 }
 }  // namespace
 
-double TaylorAdaptiveController::gram_cond(bool with_friction) const {
+double TaylorAdaptiveController::gram_cond(const MatX& gram, bool with_friction) const {
   std::vector<int> idx;
   const auto constant = law_->model().constant_params();
   for (int i : adapted_) {
     const bool friction = i < law_->settings().p * law_->m() && constant[size_t(i % law_->m())];
     if (with_friction || !friction) idx.push_back(i);
   }
-  const MatX N = normalised(gram_, idx);
+  const MatX N = normalised(gram, idx);
   if (N.rows() == 0) return std::nan("");
   Eigen::SelfAdjointEigenSolver<MatX> es(N, Eigen::EigenvaluesOnly);
   const double hi = es.eigenvalues().maxCoeff(), lo = es.eigenvalues().minCoeff();
   return lo > hi / kCondCap ? hi / lo : kCondCap;
 }
 
-double TaylorAdaptiveController::vif(int entry) const {
+double TaylorAdaptiveController::vif(const MatX& gram, int entry) const {
   std::vector<int> others;
   for (int i : adapted_)
     if (i != entry) others.push_back(i);
-  if (!(gram_(entry, entry) > 0.0)) return std::nan("");
+  if (!(gram(entry, entry) > 0.0)) return std::nan("");
   // 1 - R^2 of column `entry` on the others = (g_ee - g_eo G_oo^-1 g_oe) / g_ee.
-  const MatX N = normalised(gram_, others);
+  const MatX N = normalised(gram, others);
   std::vector<int> kept;
   for (int i : others)
-    if (gram_(i, i) > 0.0) kept.push_back(i);
+    if (gram(i, i) > 0.0) kept.push_back(i);
   VecX g(kept.size());
   for (size_t a = 0; a < kept.size(); ++a)
-    g[Eigen::Index(a)] = gram_(entry, kept[a]) / std::sqrt(gram_(entry, entry) * gram_(kept[a], kept[a]));
+    g[Eigen::Index(a)] = gram(entry, kept[a]) / std::sqrt(gram(entry, entry) * gram(kept[a], kept[a]));
   const double explained = kept.empty() ? 0.0 : g.dot(N.completeOrthogonalDecomposition().solve(g));
   const double rest = 1.0 - explained;
   return rest > 1.0 / kCondCap ? 1.0 / rest : kCondCap;
@@ -299,14 +316,24 @@ double TaylorAdaptiveController::vif(int entry) const {
 void TaylorAdaptiveController::finish(Metrics& m) {
   stats_.publish(m);
   if (gram_n_ > 0) {
-    m.set(name_ + ".gram_cond", gram_cond(true), "1");
+    m.set(name_ + ".gram_cond", gram_cond(gram_, true), "1");
     const auto constant = law_->model().constant_params();
     if (std::find(constant.begin(), constant.end(), true) != constant.end())
-      m.set(name_ + ".gram_cond_no_friction", gram_cond(false), "1");
+      m.set(name_ + ".gram_cond_no_friction", gram_cond(gram_, false), "1");
     const auto names = law_->model().param_names();
     for (int k = 0; k < law_->m(); ++k)
       if (std::find(adapted_.begin(), adapted_.end(), k) != adapted_.end())
-        m.set(name_ + "." + names[size_t(k)] + "_vif", vif(k), "1");
+        m.set(name_ + "." + names[size_t(k)] + "_vif", vif(gram_, k), "1");
+    auto median = [](std::vector<double> v) {
+      if (v.empty()) return std::nan("");
+      std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    if (gram_memory_ > 0.0) {
+      m.set(name_ + ".gram_cond_windowed", median(cond_w_), "1");
+      for (int k = 0; k < law_->m(); ++k)
+        if (!vif_w_[size_t(k)].empty()) m.set(name_ + "." + names[size_t(k)] + "_vif_windowed", median(vif_w_[size_t(k)]), "1");
+    }
   }
   m.set(name_ + ".U_peak", U_peak_, "N m");
   m.set(name_ + ".resets", double(resets_), "");
@@ -364,6 +391,9 @@ ParamDecls taylor_adaptive_params() {
       .optional("cp", Number, "", "0", "bound on phi's p-th derivative: K1 = cp T^p/p!, K2 = cp T^(p-1)/(p-1)! (instead of K1, K2)")
       .optional("cd", Number, "", "0", "bound on d's r-th derivative: K3 = cd T^r/r! (instead of K3)")
       .choice("switch", {"sgn", "sat"}, "sgn", "robustness term U sgn(ev), or U sat(ev / boundary)")
+      .optional("gram_memory", Number, "s", "0",
+                "> 0: also the regressor's Gram matrix over this memory (exponential forgetting): metrics "
+                "gram_cond_windowed, <name>_vif_windowed (medians over the run), channel gram_cond_windowed")
       .optional("boundary", Number, "rad/s", "", "boundary-layer width of sat (required with switch=sat)")
       .include(joint_selection_params())
       .include(trajectory_params())

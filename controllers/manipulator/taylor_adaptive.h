@@ -46,7 +46,11 @@
 //   the same without the adapted friction coefficients, and <ctl>.<name>_vif the variance
 //   inflation factor of each khat0 entry, 1 / (1 - R^2) with R^2 of its column regressed on all
 //   the others (1: orthogonal to them; 1e16: a combination of them, not identifiable). The
-//   channel <ctl>.gram_cond is the running value.
+//   channel <ctl>.gram_cond is the running value. With gram_memory > 0 [s] the same over the
+//   estimator's memory (G_w = sum e^(-(t - t_k)/gram_memory) R_k^T R_k h): the medians over the
+//   run of its condition number and VIFs, <ctl>.gram_cond_windowed and <ctl>.<name>_vif_windowed
+//   (the estimates re-based each window and adapting fast, such as lhat0, behave as free
+//   functions of time: only over their memory are they constants).
 #pragma once
 
 #include <memory>
@@ -97,11 +101,14 @@ class TaylorAdaptiveController : public Controller {
   long phi_n_ = 0;
   TaylorEval last_;
   // Identifiability: the Gram matrix of the law's regressor after the transient.
-  MatX gram_;
+  MatX gram_, gram_w_;          // over the run; over the last gram_memory_ seconds (forgetting)
   long gram_n_ = 0;
-  std::vector<int> adapted_;  // theta entries with a gain > 0
-  double gram_cond(bool with_friction) const;
-  double vif(int entry) const;
+  double gram_memory_ = 0.0;    // [s], 0 = no windowed Gram
+  std::vector<double> cond_w_;  // windowed condition numbers, per update once the window is full
+  std::vector<std::vector<double>> vif_w_;  // windowed VIF of each khat0 entry, per update
+  std::vector<int> adapted_;    // theta entries with a gain > 0
+  double gram_cond(const MatX& gram, bool with_friction) const;
+  double vif(const MatX& gram, int entry) const;
   VecX phi_now_, phi_rate_now_, d_now_;
   TrackingStats stats_;
 };

@@ -317,42 +317,46 @@ int friction_table(const CompareOptions& opt, const ControllerRegistry& reg) {
 // Can the run identify the friction? scenes/single_link_friction.xml (analytic single link,
 // friction estimated as in the seed's eq. 27) under the seed's regressor (p = r = 2) and with
 // fewer free functions: p = 1 (no inertia rate), r = 0 (no disturbance estimate), both; on a
-// plant with constant inertia and no disturbance (the favourable case) and on the seed's plant;
-// for the seed's trajectory (0.5 sin(pi t)) and a faster, larger one (0.8 sin(2 pi 1.3 t)).
-// The columns: the Gram matrix's condition number with and without the friction columns, the
-// variance inflation factors of fv and fc (1e16: a combination of the other columns), and the
-// estimates after the transient (true fv = 0.01 N m s, fc = 3 N m).
+// plant with constant inertia and no disturbance (the favourable case: no residues, U = 0)
+// and on the seed's plant (U of its eq. 28); for the seed's trajectory (0.5 sin(pi t)) and a
+// faster, larger one (0.8 sin(2 pi 1.3 t)). The columns: the Gram matrix's condition number
+// over the run with and without the friction columns, the variance inflation factors of fv
+// and fc over the run and over the estimator's memory (50 ms, gram_memory: the re-based
+// disturbance estimate is a free function of time, a constant only over its memory; medians
+// over the run; 1e16: a combination of the other columns), and the estimates after the
+// transient (true fv = 0.01 N m s, fc = 3 N m).
 int friction_identifiability_table(const CompareOptions& opt, const ControllerRegistry& reg) {
   Table table(
       "| plant | p | r | q_d | RMS error [rad] | Gram condition number | without friction | VIF of fv | VIF of fc "
-      "| fv estimate: final, mean (min .. max) [N m s] | fc estimate: final, mean (min .. max) [N m] | status |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| VIF of fv, 50 ms | VIF of fc, 50 ms | fv estimate: final, mean (min .. max) [N m s] "
+      "| fc estimate: final, mean (min .. max) [N m] | status |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const std::string scene = opt.root + "/scenes/single_link_friction.xml";
-  struct PlantVariant { const char* label; const char* I1; const char* d0; };
+  struct PlantVariant { const char* label; const char* I1; const char* d0; bool residues; };
   struct Excitation { const char* label; const char* amplitude; const char* frequency; };
-  for (const PlantVariant& pv : {PlantVariant{"constant I, no d", "0", "0"}, PlantVariant{"seed's (I(t), d(t))", "1.5", "120"}}) {
+  for (const PlantVariant& pv : {PlantVariant{"constant I, no d", "0", "0", false},
+                                 PlantVariant{"seed's (I(t), d(t))", "1.5", "120", true}}) {
     for (const Excitation& ex : {Excitation{"0.5 sin(pi t)", "0.5", "0.5"}, Excitation{"0.8 sin(2 pi 1.3 t)", "0.8", "1.3"}}) {
       for (const auto& [p, r] : std::vector<std::pair<int, int>>{{2, 2}, {1, 2}, {2, 0}, {1, 0}}) {
         const Outcome o = run_scene(load_with(scene, {{"I1", pv.I1}, {"d0", pv.d0}, {"amplitude", ex.amplitude},
                                                       {"frequency", ex.frequency}}),
                                     opt, reg, [&, p = p, r = r](ControllerSpec& c) {
-          KV set = {{"p", std::to_string(p)}, {"r", std::to_string(r)}};
-          std::vector<std::string> erase;
+          KV set = {{"p", std::to_string(p)}, {"r", std::to_string(r)}, {"gram_memory", "0.05"}};
+          std::vector<std::string> erase = {"K1", "K2", "K3"};
           if (p == 1) erase.insert(erase.end(), {"khat1_gamma", "khat1_sigma"});
-          if (r == 0) erase.insert(erase.end(), {"gamma_d", "lhat0_sigma", "lhat1_sigma", "K3"});
-          if (r == 1) erase.insert(erase.end(), {"lhat1_sigma"});
-          if (r == 0) set.push_back({"K3", "0"});
-          if (r == 2) set.push_back({"gamma_d", "3e4 3e6"});
+          if (r == 0) erase.insert(erase.end(), {"gamma_d", "lhat0_sigma", "lhat1_sigma"});
+          if (pv.residues) set.insert(set.end(), {{"K1", "0.002"}, {"K2", "1.9"}, {"K3", r == 0 ? "0" : "0.085"}});
           c.params = edited(c.params, set, erase);
         });
         const MetricJson& m = o.metrics;
         auto est = [&](const std::string& n) {
           return fmt::format("{}, {}", num(metric(m, "ctl." + n + "_final")), range(m, "ctl." + n));
         };
-        table.row(fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", pv.label, p, r, ex.label,
-                              num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.gram_cond")),
+        table.row(fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", pv.label, p, r,
+                              ex.label, num(metric(m, "ctl.e1_rms")), num(metric(m, "ctl.gram_cond")),
                               num(metric(m, "ctl.gram_cond_no_friction")), num(metric(m, "ctl.fvhat_vif")),
-                              num(metric(m, "ctl.fchat_vif")), est("fvhat"), est("fchat"), o.status),
+                              num(metric(m, "ctl.fchat_vif")), num(metric(m, "ctl.fvhat_vif_windowed")),
+                              num(metric(m, "ctl.fchat_vif_windowed")), est("fvhat"), est("fchat"), o.status),
                   fmt::format("{} / p = {} r = {} / {}", pv.label, p, r, ex.label), o);
       }
     }
