@@ -25,11 +25,11 @@
 
   <!-- The gains of single_link_taylor.xml, and for the friction entries those of
        twolink_experiment_friction.xml: initial estimates 0, boxes fv in 0 +- 1, fc in 0 +- 10,
-       gains 10 (fv) and 1000 (fc). U: the seed's eq. (28). -->
+       gains 1000 (fv: its column qd is 0.9 correlated with fc's sgn(qr_dot), so the slow direction of the pair needs it) and 1000 (fc). U: the seed's eq. (28). -->
   <controller name="ctl" type="taylor_adaptive" period="0.001"
               model="single_link" friction="adapted" Kv="100" Lambda="20"
               p="2" r="2" T="0.002" gamma_d="3e4 3e6"
-              khat0="3 0 0" khat0_gamma="100 10 1000" khat1_gamma="1e4 0 0"
+              khat0="3 0 0" khat0_gamma="100 1000 1000" khat1_gamma="1e4 0 0"
               khat0_rho="3 0 0" khat0_sigma="2 1 10" khat1_sigma="30" lhat0_sigma="200" lhat1_sigma="2000"
               K1="0.002" K2="1.9" K3="0.085" robustness="eq28"
               offset="${offset}" amplitude="${amplitude}" frequency="${frequency}" transient="2"/>
