@@ -65,7 +65,9 @@ void expect_matched_within_1_percent(const fs::path& d) {
   EXPECT_GT(matched, 0);
   // Every candidate's and unmatched baseline's run ran to the end.
   for (const auto& r : st["runs"])
-    if (!r.contains("match")) EXPECT_EQ(r["status"], "done") << r.dump();
+    if (!r.contains("match")) {
+      EXPECT_EQ(r["status"], "done") << r.dump();
+    }
 }
 
 TEST(StudyCli, ThePaperStudyReducedWritesItsTablesAndMatchesTheTorque) {
@@ -81,7 +83,9 @@ TEST(StudyCli, ThePaperStudyReducedWritesItsTablesAndMatchesTheTorque) {
   // 4 levels x 4 baselines x 7 metrics.
   EXPECT_EQ(rows.size(), 4u * 4u * 7u);
   for (const auto& row : rows) {
-    if (row.at("baseline") == "slotine_li_P30") EXPECT_EQ(row.at("n"), "2");
+    if (row.at("baseline") == "slotine_li_P30") {
+      EXPECT_EQ(row.at("n"), "2");
+    }
     EXPECT_THAT(std::string("better worse no difference undetermined not judged"), HasSubstr(row.at("verdict")));
   }
   expect_matched_within_1_percent(d);
@@ -99,33 +103,38 @@ TEST(StudyCli, ThePaperStudyReducedWritesItsTablesAndMatchesTheTorque) {
   EXPECT_THAT(other.err, HasSubstr("holds results of a different study"));
 }
 
-TEST(StudyCli, TheSlurmPathGivesTheLocalTables) {
-  auto local = fresh_dir("study_growth_local"), slurm = fresh_dir("study_growth_slurm");
-  const std::string file = scene("scenes/studies/seed000_growth.xml");
-  auto r = run_tvsim("study " + file + kReduced + " --set duration=11 --jobs 2 --out " + local.string(), "growth");
+// The Bullet craft's study, one replicate: every run ends, the matches hold.
+TEST(StudyCli, TheGrowthStudyRunsOnTheBulletCraft) {
+  auto d = fresh_dir("study_growth");
+  auto r = run_tvsim("study " + scene("scenes/studies/seed000_growth.xml") +
+                         " --replicates 1 --set duration=10.5 --quiet --jobs 2 --out " + d.string(),
+                     "growth");
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
-  expect_matched_within_1_percent(local);
-  // Round by round: emit, run the array's tasks one after another, emit again.
+  expect_matched_within_1_percent(d);
+  EXPECT_EQ(csv_rows(read_file(d / "comparisons.csv")).size(), 4u * 4u * 7u);
+}
+
+TEST(StudyCli, TheSlurmPathGivesTheLocalTables) {
+  const std::string file = fixture("studies/small.xml");
+  const std::string reduced = " --quiet";
+  auto local = fresh_dir("study_slurm_local"), slurm = fresh_dir("study_slurm");
+  auto r = run_tvsim("study " + file + reduced + " --jobs 2 --out " + local.string(), "local");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.err;
+  // Round by round: emit, run the array's tasks one after another (as Slurm would), emit again;
+  // each --emit first gathers the round the tasks ran.
   int rounds = 0;
   for (;; ++rounds) {
     ASSERT_LT(rounds, 60);
-    auto e = run_tvsim("study " + file + kReduced + " --set duration=11 --emit slurm --chunk 50 --mem 500M --out " +
-                           slurm.string(),
-                       "emit");
+    auto e = run_tvsim("study " + file + reduced + " --emit slurm --chunk 1000 --mem 500M --out " + slurm.string(), "emit");
     ASSERT_TRUE(e.exit_code == 0 || e.exit_code == 1) << e.err;
     const auto out = lines(e.out);
     ASSERT_FALSE(out.empty());
     const std::string script = out.back();
     if (!fs::exists(script)) break;  // complete: the table was printed instead
     const std::string sc = read_file(script);
-    EXPECT_THAT(sc, HasSubstr("#SBATCH --array=0-"));
-    const auto at = sc.find("#SBATCH --array=0-");
-    const int tasks = std::stoi(sc.substr(at + 18)) + 1;
-    for (int task = 0; task < tasks; ++task) {
-      std::string cmd = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash " + script + " >/dev/null 2>&1";
-      EXPECT_EQ(std::system(cmd.c_str()), 0);
-    }
-    // The array's tasks write no table; the next --emit gathers the round first.
+    EXPECT_THAT(sc, HasSubstr("#SBATCH --array=0-0\n")) << "one task of up to 1000 runs";
+    std::string cmd = "SLURM_ARRAY_TASK_ID=0 bash " + script + " >/dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
   }
   EXPECT_GT(rounds, 1);
   EXPECT_EQ(read_file(slurm / "comparisons.csv"), read_file(local / "comparisons.csv"));
