@@ -59,6 +59,7 @@ THIRD_PARTY = [
     (r"^dlfcn\.h$", {"core", "sim"}),  # core/shared_library; sim's plugin loader until it uses it
     (r"^gtest/|^gmock/|^benchmark/", {"testing"}),
     (r"^pybind11/|^Python\.h$", {"python"}),  # the Python package's binding only
+    (r"^boost/", {"campaign"}),  # Boost.Math's distributions: the study statistics
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
