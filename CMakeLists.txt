@@ -58,9 +58,15 @@ add_library(tvsim::bullet INTERFACE IMPORTED)
 target_link_libraries(tvsim::bullet INTERFACE PkgConfig::BULLET)
 target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
+# libtvsim.so exports only what is marked TVSIM_API (engine/api/tvsim/export.h): the plugin
+# API, the test kit and the command's entry point (docs/architecture.md, "One shared library").
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)
+unset(CMAKE_CXX_VISIBILITY_PRESET)
+unset(CMAKE_VISIBILITY_INLINES_HIDDEN)
 # libtvsim.so, install rules, the CMake package (find_package(tvsim)) and the .deb.
 include(cmake/tvsim_install.cmake)
 

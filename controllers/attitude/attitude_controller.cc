@@ -109,21 +109,21 @@ void AttitudeController::init(ControllerContext& ctx) {
     Channels& ch = *ctx.channels;
     const std::string& n = name_;
     for (int i = 0; i < 3; ++i) {
-      ch.add(n + ".err." + kAxis[i], "rad", [this, i] { return err_[i]; });
-      ch.add(n + ".xt." + kAxis[i], "1", [this, i] { return tr_.xt[i]; });
-      ch.add(n + ".rate_err." + kAxis[i], "rad/s", [this, i] { return rate_err_[i]; });
-      ch.add(n + ".s." + kAxis[i], "1/s", [this, i] { return tr_.s[i]; });
-      ch.add(n + ".tau." + kAxis[i], "N m", [this, i] { return tau_[i]; });
+      ch.add(n + ".err." + kAxis[i], "rad", "attitude error, rotation vector component " + std::string(kAxis[i]) + " (body axes)", [this, i] { return err_[i]; });
+      ch.add(n + ".xt." + kAxis[i], "1", "attitude error in the law's coordinates (Gibbs vector or MRP), " + std::string(kAxis[i]), [this, i] { return tr_.xt[i]; });
+      ch.add(n + ".rate_err." + kAxis[i], "rad/s", "body rate error, " + std::string(kAxis[i]) + " (body axes)", [this, i] { return rate_err_[i]; });
+      ch.add(n + ".s." + kAxis[i], "1/s", "sliding variable s = xt_dot + Lambda xt, " + std::string(kAxis[i]), [this, i] { return tr_.s[i]; });
+      ch.add(n + ".tau." + kAxis[i], "N m", "commanded torque F1, " + std::string(kAxis[i]) + " (body axes)", [this, i] { return tau_[i]; });
     }
-    ch.add(n + ".err", "rad", [this] { return err_.norm(); });
-    ch.add(n + ".V", "J", [this] { return V_; });
-    ch.add(n + ".sigma", "W", [this] { return sigma_; });        // s^T Y ahat (0 without adaptation)
-    ch.add(n + ".kappa", "N m s", [this] { return kappa_; });    // switching gain (0 without switching)
+    ch.add(n + ".err", "rad", "attitude error angle (the rotation from the desired attitude)", [this] { return err_.norm(); });
+    ch.add(n + ".V", "J", "Lyapunov function", [this] { return V_; });
+    ch.add(n + ".sigma", "W", "adaptation term s^T Y ahat (0 without adaptation)", [this] { return sigma_; });        // s^T Y ahat (0 without adaptation)
+    ch.add(n + ".kappa", "N m s", "switching gain (0 without switching)", [this] { return kappa_; });    // switching gain (0 without switching)
     // Every law publishes the inertia parameters it uses, so one scene's plots serve all:
     // the estimate (adaptive laws), the true H1(t) (oracle), zeros (PD, which uses none).
     for (int j = 0; j < 6; ++j) {
-      ch.add(n + ".ahat." + kParam[j], "kg m^2", [this, j] { return ahat_[j]; });
-      ch.add(n + ".aerr." + kParam[j], "kg m^2", [this, j] { return ahat_[j] - a_true_[j]; });
+      ch.add(n + ".ahat." + kParam[j], "kg m^2", "inertia parameter " + std::string(kParam[j]) + " the law uses (estimate, truth for the oracle, 0 for PD)", [this, j] { return ahat_[j]; });
+      ch.add(n + ".aerr." + kParam[j], "kg m^2", "error of the inertia parameter " + std::string(kParam[j]) + " (used less true)", [this, j] { return ahat_[j] - a_true_[j]; });
     }
     declare_law_channels(ch);
   }

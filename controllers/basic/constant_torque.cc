@@ -20,7 +20,7 @@ class ConstantTorqueController : public Controller {
     tau_ = param_vector(pm, "tau", sel_.size());
     pm.reject_unread();
     for (int j = 0; j < sel_.size(); ++j)
-      ctx.channels->add(text::cat(name_, ".tau", sel_.index[size_t(j)] + 1), "N m", [this, j] { return tau_[j]; });
+      ctx.channels->add(text::cat(name_, ".tau", sel_.index[size_t(j)] + 1), "N m", text::cat("commanded torque, joint ", sel_.index[size_t(j)] + 1), [this, j] { return tau_[j]; });
   }
   void update(double t, Plant& plant) override {
     (void)t;

@@ -31,11 +31,19 @@ class PdController : public Controller {
     e_ = VecX::Zero(n), tau_ = VecX::Zero(n), q_ = VecX::Zero(n), qd_ = VecX::Zero(n);
     qdes_ = VecX::Zero(n), qddes_ = VecX::Zero(n), qdddes_ = VecX::Zero(n);
     tau_full_ = VecX::Zero(sel_.plant_dof);  // unselected joints stay at zero
+    // One group: a logged sample reads all of them in one call.
+    std::vector<ChannelInfo> channels;
     for (int j = 0; j < n; ++j) {
       const int k = sel_.index[size_t(j)] + 1;
-      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, j] { return e_[j]; });
-      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, j] { return tau_[j]; });
+      channels.push_back({text::cat(name_, ".e", k), "rad", text::cat("tracking error q_d - q, joint ", k)});
+      channels.push_back({text::cat(name_, ".tau", k), "N m", text::cat("commanded torque, joint ", k)});
     }
+    ctx.channels->add_group(channels, [this, n](double* out) {
+      for (int j = 0; j < n; ++j) {
+        out[2 * j] = e_[j];
+        out[2 * j + 1] = tau_[j];
+      }
+    });
   }
 
   // Works in preallocated vectors (sized in init): no allocation here but the Plant's q(), qd().

@@ -49,8 +49,8 @@ class ComputedTorqueController : public Controller {
     e_ = tau_ = VecX::Zero(n);
     for (int a = 0; a < n; ++a) {
       const int k = sel_.index[size_t(a)] + 1;
-      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, a] { return e_[a]; });
-      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, a] { return tau_[a]; });
+      ctx.channels->add(text::cat(name_, ".e", k), "rad", text::cat("tracking error q_d - q, joint ", k), [this, a] { return e_[a]; });
+      ctx.channels->add(text::cat(name_, ".tau", k), "N m", text::cat("commanded torque, joint ", k), [this, a] { return tau_[a]; });
     }
   }
 

@@ -3,16 +3,18 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tvsim/schedule.h"
+
 namespace tvsim {
 
 IntervalClock::IntervalClock(double h, double T) : h_(h), T_(T) {
   if (!(h > 0.0) || !std::isfinite(h)) throw std::invalid_argument("the update period must be > 0");
   if (!(T > 0.0) || !std::isfinite(T)) throw std::invalid_argument("the interval T must be > 0");
-  const double ratio = T / h;
+  // The smallest b for which b T is a whole number a of periods h, by the rule every
+  // schedule of tvsim follows (tvsim/schedule.h: whole_multiple, one tolerance).
   for (std::int64_t b = 1; b <= kMaxDenominator; ++b) {
-    const double ab = ratio * double(b);
-    const double a = std::round(ab);
-    if (a >= 1.0 && a < 9e15 && std::fabs(ab - a) <= 1e-9 * ab) {
+    const long a = whole_multiple(T * double(b), h);
+    if (a >= 1) {
       a_ = std::int64_t(a);
       b_ = b;
       return;

@@ -23,7 +23,8 @@ class IntervalClock {
  public:
   IntervalClock() = default;
   // h [s] the update period, T [s] the interval. Throws std::invalid_argument unless
-  // h > 0, T > 0 and T / h = a / b to a relative 1e-9 with integers b <= kMaxDenominator.
+  // h > 0, T > 0 and b T is a whole number a of periods h for an integer b <= kMaxDenominator
+  // (tvsim/schedule.h: whole_multiple, the tolerance of every schedule of tvsim).
   IntervalClock(double h, double T);
   static constexpr std::int64_t kMaxDenominator = 1000;
 

@@ -44,10 +44,10 @@ class RobustSwitchingController : public Controller {
     e_ = ev_ = tau_ = U_ = VecX::Zero(n);
     for (int a = 0; a < n; ++a) {
       const int k = sel_.index[size_t(a)] + 1;
-      ctx.channels->add(text::cat(name_, ".e", k), "rad", [this, a] { return e_[a]; });
-      ctx.channels->add(text::cat(name_, ".ev", k), "rad/s", [this, a] { return ev_[a]; });
-      ctx.channels->add(text::cat(name_, ".tau", k), "N m", [this, a] { return tau_[a]; });
-      ctx.channels->add(text::cat(name_, ".U", n > 1 ? std::to_string(k) : std::string()), "N m",
+      ctx.channels->add(text::cat(name_, ".e", k), "rad", text::cat("tracking error q_d - q, joint ", k), [this, a] { return e_[a]; });
+      ctx.channels->add(text::cat(name_, ".ev", k), "rad/s", text::cat("sliding variable ev = e_dot + Lambda e, joint ", k), [this, a] { return ev_[a]; });
+      ctx.channels->add(text::cat(name_, ".tau", k), "N m", text::cat("commanded torque, joint ", k), [this, a] { return tau_[a]; });
+      ctx.channels->add(text::cat(name_, ".U", n > 1 ? std::to_string(k) : std::string()), "N m", text::cat("switching gain Us, joint ", k),
                         [this, a] { return U_[a]; });
     }
   }

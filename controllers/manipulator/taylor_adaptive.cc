@@ -141,26 +141,26 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   Channels& c = *ctx.channels;
   for (int a = 0; a < n; ++a) {
     const int k = sel_.index[size_t(a)] + 1;
-    c.add(text::cat(name_, ".e", k), "rad", [this, a] { return last_.e.size() ? last_.e[a] : 0.0; });
-    c.add(text::cat(name_, ".ev", k), "rad/s", [this, a] { return last_.ev.size() ? last_.ev[a] : 0.0; });
-    c.add(text::cat(name_, ".tau", k), "N m", [this, a] { return last_.tau.size() ? last_.tau[a] : 0.0; });
+    c.add(text::cat(name_, ".e", k), "rad", text::cat("tracking error q_d - q, joint ", k), [this, a] { return last_.e.size() ? last_.e[a] : 0.0; });
+    c.add(text::cat(name_, ".ev", k), "rad/s", text::cat("sliding variable ev = e_dot + Lambda e, joint ", k), [this, a] { return last_.ev.size() ? last_.ev[a] : 0.0; });
+    c.add(text::cat(name_, ".tau", k), "N m", text::cat("commanded torque, joint ", k), [this, a] { return last_.tau.size() ? last_.tau[a] : 0.0; });
     const std::string suffix = n > 1 ? std::to_string(k) : std::string();
-    c.add(text::cat(name_, ".U", suffix), "N m", [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
-    c.add(text::cat(name_, ".dhat", suffix), "N m", [this, a] { return d_now_[a]; });
+    c.add(text::cat(name_, ".U", suffix), "N m", text::cat("robustness gain U = K1 |Y1| + K2/2 |Y2| + K3, joint ", k), [this, a] { return last_.U.size() ? last_.U[a] : 0.0; });
+    c.add(text::cat(name_, ".dhat", suffix), "N m", text::cat("estimated disturbance d(t) from the lhat polynomial, joint ", k), [this, a] { return d_now_[a]; });
   }
   const auto units = law_->model().param_units();
   for (int k = 0; k < m; ++k) {
     const std::string& u = units[size_t(k)];
-    c.add(text::cat(name_, ".", names[size_t(k)]), u, [this, k] { return phi_now_[k]; });
-    c.add(text::cat(name_, ".", names[size_t(k)], "_rate"), u.empty() ? "1/s" : u + "/s",
+    c.add(text::cat(name_, ".", names[size_t(k)]), u, text::cat("estimated ", names[size_t(k)], " from the khat polynomial at the update"), [this, k] { return phi_now_[k]; });
+    c.add(text::cat(name_, ".", names[size_t(k)], "_rate"), u.empty() ? "1/s" : u + "/s", text::cat("rate of the estimated ", names[size_t(k)], " (the polynomial's slope)"),
           [this, k] { return phi_rate_now_[k]; });
   }
   for (int i = 0; i < law_->settings().p; ++i)
     for (int k = 0; k < m; ++k)
-      c.add(text::cat(name_, ".khat", i, "_", k), "", [this, i, k] { return theta_[law_->k_offset(i) + k]; });
+      c.add(text::cat(name_, ".khat", i, "_", k), "", text::cat("Taylor coefficient ", i, " of the estimate of parameter ", k), [this, i, k] { return theta_[law_->k_offset(i) + k]; });
   for (int j = 0; j < law_->settings().r; ++j)
     for (int a = 0; a < n; ++a)
-      c.add(text::cat(name_, ".lhat", j, "_", a), "", [this, j, a] { return theta_[law_->l_offset(j) + a]; });
+      c.add(text::cat(name_, ".lhat", j, "_", a), "", text::cat("Taylor coefficient ", j, " of the disturbance estimate, joint ", a + 1), [this, j, a] { return theta_[law_->l_offset(j) + a]; });
 }
 
 void TaylorAdaptiveController::reset() {

@@ -10,6 +10,7 @@
 #include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "tvsim/plant.h"
+#include "engine/core/clock.h"
 #include "engine/core/integrators.h"
 
 namespace tvsim {
@@ -19,6 +20,12 @@ struct SceneSpec;
 
 class AnalyticModel : public Plant {
  public:
+  // The model's time [s]: the clock of the world that steps it (AnalyticWorld binds its
+  // StepClock), the run's only time; a model stepped on its own (rk4_step, tests) reads the
+  // t of its last set_state.
+  double time() const override { return clock_ ? clock_->time() : t_; }
+  void set_clock(const StepClock* clock) { clock_ = clock; }
+
   // State vector layout is the model's own; inputs are the held Plant commands.
   virtual int state_size() const = 0;
   virtual VecX state() const = 0;
@@ -30,6 +37,12 @@ class AnalyticModel : public Plant {
   virtual void declare_channels(Channels& channels) = 0;
   // "" when the state is finite, else what is not.
   virtual std::string check_finite() const;
+
+ protected:
+  double t_ = 0.0;  // [s] the t of the last set_state (read only without a clock)
+
+ private:
+  const StepClock* clock_ = nullptr;
 };
 
 using AnalyticFactory =

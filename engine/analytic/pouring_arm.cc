@@ -91,17 +91,17 @@ bool PouringArmModel::truth(std::string_view key, VecX& value) const {
 }
 
 void PouringArmModel::declare_channels(Channels& c) {
-  c.add(name_ + ".q1", "rad", [this] { return x_[0]; });
-  c.add(name_ + ".q2", "rad", [this] { return x_[1]; });
-  c.add(name_ + ".qd1", "rad/s", [this] { return x_[2]; });
-  c.add(name_ + ".qd2", "rad/s", [this] { return x_[3]; });
-  c.add(name_ + ".tau1", "N m", [this] { return tau_[0]; });
-  c.add(name_ + ".tau2", "N m", [this] { return tau_[1]; });
-  c.add(name_ + ".pour.mass", "kg", [this] { return p_.c.mass(x_[4]); });
-  c.add(name_ + ".pour.h", "m", [this] { return x_[4]; });
-  c.add(name_ + ".pour.head", "m", [this] { return p_.c.head(x_[4], cos_tilt(x_)); });
-  c.add(name_ + ".pour.flow", "m^3/s", [this] { return p_.c.flow(x_[4], cos_tilt(x_), p_.g); });
-  c.add(name_ + ".E", "J", [this] {
+  c.add(name_ + ".q1", "rad", "joint 1 position", [this] { return x_[0]; });
+  c.add(name_ + ".q2", "rad", "joint 2 position", [this] { return x_[1]; });
+  c.add(name_ + ".qd1", "rad/s", "joint 1 velocity", [this] { return x_[2]; });
+  c.add(name_ + ".qd2", "rad/s", "joint 2 velocity", [this] { return x_[3]; });
+  c.add(name_ + ".tau1", "N m", "joint 1 torque applied", [this] { return tau_[0]; });
+  c.add(name_ + ".tau2", "N m", "joint 2 torque applied", [this] { return tau_[1]; });
+  c.add(name_ + ".pour.mass", "kg", "liquid mass in the container", [this] { return p_.c.mass(x_[4]); });
+  c.add(name_ + ".pour.h", "m", "fill height", [this] { return x_[4]; });
+  c.add(name_ + ".pour.head", "m", "liquid head above the spout", [this] { return p_.c.head(x_[4], cos_tilt(x_)); });
+  c.add(name_ + ".pour.flow", "m^3/s", "volume flow out of the spout", [this] { return p_.c.flow(x_[4], cos_tilt(x_), p_.g); });
+  c.add(name_ + ".E", "J", "kinetic energy of the arm", [this] {
     const PlanarArmTerms a = pouring_arm_terms(p_, x_.head<2>(), x_.segment<2>(2), x_[4]);
     const Eigen::Vector2d qd = x_.segment<2>(2);
     return 0.5 * qd.dot(a.M * qd);

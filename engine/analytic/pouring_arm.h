@@ -68,7 +68,6 @@ class PouringArmModel : public AnalyticModel {
   const PouringArmParams& params() const { return p_; }
 
   const std::string& name() const override { return name_; }
-  double time() const override { return t_; }
   int dof() const override { return 2; }
   VecX q() const override { return x_.head<2>(); }
   VecX qd() const override { return x_.segment<2>(2); }
@@ -93,7 +92,6 @@ class PouringArmModel : public AnalyticModel {
  private:
   std::string name_;
   PouringArmParams p_;
-  double t_ = 0.0;
   VecX x_;
   Eigen::Vector2d tau_ = Eigen::Vector2d::Zero();
 };

@@ -57,17 +57,17 @@ MassProperties RigidBodyModel::composite() const {
   MassProperties m;
   m.mass = mass_;
   m.com = Vec3::Zero();
-  m.inertia = inertia(t_);
+  m.inertia = inertia(time());
   return m;
 }
 
 Vec3 RigidBodyModel::angular_momentum() const {
-  return attitude().normalized() * (inertia(t_) * base_angular_velocity());
+  return attitude().normalized() * (inertia(time()) * base_angular_velocity());
 }
 
 double RigidBodyModel::kinetic_energy() const {
   const Vec3 w = base_angular_velocity();
-  return 0.5 * w.dot(inertia(t_) * w);
+  return 0.5 * w.dot(inertia(time()) * w);
 }
 
 bool RigidBodyModel::truth(std::string_view key, VecX& value) const {
@@ -77,9 +77,9 @@ bool RigidBodyModel::truth(std::string_view key, VecX& value) const {
       for (int c = 0; c < 3; ++c) value[3 * r + c] = m(r, c);
     return true;
   };
-  if (key == "H1") return mat(inertia(t_));
+  if (key == "H1") return mat(inertia(time()));
   if (key == "H") return mat(inertia_);
-  if (key == "H1dot") return mat(inertia_rate(t_));
+  if (key == "H1dot") return mat(inertia_rate(time()));
   if (key == "hdot_term") {
     value = VecX::Constant(1, hdot_term_ ? 1.0 : 0.0);
     return true;
@@ -90,13 +90,13 @@ bool RigidBodyModel::truth(std::string_view key, VecX& value) const {
 void RigidBodyModel::declare_channels(Channels& ch) {
   const std::string& n = name_;
   const char* qn[4] = {"qw", "qx", "qy", "qz"};
-  for (int i = 0; i < 4; ++i) ch.add(n + "." + qn[i], "1", [this, i] { return x_[i]; });
+  for (int i = 0; i < 4; ++i) ch.add(n + "." + qn[i], "1", "attitude quaternion world_R_body, component " + std::string(qn[i] + 1), [this, i] { return x_[i]; });
   const char* ax[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) ch.add(n + ".w" + ax[i], "rad/s", [this, i] { return x_[4 + i]; });
+  for (int i = 0; i < 3; ++i) ch.add(n + ".w" + ax[i], "rad/s", "body angular velocity, " + std::string(ax[i]) + " (body axes)", [this, i] { return x_[4 + i]; });
   for (int i = 0; i < 3; ++i)
-    ch.add(n + ".L." + ax[i], "kg m^2/s", [this, i] { return angular_momentum()[i]; });
-  ch.add(n + ".energy", "J", [this] { return kinetic_energy(); });
-  for (int i = 0; i < 3; ++i) ch.add(n + ".tau." + ax[i], "N m", [this, i] { return tau_[i]; });
+    ch.add(n + ".L." + ax[i], "kg m^2/s", "angular momentum, " + std::string(ax[i]) + " (world)", [this, i] { return angular_momentum()[i]; });
+  ch.add(n + ".energy", "J", "kinetic energy", [this] { return kinetic_energy(); });
+  for (int i = 0; i < 3; ++i) ch.add(n + ".tau." + ax[i], "N m", "torque applied, " + std::string(ax[i]) + " (body axes)", [this, i] { return tau_[i]; });
 }
 
 // ---------------------------------------------------------------- parameter helpers

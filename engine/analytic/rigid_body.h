@@ -36,7 +36,6 @@ class RigidBodyModel : public AnalyticModel {
 
   // ---- Plant
   const std::string& name() const override { return name_; }
-  double time() const override { return t_; }
   int dof() const override { return 0; }
   VecX q() const override { return VecX(0); }
   VecX qd() const override { return VecX(0); }
@@ -49,7 +48,7 @@ class RigidBodyModel : public AnalyticModel {
   void set_base_torque(const Vec3& torque_body) override;
   Vec3 applied_base_torque() const override { return tau_; }
   MassProperties composite() const override;
-  Mat3 composite_inertia_rate() const override { return inertia_rate(t_); }
+  Mat3 composite_inertia_rate() const override { return inertia_rate(time()); }
   Vec3 angular_momentum() const override;
   bool truth(std::string_view key, VecX& value) const override;
 
@@ -71,7 +70,6 @@ class RigidBodyModel : public AnalyticModel {
   double mass_ = 1.0;          // [kg]
   Vec3 torque_limit_ = Vec3::Zero();
   bool hdot_term_ = true;
-  double t_ = 0.0;             // [s]
   VecX x_;                     // (qw qx qy qz wx wy wz)
   Vec3 tau_ = Vec3::Zero();    // [N m] held body torque after saturation
 };

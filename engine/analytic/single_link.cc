@@ -49,31 +49,31 @@ void SingleLinkModel::derivative(double t, const VecX& x, VecX& dx) const {
 
 MassProperties SingleLinkModel::composite() const {
   MassProperties m;  // the model knows the inertia about the joint axis only
-  m.inertia(2, 2) = p_.inertia(t_);
+  m.inertia(2, 2) = p_.inertia(time());
   return m;
 }
 
-Vec3 SingleLinkModel::angular_momentum() const { return {0.0, 0.0, p_.inertia(t_) * x_[1]}; }
+Vec3 SingleLinkModel::angular_momentum() const { return {0.0, 0.0, p_.inertia(time()) * x_[1]}; }
 
 bool SingleLinkModel::truth(std::string_view key, VecX& value) const {
   const double qd = x_[1];
-  if (key == "I") value = VecX::Constant(1, p_.inertia(t_));
-  else if (key == "Idot") value = VecX::Constant(1, p_.inertia_rate(t_));
-  else if (key == "d") value = VecX::Constant(1, p_.disturbance(t_));
-  else if (key == "M") value = VecX::Constant(1, p_.inertia(t_));
+  if (key == "I") value = VecX::Constant(1, p_.inertia(time()));
+  else if (key == "Idot") value = VecX::Constant(1, p_.inertia_rate(time()));
+  else if (key == "d") value = VecX::Constant(1, p_.disturbance(time()));
+  else if (key == "M") value = VecX::Constant(1, p_.inertia(time()));
   else if (key == "bias")
-    value = VecX::Constant(1, p_.inertia_rate(t_) * qd + p_.fc * sgn(qd) + p_.fv * qd - p_.disturbance(t_));
+    value = VecX::Constant(1, p_.inertia_rate(time()) * qd + p_.fc * sgn(qd) + p_.fv * qd - p_.disturbance(time()));
   else return false;
   return true;
 }
 
 void SingleLinkModel::declare_channels(Channels& c) {
-  c.add(name_ + ".q1", "rad", [this] { return x_[0]; });
-  c.add(name_ + ".qd1", "rad/s", [this] { return x_[1]; });
-  c.add(name_ + ".tau1", "N m", [this] { return tau_; });
-  c.add(name_ + ".I", "kg m^2", [this] { return p_.inertia(t_); });
-  c.add(name_ + ".Idot", "kg m^2/s", [this] { return p_.inertia_rate(t_); });
-  c.add(name_ + ".d", "N m", [this] { return p_.disturbance(t_); });
+  c.add(name_ + ".q1", "rad", "joint angle", [this] { return x_[0]; });
+  c.add(name_ + ".qd1", "rad/s", "joint rate", [this] { return x_[1]; });
+  c.add(name_ + ".tau1", "N m", "joint torque applied", [this] { return tau_; });
+  c.add(name_ + ".I", "kg m^2", "inertia I(t) about the joint", [this] { return p_.inertia(time()); });
+  c.add(name_ + ".Idot", "kg m^2/s", "rate of the inertia I(t)", [this] { return p_.inertia_rate(time()); });
+  c.add(name_ + ".d", "N m", "disturbance d(t)", [this] { return p_.disturbance(time()); });
 }
 
 ParamDecls single_link_params() {

@@ -42,7 +42,6 @@ class SingleLinkModel : public AnalyticModel {
 
   // Plant
   const std::string& name() const override { return name_; }
-  double time() const override { return t_; }
   int dof() const override { return 1; }
   VecX q() const override { return VecX::Constant(1, x_[0]); }
   VecX qd() const override { return VecX::Constant(1, x_[1]); }
@@ -68,7 +67,6 @@ class SingleLinkModel : public AnalyticModel {
  private:
   std::string name_;
   SingleLinkParams p_;
-  double t_ = 0.0;
   VecX x_;
   double tau_ = 0.0;  // held joint torque [N m]
 };

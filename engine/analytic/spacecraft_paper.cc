@@ -24,7 +24,7 @@ bool SpacecraftPaperModel::truth(std::string_view key, VecX& value) const {
     value = VecX::Constant(1, s);
     return true;
   };
-  if (key == "v") return scalar(v(t_));
+  if (key == "v") return scalar(v(time()));
   if (key == "m") return scalar(m_);
   if (key == "eta") return scalar(eta_);
   return RigidBodyModel::truth(key, value);
@@ -32,7 +32,7 @@ bool SpacecraftPaperModel::truth(std::string_view key, VecX& value) const {
 
 void SpacecraftPaperModel::declare_channels(Channels& ch) {
   RigidBodyModel::declare_channels(ch);
-  ch.add(name_ + ".v", "1", [this] { return v(t_); });
+  ch.add(name_ + ".v", "1", "inertia factor v(t) = 1 - m exp(-eta t): H1 = H v", [this] { return v(time()); });
 }
 
 ParamDecls spacecraft_paper_params() {

@@ -110,19 +110,19 @@ bool TwoLinkModel::truth(std::string_view key, VecX& value) const {
 }
 
 void TwoLinkModel::declare_channels(Channels& c) {
-  c.add(name_ + ".q1", "rad", [this] { return x_[0]; });
-  c.add(name_ + ".q2", "rad", [this] { return x_[1]; });
-  c.add(name_ + ".qd1", "rad/s", [this] { return x_[2]; });
-  c.add(name_ + ".qd2", "rad/s", [this] { return x_[3]; });
-  c.add(name_ + ".tau1", "N m", [this] { return applied_torque()[0]; });
-  c.add(name_ + ".tau2", "N m", [this] { return applied_torque()[1]; });
-  c.add(name_ + ".link1.I", "kg m^2", [this] { return two_link_link1_inertia(p_, x_.head<2>()); });
-  c.add(name_ + ".link1.d", "N m", [this] {
+  c.add(name_ + ".q1", "rad", "joint 1 position", [this] { return x_[0]; });
+  c.add(name_ + ".q2", "rad", "joint 2 position", [this] { return x_[1]; });
+  c.add(name_ + ".qd1", "rad/s", "joint 1 velocity", [this] { return x_[2]; });
+  c.add(name_ + ".qd2", "rad/s", "joint 2 velocity", [this] { return x_[3]; });
+  c.add(name_ + ".tau1", "N m", "joint 1 torque applied", [this] { return applied_torque()[0]; });
+  c.add(name_ + ".tau2", "N m", "joint 2 torque applied", [this] { return applied_torque()[1]; });
+  c.add(name_ + ".link1.I", "kg m^2", "effective inertia joint 1 sees (seed 001, eq. (34))", [this] { return two_link_link1_inertia(p_, x_.head<2>()); });
+  c.add(name_ + ".link1.d", "N m", "disturbance joint 1 sees (seed 001, eq. (35))", [this] {
     VecX d;
     truth("link1.d", d);
     return d[0];
   });
-  c.add(name_ + ".E", "J", [this] { return energy(); });
+  c.add(name_ + ".E", "J", "kinetic energy", [this] { return energy(); });
 }
 
 ParamDecls two_link_params() {

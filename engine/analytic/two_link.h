@@ -48,7 +48,6 @@ class TwoLinkModel : public AnalyticModel {
 
   // Plant
   const std::string& name() const override { return name_; }
-  double time() const override { return t_; }
   int dof() const override { return 2; }
   VecX q() const override;   // quantised when resolver_counts > 0
   VecX qd() const override { return x_.tail<2>(); }
@@ -76,7 +75,6 @@ class TwoLinkModel : public AnalyticModel {
  private:
   std::string name_;
   TwoLinkParams p_;
-  double t_ = 0.0;
   VecX x_;
   Eigen::Vector2d tau_ = Eigen::Vector2d::Zero();  // held commanded torques
 };

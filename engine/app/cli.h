@@ -5,9 +5,11 @@
 
 #include <string>
 
+#include "tvsim/export.h"
+
 namespace tvsim {
 
-int tvsim_main(int argc, char** argv);
+TVSIM_API int tvsim_main(int argc, char** argv);  // the tvsim command (engine/app/main.cc)
 
 // SIGINT, SIGTERM and SIGHUP set interrupt_signal() (runs and campaigns end cleanly);
 // SIGPIPE is ignored.

@@ -81,7 +81,10 @@ class World {
   // Advance by dt [s] with the held commands; loads given as functions of time are
   // evaluated inside the step (at every integrator stage).
   virtual void step(double dt) = 0;
+  // The world's clock (engine/core/clock.h), the run's only time: t = t0 + k dt after k
+  // steps. The run loop, the plants and the analytic models read it.
   virtual double time() const = 0;  // [s]
+  virtual long steps() const = 0;   // k, the steps taken
 
   virtual std::vector<Plant*> plants() = 0;
   Plant* plant(const std::string& name) {

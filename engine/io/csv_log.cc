@@ -28,7 +28,7 @@ void append_number(std::string& text, double v) {
 }  // namespace
 
 CsvLog::CsvLog(const std::string& path, std::vector<const Channel*> channels)
-    : path_(path), channels_(std::move(channels)), width_(channels_.size() + 1) {
+    : path_(path), channels_(std::move(channels)), sampler_(channels_), width_(channels_.size() + 1) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw_io("write", path, errno);
   std::string header = "time";  // names only: units are in log_columns.json (engine/io/log_writer.h)
@@ -63,8 +63,17 @@ CsvLog::~CsvLog() {
 }
 
 void CsvLog::sample(double t) {
+  const size_t at = block_.size();
+  block_.resize(at + width_);  // within the block's reserve: no allocation
+  block_[at] = t;
+  sampler_.sample(block_.data() + at + 1);
+  ++rows_;
+  if (block_.size() >= kRowsPerBlock * width_) hand_over();
+}
+
+void CsvLog::append(double t, const double* values) {
   block_.push_back(t);
-  for (const Channel* c : channels_) block_.push_back(c->get());
+  block_.insert(block_.end(), values, values + (width_ - 1));
   ++rows_;
   if (block_.size() >= kRowsPerBlock * width_) hand_over();
 }

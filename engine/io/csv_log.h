@@ -2,7 +2,8 @@
 // written in the shortest form that reads back to the same double, so a log is exact and
 // the same run gives the same bytes.
 //
-// Sampling only copies the channel values; a writer thread formats and writes them, so
+// Sampling only copies the channel values (through a ChannelSampler: one call per group of
+// channels); a writer thread formats and writes them, so
 // the text formatting (most of a logged row's cost) stays off the stepping thread. At most
 // a few blocks of rows wait for the writer (memory stays bounded); flush() waits until
 // every sampled row is in the file.
@@ -35,7 +36,8 @@ class CsvLog {
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
 
-  void sample(double t);  // reads every channel now
+  void sample(double t);  // reads every channel now (each group of channels once)
+  void append(double t, const double* values);  // a row read elsewhere: one value per channel
   void flush();           // every row sampled so far is written to the file; IoError on failure
   void close();           // flush, then close the file; IoError on failure
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
@@ -52,6 +54,7 @@ class CsvLog {
   int fd_ = -1;
   std::string path_;
   std::vector<const Channel*> channels_;
+  ChannelSampler sampler_;
   size_t width_ = 1;  // numbers per row (time and the channels)
   std::vector<double> block_;
   long rows_ = 0;

@@ -22,10 +22,11 @@ using ChannelLookup = std::function<bool(const std::string& name, double& value)
 class FrameSink {
  public:
   virtual ~FrameSink() = default;
-  // [s] earliest time a camera wants a frame (infinity when none does).
-  virtual double next_frame_time() const = 0;
-  // Called at simulated time t [s] with the world's link poses and what the physics holds
-  // (World::drawables); renders what is due.
+  // The earliest physics step at which a camera wants a frame (LONG_MAX when none does):
+  // cameras are scheduled in whole steps by the one rule of tvsim/schedule.h.
+  virtual long next_frame_step() const = 0;
+  // Called at simulated time t [s] (a step's time, k dt) with the world's link poses and
+  // what the physics holds (World::drawables); renders what is due.
   virtual void capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
                        const ChannelLookup& lookup) = 0;
   // Waits for pending writes and returns what the summary records under "frames".

@@ -165,7 +165,7 @@ struct Hdf5Log::Impl {
 };
 
 Hdf5Log::Hdf5Log(const std::string& path, std::vector<const Channel*> channels, double rate_hz)
-    : impl_(std::make_unique<Impl>()), channels_(std::move(channels)) {
+    : impl_(std::make_unique<Impl>()), channels_(std::move(channels)), sampler_(channels_) {
   impl_->path = path;
   impl_->width = channels_.size() + 1;
   const std::vector<LogColumn> cols = log_columns(channels_);
@@ -216,8 +216,17 @@ Hdf5Log::~Hdf5Log() {
 }
 
 void Hdf5Log::sample(double t) {
+  const size_t at = block_.size();
+  block_.resize(at + impl_->width);
+  block_[at] = t;
+  sampler_.sample(block_.data() + at + 1);
+  ++rows_;
+  if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
+}
+
+void Hdf5Log::append(double t, const double* values) {
   block_.push_back(t);
-  for (const Channel* c : channels_) block_.push_back(c->get());
+  block_.insert(block_.end(), values, values + (impl_->width - 1));
   ++rows_;
   if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
 }

@@ -29,6 +29,7 @@ class Hdf5Log : public LogWriter {
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
   void sample(double t) override;
+  void append(double t, const double* values) override;
   void flush() override;
   void close() override;
   bool failed() const override;
@@ -40,6 +41,7 @@ class Hdf5Log : public LogWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<const Channel*> channels_;
+  ChannelSampler sampler_;
   std::vector<double> block_;
   long rows_ = 0;
   void hand_over();

@@ -19,6 +19,7 @@ class CsvBackend : public LogWriter {
   CsvBackend(const std::string& path, std::vector<const Channel*> channels)
       : file_(std::filesystem::path(path).filename().string()), log_(path, std::move(channels)) {}
   void sample(double t) override { log_.sample(t); }
+  void append(double t, const double* values) override { log_.append(t, values); }
   void flush() override { log_.flush(); }
   void close() override { log_.close(); }
   bool failed() const override { return log_.failed(); }
@@ -32,11 +33,16 @@ class CsvBackend : public LogWriter {
   CsvLog log_;
 };
 
-// Several backends fed the same samples.
+// Several backends fed the same samples, read once.
 class FanOut : public LogWriter {
  public:
-  explicit FanOut(std::vector<std::unique_ptr<LogWriter>> logs) : logs_(std::move(logs)) {}
-  void sample(double t) override { for (auto& l : logs_) l->sample(t); }
+  FanOut(std::vector<std::unique_ptr<LogWriter>> logs, const std::vector<const Channel*>& channels)
+      : logs_(std::move(logs)), sampler_(channels), row_(channels.size()) {}
+  void sample(double t) override {
+    sampler_.sample(row_.data());
+    for (auto& l : logs_) l->append(t, row_.data());
+  }
+  void append(double t, const double* values) override { for (auto& l : logs_) l->append(t, values); }
   void flush() override { for (auto& l : logs_) l->flush(); }
   void close() override {
     std::string first;
@@ -71,72 +77,16 @@ class FanOut : public LogWriter {
 
  private:
   std::vector<std::unique_ptr<LogWriter>> logs_;
+  ChannelSampler sampler_;
+  std::vector<double> row_;
 };
 
-bool ends_with(const std::string& s, const char* suffix) {
-  const std::string x(suffix);
-  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
-}
-
-std::string last_part(const std::string& name) {
-  const auto dot = name.rfind('.');
-  return dot == std::string::npos ? name : name.substr(dot + 1);
-}
-
 }  // namespace
-
-std::string describe_channel(const std::string& name) {
-  const std::string leaf = last_part(name);
-  if (leaf.empty()) return "";
-  const auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
-  const auto digit = [&](std::size_t i) { return leaf.size() > i && std::isdigit(static_cast<unsigned char>(leaf[i])); };
-  // Attitude controllers (controllers/attitude): body axes.
-  if (has(".rate_err.")) return "body rate error, " + leaf + " (body axes)";
-  if (has(".err.")) return "attitude error, rotation vector component " + leaf + " (body axes)";
-  if (ends_with(name, ".err")) return "attitude error angle (rotation from the desired attitude)";
-  if (has(".xt.")) return "attitude error in the controller's representation (Gibbs or MRP), " + leaf;
-  if (has(".s.")) return "sliding variable, " + leaf;
-  if (has(".tau.")) return "commanded torque, " + leaf + " (body axes)";
-  if (has(".ahat.")) return "estimated inertia parameter " + leaf;
-  if (has(".aerr.")) return "error of the inertia parameter estimate " + leaf;
-  if (ends_with(name, ".sigma")) return "adaptation term s^T Y ahat";
-  if (ends_with(name, ".kappa")) return "switching gain";
-  if (ends_with(name, ".V")) return "Lyapunov function";
-  // Plants (engine/physics): base, composite mass properties, joints, effectors.
-  if (has(".base.tau_")) return "torque delivered on the base, " + leaf.substr(4) + " (body axes)";
-  if (has(".base.q") && leaf.size() == 2) return "base attitude quaternion, component " + leaf.substr(1);
-  if (has(".base.w")) return "base angular velocity, " + leaf.substr(1) + " (body axes)";
-  if (has(".base.v")) return "base velocity, " + leaf.substr(1) + " (world)";
-  if (has(".base.")) return "base position, " + leaf + " (world)";
-  if (has(".I.")) return "composite inertia about the centre of mass, " + leaf + " (body axes)";
-  if (has(".L.")) return "angular momentum about the centre of mass, " + leaf + " (world)";
-  if (has(".com.")) return "centre of mass, " + leaf + " (world)";
-  if (ends_with(name, ".energy")) return "mechanical energy";
-  if (ends_with(name, ".burnt")) return "fuel burnt so far";
-  if (ends_with(name, ".mdot")) return "mass flow rate";
-  if (ends_with(name, ".thrust")) return "thrust";
-  if (ends_with(name, ".throttle")) return "throttle (fraction of the step the engine is on)";
-  if (ends_with(name, ".omega")) return "slosh mode natural frequency";
-  if (ends_with(name, ".k")) return "slosh spring stiffness";
-  if (ends_with(name, ".length")) return "slosh pendulum length";
-  if (ends_with(name, ".mass")) return "mass";
-  if (leaf == "q") return "joint position";
-  if (leaf == "qd") return "joint velocity";
-  if (leaf == "tau") return "joint torque command";
-  if (leaf.size() == 2 && leaf[0] == 'q') return "joint rotation quaternion, component " + leaf.substr(1);
-  if (leaf.size() == 2 && leaf[0] == 'w') return "joint angular velocity, " + leaf.substr(1);
-  // Manipulator controllers (controllers/basic, controllers/manipulator): per joint j.
-  if (leaf[0] == 'e' && digit(1)) return "tracking error, joint " + leaf.substr(1);
-  if (leaf.rfind("ev", 0) == 0 && digit(2)) return "reference velocity error, joint " + leaf.substr(2);
-  if (leaf.rfind("tau", 0) == 0 && digit(3)) return "commanded torque, joint " + leaf.substr(3);
-  if (leaf[0] == 'U') return "robustness gain";
-  return "";
-}
 
 std::vector<LogColumn> log_columns(const std::vector<const Channel*>& channels) {
   std::vector<LogColumn> out;
   out.push_back({"time", "s", "simulated time"});
-  for (const Channel* c : channels) out.push_back({c->name, c->unit, describe_channel(c->name)});
+  for (const Channel* c : channels) out.push_back({c->name, c->unit, c->description});
   return out;
 }
 
@@ -150,7 +100,7 @@ std::unique_ptr<LogWriter> open_log(const std::string& dir, const std::vector<st
   }
   if (logs.empty()) throw std::invalid_argument("no log format given (csv, hdf5)");
   if (logs.size() == 1) return std::move(logs.front());
-  return std::make_unique<FanOut>(std::move(logs));
+  return std::make_unique<FanOut>(std::move(logs), channels);
 }
 
 nlohmann::json log_columns_json(const std::vector<LogColumn>& cols, const std::vector<std::string>& files,

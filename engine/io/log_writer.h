@@ -22,7 +22,8 @@ namespace tvsim {
 class LogWriter {
  public:
   virtual ~LogWriter() = default;  // closes without throwing (call close() to see errors)
-  virtual void sample(double t) = 0;  // reads every channel now
+  virtual void sample(double t) = 0;  // reads every channel now (each group of channels once)
+  virtual void append(double t, const double* values) = 0;  // a row read elsewhere, one value per channel
   virtual void flush() = 0;           // every row sampled so far is in the file(s); throws on I/O errors
   virtual void close() = 0;           // flush, then close; throws on I/O errors
   virtual bool failed() const = 0;    // an I/O error happened (the run loop may stop)
@@ -36,11 +37,10 @@ struct LogColumn {
   std::string name, unit, description;
 };
 
-// The columns of a log of these channels: "time" [s] first. Descriptions come from the
-// channel naming conventions of the engine and the built-in controllers (log_columns.cc);
-// a channel without a known meaning gets "".
+// The columns of a log of these channels: "time" [s] first, then each channel with the
+// unit and the description its source declared (the element catalog for the physics,
+// Channels::add for controllers; "" when a plugin gave none).
 std::vector<LogColumn> log_columns(const std::vector<const Channel*>& channels);
-std::string describe_channel(const std::string& name);
 
 // Formats: "csv", "hdf5"; std::invalid_argument for any other.
 std::unique_ptr<LogWriter> open_log(const std::string& dir, const std::vector<std::string>& formats,

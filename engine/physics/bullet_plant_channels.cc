@@ -1,73 +1,118 @@
 // BulletPlant, what the run reads: log channels, finiteness checks, link poses,
 // drawables, actuator-limit and velocity-clamp events, metrics.
 #include "engine/physics/bullet_plant_internal.h"
+#include "engine/spec/element_catalog.h"
 
 namespace tvsim {
 
 // ------------------------------------------------------------------ logs, checks, poses
+// The body's channels in three groups, each sampled by one call (Channels::add_group): the
+// joints, the base, the composite mass properties and momentum; the energy on its own
+// (it costs a pass over the tree). Names, units and meanings: the element catalog's
+// body_channels() (engine/spec/element_catalog.cc).
 void BulletPlant::declare_channels(Channels& ch) {
   const PlantModel& pm = *model_;
+  const ElementKind& K = body_channels();
   const std::string b = pm.name + ".";
+  // Joints: what each value is.
+  struct JointValue { enum Kind { Q, Qd, Tau, Quat, Rate } kind; int link, c; };
+  std::vector<ChannelInfo> joints;
+  std::vector<JointValue> values;
+  auto joint = [&](const std::string& name, const char* key, bool lin, const std::string& comp, JointValue v) {
+    const ChannelDecl& d = K.channel(key);
+    joints.push_back({name, d.unit_for(lin), d.describe(comp)});
+    values.push_back(v);
+  };
   for (size_t i = 0; i < pm.links.size(); ++i) {
     const PlantLink& L = pm.links[i];
     const int li = int(i);
     const std::string j = b + L.joint + ".";
     if (L.nqv == 1) {
       const bool lin = L.type == JointType::Prismatic;
-      ch.add(j + "q", lin ? "m" : "rad", [this, li] { return joint_position(li); });
-      ch.add(j + "qd", lin ? "m/s" : "rad/s", [this, li] { return joint_rate(li); });
-      if (L.actuated >= 0) {
-        const int a = L.actuated;
-        ch.add(j + "tau", lin ? "N" : "N m", [this, a] { return applied_torques()[a]; });
-      }
+      joint(j + "q", "q", lin, "", {JointValue::Q, li, 0});
+      joint(j + "qd", "qd", lin, "", {JointValue::Qd, li, 0});
+      if (L.actuated >= 0) joint(j + "tau", "tau", lin, "", {JointValue::Tau, L.actuated, 0});
     } else if (L.nqv == 4) {
       // Joint rotation and rate in the scene's link frame.
-      const char* qn[4] = {"qw", "qx", "qy", "qz"};
-      for (int c = 0; c < 4; ++c)
-        ch.add(j + qn[c], "", [this, li, c] {
-          const Mat3& P = masses_.axes[size_t(li + 1)];
-          const double* q = y_ + model_->links[size_t(li)].qi;  // w x y z
-          const Quat qs(Mat3(P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P.transpose()));
-          return c == 0 ? qs.w() : qs.vec()[c - 1];
-        });
-      const char* wn[3] = {"wx", "wy", "wz"};
-      for (int c = 0; c < 3; ++c)
-        ch.add(j + wn[c], "rad/s", [this, li, c] {
-          const double* v = y_ + model_->joint_rate_offset() + model_->links[size_t(li)].vi;
-          return (masses_.axes[size_t(li + 1)] * Vec3(v[0], v[1], v[2]))[c];
-        });
+      const char* qn[4] = {"w", "x", "y", "z"};
+      for (int c = 0; c < 4; ++c) joint(j + "q" + qn[c], "joint_q<c>", false, qn[c], {JointValue::Quat, li, c});
+      for (int c = 0; c < 3; ++c) joint(j + "w" + qn[c + 1], "joint_w<c>", false, qn[c + 1], {JointValue::Rate, li, c});
     }
   }
-  if (pm.floating) {
-    const char* xyz[3] = {"x", "y", "z"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + xyz[c], "m", [this, c] { return base_pose_ref().p[c]; });
-    const char* qn[4] = {"qw", "qx", "qy", "qz"};
-    for (int c = 0; c < 4; ++c)
-      ch.add(b + "base." + qn[c], "", [this, c] { const Quat& q = base_pose_ref().q; return c == 0 ? q.w() : q.vec()[c - 1]; });
-    const char* vn[3] = {"vx", "vy", "vz"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + vn[c], "m/s", [this, c] { base_twist(); return derived_.base_v[c]; });
-    const char* wn[3] = {"wx", "wy", "wz"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + wn[c], "rad/s", [this, c] { base_twist(); return derived_.base_w[c]; });
-    const char* tn[3] = {"tau_x", "tau_y", "tau_z"};
-    for (int c = 0; c < 3; ++c) ch.add(b + "base." + tn[c], "N m", [this, c] { return base_torque_applied_[c]; });
-  }
-  ch.add(b + "mass", "kg", [this] { return composite_ref().mass; });
+  if (!joints.empty())
+    ch.add_group(joints, [this, values](double* out) {
+      for (size_t i = 0; i < values.size(); ++i) {
+        const JointValue& v = values[i];
+        switch (v.kind) {
+          case JointValue::Q: out[i] = joint_position(v.link); break;
+          case JointValue::Qd: out[i] = joint_rate(v.link); break;
+          case JointValue::Tau: out[i] = applied_torques()[v.link]; break;
+          case JointValue::Quat: {
+            const Mat3& P = masses_.axes[size_t(v.link + 1)];
+            const double* q = y_ + model_->links[size_t(v.link)].qi;  // w x y z
+            const Quat qs(Mat3(P * Quat(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix() * P.transpose()));
+            out[i] = v.c == 0 ? qs.w() : qs.vec()[v.c - 1];
+            break;
+          }
+          case JointValue::Rate: {
+            const double* w = y_ + model_->joint_rate_offset() + model_->links[size_t(v.link)].vi;
+            out[i] = (masses_.axes[size_t(v.link + 1)] * Vec3(w[0], w[1], w[2]))[v.c];
+            break;
+          }
+        }
+      }
+    });
   const char* xyz[3] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) ch.add(b + "com." + xyz[c], "m", [this, c] { return composite_ref().com[c]; });
-  const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-  const char* in[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
-  for (int c = 0; c < 6; ++c) {
-    const int r = ij[c][0], s = ij[c][1];
-    ch.add(b + "I." + in[c], "kg m^2", [this, r, s] { return composite_ref().inertia(r, s); });
+  if (pm.floating) {
+    std::vector<ChannelInfo> base;
+    auto add = [&](const std::string& name, const char* key, const std::string& comp) {
+      const ChannelDecl& d = K.channel(key);
+      base.push_back({name, d.unit, d.describe(comp)});
+    };
+    for (int c = 0; c < 3; ++c) add(b + "base." + xyz[c], "base.<c>", xyz[c]);
+    const char* wxyz[4] = {"w", "x", "y", "z"};
+    for (int c = 0; c < 4; ++c) add(b + "base.q" + wxyz[c], "base.q<c>", wxyz[c]);
+    for (int c = 0; c < 3; ++c) add(b + "base.v" + xyz[c], "base.v<c>", xyz[c]);
+    for (int c = 0; c < 3; ++c) add(b + "base.w" + xyz[c], "base.w<c>", xyz[c]);
+    for (int c = 0; c < 3; ++c) add(b + "base.tau_" + xyz[c], "base.tau_<c>", xyz[c]);
+    ch.add_group(base, [this](double* out) {
+      const Pose& X = base_pose_ref();
+      for (int c = 0; c < 3; ++c) out[c] = X.p[c];
+      out[3] = X.q.w();
+      for (int c = 0; c < 3; ++c) out[4 + c] = X.q.vec()[c];
+      base_twist();
+      for (int c = 0; c < 3; ++c) out[7 + c] = derived_.base_v[c];
+      for (int c = 0; c < 3; ++c) out[10 + c] = derived_.base_w[c];
+      for (int c = 0; c < 3; ++c) out[13 + c] = base_torque_applied_[c];
+    });
   }
-  for (int c = 0; c < 3; ++c) ch.add(b + "L." + xyz[c], "kg m^2/s", [this, c] { return angular_momentum_ref()[c]; });
-  ch.add(b + "energy", "J", [this] { energies(); return derived_.kinetic + derived_.potential; });
-  for (size_t e = 0; e < effectors_.size(); ++e) {
-    const size_t off = size_t(pm.nq + pm.nv + pm.effector_offset[e]);
+  std::vector<ChannelInfo> mass;
+  auto add = [&](const std::string& name, const char* key, const std::string& comp) {
+    const ChannelDecl& d = K.channel(key);
+    mass.push_back({name, d.unit, d.describe(comp)});
+  };
+  add(b + "mass", "mass", "");
+  for (int c = 0; c < 3; ++c) add(b + "com." + xyz[c], "com.<c>", xyz[c]);
+  const char* in[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+  for (int c = 0; c < 6; ++c) add(b + "I." + in[c], "I.<c>", in[c]);
+  for (int c = 0; c < 3; ++c) add(b + "L." + xyz[c], "L.<c>", xyz[c]);
+  ch.add_group(mass, [this](double* out) {
+    const MassProperties& m = composite_ref();
+    out[0] = m.mass;
+    for (int c = 0; c < 3; ++c) out[1 + c] = m.com[c];
+    const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (int c = 0; c < 6; ++c) out[4 + c] = m.inertia(ij[c][0], ij[c][1]);
+    const Vec3& L = angular_momentum_ref();
+    for (int c = 0; c < 3; ++c) out[10 + c] = L[c];
+  });
+  const ChannelDecl& e = K.channel("energy");
+  ch.add(b + "energy", e.unit, e.description, [this] { energies(); return derived_.kinetic + derived_.potential; });
+  for (size_t k = 0; k < effectors_.size(); ++k) {
+    const size_t off = size_t(pm.nq + pm.nv + pm.effector_offset[k]);
     try {
-      effectors_[e]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + off); });
+      effectors_[k]->declare_channels(ch, [this, off] { return static_cast<const double*>(y_ + off); });
     } catch (const std::invalid_argument& x) {  // a channel name taken already
-      const auto& [loc, kind] = pm.effector_elements[e];
+      const auto& [loc, kind] = pm.effector_elements[k];
       throw InputError(loc, kind.empty() ? "element" : kind,
                        fmt::format("{} (an element's channels are named after it: give each element of body '{}' a "
                                    "name of its own)", x.what(), pm.name));

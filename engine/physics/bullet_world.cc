@@ -264,6 +264,7 @@ class BulletWorld final : public World, private OdeSystem {
   }
 
   double time() const override { return clock_.time(); }
+  long steps() const override { return clock_.steps(); }
 
   // Reaching Bullet's coordinate-velocity clamp hides a divergence: an event (once per
   // body), or a failure when the scene asks for it.

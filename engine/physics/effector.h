@@ -30,6 +30,7 @@
 #include "tvsim/types.h"
 #include "tvsim/controller.h"
 #include "engine/core/world.h"
+#include "engine/spec/element_catalog.h"
 
 class btMultiBodyDynamicsWorld;
 
@@ -145,6 +146,15 @@ class Effector {
   // (particles, liquid, slosh masses, streams, plumes), world coordinates; appends.
   virtual void drawables(Drawables& out) const { (void)out; }
 };
+
+// Declares the channel `key` of an element kind (engine/spec/element_catalog.cc) as `name`,
+// with the unit (`prismatic`: of a prismatic joint) and the meaning (<c> = `component`) the
+// catalog gives it. std::logic_error when the catalog has no such key.
+inline void add_channel(Channels& ch, const ElementKind& kind, std::string_view key, const std::string& name,
+                        std::function<double()> get, bool prismatic = false, std::string_view component = {}) {
+  const ChannelDecl& d = kind.channel(key);
+  ch.add(name, d.unit_for(prismatic), d.describe(component), std::move(get));
+}
 
 // Builds an effector for one <element>; `plant` is the body named by element.body.
 // Throws InputError at the element's (or a parameter's) line on bad input.

@@ -23,6 +23,7 @@
 #include "engine/render/renderer.h"
 #include "engine/render/volume.h"
 #include "engine/spec/element_catalog.h"
+#include "tvsim/schedule.h"
 
 namespace tvsim {
 
@@ -144,8 +145,8 @@ struct Camera {
   LinkRef target;
   bool has_target = false;
   std::string dir;
-  double next_t = 0.0;
-  bool started = false;
+  StepSchedule schedule;  // its frames, in steps (tvsim/schedule.h)
+  long next_frame = 0;     // the number of its next frame
   long frames = 0;
   long blank = 0, empty = 0;
   long out_of_view = 0, too_small = 0;  // frames where the subject is outside / a few pixels
@@ -193,6 +194,7 @@ std::string shell_quote(const std::string& s) {
 
 struct FrameRecorder::Impl {
   const SceneSpec* spec = nullptr;  // only during create()
+  double dt = 1.0;                   // the scene's physics step [s]
   std::vector<std::string> body_names;
   std::string out_dir;
   std::vector<TriMesh> cpu_meshes;
@@ -906,6 +908,7 @@ FrameSinkFactory FrameRecorder::factory() {
 // What create() and check() share: meshes loaded, cameras and overlays checked.
 void FrameRecorder::prepare(Impl& I, const SceneSpec& spec) {
   I.spec = &spec;
+  I.dt = spec.physics.dt;
   for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
     const MultibodySpec& body = spec.bodies[b];
     I.body_names.push_back(body.name);
@@ -930,6 +933,12 @@ void FrameRecorder::prepare(Impl& I, const SceneSpec& spec) {
     if (cs.width < 16 || cs.height < 16 || cs.width > 8192 || cs.height > 8192)
       throw InputError(cs.loc, "camera", fmt::format("size {}x{}: expected 16 to 8192 px a side", cs.width, cs.height));
     if (!(cs.period > 0)) throw InputError(cs.loc, "camera", "period must be > 0 s");
+    try {
+      cam.schedule = StepSchedule::period(cs.period, spec.physics.dt);
+    } catch (const std::invalid_argument&) {
+      throw InputError(cs.loc, "camera", fmt::format("period {} s is shorter than the time step dt = {} s", cs.period,
+                                                     spec.physics.dt));
+    }
     if (!(cs.fovy > 0 && cs.fovy < 3.1)) throw InputError(cs.loc, "camera", "fovy must be in (0, 3.1) rad");
     if (cs.mode != CameraSpec::Mode::Fixed) {
       if (cs.body.empty()) throw InputError(cs.loc, "camera", "look_at and follow cameras need a body");
@@ -999,18 +1008,19 @@ bool FrameRecorder::active() const { return !impl_->cameras.empty(); }
 
 const std::string& FrameRecorder::gl_description() const { return impl_->gl_desc; }
 
-double FrameRecorder::next_frame_time() const {
-  double t = std::numeric_limits<double>::infinity();
-  for (const auto& c : impl_->cameras) t = std::min(t, c.started ? c.next_t : 0.0);
-  return t;
+long FrameRecorder::next_frame_step() const {
+  long k = std::numeric_limits<long>::max();
+  for (const auto& c : impl_->cameras) k = std::min(k, c.schedule.step_of(c.next_frame));
+  return k;
 }
 
 void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
                             const ChannelLookup& lookup) {
   Impl& I = *impl_;
   if (I.cameras.empty()) return;
+  const long k = std::lround(t / I.dt);  // t is a step's time, k dt
   bool any = false;
-  for (const auto& c : I.cameras) any = any || !c.started || t >= c.next_t - 1e-9 * std::max(1.0, std::abs(t));
+  for (const auto& c : I.cameras) any = any || k >= c.schedule.step_of(c.next_frame);
   if (!any) return;
   I.pose_map.clear();
   for (const auto& p : poses) I.pose_map[{p.body, p.link}] = p.world_T_link;
@@ -1019,11 +1029,9 @@ void FrameRecorder::capture(double t, const std::vector<LinkPose>& poses, const 
   I.drawables = &drawables;
   I.gl->make_current();
   for (auto& c : I.cameras) {
-    const double tol = 1e-9 * std::max(1.0, std::abs(t));
-    if (c.started && t < c.next_t - tol) continue;
-    if (!c.started) { c.started = true; c.next_t = t; }
+    if (k < c.schedule.step_of(c.next_frame)) continue;
     I.render_camera(c, t, lookup);
-    while (c.next_t <= t + tol) c.next_t += c.spec.period;
+    c.next_frame = c.schedule.last_event(k) + 1;
   }
   I.drawables = nullptr;
 }

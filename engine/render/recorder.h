@@ -36,9 +36,10 @@ class FrameRecorder final : public FrameSink {
   ~FrameRecorder() override;
 
   bool active() const;             // any camera
-  double next_frame_time() const override;  // [s] earliest time a camera wants a frame (infinity without cameras)
-  // Called after a physics step at simulated time t; renders every camera whose period is
-  // due (a camera's first frame is at t = 0 or the first call). An overlay channel that is
+  long next_frame_step() const override;  // earliest step a camera wants a frame (LONG_MAX without cameras)
+  // Called after a physics step at simulated time t = k dt; renders every camera whose
+  // period is due: camera frame m is at step k_m of its period (tvsim/schedule.h: every
+  // n-th step when the period is n steps), the first at step 0. An overlay channel that is
   // not in the log: InputError at the overlay's line.
   void capture(double t, const std::vector<LinkPose>& poses, const Drawables& drawables,
                const ChannelLookup& lookup) override;

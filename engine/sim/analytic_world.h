@@ -12,9 +12,12 @@ namespace tvsim {
 class AnalyticWorld : public World {
  public:
   explicit AnalyticWorld(std::unique_ptr<AnalyticModel> model)
-      : model_(std::move(model)), ode_(*model_), rk4_(model_->state_size()) {}
+      : model_(std::move(model)), ode_(*model_), rk4_(model_->state_size()) {
+    model_->set_clock(&clock_);  // the model's time is this world's clock
+  }
   void step(double dt) override;
   double time() const override { return clock_.time(); }
+  long steps() const override { return clock_.steps(); }
   std::vector<Plant*> plants() override { return {model_.get()}; }
   void declare_channels(Channels& channels) override { model_->declare_channels(channels); }
   std::string check_finite() const override { return model_->check_finite(); }

@@ -277,7 +277,7 @@ void Simulation::start_outputs(const std::string& dir) {
 }
 
 void Simulation::capture_frames(double t) {
-  if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
+  if (world_->steps() < recorder_->next_frame_step()) return;
   world_->link_poses(poses_);
   drawables_.clear();
   world_->drawables(drawables_);
@@ -361,14 +361,14 @@ RunResult Simulation::run() {
   std::exception_ptr bad_input;
   try {
     for (k = 0;; ++k) {
-      time_ = double(k) * dt;
+      time_ = world_->time();  // the world's clock, k dt: the run's only time
       bus_.run(Phase::PreStep, k, time_);
       logged_last = log_schedule_.due(k);
       if (opt_.max_steps >= 0 && k >= opt_.max_steps && k < n)
         request_stop(RunStatus::Interrupted, fmt::format("stopped after {} steps as asked (--max-steps)", k));
       if (stop_status_ != RunStatus::Running || k >= n) break;
       world_->step(dt);
-      time_ = double(k + 1) * dt;
+      time_ = world_->time();
       if (crash) crash->set_step(k + 1);
       if (!world_->state_ok()) {
         std::string bad = world_->check_finite();

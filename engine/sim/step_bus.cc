@@ -21,13 +21,13 @@ void StepBus::subscribe(const std::string& name, Phase phase, double period, Cal
 
 void StepBus::subscribe_every(const std::string& name, Phase phase, long every, Callback cb) {
   if (every < 1) throw std::invalid_argument(fmt::format("'{}': every {} steps: must be at least 1", name, every));
-  subs_[phase == Phase::PreStep ? 0 : 1].push_back({every, std::move(cb), name});
+  subs_[phase == Phase::PreStep ? 0 : 1].push_back({StepSchedule::every(every), std::move(cb), name});
 }
 
 void StepBus::run(Phase phase, long step, double t) const {
   StepInfo info{step, t};
   for (const auto& s : subs_[phase == Phase::PreStep ? 0 : 1])
-    if (s.every == 1 || step % s.every == 0) s.cb(info);
+    if (s.schedule.due(step)) s.cb(info);
 }
 
 }  // namespace tvsim

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tvsim/schedule.h"
+
 namespace tvsim {
 
 enum class Phase { PreStep, PostStep };
@@ -41,7 +43,7 @@ class StepBus {
 
  private:
   struct Sub {
-    long every;
+    StepSchedule schedule;  // whole steps (tvsim/schedule.h)
     Callback cb;
     std::string name;
   };

@@ -13,9 +13,8 @@ long period_steps(double period, double dt) {
   if (!(period > 0.0) || !(dt > 0.0)) return -1;
   const double n = period / dt;
   if (!std::isfinite(n) || n > kMaxSteps) return -1;
-  const double k = std::round(n);
-  if (k < 1.0 || std::fabs(n - k) > kStepMultipleTolerance * k) return -1;
-  return long(k);
+  const long k = whole_multiple(period, dt);
+  return k >= 1 ? k : -1;
 }
 
 long controller_period_steps(double period, double dt, const SourceLoc& where) {

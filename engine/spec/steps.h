@@ -1,16 +1,17 @@
-// Whole numbers of physics steps: the one rule, with one tolerance, for every period that
-// must be a multiple of the time step (controllers' periods, the step bus) and for the
-// number of steps of a run. The scene reader applies it with file:line errors; the run
-// loop applies the same function to what it is given.
+// Whole numbers of physics steps: the one rule of tvsim/schedule.h (whole_multiple, one
+// tolerance) for every period that must be a multiple of the time step (controllers'
+// periods, the step bus) and for the number of steps of a run. The scene reader applies it
+// with file:line errors; the run loop applies the same function to what it is given.
 #pragma once
 
+#include "tvsim/schedule.h"
 #include "tvsim/source.h"
 
 namespace tvsim {
 
 // A period is a whole multiple of dt when period / dt is within this relative distance of
 // an integer (a period written as 0.002 with dt = 0.0001 is 20 steps up to rounding).
-constexpr double kStepMultipleTolerance = 1e-9;
+constexpr double kStepMultipleTolerance = kStepTolerance;
 // The most steps a run may take (duration / dt), and the largest period in steps.
 constexpr double kMaxSteps = 1e12;
 

@@ -31,9 +31,16 @@ void DobController::init(tvsim::ControllerContext& ctx) {
   h_ = ctx.period;
   dof_ = ctx.plant->dof();
   if (dof_ < 1) p.fail("I0", "the plant has no joint to drive");
-  ctx.channels->add(name_ + ".e1", "rad", [this] { return e_; });
-  ctx.channels->add(name_ + ".tau1", "N m", [this] { return tau_; });
-  ctx.channels->add(name_ + ".what", "N m", [this] { return what_; });
+  // Log channels: name, unit, meaning (log_columns.json), and how to read them. A group is
+  // read by one call per logged sample; a single channel takes add(name, unit, meaning, getter).
+  ctx.channels->add_group({{name_ + ".e1", "rad", "tracking error q_d - q"},
+                           {name_ + ".tau1", "N m", "commanded torque"},
+                           {name_ + ".what", "N m", "the observer's estimate of the disturbance"}},
+                          [this](double* out) {
+                            out[0] = e_;
+                            out[1] = tau_;
+                            out[2] = what_;
+                          });
 }
 
 void DobController::reset() {

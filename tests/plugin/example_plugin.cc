@@ -12,6 +12,8 @@ class JointDamper : public tvsim::Controller {
  public:
   void init(tvsim::ControllerContext& ctx) override {
     damping_ = ctx.params->positive("damping");  // [N m s/rad]
+    // add() without a meaning, as plugins written for API version 3 declare channels: they
+    // still compile (and this one is logged with an empty description).
     ctx.channels->add(ctx.name + ".calls", "", [this] { return double(calls_); });
   }
   void reset() override { calls_ = 0; }

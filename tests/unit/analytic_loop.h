@@ -48,9 +48,14 @@ inline std::unique_ptr<AnalyticModel> make_model(const std::string& model, KeyVa
   return it->second(spec, scene);
 }
 
+// A Channels of its own (not the engine's ChannelTable): groups reach it through the API's
+// default add_group, one getter per channel.
 class MemoryChannels : public Channels {
  public:
-  void add(const std::string& name, const std::string& unit, std::function<double()> get) override {
+  using Channels::add;
+  void add(const std::string& name, const std::string& unit, const std::string& description,
+           std::function<double()> get) override {
+    descriptions_[name] = description;
     if (index_.count(name)) throw std::runtime_error("channel declared twice: " + name);
     index_[name] = getters_.size();
     getters_.push_back(std::move(get));
@@ -59,10 +64,11 @@ class MemoryChannels : public Channels {
   bool has(const std::string& name) const { return index_.count(name) != 0; }
   double get(const std::string& name) const { return getters_.at(index_.at(name))(); }
   const std::map<std::string, std::string>& units() const { return units_; }
+  const std::map<std::string, std::string>& descriptions() const { return descriptions_; }
 
  private:
   std::map<std::string, size_t> index_;
-  std::map<std::string, std::string> units_;
+  std::map<std::string, std::string> units_, descriptions_;
   std::vector<std::function<double()>> getters_;
 };
 

@@ -6,13 +6,17 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cctype>
 #include <set>
+#include <sstream>
 
 #include "engine/io/channel_table.h"
 #include "engine/physics/effector.h"
 #include "engine/scene/element_kinds.h"
 #include "engine/scene/load.h"
+#include "controllers/builtin.h"
 #include "engine/sim/build_world.h"
+#include "engine/sim/simulation.h"
 #include "engine/spec/element_catalog.h"
 #include "engine/spec/spec.h"
 
@@ -109,11 +113,45 @@ TEST(ElementCatalog, EveryChannelOfEveryShippedSceneIsDeclared) {
       SCOPED_TRACE(c.name);
       const auto m = matches(c);
       EXPECT_FALSE(m.empty()) << "no catalog pattern for '" << c.name << "' [" << c.unit << "]";
+      // The meaning is the catalog's, with the component filled in.
+      bool same = false;
+      for (const Match& x : m) {
+        std::vector<std::string> comps{""};
+        std::istringstream words(x.decl->components);
+        for (std::string w; words >> w;) comps.push_back(w);
+        for (size_t i = 0; i < c.name.size(); ++i)  // numbered components ("1..n"): the name's numbers
+          if (std::isdigit(static_cast<unsigned char>(c.name[i])) && (i == 0 || !std::isdigit(static_cast<unsigned char>(c.name[i - 1]))))
+            comps.push_back(c.name.substr(i, c.name.find_first_not_of("0123456789", i) - i));
+        for (const auto& comp : comps) same = same || c.description == x.decl->describe(comp);
+      }
+      EXPECT_TRUE(same) << "'" << c.name << "' is described as '" << c.description << "'";
       ++n;
     }
   }
   EXPECT_GT(scenes, 8);
   EXPECT_GT(n, 300);
+}
+
+// Every log channel of every shipped scene, the controllers' too, has a meaning (which goes
+// to log_columns.json and log.h5): declared by its source, no name conventions guessed.
+TEST(ElementCatalog, EveryChannelOfAShippedRunHasAMeaning) {
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(std::string(TVSIM_SOURCE_DIR) + "/scenes")) {
+    if (f.path().extension() != ".xml") continue;
+    SCOPED_TRACE(f.path().filename().string());
+    const SceneSpec spec = load_scene(f.path().string(), LoadOptions{});
+    RunOptions o;
+    o.quiet = true;
+    o.frames = false;
+    Simulation sim(spec, o, &reg);
+    for (const Channel& c : sim.channels().all()) {
+      EXPECT_GT(c.description.size(), 3u) << c.name;
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 400);
 }
 
 }  // namespace

@@ -224,7 +224,7 @@ TEST(RenderFrame, FramesAtThePeriodWrittenWholeWithOverlays) {
   int frames = 0;
   for (int i = 0; i <= 50; ++i) {  // 0.5 s in steps of 0.01 s: frames at 0, 0.1, ..., 0.5
     const double t = 0.01 * i;
-    if (t + 1e-12 < rec->next_frame_time()) continue;
+    if (std::lround(t / 1e-3) < rec->next_frame_step()) continue;  // the scene's dt: 1 ms
     rec->capture(t, pose_at(Vec3(0, 0.2 * t, 0)), lookup);
     ++frames;
   }

@@ -88,7 +88,7 @@ TEST(RunDirectoryLock, ASecondClaimOfTheSameDirectoryIsRefused) {
 // A frame sink that fails to write from its third frame on.
 class FailingSink : public FrameSink {
  public:
-  double next_frame_time() const override { return 0.0; }
+  long next_frame_step() const override { return 0; }
   void capture(double, const std::vector<LinkPose>&, const Drawables&, const ChannelLookup&) override { ++frames_; }
   nlohmann::json finish() override { return {{"frames", frames_}}; }
   std::string write_error() const override {

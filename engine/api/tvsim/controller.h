@@ -19,9 +19,10 @@
 // The objects in ctx (plant, params, channels) outlive the controller; the Plant reference
 // passed to update() is ctx.plant. A controller never outlives its simulation.
 //
-// Log channels: the getter given to Channels::add is called at every logged sample
-// (after the controllers' updates of that step), so it returns the value of the last
-// update; it must stay valid for the whole run (capture `this`, not locals).
+// Log channels: the getter given to Channels::add (the sampler given to add_group) is
+// called at every logged sample (after the controllers' updates of that step), so it
+// returns the value of the last update; it must stay valid for the whole run (capture
+// `this`, not locals).
 #pragma once
 
 #include <cmath>
@@ -30,30 +31,61 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "tvsim/export.h"
 #include "tvsim/params.h"
 #include "tvsim/plant.h"
+#include "tvsim/schedule.h"
 
 // The version of everything a plugin compiles against (this header, plant.h, params.h,
 // types.h, error.h, source.h, attitude.h). The host refuses a library built with another.
 //   1: first version
 //   2: parameter declarations (ParamDecls, ControllerRegistry::add with declarations)
 //   3: Plant::read_q and read_qd (joint coordinates into the caller's vector)
-#define TVSIM_PLUGIN_API_VERSION 3
+//   4: Channels::add with a description, Channels::add_group (channels sampled by one
+//      call); StepSchedule (schedule.h); TVSIM_API (export.h). A plugin written for 3
+//      compiles unchanged (add without a description still exists).
+#define TVSIM_PLUGIN_API_VERSION 4
 
 namespace tvsim {
 
-// Log channels: name (dotted, e.g. "ctl.tau1"; the controller's name first), unit (SI,
-// e.g. "N m"; "" or "1" for a pure number), and a getter called at every logged sample.
-class Channels {
+// Log channels. A channel has a name (dotted, e.g. "ctl.tau1"; the controller's name
+// first), a unit (SI, e.g. "N m"; "1" for a pure number) and one line of meaning (it goes
+// to the run's log_columns.json and to log.h5's attributes). Its value is read at every
+// logged sample, after the controllers' updates of that step: by a getter per channel
+// (add), or for several channels at once by one call that writes them all (add_group):
+// a source with many channels declares them as a group, so that a logged sample costs one
+// call per source rather than one per channel.
+struct ChannelInfo {
+  std::string name, unit, description;
+};
+
+class TVSIM_API Channels {
  public:
   virtual ~Channels() = default;
-  virtual void add(const std::string& name, const std::string& unit, std::function<double()> get) = 0;
+  virtual void add(const std::string& name, const std::string& unit, const std::string& description,
+                   std::function<double()> get) = 0;
+  // A channel without a meaning (as plugins written for API version 3 declare them).
+  void add(const std::string& name, const std::string& unit, std::function<double()> get) {
+    add(name, unit, std::string(), std::move(get));
+  }
+  // Channels sampled by one call: sample(out) writes the value of channels[i] to out[i],
+  // for every i (channels.size() values). The default declares each channel with add().
+  virtual void add_group(const std::vector<ChannelInfo>& channels, std::function<void(double* out)> sample) {
+    auto shared = std::make_shared<std::function<void(double*)>>(std::move(sample));
+    auto values = std::make_shared<std::vector<double>>(channels.size());
+    for (size_t i = 0; i < channels.size(); ++i)
+      add(channels[i].name, channels[i].unit, channels[i].description, [shared, values, i] {
+        (*shared)(values->data());
+        return (*values)[i];
+      });
+  }
 };
 
 // Summary metrics: name (e.g. "ctl.e1_rms"), value, unit. They land in summary.json under
 // "metrics" as {value, unit}; a non-finite value is written as null.
-class Metrics {
+class TVSIM_API Metrics {
  public:
   virtual ~Metrics() = default;
   virtual void set(const std::string& name, double value, const std::string& unit) = 0;
@@ -81,7 +113,7 @@ struct ControllerContext {
   std::function<void(RunStatus, const std::string&)> stop;
 };
 
-class Controller {
+class TVSIM_API Controller {
  public:
   virtual ~Controller() = default;
   virtual void init(ControllerContext& ctx) = 0;
@@ -96,7 +128,7 @@ using ControllerFactory = std::function<std::unique_ptr<Controller>()>;
 // checked against them before init() (unknown names, malformed values and missing
 // required ones are errors at their scene line, also for `tvsim check`), and
 // `tvsim describe TYPE` prints them.
-class ControllerRegistry {
+class TVSIM_API ControllerRegistry {
  public:
   void add(const std::string& type, ControllerFactory f) {
     factories_[type] = std::move(f);

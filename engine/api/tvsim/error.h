@@ -7,12 +7,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "tvsim/export.h"
 #include "tvsim/source.h"
 
 namespace tvsim {
 
 // Bad input (scene, sweep, parameters, plugin libraries). The CLI exits 2 on these.
-class InputError : public std::runtime_error {
+class TVSIM_API InputError : public std::runtime_error {
  public:
   InputError(SourceLoc where, std::string element, std::string what);
   const SourceLoc& where() const { return where_; }
@@ -26,13 +27,13 @@ class InputError : public std::runtime_error {
 };
 
 // A run that failed after it started (divergence, a controller's stop). The CLI exits 1.
-class RunError : public std::runtime_error {
+class TVSIM_API RunError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
 // "file:line: error: element: what" (file:line omitted when unknown).
-std::string format_input_error(const SourceLoc& where, const std::string& element,
+TVSIM_API std::string format_input_error(const SourceLoc& where, const std::string& element,
                                const std::string& what);
 
 }  // namespace tvsim

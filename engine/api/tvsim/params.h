@@ -49,9 +49,9 @@ enum class ParamType {
   Numbers,  // finite numbers separated by spaces or commas (ParamDecl::count of them, or as the doc says)
   Choice,   // one of ParamDecl::choices
 };
-const char* to_string(ParamType type);  // "number", "integer", "boolean", "string", "numbers", "choice"
+TVSIM_API const char* to_string(ParamType type);  // "number", "integer", "boolean", "string", "numbers", "choice"
 
-struct ParamDecl {
+struct TVSIM_API ParamDecl {
   std::string name;           // e.g. "Kp"; "<i>" in a name stands for a whole number ("khat<i>_sigma")
   ParamType type = ParamType::Number;
   std::string unit;           // SI unit ("N m/rad"), "1" for a pure number, "" where no unit applies
@@ -69,7 +69,7 @@ struct ParamDecl {
 
 // The declarations of one controller type, analytic model or effector kind, in the order
 // they are documented. Built once (e.g. a function-local static), then read-only.
-class ParamDecls {
+class TVSIM_API ParamDecls {
  public:
   ParamDecls() = default;
   explicit ParamDecls(std::string summary) : summary_(std::move(summary)) {}
@@ -95,7 +95,7 @@ class ParamDecls {
 
 // Code that reads a parameter it does not declare, or with a default other than the
 // declared one. Not bad input: the declarations and the code disagree.
-class ParamDeclarationError : public std::logic_error {
+class TVSIM_API ParamDeclarationError : public std::logic_error {
  public:
   using std::logic_error::logic_error;
 };
@@ -107,7 +107,7 @@ struct ParamValue {
   SourceLoc loc;     // where the value was written
 };
 
-class ParamMap {
+class TVSIM_API ParamMap {
  public:
   ParamMap() = default;
   ParamMap(std::string element, SourceLoc loc) : element_(std::move(element)), loc_(std::move(loc)) {}
@@ -183,13 +183,13 @@ class ParamMap {
 // files. A number is [+-]digits[.digits][e[+-]digits] (at least one digit before the
 // exponent), surrounding white space allowed; no hex ("0x10"), inf, nan, or a value that
 // overflows a double. Independent of the locale.
-std::optional<double> parse_number(std::string_view text);
+TVSIM_API std::optional<double> parse_number(std::string_view text);
 // Numbers separated by white space or single commas: "1 2 3", "1,2,3", "1, 2, 3"; not
 // "1,,2", a leading or a trailing comma. Empty text gives no numbers.
-std::optional<std::vector<double>> parse_numbers(std::string_view text);
+TVSIM_API std::optional<std::vector<double>> parse_numbers(std::string_view text);
 // Digits only (no sign), fitting in 64 bits: seeds and counts.
-std::optional<std::uint64_t> parse_unsigned(std::string_view text);
+TVSIM_API std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 // Shortest text that reads back to the same double ("0.1", "1e-05", "120").
-std::string number_to_string(double v);
+TVSIM_API std::string number_to_string(double v);
 
 }  // namespace tvsim

@@ -25,11 +25,12 @@
 #include <string_view>
 #include <vector>
 
+#include "tvsim/export.h"
 #include "tvsim/types.h"
 
 namespace tvsim {
 
-class Plant {
+class TVSIM_API Plant {
  public:
   virtual ~Plant() = default;
 

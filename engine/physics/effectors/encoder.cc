@@ -76,8 +76,12 @@ class JointEncoder final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".q";
-    for (int j : joints_)
-      ch.add(b + std::to_string(j + 1), "rad", [this, j] { return plant_.q()[j]; });
+    const auto actuated = actuated_links(plant_);
+    for (int j : joints_) {
+      const bool lin = plant_.spec().links[size_t(actuated[size_t(j)])].joint.type == JointType::Prismatic;
+      add_channel(ch, element_kind("sensor"), "joint_q<c>", b + std::to_string(j + 1), [this, j] { return plant_.q()[j]; },
+                  lin, std::to_string(j + 1));
+    }
   }
 
  private:

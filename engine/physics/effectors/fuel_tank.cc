@@ -430,17 +430,20 @@ double FuelTank::slosh_potential() const {
 
 void FuelTank::declare_channels(Channels& ch, const std::function<const double*()>& state) {
   const std::string b = plant_.name() + "." + name_ + ".";
-  ch.add(b + "mass", "kg", [state] { return state()[0]; });
-  ch.add(b + "burnt", "kg", [state] { return state()[1]; });
+  const ElementKind& T = element_kind("tank");
+  const ElementKind& S = element_kind("slosh");
+  add_channel(ch, T, "mass", b + "mass", [state] { return state()[0]; });
+  add_channel(ch, T, "burnt", b + "burnt", [state] { return state()[1]; });
   for (const SloshMode& s : modes_) {
     const SloshMode* sp = &s;
-    ch.add(b + s.name + ".mass", "kg", [sp] { return sp->mass; });
-    if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [sp] { return sp->stiffness; });
-    else ch.add(b + s.name + ".length", "m", [sp] { return sp->length; });
-    ch.add(b + s.name + ".omega_fixed_hub", "rad/s", [this, sp] { return fixed_hub_frequency(*sp); });
-    ch.add(b + s.name + ".omega_coupled", "rad/s", [this, sp] { return coupled_frequencies(*sp).front(); });
+    const std::string m = b + s.name + ".";
+    add_channel(ch, S, "mass", m + "mass", [sp] { return sp->mass; });
+    if (s.type == SloshMode::Type::Spring) add_channel(ch, S, "k", m + "k", [sp] { return sp->stiffness; });
+    else add_channel(ch, S, "length", m + "length", [sp] { return sp->length; });
+    add_channel(ch, S, "omega_fixed_hub", m + "omega_fixed_hub", [this, sp] { return fixed_hub_frequency(*sp); });
+    add_channel(ch, S, "omega_coupled", m + "omega_coupled", [this, sp] { return coupled_frequencies(*sp).front(); });
     if (s.type == SloshMode::Type::Pendulum)
-      ch.add(b + s.name + ".omega_coupled_2", "rad/s", [this, sp] { return coupled_frequencies(*sp).back(); });
+      add_channel(ch, S, "omega_coupled_2", m + "omega_coupled_2", [this, sp] { return coupled_frequencies(*sp).back(); });
   }
 }
 

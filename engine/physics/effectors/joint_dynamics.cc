@@ -29,11 +29,23 @@ class JointDynamicsLog final : public Effector {
     for (const auto& l : links)
       if ((l.joint.type == JointType::Revolute || l.joint.type == JointType::Prismatic) && l.joint.actuated)
         prismatic.push_back(l.joint.type == JointType::Prismatic);
+    // One group: a sample evaluates the joint-space dynamics once for all joints.
+    const ElementKind& K = element_kind("joint_dynamics");
+    std::vector<ChannelInfo> info;
     for (int k = 0; k < n; ++k) {
       const std::string b = plant_.name() + ".link" + std::to_string(k + 1) + ".";
-      ch.add(b + "I", prismatic[size_t(k)] ? "kg" : "kg m^2", [this, k] { return sample().first[k]; });
-      ch.add(b + "d", prismatic[size_t(k)] ? "N" : "N m", [this, k] { return sample().second[k]; });
+      const std::string j = std::to_string(k + 1);
+      const bool lin = prismatic[size_t(k)];
+      info.push_back({b + "I", K.channel("I").unit_for(lin), K.channel("I").describe(j)});
+      info.push_back({b + "d", K.channel("d").unit_for(lin), K.channel("d").describe(j)});
     }
+    ch.add_group(info, [this, n](double* out) {
+      const auto& s = sample();
+      for (int k = 0; k < n; ++k) {
+        out[2 * k] = s.first[k];
+        out[2 * k + 1] = s.second[k];
+      }
+    });
   }
 
  private:

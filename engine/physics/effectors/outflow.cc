@@ -65,10 +65,11 @@ class Outflow final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "mass", "kg", [this] { return c_.mass(h_); });
-    ch.add(b + "h", "m", [this] { return h_; });
-    ch.add(b + "head", "m", [this] { return c_.head(h_, cos_tilt_); });
-    ch.add(b + "flow", "m^3/s", [this] { return c_.flow(h_, cos_tilt_, g_); });
+    const ElementKind& K = element_kind("outflow");
+    add_channel(ch, K, "mass", b + "mass", [this] { return c_.mass(h_); });
+    add_channel(ch, K, "h", b + "h", [this] { return h_; });
+    add_channel(ch, K, "head", b + "head", [this] { return c_.head(h_, cos_tilt_); });
+    add_channel(ch, K, "flow", b + "flow", [this] { return c_.flow(h_, cos_tilt_, g_); });
   }
 
   bool truth(std::string_view key, VecX& v) const override {

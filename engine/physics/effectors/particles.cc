@@ -85,9 +85,10 @@ class Particles final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "inside", "", [this] { return double(inside_); });
-    ch.add(b + "mass", "kg", [this] { return mass_ * double(inside_); });
-    ch.add(b + "asleep", "", [this] { return double(asleep()); });
+    const ElementKind& K = element_kind("particles");
+    add_channel(ch, K, "inside", b + "inside", [this] { return double(inside_); });
+    add_channel(ch, K, "mass", b + "mass", [this] { return mass_ * double(inside_); });
+    add_channel(ch, K, "asleep", b + "asleep", [this] { return double(asleep()); });
   }
 
   bool truth(std::string_view key, VecX& v) const override {

@@ -112,9 +112,10 @@ class PrescribedMotion final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "r_des", "m", [this] { return r_des_; });
-    ch.add(b + "r_err", "m", [this] { return r_err_; });
-    ch.add(b + "F", "N", [this] { return force_; });
+    const ElementKind& K = element_kind("prescribed_motion");
+    add_channel(ch, K, "r_des", b + "r_des", [this] { return r_des_; });
+    add_channel(ch, K, "r_err", b + "r_err", [this] { return r_err_; });
+    add_channel(ch, K, "F", b + "F", [this] { return force_; });
   }
 
   bool truth(std::string_view key, VecX& v) const override {

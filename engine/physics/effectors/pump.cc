@@ -121,7 +121,7 @@ class Pump final : public Effector {
   }
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
-    ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+    add_channel(ch, element_kind("pump"), "mdot", plant_.name() + "." + name_ + ".mdot", [this] { return mdot_; });
   }
 
   void finish(Metrics& m) override {

@@ -5,13 +5,17 @@
 //
 //   rate:      w_meas = w_B + bias + n,                 n ~ N(0, noise^2) per axis [rad/s]
 //   attitude:  q_meas = q (x) exp((bias + n) / 2),      a small rotation in body axes [rad]
-// Samples are taken every `period` [s] (default: every step) and held in between. The
+// Samples are taken every `period` [s] (default: every step; at the step nearest to each
+// multiple when the period is not a whole number of steps) and held in between. The
 // noise comes from tvsim::Rng seeded with stream_seed(scene seed, "sensor.<body>.<name>"),
 // so adding a sensor does not change what another one sees. Before its first sample (at
 // the end of the first step) a sensor reads the truth.
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "tvsim/error.h"
+#include "tvsim/schedule.h"
 #include "engine/core/rng.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/effectors/effectors.h"
@@ -35,6 +39,12 @@ class Sensor final : public Effector {
     noise_ = p.non_negative("noise", 0.0);
     bias_ = p.vec3("bias", Vec3::Zero());
     period_ = p.positive("period", spec.physics.dt);
+    dt_ = spec.physics.dt;
+    try {
+      schedule_ = StepSchedule::period(period_, dt_);  // the one rule: whole steps, or the nearest step
+    } catch (const std::invalid_argument&) {
+      p.fail("period", fmt::format("{} s is shorter than the time step dt = {} s", period_, dt_));
+    }
     p.reject_unread();
     key_q_ = "sensor." + name_ + ".q";
     key_w_ = "sensor." + name_ + ".w";
@@ -46,10 +56,12 @@ class Sensor final : public Effector {
   // Samples the state the next step starts from: after the step's mass changes and the
   // momentum kept with them (a transfer changes the rates).
   void observe(double t) override {
-    // Samples at n * period (a product, like the world's clock k * dt, so that the two
-    // stay comparable over long runs; a running sum drifts off by round-off).
-    if (t + 1e-9 * period_ < double(next_) * period_) return;
-    next_ = long(std::floor(t / period_ + 1e-9)) + 1;
+    // Sample m at step k_m of the period (tvsim/schedule.h: every n-th step when the period
+    // is n steps), counted in steps like the world's clock, so no round-off accumulates.
+    // The first call (the end of step 1) takes sample 0, due at t = 0.
+    const long m = schedule_.last_event(std::lround(t / dt_));
+    if (m < next_) return;
+    next_ = m + 1;
     Vec3 n(rng_.normal(), rng_.normal(), rng_.normal());
     n = bias_ + noise_ * n;
     sampled_ = true;
@@ -76,12 +88,15 @@ class Sensor final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";
+    const ElementKind& K = element_kind("sensor");
+    const char* wxyz[4] = {"w", "x", "y", "z"};
     if (attitude_) {
-      const char* qn[4] = {"qw", "qx", "qy", "qz"};
-      for (int c = 0; c < 4; ++c) ch.add(b + qn[c], "", [this, c] { return c == 0 ? q_.w() : q_.vec()[c - 1]; });
+      for (int c = 0; c < 4; ++c)
+        add_channel(ch, K, "q<c>", b + "q" + wxyz[c], [this, c] { return c == 0 ? q_.w() : q_.vec()[c - 1]; }, false,
+                    wxyz[c]);
     } else {
-      const char* wn[3] = {"wx", "wy", "wz"};
-      for (int c = 0; c < 3; ++c) ch.add(b + wn[c], "rad/s", [this, c] { return w_[c]; });
+      for (int c = 0; c < 3; ++c)
+        add_channel(ch, K, "w<c>", b + "w" + wxyz[c + 1], [this, c] { return w_[c]; }, false, wxyz[c + 1]);
     }
   }
 
@@ -90,7 +105,8 @@ class Sensor final : public Effector {
   Rng rng_;
   std::string name_, key_q_, key_w_;
   bool attitude_ = false, sampled_ = false;
-  double noise_ = 0, period_ = 0;
+  double noise_ = 0, period_ = 0, dt_ = 0;
+  StepSchedule schedule_;
   long next_ = 0;  // index of the next sample
   Vec3 bias_ = Vec3::Zero(), w_ = Vec3::Zero();
   Quat q_ = Quat::Identity();

@@ -137,9 +137,10 @@ class Thruster final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "throttle", "", [this] { return u_; });
-    ch.add(b + "thrust", "N", [this] { return u_ * thrust_; });
-    ch.add(b + "mdot", "kg/s", [this] { return u_ * thrust_ / (isp_ * kG0); });
+    const ElementKind& K = element_kind("thruster");
+    add_channel(ch, K, "throttle", b + "throttle", [this] { return u_; });
+    add_channel(ch, K, "thrust", b + "thrust", [this] { return u_ * thrust_; });
+    add_channel(ch, K, "mdot", b + "mdot", [this] { return u_ * thrust_ / (isp_ * kG0); });
   }
 
   void drawables(Drawables& out) const override {
@@ -212,7 +213,8 @@ class ThrusterCouples final : public Effector {
   }
 
   void declare_channels(Channels& ch, const std::function<const double*()>&) override {
-    if (!tanks_.empty()) ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [this] { return mdot_; });
+    if (!tanks_.empty())
+      add_channel(ch, element_kind("thruster_couples"), "mdot", plant_.name() + "." + name_ + ".mdot", [this] { return mdot_; });
   }
 
   // Per axis k, the couple as two thrusters of force |tau_k| / arm_k at +-arm_k/2 along

@@ -37,7 +37,7 @@ namespace tvsim::testing {
 // same length, sampled where the run's log samples (every <log decimation> physics steps
 // or at its <log rate>, after the controllers' updates of that step, plus the last state
 // reached).
-class History {
+class TVSIM_API History {
  public:
   const std::vector<double>& time() const { return time_; }  // [s], increasing
   size_t size() const { return time_.size(); }
@@ -72,12 +72,12 @@ class History {
 
 // ---------------------------------------------------------------- runs
 
-struct Metric {
+struct TVSIM_API Metric {
   double value = 0.0;  // NaN when the controller published a non-finite value
   std::string unit;
 };
 
-struct RunResult {
+struct TVSIM_API RunResult {
   std::string status;  // "done", "failed" (divergence, a controller's stop) or "interrupted"
   std::string reason;  // why it stopped early ("" when done)
   long steps = 0;
@@ -94,7 +94,7 @@ struct RunResult {
 
 // A scene to run, with what the test changes in it. Cheap to copy; run() never changes it,
 // so one Scenario can run several times (different plants, controllers, seeds).
-class Scenario {
+class TVSIM_API Scenario {
  public:
   // A scene file (relative paths are relative to the working directory). Its directory
   // and tvsim's data directory are the roots its includes and meshes may come from.
@@ -166,7 +166,7 @@ class Scenario {
 
 // The difference of one channel between two histories, or between a history and a
 // reference function.
-struct ChannelDiff {
+struct TVSIM_API ChannelDiff {
   std::string channel;
   double max_abs = 0.0;   // max |a - b| over the samples compared
   double rms = 0.0;       // sqrt(mean (a - b)^2)
@@ -175,7 +175,7 @@ struct ChannelDiff {
   size_t samples = 0;
 };
 
-struct Comparison {
+struct TVSIM_API Comparison {
   std::vector<ChannelDiff> channels;  // in the first history's order
   double t_begin = 0.0, t_end = 0.0;  // [s] the interval compared
   const ChannelDiff& operator[](const std::string& channel) const;  // std::out_of_range if not compared
@@ -184,7 +184,7 @@ struct Comparison {
   std::string report() const;
 };
 
-struct CompareOptions {
+struct TVSIM_API CompareOptions {
   std::vector<std::string> channels;  // glob patterns; default: every channel both histories have
   double t_begin = -std::numeric_limits<double>::infinity();  // [s] compare from here...
   double t_end = std::numeric_limits<double>::infinity();     // ...to here
@@ -194,7 +194,7 @@ struct CompareOptions {
 // (so two runs with different steps or log rates compare), over the times both cover and
 // the window asked for. Throws std::invalid_argument when a pattern matches no common
 // channel or the histories do not overlap.
-Comparison compare(const History& a, const History& b, const CompareOptions& options = {});
+TVSIM_API Comparison compare(const History& a, const History& b, const CompareOptions& options = {});
 inline Comparison compare(const History& a, const History& b, std::vector<std::string> channels) {
   CompareOptions o;
   o.channels = std::move(channels);
@@ -202,19 +202,19 @@ inline Comparison compare(const History& a, const History& b, std::vector<std::s
 }
 
 // A channel against a closed form f(t) at its samples in [t_begin, t_end] (scale = max |f|).
-ChannelDiff against(const History& h, const std::string& channel, const std::function<double(double)>& f,
+TVSIM_API ChannelDiff against(const History& h, const std::string& channel, const std::function<double(double)>& f,
                     double t_begin = -std::numeric_limits<double>::infinity(),
                     double t_end = std::numeric_limits<double>::infinity());
 
 // A quantity that should stay constant: its samples against its first value in the window
 // (max_abs = the largest drift, scale = |first value|).
-ChannelDiff drift(const History& h, const std::string& channel,
+TVSIM_API ChannelDiff drift(const History& h, const std::string& channel,
                   double t_begin = -std::numeric_limits<double>::infinity(),
                   double t_end = std::numeric_limits<double>::infinity());
 
 // A quantity computed from several channels at each sample (an energy, a norm):
 // returns a History with one channel `name` [unit] that compare(), against() and drift() accept.
-History derived(const History& h, const std::string& name, const std::string& unit,
+TVSIM_API History derived(const History& h, const std::string& name, const std::string& unit,
                 const std::function<double(const std::function<double(const std::string&)>& channel)>& f);
 
 }  // namespace tvsim::testing

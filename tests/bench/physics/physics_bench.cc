@@ -1,8 +1,9 @@
 // tvsim physics benchmark: prints, measured in one run on this machine,
 //   - steps/s of the two-link arm and the tumbling body stepped by raw Bullet
 //     (btMultiBodyDynamicsWorld::stepSimulation, the same forces) and through tvsim
-//     (step bus, a controller, logging every 10th step to a CSV) with the same stepper:
-//     the ratio is tvsim's overhead;
+//     (step bus, a controller, logging every 10th step to a CSV) with the same stepper,
+//     the two interleaved round by round: the ratio is tvsim's overhead (the steps alone,
+//     and the whole run with its start-up and files);
 //   - tvsim's accurate integrators (RK4, Dopri5) per step cost and error against a
 //     reference (closed-form ODE, RK4 at 1e-5 s);
 //   - MuJoCo 2.2.2's RK4 on the same systems (when libmujoco-dev is installed), and on a
@@ -322,6 +323,71 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool inst
   return out;
 }
 
+// The Bullet stepper against raw stepSimulation, interleaved: each round runs raw Bullet,
+// then tvsim (the scene's Simulation::run with its controller and a CSV log of every 10th
+// step), so that both see the same load on a shared machine; the best of the rounds of
+// each is kept. tvsim's time is taken twice: the whole run (building the Simulation, the
+// run directory, the manifest, the log files, the steps, closing), and the steps alone
+// (from the bus's call at step 0 to its call at the last step, as a subscriber due at
+// exactly those two steps sees them).
+struct StepperTiming {
+  double raw_s = 1e300, whole_s = 1e300, steps_s = 1e300;
+  long steps = 0;
+  TvsimRun run;
+};
+
+StepperTiming stepper_timing(bool arm, int rounds, double dt, double duration) {
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  SceneSpec spec = arm ? arm_scene(Integrator::Bullet, dt, duration) : body_scene(Integrator::Bullet, dt, duration);
+  if (arm) add_controller(spec);
+  else spec.log.decimation = 10;
+  const long n = std::lround(duration / dt);
+  const std::string dir = (std::filesystem::temp_directory_path() / "tvsim_physics_bench").string();
+  StepperTiming out;
+  out.steps = n;
+  for (int i = 0; i < rounds; ++i) {
+    {
+      auto r = arm ? raw_arm() : raw_body();
+      const auto t0 = Clock::now();
+      if (arm) {
+        for (long k = 0; k < n; ++k) {
+          double qd1 = r->mb->getJointVel(0), qd2 = r->mb->getJointVel(1);
+          r->mb->addJointTorque(0, -0.0 * qd1);  // the same zero-gain PD as the tvsim run
+          r->mb->addJointTorque(1, kU2 - kVisc2 * qd2);
+          r->world.stepSimulation(dt, 0);
+        }
+      } else {
+        for (long k = 0; k < n; ++k) r->world.stepSimulation(dt, 0);
+      }
+      out.raw_s = std::min(out.raw_s, std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    const auto t0 = Clock::now();
+    RunOptions o;
+    o.quiet = true;
+    o.frames = false;
+    o.out_dir = dir;
+    o.overwrite = true;
+    Simulation sim(spec, o, &reg);
+    Clock::time_point first, last;
+    sim.bus().subscribe_every("bench", Phase::PostStep, n, [&](const StepInfo& si) {
+      (si.step == n ? last : first) = Clock::now();
+    });
+    sim.bus().subscribe_every("bench", Phase::PreStep, n, [&](const StepInfo& si) {
+      if (si.step == 0) first = Clock::now();
+    });
+    Plant* p = sim.world().plants().front();
+    out.run.L0 = p->angular_momentum();
+    const RunResult r = sim.run();
+    out.whole_s = std::min(out.whole_s, std::chrono::duration<double>(Clock::now() - t0).count());
+    out.steps_s = std::min(out.steps_s, std::chrono::duration<double>(last - first).count());
+    out.run.steps = r.steps;
+    out.run.q = p->q();
+    out.run.L1 = p->angular_momentum();
+  }
+  return out;
+}
+
 struct SloshRun {
   double seconds = 0;
   long steps = 0;
@@ -576,13 +642,15 @@ int main(int argc, char** argv) {
   std::snprintf(buf, sizeof buf, "error %.3e rad", (raw_q - qref).cwiseAbs().maxCoeff());
   row("raw Bullet stepSimulation (semi-implicit Euler)", raw_us, buf);
 
-  SceneSpec sb = arm_scene(Integrator::Bullet, dt, kArmTime);
-  add_controller(sb);
-  TvsimRun tb = run_tvsim(sb, true, reps);
-  double tb_us = tb.seconds / double(tb.steps) * 1e6;
-  std::snprintf(buf, sizeof buf, "error %.3e rad   overhead vs raw: %+.1f %%", (tb.q - qref).cwiseAbs().maxCoeff(),
-                100 * (tb_us / raw_us - 1));
-  row("tvsim, Bullet stepper, PD + log every 10th", tb_us, buf);
+  {
+    const StepperTiming st = stepper_timing(true, quick ? 1 : 9, dt, kArmTime);
+    const double r_us = st.raw_s / double(st.steps) * 1e6, w_us = st.whole_s / double(st.steps) * 1e6,
+                 s_us = st.steps_s / double(st.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "error %.3e rad   overhead vs raw (interleaved, %.3f us): %+.1f %% steps alone, "
+                  "%+.1f %% whole run (%.3f us)", (st.run.q - qref).cwiseAbs().maxCoeff(), r_us,
+                  100 * (s_us / r_us - 1), 100 * (w_us / r_us - 1), w_us);
+    row("tvsim, Bullet stepper, PD + log every 10th", s_us, buf);
+  }
 
   for (Integrator integ : {Integrator::Rk4, Integrator::Dopri5}) {
     SceneSpec s = arm_scene(integ, dt, kArmTime);
@@ -637,13 +705,13 @@ int main(int argc, char** argv) {
   std::snprintf(buf, sizeof buf, "|L| drift %.3e relative", (L1 - L0).norm() / L0.norm());
   row("raw Bullet stepSimulation (semi-implicit Euler)", raw_us, buf);
   {
-    SceneSpec s = body_scene(Integrator::Bullet, dt, kBodyTime);
-    s.log.decimation = 10;
-    TvsimRun t = run_tvsim(s, true, quick ? 1 : 3);
-    double us = t.seconds / double(t.steps) * 1e6;
-    std::snprintf(buf, sizeof buf, "|L| drift %.3e   overhead vs raw: %+.1f %%", (t.L1 - t.L0).norm() / t.L0.norm(),
-                  100 * (us / raw_us - 1));
-    row("tvsim, Bullet stepper, log every 10th", us, buf);
+    const StepperTiming st = stepper_timing(false, quick ? 1 : 5, dt, kBodyTime);
+    const double r_us = st.raw_s / double(st.steps) * 1e6, w_us = st.whole_s / double(st.steps) * 1e6,
+                 s_us = st.steps_s / double(st.steps) * 1e6;
+    std::snprintf(buf, sizeof buf, "|L| drift %.3e   overhead vs raw (interleaved, %.3f us): %+.1f %% steps alone, "
+                  "%+.1f %% whole run (%.3f us)", (st.run.L1 - st.run.L0).norm() / st.run.L0.norm(), r_us,
+                  100 * (s_us / r_us - 1), 100 * (w_us / r_us - 1), w_us);
+    row("tvsim, Bullet stepper, log every 10th", s_us, buf);
   }
   {
     SceneSpec s = body_scene(Integrator::Rk4, dt, kBodyTime);
