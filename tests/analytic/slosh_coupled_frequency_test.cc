@@ -24,7 +24,10 @@ using test::plant_of;
 
 struct Getters : Channels {
   std::map<std::string, std::function<double()>> get;
-  void add(const std::string& name, const std::string&, std::function<double()> g) override { get[name] = std::move(g); }
+  using Channels::add;
+  void add(const std::string& name, const std::string&, const std::string&, std::function<double()> g) override {
+    get[name] = std::move(g);
+  }
 };
 
 double crossing_frequency(const std::vector<double>& t, const std::vector<double>& y) {

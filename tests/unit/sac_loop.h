@@ -29,7 +29,8 @@ inline ParamMap make_params(const std::string& element,
 }
 
 struct NullChannels : Channels {
-  void add(const std::string&, const std::string&, std::function<double()>) override {}
+  using Channels::add;
+  void add(const std::string&, const std::string&, const std::string&, std::function<double()>) override {}
 };
 
 struct MapMetrics : Metrics {
