@@ -61,6 +61,9 @@ add_library(tvsim::bullet INTERFACE IMPORTED)
 target_link_libraries(tvsim::bullet INTERFACE PkgConfig::BULLET)
 target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
+# Symbols keep the default visibility: the Python package's extension (engine/python) links
+# libtvsim.so and uses the engine's own classes, not only what is marked TVSIM_API (the
+# plugin API, the test kit and the command's entry point, engine/api/tvsim/export.h).
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)

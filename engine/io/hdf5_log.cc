@@ -268,7 +268,7 @@ struct Hdf5Log::Impl {
 };
 
 Hdf5Log::Hdf5Log(const std::string& path, std::vector<const Channel*> channels, double rate_hz)
-    : impl_(std::make_unique<Impl>()), channels_(std::move(channels)) {
+    : impl_(std::make_unique<Impl>()), channels_(std::move(channels)), sampler_(channels_) {
   impl_->path = path;
   impl_->width = channels_.size() + 1;
   const std::vector<LogColumn> cols = log_columns(channels_);
@@ -355,8 +355,20 @@ Hdf5Log::~Hdf5Log() {
 long Hdf5Log::rows_written() const { return impl_->flushed.load(); }
 
 void Hdf5Log::sample(double t) {
+  const size_t at = block_.size();
+  block_.resize(at + impl_->width);  // within the block's reserve: no allocation
+  block_[at] = t;
+  sampler_.sample(block_.data() + at + 1);
+  row_added();
+}
+
+void Hdf5Log::append(double t, const double* values) {
   block_.push_back(t);
-  for (const Channel* c : channels_) block_.push_back(c->get());
+  block_.insert(block_.end(), values, values + (impl_->width - 1));
+  row_added();
+}
+
+void Hdf5Log::row_added() {
   ++rows_;
   if (block_.size() >= kRowsPerBlock * impl_->width) {
     hand_over();
@@ -364,13 +376,6 @@ void Hdf5Log::sample(double t) {
              std::chrono::duration<double>(std::chrono::steady_clock::now() - last_hand_over_).count() >= kLogHoldSeconds) {
     hand_over();  // a slow run: its rows reach the file within kLogHoldSeconds
   }
-}
-
-void Hdf5Log::sample_row(double t, const double* values) {
-  block_.push_back(t);
-  block_.insert(block_.end(), values, values + channels_.size());
-  ++rows_;
-  if (block_.size() >= kRowsPerBlock * impl_->width) hand_over();
 }
 
 void Hdf5Log::hand_over() {

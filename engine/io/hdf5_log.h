@@ -49,7 +49,7 @@ class Hdf5Log : public LogWriter {
   Hdf5Log& operator=(const Hdf5Log&) = delete;
 
   void sample(double t) override;
-  void sample_row(double t, const double* values) override;
+  void append(double t, const double* values) override;
   void flush() override;
   void close() override;
   bool failed() const override;
@@ -62,9 +62,11 @@ class Hdf5Log : public LogWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::vector<const Channel*> channels_;
+  ChannelSampler sampler_;
   std::vector<double> block_;
   long rows_ = 0;
   std::chrono::steady_clock::time_point last_hand_over_;
+  void row_added();  // counts the row just added; hands the block over when full or held too long
   void hand_over();
 };
 

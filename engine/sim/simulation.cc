@@ -327,7 +327,7 @@ void Simulation::start_outputs(const std::string& dir) {
 }
 
 void Simulation::capture_frames(double t) {
-  if (t + 1e-9 * spec_.physics.dt < recorder_->next_frame_time()) return;
+  if (world_->steps() < recorder_->next_frame_step()) return;
   world_->link_poses(poses_);
   drawables_.clear();
   world_->drawables(drawables_);
@@ -413,6 +413,7 @@ void Simulation::begin() {
 // The log (and the tap) after the controllers' calls of a step that is due.
 void Simulation::subscribe_log() {
   log_row_.resize(logged_.size());
+  log_sampler_ = ChannelSampler(logged_);
   if (log_schedule_.every_steps() > 0) {
     bus_.subscribe_every("log", Phase::PreStep, log_schedule_.every_steps(),
                          [this](const StepInfo& s) { sample_log(s.t, true); });
@@ -424,8 +425,8 @@ void Simulation::subscribe_log() {
 }
 
 void Simulation::sample_log(double t, bool to_file) {
-  for (size_t i = 0; i < logged_.size(); ++i) log_row_[i] = logged_[i]->get();
-  if (log_ && to_file) log_->sample_row(t, log_row_.data());
+  log_sampler_.sample(log_row_.data());  // each group of channels read once
+  if (log_ && to_file) log_->append(t, log_row_.data());
   if (opt_.log_tap) opt_.log_tap(t, log_row_);
 }
 
@@ -472,7 +473,7 @@ long Simulation::loop(long steps, bool final) {
     while (!ended_) {
       if (!pre_done_) {
         if (taken >= steps && !final) break;
-        time_ = double(k_) * dt;
+        time_ = world_->time();  // the world's clock, k dt: the run's only time
         bus_.run(Phase::PreStep, k_, time_);
         pre_done_ = true;
         logged_last_ = log_schedule_.due(k_);
@@ -488,7 +489,7 @@ long Simulation::loop(long steps, bool final) {
       world_->step(dt);
       stepping = false;
       ++taken;
-      time_ = double(k_ + 1) * dt;
+      time_ = world_->time();
       if (crash_) crash_->set_step(k_ + 1);
       if (!world_->state_ok()) {
         std::string bad = world_->check_finite();

@@ -183,6 +183,7 @@ class Simulation {
   LogSchedule log_schedule_;
   nlohmann::json log_info_;  // the manifest's and summary's "log"
   std::vector<double> log_row_;
+  ChannelSampler log_sampler_;  // reads logged_ into log_row_, each group once
   std::unique_ptr<FrameSink> recorder_;
   std::vector<LinkPose> poses_;
   Drawables drawables_;

@@ -416,17 +416,23 @@ double FuelTank::slosh_potential(const EffectorState& st) const {
 
 void FuelTank::declare_channels(Channels& ch, const std::function<EffectorState()>& now) {
   const std::string b = plant_.name() + "." + name_ + ".";
-  ch.add(b + "mass", "kg", [now] { return now().x[0]; });
-  ch.add(b + "burnt", "kg", [now] { return now().x[1]; });
+  const ElementKind& T = element_kind("tank");
+  const ElementKind& S = element_kind("slosh");
+  add_channel(ch, T, "mass", b + "mass", [now] { return now().x[0]; });
+  add_channel(ch, T, "burnt", b + "burnt", [now] { return now().x[1]; });
   for (size_t k = 0; k < modes_.size(); ++k) {
     const SloshMode& s = modes_[k];
-    ch.add(b + s.name + ".mass", "kg", [this, now, k] { return slosh_at(k, now().d).mass; });
-    if (s.type == SloshMode::Type::Spring) ch.add(b + s.name + ".k", "N/m", [this, now, k] { return slosh_at(k, now().d).stiffness; });
-    else ch.add(b + s.name + ".length", "m", [this, now, k] { return slosh_at(k, now().d).length; });
-    ch.add(b + s.name + ".omega_fixed_hub", "rad/s", [this, now, k] { return fixed_hub_frequency(k, now().d); });
-    ch.add(b + s.name + ".omega_coupled", "rad/s", [this, now, k] { return coupled_frequencies(k, now().d).front(); });
+    const std::string m = b + s.name + ".";
+    add_channel(ch, S, "mass", m + "mass", [this, now, k] { return slosh_at(k, now().d).mass; });
+    if (s.type == SloshMode::Type::Spring)
+      add_channel(ch, S, "k", m + "k", [this, now, k] { return slosh_at(k, now().d).stiffness; });
+    else
+      add_channel(ch, S, "length", m + "length", [this, now, k] { return slosh_at(k, now().d).length; });
+    add_channel(ch, S, "omega_fixed_hub", m + "omega_fixed_hub", [this, now, k] { return fixed_hub_frequency(k, now().d); });
+    add_channel(ch, S, "omega_coupled", m + "omega_coupled", [this, now, k] { return coupled_frequencies(k, now().d).front(); });
     if (s.type == SloshMode::Type::Pendulum)
-      ch.add(b + s.name + ".omega_coupled_2", "rad/s", [this, now, k] { return coupled_frequencies(k, now().d).back(); });
+      add_channel(ch, S, "omega_coupled_2", m + "omega_coupled_2",
+                  [this, now, k] { return coupled_frequencies(k, now().d).back(); });
   }
 }
 

@@ -67,10 +67,11 @@ class Outflow final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "mass", "kg", [this, now] { return c_.mass(now().d[kH]); });
-    ch.add(b + "h", "m", [now] { return now().d[kH]; });
-    ch.add(b + "head", "m", [this, now] { const double* d = now().d; return c_.head(d[kH], d[kCosTilt]); });
-    ch.add(b + "flow", "m^3/s", [this, now] { const double* d = now().d; return c_.flow(d[kH], d[kCosTilt], g_); });
+    const ElementKind& K = element_kind("outflow");
+    add_channel(ch, K, "mass", b + "mass", [this, now] { return c_.mass(now().d[kH]); });
+    add_channel(ch, K, "h", b + "h", [now] { return now().d[kH]; });
+    add_channel(ch, K, "head", b + "head", [this, now] { const double* d = now().d; return c_.head(d[kH], d[kCosTilt]); });
+    add_channel(ch, K, "flow", b + "flow", [this, now] { const double* d = now().d; return c_.flow(d[kH], d[kCosTilt], g_); });
   }
 
   bool truth(std::string_view key, VecX& v, const EffectorState& st) const override {

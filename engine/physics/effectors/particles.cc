@@ -86,9 +86,10 @@ class Particles final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "inside", "", [now] { return now().d[0]; });
-    ch.add(b + "mass", "kg", [this, now] { return mass_ * now().d[0]; });
-    ch.add(b + "asleep", "", [this] { return double(asleep()); });
+    const ElementKind& K = element_kind("particles");
+    add_channel(ch, K, "inside", b + "inside", [now] { return now().d[0]; });
+    add_channel(ch, K, "mass", b + "mass", [this, now] { return mass_ * now().d[0]; });
+    add_channel(ch, K, "asleep", b + "asleep", [this] { return double(asleep()); });
   }
 
   bool truth(std::string_view key, VecX& v, const EffectorState& st) const override {

@@ -117,9 +117,10 @@ class PrescribedMotion final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "r_des", "m", [now] { return now().d[kRDes]; });
-    ch.add(b + "r_err", "m", [now] { return now().d[kRErr]; });
-    ch.add(b + "F", "N", [now] { return now().r[0]; });
+    const ElementKind& K = element_kind("prescribed_motion");
+    add_channel(ch, K, "r_des", b + "r_des", [now] { return now().d[kRDes]; });
+    add_channel(ch, K, "r_err", b + "r_err", [now] { return now().d[kRErr]; });
+    add_channel(ch, K, "F", b + "F", [now] { return now().r[0]; });
   }
 
   bool truth(std::string_view key, VecX& v, const EffectorState&) const override {

@@ -129,7 +129,7 @@ class Pump final : public Effector {
   }
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
-    ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [now] { return now().r[0]; });
+    add_channel(ch, element_kind("pump"), "mdot", plant_.name() + "." + name_ + ".mdot", [now] { return now().r[0]; });
   }
 
   void finish(Metrics& m, const EffectorState&) override {

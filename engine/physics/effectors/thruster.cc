@@ -160,9 +160,10 @@ class Thruster final : public Effector {
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
-    ch.add(b + "throttle", "", [now] { return now().d[kThrottle]; });
-    ch.add(b + "thrust", "N", [this, now] { return now().d[kThrottle] * thrust_; });
-    ch.add(b + "mdot", "kg/s", [this, now] { return now().d[kThrottle] * thrust_ / (isp_ * kG0); });
+    const ElementKind& K = element_kind("thruster");
+    add_channel(ch, K, "throttle", b + "throttle", [now] { return now().d[kThrottle]; });
+    add_channel(ch, K, "thrust", b + "thrust", [this, now] { return now().d[kThrottle] * thrust_; });
+    add_channel(ch, K, "mdot", b + "mdot", [this, now] { return now().d[kThrottle] * thrust_ / (isp_ * kG0); });
   }
 
   void drawables(Drawables& out, const EffectorState& st) const override {
@@ -241,7 +242,9 @@ class ThrusterCouples final : public Effector {
   }
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
-    if (tanks_.size() > 0) ch.add(plant_.name() + "." + name_ + ".mdot", "kg/s", [now] { return now().r[0]; });
+    if (!tanks_.empty())
+      add_channel(ch, element_kind("thruster_couples"), "mdot", plant_.name() + "." + name_ + ".mdot",
+                  [now] { return now().r[0]; });
   }
 
   // Per axis k, the couple as two thrusters of force |tau_k| / arm_k at +-arm_k/2 along
