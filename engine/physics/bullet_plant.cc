@@ -223,16 +223,16 @@ void BulletPlant::initial_joint(int link, double q, double qd) {
   set_joint(link, q, qd);
 }
 
-int BulletPlant::mass_part(int link) {
+int BulletPlant::mass_part(int link, const MassProperties& initial) {
   (void)building("mass_part");
   (void)model_->link(link);  // checks the index
-  for (size_t b = 0; b < part_books_.size(); ++b)
-    if (part_books_[b].link == link) {
-      part_books_[b].parts.emplace_back();
-      return int(part_books_[b].parts.size()) - 1;
-    }
-  part_books_.push_back({link, link_mass_properties(link), {MassProperties{}}});
-  return 0;
+  size_t b = 0;
+  while (b < part_books_.size() && part_books_[b].link != link) ++b;
+  if (b == part_books_.size()) part_books_.push_back({link, link_mass_properties(link), {}});
+  part_books_[b].parts.push_back(initial);
+  // A part with mass or inertia changes the link now (a part without waits for its first set).
+  if (initial.mass > 0.0 || !initial.inertia.isZero(0.0)) set_link_mass_properties(link, link_with_parts(b));
+  return int(part_books_[b].parts.size()) - 1;
 }
 
 int BulletPlant::add_reservoir(const std::string& name, int mass_state, int burnt_state, double capacity,

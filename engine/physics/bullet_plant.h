@@ -166,7 +166,7 @@ class BulletPlant final : public Plant, public PlantBuild {
   // PlantBuild: only while the model is built (std::logic_error afterwards).
   void initial_mass(int link, const MassProperties& mp) override;
   void initial_joint(int link, double q, double qd) override;
-  int mass_part(int link) override;
+  int mass_part(int link, const MassProperties& initial = MassProperties{}) override;
   int add_reservoir(const std::string& name, int mass_state, int burnt_state, double capacity,
                     const SourceLoc& loc) override;
   int reservoir(const std::string& name, const SourceLoc& loc, const std::string& element) override;

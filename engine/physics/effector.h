@@ -224,9 +224,10 @@ class PlantBuild : public PlantView {
   virtual void initial_mass(int link, const MassProperties& mp) = 0;
   virtual void initial_joint(int link, double q, double qd) = 0;
   // A mass part of link: from then on the link's mass properties are the link's own (as
-  // when its first part is declared) plus every part's (StepChanges::set_mass_part; a
-  // part has no mass until it is first set). Returns the part's handle.
-  virtual int mass_part(int link) = 0;
+  // when its first part is declared) plus every part's (StepChanges::set_mass_part). The
+  // part starts with `initial` (link frame; none by default), which the link takes at once
+  // (an initial change). Returns the part's handle.
+  virtual int mass_part(int link, const MassProperties& initial = MassProperties{}) = 0;
   // A reservoir this effector holds: its mass and the mass burnt from it are its own ODE
   // states mass_state and burnt_state (indices into its states), which take the sum of
   // the flows other effectors declare at every stage (the effector leaves their
