@@ -2,6 +2,7 @@
 // factory (declared in engine/physics/effectors/effectors.h); add one line here.
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
+#include "engine/physics/effectors/imu.h"
 #include "engine/physics/effectors/reaction_wheels.h"
 
 namespace tvsim {
@@ -14,6 +15,7 @@ const std::map<std::string, EffectorFactory>& effector_registry() {
       {"torque_actuator", make_torque_actuator},
       {"pump", make_pump},
       {"reaction_wheels", make_reaction_wheels},
+      {"imu", make_imu},
       // type="encoder" is a joint encoder (encoder.cc); the other types are base sensors.
       {"sensor",
        [](const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
