@@ -8,7 +8,7 @@ const std::vector<std::string>& element_kinds() {
   static const std::vector<std::string> kinds{
       "tank",      "slosh",  "thruster", "thruster_couples", "torque_actuator",
       "pump",      "sensor", "payload",  "outflow",          "particles",
-      "container", "prescribed_motion", "joint_dynamics", "reaction_wheels", "wheel", "imu",
+      "container", "prescribed_motion", "joint_dynamics", "reaction_wheels", "wheel", "imu", "rcs", "jet",
   };
   return kinds;
 }

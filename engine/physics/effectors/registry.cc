@@ -3,6 +3,7 @@
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/imu.h"
+#include "engine/physics/effectors/rcs.h"
 #include "engine/physics/effectors/reaction_wheels.h"
 
 namespace tvsim {
@@ -16,6 +17,7 @@ const std::map<std::string, EffectorFactory>& effector_registry() {
       {"pump", make_pump},
       {"reaction_wheels", make_reaction_wheels},
       {"imu", make_imu},
+      {"rcs", make_rcs},
       // type="encoder" is a joint encoder (encoder.cc); the other types are base sensors.
       {"sensor",
        [](const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
