@@ -136,6 +136,30 @@ TEST(ReactionWheels, KineticEnergyOfAFreeGyrostatIsConserved) {
   EXPECT_LT(worst, 1e-10);
 }
 
+// The motor does work: one wheel along the hub's principal axis z, the hub at rest, a
+// constant motor torque u. Then h = u t, the hub turns at w = -u t / Iz and the kinetic
+// energy of hub and wheel is (u t)^2 / 2 (1 / Iz + 1 / Js), the motor's work u * integral
+// of Omega (the wheel's spin is in it through Effector::kinetic_energy: without it the
+// plant would report (u t)^2 / (2 Iz)).
+TEST(ReactionWheels, KineticEnergyIsTheMotorsWork) {
+  SceneSpec s = hub_scene(40, Vec3(6, 7, 5).asDiagonal(), 0.01);
+  s.elements.push_back(wheel_set("rwa", {wheel("z", {{"axis", "0 0 1"}, {"mass", "0.8"}, {"spin_inertia", "0.02"}})}));
+  auto w = make_bullet_world(s);
+  BulletPlant& p = plant_of(*w);
+  const double Iz = p.composite().inertia(2, 2), js = 0.02, u = 0.01;
+  double worst = 0.0;
+  for (int k = 1; k <= 1000; ++k) {
+    p.set_base_torque(Vec3(0, 0, -u));  // the hub takes -u: the motor gives the wheel +u
+    w->step(0.01);
+    const double t = 0.01 * k, expect = 0.5 * u * u * t * t * (1.0 / Iz + 1.0 / js);
+    VecX T;
+    p.truth("kinetic", T);
+    worst = std::max(worst, std::fabs(T[0] - expect) / expect);
+  }
+  std::printf("kinetic energy against the motor's work, 10 s: max relative error %.3e\n", worst);
+  EXPECT_LT(worst, 1e-12);
+}
+
 // One wheel along the hub's principal axis z with the hub turning about z: the problem is
 // one-dimensional, and viscous friction c makes dOmega/dt = -c (1/Js + 1/Iz) Omega
 // exactly (Iz the hub with the wheels' transverse inertia: what the link holds).
