@@ -125,7 +125,7 @@ class Rcs final : public Effector {
   // Jet i's throttle over the step [t, t + dt]: the fraction of it inside [start, start + on].
   double throttle(const double* d, size_t i, double t) const {
     const double a = d[kStart], b = a + jet(d, i)[kOn];
-    return std::max(0.0, std::min(b, t + dt_) - std::max(a, t)) / dt_;
+    return std::clamp((std::min(b, t + dt_) - std::max(a, t)) / dt_, 0.0, 1.0);
   }
 
   bool map_base_torque(BaseTorque& torque, EffectorRun& run) override {
