@@ -388,6 +388,147 @@ std::string replace_all(std::string s, std::string_view from, std::string_view t
   return s;
 }
 
+ElementKind reaction_wheels() {
+  ElementKind k;
+  k.name = "reaction_wheels";
+  k.summary = "a set of reaction wheels on a link of a floating multibody (balanced or simple-jitter wheels) and "
+              "the attitude actuator that allocates a controller's base torque to them";
+  k.default_name = "";
+  k.link_rule = "the link the wheels sit on (default: the base)";
+  k.children = {"wheel"};
+  k.params = decls(
+      ParamDecls(k.summary)
+          .optional("allocate", T::Boolean, "", "true",
+                    "take the controllers' base torque: u = -G^+ (tau_c + w x h_w), clipped per wheel")
+          .optional("gyro_compensation", T::Boolean, "", "true",
+                    "add w x h_w to the command, so that the hub sees the commanded torque as a rigid body would"));
+  k.channels = {
+      {"h.<c>", "<body>.<name>.h.<c>", "N m s", "the wheels' spin momentum sum h_i g_i, <c> (base axes)", "x y z", "", ""},
+  };
+  return k;
+}
+
+ElementKind wheel() {
+  ElementKind k;
+  k.name = "wheel";
+  k.parent = "reaction_wheels";
+  k.summary = "one reaction wheel of its set: a rotor spinning about an axis fixed in the link, driven by a motor";
+  k.default_name = "";
+  k.link_rule = "the set's";
+  k.params = decls(
+      ParamDecls(k.summary)
+          .required("axis", T::Numbers, "1", "spin axis g, link frame (normalised; not zero)")
+          .count(3)
+          .optional("pos", T::Numbers, "m", "0 0 0", "the wheel's centre, link frame")
+          .count(3)
+          .required("mass", T::Number, "kg", "rotor mass, >= 0 (carried by the link at pos)")
+          .required("spin_inertia", T::Number, "kg m^2", "Js, about the spin axis, > 0")
+          .optional("transverse_inertia", T::Number, "kg m^2", "(Js / 2)",
+                    "Jt, about an axis across g through the centre, >= 0 (a massless wheel needs it given)")
+          .optional("max_torque", T::Number, "N m", "0", "motor torque limit, >= 0 (0: none)")
+          .optional("max_speed", T::Number, "rad/s", "0",
+                    "speed limit relative to the link, >= 0 (0: none); no torque that spins it faster")
+          .optional("viscous", T::Number, "N m s/rad", "0", "viscous friction coefficient, >= 0")
+          .optional("coulomb", T::Number, "N m", "0", "Coulomb friction torque, >= 0")
+          .optional("coulomb_linear_below", T::Number, "rad/s", "0.001",
+                    "below this speed the Coulomb friction is linear in the speed, > 0")
+          .optional("static_imbalance", T::Number, "kg m", "0", "Us, simple jitter's static imbalance, >= 0")
+          .optional("dynamic_imbalance", T::Number, "kg m^2", "0", "Ud, simple jitter's dynamic imbalance, >= 0")
+          .optional("dynamic_phase", T::Number, "rad", "0", "angle of the dynamic imbalance after the static one")
+          .optional("speed0", T::Number, "rad/s", "0", "initial speed relative to the link (|speed0| <= max_speed)")
+          .optional("theta0", T::Number, "rad", "0", "initial wheel angle (with an imbalance)"));
+  k.channels = {
+      {"speed", "<body>.<set>.<name>.speed", "rad/s", "wheel speed relative to the link", "", "", ""},
+      {"h", "<body>.<set>.<name>.h", "N m s", "spin momentum about the wheel's axis", "", "", ""},
+      {"torque", "<body>.<set>.<name>.torque", "N m", "motor torque applied over the step", "", "", ""},
+      {"friction", "<body>.<set>.<name>.friction", "N m", "friction torque (at the last stage evaluated)", "", "", ""},
+  };
+  return k;
+}
+
+ElementKind imu() {
+  ElementKind k;
+  k.name = "imu";
+  k.summary = "an inertial measurement unit on a link: a rate gyro (angle random walk, bias instability, rate "
+              "random walk) and an accelerometer (velocity random walk, bias walk), each at its own rate";
+  k.default_name = "";
+  k.link_rule = "the link it is fixed to (default: the base)";
+  k.params = decls(
+      ParamDecls(k.summary)
+          .optional("pos", T::Numbers, "m", "0 0 0", "the sensor point, link frame")
+          .count(3)
+          .optional("quat", T::Numbers, "1", "1 0 0 0", "sensor frame in the link frame, w x y z (unit; or rpy)")
+          .count(4)
+          .optional("rpy", T::Numbers, "rad", "0 0 0", "sensor frame in the link frame, roll pitch yaw (or quat)")
+          .count(3)
+          .optional("gyro_rate", T::Number, "Hz", "(1 / dt)", "gyro sample rate, > 0, at most 1 / dt")
+          .optional("accel_rate", T::Number, "Hz", "(1 / dt)", "accelerometer sample rate, > 0, at most 1 / dt")
+          .optional("gyro_arw", T::Number, "rad/s^(1/2)", "0", "angle random walk N, >= 0")
+          .optional("gyro_bias_instability", T::Number, "rad/s", "0",
+                    "bias instability: the Allan deviation's minimum of a first-order Gauss-Markov bias, >= 0")
+          .optional("gyro_bias_time", T::Number, "s", "100", "the Gauss-Markov bias's correlation time Tc, > 0")
+          .optional("gyro_rrw", T::Number, "rad/s^(3/2)", "0", "rate random walk K, >= 0")
+          .optional("gyro_bias", T::Numbers, "rad/s", "0 0 0", "constant turn-on bias, sensor axes")
+          .count(3)
+          .optional("accel_noise", T::Number, "m/s^(3/2)", "0", "velocity random walk, >= 0")
+          .optional("accel_bias", T::Numbers, "m/s^2", "0 0 0", "constant bias, sensor axes")
+          .count(3)
+          .optional("accel_bias_walk", T::Number, "m/s^(5/2)", "0", "bias random walk, >= 0"));
+  k.channels = {
+      {"gyro.<c>", "<body>.<name>.gyro.<c>", "rad/s", "measured angular velocity, <c> (sensor axes)", "x y z", "", ""},
+      {"accel.<c>", "<body>.<name>.accel.<c>", "m/s^2", "measured specific force, <c> (sensor axes)", "x y z", "", ""},
+  };
+  return k;
+}
+
+ElementKind rcs() {
+  ElementKind k;
+  k.name = "rcs";
+  k.summary = "commanded on/off thrusters on the base of a floating multibody (a reaction control system), fired by "
+              "pulse-width modulation of a torque, with momentum dumping of the craft's reaction wheels";
+  k.default_name = "";
+  k.link_rule = "the base";
+  k.children = {"jet"};
+  k.params = decls(
+      ParamDecls(k.summary)
+          .required("period", T::Number, "s", "the firing window, >= dt")
+          .optional("min_impulse", T::Number, "N s", "0", "minimum impulse bit: a shorter firing does not happen, >= 0")
+          .optional("remainder", T::Boolean, "", "false", "carry an on-time below the minimum impulse to the next window")
+          .optional("command", T::Boolean, "", "true",
+                    "take the controllers' base torque (false: only dump the wheels' momentum)")
+          .optional("dump_gain", T::Number, "1/s", "0", "momentum dumping: tau_dump = -dump_gain h_w, >= 0")
+          .optional("dump_start", T::Number, "N m s", "0", "dumping starts when |h_w| exceeds this, >= 0")
+          .optional("dump_stop", T::Number, "N m s", "0", "and stops when |h_w| falls below this, <= dump_start")
+          .optional("force_scale", T::Number, "m", "1", "the weight of net force against torque error in the allocation, > 0")
+          .required("isp", T::Number, "s", "specific impulse, > 0")
+          .required("tanks", T::String, "", "the tanks the jets draw from, space-separated"));
+  k.channels = {
+      {"tau.<c>", "<body>.<name>.tau.<c>", "N m", "mean torque delivered over the window, <c> (base axes)", "x y z", "", ""},
+      {"dumping", "<body>.<name>.dumping", "", "1 while dumping the wheels' momentum, else 0", "", "", ""},
+  };
+  return k;
+}
+
+ElementKind jet() {
+  ElementKind k;
+  k.name = "jet";
+  k.parent = "rcs";
+  k.summary = "one thruster of its RCS: a force of constant magnitude along a fixed direction at a point of the base, "
+              "on or off";
+  k.default_name = "";
+  k.link_rule = "the set's";
+  k.params = decls(ParamDecls(k.summary)
+                       .required("pos", T::Numbers, "m", "point of application, base frame")
+                       .count(3)
+                       .required("direction", T::Numbers, "1", "direction of the force, base frame (normalised; not zero)")
+                       .count(3)
+                       .required("thrust", T::Number, "N", "thrust when on, > 0"));
+  k.channels = {
+      {"throttle", "<body>.<set>.<name>.throttle", "", "fraction of the step the jet is on", "", "", ""},
+  };
+  return k;
+}
+
 }  // namespace
 
 std::string ChannelDecl::describe(std::string_view component) const {
@@ -409,7 +550,8 @@ const ChannelDecl& ElementKind::channel(std::string_view key) const {
 const std::vector<ElementKind>& element_catalog() {
   static const std::vector<ElementKind> kinds{
       tank(),    slosh(),   thruster(), thruster_couples(), torque_actuator(),   pump(),
-      sensor(),  outflow(), particles(), prescribed_motion(), joint_dynamics(),
+      sensor(),  reaction_wheels(), wheel(), rcs(), jet(), imu(), outflow(), particles(), prescribed_motion(),
+      joint_dynamics(),
   };
   return kinds;
 }

@@ -4,6 +4,9 @@
 #include "engine/physics/effector.h"
 #include "engine/physics/effectors/effectors.h"
 #include "engine/physics/effectors/particles.h"
+#include "engine/physics/effectors/imu.h"
+#include "engine/physics/effectors/rcs.h"
+#include "engine/physics/effectors/reaction_wheels.h"
 
 namespace tvsim {
 
@@ -14,6 +17,9 @@ const std::map<std::string, EffectorFactory>& effector_registry() {
       {"thruster_couples", make_thruster_couples},
       {"torque_actuator", make_torque_actuator},
       {"pump", make_pump},
+      {"reaction_wheels", make_reaction_wheels},
+      {"imu", make_imu},
+      {"rcs", make_rcs},
       // type="encoder" is a joint encoder (encoder.cc); the other types are base sensors.
       {"sensor",
        [](const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant) {
