@@ -61,12 +61,16 @@ add_library(tvsim::bullet INTERFACE IMPORTED)
 target_link_libraries(tvsim::bullet INTERFACE PkgConfig::BULLET)
 target_compile_definitions(tvsim::bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 
-# Symbols keep the default visibility: the Python package's extension (engine/python) links
-# libtvsim.so and uses the engine's own classes, not only what is marked TVSIM_API (the
-# plugin API, the test kit and the command's entry point, engine/api/tvsim/export.h).
+# libtvsim.so exports only what is marked TVSIM_API (engine/api/tvsim/export.h): the plugin
+# API, the test kit, the command's entry point and what the Python package's extension calls
+# (docs/architecture.md, "One shared library").
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 add_subdirectory(engine)
 add_subdirectory(controllers)
 add_subdirectory(engine/app)
+unset(CMAKE_CXX_VISIBILITY_PRESET)
+unset(CMAKE_VISIBILITY_INLINES_HIDDEN)
 # The Python package (engine/python). Not in sanitizer builds: an extension built with
 # ASan needs the sanitizer's runtime loaded before the interpreter starts (LD_PRELOAD), and
 # CPython's own allocations, which it never frees at exit, then read as leaks; the same

@@ -2,6 +2,7 @@
 // a SceneSpec, and what `check` and `run` print about imported models.
 #pragma once
 
+#include "tvsim/export.h"
 #include <optional>
 #include <string>
 
@@ -29,7 +30,7 @@ void add_importer(LoadOptions& options, const ModelArgs& args);
 
 // A tvsim scene (load_scene) or, when the file is a URDF or MJCF model, its default scene
 // (engine/import's model_scene) with the files' hashes.
-SceneSpec load_scene_or_model(const std::string& path, const LoadOptions& options, const ModelArgs& args);
+TVSIM_API SceneSpec load_scene_or_model(const std::string& path, const LoadOptions& options, const ModelArgs& args);
 
 // Every import warning, one per line (for run's start on stderr).
 std::string import_warnings(const SceneSpec& spec);

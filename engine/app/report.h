@@ -8,6 +8,7 @@
 //       against each swept parameter with the spread over seeds (mean +- sd and every case).
 #pragma once
 
+#include "tvsim/export.h"
 #include <string>
 #include <vector>
 
@@ -21,10 +22,10 @@ struct ReportOptions {
 
 // Writes the page and returns its path. std::invalid_argument when a directory is not a
 // run directory (no summary.json and no manifest.json).
-std::string write_run_report(const std::vector<std::string>& run_dirs, const ReportOptions& opt = {});
+TVSIM_API std::string write_run_report(const std::vector<std::string>& run_dirs, const ReportOptions& opt = {});
 
 // DIR/report.html of a campaign directory (results.json, sweep.json); returns its path.
-std::string write_campaign_report(const std::string& campaign_dir, const ReportOptions& opt = {});
+TVSIM_API std::string write_campaign_report(const std::string& campaign_dir, const ReportOptions& opt = {});
 
 // DIR/report.html of a study directory (study.json, engine/campaign/study.h), with its figures
 // written to DIR/plots/: per metric, the paired difference candidate - baseline against the

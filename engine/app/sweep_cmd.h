@@ -4,6 +4,7 @@
 // written (an I/O error; the message says where the cases' results are).
 #pragma once
 
+#include "tvsim/export.h"
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,6 @@ struct SweepCommand {
 SweepCommand add_sweep_command(CLI::App& app);
 // Runs the parsed subcommand; argv is the whole command line (for manifests). May throw
 // InputError (bad input) or IoError, which the caller reports.
-int run_sweep_command(const SweepArgs& args, const std::vector<std::string>& argv);
+TVSIM_API int run_sweep_command(const SweepArgs& args, const std::vector<std::string>& argv);
 
 }  // namespace tvsim

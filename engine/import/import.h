@@ -7,6 +7,7 @@
 // The mapping and its limits are documented in scenes/README.md ("Imported models").
 #pragma once
 
+#include "tvsim/export.h"
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,7 +58,7 @@ SceneSpec model_scene(const std::string& path, const ModelSceneOptions& options)
 
 // The text `tvsim check` prints for imported models: per import the tree (links, joints,
 // masses, limits) and every warning as "file:line: warning: <element>: [code] message".
-std::string import_report(const SceneSpec& spec);
+TVSIM_API std::string import_report(const SceneSpec& spec);
 std::string format_warning(const ImportWarningSpec& w);
 
 // ROS_PACKAGE_PATH (':'-separated) as a list, empty when unset.

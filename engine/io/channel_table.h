@@ -3,6 +3,7 @@
 // the scene selects and reads them through a ChannelSampler, each group once per sample.
 #pragma once
 
+#include "tvsim/export.h"
 #include <functional>
 #include <memory>
 #include <string>
@@ -31,7 +32,8 @@ struct Channel {
   double get() const;
 };
 
-class ChannelTable : public Channels {
+// Public to the front ends (the Python package): exported from libtvsim.so (tvsim/export.h).
+class TVSIM_API ChannelTable : public Channels {
  public:
   using Channels::add;
   void add(const std::string& name, const std::string& unit, const std::string& description,

@@ -9,6 +9,7 @@
 //   video.mp4 (one camera asks) or video_<camera>.mp4 (several)
 #pragma once
 
+#include "tvsim/export.h"
 #include <functional>
 #include <memory>
 #include <string>
@@ -29,7 +30,7 @@ class FrameRecorder final : public FrameSink {
   // context only if the scene has cameras. Creates out_dir/frames/<camera>/.
   static std::unique_ptr<FrameRecorder> create(const SceneSpec& spec, const std::string& out_dir);
   // The factory a RunOptions takes (engine/io/frame_sink.h).
-  static FrameSinkFactory factory();
+  TVSIM_API static FrameSinkFactory factory();
   // The same checks as create() (meshes, cameras, overlays and their channels) without an
   // OpenGL context and without writing anything: RunOptions::frame_check, `tvsim check`.
   static FrameCheck checker();

@@ -4,6 +4,7 @@
 // mistake is in one.
 #pragma once
 
+#include "tvsim/export.h"
 #include <map>
 #include <string>
 #include <vector>
@@ -41,6 +42,6 @@ SceneSpec parse_scene_string(const std::string& xml, const std::string& virtual_
 
 // Hex SHA-256 over the bytes of every file in load order and the --set overrides
 // (manifest.json's scene hash): equal hashes mean the same scene text and settings.
-std::string scene_hash(const SceneSpec& spec);
+TVSIM_API std::string scene_hash(const SceneSpec& spec);
 
 }  // namespace tvsim

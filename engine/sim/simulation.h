@@ -14,6 +14,7 @@
 // a summary with status "crashed" from a signal handler; SIGKILL leaves the "running" one.
 #pragma once
 
+#include "tvsim/export.h"
 #include <atomic>
 #include <chrono>
 #include <exception>
@@ -94,11 +95,12 @@ struct RunResult {
 
 // Set from a signal handler (SIGINT, SIGTERM, SIGHUP); every running simulation stops
 // after its current step with status "interrupted".
-std::atomic<int>& interrupt_signal();
+TVSIM_API std::atomic<int>& interrupt_signal();
 
-const char* status_name(RunStatus s);
+TVSIM_API const char* status_name(RunStatus s);
 
-class Simulation {
+// Public to the front ends (the Python package): exported from libtvsim.so (tvsim/export.h).
+class TVSIM_API Simulation {
  public:
   // Builds the world, loads plugins, creates and initialises controllers and checks the
   // outputs' requests (log patterns, plot channels, cameras). Writes nothing.

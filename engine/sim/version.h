@@ -1,11 +1,12 @@
 // Versions that go into manifest.json.
 #pragma once
 
+#include "tvsim/export.h"
 #include <string>
 
 namespace tvsim {
 
-std::string tvsim_version();
+TVSIM_API std::string tvsim_version();
 std::string compiler_version();
 std::string build_type();
 
