@@ -128,7 +128,9 @@ TEST(JointStops, ThreeEqualLinksFallOntoTheirStopsAndRestOnRk4AndDopri5) {
       // added energy would show at the size of its impact (0.1 to 1 J).
       EXPECT_LT(r.worst_rise, 1e-9) << "dt " << dt;
       EXPECT_LE(r.worst_beyond, 2e-12) << "dt " << dt;
-      if (duration >= 3.0) EXPECT_TRUE(r.at_rest) << "dt " << dt;
+      if (duration >= 3.0) {
+        EXPECT_TRUE(r.at_rest) << "dt " << dt;
+      }
     }
 }
 
