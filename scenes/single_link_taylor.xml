@@ -11,11 +11,12 @@
   <param name="Lambda" value="20" unit="1/s" doc="ev = e_dot + Lambda e"/>
   <param name="period" value="0.001" unit="s" doc="control period (zero-order hold)"/>
   <param name="plant" value="analytic" doc="analytic (eq. 21, RK4) | bullet (sliding mass on Bullet, RK4)"/>
+  <param name="fc" value="3" unit="N m" doc="Coulomb friction of joint 1, both plants (the analytic one as fc sgn(qd); the Bullet joint sticks while the other torques stay within fc)"/>
 
   <!-- Both plants step at 0.1 ms (10 steps per control period). -->
   <physics dt="0.0001" duration="5" plant="${plant}" integrator="rk4"/>
   <analytic model="single_link" name="link" I0="3" I1="1.5" w_I="12.566370614359172"
-            d0="120" w_d="9.42477796076938" fv="0.01" fc="3"/>
+            d0="120" w_d="9.42477796076938" fv="0.01" fc="${fc}"/>
   <!-- The Bullet twin (plant=bullet): a link turning about z (gravity along the axis, so no
        gravity torque) with a 2 kg slider on a radial prismatic joint that is not actuated;
        <prescribed_motion> drives it along r(t) = sqrt((I(t) - I_rest) / m), so that the
@@ -25,7 +26,7 @@
        the seed's friction, and d(t) is a joint torque load. -->
   <multibody name="link_bt" base="fixed">
     <link name="arm" parent="base">
-      <joint name="joint1" type="revolute" axis="0 0 1" viscous="0.01" coulomb="3"/>
+      <joint name="joint1" type="revolute" axis="0 0 1" viscous="0.01" coulomb="${fc}"/>
       <inertial mass="1" com="0 0 0" diag="0.6 0.6 0.999"/>
       <visual type="box" size="1.5 0.05 0.05" pos="0.75 0 0"/>
     </link>

@@ -302,7 +302,9 @@ std::function<nlohmann::json(const std::string&)> plots_after_run(const std::str
     PlotRequest req;
     auto files = plot_runs({dir}, req);
     if (!quiet) std::fprintf(stderr, "%s: %zu plots in %s/plots\n", out.c_str(), files.size(), out.c_str());
-    return nlohmann::json{{"files", files.size()}, {"dir", "plots"}};
+    nlohmann::json list = nlohmann::json::array();  // listed in the manifest as the run's own files
+    for (const auto& f : files) list.push_back("plots/" + fs::path(f).filename().string());
+    return nlohmann::json{{"files", files.size()}, {"dir", "plots"}, {"list", list}};
   };
 }
 

@@ -20,7 +20,11 @@ FEEDBACK = {"Kp": 2000, "Kd": 100}
 
 
 def scene(plant):
-    return tt.Scenario.installed("single_link_taylor.xml").plant(plant).duration(2.0).record(["link*", "ctl.*"])
+    # The twins model Coulomb friction differently at a reversal (eq. 21's fc sgn(qd); the
+    # Bullet joint sticks with qd = 0 while the other torques stay within fc), so they are
+    # compared without it.
+    return (tt.Scenario.installed("single_link_taylor.xml").set("fc", "0").plant(plant).duration(2.0)
+            .record(["link*", "ctl.*"]))
 
 
 def run_dob(plant):

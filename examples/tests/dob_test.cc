@@ -20,8 +20,11 @@ namespace {
 const std::map<std::string, std::string> kFeedback = {{"Kp", "2000"}, {"Kd", "100"}};
 
 tt::Scenario scene(const std::string& plant) {
+  // The twins model Coulomb friction differently at a reversal (eq. 21's fc sgn(qd); the
+  // Bullet joint sticks with qd = 0 while the other torques stay within fc), so they are
+  // compared without it.
   tt::Scenario s = tt::Scenario::installed("single_link_taylor.xml");
-  s.plant(plant).duration(2.0).record({"link*", "ctl.*"});
+  s.set("fc", "0").plant(plant).duration(2.0).record({"link*", "ctl.*"});
   return s;
 }
 

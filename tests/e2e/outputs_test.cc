@@ -53,7 +53,7 @@ TEST(Outputs, Hdf5LogReadsBackEqualToTheCsvLog) {
   EXPECT_EQ(manifest["log"]["files"], nlohmann::json::array({"log.csv", "log.h5"}));
 }
 
-TEST(Outputs, H5dumpReadsTheDatasetsWithUnitsChunkedAndCompressed) {
+TEST(Outputs, H5dumpReadsTheDatasetsWithUnitsChunked) {
   const fs::path& d = outputs_run();
   auto out = fresh_dir("h5dump");
   const std::string cmd = "h5dump -p -d /ctl.e1 " + (d / "log.h5").string() + " >" + (out / "o").string() + " 2>&1";
@@ -62,8 +62,8 @@ TEST(Outputs, H5dumpReadsTheDatasetsWithUnitsChunkedAndCompressed) {
   EXPECT_THAT(o, HasSubstr("DATASET \"/ctl.e1\""));
   EXPECT_THAT(o, HasSubstr("H5T_IEEE_F64LE"));
   EXPECT_THAT(o, HasSubstr("CHUNKED"));
-  EXPECT_THAT(o, HasSubstr("DEFLATE"));
-  EXPECT_THAT(o, HasSubstr("SHUFFLE"));
+  // Uncompressed: raw data reaches the file as written (what a killed run leaves is readable).
+  EXPECT_THAT(o, HasSubstr("FILTERS {\n      NONE"));
   EXPECT_THAT(o, HasSubstr("\"unit\""));
   EXPECT_THAT(o, HasSubstr("\"rad\""));
 }

@@ -204,8 +204,11 @@ TEST(TestKit, AFailedRunKeepsItsHistory) {
 // The seed-001 single link: a built-in baseline swapped in by type, on both twins, which
 // agree (the Bullet twin's inertia comes from a sliding mass).
 TEST(TestKit, BuiltinBaselineOnTheSingleLinkTwinsAgrees) {
+  // The twins model Coulomb friction differently at a reversal (eq. 21's fc sgn(qd); the
+  // Bullet joint sticks with qd = 0 while the other torques stay within fc), so they are
+  // compared without it.
   tt::Scenario s(kScenes + "single_link_taylor.xml");
-  s.duration(1.0).controller("ctl", "pd",
+  s.set("fc", "0").duration(1.0).controller("ctl", "pd",
                              {{"Kp", "400"}, {"Kd", "40"}, {"amplitude", "0.5"}, {"frequency", "0.5"}});
   s.record({"link*", "ctl.*"});
   const tt::RunResult a = s.plant("analytic").run();

@@ -30,8 +30,10 @@ class BodyTorque(tvsim.Controller):
 
 def test_a_python_controller_on_the_analytic_and_the_bullet_single_link_agree():
     # A Python PD on seed 001's single link: the paper's equation (analytic) and a Bullet
-    # multibody whose inertia comes from a sliding mass give the same motion.
-    s = tt.Scenario.installed("single_link_taylor.xml")
+    # multibody whose inertia comes from a sliding mass give the same motion. The twins model
+    # Coulomb friction differently at a reversal (eq. 21's fc sgn(qd); the Bullet joint sticks
+    # with qd = 0 while the other torques stay within fc), so they are compared without it.
+    s = tt.Scenario.installed("single_link_taylor.xml").set("fc", "0")
     s.duration(1.0).controller("ctl", PythonPD, {"Kp": 400, "Kd": 40, "amplitude": 0.5, "frequency": 0.5})
     s.record(["link*", "ctl.*"])
     a = s.copy().plant("analytic").run()

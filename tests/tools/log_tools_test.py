@@ -47,8 +47,8 @@ def main():
     check(list(f["/"]) == list(df.columns), "h5py: datasets in the CSV's column order (creation order)")
     check(all(np.array_equal(f[c][:], a[c]) for c in df.columns), "h5py: every dataset equals the CSV column, bit for bit")
     check(all(f[c].attrs["unit"] == units[c] for c in df.columns), "h5py: unit attributes equal the sidecar's")
-    check(f["ctl.e1"].compression == "gzip" and f["ctl.e1"].shuffle and f["ctl.e1"].chunks is not None,
-          "h5py: chunked, shuffled, deflated")
+    check(f["ctl.e1"].compression is None and f["ctl.e1"].chunks is not None,
+          "h5py: chunked, uncompressed (raw data reaches the file as it is written)")
     manifest = json.load(open("manifest.json"))
     check(manifest["log"]["columns"] == "log_columns.json", "manifest names the sidecar")
     print(f"{len(failures) == 0 and 'passed' or 'failed'}: {len(failures)} failure(s)")

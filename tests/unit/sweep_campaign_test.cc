@@ -300,6 +300,7 @@ TEST(SweepCampaign, TheSlurmScriptRefusesWhatItCannotWriteSafelyAndQuotesPaths) 
   CampaignOptions nl = options(fresh("slurm") / "line\nbreak");
   EXPECT_THROW(emit_slurm(s, nl, so), InputError);
   ControllerRegistry reg = registry();
+  so.measure_mem = true;
   std::string sc = read_file(emit_slurm(s, o, so, &reg));
   const std::string abs = fs::absolute(out).lexically_normal().string();
   EXPECT_THAT(sc, HasSubstr("#SBATCH --output=\"" + abs + "/slurm/%A_%a.out\"\n"));

@@ -25,7 +25,7 @@ struct Driven {
       : loop(testing::make_model("single_link", {}, "link"), "taylor_adaptive",
              testing::make_params("controller", {{"model", "single_link"}, {"Kv", "10"}, {"Lambda", "10"},
                                                  {"T", T}, {"amplitude", "0.5"}, {"frequency", "0.5"}}),
-             dt, period, 1.0),
+             dt, period, 1000.0 * dt),  // a whole number of steps (the loop is not run)
         ctl(dynamic_cast<TaylorAdaptiveController&>(*loop.controller)) {}
 };
 
