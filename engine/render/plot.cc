@@ -49,8 +49,9 @@ std::optional<Range> json_range(const nlohmann::json& p, const char* key, const 
   if (!p.contains(key) || p[key].is_null()) return std::nullopt;
   const auto& v = p[key];
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
-    throw std::invalid_argument("run '" + dir + "': manifest.json: plot '" + p.value("name", "") + "': " + key +
-                                " must be two numbers");
+    throw std::invalid_argument("run '" + dir + "': manifest.json: plot '" +
+                                (p.contains("name") && p["name"].is_string() ? p["name"].get<std::string>() : "") +
+                                "': " + key + " must be two numbers");
   return Range{v[0].get<double>(), v[1].get<double>()};
 }
 
@@ -69,6 +70,7 @@ std::vector<Figure> declared_figures(const std::string& dir) {
   for (const auto& p : j["plots"]) {
     Figure f;
     f.declared = true;
+    if (!p.is_object()) throw std::invalid_argument("run '" + dir + "': manifest.json: a plot entry is not an object");
     try {
       f.name = p.value("name", "");
       f.title = p.value("title", f.name);

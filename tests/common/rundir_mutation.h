@@ -3,11 +3,11 @@
 // its JSON files and log, and the checks every page the report writes must pass.
 #pragma once
 
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -109,7 +109,8 @@ inline void mutate(nlohmann::json& j, std::mt19937& rng, const std::vector<nlohm
     if (p < 10) {
       j.erase(it);
     } else if (p < 20) {
-      j[palette[any(palette.size())].is_string() ? palette[any(palette.size())].get<std::string>() : "k"] = value;
+      const json& key = palette[any(palette.size())];  // a hostile key (one draw: it must be a string)
+      j[key.is_string() ? key.get<std::string>() : "k"] = value;
     } else if (p < 45) {
       *it = value;
     } else {
@@ -136,7 +137,9 @@ inline std::string page_problem(const std::string& html) {
                                                 "class", "style", "alt", "title", "src", "controls", "muted",
                                                 "preload"};
   if (html.find(kSecretMarker) != std::string::npos) return "the page holds the secret file's text";
-  if (html.find("javascript:") != std::string::npos) return "the page holds a javascript: URL";
+  // A javascript: URL is one in an attribute (href, src); as escaped text in a cell it is text.
+  for (const char* a : {"=\"javascript:", "='javascript:", "=javascript:"})
+    if (html.find(a) != std::string::npos) return "the page holds a javascript: URL";
   // Tags: everything between '<' and '>' outside <style>.
   std::size_t i = 0;
   while ((i = html.find('<', i)) != std::string::npos) {
@@ -157,18 +160,29 @@ inline std::string page_problem(const std::string& html) {
       if (i == std::string::npos) return "an unclosed <style>";
       continue;
     }
-    // Attributes: name="value" with no '"' inside the value (escaped as &quot;).
-    static const std::regex attr(R"re(\s+([a-zA-Z-]+)(="[^"]*")?)re");
+    // Attributes: name="value" with no '"' inside the value (escaped as &quot;), scanned by
+    // hand (std::regex recurses per character and overflows the stack on a long value).
     const std::string rest = tag.substr(name.size());
-    std::size_t matched = 0;
-    for (auto m = std::sregex_iterator(rest.begin(), rest.end(), attr); m != std::sregex_iterator(); ++m) {
-      if (!attributes.count((*m)[1])) return "an unknown attribute in <" + tag.substr(0, 80) + ">";
-      if (std::size_t(m->position()) != matched) return "text between the attributes of <" + tag.substr(0, 80) + ">";
-      matched = std::size_t(m->position() + m->length());
+    std::size_t k = 0;
+    const auto is_name = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '-'; };
+    while (k < rest.size()) {
+      const std::size_t ws = k;
+      while (k < rest.size() && std::isspace(static_cast<unsigned char>(rest[k]))) ++k;
+      if (k == rest.size()) break;
+      if (rest[k] == '/' && k + 1 == rest.size()) break;  // <br/>
+      if (k == ws) return "text between the attributes of <" + tag.substr(0, 80) + ">";
+      const std::size_t n0 = k;
+      while (k < rest.size() && is_name(rest[k])) ++k;
+      if (k == n0) return "an attribute that is not name=\"value\" in <" + tag.substr(0, 80) + ">";
+      if (!attributes.count(rest.substr(n0, k - n0))) return "an unknown attribute in <" + tag.substr(0, 80) + ">";
+      if (k < rest.size() && rest[k] == '=') {
+        if (k + 1 >= rest.size() || rest[k + 1] != '"')
+          return "an attribute that is not name=\"value\" in <" + tag.substr(0, 80) + ">";
+        const std::size_t close = rest.find('"', k + 2);
+        if (close == std::string::npos) return "an attribute that is not name=\"value\" in <" + tag.substr(0, 80) + ">";
+        k = close + 1;
+      }
     }
-    std::string tail = rest.substr(matched);
-    while (!tail.empty() && (tail.back() == ' ' || tail.back() == '/')) tail.pop_back();
-    if (!tail.empty()) return "an attribute that is not name=\"value\" in <" + tag.substr(0, 80) + ">";
   }
   return "";
 }

@@ -55,10 +55,11 @@ TEST(RunDirProperty, TheReportOfAMutatedRunIsAlwaysWrittenAndHoldsOnlyItsOwnMark
     for (int c = 0; c < changes; ++c) testing::mutate(rng() % 2 ? s : m, rng, palette);
     json columns = json::parse(testing::kColumns);
     if (i % 5 == 0) testing::mutate(columns, rng, palette);
-    testing::write_run(run, s, m, testing::kLog, columns.dump());
-    const auto before = listing(root() / "report");
+    testing::write_run(run, s, m, testing::kLog, columns.dump(-1, ' ', false, json::error_handler_t::replace));
     ReportOptions ro;
     ro.out = (root() / "report" / "page.html").string();
+    fs::remove(ro.out);  // the page of the previous mutation
+    const auto before = listing(root() / "report");
     try {
       write_run_report({run.string()}, ro);
     } catch (const std::invalid_argument& e) {
@@ -68,8 +69,10 @@ TEST(RunDirProperty, TheReportOfAMutatedRunIsAlwaysWrittenAndHoldsOnlyItsOwnMark
     }
     ++pages;
     const std::string why = check_page(ro.out);
-    EXPECT_EQ(why, "") << "mutation " << i << ": summary " << s.dump().substr(0, 400) << " manifest "
-                       << m.dump().substr(0, 400);
+    const auto shown = [](const json& j) {
+      return j.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 400);
+    };
+    EXPECT_EQ(why, "") << "mutation " << i << ": summary " << shown(s) << " manifest " << shown(m);
     auto after = listing(root() / "report");
     after.erase(ro.out);
     EXPECT_EQ(after, before) << "mutation " << i << ": the report wrote into the run or beside it";
@@ -97,11 +100,11 @@ TEST(RunDirProperty, PlotsOfAMutatedManifestAreWrittenOnlyWhereAskedOrRefused) {
     } catch (const std::runtime_error&) {
     }
     for (const auto& f : written)
-      EXPECT_EQ(fs::path(f).parent_path(), out) << "mutation " << i << ": " << f << " from " << m["plots"].dump();
+      EXPECT_EQ(fs::path(f).parent_path(), out) << "mutation " << i << ": " << f << " from " << m["plots"].dump(-1, ' ', false, json::error_handler_t::replace);
     auto after = listing(root() / "plot");
     for (auto it = after.begin(); it != after.end();)
       it = it->rfind(out.string(), 0) == 0 ? after.erase(it) : std::next(it);
-    EXPECT_EQ(after, before) << "mutation " << i << ": " << m["plots"].dump();
+    EXPECT_EQ(after, before) << "mutation " << i << ": " << m["plots"].dump(-1, ' ', false, json::error_handler_t::replace);
   }
 }
 
@@ -122,7 +125,7 @@ TEST(RunDirProperty, TheCampaignPageOfAMutatedTableHoldsOnlyItsOwnMarkup) {
     std::ofstream(dir / "secret.txt") << testing::kSecretMarker;
     try {
       const std::string page = write_campaign_report(dir.string());
-      EXPECT_EQ(check_page(page), "") << "mutation " << i << ": " << t.dump().substr(0, 600);
+      EXPECT_EQ(check_page(page), "") << "mutation " << i << ": " << t.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 600);
     } catch (const std::invalid_argument&) {
       EXPECT_FALSE(t.is_object()) << i;
     }
