@@ -240,11 +240,11 @@ fs::path hostile_sweep(const fs::path& root, const std::string& extra_attrs = ""
   return file;
 }
 
-// Case 0 takes 0.01 s, case 1 would take 100 s (it stops on SIGTERM).
+// Case 0 simulates 0.01 s; case 1 10^4 s, 10^8 steps (hours of wall time: it stops on SIGTERM).
 fs::path slow_sweep(const fs::path& root, const std::string& extra_attrs = "") {
   const fs::path file = root / "slow.xml";
   std::ofstream(file) << "<sweep name=\"slow\" scene=\"" << hostile_scene(root).string() << "\"" << extra_attrs
-                      << ">\n  <set param=\"how\" value=\"none\"/>\n  <grid param=\"duration\" values=\"0.01 100\"/>\n"
+                      << ">\n  <set param=\"how\" value=\"none\"/>\n  <grid param=\"duration\" values=\"0.01 10000\"/>\n"
                       << "</sweep>\n";
   return file;
 }
@@ -333,9 +333,10 @@ TEST(SweepLimits, EmitSlurmRunsNoSceneCodeUnlessAskedAndHintsAtChunks) {
 TEST(SweepLimits, WorkersReportTheSignalTheCampaignGot) {
   auto root = fresh_dir("sweep_sigint");
   const fs::path out = root / "c";
-  // Two cases of 10 s at 0.1 ms steps (a second or more each): both still run at the signal.
+  // Two cases of 10^4 s at 0.1 ms steps (hours each): both still run at the signal.
   std::ofstream(root / "two.xml") << "<sweep name=\"two\" scene=\"" << hostile_scene(root).string()
                                   << "\">\n  <set param=\"how\" value=\"none\"/>\n"
+                                  << "  <set param=\"duration\" value=\"10000\"/>\n"
                                   << "  <grid param=\"at\" values=\"1 2\"/>\n</sweep>\n";
   pid_t pid = spawn_tvsim({"sweep", (root / "two.xml").string(), "--allow-root",
                            fs::path(TVSIM_HOSTILE_PLUGIN).parent_path().string(), "--quiet", "--jobs", "2", "--out",
