@@ -20,7 +20,7 @@ struct ChannelGroup {
   int size = 0;
 };
 
-struct Channel {
+struct TVSIM_API Channel {  // exported: the Python package reads channels
   std::string name;         // e.g. "arm.q1"
   std::string unit;         // e.g. "rad"; "1" or "" for a pure number
   std::string description;  // one line; "" when the source gave none
