@@ -37,6 +37,7 @@ struct TankDraw {
   std::vector<int> tanks;   // reservoir handles
   std::vector<int> burns;   // flow handles, one per tank
   size_t size() const { return tanks.size(); }
+  bool empty() const { return tanks.empty(); }
 };
 
 TankDraw read_tanks(const ElementSpec& el, PlantBuild& plant, bool required) {
