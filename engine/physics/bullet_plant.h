@@ -122,7 +122,10 @@ class BulletPlant final : public Plant, public PlantBuild {
   // Mass that left as exhaust (StepChanges::exhaust) since the start: linear momentum
   // [kg m/s] and angular momentum about the world origin [kg m^2/s] it took (world axes)
   // at the time it left.
-  struct ExhaustTotal { double mass = 0.0; Vec3 linear = Vec3::Zero(), angular = Vec3::Zero(); };
+  // What left the plant as exhaust so far: mass [kg], linear momentum [kg m/s], angular
+  // momentum about the world origin [kg m^2/s] (world axes) and kinetic energy [J], each
+  // part with the velocity it had when it left.
+  struct ExhaustTotal { double mass = 0.0; Vec3 linear = Vec3::Zero(), angular = Vec3::Zero(); double energy = 0.0; };
   const ExhaustTotal& exhaust_total() const { return exhaust_total_; }
   // The last finish_step changed mass properties (an integrator's carried derivative is stale).
   bool masses_changed() const { return mass_changed_; }
@@ -370,6 +373,16 @@ class BulletPlant final : public Plant, public PlantBuild {
   void apply_changes(const StepChanges& c, double dt);
   // Moves the base and changes its twist (joint rates kept) so that the plant has momentum m.
   void restore_momentum(const Momentum& m);
+  // A mode link's momentum about its joint (StepChanges::Mode) of a part of it: mass [kg]
+  // at `point` (scene link frame) with `inertia` about it (link axes), moving with the
+  // link. Spherical joint: angular momentum about the pivot relative to the pivot [kg m^2/s,
+  // world axes]; prismatic: (m qdot, 0, 0) [kg m/s].
+  Vec3 mode_momentum(int link, double mass, const Vec3& point, const Mat3& inertia) const;
+  Vec3 mode_momentum(int link) const;
+  // Per unit mass, of mass at world point x moving with velocity v that joins the link.
+  Vec3 mode_momentum_joining(int link, const Vec3& x, const Vec3& v) const;
+  // Sets the mode link's joint rate (its parent's motion kept) so that mode_momentum(link) = h.
+  void set_mode_momentum(int link, const Vec3& h);
   void energies() const;     // fills derived_.kinetic, potential, linear_momentum
   // The effectors' books at the current state: sum of their linear momentum and angular
   // momentum about the world origin; false when none carries any.

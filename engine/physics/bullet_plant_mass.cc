@@ -59,15 +59,35 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
     const Vec3 x = X.apply(e.point);
     const Vec3 v = link_point_velocity(e.link, e.point);
     const Mat3 R = X.q.toRotationMatrix();
-    const Vec3 H = e.mass * x.cross(v) + R * e.inertia * R.transpose() * link_angular_velocity(e.link);
+    const Vec3 w = link_angular_velocity(e.link);
+    const Mat3 Iw = R * e.inertia * R.transpose();
+    const Vec3 H = e.mass * x.cross(v) + Iw * w;
     ex_mass += e.mass;
     ex_mx += e.mass * x;
     ex_linear += e.mass * v;
     ex_angular += H;
+    exhaust_total_.energy += 0.5 * (e.mass * v.squaredNorm() + w.dot(Iw * w));
   }
   exhaust_total_.mass += ex_mass;
   exhaust_total_.linear += ex_linear;
   exhaust_total_.angular += ex_angular;
+  // Modes whose mass and geometry follow a continuum (StepChanges::Mode): their momentum
+  // about the joint at the step's end, less what their exhaust takes, and what a unit of
+  // mass joining them brings (docs/math.md, section 8).
+  struct ModeBook { int link; double mass; Vec3 h, join; };
+  std::vector<ModeBook> modes;
+  for (const StepChanges::Mode& md : c.modes) {
+    const MassProperties mp = link_mass_properties(md.link);
+    ModeBook b{md.link, mp.mass, mode_momentum(md.link, mp.mass, mp.com, mp.inertia), Vec3::Zero()};
+    for (const StepChanges::Exhaust& e : c.exhausts)
+      if (e.link == md.link && e.mass > 0.0) {
+        b.mass -= e.mass;
+        b.h -= mode_momentum(md.link, e.mass, e.point, e.inertia);
+      }
+    const Vec3 xf = link_pose(md.from_link).apply(md.from_point);
+    b.join = mode_momentum_joining(md.link, xf, link_point_velocity(md.from_link, md.from_point));
+    modes.push_back(b);
+  }
   if (c.masses.empty()) return;
   const Mat3 before = composite().inertia;
   // Momentum bookkeeping of the mass changes (floating bases; a fixed base takes any
@@ -100,18 +120,41 @@ void BulletPlant::apply_changes(const StepChanges& c, double dt) {
     set_link_mass_properties(c.masses[i].link, b >= 0 ? link_with_parts(size_t(b)) : c.masses[i].mp);
   }
   invalidate();
+  // Each mode's momentum about its joint after the changes: mass that left it for the
+  // rest of the plant took its share, mass that joined it brought its own.
+  std::vector<Vec3> mode_target;
+  for (const ModeBook& b : modes) {
+    const double m1 = link_mass_properties(b.link).mass;
+    mode_target.push_back(m1 <= b.mass ? Vec3(b.mass > 0.0 ? Vec3(b.h * (m1 / b.mass)) : Vec3::Zero())
+                                       : Vec3(b.h + (m1 - b.mass) * b.join));
+  }
+  bool restore = false;
+  Momentum target;
   if (model_->floating && mass_changed_) {
     const double M1 = composite().mass;
     // Mass that vanished without being declared as exhaust: keep the old behaviour
     // (velocities kept) rather than guess where it went.
     if (std::abs(M0 - ex_mass - M1) <= 1e-9 * M0) {
-      Momentum target;
+      restore = true;
       target.linear = m0.linear - ex_linear;
       target.com = (M0 * m0.com - ex_mx) / M1;
       const Vec3 H_origin = m0.angular + m0.com.cross(m0.linear) - ex_angular;
       target.angular = H_origin - target.com.cross(target.linear);
-      restore_momentum(target);
     }
+  }
+  // The modes' rates are relative to their parents, whose motion the momentum of the
+  // whole sets: alternate until both hold (the error shrinks each round by about the
+  // modes' share of the inertia).
+  for (int it = 0; it < 100; ++it) {
+    for (size_t k = 0; k < modes.size(); ++k) set_mode_momentum(modes[k].link, mode_target[k]);
+    if (restore) restore_momentum(target);
+    if (modes.empty() || !restore) break;
+    double err = 0.0, scale = 0.0;
+    for (size_t k = 0; k < modes.size(); ++k) {
+      err = std::max(err, (mode_momentum(modes[k].link) - mode_target[k]).norm());
+      scale = std::max(scale, mode_target[k].norm());
+    }
+    if (err <= 1e-15 * scale || err == 0.0) break;
   }
   invalidate();
   if (dt > 0) inertia_rate_effectors_ = (composite().inertia - before) / dt;
@@ -301,6 +344,55 @@ void BulletPlant::restore_momentum(const Momentum& target) {
   const Vec3 dw = Iw.ldlt().solve(Vec3(target.angular - now.angular));
   const Vec3 dv = (target.linear - now.linear) / c.mass - dw.cross(c.com - k.p[0]);
   for (int c = 0; c < 3; ++c) { y_[nq + c] += dv[c]; y_[nq + 3 + c] += dw[c]; }
+  invalidate();
+}
+
+Vec3 BulletPlant::mode_momentum(int link, double mass, const Vec3& point, const Mat3& inertia) const {
+  const PlantLink& L = model_->link(link);
+  if (L.type == JointType::Prismatic) return Vec3(mass * joint_rate(link), 0.0, 0.0);
+  if (L.type != JointType::Spherical)
+    throw std::logic_error("BulletPlant: link '" + L.name + "' is a mode but has no spherical or prismatic joint");
+  const Pose X = link_pose(link);
+  const Mat3 R = X.q.toRotationMatrix();
+  const Vec3 r = X.apply(point) - X.p;  // from the pivot (the link frame's origin)
+  const Vec3 v = link_point_velocity(link, point) - link_point_velocity(link, Vec3::Zero());
+  return mass * r.cross(v) + R * inertia * R.transpose() * link_angular_velocity(link);
+}
+
+Vec3 BulletPlant::mode_momentum(int link) const {
+  const MassProperties mp = link_mass_properties(link);
+  return mode_momentum(link, mp.mass, mp.com, mp.inertia);
+}
+
+Vec3 BulletPlant::mode_momentum_joining(int link, const Vec3& x, const Vec3& v) const {
+  const PlantLink& L = model_->link(link);
+  if (L.type == JointType::Prismatic) {
+    // Relative to the parent's point where the mass is, along the axis.
+    const Pose Xp = link_pose(L.parent);
+    const Vec3 vp = link_point_velocity(L.parent, Xp.inverse().apply(x));
+    return Vec3((v - vp).dot(link_pose(link).q * L.axis), 0.0, 0.0);
+  }
+  const Pose X = link_pose(link);
+  return (x - X.p).cross(v - link_point_velocity(link, Vec3::Zero()));
+}
+
+void BulletPlant::set_mode_momentum(int link, const Vec3& h) {
+  const PlantLink& L = model_->link(link);
+  const MassProperties mp = link_mass_properties(link);
+  double* v = y_ + model_->joint_rate_offset() + L.vi;
+  if (L.type == JointType::Prismatic) {
+    v[0] = h.x() / mp.mass;
+  } else {
+    // h = I_P w, I_P the link's inertia about the pivot (world axes), w its angular
+    // velocity; the joint's rate is w less the parent's, in Bullet's link axes.
+    const Pose X = link_pose(link);
+    const Mat3 R = X.q.toRotationMatrix();
+    const Mat3 IP = R * Mat3(mp.inertia + mp.mass * (mp.com.squaredNorm() * Mat3::Identity() - mp.com * mp.com.transpose())) *
+                    R.transpose();
+    const Vec3 w = IP.ldlt().solve(h);
+    const Vec3 rel = masses_.axes[size_t(link + 1)].transpose() * (R.transpose() * (w - link_angular_velocity(L.parent)));
+    for (int k = 0; k < 3; ++k) v[k] = rel[k];
+  }
   invalidate();
 }
 

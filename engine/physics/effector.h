@@ -140,17 +140,32 @@ struct StepChanges {
   // axes) for the spin it takes along. Evaluated at the state the step ended in.
   struct Exhaust { int link; double mass; Vec3 point; Mat3 inertia; };
 
+  // A link that is a mode of a continuum (a slosh mode of a tank's fuel: a spherical or
+  // prismatic joint) whose mass and geometry the effector changes between steps by flows
+  // inside the plant. The engine re-sets its joint rate so that (docs/math.md, "Slosh modes
+  // whose parameters follow the fill"): the exhaust declared from the link takes its own
+  // momentum about the joint; mass leaving the link for the rest of the plant keeps the
+  // link's velocity (takes its share of the momentum); mass joining it comes from
+  // `from_point` (scene frame of link `from_link`) with that point's velocity; and a change
+  // of the link's geometry (its centre of mass moving along a pendulum's rod, its inertia)
+  // keeps its momentum about the joint (angular momentum about a spherical joint's pivot,
+  // linear momentum along a prismatic joint's axis, both relative to the joint's parent
+  // side). The rest of the plant then takes the total momentum.
+  struct Mode { int link; int from_link; Vec3 from_point; };
+
   void set_mass_properties(int link, const MassProperties& mp) { masses.push_back({link, mp, -1}); }
+  void keep_mode_momentum(int link, int from_link, const Vec3& from_point) { modes.push_back({link, from_link, from_point}); }
   // `part` is a handle from PlantBuild::mass_part(link).
   void set_mass_part(int link, int part, const MassProperties& mp) { masses.push_back({link, mp, part}); }
   void exhaust(int link, double mass, const Vec3& point, const Mat3& inertia) {
     exhausts.push_back({link, mass, point, inertia});
   }
   void event(std::string message) { events.push_back(std::move(message)); }  // the run's event log
-  void clear() { masses.clear(); exhausts.clear(); events.clear(); }
-  bool empty() const { return masses.empty() && exhausts.empty() && events.empty(); }
+  void clear() { masses.clear(); exhausts.clear(); modes.clear(); events.clear(); }
+  bool empty() const { return masses.empty() && exhausts.empty() && modes.empty() && events.empty(); }
 
   std::vector<Mass> masses;
+  std::vector<Mode> modes;
   std::vector<Exhaust> exhausts;
   std::vector<std::string> events;
 };

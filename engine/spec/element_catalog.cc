@@ -45,7 +45,11 @@ ElementKind tank() {
           .count(3)
           .optional("min_accel", T::Number, "m/s^2", "1e-4",
                     "floor of the acceleration that derived slosh parameters use, > 0")
-          .optional("accel0", T::Number, "m/s^2", "0", "acceleration assumed before the first step, >= 0"));
+          .optional("accel0", T::Number, "m/s^2", "0", "acceleration assumed before the first step, >= 0")
+          .choice("exhaust", {"proportional", "losses"}, "proportional",
+                  "where burnt fuel leaves from: every part (rigid fuel, each slosh mass) in proportion to its "
+                  "mass, or first what each slosh mass loses as the fill falls, the rest from the rigid fuel; "
+                  "each with the velocity of the liquid it came from"));
   k.channels = {
       {"mass", "<body>.<name>.mass", "kg", "fuel mass in the tank (rigid part and slosh masses)", "", "", ""},
       {"burnt", "<body>.<name>.burnt", "kg", "fuel burnt so far (left the craft through thrusters)", "", "", ""},

@@ -165,6 +165,10 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, c
   settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
   min_accel_ = p.positive("min_accel", 1e-4);
   accel0_ = p.non_negative("accel0", 0.0);
+  const std::string ex = p.string("exhaust", "proportional");
+  if (ex == "proportional") exhaust_ = Exhaust::Proportional;
+  else if (ex == "losses") exhaust_ = Exhaust::Losses;
+  else p.fail("exhaust", "expected proportional or losses, got '" + ex + "'");
 
   for (const ElementSpec& c : el.children) {
     const ParamMap& q = c.params;
@@ -329,9 +333,15 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
   const double burnt = x[1] - d[kBurntApplied];
   d[kBurntApplied] = x[1];
   // Burnt mass leaves now (from the fuel as it was); transferred mass stays in the craft.
-  if (burnt > 0.0) declare_exhaust(d[kMassApplied], burnt, out);
   const double m = std::max(x[0], 0.0);
+  if (burnt > 0.0) declare_exhaust(d[kMassApplied], m, burnt, out);
   write_mass(m, d[kAccel], out);
+  // Derived modes change mass and length with the fill: the engine keeps their momentum
+  // about the joint (what the exhaust and the mass they give up take aside); mass they
+  // gain comes from the rigid fuel at the tank's centre.
+  if (m != d[kMassApplied])
+    for (const SloshMode& s : modes_)
+      if (s.derived) out.keep_mode_momentum(s.link, link_, T_.p);
   d[kMassApplied] = m;
   if (d[kDryReported] == 0.0 && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
     d[kDryReported] = 1.0;
@@ -346,17 +356,29 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
 // fraction this is exactly the mass each part loses, and the engine's momentum
 // bookkeeping changes nothing; for derived modes (whose mass fraction and length follow
 // the fill) the rest of the change is internal and the engine keeps the momentum.
-void FuelTank::declare_exhaust(double m_old, double burnt, StepChanges& out) const {
+//
+// With exhaust="losses" the burnt mass leaves first from what each slosh mode loses as the
+// fill goes from m_old to m_new (at most what it held, in scene order, until the burnt
+// mass is used up), each with its bob's velocity; the rest from the rigid fuel. For modes
+// of given mass fraction both ways are the same.
+void FuelTank::declare_exhaust(double m_old, double m_new, double burnt, StepChanges& out) const {
   if (!(m_old > 0.0)) return;
-  const double f = std::min(burnt / m_old, 1.0);
-  double slosh = 0.0;
+  burnt = std::min(burnt, m_old);
+  const double f = burnt / m_old;
+  double slosh = 0.0, left = burnt;
   for (const SloshMode& s : modes_) {
     const MassProperties mp = plant_.link_mass_properties(s.link);
     slosh += mp.mass;
-    out.exhaust(s.link, f * mp.mass, mp.com, f * mp.inertia);
+    double out_mass = f * mp.mass;
+    if (exhaust_ == Exhaust::Losses) {
+      const double lost = mp.mass - std::max(slosh_at(s, m_new, 0.0).mass, kMinLinkMass);
+      out_mass = std::clamp(lost, 0.0, left);
+    }
+    left -= out_mass;
+    out.exhaust(s.link, out_mass, mp.com, (mp.mass > 0 ? out_mass / mp.mass : 0.0) * mp.inertia);
   }
   const double rigid_old = std::max(m_old - slosh, 0.0);
-  const double rigid_out = f * rigid_old;
+  const double rigid_out = exhaust_ == Exhaust::Losses ? std::clamp(left, 0.0, rigid_old) : f * rigid_old;
   const Mat3 dI = rigid_fuel(rigid_old).inertia - rigid_fuel(rigid_old - rigid_out).inertia;
   out.exhaust(link_, rigid_out, T_.p, dI);
 }

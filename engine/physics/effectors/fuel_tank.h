@@ -16,10 +16,15 @@
 // and every tank's rigid fuel on it); each slosh mode's mass is written into its own link.
 //
 // Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
-//   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
-//     to the parts (rigid fuel, each slosh bob), declared through StepChanges::exhaust;
-//     what remains keeps the rest of the momentum, also when a derived mode's bob moves
-//     with the fill (the velocities change so that it does);
+//   * burnt mass leaves with the local velocity of the fuel it was part of, declared
+//     through StepChanges::exhaust: from every part (rigid fuel, each slosh bob) in
+//     proportion to its mass (exhaust="proportional"), or first from what each slosh mode
+//     loses as the fill falls, the rest from the rigid fuel (exhaust="losses");
+//   * a derived mode (its mass and length follow the fill) is a StepChanges::Mode: the
+//     engine re-sets its joint rate so that its momentum about the joint is what remains
+//     of it (docs/math.md, section 8: mass leaving it takes its share, mass joining it
+//     from the rigid fuel brings its own, the length change keeps it), and the hub's state
+//     from the craft's total momentum less the exhaust's;
 //   * transferred mass stays in the craft: no exhaust is declared for it, so the engine
 //     keeps the total linear momentum, the angular momentum about the system COM and the
 //     COM itself when the tanks take their new masses, and the rates change as
@@ -130,7 +135,7 @@ class FuelTank final : public Effector {
   // The mass properties for fuel mass m with the acceleration estimate accel (rigid part
   // and slosh links), into out.
   void write_mass(double m, double accel, StepChanges& out) const;
-  void declare_exhaust(double m_old, double burnt, StepChanges& out) const;
+  void declare_exhaust(double m_old, double m_new, double burnt, StepChanges& out) const;
 
   std::string name_;
   const PlantView& plant_;
@@ -147,6 +152,10 @@ class FuelTank final : public Effector {
   double min_accel_ = 1e-4;       // [m/s^2] floor of the acceleration for derived parameters
   double accel0_ = 0.0;           // [m/s^2] acceleration assumed before the first step
   Vec3 gravity_ = Vec3::Zero();
+  // Where burnt fuel leaves from: every part in proportion to its mass, or first what each
+  // slosh mode loses as the fill falls (Exhaust::Losses), the rest from the rigid fuel.
+  enum class Exhaust { Proportional, Losses };
+  Exhaust exhaust_ = Exhaust::Proportional;
 };
 
 // First-mode slosh of an upright cylindrical tank (radius R, fill height h), potential
