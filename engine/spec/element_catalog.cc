@@ -100,7 +100,8 @@ ElementKind slosh() {
       {"k", "<body>.<tank>.<name>.k", "N/m", "slosh spring stiffness", "", "", "type=\"spring\""},
       {"length", "<body>.<tank>.<name>.length", "m", "slosh pendulum length", "", "", "type=\"pendulum\""},
       {"omega_fixed_hub", "<body>.<tank>.<name>.omega_fixed_hub", "rad/s",
-       "slosh mode frequency on a hub held fixed: sqrt(k / m) or sqrt(a / L)", "", "", ""},
+       "slosh mode frequency on a hub held fixed: sqrt(k / m), or sqrt(a / L / 1.004) for a pendulum "
+       "(a the acceleration that is not gravity; the bob's own inertia 0.004 m L^2)", "", "", ""},
       {"omega_coupled", "<body>.<tank>.<name>.omega_coupled", "rad/s",
        "slosh mode frequency with the rest of the craft free (a pendulum's lower one)", "", "", ""},
       {"omega_coupled_2", "<body>.<tank>.<name>.omega_coupled_2", "rad/s",

@@ -108,16 +108,58 @@ TEST(SloshFrequency, PendulumOnALightHubRunsAtTheCoupledFrequency) {
     }
   }
   const double measured = crossing_frequency(t, y);
-  const double closed_form = std::sqrt(0.5 / 0.2) * std::sqrt(1.0 + 3.0 / 27.0);
+  // The bob is a small sphere (I_b = e m1 L^2 about its centre, e = 0.004) turning with the
+  // rod: (I_b + m1 L^2 / (1 + m1 / M_r)) alpha'' = -m1 a L alpha.
+  const double e = 0.004;
+  const double closed_form = std::sqrt(0.5 / 0.2 / (e + 1.0 / (1.0 + 3.0 / 27.0)));
   std::printf("pendulum on a light hub: measured %.6f rad/s, coupled %.6f and %.6f (closed form %.6f), fixed hub "
               "%.6f (%.1f %% below)\n", measured, w1, w2, closed_form, w_fixed, 100.0 * (1.0 - w_fixed / w1));
-  EXPECT_NEAR(w_fixed, std::sqrt(0.5 / 0.2), 1e-9);
+  EXPECT_NEAR(w_fixed, std::sqrt(0.5 / 0.2 / (1.0 + e)), 1e-9);
   EXPECT_NEAR(w1 / closed_form, 1.0, 1e-9);
   EXPECT_NEAR(w2 / closed_form, 1.0, 1e-9);
-  // The bob is a small sphere (I = 0.004 m L^2 about its centre), which the point-mass
-  // formula leaves out: the measured frequency is lower by about 0.2 %.
-  EXPECT_NEAR(measured / w1, 1.0 - 0.002, 1e-3);
+  EXPECT_NEAR(measured / w1, 1.0, 2e-4);
   EXPECT_LT(w_fixed / w1, 0.96);
+}
+
+// A 3 kg pendulum (0.3 of 10 kg), L = 0.1 m, on a hub too heavy to move (1e12 kg) under
+// 1 m/s^2 of thrust: both channels are the compound pendulum's sqrt(m a L / (m L^2 + I_b))
+// = sqrt(a / L / 1.004) = 3.155972 rad/s (the point mass's sqrt(a / L) = 3.162278 is 0.2 %
+// high), and so is the frequency of the simulated swing.
+TEST(SloshFrequency, PendulumOnAStillHubCountsTheBobsOwnInertia) {
+  const double M = 1e12, a = 1.0;
+  SceneSpec s = hub_scene(M, Mat3::Identity() * M, 0.002);
+  s.elements.push_back(element("tank", "t", {{"radius", "0.2"}, {"density", "1000"}, {"fill_mass", "10"},
+                                             {"settle_axis", "-1 0 0"}},
+                               {element("slosh", "p", {{"type", "pendulum"}, {"mass_fraction", "0.3"},
+                                                       {"length", "0.1"}, {"angle0", "0 0 0.01"}})}));
+  s.elements.push_back(element("thruster", "main", {{"direction", "1 0 0"}, {"thrust", "1e12"},
+                                                    {"isp", "1e30"}, {"tanks", "t"}}));
+  auto w = make_bullet_world(s);
+  BulletPlant& p = plant_of(*w);
+  Getters ch;
+  p.declare_channels(ch);
+  const int link = p.link_index("t_p");
+  ASSERT_GE(link, 0);
+  std::vector<double> t, y;
+  double w_fixed = 0, w1 = 0, w2 = 0;
+  for (int k = 1; k <= 10000; ++k) {
+    w->step(0.002);
+    const btScalar* qq = p.multibody()->getJointPosMultiDof(link);  // x y z w
+    t.push_back(0.002 * k);
+    y.push_back(qq[2]);
+    if (k == 100) {
+      w_fixed = ch.get.at("sc.t.p.omega_fixed_hub")();
+      w1 = ch.get.at("sc.t.p.omega_coupled")();
+      w2 = ch.get.at("sc.t.p.omega_coupled_2")();
+    }
+  }
+  const double measured = crossing_frequency(t, y), closed_form = std::sqrt(a / 0.1 / 1.004);
+  std::printf("pendulum on a still hub: measured %.6f rad/s, fixed hub %.6f, coupled %.6f and %.6f, closed form %.6f\n",
+              measured, w_fixed, w1, w2, closed_form);
+  EXPECT_NEAR(w_fixed / closed_form, 1.0, 1e-9);
+  EXPECT_NEAR(w1 / closed_form, 1.0, 1e-9);
+  EXPECT_NEAR(w2 / closed_form, 1.0, 1e-9);
+  EXPECT_NEAR(measured / closed_form, 1.0, 1e-4);
 }
 
 }  // namespace

@@ -16,6 +16,12 @@ namespace {
 
 constexpr double kXi = 1.8412;          // first zero of J1': first antisymmetric cylinder mode
 constexpr double kMinLinkMass = 1e-9;   // [kg] a drained slosh link keeps this (Bullet needs m > 0)
+// The bob (pendulum) or the spring's mass is a small sphere of radius kBobRadius L (L the
+// pendulum's length, or the tank's radius for a spring): inertia 2/5 m (kBobRadius L)^2
+// about its centre (keeps Bullet's inertia positive; the pendulum's frequencies count it).
+constexpr double kBobRadius = 0.1;
+// A pendulum bob's own inertia about an axis across the rod over m L^2.
+constexpr double kBobInertiaRatio = 0.4 * kBobRadius * kBobRadius;
 
 // Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element.
 Quat read_orientation(const ParamMap& p) {
@@ -135,7 +141,7 @@ SceneSpec expand_slosh_links(const SceneSpec& in) {
         L.joint.qd0 = q.number("qd0", 0.0);
         len = g.radius;
       }
-      const double rb = 0.1 * len;  // the bob: a small sphere (keeps Bullet's inertia positive)
+      const double rb = kBobRadius * len;  // the bob: a small sphere (keeps Bullet's inertia positive)
       L.inertial.inertia = Mat3::Identity() * (0.4 * rb * rb);
       mb->links.push_back(L);
     }
@@ -291,7 +297,7 @@ void FuelTank::write_mass(double m, double accel, StepChanges& out) const {
     const double ms = std::max(n.mass, kMinLinkMass);
     slosh += ms;
     MassProperties mp = plant_.link_mass_properties(s.link);
-    const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? n.length : radius_);
+    const double rb = kBobRadius * (s.type == SloshMode::Type::Pendulum ? n.length : radius_);
     mp.mass = ms;
     if (s.type == SloshMode::Type::Pendulum) mp.com = n.length * settle_;
     mp.inertia = Mat3::Identity() * (0.4 * ms * rb * rb);
@@ -386,7 +392,10 @@ void FuelTank::declare_exhaust(double m_old, double m_new, double burnt, StepCha
 double FuelTank::fixed_hub_frequency(size_t k, const double* d) const {
   const SloshMode& s = modes_.at(k);
   const SloshNow n = slosh_at(k, d);
-  return s.type == SloshMode::Type::Spring ? std::sqrt(n.omega2) : std::sqrt(std::max(d[kAccel], min_accel_) / n.length);
+  // Pendulum: (m L^2 + I_b) w^2 = m a L, I_b = kBobInertiaRatio m L^2 the bob's own inertia.
+  return s.type == SloshMode::Type::Spring
+             ? std::sqrt(n.omega2)
+             : std::sqrt(std::max(d[kAccel], min_accel_) / n.length / (1.0 + kBobInertiaRatio));
 }
 
 std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) const {
@@ -400,7 +409,7 @@ std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) con
   const Pose X = plant_.link_pose(s.link);
   const bool pendulum = s.type == SloshMode::Type::Pendulum;
   const Vec3 bob = pendulum ? X.apply(n.length * settle_) : X.p;
-  const double rb = 0.1 * (pendulum ? n.length : radius_);
+  const double rb = kBobRadius * (pendulum ? n.length : radius_);
   auto shift = [](const Vec3& d) { return Mat3(d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
   const double Mr = all.mass - m1;
   const Vec3 cr = (all.mass * all.com - m1 * bob) / Mr;
@@ -421,8 +430,11 @@ std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) con
   D << d1, d2;
   const Eigen::Matrix2d A = Eigen::Matrix2d::Identity() + m1 * D.transpose() * C * D;
   const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(A).eigenvalues();  // ascending
-  out.push_back(std::sqrt(w2 * ev[0]));
-  out.push_back(std::sqrt(w2 * ev[1]));
+  // With the bob's own inertia I_b = e m1 L^2 (fuel_tank.h): omega^2 = (a / L) / (e + 1 / lambda),
+  // lambda the eigenvalues of A; w2 = (a / L) / (1 + e).
+  const double e = kBobInertiaRatio, aL = w2 * (1.0 + e);
+  out.push_back(std::sqrt(aL / (e + 1.0 / ev[0])));
+  out.push_back(std::sqrt(aL / (e + 1.0 / ev[1])));
   return out;
 }
 

@@ -111,8 +111,10 @@ class FuelTank final : public Effector {
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const { return slosh_potential(plant_.effector_state(*this)); }
   double slosh_potential(const EffectorState& st) const;
-  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
-  // (pendulum, a the current non-gravitational acceleration, at least min_accel).
+  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring),
+  // sqrt(m a L / (m L^2 + I_b)) = sqrt(a / L / 1.004) (pendulum: a the current
+  // non-gravitational acceleration, at least min_accel; the bob a sphere of radius L / 10,
+  // I_b = 0.004 m L^2 about its centre).
   double fixed_hub_frequency(size_t k) const { return fixed_hub_frequency(k, plant_.effector_state(*this).d); }
   double fixed_hub_frequency(size_t k, const double* d) const;
   // Frequencies of a mode with the rest of the craft free [rad/s], ascending: one for a
@@ -120,8 +122,10 @@ class FuelTank final : public Effector {
   // other modes frozen) is one rigid body of mass M_r and inertia J_r about its COM c_r; the
   // mode pushes it at r (the bob of a spring, the pivot of a pendulum) along the mode's
   // directions D, where the rest's compliance is C = I / M_r + [r - c_r]x^T J_r^-1 [r - c_r]x.
-  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D)),
-  // m1 the mode's mass (point mass; the bob's own small inertia is left out). Exact for a
+  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D))
+  // for a spring, m1 its mass; for a pendulum with the bob's own inertia I_b = e m1 L^2,
+  // omega^2 = (a / L) / (e + 1 / lambda), lambda the eigenvalues of I + m1 D^T C D (the
+  // rest pushed at the pivot by the rod's lateral force, the bob turning with the rod). Exact for a
   // spring mode (tests/analytic/slosh_coupled_frequency_test.cc: 2e-5 on a light hub) and
   // for a pendulum pivoting at the rest's centre of mass; a pendulum pivoting off it, under
   // thrust, also feels the tension's moment arm and the thrust turning with the hub, which
