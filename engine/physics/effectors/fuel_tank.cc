@@ -16,6 +16,12 @@ namespace {
 
 constexpr double kXi = 1.8412;          // first zero of J1': first antisymmetric cylinder mode
 constexpr double kMinLinkMass = 1e-9;   // [kg] a drained slosh link keeps this (Bullet needs m > 0)
+// The bob (pendulum) or the spring's mass is a small sphere of radius kBobRadius L (L the
+// pendulum's length, or the tank's radius for a spring): inertia 2/5 m (kBobRadius L)^2
+// about its centre (keeps Bullet's inertia positive; the pendulum's frequencies count it).
+constexpr double kBobRadius = 0.1;
+// A pendulum bob's own inertia about an axis across the rod over m L^2.
+constexpr double kBobInertiaRatio = 0.4 * kBobRadius * kBobRadius;
 
 // Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element.
 Quat read_orientation(const ParamMap& p) {
@@ -135,7 +141,7 @@ SceneSpec expand_slosh_links(const SceneSpec& in) {
         L.joint.qd0 = q.number("qd0", 0.0);
         len = g.radius;
       }
-      const double rb = 0.1 * len;  // the bob: a small sphere (keeps Bullet's inertia positive)
+      const double rb = kBobRadius * len;  // the bob: a small sphere (keeps Bullet's inertia positive)
       L.inertial.inertia = Mat3::Identity() * (0.4 * rb * rb);
       mb->links.push_back(L);
     }
@@ -165,6 +171,10 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, c
   settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
   min_accel_ = p.positive("min_accel", 1e-4);
   accel0_ = p.non_negative("accel0", 0.0);
+  const std::string ex = p.string("exhaust", "proportional");
+  if (ex == "proportional") exhaust_ = Exhaust::Proportional;
+  else if (ex == "losses") exhaust_ = Exhaust::Losses;
+  else p.fail("exhaust", "expected proportional or losses, got '" + ex + "'");
 
   for (const ElementSpec& c : el.children) {
     const ParamMap& q = c.params;
@@ -287,7 +297,7 @@ void FuelTank::write_mass(double m, double accel, StepChanges& out) const {
     const double ms = std::max(n.mass, kMinLinkMass);
     slosh += ms;
     MassProperties mp = plant_.link_mass_properties(s.link);
-    const double rb = 0.1 * (s.type == SloshMode::Type::Pendulum ? n.length : radius_);
+    const double rb = kBobRadius * (s.type == SloshMode::Type::Pendulum ? n.length : radius_);
     mp.mass = ms;
     if (s.type == SloshMode::Type::Pendulum) mp.com = n.length * settle_;
     mp.inertia = Mat3::Identity() * (0.4 * ms * rb * rb);
@@ -329,9 +339,15 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
   const double burnt = x[1] - d[kBurntApplied];
   d[kBurntApplied] = x[1];
   // Burnt mass leaves now (from the fuel as it was); transferred mass stays in the craft.
-  if (burnt > 0.0) declare_exhaust(d[kMassApplied], burnt, out);
   const double m = std::max(x[0], 0.0);
+  if (burnt > 0.0) declare_exhaust(d[kMassApplied], m, burnt, out);
   write_mass(m, d[kAccel], out);
+  // Derived modes change mass and length with the fill: the engine keeps their momentum
+  // about the joint (what the exhaust and the mass they give up take aside); mass they
+  // gain comes from the rigid fuel at the tank's centre.
+  if (m != d[kMassApplied])
+    for (const SloshMode& s : modes_)
+      if (s.derived) out.keep_mode_momentum(s.link, link_, T_.p);
   d[kMassApplied] = m;
   if (d[kDryReported] == 0.0 && x[0] <= 1e-12 * std::max(capacity_, 1.0) && m0_ > 0) {
     d[kDryReported] = 1.0;
@@ -346,17 +362,29 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
 // fraction this is exactly the mass each part loses, and the engine's momentum
 // bookkeeping changes nothing; for derived modes (whose mass fraction and length follow
 // the fill) the rest of the change is internal and the engine keeps the momentum.
-void FuelTank::declare_exhaust(double m_old, double burnt, StepChanges& out) const {
+//
+// With exhaust="losses" the burnt mass leaves first from what each slosh mode loses as the
+// fill goes from m_old to m_new (at most what it held, in scene order, until the burnt
+// mass is used up), each with its bob's velocity; the rest from the rigid fuel. For modes
+// of given mass fraction both ways are the same.
+void FuelTank::declare_exhaust(double m_old, double m_new, double burnt, StepChanges& out) const {
   if (!(m_old > 0.0)) return;
-  const double f = std::min(burnt / m_old, 1.0);
-  double slosh = 0.0;
+  burnt = std::min(burnt, m_old);
+  const double f = burnt / m_old;
+  double slosh = 0.0, left = burnt;
   for (const SloshMode& s : modes_) {
     const MassProperties mp = plant_.link_mass_properties(s.link);
     slosh += mp.mass;
-    out.exhaust(s.link, f * mp.mass, mp.com, f * mp.inertia);
+    double out_mass = f * mp.mass;
+    if (exhaust_ == Exhaust::Losses) {
+      const double lost = mp.mass - std::max(slosh_at(s, m_new, 0.0).mass, kMinLinkMass);
+      out_mass = std::clamp(lost, 0.0, left);
+    }
+    left -= out_mass;
+    out.exhaust(s.link, out_mass, mp.com, (mp.mass > 0 ? out_mass / mp.mass : 0.0) * mp.inertia);
   }
   const double rigid_old = std::max(m_old - slosh, 0.0);
-  const double rigid_out = f * rigid_old;
+  const double rigid_out = exhaust_ == Exhaust::Losses ? std::clamp(left, 0.0, rigid_old) : f * rigid_old;
   const Mat3 dI = rigid_fuel(rigid_old).inertia - rigid_fuel(rigid_old - rigid_out).inertia;
   out.exhaust(link_, rigid_out, T_.p, dI);
 }
@@ -364,7 +392,10 @@ void FuelTank::declare_exhaust(double m_old, double burnt, StepChanges& out) con
 double FuelTank::fixed_hub_frequency(size_t k, const double* d) const {
   const SloshMode& s = modes_.at(k);
   const SloshNow n = slosh_at(k, d);
-  return s.type == SloshMode::Type::Spring ? std::sqrt(n.omega2) : std::sqrt(std::max(d[kAccel], min_accel_) / n.length);
+  // Pendulum: (m L^2 + I_b) w^2 = m a L, I_b = kBobInertiaRatio m L^2 the bob's own inertia.
+  return s.type == SloshMode::Type::Spring
+             ? std::sqrt(n.omega2)
+             : std::sqrt(std::max(d[kAccel], min_accel_) / n.length / (1.0 + kBobInertiaRatio));
 }
 
 std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) const {
@@ -378,7 +409,7 @@ std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) con
   const Pose X = plant_.link_pose(s.link);
   const bool pendulum = s.type == SloshMode::Type::Pendulum;
   const Vec3 bob = pendulum ? X.apply(n.length * settle_) : X.p;
-  const double rb = 0.1 * (pendulum ? n.length : radius_);
+  const double rb = kBobRadius * (pendulum ? n.length : radius_);
   auto shift = [](const Vec3& d) { return Mat3(d.squaredNorm() * Mat3::Identity() - d * d.transpose()); };
   const double Mr = all.mass - m1;
   const Vec3 cr = (all.mass * all.com - m1 * bob) / Mr;
@@ -399,8 +430,11 @@ std::vector<double> FuelTank::coupled_frequencies(size_t k, const double* d) con
   D << d1, d2;
   const Eigen::Matrix2d A = Eigen::Matrix2d::Identity() + m1 * D.transpose() * C * D;
   const Eigen::Vector2d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(A).eigenvalues();  // ascending
-  out.push_back(std::sqrt(w2 * ev[0]));
-  out.push_back(std::sqrt(w2 * ev[1]));
+  // With the bob's own inertia I_b = e m1 L^2 (fuel_tank.h): omega^2 = (a / L) / (e + 1 / lambda),
+  // lambda the eigenvalues of A; w2 = (a / L) / (1 + e).
+  const double e = kBobInertiaRatio, aL = w2 * (1.0 + e);
+  out.push_back(std::sqrt(aL / (e + 1.0 / ev[0])));
+  out.push_back(std::sqrt(aL / (e + 1.0 / ev[1])));
   return out;
 }
 

@@ -16,10 +16,15 @@
 // and every tank's rigid fuel on it); each slosh mode's mass is written into its own link.
 //
 // Momentum bookkeeping (done by the engine, BulletPlant::finish_step):
-//   * burnt mass leaves with the local velocity of the fuel it was part of, in proportion
-//     to the parts (rigid fuel, each slosh bob), declared through StepChanges::exhaust;
-//     what remains keeps the rest of the momentum, also when a derived mode's bob moves
-//     with the fill (the velocities change so that it does);
+//   * burnt mass leaves with the local velocity of the fuel it was part of, declared
+//     through StepChanges::exhaust: from every part (rigid fuel, each slosh bob) in
+//     proportion to its mass (exhaust="proportional"), or first from what each slosh mode
+//     loses as the fill falls, the rest from the rigid fuel (exhaust="losses");
+//   * a derived mode (its mass and length follow the fill) is a StepChanges::Mode: the
+//     engine re-sets its joint rate so that its momentum about the joint is what remains
+//     of it (docs/math.md, section 8: mass leaving it takes its share, mass joining it
+//     from the rigid fuel brings its own, the length change keeps it), and the hub's state
+//     from the craft's total momentum less the exhaust's;
 //   * transferred mass stays in the craft: no exhaust is declared for it, so the engine
 //     keeps the total linear momentum, the angular momentum about the system COM and the
 //     COM itself when the tanks take their new masses, and the rates change as
@@ -106,8 +111,10 @@ class FuelTank final : public Effector {
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const { return slosh_potential(plant_.effector_state(*this)); }
   double slosh_potential(const EffectorState& st) const;
-  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring), sqrt(a / L)
-  // (pendulum, a the current non-gravitational acceleration, at least min_accel).
+  // Frequency of a mode on a hub held fixed [rad/s]: sqrt(k / m) (spring),
+  // sqrt(m a L / (m L^2 + I_b)) = sqrt(a / L / 1.004) (pendulum: a the current
+  // non-gravitational acceleration, at least min_accel; the bob a sphere of radius L / 10,
+  // I_b = 0.004 m L^2 about its centre).
   double fixed_hub_frequency(size_t k) const { return fixed_hub_frequency(k, plant_.effector_state(*this).d); }
   double fixed_hub_frequency(size_t k, const double* d) const;
   // Frequencies of a mode with the rest of the craft free [rad/s], ascending: one for a
@@ -115,8 +122,10 @@ class FuelTank final : public Effector {
   // other modes frozen) is one rigid body of mass M_r and inertia J_r about its COM c_r; the
   // mode pushes it at r (the bob of a spring, the pivot of a pendulum) along the mode's
   // directions D, where the rest's compliance is C = I / M_r + [r - c_r]x^T J_r^-1 [r - c_r]x.
-  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D)),
-  // m1 the mode's mass (point mass; the bob's own small inertia is left out). Exact for a
+  // For small motions about the current state: omega^2 = eig(omega_fixed^2 (I + m1 D^T C D))
+  // for a spring, m1 its mass; for a pendulum with the bob's own inertia I_b = e m1 L^2,
+  // omega^2 = (a / L) / (e + 1 / lambda), lambda the eigenvalues of I + m1 D^T C D (the
+  // rest pushed at the pivot by the rod's lateral force, the bob turning with the rod). Exact for a
   // spring mode (tests/analytic/slosh_coupled_frequency_test.cc: 2e-5 on a light hub) and
   // for a pendulum pivoting at the rest's centre of mass; a pendulum pivoting off it, under
   // thrust, also feels the tension's moment arm and the thrust turning with the hub, which
@@ -130,7 +139,7 @@ class FuelTank final : public Effector {
   // The mass properties for fuel mass m with the acceleration estimate accel (rigid part
   // and slosh links), into out.
   void write_mass(double m, double accel, StepChanges& out) const;
-  void declare_exhaust(double m_old, double burnt, StepChanges& out) const;
+  void declare_exhaust(double m_old, double m_new, double burnt, StepChanges& out) const;
 
   std::string name_;
   const PlantView& plant_;
@@ -147,6 +156,10 @@ class FuelTank final : public Effector {
   double min_accel_ = 1e-4;       // [m/s^2] floor of the acceleration for derived parameters
   double accel0_ = 0.0;           // [m/s^2] acceleration assumed before the first step
   Vec3 gravity_ = Vec3::Zero();
+  // Where burnt fuel leaves from: every part in proportion to its mass, or first what each
+  // slosh mode loses as the fill falls (Exhaust::Losses), the rest from the rigid fuel.
+  enum class Exhaust { Proportional, Losses };
+  Exhaust exhaust_ = Exhaust::Proportional;
 };
 
 // First-mode slosh of an upright cylindrical tank (radius R, fill height h), potential
