@@ -242,7 +242,7 @@ class ThrusterCouples final : public Effector {
   }
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
-    if (!tanks_.empty())
+    if (tanks_.size() > 0)
       add_channel(ch, element_kind("thruster_couples"), "mdot", plant_.name() + "." + name_ + ".mdot",
                   [now] { return now().r[0]; });
   }
