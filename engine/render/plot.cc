@@ -1,6 +1,7 @@
 #include "engine/render/plot.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -171,8 +172,8 @@ std::string axis_label(const std::string& label, int e) {
   const std::string t = pl_text(label);
   if (e == 0) return t;
   const std::string power = fmt::format("10#u{}#d", e);
-  const auto lb = t.rfind(" [");
-  if (lb != std::string::npos && t.back() == ']') return t.substr(0, lb + 2) + power + " " + t.substr(lb + 2);
+  const auto lb = t.rfind('[');
+  if (lb != std::string::npos && t.back() == ']') return t.substr(0, lb + 1) + power + " " + t.substr(lb + 1);
   return t + " [" + power + "]";
 }
 
@@ -294,9 +295,122 @@ bool same_samples(const Curve& a, const Curve& b, double range) {
   return true;
 }
 
+// Linear axis ticks: a step of 1, 2 or 5 times a power of ten, about six intervals, and
+// labels written by tvsim with the decimals the step needs, so PLplot never writes a
+// floating multiplier ("(x10^-2)"): the only power of ten an axis shows is the one in its
+// label's unit (axis_exponent, axis_label).
+double tick_step(double lo, double hi) {
+  const double raw = (hi - lo) / 6.0;
+  if (!(raw > 0.0) || !std::isfinite(raw)) return 1.0;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double m = raw / mag;
+  return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * mag;
+}
+
+struct TickLabels {
+  double step = 1.0;
+  int decimals = 0;
+  std::map<double, std::string> written;  // value -> label (PLplot may ask twice)
+};
+
+std::string tick_text(double v, const TickLabels& t) {
+  if (std::abs(v) < 1e-6 * t.step) v = 0.0;  // no "-0.00"
+  return fmt::format("{:.{}f}", v, t.decimals);
+}
+
+void label_tick(PLINT axis, PLFLT value, char* label, PLINT length, PLPointer data) {
+  (void)axis;
+  auto* t = static_cast<TickLabels*>(data);
+  const std::string s = tick_text(value, *t);
+  t->written[value] = s;
+  std::snprintf(label, std::size_t(std::max<PLINT>(length, 1)), "%s", s.c_str());
+}
+
+struct LegendRows {
+  std::vector<PLINT> opts, colors, styles, text_colors, symbol_numbers, symbol_colors;
+  std::vector<PLFLT> widths, symbol_scales;
+  std::vector<std::string> labels, symbols;
+  std::vector<const char*> texts, syms;
+};
+
+LegendRows legend_rows(const Panel& p) {
+  LegendRows L;
+  const std::size_t n = p.curves.size();
+  L.opts.resize(n);
+  L.colors.resize(n);
+  L.styles.resize(n);
+  L.text_colors.assign(n, 1);
+  L.symbol_numbers.assign(n, 3);
+  L.symbol_colors.resize(n);
+  L.widths.assign(n, 1.6);
+  L.symbol_scales.assign(n, 1.0);
+  L.labels.resize(n);
+  L.symbols.assign(n, "#(850)");  // a circle
+  L.texts.resize(n);
+  L.syms.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Curve& c = p.curves[i];
+    L.opts[i] = PL_LEGEND_LINE | (c.same_as.empty() ? 0 : PL_LEGEND_SYMBOL);
+    L.widths[i] = c.covered ? 5.0 : 1.6;
+    L.colors[i] = L.symbol_colors[i] = c.color;
+    L.styles[i] = c.style;
+    L.labels[i] = pl_text(c.label + (c.same_as.empty() ? "" : "  (= " + c.same_as + ")"));
+    L.texts[i] = L.labels[i].c_str();
+    L.syms[i] = L.symbols[i].c_str();
+  }
+  return L;
+}
+
+constexpr double kLegendLine = 0.05;  // [viewport width] the legend's line samples
+constexpr double kLegendGap = 0.02;   // [viewport width] between the plot's frame and the legend
+
+// Draws a panel's legend right of the viewport; returns its width [viewport width].
+double draw_legend(const Panel& p, double text_scale) {
+  LegendRows L = legend_rows(p);
+  PLFLT lw = 0, lh = 0;
+  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+           PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, 1.0 + kLegendGap, 0.0,
+           kLegendLine, 0, 1, 1, 0, 0, PLINT(L.texts.size()), L.opts.data(), 0.8, text_scale, 1.6, 0.0,
+           L.text_colors.data(), L.texts.data(), nullptr, nullptr, nullptr, nullptr, L.colors.data(), L.styles.data(),
+           L.widths.data(), L.symbol_colors.data(), L.symbol_scales.data(), L.symbol_numbers.data(), L.syms.data());
+  return lw;
+}
+
+// The widest legend's width without its line samples [page width], as PLplot lays it out
+// with cairo's font metrics: measured on a page of the figure's size that is thrown away.
+double legend_text_width(const std::vector<Panel>& panels, int width, int height, double char_scale,
+                         double text_scale) {
+  PLINT cur = 0;
+  plgstrm(&cur);
+  PLINT stream = 0;
+  plmkstrm(&stream);
+  plsdev("pngcairo");
+  plsfnam("/dev/null");
+  plspage(0, 0, width, height, 0, 0);
+  plinit();
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 1.0);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plschr(0, char_scale);
+  double w = 0.0;
+  for (const auto& p : panels)
+    if (!p.curves.empty()) w = std::max(w, draw_legend(p, text_scale) - kLegendLine);
+  plend1();
+  plsstrm(cur);
+  return std::max(0.0, w);
+}
+
+// Replaces every " (<run name>)" in s by " (run <k>)".
+void shorten_runs(std::string& s, const std::vector<std::string>& runs) {
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::string from = " (" + runs[k] + ")", to = " (run " + std::to_string(k + 1) + ")";
+    for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  }
+}
+
 void draw_figure(const std::string& path, const std::string& title, std::vector<Panel>& panels,
                  const std::vector<std::string>& ylabels, const std::string& xlabel, const PlotOptions& opt, int width,
-                 int height) {
+                 int height, FigureDrawn* drawn, const std::vector<std::string>& runs) {
   double x0 = INFINITY, x1 = -INFINITY;
   for (const auto& p : panels)
     for (const auto& c : p.curves)
@@ -307,11 +421,45 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
 
   const std::string tmp = path + ".tmp.png";
   std::lock_guard<std::mutex> lk(pl_lock());
-  begin_page(tmp, width, height);
   const std::size_t np = std::max<std::size_t>(1, panels.size());
-  const double top = 0.875, bottom = 0.115, gap = np > 1 ? 0.07 : 0.0;
+  const double char_scale = np > 2 ? 0.85 : 1.0;
+  // The plot's right edge leaves room for the widest legend (long run names in an overlay
+  // of runs): the plot narrows down to half the page, then the legend's text shrinks.
+  const double left = 0.10, margin = 0.01;
+  // Runs whose names are too long for the legend (overlays of several runs) are named
+  // "run 1", "run 2" there, with a key under the figure: "run 1: <name>".
+  double right = 0.73, text_scale = 0.7;
+  const auto fit = [&] {
+    for (double ts : {0.7, 0.62, 0.55}) {
+      text_scale = ts;
+      const double wt = legend_text_width(panels, width, height, char_scale, ts);
+      right = std::min(0.73, left + (1.0 - margin - left - wt) / (1.0 + kLegendGap + kLegendLine));
+      if (right >= 0.5) return true;
+    }
+    return false;
+  };
+  std::vector<std::string> key;
+  if (!fit() && runs.size() > 1) {
+    for (auto& p : panels)
+      for (auto& c : p.curves) {
+        shorten_runs(c.label, runs);
+        shorten_runs(c.same_as, runs);
+      }
+    for (std::size_t k = 0; k < runs.size(); ++k) key.push_back("run " + std::to_string(k + 1) + ": " + runs[k]);
+    // (drawn with its line style's name)
+    fit();
+  }
+  right = std::max(right, 0.5);
+  begin_page(tmp, width, height);
+  const double line_h = 0.03 * char_scale * 800.0 / std::max(height, 100);  // [page height] a line of the key
+  const double top = 0.875, bottom = 0.115 + line_h * double(key.size()), gap = np > 1 ? 0.07 : 0.0;
   const double h = (top - bottom - gap * double(np - 1)) / double(np);
-  plschr(0, np > 2 ? 0.85 : 1.0);
+  plschr(0, char_scale);
+  if (drawn) {
+    drawn->title = title;
+    drawn->xlabel = xlabel;
+    drawn->run_key = key;
+  }
   for (std::size_t k = 0; k < panels.size(); ++k) {
     Panel& p = panels[k];
     double y0 = INFINITY, y1 = -INFINITY;
@@ -337,16 +485,21 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     }
     const std::string ylabel = axis_label(ylabels[k], e);
     const double vtop = top - double(k) * (h + gap), vbot = vtop - h;
-    plvpor(0.10, 0.73, vbot, vtop);
+    plvpor(left, right, vbot, vtop);
     plwind(x0, x1, y0, y1);
-    const std::string ylog = opt.ylog ? "l" : "";
+    TickLabels ticks;
+    ticks.step = opt.ylog ? 0.0 : tick_step(y0, y1);
+    if (!opt.ylog) ticks.decimals = std::max(0, int(-std::floor(std::log10(ticks.step) + 1e-9)));
+    const std::string ylog = opt.ylog ? "l" : "o";
+    if (!opt.ylog) plslabelfunc(label_tick, &ticks);
     plcol0(2);
     plwidth(0.5);
-    plbox("g", 0, 0, ("g" + ylog).c_str(), 0, 0);
+    plbox("g", 0, 0, ("g" + ylog).c_str(), ticks.step, 0);
     plcol0(1);
     plwidth(1.0);
     const bool last = k + 1 == panels.size();
-    plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), 0, 0);
+    plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), ticks.step, 0);
+    plslabelfunc(nullptr, nullptr);
     if (panels.size() == 1) {
       plmtex("l", 5.0, 0.5, 0.5, ylabel.c_str());
     } else {
@@ -358,6 +511,14 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     }
     if (k == 0) plmtex("t", panels.size() > 1 ? 2.6 : 2.4, 0.5, 0.5, pl_text(title).c_str());
     if (last) plmtex("b", 2.8, 0.5, 0.5, pl_text(xlabel).c_str());
+    if (last)
+      for (std::size_t i = 0; i < key.size(); ++i) {
+        // The key's lines start at the page's left margin, one line style per run.
+        static const char* kStyles[] = {"solid", "short dashes", "long dashes", "long dashes, short gaps"};
+        const std::size_t st = i % 8;
+        const std::string style = st < 4 ? kStyles[st] : "line pattern " + std::to_string(st + 1);
+        plmtex("b", 4.6 + 1.4 * double(i), -left / (right - left) + 0.01, 0.0, pl_text(key[i] + "  (" + style + ")").c_str());
+      }
     // Clip to the panel (axis limits may cut curves).
     for (const auto& c : p.curves) {
       plcol0(c.color);
@@ -382,29 +543,17 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
       }
     }
     pllsty(1);
+    PanelDrawn pd;
+    pd.ylabel = ylabel;
+    pd.exponent = e;
+    for (const auto& [v, s] : ticks.written) pd.yticks.push_back(s);
     if (!p.curves.empty()) {
-      const std::size_t n = p.curves.size();
-      std::vector<PLINT> opts(n), colors(n), styles(n), text_colors(n, 1), symbol_numbers(n, 3), symbol_colors(n);
-      std::vector<PLFLT> widths(n, 1.6), symbol_scales(n, 1.0);
-      std::vector<std::string> labels(n), symbols(n, "#(850)");  // a circle
-      std::vector<const char*> texts(n), syms(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const Curve& c = p.curves[i];
-        opts[i] = PL_LEGEND_LINE | (c.same_as.empty() ? 0 : PL_LEGEND_SYMBOL);
-        widths[i] = c.covered ? 5.0 : 1.6;
-        colors[i] = symbol_colors[i] = c.color;
-        styles[i] = c.style;
-        labels[i] = pl_text(c.label + (c.same_as.empty() ? "" : "  (= " + c.same_as + ")"));
-        texts[i] = labels[i].c_str();
-        syms[i] = symbols[i].c_str();
-      }
-      PLFLT lw = 0, lh = 0;
-      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-               PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT, 1.02, 0.0, 0.05, 0, 1, 1, 0, 0,
-               PLINT(n), opts.data(), 0.8, 0.7, 1.6, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr,
-               nullptr, colors.data(), styles.data(), widths.data(), symbol_colors.data(), symbol_scales.data(),
-               symbol_numbers.data(), syms.data());
+      const double lw = draw_legend(p, text_scale);
+      pd.legend_left = left + (1.0 + kLegendGap) * (right - left);
+      pd.legend_right = pd.legend_left + lw * (right - left);
+      for (const auto& t : legend_rows(p).labels) pd.legend.push_back(t);
     }
+    if (drawn) drawn->panels.push_back(std::move(pd));
   }
   end_page(tmp, path);
 }
@@ -450,7 +599,8 @@ std::string common_prefix(const std::vector<std::string>& names) {
 
 }  // namespace
 
-std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, const PlotRequest& req) {
+std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, const PlotRequest& req,
+                                   std::vector<FigureDrawn>* drawn) {
   if (run_dirs.empty()) throw std::invalid_argument("plot: no run directory given");
   if (req.format != "png") throw std::invalid_argument("plot: format '" + req.format + "' is not supported (png only)");
   if (req.width < 0 || req.height < 0 || req.width > 10000 || req.height > 10000)
@@ -551,14 +701,21 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
       const std::string quantity = common_quantity(descriptions);
       const std::string prefix = common_prefix(names);
       const std::string what = quantity.empty() ? prefix : quantity;
-      std::string yl = panels.size() == 1 && !f.ylabel.empty() ? f.ylabel
+      // A scene's ylabel that is only the panel's unit ("rad") is its unit: the label then
+      // has the one form "quantity [unit]" (and "[10^-3 rad]" when scaled).
+      const bool label_is_unit = panels.size() == 1 && !f.ylabel.empty() && f.ylabel == p.unit;
+      std::string yl = panels.size() == 1 && !f.ylabel.empty() && !label_is_unit ? f.ylabel
                        : f.opt.ylog && !what.empty()              ? "|" + what + "|"
                                                                   : what;
-      if (panels.size() > 1 || f.ylabel.empty()) yl += p.unit.empty() ? (yl.empty() ? "(no unit)" : " (no unit)") : " [" + p.unit + "]";
+      if (panels.size() > 1 || f.ylabel.empty() || label_is_unit)
+        yl += (yl.empty() ? "" : " ") + (p.unit.empty() ? std::string("(no unit)") : "[" + p.unit + "]");
       ylabels.push_back(yl);
       for (auto& c : p.curves) {
         if (c.label.empty()) {
-          std::string rest = names.size() > 1 && c.channel.size() > prefix.size() + 1 ? c.channel.substr(prefix.size() + 1) : c.channel;
+          // The part after the shared prefix; the whole name when they share none.
+          std::string rest = names.size() > 1 && !prefix.empty() && c.channel.size() > prefix.size() + 1
+                                 ? c.channel.substr(prefix.size() + 1)
+                                 : c.channel;
           c.label = rest + (logs.size() > 1 ? " (" + logs[std::size_t(c.run)].run + ")" : "");
         }
       }
@@ -581,7 +738,12 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
     const std::string xlabel = f.x + (xunit.empty() ? "" : " [" + xunit + "]");
     const int w = req.width > 0 ? req.width : f.width, h = req.height > 0 ? req.height : f.height;
     const std::string path = (out_dir / (f.name + ".png")).string();
-    draw_figure(path, f.title, panels, ylabels, xlabel, f.opt, w, h);
+    FigureDrawn fd;
+    fd.file = path;
+    std::vector<std::string> run_names;
+    for (const auto& l : logs) run_names.push_back(l.run);
+    draw_figure(path, f.title, panels, ylabels, xlabel, f.opt, w, h, &fd, run_names);
+    if (drawn) drawn->push_back(std::move(fd));
     note_written_into_run(path);  // a plot written into a run directory is one of its files
     written.push_back(path);
   }

@@ -32,6 +32,23 @@ struct PlotRequest {
   std::string name = "channels", title;  // of the ad-hoc figure
 };
 
+// What a figure shows, as drawn: its text and where its legends lie on the page, so a
+// figure can be checked (and read by tools) without looking at its pixels.
+struct PanelDrawn {
+  std::string ylabel;                   // the y axis label (PLplot text: "#u" / "#d" raise and lower)
+  int exponent = 0;                     // the power of ten the axis is drawn in (its label's unit says so)
+  std::vector<std::string> legend;      // the legend's lines, in order
+  std::vector<std::string> yticks;      // the y axis's tick labels, bottom to top ("" on a log axis)
+  double legend_left = 0, legend_right = 0;  // the legend box's horizontal extent [page width fraction]
+};
+struct FigureDrawn {
+  std::string file, title, xlabel;
+  // Overlaid runs whose names do not fit in the legends are "run 1", "run 2" there and
+  // named in this key under the figure ("run 1: <run dir name>  (solid)"); else empty.
+  std::vector<std::string> run_key;
+  std::vector<PanelDrawn> panels;
+};
+
 // Reads each run's log (engine/io/log_reader.h: log.csv or log.h5, units from
 // log_columns.json) and RUNDIR/manifest.json ("plots": [{name, title, channels: [glob...],
 // x, ylabel, width, height, yscale, xlim, ylim, window, labels}], may be absent) and writes
@@ -51,7 +68,9 @@ struct PlotRequest {
 // first ordered first (tracking errors, rates, torques, estimates, inertia, V).
 // A channel or pattern that matches nothing in a run: std::invalid_argument naming the
 // channel and the run. Returns the written files.
-std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, const PlotRequest& req = {});
+// With `drawn`, what each figure written shows is appended to it.
+std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, const PlotRequest& req = {},
+                                   std::vector<FigureDrawn>* drawn = nullptr);
 
 // A metric against a swept parameter (campaign reports): every case as a point, and per
 // distinct x the mean with a bar of +- one standard deviation over the cases (the seeds)

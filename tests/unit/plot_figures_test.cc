@@ -172,6 +172,135 @@ TEST(PlotFigures, SmallAndLargeValuesCarryTheirPowerOfTenInTheLabel) {
   }
 }
 
+// Values of a few hundredths (below axis_exponent's threshold) with the scene's own y label:
+// PLplot wrote "(x10^-2)" above the axis for them, a second way to show a power of ten
+// beside the label's "[10^-3 rad]". The tick labels are plain decimals of the values.
+TEST(PlotFigures, HundredthsGetPlainTickLabelsAndNoFloatingMultiplier) {
+  for (double amp : {0.04, 0.012}) {
+    const std::string name = amp == 0.04 ? "hundredths" : "hundredths2";
+    const std::string run = make_run(name, {{"a.err", "rad"}}, [amp](double t) { return std::vector<double>{amp * std::sin(t)}; },
+                                     R"({"name": "p", "title": " ", "ylabel": "angle [rad]", "channels": ["a.err"], "width": 800, "height": 500})");
+    std::vector<FigureDrawn> drawn;
+    const PngImage im = read_png(plot_runs({run}, {}, &drawn).at(0));
+    long ink = 0;
+    for (int y = 0; y < int(0.12 * im.height); ++y)
+      for (int x = 0; x < int(0.09 * im.width); ++x) {
+        const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+        ink += p[0] + p[1] + p[2] < 3 * 128;
+      }
+    EXPECT_EQ(ink, 0) << "a multiplier above the axis at amplitude " << amp;
+    ASSERT_EQ(drawn.size(), 1u);
+    ASSERT_EQ(drawn[0].panels.size(), 1u);
+    const PanelDrawn& p = drawn[0].panels[0];
+    EXPECT_EQ(p.ylabel, "angle [rad]");
+    EXPECT_EQ(p.exponent, 0);
+    // The ticks read back as numbers that span the data (+-amp) in 4 to 10 equal steps.
+    ASSERT_GE(p.yticks.size(), 4u);
+    ASSERT_LE(p.yticks.size(), 11u);
+    std::vector<double> v;
+    for (const auto& t : p.yticks) {
+      std::size_t used = 0;
+      v.push_back(std::stod(t, &used));
+      EXPECT_EQ(used, t.size()) << t;
+      EXPECT_EQ(t.find('x'), std::string::npos) << t;
+    }
+    const double step = v[1] - v[0];
+    for (std::size_t i = 2; i < v.size(); ++i) EXPECT_NEAR(v[i] - v[i - 1], step, 1e-9);
+    EXPECT_LE(v.front() - step, -amp + 1e-12);
+    EXPECT_GE(v.back() + step, amp - 1e-12);
+    EXPECT_GE(v.front(), -1.05 * amp - step);
+    EXPECT_LE(v.back(), 1.05 * amp + step);
+  }
+}
+
+// A scene's ylabel that is only the unit ("rad", as the shipped scenes write it) gets the
+// same form as a label made from the channels: "quantity [10^-3 rad]", not "rad [10^-3]".
+TEST(PlotFigures, AUnitAsTheSceneLabelTakesThePowerOfTenInsideItsBrackets) {
+  const std::string run = make_run("unitlabel", {{"ctl.e1", "rad"}, {"ctl.e2", "rad"}},
+                                   [](double t) { return std::vector<double>{4e-3 * std::sin(t), 2e-3 * std::cos(t)}; },
+                                   R"({"name": "p", "title": "Tracking error", "ylabel": "rad", "channels": ["ctl.e*"], "width": 800, "height": 500})");
+  std::vector<FigureDrawn> drawn;
+  plot_runs({run}, {}, &drawn);
+  ASSERT_EQ(drawn.size(), 1u);
+  const PanelDrawn& p = drawn[0].panels.at(0);
+  EXPECT_EQ(p.exponent, -3);
+  EXPECT_EQ(p.ylabel, "ctl [10#u-3#d rad]");
+  EXPECT_EQ(p.legend, (std::vector<std::string>{"e1", "e2"}));
+}
+
+// Legends read back from what was drawn: channels without a common prefix keep their
+// whole names (they lost their first character: "rm.q1", "tl.e1").
+TEST(PlotFigures, LegendsOfChannelsWithoutACommonPrefixKeepTheirWholeNames) {
+  const std::string run = make_run("noprefix", {{"arm.q1", "rad"}, {"ctl.e1", "rad"}, {"arm.link1.I", "kg m^2"}, {"ctl.Ihat", "kg m^2"}},
+                                   [](double t) { return std::vector<double>{std::sin(t), 0.5 * std::cos(t), 2 + t, 2 - t}; },
+                                   R"({"name": "x", "channels": ["arm.q1"], "width": 800, "height": 500})");
+  PlotRequest req;
+  req.channels = {"arm.q1", "ctl.e1", "arm.link1.I", "ctl.Ihat"};
+  std::vector<FigureDrawn> drawn;
+  plot_runs({run}, req, &drawn);
+  ASSERT_EQ(drawn.size(), 1u);
+  ASSERT_EQ(drawn[0].panels.size(), 2u);
+  EXPECT_EQ(drawn[0].panels[0].legend, (std::vector<std::string>{"arm.q1", "ctl.e1"}));
+  EXPECT_EQ(drawn[0].panels[1].legend, (std::vector<std::string>{"arm.link1.I", "ctl.Ihat"}));
+  // A shared prefix still goes to the axis, the rest to the legend.
+  const std::string shared = make_run("prefix", {{"arm.q1", "rad"}, {"arm.q2", "rad"}},
+                                      [](double t) { return std::vector<double>{std::sin(t), std::cos(t)}; },
+                                      R"({"name": "q", "channels": ["arm.q*"], "width": 800, "height": 500})");
+  drawn.clear();
+  plot_runs({shared}, {}, &drawn);
+  ASSERT_EQ(drawn.size(), 1u);
+  EXPECT_EQ(drawn[0].panels.at(0).legend, (std::vector<std::string>{"q1", "q2"}));
+  EXPECT_EQ(drawn[0].panels.at(0).ylabel, "arm [rad]");
+}
+
+// Two runs overlaid (a two-run report): every legend line names its run, and the legend
+// box ends inside the page however long the run directories' names are.
+TEST(PlotFigures, LegendsOfOverlaidRunsWithLongNamesFitOnThePage) {
+  const auto row = [](double t) { return std::vector<double>{std::sin(t), std::cos(t), 0.3 * t}; };
+  const std::vector<std::pair<std::string, std::string>> cols = {{"arm.q1", "rad"}, {"arm.q2", "rad"}, {"ctl.tau1", "N m"}};
+  const std::string plots = R"({"name": "q", "channels": ["arm.q*", "ctl.tau1"], "width": 1200, "height": 800})";
+  const std::string a = make_run("pouring_outflow_taylor_controller_2026-12-25T09-00-00", cols, row, plots);
+  const std::string b = make_run("pouring_outflow_robust_controller_2026-12-25T09-05-00", cols, row, plots);
+  for (int width : {1200, 800}) {
+    PlotRequest req;
+    req.width = width;
+    req.height = 500;
+    req.out_dir = a + "/w" + std::to_string(width);
+    std::vector<FigureDrawn> drawn;
+    const PngImage im = read_png(plot_runs({a, b}, req, &drawn).at(0));
+    ASSERT_EQ(drawn.size(), 1u);
+    ASSERT_EQ(drawn[0].panels.size(), 2u);
+    // Names this long do not fit beside the plot: the legends say "run 1", "run 2" and
+    // the key under the figure names them.
+    EXPECT_EQ(drawn[0].run_key, (std::vector<std::string>{"run 1: pouring_outflow_taylor_controller_2026-12-25T09-00-00",
+                                                          "run 2: pouring_outflow_robust_controller_2026-12-25T09-05-00"}));
+    for (const auto& p : drawn[0].panels) {
+      ASSERT_FALSE(p.legend.empty());
+      for (const auto& l : p.legend)
+        EXPECT_TRUE(l.find("(run 1)") != std::string::npos || l.find("(run 2)") != std::string::npos) << l;
+      EXPECT_GT(p.legend_left, 0.45) << "the legend covers the plot";
+      EXPECT_LE(p.legend_right, 0.995) << "the legend is cut at the right edge (width " << width << " px)";
+    }
+    // And on the pixels (PLplot's own measure of its legend is a little short with cairo's
+    // fonts): the legends' frames and text leave the page's last columns white.
+    long ink = 0;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = im.width - 6; x < im.width; ++x) {
+        const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+        ink += p[0] + p[1] + p[2] < 3 * 240;
+      }
+    EXPECT_EQ(ink, 0) << "width " << width;
+  }
+  // Short run names stay in the legend.
+  const std::string c = make_run("base", cols, row, plots), d = make_run("adaptive", cols, row, plots);
+  std::vector<FigureDrawn> drawn;
+  plot_runs({c, d}, {}, &drawn);
+  ASSERT_EQ(drawn.size(), 1u);
+  EXPECT_TRUE(drawn[0].run_key.empty());
+  EXPECT_EQ(drawn[0].panels.at(0).legend.at(0), "q1 (base)");
+  EXPECT_LE(drawn[0].panels.at(0).legend_right, 0.995);
+}
+
 // The ink of a figure's title band: how many pixels are dark.
 std::vector<bool> title_ink(const std::string& title) {
   const std::string run = make_run("title", {{"a.b", "rad"}}, [](double t) { return std::vector<double>{t}; },
