@@ -237,7 +237,9 @@ void AttitudeController::finish(Metrics& m) {
     m.set(n + "aerr_final_rel", aerr / a_true_.norm(), "1");
   }
   m.set(n + "V_final", V_, "J");
-  m.set(n + "kappa_peak", kappa_peak_, "N m s");
+  // A law without the switching gain has no kappa to peak (null with the reason, not 0).
+  if (switching()) m.set(n + "kappa_peak", kappa_peak_, "N m s");
+  else m.unavailable(n + "kappa_peak", "N m s", "this law has no switching gain (kappa is sac's)");
   // After the transient: the RMS torque, and how much feedback the switching gain adds to P's
   // (RMS |kappa s| / RMS |P s| in the coordinates of F1, the share of updates with kappa > 0,
   // and the median of kappa against the mean of P's eigenvalues); 0 for the laws without kappa.
@@ -264,6 +266,7 @@ class AdaptiveAttitude : public AttitudeController {
 
  protected:
   bool adaptive() const override { return true; }
+  bool switching() const override { return switching_; }
 
   Vec3 control(const Tracking& tr, Plant& plant) override {
     (void)plant;

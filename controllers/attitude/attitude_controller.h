@@ -63,6 +63,7 @@ class AttitudeController : public Controller {
   // The law: body torque [N m] from the tracking state; may read the plant (oracle).
   virtual Vec3 control(const Tracking& tr, Plant& plant) = 0;
   virtual bool adaptive() const { return false; }
+  virtual bool switching() const { return false; }  // has SAC's switching gain kappa
   virtual void declare_law_channels(Channels& ch) { (void)ch; }
 
   enum class Law { Sign, Sat };

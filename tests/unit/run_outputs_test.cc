@@ -178,6 +178,34 @@ TEST(TrackingMetrics, WithoutSamplesTheyAreNullWithAReason) {
   EXPECT_EQ(m.values["ctl.transient"], 0.5);
 }
 
+// pd_attitude published ctl.kappa_peak = 0: a law without SAC's switching gain has no
+// kappa, so the metric is null with the reason; SAC's own is a number.
+TEST(TrackingMetrics, KappaPeakIsNullForALawWithoutSwitchingGain) {
+  for (const char* law : {"pd_attitude", "adaptive_slotine_li", "sac"}) {
+    LoadOptions lo;
+    lo.overrides = {{"controller", law}, {"physics.duration", "0.05"}};
+    SceneSpec spec = load_scene(std::string(TVSIM_SOURCE_DIR) + "/scenes/paper_sac.xml", lo);
+    RunOptions opt;
+    opt.out_dir = fresh(std::string("kappa_") + law).string();
+    opt.quiet = true;
+    opt.frames = false;
+    opt.plots = false;
+    ControllerRegistry reg;
+    register_builtin_controllers(reg);
+    Simulation sim(spec, opt, &reg);
+    ASSERT_EQ(sim.run().status, RunStatus::Done) << law;
+    const auto s = read_json_file(opt.out_dir + "/summary.json");
+    const auto& k = s["metrics"]["ctl.kappa_peak"];
+    EXPECT_EQ(k["unit"], "N m s") << law;
+    if (std::string(law) == "sac") {
+      EXPECT_TRUE(k["value"].is_number()) << k.dump();
+    } else {
+      EXPECT_TRUE(k["value"].is_null()) << law << ": " << k.dump();
+      EXPECT_THAT(k.value("reason", ""), HasSubstr("no switching gain")) << law;
+    }
+  }
+}
+
 // Failure 15: controller parameters accepted hex floats; sweep files accepted "1,,2".
 TEST(NumberParser, OneStrictGrammarForScenesParametersAndSweeps) {
   for (const char* ok : {"1", "-2.5", "+3", ".5", "5.", "1e-3", "1E+3", " 7 ", "0"}) EXPECT_TRUE(parse_number(ok)) << ok;
