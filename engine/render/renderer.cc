@@ -95,7 +95,7 @@ constexpr float kTanFarOffAxis = 5.7978837f;
 
 // The lighting of every lit surface (meshes and spheres).
 const char* kShadeFs = R"(
-uniform vec3 uLightDir;
+uniform vec3 uLightDir, uSideDir;
 uniform int uShadows;
 uniform float uTexel, uBias;
 uniform sampler2DShadow uShadowMap;
@@ -133,10 +133,13 @@ vec3 shade(vec3 base, vec3 n, vec3 w, vec4 l, bool shadowed, float glow) {
   x *= x;
   x *= x;
   float spec = x * 0.3 * sh * step(0.0, ndl);
-  vec3 ambient = base * (0.22 + 0.10 * n.z);
-  // A weak fill light from the eye keeps faces turned away from the sun readable.
-  float fill = 0.2 * max(dot(n, v), 0.0);
-  vec3 col = ambient + base * (0.78 * ndl * sh + fill + glow) + vec3(spec);
+  vec3 ambient = base * (0.20 + 0.08 * n.z);
+  // A weak fill light from the eye keeps faces turned away from the sun readable, and a
+  // side light (from the camera's left, 25 degrees up, unshadowed) lights the faces a
+  // side view sees, which the sun from above only grazes.
+  float fill = 0.15 * max(dot(n, v), 0.0);
+  float side = 0.38 * max(dot(n, uSideDir), 0.0);
+  vec3 col = ambient + base * (0.74 * ndl * sh + fill + side + glow) + vec3(spec);
   return min(col, vec3(1.0));
 }
 )";
@@ -1171,8 +1174,42 @@ bool Renderer::Impl::fit_shadow_box(const ViewSpec& view, const std::vector<Draw
   return true;
 }
 
+// The origin a frame is drawn about: the view's target rounded to a multiple of
+// kOriginGrid (an even number of metres, so the ground's 1 m checker keeps its parity).
+// The shaders work in single precision: about a world origin 110 m away (where a craft's
+// burn takes it), positions lose the tenths of a millimetre that the shadow test, the
+// cut face's side test and the spheres' ray hits need, and lit surfaces turn blotchy.
+// Drawn about a nearby origin the frame is the same as at the world's origin.
+constexpr double kOriginGrid = 16.0;  // [m]
+
 void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, const std::vector<DrawSpheres>& spheres,
                       const std::vector<DrawLine>& lines, bool want_depth, bool want_seg, FrameImages& out) {
+  const Eigen::Vector3d o = (view.target / kOriginGrid).array().round().matrix() * kOriginGrid;
+  if (o.isZero() || !o.allFinite()) {
+    render_about_origin(view, items, spheres, lines, want_depth, want_seg, out);
+    return;
+  }
+  const Eigen::Vector3f of = o.cast<float>();
+  ViewSpec v = view;
+  v.eye -= o;
+  v.target -= o;
+  std::vector<DrawItem> it = items;
+  for (auto& d : it) {
+    d.model.block<3, 1>(0, 3) -= of;
+    if (d.clipped) d.clip.w() += d.clip.head<3>().dot(of);  // n.(p + o) + w = n.p + (w + n.o)
+  }
+  std::vector<DrawSpheres> sp = spheres;
+  for (auto& d : sp)
+    for (auto& a : d.at) a.head<3>() -= of;
+  std::vector<DrawLine> ln = lines;
+  for (auto& l : ln)
+    for (auto& p : l.points) p -= of;
+  render_about_origin(v, it, sp, ln, want_depth, want_seg, out);
+}
+
+void Renderer::render_about_origin(const ViewSpec& view, const std::vector<DrawItem>& items,
+                                   const std::vector<DrawSpheres>& spheres, const std::vector<DrawLine>& lines,
+                                   bool want_depth, bool want_seg, FrameImages& out) {
   Impl& I = *impl_;
   const int w = view.width, h = view.height;
   // Near/far planes from everything drawn.
@@ -1194,6 +1231,18 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
   const Eigen::Matrix4f P = perspective(view.fovy, double(w) / double(h), near_d, far_d);
   const Eigen::Matrix4f VP = P * V;
   const Eigen::Vector3f light_dir = Eigen::Vector3f(0.35f, 0.25f, 1.0f).normalized();  // towards the light
+  // The side light: the view's horizontal direction towards the eye turned 45 degrees to
+  // the camera's left, raised 25 degrees (from above when the view looks straight down).
+  const Eigen::Vector3f side_dir = [&]() -> Eigen::Vector3f {
+    Eigen::Vector3d back = view.eye - view.target;
+    back.z() = 0;
+    if (back.norm() < 1e-9 * std::max(1.0, (view.eye - view.target).norm())) return Eigen::Vector3f(0, 0, 1);
+    back.normalize();
+    const Eigen::Vector3d left = Eigen::AngleAxisd(-M_PI / 4, Eigen::Vector3d::UnitZ()) * back;
+    return Eigen::Vector3d(left * std::cos(25 * M_PI / 180) + Eigen::Vector3d::UnitZ() * std::sin(25 * M_PI / 180))
+        .normalized()
+        .cast<float>();
+  }();
 
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -1267,6 +1316,7 @@ void Renderer::render(const ViewSpec& view, const std::vector<DrawItem>& items, 
     glUniformMatrix4fv(I.loc(p, "uViewProj"), 1, GL_FALSE, VP.data());
     glUniformMatrix4fv(I.loc(p, "uLightVP"), 1, GL_FALSE, light_vp.data());
     glUniform3fv(I.loc(p, "uLightDir"), 1, light_dir.data());
+    glUniform3fv(I.loc(p, "uSideDir"), 1, side_dir.data());
     glUniform3fv(I.loc(p, "uEye"), 1, eye.data());
     glUniform1i(I.loc(p, "uShadows"), shadows ? 1 : 0);
     glUniform1f(I.loc(p, "uTexel"), 1.0f / float(I.shadow_size));

@@ -116,13 +116,19 @@ class Renderer {
               const std::vector<DrawLine>& lines, bool want_depth, bool want_segmentation, FrameImages& out);
 
   // The light's box of the last frame with shadows: world_T_light (light looking along
-  // -z) and the box's half extents and depth range [m]. For tests.
+  // -z) and the box's half extents and depth range [m], about the frame's drawing origin
+  // (the view's target rounded to 16 m: the world's origin for a view within 8 m of it;
+  // renderer.cc). For tests.
   struct ShadowBox { Eigen::Matrix4f view = Eigen::Matrix4f::Identity(); float l = 0, r = 0, b = 0, t = 0, n = 0, f = 0; };
   const ShadowBox& last_shadow_box() const;
 
  struct Impl;
 
  private:
+  // render() with everything already about an origin near the view.
+  void render_about_origin(const ViewSpec& view, const std::vector<DrawItem>& items,
+                           const std::vector<DrawSpheres>& spheres, const std::vector<DrawLine>& lines,
+                           bool want_depth, bool want_segmentation, FrameImages& out);
   Impl* impl_;
 };
 

@@ -86,5 +86,112 @@ TEST(RenderShadow, ShadowsOfTheMountAndTheArmStayWhileTheArmRises) {
   }
 }
 
+// The sloshing craft's inside view (scenes/spacecraft_slosh.xml) 110 m from the origin,
+// where its burn takes it: two tanks with their liquid cut by the free surface, slosh
+// masses inside, lit with shadows. Rendering is invariant under translation: the frame
+// of the same view moved by 110 m must be the frame at the origin (it showed blotchy acne
+// on the liquid surfaces and the masses: the shaders' world coordinates lost the
+// millimetres the shadow test and the cut test need).
+SceneSpec tanks_scene(const Vec3& at) {
+  SceneSpec s;
+  MultibodySpec craft;
+  craft.name = "sc";
+  s.bodies.push_back(craft);
+  CameraSpec cam = plain_camera(320, 240, at + Vec3(1.3, -1.5, 0.9), at);
+  cam.overlays.set("shadows", {"true", {}});
+  s.cameras.push_back(cam);
+  return s;
+}
+
+Drawables tanks(const Vec3& at) {
+  Drawables d;
+  Drawables::Container sphere;
+  sphere.name = "sc.t1";
+  sphere.pose.p = at + Vec3(0, 0.45, 0);
+  sphere.radius = 0.2;
+  sphere.fill = 0.5;
+  sphere.up = Vec3(-1, 0.2, 0.1).normalized();
+  d.containers.push_back(sphere);
+  Drawables::Container cyl;
+  cyl.name = "sc.t2";
+  cyl.shape = Drawables::Container::Shape::Cylinder;
+  cyl.pose.p = at + Vec3(0, -0.45, 0);
+  cyl.pose.q = Quat(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
+  cyl.radius = 0.15;
+  cyl.length = 0.45;
+  cyl.fill = 0.4;
+  cyl.up = Vec3(-1, 0, 0.05).normalized();
+  d.containers.push_back(cyl);
+  Drawables::Container c;
+  c.name = "sc.c";
+  c.pose.p = at;
+  c.radius = 0.12;
+  c.fill = 0.55;
+  c.up = Vec3(-0.9, 0.3, 0.2).normalized();
+  d.containers.push_back(c);
+  for (const Vec3& m : {Vec3(-0.05, 0.45, 0), Vec3(0.02, -0.45, 0.0)}) {
+    Drawables::Mass bob;
+    bob.name = "sc.bob";
+    bob.position = at + m;
+    bob.anchor = at + m;
+    bob.mass = 3;
+    bob.radius = 0.09;
+    d.masses.push_back(bob);
+  }
+  Drawables::Body b;
+  b.name = "sc";
+  b.com = at;
+  d.bodies.push_back(b);
+  return d;
+}
+
+TEST(RenderShadow, TheSloshingTanksLookTheSame110MetresFromTheOrigin) {
+  const Vec3 far(110.33123417186245, 28.426705782388964, 28.469011432443864);
+  LinkPose home, moved;
+  home.body = moved.body = "sc";
+  moved.world_T_link.p = far;
+  const Frame a = render_frame(tanks_scene(Vec3::Zero()), {home}, tanks(Vec3::Zero()), fresh_dir("tanks_home"));
+  const Frame b = render_frame(tanks_scene(far), {moved}, tanks(far), fresh_dir("tanks_far"));
+  ASSERT_EQ(a.rgb.data.size(), b.rgb.data.size());
+  long lit = 0, differ = 0;
+  for (int y = 0; y < a.rgb.height; ++y)
+    for (int x = 0; x < a.rgb.width; ++x) {
+      const auto *p = px(a.rgb, x, y), *q = px(b.rgb, x, y);
+      lit += p[0] + p[1] + p[2] > 30;
+      int worst = 0;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(p[k]) - int(q[k])));
+      differ += worst > 24;
+    }
+  EXPECT_GT(lit, 4000) << "the tanks are in view";
+  // Edges may move by a sample where a position rounds differently: a few pixels at most.
+  EXPECT_LT(differ, 40) << differ << " pixels differ by more than 24 levels (of " << lit << " lit)";
+}
+
+// Side views were dark: the sun comes from above, so a face turned to a camera level with
+// it got only the ambient and the eye's fill (42 % of its colour, the pouring arm's blue
+// link nearly black). The side light lights it: the face a level camera sees straight on
+// shows at least half its colour, from each of four sides; the top face stays the brightest.
+TEST(RenderLight, AFaceTurnedToALevelCameraIsLit) {
+  for (const Vec3& dir : {Vec3(0, -1, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0)}) {
+    SceneSpec s;
+    GeometrySpec box;
+    box.kind = GeometrySpec::Kind::Box;
+    box.size = Vec3(0.4, 0.4, 0.4);
+    box.origin.p = Vec3(0, 0, 1);
+    box.rgba = Vec4(0.3, 0.5, 0.9, 1);
+    box.rgba_set = true;
+    s.statics.push_back(box);
+    s.cameras.push_back(plain_camera(160, 120, Vec3(0, 0, 1) + 2.0 * dir, Vec3(0, 0, 1)));
+    const Frame f = render_frame(s, {}, {}, fresh_dir("side_light"));
+    // The face's middle: the image centre (the camera looks at the box's centre, level).
+    double blue = 0;
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) blue += px(f.rgb, 80 + dx, 60 + dy)[2];
+    blue /= 49.0;
+    EXPECT_GT(blue / (0.9 * 255), 0.52) << "face towards " << dir.transpose() << ": " << blue;
+    EXPECT_LT(blue / (0.9 * 255), 1.0) << "face towards " << dir.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace tvsim
