@@ -102,6 +102,10 @@ td.num{text-align:right;font-variant-numeric:tabular-nums;font-family:"DejaVu Sa
 .strip figure{margin:0;font-size:11px;color:#555;text-align:center}
 .strip img{height:150px;width:auto;display:block;border:1px solid #ccc}
 video{max-width:100%}
+code.hash,td code{overflow-wrap:anywhere;word-break:break-all}
+.runs section{min-width:0}
+.runs td{overflow-wrap:anywhere}
+.runs th{white-space:nowrap}
 pre{background:#f6f8fa;border:1px solid #e1e4e8;padding:10px;overflow:auto;font-size:12px;max-height:420px}
 .muted{color:#6a7385}
 ul.events{margin:0;padding-left:18px}
@@ -351,13 +355,27 @@ std::string frames_html(const Run& r, const ReportOptions& opt) {
   return h;
 }
 
+// "ctl: sac on sc" for each controller the manifest lists ("" without any; escaped).
+std::string controllers_text(const Run& r) {
+  std::string out;
+  if (!at(r.manifest, "controllers").is_array()) return out;
+  for (const auto& c : at(r.manifest, "controllers")) {
+    const std::string name = str(c, "name"), type = str(c, "type"), body = str(c, "body");
+    if (type.empty()) continue;
+    out += (out.empty() ? "" : ", ") + html_escape(name) + ": <b>" + html_escape(type) + "</b>" +
+           (body.empty() ? "" : " on " + html_escape(body));
+  }
+  return out;
+}
+
 std::string manifest_html(const Run& r) {
   const json& m = r.manifest;
   if (!m.is_object()) return "<p class=\"muted\">no manifest.json</p>";
   std::string h = "<table>";
   const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
   row("scene", html_escape(str(m, "scene")) + (str(m, "title").empty() ? "" : " (" + html_escape(str(m, "title")) + ")"));
-  row("scene hash", "<code>" + html_escape(str(m, "scene_hash")) + "</code>");
+  if (!controllers_text(r).empty()) row("controllers", controllers_text(r));
+  row("scene hash", "<code class=\"hash\">" + html_escape(str(m, "scene_hash")) + "</code>");
   row("seed", num(at(m, "seed")));
   row("step", num(at(m, "dt")) + " s, " + text(at(m, "stepper")));
   std::string cl;
@@ -507,7 +525,11 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
     body += cols + "</div>";
   }
   std::string sub;
-  for (const auto& r : runs) sub += (sub.empty() ? "" : " &middot; ") + html_escape(r.dir);
+  // The header names what was run: each run's controllers, then where it is.
+  for (const auto& r : runs) {
+    const std::string c = controllers_text(r);
+    sub += (sub.empty() ? "" : " &middot; ") + (c.empty() ? "" : c + " &middot; ") + html_escape(r.dir);
+  }
   sub += " &middot; " + html_escape(generated_note());
   if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
   write_text_file(out, page(title, sub, body));

@@ -765,6 +765,11 @@ void Simulation::write_manifest(const std::string& dir) const {
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [name, p] : spec_.params) params[name] = {{"value", p.value}, {"overridden", p.overridden}};
   j["parameters"] = params;
+  // The controllers as run (their types after the parameters were applied).
+  nlohmann::json ctls = nlohmann::json::array();
+  for (const auto& c : spec_.controllers)
+    ctls.push_back({{"name", c.name}, {"type", c.type}, {"body", c.body}, {"period", c.period}});
+  j["controllers"] = ctls;
   j["seed"] = spec_.physics.seed;
   j["dt"] = spec_.physics.dt;
   j["duration"] = spec_.physics.duration;

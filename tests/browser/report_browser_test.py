@@ -192,6 +192,12 @@ def check_page(b, url, shot, failures, width=1280):
                     .map(e => e.getAttribute('src') || e.getAttribute('href'))
                     .filter(u => !u.startsWith('data:') && !u.startsWith('#')).length,
                 height: document.documentElement.scrollHeight,
+                // Text that runs out of its card (a scene hash in a narrow column of a
+                // comparison): elements ending right of the section that holds them.
+                overflow: [...document.querySelectorAll('section code, section td, section th')]
+                    .filter(e => { const s = e.closest('section');
+                                   return e.getBoundingClientRect().right > s.getBoundingClientRect().right + 1; })
+                    .map(e => e.textContent.slice(0, 40)),
                 title: document.title};
     })()"""}, session=s)["result"]["value"]
     state["ran"] = b.call("Runtime.evaluate", {"returnByValue": True, "expression": SCRIPT_RAN},
@@ -369,6 +375,8 @@ def main():
                 failures.append(f"{page}: {problems}")
             if state["broken"] or state["external"]:
                 failures.append(f"{page}: {state['broken']} broken and {state['external']} external resources")
+            if state.get("overflow"):
+                failures.append(f"{page}: text runs out of its card: {state['overflow'][:3]}")
             if state["images"] < min_images:
                 failures.append(f"{page}: {state['images']} images, expected at least {min_images}")
             if share < 0.05 or colours < 50:

@@ -69,5 +69,28 @@ TEST(Report, CampaignPagePlotsEveryMetricAgainstEverySweptParameter) {
   EXPECT_THROW(write_run_report({(d / "nothing").string()}), std::invalid_argument);
 }
 
+// The report's header names what was run: each run's controllers (manifest.json's
+// "controllers"), for one run and for a comparison.
+TEST(Report, HeaderNamesTheControllers) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("tvsim_report_ctl_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  for (const char* type : {"sac", "pd_attitude"}) {
+    fs::create_directories(d / type);
+    std::ofstream(d / type / "summary.json") << R"({"status": "done", "metrics": {}})";
+    std::ofstream(d / type / "manifest.json")
+        << R"({"format": 1, "scene": "x.xml", "scene_hash": "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef", "controllers": [{"name": "ctl", "type": ")"
+        << type << R"(", "body": "sc", "period": 0.01}], "outputs": {"files": []}})";
+  }
+  const std::string one = read_file(write_run_report({(d / "sac").string()}));
+  const auto header = [](const std::string& page) { return page.substr(page.find("<header>"), page.find("</header>") - page.find("<header>")); };
+  EXPECT_THAT(header(one), HasSubstr("ctl: <b>sac</b> on sc"));
+  ReportOptions opt;
+  opt.out = (d / "both.html").string();
+  const std::string both = read_file(write_run_report({(d / "sac").string(), (d / "pd_attitude").string()}, opt));
+  EXPECT_THAT(header(both), HasSubstr("ctl: <b>sac</b> on sc"));
+  EXPECT_THAT(header(both), HasSubstr("ctl: <b>pd_attitude</b> on sc"));
+  EXPECT_THAT(both, HasSubstr("<code class=\"hash\">0123456789abcdef"));
+}
+
 }  // namespace
 }  // namespace tvsim
