@@ -24,7 +24,11 @@
             fv="0.05 0.05" fc="0 0" q0="0.7853981633974483 -0.7853981633974483"/>
 
   <multibody name="arm_bt" base="fixed">
-    <base pos="0 0 1"/>
+    <!-- The arm stands on a pedestal (a visual of the fixed base: nothing collides with it). -->
+    <base pos="0 0 1">
+      <visual type="box" size="0.16 0.16 0.94" pos="0 0 -0.53" rgba="0.45 0.45 0.5 1"/>
+      <visual type="cylinder" radius="0.05" length="0.1" pos="0 0 0" rpy="1.5707963267948966 0 0" rgba="0.3 0.3 0.35 1"/>
+    </base>
     <link name="l1" parent="base">
       <joint name="joint1" type="revolute" axis="0 -1 0" viscous="0.05" q0="0.7853981633974483"/>
       <inertial mass="4" com="0.3 0 0" diag="0.01 0.12 0.12"/>
@@ -48,9 +52,11 @@
               offset="0.7853981633974483 -1.5353981633974483" amplitude="0 0.75" frequency="0.1"
               phase="0 1.5707963267948966" transient="1"/>
 
-  <!-- The arm moves in the x-z plane: look at it from -y, wide enough for the cup and the
-       stream it pours (drawn 2 m down from the spout). -->
-  <camera name="side" mode="fixed" eye="0.8 -1.75 1.15" target="0.8 0 1.0" width="640" height="480" period="0.1">
+  <!-- The arm moves in the x-z plane: look at it from -y, the whole arm on its pedestal,
+       the cup and the stream it pours down to the floor. The floor is visual only: nothing
+       here collides with it, so the arm keeps tvsim's RK4 stepping. -->
+  <ground height="0"/>
+  <camera name="side" mode="fixed" eye="0.6 -2.7 0.9" target="0.6 0 0.86" width="640" height="480" period="0.1">
     <overlay name="time" value="true"/>
     <overlay name="payload" value="true"/>
   </camera>

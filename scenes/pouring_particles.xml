@@ -21,7 +21,11 @@
   <ground height="0"/>
 
   <multibody name="arm_bt" base="fixed">
-    <base pos="0 0 1"/>
+    <!-- The arm stands on a pedestal (a visual of the fixed base: nothing collides with it). -->
+    <base pos="0 0 1">
+      <visual type="box" size="0.16 0.16 0.94" pos="0 0 -0.53" rgba="0.45 0.45 0.5 1"/>
+      <visual type="cylinder" radius="0.05" length="0.1" pos="0 0 0" rpy="1.5707963267948966 0 0" rgba="0.3 0.3 0.35 1"/>
+    </base>
     <link name="l1" parent="base">
       <joint name="joint1" type="revolute" axis="0 -1 0" viscous="0.05" q0="0.7853981633974483"/>
       <inertial mass="4" com="0.3 0 0" diag="0.01 0.12 0.12"/>
@@ -50,7 +54,7 @@
        particles falling out of it and the ground where they land. The box's walls are
        collision shapes without visuals (drawn muted and translucent, so the particles
        inside show); the particles are drawn where Bullet has them. -->
-  <camera name="side" mode="fixed" eye="0.75 -2.5 0.85" target="0.7 0 0.62" width="640" height="480" period="0.1">
+  <camera name="side" mode="fixed" eye="0.6 -2.7 0.9" target="0.6 0 0.86" width="640" height="480" period="0.1">
     <overlay name="time" value="true"/>
     <overlay name="particles" value="true"/>
     <overlay name="payload" value="true"/>

@@ -65,7 +65,7 @@
   <log decimation="10" channels="sc.* ctl.*"/>
   <!-- The outside view, and an inside view with the bus hidden: the fuel moving from the
        central tank into the six outer ones. -->
-  <camera name="main" mode="follow" body="sc" track="com" eye="3 -3 2" width="640" height="480" period="0.5"/>
+  <camera name="main" mode="follow" body="sc" track="com" fit="0.8" eye="3 -3 2" width="640" height="480" period="0.5"/>
   <camera name="inside" mode="follow" body="sc" track="com" eye="1.4 -1.6 1.0" width="640" height="480" period="0.5">
     <overlay name="hide" value="sc"/>
     <overlay name="fuel" value="true"/>

@@ -127,5 +127,73 @@ TEST(RenderScenes, DefaultSceneKeepsTheCraftInViewForTheWholeRun) {
   EXPECT_GT(cams["fixed_eye"]["subject_too_small"].get<long>() + cams["fixed_eye"]["subject_out_of_view"].get<long>(), 10);
 }
 
+// Every shipped scene's every camera frames its subject: in the first frame (t = 0),
+// drawn without the floor and the text overlays, what is drawn (every pixel unlike the
+// camera's background) spans a sensible part of the image, 35 % to 97 % of its width or
+// height, and none of it touches the image's edges (a box at the top edge, a cup cut
+// off). The floor is checked apart: it takes at most 55 % of the full frame. Each scene
+// runs for one step.
+TEST(RenderScenes, EveryShippedCameraFramesItsSubject) {
+  constexpr double kMinExtent = 0.35, kMaxExtent = 0.97, kMaxFloor = 0.55;
+  constexpr int kBorder = 2;  // [px] the edge rows and columns
+  int cameras = 0;
+  for (const auto& e : fs::directory_iterator(kScenes)) {
+    if (e.path().extension() != ".xml") continue;
+    const std::string scene = e.path().filename().string();
+    if (load_scene(e.path().string()).cameras.empty()) continue;
+    const std::string stem = e.path().stem().string();
+    const std::string bare = fresh_dir("framing_" + stem), full = fresh_dir("framing_full_" + stem);
+    const auto one_step = [](SceneSpec& s) {
+      s.physics.duration = s.physics.dt;
+      for (auto& c : s.cameras)
+        for (const char* o : {"time", "fuel", "particles", "payload"}) c.overlays.set(o, {"false", {}});
+    };
+    const auto j = run_briefly(scene, 0.0, bare, {}, [&](SceneSpec& s) {
+      one_step(s);
+      s.statics.clear();
+      s.static_visuals.clear();
+    });
+    const auto jf = run_briefly(scene, 0.0, full, {}, one_step);
+    const SceneSpec spec = load_scene(e.path().string());
+    for (const auto& cs : spec.cameras) {
+      ++cameras;
+      const std::string what = scene + " camera '" + cs.name + "'";
+      const PngImage im = read_png(bare + "/frames/" + cs.name + "/000000.png");
+      const int bg[3] = {int(std::lround(255 * cs.background.x())), int(std::lround(255 * cs.background.y())),
+                         int(std::lround(255 * cs.background.z()))};
+      int x0 = im.width, x1 = -1, y0 = im.height, y1 = -1;
+      long edge = 0;
+      for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+          const std::uint8_t* p = px(im, x, y);
+          if (std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) <= 6) continue;
+          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+          edge += x < kBorder || y < kBorder || x >= im.width - kBorder || y >= im.height - kBorder;
+        }
+      const double extent = std::max(double(x1 - x0 + 1) / im.width, double(y1 - y0 + 1) / im.height);
+      EXPECT_GE(extent, kMinExtent) << what << ": the subject spans " << 100 * extent << " % of the image";
+      EXPECT_LE(extent, kMaxExtent) << what << ": the subject spans " << 100 * extent << " % of the image";
+      EXPECT_EQ(edge, 0) << what << ": " << edge << " subject pixels on the image's edges";
+      // The floor: pixels the full frame draws where the bare one shows background.
+      const PngImage fl = read_png(full + "/frames/" + cs.name + "/000000.png");
+      long floor = 0;
+      for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+          const std::uint8_t *p = px(im, x, y), *q = px(fl, x, y);
+          const bool bare_bg = std::abs(p[0] - bg[0]) + std::abs(p[1] - bg[1]) + std::abs(p[2] - bg[2]) <= 6;
+          const bool full_bg = std::abs(q[0] - bg[0]) + std::abs(q[1] - bg[1]) + std::abs(q[2] - bg[2]) <= 6;
+          floor += bare_bg && !full_bg;
+        }
+      const double floor_share = double(floor) / (double(im.width) * im.height);
+      EXPECT_LE(floor_share, kMaxFloor) << what << ": the floor is " << 100 * floor_share << " % of the frame";
+      std::printf("%s: subject spans %.0f %% (x %d..%d, y %d..%d of %d x %d), floor %.0f %%\n", what.c_str(),
+                  100 * extent, x0, x1, y0, y1, im.width, im.height, 100 * floor_share);
+    }
+    (void)j;
+    (void)jf;
+  }
+  EXPECT_GE(cameras, 8);
+}
+
 }  // namespace
 }  // namespace tvsim
