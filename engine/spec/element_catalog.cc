@@ -287,6 +287,10 @@ ElementKind particles() {
           .optional("friction", T::Number, "1", "0.3",
                     "friction coefficient, >= 0 (Bullet multiplies the two bodies': walls and ground have 0.5)")
           .optional("restitution", T::Number, "1", "0", "restitution, >= 0")
+          .optional("rolling_resistance", T::Number, "1", "1",
+                    "rolling resistance of a spilled particle (fallen below the container), >= 0: the rolling and "
+                    "spinning torque of a contact is at most this x radius x the normal force (Bullet multiplies it "
+                    "by the other surface's friction: 0.5 on the ground); until then the particles roll freely")
           .optional("sleep", T::Boolean, "", "false",
                     "particles slower than sleep_speed and sleep_rate for 2 s stop being integrated until touched")
           .optional("sleep_speed", T::Number, "m/s", "0.01", "sleep threshold of the speed, > 0 (only with sleep)")

@@ -31,6 +31,13 @@ class Particles final : public Effector {
     size_ = p.vec3("size");
     if (!(size_.minCoeff() > 2.0 * radius_)) p.fail("size", "every inner dimension must exceed the particles' diameter");
     const double friction = p.non_negative("friction", 0.3), restitution = p.non_negative("restitution", 0.0);
+    // Rolling resistance of a spilled particle (fallen below the container): Bullet limits the
+    // rolling and spinning torque of a contact to (rolling friction) x (normal force), so
+    // rolling_resistance c (dimensionless) is the torque arm c r, which Bullet combines with
+    // the other surface's friction (x 0.5 on the ground): a drop that lands settles within
+    // about v^2 / (2 (5/7) 0.5 c g) of where it lands instead of rolling away like a marble.
+    // Until they fall below the container the particles roll freely: the pour is unchanged.
+    rolling_ = p.non_negative("rolling_resistance", 1.0) * radius_;
     // Sleeping (off by default: tvsim's bodies never sleep): a particle whose speed and
     // angular rate stay below these for Bullet's deactivation time (2 s) is no longer
     // integrated until something touches it.
@@ -82,7 +89,7 @@ class Particles final : public Effector {
   // Discrete state: how many particles are inside the container after the last step.
   int discrete_size() const override { return 1; }
   void initial_discrete(double* d) const override { d[0] = double(initial_); }
-  void after_step(double, double, EffectorRun& run, StepChanges&) override { run.d[0] = double(count_inside()); }
+  void after_step(double, double, EffectorRun& run, StepChanges&) override { run.d[0] = double(count_inside(true)); }
 
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override {
     const std::string b = plant_.name() + "." + name_ + ".";
@@ -127,15 +134,33 @@ class Particles final : public Effector {
     return n;
   }
 
-  long count_inside() const {
+  // The particles inside the container region; with `set_rolling`, each one's rolling
+  // resistance for the next step: rolling_ once it has fallen below the container (its
+  // centre lower than the region's lowest corner by two radii), none before, so the
+  // particles in the container, at its rim and in the stream leaving it are untouched.
+  long count_inside(bool set_rolling = false) {
     const Pose X = plant_.link_pose(link_);
     const Mat3 Rt = X.q.toRotationMatrix().transpose();
+    double floor_z = INFINITY;  // [m] world height of the region's lowest corner
+    if (set_rolling)
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 c = pos_ + Vec3((k & 1 ? 0.5 : -0.5) * size_.x(), (k & 2 ? 0.5 : -0.5) * size_.y(),
+                                   k & 4 ? size_.z() : 0.0);
+        floor_z = std::min(floor_z, X.apply(c).z());
+      }
     long n = 0;
     for (const auto& b : bodies_) {
-      const Vec3 l = Rt * (from_bt(b->getWorldTransform().getOrigin()) - X.p) - pos_;
-      if (std::abs(l.x()) <= 0.5 * size_.x() && std::abs(l.y()) <= 0.5 * size_.y() && l.z() >= 0.0 &&
-          l.z() <= size_.z())
-        ++n;
+      const Vec3 w = from_bt(b->getWorldTransform().getOrigin());
+      const Vec3 l = Rt * (w - X.p) - pos_;
+      n += std::abs(l.x()) <= 0.5 * size_.x() && std::abs(l.y()) <= 0.5 * size_.y() && l.z() >= 0.0 &&
+           l.z() <= size_.z();
+      if (set_rolling) {
+        const double r = w.z() < floor_z - 2.0 * radius_ ? rolling_ : 0.0;
+        if (b->getRollingFriction() != r) {
+          b->setRollingFriction(r);
+          b->setSpinningFriction(r);
+        }
+      }
     }
     return n;
   }
@@ -145,6 +170,7 @@ class Particles final : public Effector {
   std::string name_;
   int link_ = -1;
   double radius_ = 0.0, mass_ = 0.0;
+  double rolling_ = 0.0;  // [m] Bullet's rolling friction of a spilled particle
   Vec3 pos_ = Vec3::Zero(), size_ = Vec3::Ones();
   std::unique_ptr<btSphereShape> shape_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;

@@ -8,6 +8,10 @@
 // collision geometry, so "auto" picks it). The payload mass is the mass of the particles
 // whose centres are inside the container region; it is measured, not imposed: the arm
 // feels the particles through contact only.
+// A spilled particle (its centre two radii below the container region's lowest corner)
+// has rolling resistance rolling_resistance [-, default 1]: Bullet's rolling and spinning
+// friction of radius x that, so drops that land settle near where they land; until then
+// (in the container, at its rim, in the stream leaving it) the particles roll freely.
 // Sleeping (sleep="true", off by default): a particle slower than sleep_speed [m/s,
 // default 0.01] and sleep_rate [rad/s, default 1] for Bullet's deactivation time (2 s)
 // stops being integrated until something touches it or its island wakes; particles
