@@ -14,6 +14,15 @@ namespace tvsim {
 
 namespace {
 
+// The unit of a Taylor coefficient of order i of a quantity in unit u: phi = sum k_i s^i,
+// s in seconds, so k_i is in u / s^i ("kg m^2", "kg m^2/s", "kg m^2/s^2"; "1/s" for u = "1").
+std::string coefficient_unit(const std::string& u, int i) {
+  const std::string base = u.empty() ? "1" : u;
+  if (i == 0) return base;
+  const std::string per = i == 1 ? "s" : text::cat("s^", i);
+  return base == "1" ? "1/" + per : base + "/" + per;
+}
+
 double factorial(int k) {
   double f = 1.0;
   for (int i = 2; i <= k; ++i) f *= double(i);
@@ -173,10 +182,10 @@ void TaylorAdaptiveController::init(ControllerContext& ctx) {
   }
   for (int i = 0; i < law_->settings().p; ++i)
     for (int k = 0; k < m; ++k)
-      c.add(text::cat(name_, ".khat", i, "_", k), "", text::cat("Taylor coefficient ", i, " of the estimate of parameter ", k), [this, i, k] { return theta_[law_->k_offset(i) + k]; });
+      c.add(text::cat(name_, ".khat", i, "_", k), coefficient_unit(units[size_t(k)], i), text::cat("Taylor coefficient ", i, " of the estimate of parameter ", k), [this, i, k] { return theta_[law_->k_offset(i) + k]; });
   for (int j = 0; j < law_->settings().r; ++j)
     for (int a = 0; a < n; ++a)
-      c.add(text::cat(name_, ".lhat", j, "_", a), "", text::cat("Taylor coefficient ", j, " of the disturbance estimate, joint ", a + 1), [this, j, a] { return theta_[law_->l_offset(j) + a]; });
+      c.add(text::cat(name_, ".lhat", j, "_", a), coefficient_unit("N m", j), text::cat("Taylor coefficient ", j, " of the disturbance estimate, joint ", a + 1), [this, j, a] { return theta_[law_->l_offset(j) + a]; });
   c.add(name_ + ".gram_cond", "1", "condition number of the regressor's Gram matrix over the run (0 before the first update)",
         [this] { return gram_n_ ? gram_cond(gram_, true) : 0.0; });
   if (gram_memory_ > 0.0)

@@ -32,7 +32,8 @@
 //   transient [s]    metrics start here (0.5)
 // Channels: <ctl>.e<j> [rad], .ev<j> [rad/s], .tau<j> [N m], .U (.U<j> for n > 1) [N m],
 //   estimated functions .<name> (model's names, e.g. Ihat [kg m^2]) and .<name>_rate,
-//   .dhat (.dhat<j>) [N m], estimates .khat<i>_<k>, .lhat<j>_<a> (k, a from 0).
+//   .dhat (.dhat<j>) [N m], estimates .khat<i>_<k> [unit of parameter k / s^i], .lhat<j>_<a>
+//   [N m/s^j] (k, a from 0).
 // Metrics: tracking.h's, and <ctl>.U_peak [N m], <ctl>.resets, <ctl>.reset_jump_max (the
 //   largest change of an estimated function across a reset; round-off by construction),
 //   <ctl>.<name>_final: each estimated function at the last update (e.g. Ihat_final),

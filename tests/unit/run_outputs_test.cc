@@ -206,6 +206,35 @@ TEST(TrackingMetrics, KappaPeakIsNullForALawWithoutSwitchingGain) {
   }
 }
 
+// taylor_adaptive's Taylor coefficients had no unit, so "Estimated coefficients" drew
+// kg m^2, N m and their rates on one axis labelled "(no unit)". phi(t) = sum k_i s^i with s
+// in seconds: k_i is in (the parameter's unit) / s^i, and l_j in N m / s^j.
+TEST(TaylorChannels, CoefficientsCarryTheirParametersUnitsPerPowerOfTime) {
+  LoadOptions lo;
+  lo.overrides = {{"physics.duration", "0.01"}};
+  SceneSpec spec = load_scene(std::string(TVSIM_SOURCE_DIR) + "/scenes/single_link_taylor.xml", lo);
+  spec.plots.clear();
+  RunOptions opt;
+  opt.out_dir = fresh("taylor_units").string();
+  opt.quiet = true;
+  opt.frames = false;
+  opt.plots = false;
+  ControllerRegistry reg;
+  register_builtin_controllers(reg);
+  Simulation sim(spec, opt, &reg);
+  ASSERT_EQ(sim.run().status, RunStatus::Done);
+  std::map<std::string, std::string> unit;
+  const auto columns = read_json_file(opt.out_dir + "/log_columns.json");
+  for (const auto& c : columns["columns"])
+    unit[c["name"].get<std::string>()] = c["unit"].get<std::string>();
+  ASSERT_EQ(unit.count("ctl.Ihat"), 1u);
+  EXPECT_EQ(unit["ctl.Ihat"], "kg m^2");
+  EXPECT_EQ(unit["ctl.khat0_0"], unit["ctl.Ihat"]);
+  EXPECT_EQ(unit["ctl.khat1_0"], unit["ctl.Ihat"] + "/s");
+  EXPECT_EQ(unit["ctl.lhat0_0"], "N m");
+  EXPECT_EQ(unit["ctl.lhat1_0"], "N m/s");
+}
+
 // Failure 15: controller parameters accepted hex floats; sweep files accepted "1,,2".
 TEST(NumberParser, OneStrictGrammarForScenesParametersAndSweeps) {
   for (const char* ok : {"1", "-2.5", "+3", ".5", "5.", "1e-3", "1E+3", " 7 ", "0"}) EXPECT_TRUE(parse_number(ok)) << ok;
