@@ -208,7 +208,7 @@ TEST(ReactionWheels, AllocationIsThePseudoInverseForThreeAndFourWheels) {
     const VecX u = truth(p, "rwa.torques");
     ASSERT_EQ(u.size(), n);
     for (int i = 0; i < n; ++i) {
-      double expect = -tau[i];
+      double expect = n == 3 ? -tau[i] : 0.0;  // three orthogonal wheels: u = -tau
       if (n == 4) {
         const double a = M_PI / 4 + i * M_PI / 2;
         expect = -(std::cos(b) * std::cos(a) * tau.x() / (2 * std::cos(b) * std::cos(b)) +
