@@ -207,8 +207,9 @@ TEST(MjcfFiles, MujocoOpensNoFileItself) {
   write(d / "robot.xml", "<mujoco>\n  <compiler meshdir=\"meshes\"/>\n  <include file=\"part.xml\"/>\n  <worldbody>\n"
                          "    <body name=\"b\"><joint type=\"hinge\"/><geom type=\"mesh\" mesh=\"box\"/></body>\n"
                          "  </worldbody>\n</mujoco>\n");
-  const Result r = sh("strace -f -e trace=open,openat -o '" + (d / "trace.txt").string() + "' " + TVSIM_BINARY +
-                      " check '" + (d / "robot.xml").string() + "'");
+  // LeakSanitizer cannot run under ptrace: a sanitizer build's leak check is off for this run.
+  const Result r = sh("ASAN_OPTIONS=detect_leaks=0 strace -f -e trace=open,openat -o '" + (d / "trace.txt").string() +
+                      "' " + TVSIM_BINARY + " check '" + (d / "robot.xml").string() + "'");
   ASSERT_EQ(r.rc, 0) << r.out;
   // tvsim opens model files with O_NOFOLLOW (after resolving links itself); MuJoCo's
   // fopen and tinyxml2's LoadFile would not
