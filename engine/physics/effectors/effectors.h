@@ -2,10 +2,30 @@
 // A factory sees the plant through its build face only (PlantBuild, effector.h).
 #pragma once
 
+#include <cmath>
+
 #include "engine/physics/effector.h"
 #include "engine/spec/spec.h"
 
 namespace tvsim {
+
+// Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element (the
+// identity when neither is given); the fault is reported at the parameter's line.
+inline Quat read_orientation(const ParamMap& p) {
+  if (p.has("quat") && p.has("rpy")) p.fail("rpy", "give quat or rpy, not both");
+  if (p.has("quat")) {
+    const VecX q = p.vector("quat", 4);
+    if (std::fabs(q.norm() - 1.0) > 1e-3) p.fail("quat", "must be a unit quaternion (w x y z)");
+    return Quat(q[0], q[1], q[2], q[3]).normalized();
+  }
+  if (p.has("rpy")) {
+    const Vec3 r = p.vec3("rpy");
+    return Quat(Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(r.x(), Vec3::UnitX()));
+  }
+  return Quat::Identity();
+}
+
 
 // Spacecraft (fuel_tank.cc, thruster.cc, pump.cc, sensor.cc).
 std::unique_ptr<Effector> make_fuel_tank(const ElementSpec& el, const SceneSpec& spec, PlantBuild& plant);

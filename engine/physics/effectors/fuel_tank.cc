@@ -23,22 +23,6 @@ constexpr double kBobRadius = 0.1;
 // A pendulum bob's own inertia about an axis across the rod over m L^2.
 constexpr double kBobInertiaRatio = 0.4 * kBobRadius * kBobRadius;
 
-// Orientation from quat="w x y z" or rpy="r p y" parameters of an effector element.
-Quat read_orientation(const ParamMap& p) {
-  if (p.has("quat") && p.has("rpy")) p.fail("rpy", "give quat or rpy, not both");
-  if (p.has("quat")) {
-    const VecX q = p.vector("quat", 4);
-    if (std::fabs(q.norm() - 1.0) > 1e-3) p.fail("quat", "must be a unit quaternion (w x y z)");
-    return Quat(q[0], q[1], q[2], q[3]).normalized();
-  }
-  if (p.has("rpy")) {
-    const Vec3 r = p.vec3("rpy");
-    return Quat(Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(r.x(), Vec3::UnitX()));
-  }
-  return Quat::Identity();
-}
-
 struct TankGeometry {
   bool cylinder = false;
   double radius = 0, length = 0, density = 0, capacity = 0, m0 = 0;

@@ -4,25 +4,11 @@
 #include <cmath>
 
 #include "tvsim/error.h"
+#include "engine/physics/effectors/effectors.h"
 
 namespace tvsim {
 
 namespace {
-
-Quat read_frame(const ParamMap& p) {
-  if (p.has("quat") && p.has("rpy")) p.fail("rpy", "give quat or rpy, not both");
-  if (p.has("quat")) {
-    const VecX q = p.vector("quat", 4);
-    if (std::fabs(q.norm() - 1.0) > 1e-3) p.fail("quat", "must be a unit quaternion (w x y z)");
-    return Quat(q[0], q[1], q[2], q[3]).normalized();
-  }
-  if (p.has("rpy")) {
-    const Vec3 r = p.vec3("rpy");
-    return Quat(Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(r.x(), Vec3::UnitX()));
-  }
-  return Quat::Identity();
-}
 
 class Imu final : public Effector {
  public:
@@ -41,7 +27,7 @@ class Imu final : public Effector {
     link_ = plant.link_index(el.link);
     if (link_ == -2) throw InputError(el.loc, "imu", "body '" + plant.name() + "' has no link '" + el.link + "'");
     frame_.p = p.vec3("pos", Vec3::Zero());
-    frame_.q = read_frame(p);
+    frame_.q = read_orientation(p);
     gyro_T_ = 1.0 / p.positive("gyro_rate", 1.0 / spec.physics.dt);
     accel_T_ = 1.0 / p.positive("accel_rate", 1.0 / spec.physics.dt);
     for (const char* r : {"gyro_rate", "accel_rate"})
