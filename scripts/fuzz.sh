@@ -20,6 +20,8 @@ cmake --build "$build" -j"$jobs" --target fuzz_scene fuzz_sweep fuzz_world fuzz_
 mkdir -p "$build/fuzz-artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The same suppressions as the suite's (third-party process-lifetime caches only).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$(pwd)/tests/lsan.supp:print_suppressions=0}
 summary=()
 for t in scene sweep world rundir; do
   case $t in
@@ -41,12 +43,12 @@ for t in scene sweep world rundir; do
     "$work" "${existing[@]}" >"$build/fuzz-$t.log" 2>&1
   rc=$?
   set -e
-  grep -E "^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::(number_of_executed_units|peak_rss)|ERROR|SUMMARY" "$build/fuzz-$t.log" || true
+  grep -Ei "^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::(number_of_executed_units|peak_rss)|error|SUMMARY" "$build/fuzz-$t.log" || true
   execs=$(grep -Eo "^stat::number_of_executed_units: *[0-9]+" "$build/fuzz-$t.log" | grep -Eo "[0-9]+$" || echo "?")
   edges=$(grep -E "^#[0-9]+[[:space:]]+DONE" "$build/fuzz-$t.log" | grep -Eo "cov: [0-9]+" | grep -Eo "[0-9]+" || echo "?")
   summary+=("fuzz_$t: $execs executions, $edges edges in $budget s")
   if [ $rc -ne 0 ]; then
-    echo "fuzz_$t found a crash: see $build/fuzz-$t.log and $build/fuzz-artifacts/" >&2
+    echo "fuzz_$t failed (exit $rc: a crash, a leak or bad options): see $build/fuzz-$t.log and $build/fuzz-artifacts/" >&2
     exit 1
   fi
 done

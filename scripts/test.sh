@@ -24,4 +24,9 @@ cmake --build "$build" -j"$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$(pwd)/tests/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 600
+skip=()
+if [ "$sanitize" = ON ]; then
+  # Long numerical checks run in the normal build only: tests/sanitizer_skip.txt says why.
+  skip=(-E "^($(grep -v -e '^#' -e '^$' tests/sanitizer_skip.txt | paste -sd'|'))")
+fi
+ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 600 "${skip[@]}"

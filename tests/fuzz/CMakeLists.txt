@@ -28,3 +28,19 @@ target_include_directories(fuzz_rundir PRIVATE ${PROJECT_SOURCE_DIR})  # tests/c
 foreach(t fuzz_scene fuzz_sweep fuzz_world fuzz_rundir)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# Each target once over the repository's seeds, with its dictionary and the sanitizers'
+# options of scripts/fuzz.sh: a dictionary libFuzzer cannot parse, or a leak at exit, stops
+# the fuzzing stage of CI before it fuzzes anything, so the suite catches it first.
+foreach(t scene sweep world rundir)
+  set(dict ${CMAKE_CURRENT_SOURCE_DIR}/${t}.dict)
+  if(t STREQUAL "world")
+    set(dict ${CMAKE_CURRENT_SOURCE_DIR}/scene.dict)
+  endif()
+  add_test(NAME fuzz_seeds.${t}
+    COMMAND fuzz_${t} -dict=${dict} -runs=0 -timeout=60
+      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/seeds-${t}-
+      ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+  set_tests_properties(fuzz_seeds.${t} PROPERTIES LABELS unit ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endforeach()
