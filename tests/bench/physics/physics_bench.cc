@@ -24,6 +24,8 @@
 //        tvsim_physics_bench --only MODE --duration S
 //            the same over S seconds of simulated time (arm and body modes): the difference
 //            of two durations is the cost of the steps alone;
+//        tvsim_physics_bench --overhead [rounds]
+//            the Bullet stepper against raw stepSimulation only (wall and thread CPU time);
 //        tvsim_physics_bench --robots [repetitions]
 //            the imported robots only;
 //        tvsim_physics_bench --render [duration_s]
@@ -346,8 +348,23 @@ TvsimRun run_tvsim(const SceneSpec& spec, bool with_outputs, int reps, bool inst
 // run directory, the manifest, the log files, the steps, closing), and the steps alone
 // (from the bus's call at step 0 to its call at the last step, as a subscriber due at
 // exactly those two steps sees them).
+// Each is timed twice: in wall time, and in the CPU time of the stepping thread
+// (CLOCK_THREAD_CPUTIME_ID), which a shared machine's other processes do not inflate; the
+// log's background writer runs on a thread of its own and its CPU time is given apart.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 struct StepperTiming {
   double raw_s = 1e300, whole_s = 1e300, steps_s = 1e300;
+  double raw_cpu_s = 1e300, steps_cpu_s = 1e300, other_cpu_s = 1e300;  // other: the run's other threads
   long steps = 0;
   TvsimRun run;
 };
@@ -366,6 +383,7 @@ StepperTiming stepper_timing(bool arm, int rounds, double dt, double duration) {
     {
       auto r = arm ? raw_arm() : raw_body();
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
       if (arm) {
         for (long k = 0; k < n; ++k) {
           double qd1 = r->mb->getJointVel(0), qd2 = r->mb->getJointVel(1);
@@ -377,6 +395,7 @@ StepperTiming stepper_timing(bool arm, int rounds, double dt, double duration) {
         for (long k = 0; k < n; ++k) r->world.stepSimulation(dt, 0);
       }
       out.raw_s = std::min(out.raw_s, std::chrono::duration<double>(Clock::now() - t0).count());
+      out.raw_cpu_s = std::min(out.raw_cpu_s, thread_cpu_seconds() - c0);
     }
     const auto t0 = Clock::now();
     RunOptions o;
@@ -386,17 +405,26 @@ StepperTiming stepper_timing(bool arm, int rounds, double dt, double duration) {
     o.overwrite = true;
     Simulation sim(spec, o, &reg);
     Clock::time_point first, last;
+    double cpu_first = 0, cpu_last = 0, proc_first = 0, proc_last = 0;
     sim.bus().subscribe_every("bench", Phase::PostStep, n, [&](const StepInfo& si) {
-      (si.step == n ? last : first) = Clock::now();
+      if (si.step != n) return;
+      last = Clock::now();
+      cpu_last = thread_cpu_seconds();
+      proc_last = process_cpu_seconds();
     });
     sim.bus().subscribe_every("bench", Phase::PreStep, n, [&](const StepInfo& si) {
-      if (si.step == 0) first = Clock::now();
+      if (si.step != 0) return;
+      first = Clock::now();
+      cpu_first = thread_cpu_seconds();
+      proc_first = process_cpu_seconds();
     });
     Plant* p = sim.world().plants().front();
     out.run.L0 = p->angular_momentum();
     const RunResult r = sim.run();
     out.whole_s = std::min(out.whole_s, std::chrono::duration<double>(Clock::now() - t0).count());
     out.steps_s = std::min(out.steps_s, std::chrono::duration<double>(last - first).count());
+    out.steps_cpu_s = std::min(out.steps_cpu_s, cpu_last - cpu_first);
+    out.other_cpu_s = std::min(out.other_cpu_s, (proc_last - proc_first) - (cpu_last - cpu_first));
     out.run.steps = r.steps;
     out.run.q = p->q();
     out.run.L1 = p->angular_momentum();
@@ -498,6 +526,19 @@ mjModel* mujoco_model(const std::string& xml) {
 
 void row(const char* what, double us_per_step, const std::string& extra) {
   std::printf("  %-46s %9.3f us/step %12.0f steps/s   %s\n", what, us_per_step, 1e6 / us_per_step, extra.c_str());
+}
+
+// The overhead line of a StepperTiming: wall time of the steps alone and of the whole run,
+// and the stepping thread's CPU time, each against raw Bullet's of the same rounds.
+std::string overhead_text(const StepperTiming& st) {
+  const double n = double(st.steps);
+  const double r_us = st.raw_s / n * 1e6, w_us = st.whole_s / n * 1e6, s_us = st.steps_s / n * 1e6;
+  const double rc_us = st.raw_cpu_s / n * 1e6, sc_us = st.steps_cpu_s / n * 1e6, oc_us = st.other_cpu_s / n * 1e6;
+  return fmt::format("overhead vs raw (interleaved): wall {:+.1f} % steps alone ({:.3f} against {:.3f} us), "
+                     "{:+.1f} % whole run; stepping thread's CPU {:+.1f} % ({:.3f} against {:.3f} us); "
+                     "log writer thread {:.3f} us CPU per step",
+                     100 * (s_us / r_us - 1), s_us, r_us, 100 * (w_us / r_us - 1), 100 * (sc_us / rc_us - 1), sc_us,
+                     rc_us, oc_us);
 }
 
 
@@ -872,6 +913,17 @@ int main(int argc, char** argv) {
     bench_robots(argc > 2 ? std::atoi(argv[2]) : 5);
     return 0;
   }
+  if (argc > 1 && std::strcmp(argv[1], "--overhead") == 0) {
+    // The Bullet stepper's overhead alone: the arm and the tumbling body, interleaved rounds.
+    const int rounds = argc > 2 ? std::atoi(argv[2]) : 9;
+    for (bool arm : {true, false}) {
+      const StepperTiming st = stepper_timing(arm, rounds, 1e-3, arm ? kArmTime : kBodyTime);
+      std::printf("%s, best of %d rounds\n", arm ? "two-link arm, PD + log every 10th" : "tumbling body, log every 10th",
+                  rounds);
+      std::printf("  %s\n", overhead_text(st).c_str());
+    }
+    return 0;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const int reps = quick ? 1 : 5;
   const double dt = 1e-3;
@@ -901,12 +953,8 @@ int main(int argc, char** argv) {
 
   {
     const StepperTiming st = stepper_timing(true, quick ? 1 : 9, dt, kArmTime);
-    const double r_us = st.raw_s / double(st.steps) * 1e6, w_us = st.whole_s / double(st.steps) * 1e6,
-                 s_us = st.steps_s / double(st.steps) * 1e6;
-    std::snprintf(buf, sizeof buf, "error %.3e rad   overhead vs raw (interleaved, %.3f us): %+.1f %% steps alone, "
-                  "%+.1f %% whole run (%.3f us)", (st.run.q - qref).cwiseAbs().maxCoeff(), r_us,
-                  100 * (s_us / r_us - 1), 100 * (w_us / r_us - 1), w_us);
-    row("tvsim, Bullet stepper, PD + log every 10th", s_us, buf);
+    row("tvsim, Bullet stepper, PD + log every 10th", st.steps_s / double(st.steps) * 1e6,
+        fmt::format("error {:.3e} rad   {}", (st.run.q - qref).cwiseAbs().maxCoeff(), overhead_text(st)));
   }
 
   for (Integrator integ : {Integrator::Rk4, Integrator::Dopri5}) {
@@ -973,12 +1021,8 @@ int main(int argc, char** argv) {
   row("raw Bullet stepSimulation (semi-implicit Euler)", raw_us, buf);
   {
     const StepperTiming st = stepper_timing(false, quick ? 1 : 5, dt, kBodyTime);
-    const double r_us = st.raw_s / double(st.steps) * 1e6, w_us = st.whole_s / double(st.steps) * 1e6,
-                 s_us = st.steps_s / double(st.steps) * 1e6;
-    std::snprintf(buf, sizeof buf, "|L| drift %.3e   overhead vs raw (interleaved, %.3f us): %+.1f %% steps alone, "
-                  "%+.1f %% whole run (%.3f us)", (st.run.L1 - st.run.L0).norm() / st.run.L0.norm(), r_us,
-                  100 * (s_us / r_us - 1), 100 * (w_us / r_us - 1), w_us);
-    row("tvsim, Bullet stepper, log every 10th", s_us, buf);
+    row("tvsim, Bullet stepper, log every 10th", st.steps_s / double(st.steps) * 1e6,
+        fmt::format("|L| drift {:.3e}   {}", (st.run.L1 - st.run.L0).norm() / st.run.L0.norm(), overhead_text(st)));
   }
   {
     SceneSpec s = body_scene(Integrator::Rk4, dt, kBodyTime);
