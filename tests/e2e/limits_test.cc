@@ -30,7 +30,7 @@ std::string plugin_args() {
          fs::path(TVSIM_HOSTILE_PLUGIN).parent_path().string();
 }
 
-// Finding 19: 40 chained ${x}${x} parameters grew to 3.2 GB in 7 s, then std::bad_alloc
+// 40 chained ${x}${x} parameters grew to 3.2 GB in 7 s, then std::bad_alloc
 // without file:line.
 TEST(Limits, ParametersThatRepeatEachOtherAreRefusedAtTheirLine) {
   auto root = fresh_dir("param_chain");
@@ -48,7 +48,7 @@ TEST(Limits, ParametersThatRepeatEachOtherAreRefusedAtTheirLine) {
   EXPECT_LT(s, 5.0) << "refused before it grows";
 }
 
-// Finding 19: a 3 GB mesh took 52 s and 6.3 GB to check. Sparse files stand in for the
+// A 3 GB mesh took 52 s and 6.3 GB to check. Sparse files stand in for the
 // large ones (no disk is used).
 TEST(Limits, MeshModelAndIncludeFilesOverTheirCapsAreRefusedAtTheirLine) {
   auto root = fresh_dir("big_files");
@@ -85,7 +85,7 @@ TEST(Limits, MeshModelAndIncludeFilesOverTheirCapsAreRefusedAtTheirLine) {
   }
 }
 
-// Finding 20: /dev/zero was "does not exist".
+// /dev/zero was "does not exist".
 TEST(Limits, ADeviceIsNotARegularFile) {
   auto r = run_tvsim("check /dev/zero", "devzero");
   EXPECT_EQ(r.exit_code, 2);
@@ -98,7 +98,7 @@ TEST(Limits, ADeviceIsNotARegularFile) {
   EXPECT_THAT(r.err, HasSubstr("not a regular file"));
 }
 
-// Finding 20: a glTF buffer at an absolute path outside the allowed roots was "could not
+// A glTF buffer at an absolute path outside the allowed roots was "could not
 // open referenced file" rather than "outside the allowed roots".
 TEST(Limits, AnAbsoluteGltfBufferPathOutsideTheRootsIsNamed) {
   auto root = fresh_dir("gltf_abs");
@@ -143,7 +143,7 @@ TEST(Limits, AnAbsoluteGltfBufferPathOutsideTheRootsIsNamed) {
   }
 }
 
-// Finding 11: dt 0.6 s with duration 1 s simulated 1.2 s and said done.
+// Dt 0.6 s with duration 1 s simulated 1.2 s and said done.
 TEST(RunLoop, ADurationThatIsNotAWholeNumberOfStepsIsRefused) {
   auto root = fresh_dir("dt06");
   std::string scene = read_file(fixture("scenes/minimal.xml"));
@@ -159,7 +159,7 @@ TEST(RunLoop, ADurationThatIsNotAWholeNumberOfStepsIsRefused) {
   EXPECT_FALSE(fs::exists(root / "run"));
 }
 
-// Finding 10: on_velocity_clamp="fail" gave two rows at t = 0, steps 0, and a reason
+// On_velocity_clamp="fail" gave two rows at t = 0, steps 0, and a reason
 // whose two times disagreed.
 TEST(RunLoop, AFailureInsideAStepEndsTheRunAtThatStepOnce) {
   auto out = fresh_dir("vclamp") / "run";
@@ -180,7 +180,7 @@ TEST(RunLoop, AFailureInsideAStepEndsTheRunAtThatStepOnce) {
   EXPECT_DOUBLE_EQ(times.back(), t) << "the state that failed is the last row";
 }
 
-// Finding 12: a plugin that called exit(0) gave exit 0 and a summary that said running.
+// A plugin that called exit(0) gave exit 0 and a summary that said running.
 TEST(RunLoop, APluginThatCallsExitEndsTheRunWithASummaryThatSaysSo) {
   auto root = fresh_dir("plugin_exit");
   auto out = root / "run";
@@ -193,7 +193,7 @@ TEST(RunLoop, APluginThatCallsExitEndsTheRunWithASummaryThatSaysSo) {
   EXPECT_EQ(s["steps"].get<long>(), 200);
 }
 
-// Finding 15: a plugin channel with '/' under HDF5, or a channel named time: check said
+// A plugin channel with '/' under HDF5, or a channel named time: check said
 // ok, run exited 2 without file:line (and CSV got two time columns).
 TEST(RunLoop, ChannelNamesALogCannotHoldAreRefusedByCheckAndRunAtTheLogLine) {
   struct Case {
@@ -251,7 +251,7 @@ fs::path slow_sweep(const fs::path& root, const std::string& extra_attrs = "") {
 
 std::string allow() { return " --allow-root " + fs::path(TVSIM_HOSTILE_PLUGIN).parent_path().string(); }
 
-// Finding 19: there was no per-case timeout: a hanging case hung the campaign.
+// There was no per-case timeout: a hanging case hung the campaign.
 TEST(SweepLimits, ACaseThatRunsPastItsTimeoutIsFailedWithReasonTimeout) {
   auto root = fresh_dir("sweep_timeout");
   for (const bool in_file : {false, true}) {
@@ -284,7 +284,7 @@ TEST(SweepLimits, ACaseThatRunsPastItsTimeoutIsFailedWithReasonTimeout) {
   EXPECT_THAT(r.err, HasSubstr("--timeout"));
 }
 
-// Finding 7: --case -1 ran the whole campaign. Finding 19: --jobs had no cap. Finding 20:
+// --case -1 ran the whole campaign. --jobs had no cap.
 // --chunk 0 said "not in range 0 to 1.8e308".
 TEST(SweepLimits, OptionsOutOfRangeAreRefusedOnTheCommandLine) {
   auto root = fresh_dir("sweep_opts");
@@ -304,8 +304,8 @@ TEST(SweepLimits, OptionsOutOfRangeAreRefusedOnTheCommandLine) {
   }
 }
 
-// Finding 18: --emit slurm ran case 0 on the login node (plugins included, no timeout) to
-// measure memory. Finding 20: --array=0-999999 went past Slurm's default MaxArraySize.
+// --emit slurm ran case 0 on the login node (plugins included, no timeout) to
+// measure memory. --array=0-999999 went past Slurm's default MaxArraySize.
 TEST(SweepLimits, EmitSlurmRunsNoSceneCodeUnlessAskedAndHintsAtChunks) {
   auto root = fresh_dir("slurm_code");
   const std::string marker = (root / "marker").string();
@@ -329,7 +329,7 @@ TEST(SweepLimits, EmitSlurmRunsNoSceneCodeUnlessAskedAndHintsAtChunks) {
   EXPECT_THAT(read_file(root / "m" / "sweep.sbatch"), HasSubstr("--chunk 2 or more"));
 }
 
-// Finding 20: workers always reported "signal 15" whatever the campaign got.
+// Workers always reported "signal 15" whatever the campaign got.
 TEST(SweepLimits, WorkersReportTheSignalTheCampaignGot) {
   auto root = fresh_dir("sweep_sigint");
   const fs::path out = root / "c";
@@ -370,7 +370,7 @@ TEST(SweepLimits, WorkersReportTheSignalTheCampaignGot) {
   EXPECT_THAT(h["rows"][1]["reason"].get<std::string>(), HasSubstr("did not stop within 5 s"));
 }
 
-// Finding 7: the scan of a campaign's recorded results ignored SIGINT and SIGTERM.
+// The scan of a campaign's recorded results ignored SIGINT and SIGTERM.
 TEST(SweepLimits, ASignalStopsTheScanOfRecordedResults) {
   auto root = fresh_dir("sweep_scan");
   std::ofstream(root / "big.xml") << "<sweep name=\"big\" scene=\"" << fixture("sweeps/single_link_pd.xml")

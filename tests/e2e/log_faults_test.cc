@@ -130,7 +130,7 @@ std::vector<std::string> hostile(const std::string& how, const std::string& at, 
 constexpr double kDt = 1e-4;  // e2e_hostile_log.xml
 long steps_before(double at) { return long(std::ceil(at / kDt)); }  // rows sampled before the step that ends it
 
-// Finding 2: with log format hdf5 a full disk crashed the process in HDF5's close
+// With log format hdf5 a full disk crashed the process in HDF5's close
 // (exit 139) and left a log.h5 that did not open, while the summary gave its row count.
 TEST(LogFaults, AFullDiskEndsAnHdf5LogWithAnIoErrorAndAFileThatOpens) {
   REQUIRE_HDF5_TOOLS();
@@ -165,7 +165,7 @@ TEST(LogFaults, AFullDiskEndsAnHdf5LogWithAnIoErrorAndAFileThatOpens) {
   }
 }
 
-// Finding 5: a file size limit (ulimit -f) killed the run with SIGXFSZ: summary
+// A file size limit (ulimit -f) killed the run with SIGXFSZ: summary
 // "running", half a row.
 TEST(LogFaults, AFileSizeLimitIsAnIoError) {
   for (const char* format : {"csv", "hdf5"}) {
@@ -205,7 +205,7 @@ TEST(LogFaults, AFileSizeLimitIsAnIoError) {
   }
 }
 
-// Finding 2: after SIGKILL log.h5 did not open ("whole rows" held only for CSV). The
+// After SIGKILL log.h5 did not open ("whole rows" held only for CSV). The
 // plugin kills the process at a known step, so the rows lost are counted exactly.
 TEST(LogFaults, AfterSigkillBothLogsHoldEveryRowUpToTheLastFlush) {
   REQUIRE_HDF5_TOOLS();
@@ -240,7 +240,7 @@ TEST(LogFaults, AfterSigkillBothLogsHoldEveryRowUpToTheLastFlush) {
               h5_worst, h5_bound, csv_worst, csv_bound, cut_lines, trials);
 }
 
-// Finding 6: a crashing plugin tore the CSV log (a cut last line about 1 in 35 tries, up
+// A crashing plugin tore the CSV log (a cut last line about 1 in 35 tries, up
 // to ~460 rows lost). Now the crash handler waits for the writer: whole rows, and fewer
 // than one block lost.
 TEST(LogFaults, ACrashingPluginLosesLessThanOneBlockAndCutsNoRow) {

@@ -42,7 +42,7 @@ std::map<std::string, std::string> snapshot(const fs::path& d) {
   return m;
 }
 
-// Finding 1: a directory holding a manifest.json ({}) and the user's thesis was emptied.
+// A directory holding a manifest.json ({}) and the user's thesis was emptied.
 TEST(Overwrite, ADirectoryWithAnEmptyManifestIsNotARun) {
   auto p = fresh_dir("ow_fake") / "p";
   fs::create_directories(p);
@@ -64,7 +64,7 @@ TEST(Overwrite, ADirectoryWithAnEmptyManifestIsNotARun) {
   EXPECT_EQ(read_file(p / "thesis.tex"), "my thesis\n");
 }
 
-// Finding 1: a real run directory with the user's notes added lost the notes.
+// A real run directory with the user's notes added lost the notes.
 TEST(Overwrite, ARunWithTheUsersFilesIsRefusedNamingTheFirstStranger) {
   auto root = fresh_dir("ow_notes");
   auto out = root / "run";
@@ -92,7 +92,7 @@ TEST(Overwrite, ARunWithTheUsersFilesIsRefusedNamingTheFirstStranger) {
   EXPECT_EQ(json::parse(read_file(out / "manifest.json"))["parameters"]["q0"]["value"], "0.25");
 }
 
-// Finding 4: --out D/inner was accepted inside a run directory (even while D was being
+// --out D/inner was accepted inside a run directory (even while D was being
 // written), and a later --overwrite of D deleted it.
 TEST(Overwrite, NoRunInsideARunAndNoneThatHoldsOne) {
   auto root = fresh_dir("ow_nested");
@@ -120,7 +120,7 @@ TEST(Overwrite, NoRunInsideARunAndNoneThatHoldsOne) {
   EXPECT_TRUE(fs::exists(holder / "sub" / "summary.json"));
 }
 
-// Finding 8: "D/" exited 3 and left the new run inside the old one as D/.tvsim-next; "D/."
+// "D/" exited 3 and left the new run inside the old one as D/.tvsim-next; "D/."
 // gave D/..tvsim-next.
 TEST(Overwrite, ATrailingSlashOrDotNamesTheSameDirectory) {
   for (const char* tail : {"/", "/.", "//", "/./"}) {
@@ -138,7 +138,7 @@ TEST(Overwrite, ATrailingSlashOrDotNamesTheSameDirectory) {
   }
 }
 
-// Finding 9: with a link as --out the link became a real directory and the target kept
+// With a link as --out the link became a real directory and the target kept
 // the old run.
 TEST(Overwrite, ALinkIsFollowedAndTheRunReplacedInsideItsTarget) {
   auto root = fresh_dir("ow_link");
@@ -157,7 +157,7 @@ TEST(Overwrite, ALinkIsFollowedAndTheRunReplacedInsideItsTarget) {
   EXPECT_FALSE(fs::exists(root / "nowhere"));
 }
 
-// Finding 3: Ctrl-C (or a full disk) during --overwrite replaced a done run with an
+// Ctrl-C (or a full disk) during --overwrite replaced a done run with an
 // interrupted one.
 TEST(Overwrite, ARunThatDoesNotEndDoneKeepsThePreviousRunAndSaysWhereItIs) {
   auto root = fresh_dir("ow_unfinished");
@@ -196,7 +196,7 @@ TEST(Overwrite, ARunThatDoesNotEndDoneKeepsThePreviousRunAndSaysWhereItIs) {
   EXPECT_EQ(json::parse(read_file(out / "manifest.json"))["parameters"]["q0"]["value"], "0.25");
 }
 
-// Finding 3: the io_error reason named a .tvsim-next/ path that no longer existed.
+// The io_error reason named a .tvsim-next/ path that no longer existed.
 TEST(Overwrite, AFullDiskDuringAReplacementKeepsThePreviousRunAndNamesRealPaths) {
   SmallDisk disk("ow_full");
   REQUIRE_SMALL_DISK(disk);

@@ -34,7 +34,7 @@ fs::path make_run(const std::string& name) {
   return out;
 }
 
-// Finding 16: values report.cc's num() wrote went into the page unescaped (a hand-edited
+// Values report.cc's num() wrote went into the page unescaped (a hand-edited
 // summary ran script), and the report embedded any file the manifest named.
 TEST(Untrusted, ATamperedRunDirectoryIsShownAsTextAndNoFileOutsideItIsRead) {
   const fs::path run = make_run("tampered_report");
@@ -82,7 +82,7 @@ TEST(Untrusted, ATamperedRunDirectoryIsShownAsTextAndNoFileOutsideItIsRead) {
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
 }
 
-// Finding 17: `tvsim plot` wrote where the manifest said: a plot named ../../x or an
+// `tvsim plot` wrote where the manifest said: a plot named ../../x or an
 // absolute path became a PNG written there.
 TEST(Untrusted, APlotNameIsAPlainFileName) {
   const fs::path run = make_run("tampered_plot");
@@ -107,7 +107,7 @@ TEST(Untrusted, APlotNameIsAPlainFileName) {
   EXPECT_THAT(r.err, HasSubstr("px"));
 }
 
-// Finding 13: the report showed the scene file as it is now, not as it was run.
+// The report showed the scene file as it is now, not as it was run.
 TEST(Untrusted, TheReportShowsTheSceneAsItWasRun) {
   auto root = fresh_dir("scene_copy");
   fs::copy(fixture("scenes/minimal.xml"), root / "scene.xml");
@@ -163,7 +163,7 @@ TEST(Untrusted, ACampaignBelievesOnlyResultsOfItsOwnCases) {
   EXPECT_THAT(read_file(out / "results.csv"), Not(HasSubstr(",pending,")));
 }
 
-// Finding 14: meshes, .mtl files and plugin libraries were not hashed in the manifest.
+// Meshes, .mtl files and plugin libraries were not hashed in the manifest.
 TEST(Untrusted, TheManifestHashesThePluginsMeshesAndTheirSideFiles) {
   auto root = fresh_dir("input_hashes");
   for (const char* f : {"tetra.obj", "tetra.mtl"}) fs::copy(fixture(std::string("meshes/") + f), root / f);
