@@ -22,27 +22,12 @@
 #include "engine/render/plot.h"
 #include "engine/scene/sha256.h"
 #include "engine/sim/version.h"
+#include "engine/xml/escape.h"
 
 namespace tvsim {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string url_escape(const std::string& s) {
   static const char* hex = "0123456789ABCDEF";
@@ -126,7 +111,7 @@ std::string read_bytes(const fs::path& p) {
 }
 
 std::string img_tag(const fs::path& png, const std::string& alt, const std::string& extra = "") {
-  return "<img alt=\"" + html_escape(alt) + "\" " + extra + " src=\"data:image/png;base64," + base64(read_bytes(png)) + "\">";
+  return "<img alt=\"" + xml::escape(alt) + "\" " + extra + " src=\"data:image/png;base64," + base64(read_bytes(png)) + "\">";
 }
 
 json read_json_or_null(const fs::path& p) {
@@ -163,7 +148,7 @@ std::string num(const json& v) {
 
 // Text for the page (escaped): a string as it is, a number as num(), anything else "-".
 std::string text(const json& v) {
-  if (v.is_string()) return html_escape(v.get<std::string>());
+  if (v.is_string()) return xml::escape(v.get<std::string>());
   if (v.is_number()) return num(v);
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   return "-";
@@ -174,7 +159,7 @@ double number_or(const json& v, double fallback) { return v.is_number() ? v.get<
 std::string status_badge(const std::string& s) {
   static const std::set<std::string> known{"done", "failed", "crashed", "io_error", "interrupted", "pending", "running"};
   const std::string cls = known.count(s) ? s : "unknown";
-  return "<span class=\"badge " + cls + "\">" + html_escape(s.empty() ? "unknown" : s) + "</span>";
+  return "<span class=\"badge " + cls + "\">" + xml::escape(s.empty() ? "unknown" : s) + "</span>";
 }
 
 std::string run_label(const std::string& dir) {
@@ -210,7 +195,7 @@ std::string summary_table(const Run& r) {
   const json& s = r.summary;
   std::string h = "<table>";
   const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
-  row("status", status_badge(str(s, "status")) + (str(s, "reason").empty() ? "" : " " + html_escape(str(s, "reason"))));
+  row("status", status_badge(str(s, "status")) + (str(s, "reason").empty() ? "" : " " + xml::escape(str(s, "reason"))));
   row("simulated time", num(at(s, "simulated_time")) + " s of " + num(at(s, "duration")) + " s");
   row("steps", num(at(s, "steps")));
   row("wall time", num(at(s, "wall_time")) + " s (" + num(at(s, "steps_per_second")) + " steps/s, " +
@@ -221,13 +206,13 @@ std::string summary_table(const Run& r) {
     if (at(l, "files").is_array()) {
       for (const auto& f : at(l, "files")) files += (files.empty() ? "" : ", ") + text(f);
     } else {
-      files = html_escape(str(l, "file"));
+      files = xml::escape(str(l, "file"));
     }
     row("log", files + ": " + num(at(l, "rows")) + " rows at " + num(at(l, "rate")) + " Hz" +
                    (at(l, "columns").is_string() ? ", columns in " + text(at(l, "columns")) : ""));
   }
   const json& u = at(s, "unfinished");
-  if (u.is_object()) row("note", html_escape(str(u, "note")));
+  if (u.is_object()) row("note", xml::escape(str(u, "note")));
   return h + "</table>";
 }
 
@@ -236,8 +221,8 @@ std::string metrics_table(const Run& r) {
   if (m.empty()) return "<p class=\"muted\">no metrics</p>";
   std::string h = "<table><tr><th>metric</th><th>value</th><th>unit</th></tr>";
   for (const auto& [k, v] : m)
-    h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + metric_value(v) + "</td><td>" +
-         html_escape(str(v, "unit")) + "</td></tr>";
+    h += "<tr><td>" + xml::escape(k) + "</td><td class=\"num\">" + metric_value(v) + "</td><td>" +
+         xml::escape(str(v, "unit")) + "</td></tr>";
   return h + "</table>";
 }
 
@@ -304,7 +289,7 @@ std::vector<fs::path> run_plots(const Run& r, const fs::path& scratch) {
 std::string plots_html(const std::vector<fs::path>& files, bool grid) {
   if (files.empty()) return "<p class=\"muted\">no plots</p>";
   std::string h = std::string("<div class=\"plots") + (grid ? " grid" : "") + "\">";
-  for (const auto& f : files) h += img_tag(f, "plot " + f.stem().string(), "title=\"" + html_escape(f.stem().string()) + "\"");
+  for (const auto& f : files) h += img_tag(f, "plot " + f.stem().string(), "title=\"" + xml::escape(f.stem().string()) + "\"");
   return h + "</div>";
 }
 
@@ -313,7 +298,7 @@ std::string frames_html(const Run& r, const ReportOptions& opt) {
   const json& cams = at(at(r.summary, "frames"), "cameras");
   if (!cams.is_object()) return "";
   for (const auto& [cam, info] : cams.items()) {
-    h += "<h3>camera " + html_escape(cam) + "</h3>";
+    h += "<h3>camera " + xml::escape(cam) + "</h3>";
     // Frames only from a frame directory the manifest lists, the one of this camera.
     const std::string rel = "frames/" + cam;
     const double fps = number_or(at(info, "fps"), 0.0);
@@ -325,10 +310,10 @@ std::string frames_html(const Run& r, const ReportOptions& opt) {
       if (!v.empty() && !ec && long(size) <= opt.max_embed_bytes)
         h += "<video controls muted preload=\"metadata\" src=\"data:video/mp4;base64," + base64(read_bytes(v)) + "\"></video>";
       else if (!v.empty() && !ec)
-        h += "<p>video: <a href=\"" + html_escape(url_escape(name)) + "\">" + html_escape(name) + "</a> (" +
+        h += "<p>video: <a href=\"" + xml::escape(url_escape(name)) + "\">" + xml::escape(name) + "</a> (" +
              std::to_string(size >> 20) + " MiB, not embedded)</p>";
       else
-        h += "<p class=\"muted\">video " + html_escape(name) + ": not a file of this run</p>";
+        h += "<p class=\"muted\">video " + xml::escape(name) + ": not a file of this run</p>";
     }
     std::vector<fs::path> frames;
     if (plain_relative_path(rel))
@@ -347,10 +332,10 @@ std::string frames_html(const Run& r, const ReportOptions& opt) {
       const std::size_t k = n == 1 ? 0 : i * (frames.size() - 1) / (n - 1);
       const long index = std::stol(frames[k].stem().string());
       const std::string cap = fps > 0 ? fmt::format("t = {:g} s", double(index) / fps) : frames[k].stem().string();
-      h += "<figure>" + img_tag(frames[k], cam + " " + cap) + "<figcaption>" + html_escape(cap) + "</figcaption></figure>";
+      h += "<figure>" + img_tag(frames[k], cam + " " + cap) + "<figcaption>" + xml::escape(cap) + "</figcaption></figure>";
     }
     h += "</div><p class=\"muted\">" + std::to_string(n) + " of " + std::to_string(frames.size()) + " frames (" +
-         html_escape(rel) + ")</p>";
+         xml::escape(rel) + ")</p>";
   }
   return h;
 }
@@ -362,8 +347,8 @@ std::string controllers_text(const Run& r) {
   for (const auto& c : at(r.manifest, "controllers")) {
     const std::string name = str(c, "name"), type = str(c, "type"), body = str(c, "body");
     if (type.empty()) continue;
-    out += (out.empty() ? "" : ", ") + html_escape(name) + ": <b>" + html_escape(type) + "</b>" +
-           (body.empty() ? "" : " on " + html_escape(body));
+    out += (out.empty() ? "" : ", ") + xml::escape(name) + ": <b>" + xml::escape(type) + "</b>" +
+           (body.empty() ? "" : " on " + xml::escape(body));
   }
   return out;
 }
@@ -373,9 +358,9 @@ std::string manifest_html(const Run& r) {
   if (!m.is_object()) return "<p class=\"muted\">no manifest.json</p>";
   std::string h = "<table>";
   const auto row = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + v + "</td></tr>"; };
-  row("scene", html_escape(str(m, "scene")) + (str(m, "title").empty() ? "" : " (" + html_escape(str(m, "title")) + ")"));
+  row("scene", xml::escape(str(m, "scene")) + (str(m, "title").empty() ? "" : " (" + xml::escape(str(m, "title")) + ")"));
   if (!controllers_text(r).empty()) row("controllers", controllers_text(r));
-  row("scene hash", "<code class=\"hash\">" + html_escape(str(m, "scene_hash")) + "</code>");
+  row("scene hash", "<code class=\"hash\">" + xml::escape(str(m, "scene_hash")) + "</code>");
   row("seed", num(at(m, "seed")));
   row("step", num(at(m, "dt")) + " s, " + text(at(m, "stepper")));
   std::string cl;
@@ -384,14 +369,14 @@ std::string manifest_html(const Run& r) {
   row("command", "<code>" + cl + "</code>");
   if (at(m, "versions").is_object()) {
     std::string v;
-    for (const auto& [k, x] : at(m, "versions").items()) v += (v.empty() ? "" : ", ") + html_escape(k) + " " + text(x);
+    for (const auto& [k, x] : at(m, "versions").items()) v += (v.empty() ? "" : ", ") + xml::escape(k) + " " + text(x);
     row("versions", v);
   }
   h += "</table>";
   if (at(m, "parameters").is_object() && !at(m, "parameters").empty()) {
     h += "<h3>parameters</h3><table><tr><th>name</th><th>value</th><th></th></tr>";
     for (const auto& [k, p] : at(m, "parameters").items())
-      h += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + text(at(p, "value")) + "</td><td>" +
+      h += "<tr><td>" + xml::escape(k) + "</td><td class=\"num\">" + text(at(p, "value")) + "</td><td>" +
            (at(p, "overridden") == json(true) ? "set on the command line" : "") + "</td></tr>";
     h += "</table>";
   }
@@ -406,7 +391,7 @@ std::string manifest_html(const Run& r) {
       const bool same = sha256_hex(bytes) == str(c, "sha256");
       h += "<details><summary>" + std::string(same ? "scene file " : "scene file (its copy does not match the recorded "
                                                                   "SHA-256) ") +
-           html_escape(str(c, "file")) + " as run (" + html_escape(rel) + ")</summary><pre>" + html_escape(bytes) +
+           xml::escape(str(c, "file")) + " as run (" + xml::escape(rel) + ")</summary><pre>" + xml::escape(bytes) +
            "</pre></details>";
     }
   }
@@ -420,8 +405,8 @@ std::string page(const std::string& title, const std::string& subtitle, const st
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; "
          "media-src data:; style-src 'unsafe-inline'\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-         "<title>" + html_escape(title) + "</title><link rel=\"icon\" href=\"data:,\"><style>" + kStyle +
-         "</style></head><body><header><h1>" + html_escape(title) + "</h1><p>" + subtitle + "</p></header><main>" + body +
+         "<title>" + xml::escape(title) + "</title><link rel=\"icon\" href=\"data:,\"><style>" + kStyle +
+         "</style></head><body><header><h1>" + xml::escape(title) + "</h1><p>" + subtitle + "</p></header><main>" + body +
          "</main></body></html>\n";
 }
 
@@ -490,7 +475,7 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
     std::set<std::string> names;
     for (const auto& r : runs) for (const auto& [k, v] : metrics_of(r)) names.insert(k);
     std::string t = "<table><tr><th>metric</th><th>unit</th>";
-    for (const auto& r : runs) t += "<th>" + html_escape(r.label) + "</th>";
+    for (const auto& r : runs) t += "<th>" + xml::escape(r.label) + "</th>";
     t += "</tr><tr><td>status</td><td></td>";
     for (const auto& r : runs) t += "<td>" + status_badge(str(r.summary, "status")) + "</td>";
     t += "</tr>";
@@ -503,7 +488,7 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
         if (it != m.end() && unit.empty()) unit = str(it->second, "unit");
         cells += "<td class=\"num\">" + (it == m.end() ? std::string("-") : metric_value(it->second)) + "</td>";
       }
-      t += "<tr><td>" + html_escape(n) + "</td><td>" + html_escape(unit) + "</td>" + cells + "</tr>";
+      t += "<tr><td>" + xml::escape(n) + "</td><td>" + xml::escape(unit) + "</td>" + cells + "</tr>";
     }
     body += "<section><h2>Metrics</h2>" + t + "</table></section>";
     // Overlaid plots of every run (the first run's declarations).
@@ -514,12 +499,12 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
       req.out_dir = tmp.string();
       for (const auto& f : plot_runs(run_dirs, req)) overlay.emplace_back(f);
     } catch (const std::exception& e) {
-      body += "<section><h2>Plots</h2><p class=\"muted\">" + html_escape(e.what()) + "</p></section>";
+      body += "<section><h2>Plots</h2><p class=\"muted\">" + xml::escape(e.what()) + "</p></section>";
     }
     if (!overlay.empty()) body += "<section><h2>Plots (runs overlaid: one line style per run)</h2>" + plots_html(overlay, true) + "</section>";
     std::string cols = "<div class=\"runs\" style=\"grid-template-columns:repeat(" + std::to_string(runs.size()) + ",minmax(0,1fr))\">";
     for (const auto& r : runs) {
-      cols += "<section><h2>" + html_escape(r.label) + "</h2>" + summary_table(r) + "<h3>events</h3>" + events_list(r) +
+      cols += "<section><h2>" + xml::escape(r.label) + "</h2>" + summary_table(r) + "<h3>events</h3>" + events_list(r) +
               frames_html(r, opt) + "<h3>manifest</h3>" + manifest_html(r) + "</section>";
     }
     body += cols + "</div>";
@@ -528,9 +513,9 @@ std::string write_run_report(const std::vector<std::string>& run_dirs, const Rep
   // The header names what was run: each run's controllers, then where it is.
   for (const auto& r : runs) {
     const std::string c = controllers_text(r);
-    sub += (sub.empty() ? "" : " &middot; ") + (c.empty() ? "" : c + " &middot; ") + html_escape(r.dir);
+    sub += (sub.empty() ? "" : " &middot; ") + (c.empty() ? "" : c + " &middot; ") + xml::escape(r.dir);
   }
-  sub += " &middot; " + html_escape(generated_note());
+  sub += " &middot; " + xml::escape(generated_note());
   if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
   write_text_file(out, page(title, sub, body));
   note_written_into_run(out);  // a report written into a run directory is one of its files
@@ -558,12 +543,12 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
   std::map<std::string, int> counts;
   for (const auto& r : rows) ++counts[str(r, "status")];
   std::string body = "<section><h2>Campaign</h2><table>";
-  body += "<tr><th>sweep</th><td>" + html_escape(str(table, "sweep")) + "</td></tr>";
-  body += "<tr><th>scene</th><td>" + html_escape(str(table, "scene")) + "</td></tr>";
+  body += "<tr><th>sweep</th><td>" + xml::escape(str(table, "sweep")) + "</td></tr>";
+  body += "<tr><th>scene</th><td>" + xml::escape(str(table, "scene")) + "</td></tr>";
   body += "<tr><th>cases</th><td>" + num(at(table, "cases")) + ": ";
   for (const auto& [s, n] : counts) body += status_badge(s) + " " + std::to_string(n) + " &nbsp;";
   std::string ps;
-  for (const auto& p : params) ps += (ps.empty() ? "" : ", ") + html_escape(p);
+  for (const auto& p : params) ps += (ps.empty() ? "" : ", ") + xml::escape(p);
   body += "</td></tr><tr><th>swept</th><td>" + (ps.empty() ? std::string("-") : ps) + "</td></tr></table></section>";
 
   // Numeric values of every parameter, per row (NaN when not a single number).
@@ -626,7 +611,7 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
       plot_spread(png.string(), m + " against " + p, p, m + (unit.empty() ? "" : " [" + unit + "]"), list, xlog, 760, 460);
       row_html += img_tag(png, m + " against " + p);
     }
-    if (!row_html.empty()) plots += "<h3>" + html_escape(m) + (unit.empty() ? "" : " [" + html_escape(unit) + "]") + "</h3><div class=\"plots grid\">" + row_html + "</div>";
+    if (!row_html.empty()) plots += "<h3>" + xml::escape(m) + (unit.empty() ? "" : " [" + xml::escape(unit) + "]") + "</h3><div class=\"plots grid\">" + row_html + "</div>";
   }
   if (!plots.empty())
     body += "<section><h2>Metrics against the swept parameters</h2><p class=\"muted\">Every case is a small circle; "
@@ -637,20 +622,20 @@ std::string write_campaign_report(const std::string& dir, const ReportOptions& o
 
   // The results table.
   std::string t = "<table><tr><th>case</th><th>seed</th>";
-  for (const auto& p : params) t += "<th>" + html_escape(p) + "</th>";
+  for (const auto& p : params) t += "<th>" + xml::escape(p) + "</th>";
   t += "<th>status</th>";
-  for (const auto& [m, unit] : metrics) t += "<th>" + html_escape(m) + (unit.empty() ? "" : "<br><span class=\"muted\">[" + html_escape(unit) + "]</span>") + "</th>";
+  for (const auto& [m, unit] : metrics) t += "<th>" + xml::escape(m) + (unit.empty() ? "" : "<br><span class=\"muted\">[" + xml::escape(unit) + "]</span>") + "</th>";
   t += "</tr>";
   for (const auto& r : rows) {
     t += "<tr><td class=\"num\">" + num(at(r, "case")) + "</td><td class=\"num\">" + num(at(r, "seed")) + "</td>";
-    for (const auto& p : params) t += "<td class=\"num\">" + html_escape(str(at(r, "params"), p)) + "</td>";
+    for (const auto& p : params) t += "<td class=\"num\">" + xml::escape(str(at(r, "params"), p)) + "</td>";
     const std::string st = str(r, "status");
-    t += "<td>" + status_badge(st) + (str(r, "reason").empty() ? "" : " <span class=\"muted\">" + html_escape(str(r, "reason")) + "</span>") + "</td>";
+    t += "<td>" + status_badge(st) + (str(r, "reason").empty() ? "" : " <span class=\"muted\">" + xml::escape(str(r, "reason")) + "</span>") + "</td>";
     for (const auto& [m, unit] : metrics) t += "<td class=\"num\">" + num(at(at(r, "metrics"), m)) + "</td>";
     t += "</tr>";
   }
   body += "<section><h2>Results</h2>" + t + "</table><p class=\"muted\">Also in results.csv and results.json.</p></section>";
-  write_text_file(out, page("Campaign " + str(table, "sweep"), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
+  write_text_file(out, page("Campaign " + str(table, "sweep"), xml::escape(dir) + " &middot; " + xml::escape(generated_note()), body));
   return out;
 }
 
@@ -773,45 +758,45 @@ std::string write_study_report(const std::string& dir, const ReportOptions& opt)
     }
     const fs::path a = plots / fmt::format("{:02d}_{}_values.png", fig++, name);
     plot_intervals(a.string(), name + fmt::format(" per controller (mean, {:g} % CI)", 100 * conf), xlabel, name + yu, abs, 760, 460);
-    figs += "<h3>" + html_escape(name) + html_escape(yu) + "</h3><div class=\"plots grid\">" + img_tag(d, name) + img_tag(a, name) + "</div>";
+    figs += "<h3>" + xml::escape(name) + xml::escape(yu) + "</h3><div class=\"plots grid\">" + img_tag(d, name) + img_tag(a, name) + "</div>";
   }
 
   std::string body = "<section><h2>Study</h2><table>";
-  body += "<tr><th>study</th><td>" + html_escape(st.value("study", "")) + "</td></tr>";
-  body += "<tr><th>scene</th><td>" + html_escape(st.value("scene", "")) + "</td></tr>";
+  body += "<tr><th>study</th><td>" + xml::escape(st.value("study", "")) + "</td></tr>";
+  body += "<tr><th>scene</th><td>" + xml::escape(st.value("scene", "")) + "</td></tr>";
   std::string cs;
   for (const auto& c : ctls)
-    cs += (cs.empty() ? "" : ", ") + html_escape(c.value("name", "")) + (c.value("candidate", false) ? " (candidate)" : "") +
+    cs += (cs.empty() ? "" : ", ") + xml::escape(c.value("name", "")) + (c.value("candidate", false) ? " (candidate)" : "") +
           (c.value("matched", false) ? " (matched)" : "");
   body += "<tr><th>controllers</th><td>" + cs + "</td></tr>";
   std::string fs_;
   for (const auto& f : factors) {
     std::string lv;
     for (const auto& l : f["levels"]) lv += (lv.empty() ? "" : ", ") + l.get<std::string>();
-    fs_ += html_escape(f.value("name", "")) + ": " + html_escape(lv) + "<br>";
+    fs_ += xml::escape(f.value("name", "")) + ": " + xml::escape(lv) + "<br>";
   }
   body += "<tr><th>factors</th><td>" + (fs_.empty() ? std::string("-") : fs_) + "</td></tr>";
   body += "<tr><th>replicates</th><td>" + std::to_string(st.value("replicate_seeds", json::array()).size()) + "</td></tr>";
   body += "<tr><th>rounds</th><td>" + num(st.value("rounds", json())) + "</td></tr>";
-  body += "<tr><th>statistics</th><td>" + html_escape(st["statistics"].value("method", "t")) + fmt::format(", {:g} % intervals on the paired differences", 100 * conf) + "</td></tr></table></section>";
+  body += "<tr><th>statistics</th><td>" + xml::escape(st["statistics"].value("method", "t")) + fmt::format(", {:g} % intervals on the paired differences", 100 * conf) + "</td></tr></table></section>";
 
   std::string t = "<table><tr>";
-  for (const auto& f : factors) t += "<th>" + html_escape(f.value("name", "")) + "</th>";
-  t += "<th>baseline</th><th>metric</th><th>n</th><th>" + html_escape(candidate) + "</th><th>baseline</th><th>difference [CI]</th><th>relative</th><th>p</th><th>verdict</th></tr>";
+  for (const auto& f : factors) t += "<th>" + xml::escape(f.value("name", "")) + "</th>";
+  t += "<th>baseline</th><th>metric</th><th>n</th><th>" + xml::escape(candidate) + "</th><th>baseline</th><th>difference [CI]</th><th>relative</th><th>p</th><th>verdict</th></tr>";
   const auto g = [](const json& v) { return v.is_number() ? fmt::format("{:.4g}", v.get<double>()) : std::string("-"); };
   for (const auto& c : comps) {
     t += "<tr>";
-    for (const auto& f : factors) t += "<td>" + html_escape(c["level"].value(f.value("name", ""), "")) + "</td>";
+    for (const auto& f : factors) t += "<td>" + xml::escape(c["level"].value(f.value("name", ""), "")) + "</td>";
     const std::string v = c.value("verdict", "");
     const std::string cls = v == "better" ? "done" : v == "worse" ? "failed" : "pending";
-    t += "<td>" + html_escape(c.value("baseline", "")) + "</td><td>" + html_escape(c.value("metric", "")) + "</td><td class=\"num\">" + num(c["n"]) +
+    t += "<td>" + xml::escape(c.value("baseline", "")) + "</td><td>" + xml::escape(c.value("metric", "")) + "</td><td class=\"num\">" + num(c["n"]) +
          "</td><td class=\"num\">" + g(c["mean_candidate"]) + "</td><td class=\"num\">" + g(c["mean_baseline"]) + "</td><td class=\"num\">" +
          g(c["mean_difference"]) + " [" + g(c["ci"][0]) + ", " + g(c["ci"][1]) + "]</td><td class=\"num\">" +
          (c["relative_difference"].is_number() ? fmt::format("{:+.1f} %", 100 * c["relative_difference"].get<double>()) : std::string("-")) +
-         "</td><td class=\"num\">" + g(c["p_value"]) + "</td><td><span class=\"badge " + cls + "\">" + html_escape(v) + "</span></td></tr>";
+         "</td><td class=\"num\">" + g(c["p_value"]) + "</td><td><span class=\"badge " + cls + "\">" + xml::escape(v) + "</span></td></tr>";
   }
-  body += "<section><h2>Comparisons: " + html_escape(candidate) + " against each baseline</h2><p class=\"muted\">Differences are " +
-          html_escape(candidate) + " - baseline on the same replicate; the verdict is for " + html_escape(candidate) +
+  body += "<section><h2>Comparisons: " + xml::escape(candidate) + " against each baseline</h2><p class=\"muted\">Differences are " +
+          xml::escape(candidate) + " - baseline on the same replicate; the verdict is for " + xml::escape(candidate) +
           " (better: the whole interval on the metric's good side of 0). Also in comparisons.csv and comparisons.md.</p>" + t + "</table></section>";
   body += "<section><h2>Figures</h2>" + figs + "</section>";
 
@@ -832,12 +817,12 @@ std::string write_study_report(const std::string& dir, const ReportOptions& opt)
   if (!ms.empty()) {
     std::string mt = "<table><tr><th>baseline</th><th>level</th><th>matched</th><th>largest relative difference</th><th>runs per match (mean)</th></tr>";
     for (const auto& [k, a] : ms)
-      mt += "<tr><td>" + html_escape(k.first) + "</td><td>" + html_escape(level_of.count(k.second) ? level_of[k.second].dump() : std::to_string(k.second)) +
+      mt += "<tr><td>" + xml::escape(k.first) + "</td><td>" + xml::escape(level_of.count(k.second) ? level_of[k.second].dump() : std::to_string(k.second)) +
             "</td><td class=\"num\">" + fmt::format("{:g} of {:g}", a[0], a[1]) + "</td><td class=\"num\">" + fmt::format("{:.3g} %", 100 * a[2]) +
             "</td><td class=\"num\">" + fmt::format("{:.1f}", a[3] / std::max(1.0, a[1])) + "</td></tr>";
     body += "<section><h2>Matching of the baselines' gains</h2>" + mt + "</table><p class=\"muted\">Per replicate in matching.csv.</p></section>";
   }
-  write_text_file(out, page("Study " + st.value("study", ""), html_escape(dir) + " &middot; " + html_escape(generated_note()), body));
+  write_text_file(out, page("Study " + st.value("study", ""), xml::escape(dir) + " &middot; " + xml::escape(generated_note()), body));
   return out;
 }
 

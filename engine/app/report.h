@@ -35,7 +35,6 @@ TVSIM_API std::string write_campaign_report(const std::string& campaign_dir, con
 std::string write_study_report(const std::string& study_dir, const ReportOptions& opt = {});
 
 // Helpers (tested on their own).
-std::string html_escape(const std::string& s);
 std::string base64(const std::string& bytes);
 
 }  // namespace tvsim

@@ -18,6 +18,7 @@
 #include "engine/scene/sha256.h"
 #include "engine/sim/simulation.h"
 #include "engine/xml/document.h"
+#include "engine/xml/escape.h"
 #include "engine/xml/fields.h"
 #include "tvsim/error.h"
 #include "tvsim/params.h"
@@ -336,23 +337,6 @@ class StudyParser {
   std::map<std::string, std::string> controller_params_;  // parameters the controllers set or match
   std::vector<std::string> factor_names_;
 };
-
-std::string xml_attr(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\n': out += "&#10;"; break;
-      case '\r': out += "&#13;"; break;
-      case '\t': out += "&#9;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string round_name(int k) { return fmt::format("{:03d}", k); }
 
@@ -877,17 +861,17 @@ StudyPlan plan_study(const StudySpec& s, const std::string& out_dir) {
 }
 
 std::string write_round(const StudySpec& s, const std::string& out_dir, int k, const std::vector<StudyRun>& runs) {
-  std::string x = fmt::format("<sweep name=\"{}_round{}\" scene=\"{}\">\n", xml_attr(s.name), round_name(k),
-                              xml_attr(fs::absolute(s.scene).lexically_normal().string()));
+  std::string x = fmt::format("<sweep name=\"{}_round{}\" scene=\"{}\">\n", xml::escape(s.name), round_name(k),
+                              xml::escape(fs::absolute(s.scene).lexically_normal().string()));
   x += fmt::format("  <description>Round {} of the study '{}' ({}), written by tvsim study: {} runs.</description>\n",
-                   k, xml_attr(s.name), xml_attr(s.file), runs.size());
-  for (const auto& [p, v] : s.sets) x += fmt::format("  <set param=\"{}\" value=\"{}\"/>\n", xml_attr(p), xml_attr(v));
+                   k, xml::escape(s.name), xml::escape(s.file), runs.size());
+  for (const auto& [p, v] : s.sets) x += fmt::format("  <set param=\"{}\" value=\"{}\"/>\n", xml::escape(p), xml::escape(v));
   std::string names;
   for (const auto& m : collected_metrics(s)) names += (names.empty() ? "" : " ") + m;
-  x += fmt::format("  <metrics names=\"{}\"/>\n", xml_attr(names));
+  x += fmt::format("  <metrics names=\"{}\"/>\n", xml::escape(names));
   for (const StudyRun& u : runs) {
     x += fmt::format("  <case seed=\"{}\">", s.replicate_seeds[size_t(u.replicate)]);
-    for (const auto& [p, v] : run_sets(s, u)) x += fmt::format("<set param=\"{}\" value=\"{}\"/>", xml_attr(p), xml_attr(v));
+    for (const auto& [p, v] : run_sets(s, u)) x += fmt::format("<set param=\"{}\" value=\"{}\"/>", xml::escape(p), xml::escape(v));
     x += "</case>\n";
   }
   x += "</sweep>\n";

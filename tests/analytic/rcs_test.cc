@@ -90,7 +90,9 @@ TEST(Rcs, MinimumImpulseBitDropsOrCarriesShortPulses) {
       for (int k = 0; k < 100; ++k) w->step(0.001);
     }
     const double Lz = p.angular_momentum().z();
-    if (carry) EXPECT_NEAR(Lz, 10 * 0.1 * 0.01, 1e-12);  // fired 2 ms every second window
+    if (carry) {  // fired 2 ms every second window
+      EXPECT_NEAR(Lz, 10 * 0.1 * 0.01, 1e-12);
+    }
     else EXPECT_NEAR(Lz, 0.0, 1e-15);
   }
 }

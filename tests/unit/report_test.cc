@@ -31,11 +31,6 @@ TEST(Report, Base64MatchesRfc4648) {
   EXPECT_EQ(base64(std::string("\xff\x00\xfe", 3)), "/wD+");
 }
 
-TEST(Report, EscapesMarkup) {
-  EXPECT_EQ(html_escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
-  EXPECT_EQ(html_escape("θ ≥ 1e-3"), "θ ≥ 1e-3");
-}
-
 TEST(Report, CampaignPagePlotsEveryMetricAgainstEverySweptParameter) {
   const fs::path d = fs::path(::testing::TempDir()) / ("tvsim_report_" + std::to_string(::getpid()));
   fs::remove_all(d);

@@ -38,7 +38,9 @@ TEST(SacGain, BoundaryLayerKappaIsNeverNegative) {
     ASSERT_GE(k, 0.0) << "sigma " << sigma << " s^T s " << s2;
     if (sigma < 0.0 && sigma > -phi) ++inside_negative;
     // equal to the sign law outside the layer, below it inside
-    if (sigma <= 0.0 || sigma >= phi) EXPECT_DOUBLE_EQ(k, sac_kappa(sigma, s2, 0.0));
+    if (sigma <= 0.0 || sigma >= phi) {
+      EXPECT_DOUBLE_EQ(k, sac_kappa(sigma, s2, 0.0));
+    }
     else EXPECT_LE(k, sac_kappa(sigma, s2, 0.0));
   }
   EXPECT_GT(inside_negative, 10000);  // the range where the seed's sat(sigma/phi) form goes negative was sampled

@@ -26,7 +26,9 @@ TEST(StepSchedule, AWholePeriodIsEveryNthStepWhateverItsDecimalRoundOff) {
   EXPECT_EQ(s.every_steps(), 20);
   for (long k = 0; k < 2000000; ++k) {
     ASSERT_EQ(s.due(k), k % 20 == 0) << k;
-    if (k % 997 == 0) ASSERT_EQ(s.last_event(k), k / 20) << k;
+    if (k % 997 == 0) {
+      ASSERT_EQ(s.last_event(k), k / 20) << k;
+    }
   }
   EXPECT_EQ(s.step_of(123456789), 20L * 123456789);
   EXPECT_EQ(whole_multiple(0.002, 1e-4), 20);
@@ -54,7 +56,9 @@ TEST(StepSchedule, AFractionalPeriodTakesTheNearestStepToEachMultiple) {
       const bool due = closed_form_step(next_m, c.p, c.q) == k;
       ASSERT_EQ(s.due(k), due) << "step " << k;
       if (due) ++next_m;
-      if (k % 1009 == 0) ASSERT_EQ(s.last_event(k), next_m - 1) << k;
+      if (k % 1009 == 0) {
+        ASSERT_EQ(s.last_event(k), next_m - 1) << k;
+      }
     }
     // Long runs: event m at m ~ 1e11 (10^11 r steps) is still exactly where the closed form
     // puts it; a time grown by adding the period (t += period) is off by many steps there.

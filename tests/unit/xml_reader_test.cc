@@ -9,6 +9,7 @@
 
 #include "engine/scene/load.h"
 #include "engine/xml/document.h"
+#include "engine/xml/escape.h"
 #include "engine/xml/fields.h"
 #include "tvsim/error.h"
 
@@ -24,6 +25,24 @@ std::string error_of(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+// What tvsim writes into XML (study rounds, renamed MJCF copies) and HTML (reports) goes
+// through xml::escape; the reader gives each text back unchanged, inside a quoted
+// attribute (where a bare tab or line break would become a space) and as element content.
+TEST(XmlReader, EscapedTextReadsBackUnchangedInAttributesAndContent) {
+  const std::string texts[] = {"plain", "a<b & \"c\" 'd'>", "two\nlines\r\n\tand a tab", "θ ≥ 1e-3 rad",
+                               "&amp; as written", "]]> and <!-- -->"};
+  for (const std::string& t : texts) {
+    const std::string e = xml::escape(t);
+    for (char c : std::string("<>\"'\t\n\r")) EXPECT_EQ(e.find(c), std::string::npos) << e;
+    const auto doc = xml::Document::parse("<a v=\"" + e + "\" w='" + e + "'>" + e + "</a>", "doc.xml");
+    ASSERT_NE(doc.root().attribute("v"), nullptr);
+    EXPECT_EQ(doc.root().attribute("v")->value, t);
+    EXPECT_EQ(doc.root().attribute("w")->value, t);
+    EXPECT_EQ(doc.root().text(), t);
+  }
+  EXPECT_EQ(xml::escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
 }
 
 TEST(XmlReader, ElementsAttributesAndTextKeepTheirLines) {

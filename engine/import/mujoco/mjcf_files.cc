@@ -12,6 +12,7 @@
 #include "tvsim/error.h"
 #include "engine/core/sha256.h"
 #include "engine/import/common.h"
+#include "engine/xml/escape.h"
 
 namespace tvsim::mjcf {
 namespace {
@@ -89,21 +90,6 @@ std::string vfs_name(size_t k, const std::string& path) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_')) c = '_';
   if (base.size() > 200) base = base.substr(base.size() - 200);
   return fmt::format("tvsim{}_{}", k, base);
-}
-
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // ------------------------------------------------------------------ renaming in place
@@ -200,7 +186,7 @@ std::string rewrite(const SourceFile& f, const std::map<const Element*, std::vec
       // value and closing quote; the lines the old value spanned are kept as new lines
       const char quote = f.bytes[a->end];
       std::string with = ed.value + quote;
-      if (!ed.add_name.empty()) with += " name=\"" + xml_escape(ed.add_name) + "\"";
+      if (!ed.add_name.empty()) with += " name=\"" + xml::escape(ed.add_name) + "\"";
       with += std::string(size_t(std::count(f.bytes.begin() + long(a->begin), f.bytes.begin() + long(a->end), '\n')),
                           '\n');
       splices.push_back({a->begin, a->end + 1, std::move(with)});
