@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/common/gltf_fixture.h"
 #include "tests/e2e/cli_helpers.h"
 
 namespace fs = std::filesystem;
@@ -104,29 +105,10 @@ TEST(Limits, AnAbsoluteGltfBufferPathOutsideTheRootsIsNamed) {
   auto root = fresh_dir("gltf_abs");
   fs::create_directories(root / "scene");
   fs::create_directories(root / "outside");
-  std::string gltf = read_file(fixture("meshes/tetra.gltf"));
-  const auto uri = gltf.find("\"uri\"");
-  ASSERT_NE(uri, std::string::npos);
-  const auto open = gltf.find('"', gltf.find(':', uri)), close = gltf.find('"', open + 1);
-  const std::string b64 = gltf.substr(open + 1, close - open - 1).substr(gltf.substr(open + 1, close - open - 1).find(',') + 1);
-  std::string bin;
-  {
-    const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    int val = 0, bits = -8;
-    for (char c : b64) {
-      if (c == '=') break;
-      val = (val << 6) + int(chars.find(c));
-      bits += 6;
-      if (bits >= 0) {
-        bin.push_back(char((val >> bits) & 0xFF));
-        bits -= 8;
-      }
-    }
-  }
-  std::ofstream(root / "outside" / "tetra.bin", std::ios::binary) << bin;
+  const tvsim::test::GltfFixture g = tvsim::test::split_gltf_buffer(read_file(fixture("meshes/tetra.gltf")));
+  std::ofstream(root / "outside" / "tetra.bin", std::ios::binary) << g.bin;
   for (const std::string prefix : {"", "file://"}) {
-    std::ofstream(root / "scene" / "abs.gltf")
-        << gltf.substr(0, open + 1) + prefix + (root / "outside" / "tetra.bin").string() + gltf.substr(close);
+    std::ofstream(root / "scene" / "abs.gltf") << g.with_uri(prefix + (root / "outside" / "tetra.bin").string());
     std::ofstream(root / "scene" / "abs.xml")
         << "<tvsim>\n  <physics dt=\"0.001\" duration=\"0.01\"/>\n  <multibody name=\"b\" base=\"fixed\">\n"
            "    <link name=\"l\" parent=\"base\">\n      <joint name=\"j\" type=\"revolute\" axis=\"0 0 1\"/>\n"

@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/common/gltf_fixture.h"
 #include "tests/e2e/cli_helpers.h"
 #include "tests/e2e/small_disk.h"
 
@@ -517,28 +518,9 @@ TEST(Meshes, SideFilesOutsideTheAllowedRootsAreRefused) {
   fs::create_directories(root / "scene");
   fs::create_directories(root / "outside");
   // A glTF whose buffer is outside, from the fixture's embedded one.
-  std::string gltf = read_file(fixture("meshes/tetra.gltf"));
-  const auto uri = gltf.find("\"uri\"");
-  ASSERT_NE(uri, std::string::npos);
-  const auto open = gltf.find('"', gltf.find(':', uri)), close = gltf.find('"', open + 1);
-  const std::string data = gltf.substr(open + 1, close - open - 1);
-  const std::string b64 = data.substr(data.find(',') + 1);
-  std::string bin;
-  {
-    const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    int val = 0, bits = -8;
-    for (char c : b64) {
-      if (c == '=') break;
-      val = (val << 6) + int(chars.find(c));
-      bits += 6;
-      if (bits >= 0) {
-        bin.push_back(char((val >> bits) & 0xFF));
-        bits -= 8;
-      }
-    }
-  }
-  std::ofstream(root / "outside" / "tetra.bin", std::ios::binary) << bin;
-  std::ofstream(root / "scene" / "tetra.gltf") << gltf.substr(0, open + 1) + "../outside/tetra.bin" + gltf.substr(close);
+  const tvsim::test::GltfFixture g = tvsim::test::split_gltf_buffer(read_file(fixture("meshes/tetra.gltf")));
+  std::ofstream(root / "outside" / "tetra.bin", std::ios::binary) << g.bin;
+  std::ofstream(root / "scene" / "tetra.gltf") << g.with_uri("../outside/tetra.bin");
   // An OBJ whose material library is outside.
   std::ofstream(root / "outside" / "tetra.mtl") << read_file(fixture("meshes/tetra.mtl"));
   std::string obj = read_file(fixture("meshes/tetra.obj"));
