@@ -33,6 +33,7 @@
 #include "engine/import/import.h"
 #include "engine/physics/bullet_plant.h"
 #include "engine/physics/bullet_world.h"
+#include "tests/common/mujoco_urdf.h"
 #include "engine/render/plot.h"
 
 namespace tvsim {
@@ -60,48 +61,10 @@ struct Case {
   bool springs_and_armature = true; // false: joint stiffness and armature set to 0 in both
 };
 
-// URDF for MuJoCo: geometry removed (dynamics come from the inertials; MuJoCo wants its
-// meshes elsewhere), and for a floating base a world link with a floating joint.
+// URDF for MuJoCo (tests/common/mujoco_urdf.h), written to `dir`.
 std::string mujoco_urdf(const Case& c, const fs::path& dir) {
-  tinyxml2::XMLDocument doc;
-  EXPECT_EQ(doc.LoadFile(c.file.c_str()), tinyxml2::XML_SUCCESS);
-  tinyxml2::XMLElement* robot = doc.RootElement();
-  std::string root;
-  {
-    std::vector<std::string> links, children;
-    for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) links.push_back(e->Attribute("name"));
-    for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
-      children.push_back(e->FirstChildElement("child")->Attribute("link"));
-    for (const auto& l : links)
-      if (std::find(children.begin(), children.end(), l) == children.end()) root = l;
-  }
-  for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
-    while (auto* v = l->FirstChildElement("visual")) l->DeleteChild(v);
-    while (auto* v = l->FirstChildElement("collision")) l->DeleteChild(v);
-  }
-  // every link its own MuJoCo body (so its inertia can be checked and set, below)
-  auto* mj = doc.NewElement("mujoco");
-  auto* comp = doc.NewElement("compiler");
-  comp->SetAttribute("fusestatic", "false");
-  mj->InsertEndChild(comp);
-  robot->InsertFirstChild(mj);
-  if (c.floating) {
-    auto* w = doc.NewElement("link");
-    w->SetAttribute("name", "world");
-    robot->InsertFirstChild(w);
-    auto* j = doc.NewElement("joint");
-    j->SetAttribute("name", "mujoco_free");
-    j->SetAttribute("type", "floating");
-    auto* p = doc.NewElement("parent");
-    p->SetAttribute("link", "world");
-    auto* ch = doc.NewElement("child");
-    ch->SetAttribute("link", root.c_str());
-    j->InsertEndChild(p);
-    j->InsertEndChild(ch);
-    robot->InsertAfterChild(w, j);
-  }
   const std::string out = (dir / (c.name + ".urdf")).string();
-  doc.SaveFile(out.c_str());
+  EXPECT_TRUE(test::write_mujoco_urdf(c.file, out, c.floating)) << c.file;
   return out;
 }
 

@@ -57,6 +57,8 @@
 #ifdef TVSIM_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
 #include <tinyxml2.h>
+
+#include "tests/common/mujoco_urdf.h"
 #endif
 
 #include <fmt/format.h>
@@ -650,41 +652,8 @@ double run_robot_tvsim(const Robot& r, bool own, int reps, VecX& q, bool instrum
 mjModel* robot_mujoco(const Robot& r) {
   std::string file = r.file;
   if (r.format == "urdf") {
-    tinyxml2::XMLDocument doc;
-    doc.LoadFile(r.file.c_str());
-    tinyxml2::XMLElement* robot = doc.RootElement();
-    for (auto* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
-      while (auto* v = l->FirstChildElement("visual")) l->DeleteChild(v);
-      while (auto* v = l->FirstChildElement("collision")) l->DeleteChild(v);
-    }
-    auto* mj = doc.NewElement("mujoco");
-    auto* comp = doc.NewElement("compiler");
-    comp->SetAttribute("fusestatic", "false");
-    mj->InsertEndChild(comp);
-    robot->InsertFirstChild(mj);
-    if (!r.fixed) {  // a world link and a floating joint to the root
-      std::string root;
-      std::vector<std::string> children;
-      for (auto* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint"))
-        children.push_back(e->FirstChildElement("child")->Attribute("link"));
-      for (auto* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
-        if (std::find(children.begin(), children.end(), e->Attribute("name")) == children.end()) root = e->Attribute("name");
-      auto* w = doc.NewElement("link");
-      w->SetAttribute("name", "world");
-      robot->InsertFirstChild(w);
-      auto* j = doc.NewElement("joint");
-      j->SetAttribute("name", "mujoco_free");
-      j->SetAttribute("type", "floating");
-      auto* pa = doc.NewElement("parent");
-      pa->SetAttribute("link", "world");
-      auto* ch = doc.NewElement("child");
-      ch->SetAttribute("link", root.c_str());
-      j->InsertEndChild(pa);
-      j->InsertEndChild(ch);
-      robot->InsertAfterChild(w, j);
-    }
     file = (std::filesystem::temp_directory_path() / "tvsim_bench_robot.urdf").string();
-    doc.SaveFile(file.c_str());
+    if (!tvsim::test::write_mujoco_urdf(r.file, file, !r.fixed)) return nullptr;
   }
   char err[1000] = "";
   mjModel* m = mj_loadXML(file.c_str(), nullptr, err, sizeof err);
