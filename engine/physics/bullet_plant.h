@@ -162,6 +162,7 @@ class BulletPlant final : public Plant, public PlantBuild {
   // PlantView (besides the Plant methods of the same names):
   Vec3 linear_momentum() const override;
   Vec3 effector_angular_momentum() const override;
+  Vec3 external_force() const override;
   double reservoir_mass(int reservoir) const override;
   double reservoir_capacity(int reservoir) const override;
   const std::string& reservoir_name(int reservoir) const override;

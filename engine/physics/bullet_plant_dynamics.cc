@@ -210,6 +210,21 @@ void BulletPlant::euler_effector_states_now(double dt) {
   invalidate_caches();  // not in the multibody
 }
 
+Vec3 BulletPlant::external_force() const {
+  // A probe of the loads at the current state (as joint_space_truth probes the dynamics):
+  // internal pairs (a slosh damper's torques, a wheel's reaction) cancel in the sum.
+  auto& self = const_cast<BulletPlant&>(*this);
+  const PlantModel& pm = *model_;
+  self.probing_ = true;
+  self.write_bullet_state(y_);
+  self.apply_loads(time(), nullptr, y_ + pm.nq + pm.nv);
+  self.probing_ = false;
+  Vec3 F = from_bt(mb_->getBaseForce());
+  for (int i = 0; i < mb_->getNumLinks(); ++i) F += from_bt(mb_->getLinkForce(i));
+  self.write_bullet_state(y_);
+  return F;
+}
+
 VecX BulletPlant::accelerations(double t) {
   const PlantModel& pm = *model_;
   std::vector<double> y(static_cast<size_t>(state_size())), dy(static_cast<size_t>(state_size()));

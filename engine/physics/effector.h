@@ -218,6 +218,11 @@ class PlantView {
   virtual Vec3 effector_angular_momentum() const = 0;
   // The base torque the actuators deliver (Plant::applied_base_torque), body axes [N m].
   virtual Vec3 applied_base_torque() const = 0;
+  // The sum of the external forces other than gravity on the plant at the current state
+  // and time, as the next stage applies them (effectors' loads, the scene's loads, the held
+  // base force command) [N, world]: the plant's centre of mass accelerates at this / mass
+  // plus gravity. Evaluates the loads once (a probe; no state changes).
+  virtual Vec3 external_force() const = 0;
   // Mass [kg] of a reservoir (a handle from PlantBuild::reservoir) at the end of the last
   // accepted step (the start of the next one).
   virtual double reservoir_mass(int reservoir) const = 0;

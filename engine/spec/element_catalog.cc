@@ -45,7 +45,9 @@ ElementKind tank() {
           .count(3)
           .optional("min_accel", T::Number, "m/s^2", "1e-4",
                     "floor of the acceleration that derived slosh parameters use, > 0")
-          .optional("accel0", T::Number, "m/s^2", "0", "acceleration assumed before the first step, >= 0")
+          .optional("accel0", T::Number, "m/s^2", "0",
+                    "acceleration assumed until the first step has measured one, >= 0 (0: what the loads "
+                    "other than gravity give the craft at the start)")
           .choice("exhaust", {"proportional", "losses"}, "proportional",
                   "where burnt fuel leaves from: every part (rigid fuel, each slosh mass) in proportion to its "
                   "mass, or first what each slosh mass loses as the fill falls, the rest from the rigid fuel; "

@@ -124,7 +124,7 @@ TEST(SloshFrequency, PendulumOnALightHubRunsAtTheCoupledFrequency) {
 // A 3 kg pendulum (0.3 of 10 kg), L = 0.1 m, on a hub too heavy to move (1e12 kg) under
 // 1 m/s^2 of thrust: both channels are the compound pendulum's sqrt(m a L / (m L^2 + I_b))
 // = sqrt(a / L / 1.004) = 3.155972 rad/s (the point mass's sqrt(a / L) = 3.162278 is 0.2 %
-// high), and so is the frequency of the simulated swing.
+// high), from t = 0 on, and so is the frequency of the simulated swing.
 TEST(SloshFrequency, PendulumOnAStillHubCountsTheBobsOwnInertia) {
   const double M = 1e12, a = 1.0;
   SceneSpec s = hub_scene(M, Mat3::Identity() * M, 0.002);
@@ -140,6 +140,9 @@ TEST(SloshFrequency, PendulumOnAStillHubCountsTheBobsOwnInertia) {
   p.declare_channels(ch);
   const int link = p.link_index("t_p");
   ASSERT_GE(link, 0);
+  // At t = 0, before any step has measured the acceleration: the thrust that acts then
+  // (the scene gives no accel0).
+  const double start_fixed = ch.get.at("sc.t.p.omega_fixed_hub")(), start_coupled = ch.get.at("sc.t.p.omega_coupled")();
   std::vector<double> t, y;
   double w_fixed = 0, w1 = 0, w2 = 0;
   for (int k = 1; k <= 10000; ++k) {
@@ -160,6 +163,9 @@ TEST(SloshFrequency, PendulumOnAStillHubCountsTheBobsOwnInertia) {
   EXPECT_NEAR(w1 / closed_form, 1.0, 1e-9);
   EXPECT_NEAR(w2 / closed_form, 1.0, 1e-9);
   EXPECT_NEAR(measured / closed_form, 1.0, 1e-4);
+  std::printf("  at t = 0: fixed hub %.6f, coupled %.6f rad/s\n", start_fixed, start_coupled);
+  EXPECT_NEAR(start_fixed / closed_form, 1.0, 1e-9);
+  EXPECT_NEAR(start_coupled / closed_form, 1.0, 1e-9);
 }
 
 }  // namespace

@@ -170,7 +170,7 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, c
     p.fail("model", "model '" + model + "' does not match the tank's shape");
   settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
   min_accel_ = p.positive("min_accel", 1e-4);
-  accel0_ = p.non_negative("accel0", 0.0);
+  accel0_ = p.non_negative("accel0", 0.0);  // 0: what the loads give at the start (observe)
   const std::string ex = p.string("exhaust", "proportional");
   if (ex == "proportional") exhaust_ = Exhaust::Proportional;
   else if (ex == "losses") exhaust_ = Exhaust::Losses;
@@ -238,6 +238,17 @@ void FuelTank::initial_discrete(double* d) const {
   for (int k = 0; k < 3; ++k) d[kVPrev + k] = 0.0;
   d[kHaveVPrev] = 0.0;
   d[kDryReported] = 0.0;
+  d[kStarted] = 0.0;
+}
+
+void FuelTank::observe(double t, EffectorRun& run) {
+  (void)t;
+  double* d = run.d;
+  if (d[kStarted] != 0.0) return;
+  d[kStarted] = 1.0;
+  if (accel0_ > 0.0) return;  // the scene's
+  // Gravity accelerates every part alike: only the other forces move the liquid.
+  d[kAccel] = plant_.external_force().norm() / plant_.composite().mass;
 }
 
 MassProperties FuelTank::rigid_fuel(double m) const {

@@ -79,7 +79,7 @@ struct SloshNow {
 class FuelTank final : public Effector {
  public:
   // The discrete state's layout.
-  enum Discrete { kMassApplied, kBurntApplied, kAccel, kVPrev, kHaveVPrev = kVPrev + 3, kDryReported, kDiscrete };
+  enum Discrete { kMassApplied, kBurntApplied, kAccel, kVPrev, kHaveVPrev = kVPrev + 3, kDryReported, kStarted, kDiscrete };
 
   FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, const PhysicsSpec& physics);
   const std::string& name() const override { return name_; }
@@ -89,6 +89,10 @@ class FuelTank final : public Effector {
   void initial_discrete(double* d) const override;
   void apply(StageState& s) override;
   void after_step(double t, double dt, EffectorRun& run, StepChanges& out) override;
+  // At the start (unless the scene gives accel0): the acceleration the loads give the
+  // craft's centre of mass then, so that the derived parameters and the frequency
+  // channels of t = 0 are those of the thrust that acts.
+  void observe(double t, EffectorRun& run) override;
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override;
   std::string check_finite(const double* x) const override;
   double potential_energy(const EffectorState& st) const override { return slosh_potential(st); }
