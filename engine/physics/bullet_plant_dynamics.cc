@@ -213,15 +213,23 @@ void BulletPlant::euler_effector_states_now(double dt) {
 Vec3 BulletPlant::external_force() const {
   // A probe of the loads at the current state (as joint_space_truth probes the dynamics):
   // internal pairs (a slosh damper's torques, a wheel's reaction) cancel in the sum.
+  // Gravity is not among the loads (derivative() and Bullet's world add it). The probe
+  // writes what a stage writes: the effectors' stage records (the log's flows, a
+  // prescribed motion's force), their derivatives and Bullet's accumulators; the records
+  // and derivatives are put back, so that the log and a Bullet step read what they would
+  // without it (the accumulators are cleared by the next stage's apply_loads).
   auto& self = const_cast<BulletPlant&>(*this);
   const PlantModel& pm = *model_;
+  std::vector<double> records = records_, dx = scratch_->effector_dx;
   self.probing_ = true;
-  self.write_bullet_state(y_);
+  self.sync_bullet();
   self.apply_loads(time(), nullptr, y_ + pm.nq + pm.nv);
   self.probing_ = false;
   Vec3 F = from_bt(mb_->getBaseForce());
   for (int i = 0; i < mb_->getNumLinks(); ++i) F += from_bt(mb_->getLinkForce(i));
-  self.write_bullet_state(y_);
+  // (in place: channels and stages hold pointers into both)
+  std::copy(records.begin(), records.end(), self.records_.begin());
+  std::copy(dx.begin(), dx.end(), self.scratch_->effector_dx.begin());
   return F;
 }
 

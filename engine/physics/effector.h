@@ -221,7 +221,9 @@ class PlantView {
   // The sum of the external forces other than gravity on the plant at the current state
   // and time, as the next stage applies them (effectors' loads, the scene's loads, the held
   // base force command) [N, world]: the plant's centre of mass accelerates at this / mass
-  // plus gravity. Evaluates the loads once (a probe; no state changes).
+  // plus gravity, when nothing else touches it (contacts, which only a step finds).
+  // Evaluates the loads once (a probe: the state, the effectors' stage records and
+  // derivatives are as they were).
   virtual Vec3 external_force() const = 0;
   // Mass [kg] of a reservoir (a handle from PlantBuild::reservoir) at the end of the last
   // accepted step (the start of the next one).

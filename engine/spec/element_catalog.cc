@@ -47,7 +47,8 @@ ElementKind tank() {
                     "floor of the acceleration that derived slosh parameters use, > 0")
           .optional("accel0", T::Number, "m/s^2", "0",
                     "acceleration assumed until the first step has measured one, >= 0 (0: what the loads "
-                    "other than gravity give the craft at the start)")
+                    "acting at t = 0 give the craft's centre of mass, gravity aside: thrusters, the scene's "
+                    "loads; not contacts, nor forces a controller first commands at t = 0)")
           .choice("exhaust", {"proportional", "losses"}, "proportional",
                   "where burnt fuel leaves from: every part (rigid fuel, each slosh mass) in proportion to its "
                   "mass, or first what each slosh mass loses as the fill falls, the rest from the rigid fuel; "

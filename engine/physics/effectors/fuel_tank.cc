@@ -230,7 +230,7 @@ void FuelTank::observe(double t, EffectorRun& run) {
   double* d = run.d;
   if (d[kStarted] != 0.0) return;
   d[kStarted] = 1.0;
-  if (accel0_ > 0.0) return;  // the scene's
+  if (accel0_ > 0.0 || modes_.empty()) return;  // the scene's; nothing reads it
   // Gravity accelerates every part alike: only the other forces move the liquid.
   d[kAccel] = plant_.external_force().norm() / plant_.composite().mass;
 }

@@ -9,7 +9,8 @@
 //
 // Discrete state (run data, kDiscrete numbers): the fuel mass the mass properties were
 // last written for, the burnt mass already declared as exhaust, the acceleration
-// estimate of derived slosh modes and what it needs, whether the tank ran dry.
+// estimate of derived slosh modes and what it needs, whether the tank ran dry, whether the
+// start's acceleration was taken (observe).
 //
 // Mass properties (between steps, through StepChanges): the rigid fuel is a mass part of
 // the owning link (PlantBuild::mass_part: the plant sums the link's dry mass properties
@@ -89,9 +90,12 @@ class FuelTank final : public Effector {
   void initial_discrete(double* d) const override;
   void apply(StageState& s) override;
   void after_step(double t, double dt, EffectorRun& run, StepChanges& out) override;
-  // At the start (unless the scene gives accel0): the acceleration the loads give the
-  // craft's centre of mass then, so that the derived parameters and the frequency
-  // channels of t = 0 are those of the thrust that acts.
+  // At the start (the engine's first finish_step, t = 0; unless the scene gives accel0):
+  // the acceleration the loads acting then give the craft's centre of mass, gravity aside
+  // (PlantView::external_force: thrusters, the scene's loads), so that the derived
+  // parameters of the first step and the frequency channels of t = 0 are those of the
+  // thrust that acts. Contact forces and forces a controller first commands at t = 0 are
+  // not known then; the first step's measurement has them.
   void observe(double t, EffectorRun& run) override;
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override;
   std::string check_finite(const double* x) const override;
