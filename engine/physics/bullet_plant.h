@@ -389,6 +389,8 @@ class BulletPlant final : public Plant, public PlantBuild {
   // momentum about the world origin; false when none carries any.
   bool effector_momentum(Vec3& linear, Vec3& angular) const;
   EffectorRun effector_run(size_t e);
+  // A base torque or force command changed: the effectors' commanded().
+  void commanded();
   // A link's mass with its parts (StepChanges::set_mass_part): the link's own plus each part's.
   MassProperties link_with_parts(size_t book) const;
 

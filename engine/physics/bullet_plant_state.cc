@@ -311,12 +311,24 @@ void BulletPlant::set_base_torque(const Vec3& torque_body) {
     EffectorRun run = effector_run(e);
     actuated = effectors_[e]->map_base_torque(bt, run) || actuated;
   }
-  if (!actuated) return;
-  base_torque_applied_ = bt.any_external ? bt.external : Vec3::Zero();
-  base_torque_delivered_ = bt.any_delivered ? bt.delivered : Vec3::Zero();
+  if (actuated) {
+    base_torque_applied_ = bt.any_external ? bt.external : Vec3::Zero();
+    base_torque_delivered_ = bt.any_delivered ? bt.delivered : Vec3::Zero();
+  }
+  commanded();
 }
 
-void BulletPlant::set_base_force(const Vec3& force_world) { base_force_cmd_ = force_world; }
+void BulletPlant::set_base_force(const Vec3& force_world) {
+  base_force_cmd_ = force_world;
+  commanded();
+}
+
+void BulletPlant::commanded() {
+  for (size_t e = 0; e < effectors_.size(); ++e) {
+    EffectorRun run = effector_run(e);
+    effectors_[e]->commanded(time(), run);
+  }
+}
 
 Vec3 BulletPlant::applied_base_torque() const { return base_torque_delivered_; }
 

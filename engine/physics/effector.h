@@ -27,6 +27,8 @@
 //                            events happened (StepChanges); the engine applies them all
 //                            and keeps the momentum.
 //   observe(t + dt, run)     after that: read the plant as the next step starts from it.
+//   commanded(t + dt, run)   between steps, each time a controller changes a base torque
+//                            or force command.
 // Between steps an attitude actuator also sees the base torque a controller commands
 // (map_base_torque), and may record what it decided in its discrete state.
 //
@@ -304,6 +306,10 @@ class Effector {
   // Once the step's changes are applied and the momentum kept: a look at the plant as the
   // next step starts from it (records for metrics, sensors' samples).
   virtual void observe(double t, EffectorRun& run) { (void)t; (void)run; }
+  // Between steps, once a controller has changed a command that may move the plant
+  // (Plant::set_base_torque, after the attitude actuators have taken it; set_base_force):
+  // the loads of the next step are no longer those observe saw.
+  virtual void commanded(double t, EffectorRun& run) { (void)t; (void)run; }
 
   // Attitude actuators (see BaseTorque): take part of the command, say what is delivered,
   // record in run.d what the next steps need. Return false when not an actuator.

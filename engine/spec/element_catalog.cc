@@ -48,7 +48,7 @@ ElementKind tank() {
           .optional("accel0", T::Number, "m/s^2", "0",
                     "acceleration assumed until the first step has measured one, >= 0 (0: what the loads "
                     "acting at t = 0 give the craft's centre of mass, gravity aside: thrusters, the scene's "
-                    "loads; not contacts, nor forces a controller first commands at t = 0)")
+                    "loads, what the controllers command then; not contacts)")
           .choice("exhaust", {"proportional", "losses"}, "proportional",
                   "where burnt fuel leaves from: every part (rigid fuel, each slosh mass) in proportion to its "
                   "mass, or first what each slosh mass loses as the fill falls, the rest from the rigid fuel; "

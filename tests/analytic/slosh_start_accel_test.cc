@@ -10,7 +10,8 @@
 //   spring    omega_fixed_hub = sqrt(xi tanh(xi h / R) a / R),   h = m / (rho pi R^2), xi = 1.8412
 //             k = m1 omega^2,   m1 = 2 tanh(xi h / R) / (xi (xi^2 - 1) h / R) m,
 // for Bullet's stepping and both of tvsim's steppers; and what the first step measures from
-// the change of the momentum (an independent path) agrees. A scene's accel0 wins.
+// the change of the momentum (an independent path) agrees. A force a controller commands
+// before the first step counts too; a scene's accel0 wins.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -100,6 +101,29 @@ TEST_P(SloshStartAccel, ChannelsAtTheStartAreThoseOfTheLoadsActingThen) {
   std::printf("t = dt: pendulum %.9f rad/s, derived spring %.9f rad/s\n", p1, s1);
   EXPECT_NEAR(p1 / p0, 1.0, 1e-6);
   EXPECT_NEAR(s1 / s0, 1.0, 1e-6);
+}
+
+// A controller's base force command at t = 0 (as a controller's first call gives it, after
+// the world is built): 7.6 N along z, so a = |(19, 3.8, 7.6)| / 38 = 0.556794 m/s^2 from
+// then on, in the channels of t = 0 and in what the first step measures.
+TEST_P(SloshStartAccel, AForceCommandedBeforeTheFirstStepCounts) {
+  auto w = make_bullet_world(craft(GetParam(), ""));
+  BulletPlant& p = plant_of(*w);
+  Getters ch;
+  p.declare_channels(ch);
+  p.set_base_force(Vec3(0, 0, 7.6));
+  const Closed c = closed_form(Vec3(kThrust, kSide, 7.6).norm() / kMass);
+  const double p0 = ch.get.at("sc.t1.p.omega_fixed_hub")(), s0 = ch.get.at("sc.t2.s.omega_fixed_hub")();
+  std::printf("commanded at t = 0: pendulum %.9f rad/s (closed form %.9f), derived spring %.9f rad/s (%.9f)\n", p0,
+              c.pendulum, s0, c.spring);
+  EXPECT_NEAR(p0 / c.pendulum, 1.0, 1e-12);
+  EXPECT_NEAR(s0 / c.spring, 1.0, 1e-12);
+  w->step(0.002);
+  EXPECT_NEAR(ch.get.at("sc.t1.p.omega_fixed_hub")() / p0, 1.0, 1e-6);
+  // After the first step a command changes nothing until a step measures it.
+  p.set_base_force(Vec3::Zero());
+  const double p1 = ch.get.at("sc.t1.p.omega_fixed_hub")();
+  EXPECT_NEAR(p1 / p0, 1.0, 1e-6);
 }
 
 TEST_P(SloshStartAccel, TheScenesAccel0Wins) {

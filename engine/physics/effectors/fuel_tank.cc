@@ -222,17 +222,25 @@ void FuelTank::initial_discrete(double* d) const {
   for (int k = 0; k < 3; ++k) d[kVPrev + k] = 0.0;
   d[kHaveVPrev] = 0.0;
   d[kDryReported] = 0.0;
-  d[kStarted] = 0.0;
+  d[kStart] = 0.0;
+}
+
+void FuelTank::start_accel(double* d) const {
+  if (accel0_ > 0.0 || modes_.empty()) return;  // the scene's; nothing reads it
+  // Gravity accelerates every part alike: only the other forces move the liquid.
+  d[kAccel] = plant_.external_force().norm() / plant_.composite().mass;
 }
 
 void FuelTank::observe(double t, EffectorRun& run) {
   (void)t;
-  double* d = run.d;
-  if (d[kStarted] != 0.0) return;
-  d[kStarted] = 1.0;
-  if (accel0_ > 0.0 || modes_.empty()) return;  // the scene's; nothing reads it
-  // Gravity accelerates every part alike: only the other forces move the liquid.
-  d[kAccel] = plant_.external_force().norm() / plant_.composite().mass;
+  if (run.d[kStart] != 0.0) return;
+  run.d[kStart] = 1.0;
+  start_accel(run.d);
+}
+
+void FuelTank::commanded(double t, EffectorRun& run) {
+  (void)t;
+  if (run.d[kStart] == 1.0) start_accel(run.d);  // before the first step only
 }
 
 MassProperties FuelTank::rigid_fuel(double m) const {
@@ -331,6 +339,7 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
   if (d[kHaveVPrev] != 0.0 && dt > 0) d[kAccel] = ((v - v_prev) / dt - gravity_).norm();
   for (int k = 0; k < 3; ++k) d[kVPrev + k] = v[k];
   d[kHaveVPrev] = 1.0;
+  if (dt > 0) d[kStart] = 2.0;
   const double burnt = x[1] - d[kBurntApplied];
   d[kBurntApplied] = x[1];
   // Burnt mass leaves now (from the fuel as it was); transferred mass stays in the craft.

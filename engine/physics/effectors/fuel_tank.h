@@ -9,8 +9,8 @@
 //
 // Discrete state (run data, kDiscrete numbers): the fuel mass the mass properties were
 // last written for, the burnt mass already declared as exhaust, the acceleration
-// estimate of derived slosh modes and what it needs, whether the tank ran dry, whether the
-// start's acceleration was taken (observe).
+// estimate of derived slosh modes and what it needs, whether the tank ran dry, and where
+// the run is for the start's acceleration (0 not taken, 1 taken and no step yet, 2 stepped).
 //
 // Mass properties (between steps, through StepChanges): the rigid fuel is a mass part of
 // the owning link (PlantBuild::mass_part: the plant sums the link's dry mass properties
@@ -80,7 +80,7 @@ struct SloshNow {
 class FuelTank final : public Effector {
  public:
   // The discrete state's layout.
-  enum Discrete { kMassApplied, kBurntApplied, kAccel, kVPrev, kHaveVPrev = kVPrev + 3, kDryReported, kStarted, kDiscrete };
+  enum Discrete { kMassApplied, kBurntApplied, kAccel, kVPrev, kHaveVPrev = kVPrev + 3, kDryReported, kStart, kDiscrete };
 
   FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, const PhysicsSpec& physics);
   const std::string& name() const override { return name_; }
@@ -94,9 +94,11 @@ class FuelTank final : public Effector {
   // the acceleration the loads acting then give the craft's centre of mass, gravity aside
   // (PlantView::external_force: thrusters, the scene's loads), so that the derived
   // parameters of the first step and the frequency channels of t = 0 are those of the
-  // thrust that acts. Contact forces and forces a controller first commands at t = 0 are
-  // not known then; the first step's measurement has them.
+  // thrust that acts; taken again whenever a controller changes a command before the first
+  // step (commanded: a base force, an rcs set's jets). Contact forces are not known before
+  // a step; the first step's measurement has them.
   void observe(double t, EffectorRun& run) override;
+  void commanded(double t, EffectorRun& run) override;
   void declare_channels(Channels& ch, const std::function<EffectorState()>& now) override;
   std::string check_finite(const double* x) const override;
   double potential_energy(const EffectorState& st) const override { return slosh_potential(st); }
@@ -116,6 +118,8 @@ class FuelTank final : public Effector {
   SloshNow slosh_now(size_t k) const { return slosh_at(k, plant_.effector_state(*this).d); }
   SloshNow slosh_at(size_t k, const double* d) const;
   SloshNow slosh_at(const SloshMode& s, double m, double accel) const;
+  // The start's acceleration into d[kAccel] (observe, commanded).
+  void start_accel(double* d) const;
   // Spring potential energy of the slosh modes at the current joint positions [J].
   double slosh_potential() const { return slosh_potential(plant_.effector_state(*this)); }
   double slosh_potential(const EffectorState& st) const;
@@ -162,7 +166,7 @@ class FuelTank final : public Effector {
   std::vector<SloshMode> modes_;
   Vec3 settle_ = Vec3(0, 0, -1);  // tank frame: where the fuel settles (against the thrust)
   double min_accel_ = 1e-4;       // [m/s^2] floor of the acceleration for derived parameters
-  double accel0_ = 0.0;           // [m/s^2] acceleration assumed before the first step
+  double accel0_ = 0.0;           // [m/s^2] acceleration assumed before the first step (0: the loads')
   Vec3 gravity_ = Vec3::Zero();
   // Where burnt fuel leaves from: every part in proportion to its mass, or first what each
   // slosh mode loses as the fill falls (Exhaust::Losses), the rest from the rigid fuel.
