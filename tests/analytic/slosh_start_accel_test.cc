@@ -18,12 +18,19 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <ostream>
 #include <string>
 
 #include "tests/analytic/spacecraft_helpers.h"
 #include "tvsim/controller.h"
 
 namespace tvsim {
+
+// The steppers by name in the tests' names and messages (internal: another test may print them too).
+static void PrintTo(Integrator i, std::ostream* os) {
+  *os << (i == Integrator::Bullet ? "bullet" : i == Integrator::Rk4 ? "rk4" : "dopri5");
+}
+
 namespace {
 
 using test::element;
