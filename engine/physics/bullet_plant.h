@@ -162,6 +162,7 @@ class BulletPlant final : public Plant, public PlantBuild {
   // PlantView (besides the Plant methods of the same names):
   Vec3 linear_momentum() const override;
   Vec3 effector_angular_momentum() const override;
+  Vec3 external_force() const override;
   double reservoir_mass(int reservoir) const override;
   double reservoir_capacity(int reservoir) const override;
   const std::string& reservoir_name(int reservoir) const override;
@@ -388,6 +389,8 @@ class BulletPlant final : public Plant, public PlantBuild {
   // momentum about the world origin; false when none carries any.
   bool effector_momentum(Vec3& linear, Vec3& angular) const;
   EffectorRun effector_run(size_t e);
+  // A base torque or force command changed: the effectors' commanded().
+  void commanded();
   // A link's mass with its parts (StepChanges::set_mass_part): the link's own plus each part's.
   MassProperties link_with_parts(size_t book) const;
 

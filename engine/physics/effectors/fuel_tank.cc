@@ -154,7 +154,7 @@ FuelTank::FuelTank(std::string name, const ElementSpec& el, PlantBuild& plant, c
     p.fail("model", "model '" + model + "' does not match the tank's shape");
   settle_ = p.vec3("settle_axis", Vec3(0, 0, -1)).normalized();
   min_accel_ = p.positive("min_accel", 1e-4);
-  accel0_ = p.non_negative("accel0", 0.0);
+  accel0_ = p.non_negative("accel0", 0.0);  // 0: what the loads give at the start (observe)
   const std::string ex = p.string("exhaust", "proportional");
   if (ex == "proportional") exhaust_ = Exhaust::Proportional;
   else if (ex == "losses") exhaust_ = Exhaust::Losses;
@@ -222,6 +222,25 @@ void FuelTank::initial_discrete(double* d) const {
   for (int k = 0; k < 3; ++k) d[kVPrev + k] = 0.0;
   d[kHaveVPrev] = 0.0;
   d[kDryReported] = 0.0;
+  d[kStart] = 0.0;
+}
+
+void FuelTank::start_accel(double* d) const {
+  if (accel0_ > 0.0 || modes_.empty()) return;  // the scene's; nothing reads it
+  // Gravity accelerates every part alike: only the other forces move the liquid.
+  d[kAccel] = plant_.external_force().norm() / plant_.composite().mass;
+}
+
+void FuelTank::observe(double t, EffectorRun& run) {
+  (void)t;
+  if (run.d[kStart] != 0.0) return;
+  run.d[kStart] = 1.0;
+  start_accel(run.d);
+}
+
+void FuelTank::commanded(double t, EffectorRun& run) {
+  (void)t;
+  if (run.d[kStart] == 1.0) start_accel(run.d);  // before the first step only
 }
 
 MassProperties FuelTank::rigid_fuel(double m) const {
@@ -320,6 +339,7 @@ void FuelTank::after_step(double t, double dt, EffectorRun& run, StepChanges& ou
   if (d[kHaveVPrev] != 0.0 && dt > 0) d[kAccel] = ((v - v_prev) / dt - gravity_).norm();
   for (int k = 0; k < 3; ++k) d[kVPrev + k] = v[k];
   d[kHaveVPrev] = 1.0;
+  if (dt > 0) d[kStart] = 2.0;
   const double burnt = x[1] - d[kBurntApplied];
   d[kBurntApplied] = x[1];
   // Burnt mass leaves now (from the fuel as it was); transferred mass stays in the craft.
