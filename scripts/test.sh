@@ -28,5 +28,11 @@ skip=()
 if [ "$sanitize" = ON ]; then
   # Long numerical checks run in the normal build only: tests/sanitizer_skip.txt says why.
   skip=(-E "^($(grep -v -e '^#' -e '^$' tests/sanitizer_skip.txt | paste -sd'|'))")
+  while read -r re; do  # an entry that names no test has gone stale
+    if ! ctest --test-dir "$build" -N -R "^($re)" | grep -q "Test *#"; then
+      echo "error: tests/sanitizer_skip.txt: '$re' matches no test" >&2
+      exit 1
+    fi
+  done < <(grep -v -e '^#' -e '^$' tests/sanitizer_skip.txt)
 fi
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 600 "${skip[@]}"

@@ -17,7 +17,9 @@ function(tvsim_test_suite name dir)
     TVSIM_WRONG_VERSION_PLUGIN="$<TARGET_FILE:tvsim_wrong_version_plugin>"
     TVSIM_HOSTILE_PLUGIN="$<TARGET_FILE:tvsim_hostile_plugin>"
     TVSIM_SHADOW_PLUGIN="$<TARGET_FILE:tvsim_shadow_plugin>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir})
+  # NO_PRETTY_VALUES: a value-parameterized test is named by its name generator alone
+  # (Suite.Test/drchubo), without the "# GetParam() = ..." that gtest lists after it.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES LABELS ${dir})
 endfunction()
 
 # An external controller plugin, built as a shared library the way a user would.
