@@ -62,7 +62,9 @@
   </camera>
   <log decimation="10" channels="arm* ctl.*"/>
   <plot name="payload" title="Liquid in the container" channels="arm*.pour.mass" ylabel="kg"/>
-  <plot name="joints" title="Joint angles" channels="arm*.q*" ylabel="rad"/>
+  <!-- arm.q1, arm.q2 (plant=analytic) or arm_bt.joint1.q, arm_bt.joint2.q (plant=bullet):
+       the glob also matches the rates (qd), which units leaves out. -->
+  <plot name="joints" title="Joint angles" channels="arm*.q*" units="rad" ylabel="rad"/>
   <plot name="tracking" title="Tracking error" channels="ctl.e*" ylabel="rad"/>
   <plot name="torques" title="Joint torques" channels="ctl.tau*" ylabel="N m"/>
 </tvsim>

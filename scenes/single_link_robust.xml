@@ -55,8 +55,9 @@
 
   <log decimation="10" channels="link* ctl.*"/>
 
-  <!-- The seed's figures 1-3. -->
-  <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link*.q* link*.qd*"/>
+  <!-- The seed's figures 1-3. link*.q* is the link's angle and rate: units leaves out the
+       slider's position and rate (link_bt.r.q [m], link_bt.r.qd [m/s]) of plant=bullet. -->
+  <plot name="fig1_position_velocity" title="Angular position and velocity" channels="link*.q*" units="rad|rad/s"/>
   <plot name="fig1_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
   <plot name="fig2_inertia" title="Time-varying moment of inertia" channels="link*.I" ylabel="kg m^2"/>
   <plot name="fig2_disturbance" title="Time-varying disturbance" channels="link*.d" ylabel="N m"/>

@@ -64,8 +64,10 @@
 
   <log decimation="10" channels="link* ctl.*"/>
 
-  <!-- The seed's figures 4-5, and the estimates beside the truth. -->
-  <plot name="fig4_position_velocity" title="Angular position and velocity" channels="link*.q* link*.qd*"/>
+  <!-- The seed's figures 4-5, and the estimates beside the truth. link*.q* is the link's
+       angle and rate: units leaves out the slider's position and rate (link_bt.r.q [m],
+       link_bt.r.qd [m/s]) of plant=bullet. -->
+  <plot name="fig4_position_velocity" title="Angular position and velocity" channels="link*.q*" units="rad|rad/s"/>
   <plot name="fig4_tracking_error" title="Tracking error" channels="ctl.e1" ylabel="rad"/>
   <plot name="fig5_control_effort" title="Control effort (adaptive law)" channels="ctl.tau1" ylabel="N m"/>
   <plot name="inertia_estimate" title="I(t) and its estimate" channels="link*.I ctl.Ihat" ylabel="kg m^2"/>

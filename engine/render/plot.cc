@@ -35,6 +35,7 @@ struct Log {
 struct Figure {
   std::string name, title, x = "time", ylabel;
   std::vector<std::string> channels;  // patterns
+  std::vector<std::string> units;     // only the matched channels of these units (empty = all)
   int width = 1200, height = 800;
   bool declared = false;
   PlotOptions opt;
@@ -81,6 +82,7 @@ std::vector<Figure> declared_figures(const std::string& dir) {
       f.height = p.value("height", 800);
       f.opt.ylog = p.value("yscale", "linear") == "log";
       if (p.contains("labels")) for (const auto& l : p["labels"]) f.opt.labels.push_back(l.get<std::string>());
+      if (p.contains("units")) for (const auto& u : p["units"]) f.units.push_back(u.get<std::string>());
       if (p.contains("channels")) for (const auto& c : p["channels"]) f.channels.push_back(c.get<std::string>());
     } catch (const nlohmann::json::exception& e) {
       throw std::invalid_argument("run '" + dir + "': manifest.json: a plot entry is malformed: " + e.what());
@@ -547,6 +549,8 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     pllsty(1);
     PanelDrawn pd;
     pd.ylabel = ylabel;
+    pd.unit = p.unit;
+    for (const auto& c : p.curves) pd.channels.push_back(c.channel);
     pd.exponent = e;
     for (const auto& [v, s] : ticks.written) pd.yticks.push_back(s);
     if (!p.curves.empty()) {
@@ -651,11 +655,15 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
       const int xc = log.column(f.x);
       if (xc < 0) throw std::invalid_argument("plot '" + f.name + "': x channel '" + f.x + "' is not in the log of run '" + logs[r].dir + "'");
       const int tc = log.column("time");
+      std::vector<bool> taken(log.names.size(), false);  // a channel two patterns match is drawn once
       for (const auto& pat : f.channels) {
         bool any = false;
         for (std::size_t c = 0; c < log.names.size(); ++c) {
           if (int(c) == xc || !glob_match(pat, log.names[c])) continue;
+          if (!f.units.empty() && std::find(f.units.begin(), f.units.end(), log.units[c]) == f.units.end()) continue;
           any = true;
+          if (taken[c]) continue;
+          taken[c] = true;
           Curve cv;
           cv.channel = log.names[c];
           cv.description = c < log.descriptions.size() ? log.descriptions[c] : "";
@@ -689,7 +697,8 @@ std::vector<std::string> plot_runs(const std::vector<std::string>& run_dirs, con
         }
         if (!any) {
           if (!f.declared) continue;  // default figures skip what another run lacks
-          throw std::invalid_argument("plot '" + f.name + "': channel '" + pat + "' is not in the log of run '" + logs[r].dir + "'");
+          throw std::invalid_argument("plot '" + f.name + "': channel '" + pat + "' is not in the log of run '" + logs[r].dir + "'" +
+                                      (f.units.empty() ? std::string() : " in the plot's units"));
         }
       }
     }

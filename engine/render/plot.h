@@ -36,6 +36,8 @@ struct PlotRequest {
 // figure can be checked (and read by tools) without looking at its pixels.
 struct PanelDrawn {
   std::string ylabel;                   // the y axis label (PLplot text: "#u" / "#d" raise and lower)
+  std::string unit;                     // the unit of every channel in the panel (log_columns.json's)
+  std::vector<std::string> channels;    // the channels drawn, in order (one per curve and run)
   int exponent = 0;                     // the power of ten the axis is drawn in (its label's unit says so)
   std::vector<std::string> legend;      // the legend's lines, in order
   std::vector<std::string> yticks;      // the y axis's tick labels, bottom to top ("" on a log axis)
@@ -51,7 +53,7 @@ struct FigureDrawn {
 
 // Reads each run's log (engine/io/log_reader.h: log.csv or log.h5, units from
 // log_columns.json) and RUNDIR/manifest.json ("plots": [{name, title, channels: [glob...],
-// x, ylabel, width, height, yscale, xlim, ylim, window, labels}], may be absent) and writes
+// x, ylabel, width, height, yscale, xlim, ylim, window, labels, units}], may be absent) and writes
 // <out_dir>/<name>.png.
 //
 // A figure has one panel per unit: channels of different units are never drawn against

@@ -1181,6 +1181,15 @@ class Reader {
         cur.clear();
       }
     }
+    if (auto v = el.get("units")) {  // "rad|rad/s": units may hold spaces ("N m")
+      std::string cur;
+      for (char c : v->text + "|") {
+        if (c != '|') { cur += c; continue; }
+        if (trim(cur).empty()) el.fail(*v, fmt::format("expected units separated by '|', got '{}'", v->text));
+        p.units.push_back(trim(cur));
+        cur.clear();
+      }
+    }
     el.finish();
     no_children(el);
     spec_.plots.push_back(std::move(p));

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "tvsim/error.h"
 #include "engine/core/rng.h"
@@ -229,18 +230,21 @@ void Simulation::validate_outputs(bool channels_complete) {
   }
   if (opt_.plots) {
     // The plots are drawn from log.csv: their channels must be logged.
-    auto logged = [&](const std::string& pat, const std::string& except) {
+    auto logged = [&](const std::string& pat, const std::string& except, const std::vector<std::string>& units) {
       for (const Channel* c : logged_)
-        if (c->name != except && glob_match(pat, c->name)) return true;
+        if (c->name != except && glob_match(pat, c->name) &&
+            (units.empty() || std::find(units.begin(), units.end(), c->unit) != units.end()))
+          return true;
       return false;
     };
     for (const auto& p : spec_.plots) {
-      if (p.x != "time" && !logged(p.x, ""))
+      if (p.x != "time" && !logged(p.x, "", {}))
         throw InputError(p.loc, "plot", fmt::format("plot '{}': x channel '{}' is not logged", p.name, p.x));
       for (const auto& pat : p.channels)
-        if (!logged(pat, p.x))
+        if (!logged(pat, p.x, p.units))
           throw InputError(p.loc, "plot",
-                           fmt::format("plot '{}': channel pattern '{}' matches no logged channel{}", p.name, pat,
+                           fmt::format("plot '{}': channel pattern '{}' matches no logged channel{}{}", p.name, pat,
+                                       p.units.empty() ? "" : fmt::format(" in units {}", fmt::join(p.units, " | ")),
                                        spec_.log.channels.empty() ? "" : " (see <log channels>)"));
     }
   }
@@ -785,7 +789,7 @@ void Simulation::write_manifest(const std::string& dir) const {
   for (const auto& p : spec_.plots)
     plots.push_back({{"name", p.name}, {"title", p.title}, {"channels", p.channels}, {"x", p.x},
                      {"ylabel", p.ylabel}, {"width", p.width}, {"height", p.height},
-                     {"yscale", p.ylog ? "log" : "linear"}, {"labels", p.labels},
+                     {"yscale", p.ylog ? "log" : "linear"}, {"labels", p.labels}, {"units", p.units},
                      {"xlim", p.xlim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.xlim)},
                      {"ylim", p.ylim.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.ylim)},
                      {"window", p.window.empty() ? nlohmann::json(nullptr) : nlohmann::json(p.window)}});

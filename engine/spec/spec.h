@@ -231,6 +231,7 @@ struct PlotSpec {
   bool ylog = false;                      // yscale="log"
   std::vector<double> xlim, ylim, window; // empty or {low, high}; window [s] selects samples by time
   std::vector<std::string> labels;        // legend labels, one per curve
+  std::vector<std::string> units;         // only the matched channels of these units (empty = all)
   SourceLoc loc;
 };
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -251,6 +252,28 @@ TEST(PlotFigures, LegendsOfChannelsWithoutACommonPrefixKeepTheirWholeNames) {
   ASSERT_EQ(drawn.size(), 1u);
   EXPECT_EQ(drawn[0].panels.at(0).legend, (std::vector<std::string>{"q1", "q2"}));
   EXPECT_EQ(drawn[0].panels.at(0).ylabel, "arm [rad]");
+}
+
+// A plot's `units` keeps, of the channels its patterns match, those of these units
+// ("Joint angles" from arm*.q* without the rates arm.qd*); a channel two patterns match
+// is drawn once; a pattern that matches nothing in those units is an error.
+TEST(PlotFigures, UnitsKeepTheirChannelsAndAChannelIsDrawnOnce) {
+  const std::string run = make_run("units", {{"arm.q1", "rad"}, {"arm.q2", "rad"}, {"arm.qd1", "rad/s"}, {"arm.qd2", "rad/s"}},
+                                   [](double t) { return std::vector<double>{std::sin(t), std::cos(t), std::cos(t), -std::sin(t)}; },
+                                   R"({"name": "angles", "channels": ["arm.q*"], "units": ["rad"], "width": 800, "height": 500},
+                                      {"name": "both", "channels": ["arm.q*", "arm.qd*"], "width": 800, "height": 500})");
+  std::vector<FigureDrawn> drawn;
+  plot_runs({run}, {}, &drawn);
+  ASSERT_EQ(drawn.size(), 2u);
+  ASSERT_EQ(drawn[0].panels.size(), 1u);
+  EXPECT_EQ(drawn[0].panels[0].unit, "rad");
+  EXPECT_EQ(drawn[0].panels[0].channels, (std::vector<std::string>{"arm.q1", "arm.q2"}));
+  ASSERT_EQ(drawn[1].panels.size(), 2u);
+  EXPECT_EQ(drawn[1].panels[1].unit, "rad/s");
+  EXPECT_EQ(drawn[1].panels[1].channels, (std::vector<std::string>{"arm.qd1", "arm.qd2"}));
+  const std::string none = make_run("units_none", {{"arm.q1", "rad"}}, [](double t) { return std::vector<double>{t}; },
+                                    R"({"name": "p", "channels": ["arm.q*"], "units": ["m"], "width": 800, "height": 500})");
+  EXPECT_THROW(plot_runs({none}), std::invalid_argument);
 }
 
 // Two runs overlaid (a two-run report): every legend line names its run, and the legend

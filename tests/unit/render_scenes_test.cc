@@ -4,11 +4,13 @@
 // of them stops being drawn.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "controllers/builtin.h"
+#include "engine/render/plot.h"
 #include "engine/scene/load.h"
 #include "engine/sim/simulation.h"
 #include "tests/unit/render_helpers.h"
@@ -193,6 +195,84 @@ TEST(RenderScenes, EveryShippedCameraFramesItsSubject) {
     (void)jf;
   }
   EXPECT_GE(cameras, 8);
+}
+
+// Every shipped scene's plots show what their titles and labels say, whichever plant the
+// scene runs on. Each scene runs for a few steps on each plant it offers (plant=analytic
+// and plant=bullet when it declares both an analytic plant and a multibody), its plots are
+// drawn, and what each figure drew (its panels, one per unit, and their channels) is read
+// back from the plot's layout data:
+//  - a figure whose scene gives it a y label ("rad") draws one panel: its channels share
+//    one unit (a glob like arm*.q* for "Joint angles" also took the rates, arm.qd1 [rad/s]);
+//  - a figure draws the same units, with as many curves of each, on every plant (the
+//    Bullet twin's extra joints, a slider's position [m], are not "angular position");
+//  - no channel is drawn twice (two patterns of a plot that match it, link*.q* link*.qd*).
+TEST(RenderScenes, EveryShippedPlotShowsOneQuantityPerLabelOnEveryPlant) {
+  int figures = 0;
+  for (const auto& e : fs::directory_iterator(kScenes)) {
+    if (e.path().extension() != ".xml") continue;
+    const std::string scene = e.path().filename().string();
+    const SceneSpec spec = load_scene(e.path().string());
+    if (spec.plots.empty()) continue;
+    std::vector<std::string> plants = {""};
+    if (spec.params.count("plant")) {
+      LoadOptions a, b;
+      a.overrides["plant"] = "analytic";
+      b.overrides["plant"] = "bullet";
+      const SceneSpec sa = load_scene(e.path().string(), a);
+      if (sa.analytic && !sa.bodies.empty()) plants = {"analytic", "bullet"};
+    }
+    // figure name -> unit -> curves, per plant
+    std::vector<std::map<std::string, std::map<std::string, int>>> shown;
+    for (const auto& plant : plants) {
+      const std::string what = scene + (plant.empty() ? "" : " (plant=" + plant + ")");
+      const std::string dir = fresh_dir("plots_" + e.path().stem().string() + (plant.empty() ? "" : "_" + plant));
+      std::vector<std::pair<std::string, std::string>> set;
+      if (!plant.empty()) set.push_back({"plant", plant});
+      run_briefly(scene, 0.0, dir, set, [](SceneSpec& s) {
+        s.physics.duration = 20 * s.physics.dt;
+        s.log.decimation = 1;
+        s.cameras.clear();
+      });
+      std::vector<FigureDrawn> drawn;
+      PlotRequest req;
+      req.width = 400;
+      req.height = 300;
+      req.out_dir = dir + "/plots";
+      plot_runs({dir}, req, &drawn);
+      EXPECT_EQ(drawn.size(), spec.plots.size()) << what;
+      auto& mine = shown.emplace_back();
+      for (std::size_t i = 0; i < drawn.size() && i < spec.plots.size(); ++i) {
+        const PlotSpec& ps = spec.plots[i];
+        const FigureDrawn& fd = drawn[i];
+        ++figures;
+        std::string panels;
+        for (const auto& p : fd.panels) {
+          panels += " [" + p.unit + ":";
+          for (const auto& c : p.channels) panels += " " + c;
+          panels += "]";
+          mine[ps.name][p.unit] = int(p.channels.size());
+          for (std::size_t a = 0; a < p.channels.size(); ++a)
+            for (std::size_t b = 0; b < a; ++b)
+              EXPECT_NE(p.channels[a], p.channels[b]) << what << ": plot '" << ps.name << "' draws " << p.channels[a] << " twice";
+        }
+        if (!ps.ylabel.empty()) {
+          EXPECT_EQ(fd.panels.size(), 1u) << what << ": plot '" << ps.name << "' (\"" << ps.title << "\", ylabel \""
+                                          << ps.ylabel << "\") at line " << ps.loc.line << " draws" << panels;
+        }
+        std::printf("%s: %s:%s\n", what.c_str(), ps.name.c_str(), panels.c_str());
+      }
+    }
+    for (std::size_t k = 1; k < shown.size(); ++k)
+      for (const auto& [name, units] : shown[0]) {
+        std::string a, b;
+        for (const auto& [u, n] : units) a += " " + std::to_string(n) + " x [" + u + "]";
+        for (const auto& [u, n] : shown[k][name]) b += " " + std::to_string(n) + " x [" + u + "]";
+        EXPECT_EQ(a, b) << scene << ": plot '" << name << "' draws" << a << " on plant=" << plants[0] << " but" << b
+                        << " on plant=" << plants[k];
+      }
+  }
+  EXPECT_GE(figures, 60);
 }
 
 }  // namespace
