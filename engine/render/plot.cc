@@ -303,8 +303,8 @@ bool same_samples(const Curve& a, const Curve& b, double range) {
 // labels written by tvsim with the decimals the step needs, so PLplot never writes a
 // floating multiplier ("(x10^-2)"): the only power of ten an axis shows is the one in its
 // label's unit (axis_exponent, axis_label).
-double tick_step(double lo, double hi) {
-  const double raw = (hi - lo) / 6.0;
+double tick_step(double lo, double hi, double intervals = 6.0) {
+  const double raw = (hi - lo) / intervals;
   if (!(raw > 0.0) || !std::isfinite(raw)) return 1.0;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double m = raw / mag;
@@ -404,6 +404,40 @@ double legend_text_width(const std::vector<Panel>& panels, int width, int height
   return std::max(0.0, w);
 }
 
+// The widest of `texts` [page width] and the character height [page width], as PLplot
+// lays text out with cairo's font metrics at `char_scale`: measured, like the legends, on
+// a page of the figure's size that is thrown away.
+void text_metrics(const std::vector<std::string>& texts, int width, int height, double char_scale, double& widest,
+                  double& char_height) {
+  PLINT cur = 0;
+  plgstrm(&cur);
+  PLINT stream = 0;
+  plmkstrm(&stream);
+  plsdev("pngcairo");
+  plsfnam("/dev/null");
+  plspage(0, 0, width, height, 0, 0);
+  plinit();
+  pladv(0);
+  plvpor(0.0, 1.0, 0.0, 1.0);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plschr(0, char_scale);
+  PLFLT def = 0, ht = 0, xmin = 0, xmax = 1, ymin = 0, ymax = 1;
+  plgchr(&def, &ht);
+  plgspa(&xmin, &xmax, &ymin, &ymax);
+  char_height = xmax > xmin ? ht / (xmax - xmin) : 0.02;
+  Panel p;
+  for (const auto& t : texts) {
+    Curve c;
+    c.label = t;
+    p.curves.push_back(c);
+  }
+  // The legend's width less its line samples: the widest text and the legend's padding
+  // (about a character height: more than the text, a safe measure of it).
+  widest = p.curves.empty() ? 0.0 : std::max(0.0, draw_legend(p, 1.0) - kLegendLine);
+  plend1();
+  plsstrm(cur);
+}
+
 // Replaces every " (<run name>)" in s by " (run <k>)".
 void shorten_runs(std::string& s, const std::vector<std::string>& runs) {
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -427,9 +461,61 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
   std::lock_guard<std::mutex> lk(pl_lock());
   const std::size_t np = std::max<std::size_t>(1, panels.size());
   const double char_scale = np > 2 ? 0.85 : 1.0;
-  // The plot's right edge leaves room for the widest legend (long run names in an overlay
-  // of runs): the plot narrows down to half the page, then the legend's text shrinks.
-  const double left = 0.10, margin = 0.01;
+  // Each panel's y range, power of ten and ticks, before the layout: the left margin holds
+  // the widest tick label and, beyond it, the axis label (its superscript too).
+  struct Axis {
+    double y0 = 0, y1 = 1;
+    int e = 0;
+    TickLabels ticks;
+  };
+  std::vector<Axis> axes(panels.size());
+  std::vector<std::string> tick_texts;
+  for (std::size_t k = 0; k < panels.size(); ++k) {
+    Panel& p = panels[k];
+    Axis& a = axes[k];
+    double y0 = INFINITY, y1 = -INFINITY;
+    for (auto& c : p.curves) {
+      if (opt.ylog) for (double& y : c.y) y = y != 0 ? std::log10(std::abs(y)) : NAN;  // magnitudes
+      for (std::size_t i = 0; i < c.y.size(); ++i) {
+        if (!std::isfinite(c.y[i]) || !std::isfinite(c.x[i]) || c.x[i] < x0 || c.x[i] > x1) continue;
+        y0 = std::min(y0, c.y[i]);
+        y1 = std::max(y1, c.y[i]);
+      }
+    }
+    nice_range(y0, y1, opt.ylog);
+    if (opt.ylim) {
+      y0 = (*opt.ylim)[0];
+      y1 = (*opt.ylim)[1];
+      if (opt.ylog) { y0 = y0 > 0 ? std::log10(y0) : y1 > 0 ? std::log10(y1) - 6 : 0; y1 = y1 > 0 ? std::log10(y1) : y0 + 1; }
+    }
+    a.e = opt.ylog ? 0 : axis_exponent(y0, y1);
+    if (a.e != 0) {
+      const double sc = std::pow(10.0, -a.e);
+      y0 *= sc, y1 *= sc;
+      for (auto& c : p.curves) for (double& y : c.y) y *= sc;
+    }
+    a.y0 = y0, a.y1 = y1;
+    // Stacked panels are short: fewer ticks, so that their labels do not run together.
+    a.ticks.step = opt.ylog ? 0.0 : tick_step(y0, y1, np > 2 ? 3.0 : np > 1 ? 4.0 : 6.0);
+    if (!opt.ylog) {
+      a.ticks.decimals = std::max(0, int(-std::floor(std::log10(a.ticks.step) + 1e-9)));
+      for (double v = std::ceil(y0 / a.ticks.step - 1e-9) * a.ticks.step; v <= y1 + 1e-9 * a.ticks.step; v += a.ticks.step)
+        tick_texts.push_back(tick_text(v, a.ticks));
+    } else {
+      for (double v = std::ceil(y0); v <= y1; v += 1.0) tick_texts.push_back(fmt::format("10{}", int(v)));
+    }
+  }
+  // At least the room of "-0.00": figures of ordinary values keep one frame.
+  tick_texts.push_back("-0.00");
+  double tick_w = 0, ch = 0.02;  // [page width]
+  text_metrics(tick_texts, width, height, char_scale, tick_w, ch);
+  // PLplot writes the y tick labels 0.5 character heights left of the frame; the axis
+  // label's baseline goes beyond the widest of them (and the measure's padding), and its
+  // glyphs (a superscript reaches 1.6 character heights) end a margin short of the page's
+  // edge.
+  const double ylabel_disp = 0.5 + tick_w / std::max(ch, 1e-6) + 0.3;
+  const double margin = 0.01;
+  const double left = std::max(0.10, margin + (ylabel_disp + 1.7) * ch);
   // Runs whose names are too long for the legend (overlays of several runs) are named
   // "run 1", "run 2" there, with a key under the figure: "run 1: <name>".
   double right = 0.73, text_scale = 0.7;
@@ -456,7 +542,7 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
   right = std::max(right, 0.5);
   begin_page(tmp, width, height);
   const double line_h = 0.03 * char_scale * 800.0 / std::max(height, 100);  // [page height] a line of the key
-  const double top = 0.875, bottom = 0.115 + line_h * double(key.size()), gap = np > 1 ? 0.07 : 0.0;
+  const double top = np > 1 ? 0.86 : 0.875, bottom = 0.125 + line_h * double(key.size()), gap = np > 1 ? 0.095 : 0.0;
   const double h = (top - bottom - gap * double(np - 1)) / double(np);
   plschr(0, char_scale);
   if (drawn) {
@@ -466,34 +552,14 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
   }
   for (std::size_t k = 0; k < panels.size(); ++k) {
     Panel& p = panels[k];
-    double y0 = INFINITY, y1 = -INFINITY;
-    for (auto& c : p.curves) {
-      if (opt.ylog) for (double& y : c.y) y = y != 0 ? std::log10(std::abs(y)) : NAN;  // magnitudes
-      for (std::size_t i = 0; i < c.y.size(); ++i) {
-        if (!std::isfinite(c.y[i]) || !std::isfinite(c.x[i]) || c.x[i] < x0 || c.x[i] > x1) continue;
-        y0 = std::min(y0, c.y[i]);
-        y1 = std::max(y1, c.y[i]);
-      }
-    }
-    nice_range(y0, y1, opt.ylog);
-    if (opt.ylim) {
-      y0 = (*opt.ylim)[0];
-      y1 = (*opt.ylim)[1];
-      if (opt.ylog) { y0 = y0 > 0 ? std::log10(y0) : y1 > 0 ? std::log10(y1) - 6 : 0; y1 = y1 > 0 ? std::log10(y1) : y0 + 1; }
-    }
-    const int e = opt.ylog ? 0 : axis_exponent(y0, y1);
-    if (e != 0) {
-      const double s = std::pow(10.0, -e);
-      y0 *= s, y1 *= s;
-      for (auto& c : p.curves) for (double& y : c.y) y *= s;
-    }
+    const double y0 = axes[k].y0, y1 = axes[k].y1;
+    const int e = axes[k].e;
     const std::string ylabel = axis_label(ylabels[k], e);
     const double vtop = top - double(k) * (h + gap), vbot = vtop - h;
     plvpor(left, right, vbot, vtop);
     plwind(x0, x1, y0, y1);
-    TickLabels ticks;
-    ticks.step = opt.ylog ? 0.0 : tick_step(y0, y1);
-    if (!opt.ylog) ticks.decimals = std::max(0, int(-std::floor(std::log10(ticks.step) + 1e-9)));
+    TickLabels ticks = axes[k].ticks;
+    ticks.written.clear();
     const std::string ylog = opt.ylog ? "l" : "o";
     if (!opt.ylog) plslabelfunc(label_tick, &ticks);
     plcol0(2);
@@ -505,23 +571,23 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     plbox(last ? "bcnst" : "bcst", 0, 0, ("bcnstv" + ylog).c_str(), ticks.step, 0);
     plslabelfunc(nullptr, nullptr);
     if (panels.size() == 1) {
-      plmtex("l", 5.0, 0.5, 0.5, ylabel.c_str());
+      plmtex("l", ylabel_disp, 0.5, 0.5, ylabel.c_str());
     } else {
       // Stacked panels are too short for a long axis label: the quantity goes above the
       // panel, the unit on the axis.
       const auto lb = ylabel.rfind(" [");
-      plmtex("t", 0.6, 0.0, 0.0, ylabel.c_str());
-      plmtex("l", 5.0, 0.5, 0.5, (lb == std::string::npos ? std::string() : ylabel.substr(lb + 1)).c_str());
+      plmtex("t", 1.2, 0.0, 0.0, ylabel.c_str());
+      plmtex("l", ylabel_disp, 0.5, 0.5, (lb == std::string::npos ? std::string() : ylabel.substr(lb + 1)).c_str());
     }
-    if (k == 0) plmtex("t", panels.size() > 1 ? 2.6 : 2.4, 0.5, 0.5, pl_text(title).c_str());
-    if (last) plmtex("b", 2.8, 0.5, 0.5, pl_text(xlabel).c_str());
+    if (k == 0) plmtex("t", panels.size() > 1 ? 3.0 : 2.4, 0.5, 0.5, pl_text(title).c_str());
+    if (last) plmtex("b", 3.2, 0.5, 0.5, pl_text(xlabel).c_str());
     if (last)
       for (std::size_t i = 0; i < key.size(); ++i) {
         // The key's lines start at the page's left margin, one line style per run.
         static const char* kStyles[] = {"solid", "short dashes", "long dashes", "long dashes, short gaps"};
         const std::size_t st = i % 8;
         const std::string style = st < 4 ? kStyles[st] : "line pattern " + std::to_string(st + 1);
-        plmtex("b", 4.6 + 1.4 * double(i), -left / (right - left) + 0.01, 0.0, pl_text(key[i] + "  (" + style + ")").c_str());
+        plmtex("b", 5.0 + 1.4 * double(i), -left / (right - left) + 0.01, 0.0, pl_text(key[i] + "  (" + style + ")").c_str());
       }
     // Clip to the panel (axis limits may cut curves).
     for (const auto& c : p.curves) {
@@ -550,6 +616,7 @@ void draw_figure(const std::string& path, const std::string& title, std::vector<
     PanelDrawn pd;
     pd.ylabel = ylabel;
     pd.unit = p.unit;
+    pd.frame_left = left, pd.frame_right = right, pd.frame_bottom = vbot, pd.frame_top = vtop;
     for (const auto& c : p.curves) pd.channels.push_back(c.channel);
     pd.exponent = e;
     for (const auto& [v, s] : ticks.written) pd.yticks.push_back(s);

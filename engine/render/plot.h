@@ -42,6 +42,8 @@ struct PanelDrawn {
   std::vector<std::string> legend;      // the legend's lines, in order
   std::vector<std::string> yticks;      // the y axis's tick labels, bottom to top ("" on a log axis)
   double legend_left = 0, legend_right = 0;  // the legend box's horizontal extent [page width fraction]
+  // The panel's frame [page width and height fractions, y up from the page's bottom].
+  double frame_left = 0, frame_right = 0, frame_bottom = 0, frame_top = 0;
 };
 struct FigureDrawn {
   std::string file, title, xlabel;

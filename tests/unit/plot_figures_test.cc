@@ -276,6 +276,83 @@ TEST(PlotFigures, UnitsKeepTheirChannelsAndAChannelIsDrawnOnce) {
   EXPECT_THROW(plot_runs({none}), std::invalid_argument);
 }
 
+// Nothing a figure writes touches the page's edge or a panel's frame, and labels keep
+// clear of each other, at three page sizes: the y axis label (with the power of ten's
+// superscript, "[10^-6 rad]") left of the widest tick label, a stacked panel's quantity
+// above its frame, the x label below the x tick labels. Where the frames are is read
+// from the figure's layout data; what is drawn, from its pixels.
+TEST(PlotFigures, LabelsKeepClearOfTheFramesTheTickLabelsAndThePageEdge) {
+  const auto row = [](double t) { return std::vector<double>{4e-6 * std::sin(t), -0.07 * t, 120 + 30 * std::sin(t), -4.0 * std::sin(t)}; };
+  const std::vector<std::pair<std::string, std::string>> cols = {{"ctl.e1", "rad"}, {"arm.joint2.qd", "rad/s"}, {"arm.joint1.tau", "N m"}, {"ctl.e2", "rad"}};
+  for (const auto& [w, h] : {std::pair{1200, 800}, std::pair{800, 500}, std::pair{640, 400}}) {
+    const std::string size = std::to_string(w) + "x" + std::to_string(h);
+    const std::string sz = R"(, "width": )" + std::to_string(w) + R"(, "height": )" + std::to_string(h) + "}";
+    // One panel with the exponent; two stacked panels; one panel with and without a label.
+    const std::string run = make_run("clear" + size, cols, row,
+                                     R"({"name": "one", "title": "Tracking error", "channels": ["ctl.e1"])" + sz +
+                                         R"(, {"name": "two", "title": "Joint rate and torque", "channels": ["arm.*"])" + sz +
+                                         R"(, {"name": "lab", "title": "Tracking error", "ylabel": "tracking error [rad]", "channels": ["ctl.e2"])" + sz +
+                                         R"(, {"name": "lab_bare", "title": "Tracking error", "ylabel": " ", "channels": ["ctl.e2"])" + sz);
+    std::vector<FigureDrawn> drawn;
+    const auto files = plot_runs({run}, {}, &drawn);
+    ASSERT_EQ(files.size(), 4u);
+    const PngImage one = read_png(files[0]), two = read_png(files[1]), lab = read_png(files[2]), bare = read_png(files[3]);
+    const auto dark = [](const PngImage& im, int x, int y) {
+      const auto* p = &im.data[(std::size_t(y) * std::size_t(im.width) + std::size_t(x)) * std::size_t(im.channels)];
+      return p[0] + p[1] + p[2] < 3 * 160;
+    };
+    for (const PngImage* im : {&one, &two, &lab}) {
+      long edge = 0;
+      for (int y = 0; y < im->height; ++y)
+        for (int x = 0; x < im->width; ++x)
+          edge += (x < 3 || y < 3 || x >= im->width - 3 || y >= im->height - 3) && dark(*im, x, y);
+      EXPECT_EQ(edge, 0) << size << ": ink on the page's edge";
+    }
+    ASSERT_EQ(drawn[0].panels.size(), 1u);
+    ASSERT_EQ(drawn[1].panels.size(), 2u);
+    EXPECT_NE(drawn[0].panels[0].ylabel.find("10#u-6#d"), std::string::npos) << drawn[0].panels[0].ylabel;
+    const auto X = [&](double f) { return int(std::lround(f * w)); };
+    const auto Y = [&](double f) { return int(std::lround((1.0 - f) * h)); };  // page fraction (y up) -> row
+    // The y label ends 4 px or more left of the widest tick label (the same figure with a
+    // blank label shows where the tick labels begin).
+    const PanelDrawn& p1 = drawn[2].panels.at(0);
+    EXPECT_EQ(drawn[3].panels.at(0).frame_left, p1.frame_left);
+    int ticks_from = X(p1.frame_left);
+    for (int y = Y(p1.frame_top); y < Y(p1.frame_bottom); ++y)
+      for (int x = 0; x < X(p1.frame_left) - 1; ++x)
+        if (dark(bare, x, y)) ticks_from = std::min(ticks_from, x);
+    int label_to = -1;
+    for (int y = Y(p1.frame_top); y < Y(p1.frame_bottom); ++y)
+      for (int x = 0; x < ticks_from; ++x)
+        if (dark(lab, x, y)) label_to = std::max(label_to, x);
+    ASSERT_GE(label_to, 0) << size << ": no y label (tick labels from x = " << ticks_from << ", frame at x = " << X(p1.frame_left) << ")";
+    EXPECT_LE(label_to, ticks_from - 4) << size << ": the y label touches the tick labels";
+    // The rows just above a stacked panel's frame (its quantity's descenders) are clear.
+    for (const PanelDrawn& p : drawn[1].panels) {
+      long ink = 0;
+      for (int y = Y(p.frame_top) - 3; y < Y(p.frame_top) - 1; ++y)
+        for (int x = X(p.frame_left) + 2; x < X(p.frame_right) - 2; ++x) ink += dark(two, x, y);
+      EXPECT_EQ(ink, 0) << size << ": the label above panel '" << p.ylabel << "' touches its frame";
+    }
+    // Below the last frame: the x tick labels, a gap of 3 rows or more, the x label.
+    const PanelDrawn& last = drawn[1].panels.back();
+    std::vector<bool> inked;
+    for (int y = Y(last.frame_bottom) + 2; y < h; ++y) {
+      bool any = false;
+      for (int x = X(last.frame_left); x < X(last.frame_right); ++x) any = any || dark(two, x, y);
+      inked.push_back(any);
+    }
+    std::vector<std::pair<int, int>> runs;  // [first, last] inked rows
+    for (int i = 0; i < int(inked.size()); ++i)
+      if (inked[std::size_t(i)]) {
+        if (runs.empty() || runs.back().second != i - 1) runs.push_back({i, i});
+        else runs.back().second = i;
+      }
+    ASSERT_GE(runs.size(), 2u) << size << ": the x label runs into the x tick labels";
+    EXPECT_GE(runs[1].first - runs[0].second - 1, 3) << size << ": the x label is too close to the tick labels";
+  }
+}
+
 // Two runs overlaid (a two-run report): every legend line names its run, and the legend
 // box ends inside the page however long the run directories' names are.
 TEST(PlotFigures, LegendsOfOverlaidRunsWithLongNamesFitOnThePage) {
