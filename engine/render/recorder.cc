@@ -967,6 +967,16 @@ FrameCheck FrameRecorder::checker() {
         for (const auto& c : a.channels)
           if (!has_channel(c))
             throw InputError(a.loc, "camera", "arrow '" + a.name + "': channel '" + c + "' is not in the log");
+      // The readouts of the overlays shown (payload, particles, fuel): their channels come
+      // from the scene's elements, which a plant that is not the one they sit on lacks.
+      for (const auto& [key, shown] : {std::pair<const char*, bool>{"particles", cam.show_particles},
+                                       {"payload", cam.show_payload}, {"fuel", cam.show_fuel}}) {
+        if (!shown) continue;
+        for (const auto& r : I.readouts[key])
+          if (!has_channel(r.channel))
+            throw InputError(cam.spec.overlays.loc_of(key), "camera",
+                             std::string("overlay '") + key + "': channel '" + r.channel + "' is not in the log");
+      }
     }
   };
 }

@@ -118,6 +118,19 @@ TEST(Cli, UnknownControllerTypeNamesTheLine) {
   EXPECT_THAT(r.err, HasSubstr("e2e_plugin.xml:16: error: <controller>: unknown controller type 'no_such_controller'"));
 }
 
+// A camera overlay whose readout the plant does not have (pouring_outflow's payload
+// readout is the Bullet arm's outflow; plant=analytic has none) is refused by check, as by
+// run before its first step, at the overlay's line. (run failed at its first frame.)
+TEST(Cli, CheckRefusesAnOverlayReadoutThePlantLacks) {
+  const std::string dir = fresh_dir("overlay_readout").string();
+  auto c = run_tvsim("check " + scene("scenes/pouring_outflow.xml") + " --set plant=analytic");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_THAT(c.err, HasSubstr("pouring_outflow.xml:61: error: <camera>: overlay 'payload': channel 'arm_bt.pour.mass' is not in the log"));
+  auto r = run_tvsim("run -q " + scene("scenes/pouring_outflow.xml") + " --set plant=analytic --out " + dir + "/run");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("pouring_outflow.xml:61: error: <camera>: overlay 'payload'"));
+}
+
 TEST(Cli, DivergenceStopsTheRunNamesTheQuantityAndKeepsTheLog) {
   auto d = fresh_dir("blowup");
   auto r = run_tvsim("run " + fixture("scenes/e2e_blow_up.xml") + plugin_args(TVSIM_EXAMPLE_PLUGIN) +
