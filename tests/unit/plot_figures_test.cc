@@ -284,7 +284,8 @@ TEST(PlotFigures, UnitsKeepTheirChannelsAndAChannelIsDrawnOnce) {
 TEST(PlotFigures, LabelsKeepClearOfTheFramesTheTickLabelsAndThePageEdge) {
   const auto row = [](double t) { return std::vector<double>{4e-6 * std::sin(t), -0.07 * t, 120 + 30 * std::sin(t), -4.0 * std::sin(t)}; };
   const std::vector<std::pair<std::string, std::string>> cols = {{"ctl.e1", "rad"}, {"arm.joint2.qd", "rad/s"}, {"arm.joint1.tau", "N m"}, {"ctl.e2", "rad"}};
-  for (const auto& [w, h] : {std::pair{1200, 800}, std::pair{800, 500}, std::pair{640, 400}}) {
+  for (const auto& wh : {std::pair{1200, 800}, std::pair{800, 500}, std::pair{640, 400}}) {
+    const int w = wh.first, h = wh.second;  // named variables: clang 14 lambdas cannot capture structured bindings
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     const std::string sz = R"(, "width": )" + std::to_string(w) + R"(, "height": )" + std::to_string(h) + "}";
     // One panel with the exponent; two stacked panels; one panel with and without a label.
