@@ -380,27 +380,43 @@ double draw_legend(const Panel& p, double text_scale) {
   return lw;
 }
 
+// A PLplot stream on a page of the figure's size that is thrown away (/dev/null), for
+// measuring text as PLplot lays it out with cairo's font metrics; the stream that was
+// current comes back when it ends.
+class MeasuringPage {
+ public:
+  MeasuringPage(int width, int height, double char_scale) {
+    plgstrm(&previous_);
+    PLINT stream = 0;
+    plmkstrm(&stream);
+    plsdev("pngcairo");
+    plsfnam("/dev/null");
+    plspage(0, 0, width, height, 0, 0);
+    plinit();
+    pladv(0);
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    plschr(0, char_scale);
+  }
+  ~MeasuringPage() {
+    plend1();
+    plsstrm(previous_);
+  }
+  MeasuringPage(const MeasuringPage&) = delete;
+  MeasuringPage& operator=(const MeasuringPage&) = delete;
+
+ private:
+  PLINT previous_ = 0;
+};
+
 // The widest legend's width without its line samples [page width], as PLplot lays it out
 // with cairo's font metrics: measured on a page of the figure's size that is thrown away.
 double legend_text_width(const std::vector<Panel>& panels, int width, int height, double char_scale,
                          double text_scale) {
-  PLINT cur = 0;
-  plgstrm(&cur);
-  PLINT stream = 0;
-  plmkstrm(&stream);
-  plsdev("pngcairo");
-  plsfnam("/dev/null");
-  plspage(0, 0, width, height, 0, 0);
-  plinit();
-  pladv(0);
-  plvpor(0.0, 1.0, 0.0, 1.0);
-  plwind(0.0, 1.0, 0.0, 1.0);
-  plschr(0, char_scale);
+  const MeasuringPage page(width, height, char_scale);
   double w = 0.0;
   for (const auto& p : panels)
     if (!p.curves.empty()) w = std::max(w, draw_legend(p, text_scale) - kLegendLine);
-  plend1();
-  plsstrm(cur);
   return std::max(0.0, w);
 }
 
@@ -409,18 +425,7 @@ double legend_text_width(const std::vector<Panel>& panels, int width, int height
 // a page of the figure's size that is thrown away.
 void text_metrics(const std::vector<std::string>& texts, int width, int height, double char_scale, double& widest,
                   double& char_height) {
-  PLINT cur = 0;
-  plgstrm(&cur);
-  PLINT stream = 0;
-  plmkstrm(&stream);
-  plsdev("pngcairo");
-  plsfnam("/dev/null");
-  plspage(0, 0, width, height, 0, 0);
-  plinit();
-  pladv(0);
-  plvpor(0.0, 1.0, 0.0, 1.0);
-  plwind(0.0, 1.0, 0.0, 1.0);
-  plschr(0, char_scale);
+  const MeasuringPage page(width, height, char_scale);
   PLFLT def = 0, ht = 0, xmin = 0, xmax = 1, ymin = 0, ymax = 1;
   plgchr(&def, &ht);
   plgspa(&xmin, &xmax, &ymin, &ymax);
@@ -434,8 +439,6 @@ void text_metrics(const std::vector<std::string>& texts, int width, int height, 
   // The legend's width less its line samples: the widest text and the legend's padding
   // (about a character height: more than the text, a safe measure of it).
   widest = p.curves.empty() ? 0.0 : std::max(0.0, draw_legend(p, 1.0) - kLegendLine);
-  plend1();
-  plsstrm(cur);
 }
 
 // Replaces every " (<run name>)" in s by " (run <k>)".
