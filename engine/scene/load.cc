@@ -80,6 +80,18 @@ std::vector<std::string> split_words(const std::string& text) {
   return out;
 }
 
+// "a|b c|d" -> {"a", "b c", "d"}: items that may hold spaces, each trimmed.
+std::vector<std::string> split_bars(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text + "|") {
+    if (c != '|') { cur += c; continue; }
+    out.push_back(trim(cur));
+    cur.clear();
+  }
+  return out;
+}
+
 bool valid_name(const std::string& s) {
   if (s.empty()) return false;
   for (char c : s) {
@@ -1173,22 +1185,11 @@ class Reader {
       }
     }
     if (p.ylog && !p.ylim.empty() && !(p.ylim[0] > 0)) el.fail(*el.get("ylim"), "a log scale needs ylim > 0");
-    if (auto v = el.get("labels")) {  // "a|b|c": labels may hold spaces and any UTF-8
-      std::string cur;
-      for (char c : v->text + "|") {
-        if (c != '|') { cur += c; continue; }
-        p.labels.push_back(trim(cur));
-        cur.clear();
-      }
-    }
+    if (auto v = el.get("labels")) p.labels = split_bars(v->text);  // "a|b|c": labels may hold spaces and any UTF-8
     if (auto v = el.get("units")) {  // "rad|rad/s": units may hold spaces ("N m")
-      std::string cur;
-      for (char c : v->text + "|") {
-        if (c != '|') { cur += c; continue; }
-        if (trim(cur).empty()) el.fail(*v, fmt::format("expected units separated by '|', got '{}'", v->text));
-        p.units.push_back(trim(cur));
-        cur.clear();
-      }
+      p.units = split_bars(v->text);
+      for (const auto& u : p.units)
+        if (u.empty()) el.fail(*v, fmt::format("expected units separated by '|', got '{}'", v->text));
     }
     el.finish();
     no_children(el);

@@ -18,17 +18,10 @@
 namespace tvsim {
 namespace {
 
+using test::ChannelGetters;
 using test::element;
 using test::hub_scene;
 using test::plant_of;
-
-struct Getters : Channels {
-  std::map<std::string, std::function<double()>> get;
-  using Channels::add;
-  void add(const std::string& name, const std::string&, const std::string&, std::function<double()> g) override {
-    get[name] = std::move(g);
-  }
-};
 
 double crossing_frequency(const std::vector<double>& t, const std::vector<double>& y) {
   std::vector<double> z;
@@ -49,7 +42,7 @@ TEST(SloshFrequency, SpringModeOnALightHubRunsAtTheCoupledFrequency) {
                                                        {"frequency", "2"}, {"axis", "1 0 0"}, {"q0", "0.01"}})}));
   auto w = make_bullet_world(s);
   BulletPlant& p = plant_of(*w);
-  Getters ch;
+  ChannelGetters ch;
   p.declare_channels(ch);
   const int link = p.link_index("t_s");
   ASSERT_GE(link, 0);
@@ -90,7 +83,7 @@ TEST(SloshFrequency, PendulumOnALightHubRunsAtTheCoupledFrequency) {
                                                     {"isp", "1e15"}, {"tanks", "t"}}));
   auto w = make_bullet_world(s);
   BulletPlant& p = plant_of(*w);
-  Getters ch;
+  ChannelGetters ch;
   p.declare_channels(ch);
   const int link = p.link_index("t_p");
   ASSERT_GE(link, 0);
@@ -136,7 +129,7 @@ TEST(SloshFrequency, PendulumOnAStillHubCountsTheBobsOwnInertia) {
                                                     {"isp", "1e30"}, {"tanks", "t"}}));
   auto w = make_bullet_world(s);
   BulletPlant& p = plant_of(*w);
-  Getters ch;
+  ChannelGetters ch;
   p.declare_channels(ch);
   const int link = p.link_index("t_p");
   ASSERT_GE(link, 0);

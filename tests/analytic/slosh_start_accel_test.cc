@@ -26,24 +26,18 @@
 
 namespace tvsim {
 
-// The steppers by name in the tests' names and messages (internal: another test may print them too).
-static void PrintTo(Integrator i, std::ostream* os) {
-  *os << (i == Integrator::Bullet ? "bullet" : i == Integrator::Rk4 ? "rk4" : "dopri5");
+static const char* stepper_name(Integrator i) {
+  return i == Integrator::Bullet ? "Bullet" : i == Integrator::Rk4 ? "Rk4" : "Dopri5";
 }
+// The steppers by name in the tests' names and messages (internal: another test may print them too).
+static void PrintTo(Integrator i, std::ostream* os) { *os << stepper_name(i); }
 
 namespace {
 
+using test::ChannelGetters;
 using test::element;
 using test::hub_scene;
 using test::plant_of;
-
-struct Getters : Channels {
-  std::map<std::string, std::function<double()>> get;
-  using Channels::add;
-  void add(const std::string& name, const std::string&, const std::string&, std::function<double()> g) override {
-    get[name] = std::move(g);
-  }
-};
 
 constexpr double kXi = 1.8412, kE = 0.004;
 constexpr double kThrust = 19.0, kSide = 3.8, kMass = 38.0, kL = 0.1, kR = 0.15, kRho = 1000.0, kFill2 = 8.0;
@@ -83,17 +77,34 @@ Closed closed_form(double a) {
   return {std::sqrt(a / kL / (1.0 + kE)), std::sqrt(w2), m1 * w2};
 }
 
-class SloshStartAccel : public ::testing::TestWithParam<Integrator> {};
+// The craft on the stepper under test, its channels, and the two modes' fixed-hub frequencies.
+class SloshStartAccel : public ::testing::TestWithParam<Integrator> {
+ protected:
+  void build(const std::string& accel0) {
+    w_ = make_bullet_world(craft(GetParam(), accel0));
+    p_ = &plant_of(*w_);
+    p_->declare_channels(ch_);
+  }
+  double pendulum() const { return ch_.get.at("sc.t1.p.omega_fixed_hub")(); }
+  double spring() const { return ch_.get.at("sc.t2.s.omega_fixed_hub")(); }
+  // What the first step measures from the momentum agrees with the start's value: to
+  // round-off on tvsim's steppers, whose first stage sees exactly the loads of t = 0; to
+  // 5e-7 on Bullet's semi-implicit Euler step (measured 3.5e-8, and 1.5e-7 with the
+  // commanded force), whose velocity change over the step also carries the slosh's own
+  // reaction as the mode starts to move.
+  double first_step_tolerance() const { return GetParam() == Integrator::Bullet ? 5e-7 : 1e-12; }
+
+  std::unique_ptr<World> w_;
+  BulletPlant* p_ = nullptr;
+  ChannelGetters ch_;
+};
 
 TEST_P(SloshStartAccel, ChannelsAtTheStartAreThoseOfTheLoadsActingThen) {
-  auto w = make_bullet_world(craft(GetParam(), ""));
-  BulletPlant& p = plant_of(*w);
-  Getters ch;
-  p.declare_channels(ch);
+  build("");
   const double a = std::hypot(kThrust, kSide) / kMass;
   const Closed c = closed_form(a);
-  const double p0 = ch.get.at("sc.t1.p.omega_fixed_hub")(), s0 = ch.get.at("sc.t2.s.omega_fixed_hub")();
-  const double k0 = ch.get.at("sc.t2.s.k")();
+  const double p0 = pendulum(), s0 = spring();
+  const double k0 = ch_.get.at("sc.t2.s.k")();
   std::printf("t = 0: pendulum %.9f rad/s (closed form %.9f), derived spring %.9f rad/s (%.9f), k %.9f N/m (%.9f)\n",
               p0, c.pendulum, s0, c.spring, k0, c.spring_k);
   EXPECT_NEAR(p0 / c.pendulum, 1.0, 1e-12);
@@ -101,56 +112,46 @@ TEST_P(SloshStartAccel, ChannelsAtTheStartAreThoseOfTheLoadsActingThen) {
   EXPECT_NEAR(k0 / c.spring_k, 1.0, 1e-12);
   // The coupled channel at t = 0 is above the fixed-hub one (the hub recoils), not the
   // floor's 0.0316 rad/s.
-  EXPECT_GT(ch.get.at("sc.t1.p.omega_coupled")(), p0);
+  EXPECT_GT(ch_.get.at("sc.t1.p.omega_coupled")(), p0);
   // The first step measures the acceleration from the change of the momentum.
-  w->step(0.002);
-  const double p1 = ch.get.at("sc.t1.p.omega_fixed_hub")(), s1 = ch.get.at("sc.t2.s.omega_fixed_hub")();
+  w_->step(0.002);
+  const double p1 = pendulum(), s1 = spring();
   std::printf("t = dt: pendulum %.9f rad/s, derived spring %.9f rad/s\n", p1, s1);
-  EXPECT_NEAR(p1 / p0, 1.0, 1e-6);
-  EXPECT_NEAR(s1 / s0, 1.0, 1e-6);
+  EXPECT_NEAR(p1 / p0, 1.0, first_step_tolerance());
+  EXPECT_NEAR(s1 / s0, 1.0, first_step_tolerance());
 }
 
 // A controller's base force command at t = 0 (as a controller's first call gives it, after
 // the world is built): 7.6 N along z, so a = |(19, 3.8, 7.6)| / 38 = 0.556794 m/s^2 from
 // then on, in the channels of t = 0 and in what the first step measures.
 TEST_P(SloshStartAccel, AForceCommandedBeforeTheFirstStepCounts) {
-  auto w = make_bullet_world(craft(GetParam(), ""));
-  BulletPlant& p = plant_of(*w);
-  Getters ch;
-  p.declare_channels(ch);
-  p.set_base_force(Vec3(0, 0, 7.6));
+  build("");
+  p_->set_base_force(Vec3(0, 0, 7.6));
   const Closed c = closed_form(Vec3(kThrust, kSide, 7.6).norm() / kMass);
-  const double p0 = ch.get.at("sc.t1.p.omega_fixed_hub")(), s0 = ch.get.at("sc.t2.s.omega_fixed_hub")();
+  const double p0 = pendulum(), s0 = spring();
   std::printf("commanded at t = 0: pendulum %.9f rad/s (closed form %.9f), derived spring %.9f rad/s (%.9f)\n", p0,
               c.pendulum, s0, c.spring);
   EXPECT_NEAR(p0 / c.pendulum, 1.0, 1e-12);
   EXPECT_NEAR(s0 / c.spring, 1.0, 1e-12);
-  w->step(0.002);
-  EXPECT_NEAR(ch.get.at("sc.t1.p.omega_fixed_hub")() / p0, 1.0, 1e-6);
+  w_->step(0.002);
+  const double p1 = pendulum();
+  EXPECT_NEAR(p1 / p0, 1.0, first_step_tolerance());
   // After the first step a command changes nothing until a step measures it.
-  p.set_base_force(Vec3::Zero());
-  const double p1 = ch.get.at("sc.t1.p.omega_fixed_hub")();
-  EXPECT_NEAR(p1 / p0, 1.0, 1e-6);
+  p_->set_base_force(Vec3::Zero());
+  EXPECT_EQ(pendulum(), p1);
 }
 
 TEST_P(SloshStartAccel, TheScenesAccel0Wins) {
-  auto w = make_bullet_world(craft(GetParam(), "2.5"));
-  BulletPlant& p = plant_of(*w);
-  Getters ch;
-  p.declare_channels(ch);
-  EXPECT_NEAR(ch.get.at("sc.t1.p.omega_fixed_hub")() / closed_form(2.5).pendulum, 1.0, 1e-12);
+  build("2.5");
+  EXPECT_NEAR(pendulum() / closed_form(2.5).pendulum, 1.0, 1e-12);
   // The other tank gives none: the loads'.
-  EXPECT_NEAR(ch.get.at("sc.t2.s.omega_fixed_hub")() / closed_form(std::hypot(kThrust, kSide) / kMass).spring, 1.0,
+  EXPECT_NEAR(spring() / closed_form(std::hypot(kThrust, kSide) / kMass).spring, 1.0,
               1e-12);
 }
 
 INSTANTIATE_TEST_SUITE_P(Steppers, SloshStartAccel,
                          ::testing::Values(Integrator::Bullet, Integrator::Rk4, Integrator::Dopri5),
-                         [](const ::testing::TestParamInfo<Integrator>& i) {
-                           return std::string(i.param == Integrator::Bullet ? "Bullet"
-                                              : i.param == Integrator::Rk4 ? "Rk4"
-                                                                           : "Dopri5");
-                         });
+                         [](const ::testing::TestParamInfo<Integrator>& i) { return std::string(stepper_name(i.param)); });
 
 }  // namespace
 }  // namespace tvsim

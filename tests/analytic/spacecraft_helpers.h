@@ -1,7 +1,9 @@
 // Scenes of a small spacecraft built in code, for the spacecraft tests.
 #pragma once
 
+#include <functional>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -11,6 +13,7 @@
 #include "engine/physics/effectors/fuel_tank.h"
 #include "engine/spec/spec.h"
 #include "engine/core/world.h"
+#include "tvsim/controller.h"
 
 namespace tvsim::test {
 
@@ -47,6 +50,15 @@ inline SceneSpec hub_scene(double mass, const Mat3& inertia, double dt, const Ve
   s.bodies.push_back(mb);
   return s;
 }
+
+// A plant's channels by name, read when asked (what the log would sample at that moment).
+struct ChannelGetters : Channels {
+  std::map<std::string, std::function<double()>> get;
+  using Channels::add;
+  void add(const std::string& name, const std::string&, const std::string&, std::function<double()> g) override {
+    get[name] = std::move(g);
+  }
+};
 
 inline BulletPlant& plant_of(World& w) { return *dynamic_cast<BulletPlant*>(w.plants().front()); }
 
