@@ -33,6 +33,12 @@ namespace fs = std::filesystem;
 
 namespace tvsim {
 
+namespace {
+// The run's time k dt in messages, to 12 significant digits: 103 * 0.001 reads 0.103, not
+// 0.10300000000000001.
+std::string time_text(double t) { return fmt::format("{:.12g}", t); }
+}  // namespace
+
 std::atomic<int>& interrupt_signal() {
   static std::atomic<int> s{0};
   return s;
@@ -498,7 +504,7 @@ long Simulation::loop(long steps, bool final) {
       if (!world_->state_ok()) {
         std::string bad = world_->check_finite();
         if (bad.empty()) bad = "a state is not finite";
-        request_stop(RunStatus::Failed, fmt::format("non-finite state at t = {} s: {}", time_, bad));
+        request_stop(RunStatus::Failed, fmt::format("non-finite state at t = {} s: {}", time_text(time_), bad));
         ++k_;
         logged_last_ = false;  // the state that failed goes to the log too
         ended_ = true;
@@ -506,7 +512,7 @@ long Simulation::loop(long steps, bool final) {
       }
       if (world_->has_events())
         for (auto& e : world_->take_events()) {
-          if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_, e));
+          if (events_.size() < kMaxEvents) events_.push_back(fmt::format("t = {} s: {}", time_text(time_), e));
           else ++dropped_events_;
         }
       bus_.run(Phase::PostStep, k_ + 1, time_);
@@ -535,11 +541,11 @@ long Simulation::loop(long steps, bool final) {
     ended_ = true;
   } catch (const RunError& e) {
     at_world_time(true);
-    request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
+    request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_text(time_), e.what()));
     ended_ = true;
   } catch (const std::exception& e) {
     at_world_time(false);
-    request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_, e.what()));
+    request_stop(RunStatus::Failed, fmt::format("at t = {} s: {}", time_text(time_), e.what()));
     ended_ = true;
   }
   return taken;
@@ -557,7 +563,7 @@ RunResult Simulation::end() {
   finished_ = true;
   loop(0, true);  // the calls at the step reached
   if (!ended_) {
-    request_stop(RunStatus::Interrupted, fmt::format("stopped by the caller at t = {} s (step {} of {})", time_, k_, n_));
+    request_stop(RunStatus::Interrupted, fmt::format("stopped by the caller at t = {} s (step {} of {})", time_text(time_), k_, n_));
     ended_ = true;
   }
   // The last state reached is always in the log, whatever the decimation or the reason to stop.

@@ -156,6 +156,29 @@ TEST(NonFiniteState, EndsTheRunAsFailedAtTheStepWithTheBodyNamed) {
   EXPECT_EQ(s["status"], "failed");
 }
 
+// The run's time in its messages is k dt read to 12 significant digits: 103 steps of
+// 1 ms read "t = 0.103 s", not the double's "0.10300000000000001".
+TEST(RunMessages, TimesReadAsTheStepTimeNotItsBinaryExpansion) {
+  const char* xml = R"(<tvsim>
+  <physics dt="0.001" duration="1" integrator="rk4"/>
+  <multibody name="p" base="fixed">
+    <link name="rod" parent="base">
+      <joint name="q" type="revolute" axis="0 1 0"/>
+      <inertial mass="1" com="0 0 -0.5" diag="0.08 0.08 1e-4"/>
+    </link>
+  </multibody>
+</tvsim>)";
+  SceneSpec spec = parse_scene_string(xml, "pendulum.xml");
+  RunOptions opt;
+  opt.quiet = true;
+  Simulation sim(spec, opt);
+  sim.begin();
+  ASSERT_EQ(sim.advance(103), 103);
+  const RunResult r = sim.end();
+  EXPECT_EQ(r.status, RunStatus::Interrupted);
+  EXPECT_THAT(r.reason, HasSubstr("stopped by the caller at t = 0.103 s (step 103 of 1000)")) << r.reason;
+}
+
 // Failure 4: tracking metrics without samples were published as 0.
 TEST(TrackingMetrics, WithoutSamplesTheyAreNullWithAReason) {
   struct Recorder : Metrics {
